@@ -1,0 +1,9 @@
+//! vesselsim-control: controllers implementing core's `Controller` trait, and manoeuvres.
+
+pub mod constant;
+pub mod heading_pid;
+pub mod zigzag;
+
+pub use constant::ConstantCommand;
+pub use heading_pid::{HeadingPid, HeadingPidGains};
+pub use zigzag::ZigZag;

@@ -1,0 +1,34 @@
+//! The `Controller` trait: measurement in, actuator commands out, once per step (sample and hold).
+
+/// What a controller sees of its vessel at the start of a step.
+#[derive(Clone, Copy, Debug)]
+pub struct Observation<'a> {
+    /// Time (s).
+    pub t: f64,
+    /// Pose η = [x y z φ θ ψ] in {n} (m, rad).
+    pub eta: &'a [f64; 6],
+    /// Velocity over ground ν = [u v w p q r] in {b} (m/s, rad/s).
+    pub nu: &'a [f64; 6],
+    /// The model's full state vector (model order, see `VesselInfo::states`).
+    pub state: &'a [f64],
+}
+
+/// A controller. It is called once per step with the observation at the step's start and writes
+/// the commands held over the step into `u` (length = the model's input dimension; it holds the
+/// previous commands on entry).
+pub trait Controller: Send + Sync {
+    /// Registry name, e.g. `heading_pid`.
+    fn name(&self) -> &'static str;
+    /// Compute commands u from the observation; `dt` is the step (s).
+    fn control(&mut self, t: f64, dt: f64, obs: &Observation, u: &mut [f64]);
+    /// Named internal values to record (e.g. setpoint, error).
+    fn recorded(&self, _out: &mut Vec<(String, f64)>) {}
+    /// A boxed copy.
+    fn boxed_clone(&self) -> Box<dyn Controller>;
+}
+
+impl Clone for Box<dyn Controller> {
+    fn clone(&self) -> Self {
+        self.boxed_clone()
+    }
+}

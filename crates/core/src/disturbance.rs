@@ -1,0 +1,29 @@
+//! The `Disturbance` trait: an environmental load on one vessel (waves, wind, current).
+
+use crate::vessel::Loads;
+use rand_core::RngCore;
+
+/// An environmental disturbance acting on one vessel. Loads of several disturbances add up
+/// (principle of superposition).
+///
+/// `advance` is called once per step, before integration, to move the disturbance's own (e.g.
+/// stochastic) state from t to t + dt with the vessel's RNG stream; `add_loads` is called at each
+/// integrator stage and must be a pure function of its arguments and the disturbance's state.
+pub trait Disturbance: Send + Sync {
+    /// Registry name, e.g. `current`.
+    fn name(&self) -> &'static str;
+    /// Advance the disturbance's own state over [t, t + dt].
+    fn advance(&mut self, _t: f64, _dt: f64, _rng: &mut dyn RngCore) {}
+    /// Add this disturbance's loads at time t for pose `eta` (in {n}) and velocity `nu` (in {b}).
+    fn add_loads(&self, t: f64, eta: &[f64; 6], nu: &[f64; 6], loads: &mut Loads);
+    /// Named scalar values to record next to the vessel's state (e.g. current speed).
+    fn recorded(&self, _t: f64, _eta: &[f64; 6], _out: &mut Vec<(String, f64)>) {}
+    /// A boxed copy (fleets clone per-vessel disturbances from a template).
+    fn boxed_clone(&self) -> Box<dyn Disturbance>;
+}
+
+impl Clone for Box<dyn Disturbance> {
+    fn clone(&self) -> Self {
+        self.boxed_clone()
+    }
+}

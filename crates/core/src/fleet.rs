@@ -1,0 +1,638 @@
+//! `Fleet`: N vessels of one model type — one shared immutable model and a batch of states —
+//! stepped data-parallel with rayon.
+//!
+//! Each vessel owns its state, input, integrator memory, optional controller, disturbances and an
+//! RNG stream derived from (seed, vessel index), so results do not depend on the thread count.
+
+use crate::controller::{Controller, Observation};
+use crate::disturbance::Disturbance;
+use crate::error::{CoreError, CoreResult};
+use crate::integrator::{self, IntegratorState, Method};
+use crate::recorder::{Recorder, Snapshot};
+use crate::vessel::{Loads, StateVector, Vessel, VesselInfo};
+use rand_chacha::ChaCha8Rng;
+use rand_core::SeedableRng;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Step settings: plain `Copy` data.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepConfig {
+    /// Fixed step h (s), > 0.
+    pub dt: f64,
+    /// Integration method.
+    pub method: Method,
+}
+
+impl Default for StepConfig {
+    /// dt = 0.1 s, RK4.
+    fn default() -> Self {
+        StepConfig { dt: 0.1, method: Method::Rk4 }
+    }
+}
+
+/// Whether a vessel is still integrated.
+#[derive(Clone, Debug, PartialEq)]
+pub enum VesselStatus {
+    /// Integrated normally.
+    Active,
+    /// Frozen at its last valid state since time `t` (s), for `reason`.
+    Diverged {
+        /// Time (s) of the step that failed.
+        t: f64,
+        /// What went wrong (non-finite state element, or the model's domain limit).
+        reason: String,
+    },
+}
+
+impl VesselStatus {
+    /// True for `Diverged`.
+    pub fn is_diverged(&self) -> bool {
+        matches!(self, VesselStatus::Diverged { .. })
+    }
+}
+
+/// Per-vessel mutable data.
+struct VesselSlot<V: Vessel> {
+    x: V::State,
+    u: V::Input,
+    memory: IntegratorState<V::State>,
+    controller: Option<Box<dyn Controller>>,
+    disturbances: Vec<Box<dyn Disturbance>>,
+    rng: ChaCha8Rng,
+    status: VesselStatus,
+}
+
+/// Derive the RNG stream of vessel `index` from the fleet seed.
+pub fn vessel_rng(seed: u64, index: usize) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(index as u64);
+    rng
+}
+
+/// N vessels of one model. States have shape (n_vessels × nx), inputs (n_vessels × nu).
+pub struct Fleet<V: Vessel> {
+    model: Arc<V>,
+    config: StepConfig,
+    slots: Vec<VesselSlot<V>>,
+    steps_done: u64,
+    seed: u64,
+    pool: Option<Arc<rayon::ThreadPool>>,
+}
+
+/// Smallest number of vessels one rayon task steps.
+const MIN_VESSELS_PER_TASK: usize = 16;
+
+impl<V: Vessel> Fleet<V> {
+    /// `n` vessels of `model` at its nominal state with zero inputs.
+    pub fn new(model: V, n: usize, config: StepConfig, seed: u64) -> CoreResult<Self> {
+        Self::with_model(Arc::new(model), n, config, seed)
+    }
+
+    /// As [`Fleet::new`] with a shared model.
+    pub fn with_model(model: Arc<V>, n: usize, config: StepConfig, seed: u64) -> CoreResult<Self> {
+        if !(config.dt > 0.0 && config.dt.is_finite()) {
+            return Err(CoreError::OutOfRange { name: "dt".into(), value: config.dt, allowed: "> 0 s".into() });
+        }
+        let x0 = model.nominal_state();
+        let slots = (0..n)
+            .map(|i| VesselSlot {
+                x: x0,
+                u: V::Input::zeros(),
+                memory: IntegratorState::default(),
+                controller: None,
+                disturbances: Vec::new(),
+                rng: vessel_rng(seed, i),
+                status: VesselStatus::Active,
+            })
+            .collect();
+        Ok(Fleet { model, config, slots, steps_done: 0, seed, pool: None })
+    }
+
+    /// The shared model.
+    pub fn model(&self) -> &Arc<V> {
+        &self.model
+    }
+
+    /// Number of vessels.
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// True for an empty fleet.
+    pub fn is_empty(&self) -> bool {
+        self.slots.is_empty()
+    }
+
+    /// Step settings.
+    pub fn config(&self) -> StepConfig {
+        self.config
+    }
+
+    /// Seed of the per-vessel RNG streams.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Simulation time t = k·dt (s), computed from the step count, not accumulated.
+    pub fn t(&self) -> f64 {
+        self.steps_done as f64 * self.config.dt
+    }
+
+    /// Steps taken so far.
+    pub fn steps_done(&self) -> u64 {
+        self.steps_done
+    }
+
+    /// Step on a dedicated pool of `threads` threads (None: rayon's global pool, which honours
+    /// `RAYON_NUM_THREADS`).
+    pub fn set_threads(&mut self, threads: Option<usize>) -> CoreResult<()> {
+        self.pool = match threads {
+            None => None,
+            Some(0) => {
+                return Err(CoreError::OutOfRange { name: "threads".into(), value: 0.0, allowed: ">= 1".into() })
+            }
+            Some(n) => Some(Arc::new(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| {
+                CoreError::Io { context: "building the thread pool".into(), message: e.to_string() }
+            })?)),
+        };
+        Ok(())
+    }
+
+    fn check_index(&self, i: usize) -> CoreResult<()> {
+        if i < self.slots.len() {
+            Ok(())
+        } else {
+            Err(CoreError::VesselIndex { index: i, n: self.slots.len() })
+        }
+    }
+
+    /// State of vessel `i`.
+    pub fn state(&self, i: usize) -> CoreResult<&V::State> {
+        self.check_index(i)?;
+        Ok(&self.slots[i].x)
+    }
+
+    /// Set the state of vessel `i`; it must be finite and inside the model's domain. Resets the
+    /// integrator memory and a diverged status.
+    pub fn set_state(&mut self, i: usize, x: V::State) -> CoreResult<()> {
+        self.check_index(i)?;
+        let info_names = || self.model.info();
+        if let Some(k) = x.as_slice().iter().position(|v| !v.is_finite()) {
+            return Err(CoreError::OutOfRange {
+                name: format!("state[{i}].{}", info_names().states[k].name),
+                value: x.as_slice()[k],
+                allowed: "finite".into(),
+            });
+        }
+        if let Err(reason) = self.model.check_domain(&x) {
+            return Err(CoreError::OutOfRange { name: format!("state[{i}]"), value: f64::NAN, allowed: reason });
+        }
+        let slot = &mut self.slots[i];
+        slot.x = x;
+        slot.memory.reset();
+        slot.status = VesselStatus::Active;
+        Ok(())
+    }
+
+    /// Input (held command) of vessel `i`.
+    pub fn input(&self, i: usize) -> CoreResult<&V::Input> {
+        self.check_index(i)?;
+        Ok(&self.slots[i].u)
+    }
+
+    /// Set the command of vessel `i` (held until changed or overwritten by its controller).
+    pub fn set_input(&mut self, i: usize, u: V::Input) -> CoreResult<()> {
+        self.check_index(i)?;
+        if let Some(k) = u.as_slice().iter().position(|v| !v.is_finite()) {
+            return Err(CoreError::OutOfRange {
+                name: format!("input[{i}].{}", self.model.info().inputs[k].name),
+                value: u.as_slice()[k],
+                allowed: "finite".into(),
+            });
+        }
+        self.slots[i].u = u;
+        Ok(())
+    }
+
+    /// Status of vessel `i`.
+    pub fn status(&self, i: usize) -> CoreResult<&VesselStatus> {
+        self.check_index(i)?;
+        Ok(&self.slots[i].status)
+    }
+
+    /// Give vessel `i` a controller (replacing any); `None` removes it.
+    pub fn set_controller(&mut self, i: usize, c: Option<Box<dyn Controller>>) -> CoreResult<()> {
+        self.check_index(i)?;
+        self.slots[i].controller = c;
+        Ok(())
+    }
+
+    /// Add a disturbance to vessel `i`.
+    pub fn add_disturbance(&mut self, i: usize, d: Box<dyn Disturbance>) -> CoreResult<()> {
+        self.check_index(i)?;
+        self.slots[i].disturbances.push(d);
+        Ok(())
+    }
+
+    /// Remove every disturbance of vessel `i`.
+    pub fn clear_disturbances(&mut self, i: usize) -> CoreResult<()> {
+        self.check_index(i)?;
+        self.slots[i].disturbances.clear();
+        Ok(())
+    }
+
+    /// Advance every active vessel by `n_steps` steps. Vessels are independent, so each task
+    /// runs all `n_steps` of its vessels; the result is bit-identical for any thread count.
+    pub fn step(&mut self, n_steps: u64) {
+        if n_steps == 0 {
+            return;
+        }
+        let model: &V = &self.model;
+        let config = self.config;
+        let k0 = self.steps_done;
+        let slots = &mut self.slots;
+        let mut work = move || {
+            slots
+                .par_iter_mut()
+                .with_min_len(MIN_VESSELS_PER_TASK)
+                .for_each(|slot| {
+                    for k in k0..k0 + n_steps {
+                        if !step_vessel(model, config, k, slot) {
+                            break;
+                        }
+                    }
+                });
+        };
+        match &self.pool {
+            Some(pool) => pool.install(work),
+            None => work(),
+        }
+        self.steps_done += n_steps;
+    }
+
+    /// Fill a snapshot of the whole fleet at the current time.
+    pub fn snapshot(&self, snap: &mut Snapshot) {
+        let n = self.slots.len();
+        let nx = V::State::DIM;
+        let nu = V::Input::DIM;
+        snap.t = self.t();
+        snap.step = self.steps_done;
+        snap.states.resize(n * nx, 0.0);
+        snap.inputs.resize(n * nu, 0.0);
+        snap.eta.resize(n, [0.0; 6]);
+        snap.nu.resize(n, [0.0; 6]);
+        snap.diverged.resize(n, false);
+        snap.extras.resize_with(n, Vec::new);
+        let t = self.t();
+        for (i, s) in self.slots.iter().enumerate() {
+            snap.states[i * nx..(i + 1) * nx].copy_from_slice(s.x.as_slice());
+            snap.inputs[i * nu..(i + 1) * nu].copy_from_slice(s.u.as_slice());
+            let eta = self.model.eta(&s.x);
+            snap.eta[i] = eta;
+            snap.nu[i] = self.model.nu(&s.x);
+            snap.diverged[i] = s.status.is_diverged();
+            let extras = &mut snap.extras[i];
+            extras.clear();
+            if let Some(c) = &s.controller {
+                c.recorded(extras);
+            }
+            for d in &s.disturbances {
+                d.recorded(t, &eta, extras);
+            }
+        }
+    }
+
+    /// Run `n_steps` steps, giving a snapshot to `recorder` at the start and every `every` steps
+    /// (and at the end), calling `progress(steps_done_in_run)` between chunks, and stopping early
+    /// with [`CoreError::Interrupted`] when `cancel` is set.
+    pub fn run(
+        &mut self,
+        n_steps: u64,
+        every: u64,
+        mut recorder: Option<&mut dyn Recorder>,
+        progress: &mut dyn FnMut(u64),
+        cancel: &AtomicBool,
+    ) -> CoreResult<RunReport> {
+        let every = every.max(1);
+        let start = Instant::now();
+        let mut snap = Snapshot::default();
+        if let Some(r) = recorder.as_deref_mut() {
+            self.snapshot(&mut snap);
+            r.record(&snap)?;
+        }
+        // chunks between recorder calls; without a recorder, chunks only bound the latency of
+        // progress and cancellation
+        let chunk = if recorder.is_some() { every } else { every.max(100) };
+        let mut done = 0;
+        while done < n_steps {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(CoreError::Interrupted);
+            }
+            let k = chunk.min(n_steps - done);
+            self.step(k);
+            done += k;
+            if let Some(r) = recorder.as_deref_mut() {
+                if self.steps_done % every == 0 || done == n_steps {
+                    self.snapshot(&mut snap);
+                    r.record(&snap)?;
+                }
+            }
+            progress(done);
+        }
+        let wall = start.elapsed().as_secs_f64();
+        Ok(self.report(n_steps, wall))
+    }
+
+    /// Summary after a run of `steps` steps taking `wall_s` seconds.
+    pub fn report(&self, steps: u64, wall_s: f64) -> RunReport {
+        let diverged: Vec<(usize, f64, String)> = self
+            .slots
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| match &s.status {
+                VesselStatus::Diverged { t, reason } => Some((i, *t, reason.clone())),
+                VesselStatus::Active => None,
+            })
+            .collect();
+        let vessel_steps = steps as f64 * self.slots.len() as f64;
+        RunReport {
+            vessels: self.slots.len(),
+            steps,
+            t_end: self.t(),
+            wall_s,
+            vessel_steps_per_s: if wall_s > 0.0 { vessel_steps / wall_s } else { f64::INFINITY },
+            diverged,
+        }
+    }
+}
+
+/// What a run did.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RunReport {
+    /// Fleet size.
+    pub vessels: usize,
+    /// Steps taken in the run.
+    pub steps: u64,
+    /// Simulation time at the end (s).
+    pub t_end: f64,
+    /// Wall-clock time (s).
+    pub wall_s: f64,
+    /// Throughput.
+    pub vessel_steps_per_s: f64,
+    /// Diverged vessels: (index, time, reason).
+    pub diverged: Vec<(usize, f64, String)>,
+}
+
+/// Sum the loads of a vessel's disturbances at (t, x).
+#[inline(always)]
+pub(crate) fn environment_loads<V: Vessel>(model: &V, disturbances: &[Box<dyn Disturbance>], t: f64, x: &V::State) -> Loads {
+    let mut loads = Loads::ZERO;
+    if !disturbances.is_empty() {
+        let eta = model.eta(x);
+        let nu = model.nu(x);
+        for d in disturbances {
+            d.add_loads(t, &eta, &nu, &mut loads);
+        }
+    }
+    loads
+}
+
+/// One step of one vessel, in named stages: control (sample and hold), advance disturbances,
+/// integrate ν̇ and η̇ with environment loads per stage, project, check the state.
+/// Returns false if the vessel is (now) diverged.
+#[inline(always)]
+fn step_vessel<V: Vessel>(model: &V, config: StepConfig, k: u64, slot: &mut VesselSlot<V>) -> bool {
+    if slot.status.is_diverged() {
+        return false;
+    }
+    let dt = config.dt;
+    let t = k as f64 * dt;
+    // control: measurement at the start of the step, command held over the step
+    if let Some(c) = slot.controller.as_mut() {
+        let eta = model.eta(&slot.x);
+        let nu = model.nu(&slot.x);
+        let obs = Observation { t, eta: &eta, nu: &nu, state: slot.x.as_slice() };
+        c.control(t, dt, &obs, slot.u.as_mut_slice());
+    }
+    // environment: disturbances own state from t to t + dt
+    for d in slot.disturbances.iter_mut() {
+        d.advance(t, dt, &mut slot.rng);
+    }
+    // integrate
+    let u = slot.u;
+    let disturbances = &slot.disturbances;
+    let mut next = integrator::step(config.method, &mut slot.memory, t, &slot.x, dt, |ts, xs| {
+        let loads = environment_loads(model, disturbances, ts, xs);
+        model.derivative(ts, xs, &u, &loads)
+    });
+    model.normalize(&mut next);
+    // check: non-finite or out of the domain freezes the vessel at its last valid state
+    let t_next = (k + 1) as f64 * dt;
+    if let Some(idx) = next.as_slice().iter().position(|v| !v.is_finite()) {
+        let name = model.info().states.get(idx).map(|s| s.name).unwrap_or("?");
+        slot.status = VesselStatus::Diverged { t: t_next, reason: format!("non-finite state '{name}'") };
+        return false;
+    }
+    if let Err(reason) = model.check_domain(&next) {
+        slot.status = VesselStatus::Diverged { t: t_next, reason };
+        return false;
+    }
+    slot.x = next;
+    true
+}
+
+/// A fleet with its model type erased, for the CLI, scenario runner and Python. Calls are
+/// coarse (a whole step loop), so the inner loop stays statically dispatched.
+pub trait AnyFleet: Send {
+    /// The model's self-description.
+    fn info(&self) -> VesselInfo;
+    /// Number of vessels.
+    fn len(&self) -> usize;
+    /// True for an empty fleet.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// State dimension nx.
+    fn nx(&self) -> usize;
+    /// Input dimension nu.
+    fn n_inputs(&self) -> usize;
+    /// Time (s).
+    fn t(&self) -> f64;
+    /// Step settings.
+    fn config(&self) -> StepConfig;
+    /// Copy all states into `out` (n × nx, row-major).
+    fn states_into(&self, out: &mut [f64]) -> CoreResult<()>;
+    /// Set all states from `x` (n × nx, row-major); validated first, nothing changes on error.
+    fn set_states(&mut self, x: &[f64]) -> CoreResult<()>;
+    /// Copy all inputs into `out` (n × nu).
+    fn inputs_into(&self, out: &mut [f64]) -> CoreResult<()>;
+    /// Set all inputs from `u` (n × nu, or nu to broadcast the same command to every vessel).
+    fn set_inputs(&mut self, u: &[f64]) -> CoreResult<()>;
+    /// η of every vessel into `out` (n × 6).
+    fn eta_into(&self, out: &mut [f64]) -> CoreResult<()>;
+    /// ν of every vessel into `out` (n × 6).
+    fn nu_into(&self, out: &mut [f64]) -> CoreResult<()>;
+    /// Status of every vessel.
+    fn statuses(&self) -> Vec<VesselStatus>;
+    /// Give vessel `i` a controller.
+    fn set_controller(&mut self, i: usize, c: Option<Box<dyn Controller>>) -> CoreResult<()>;
+    /// Add a disturbance to vessel `i`.
+    fn add_disturbance(&mut self, i: usize, d: Box<dyn Disturbance>) -> CoreResult<()>;
+    /// Remove the disturbances of vessel `i`.
+    fn clear_disturbances(&mut self, i: usize) -> CoreResult<()>;
+    /// Use a dedicated pool of `threads` threads (None: the global pool).
+    fn set_threads(&mut self, threads: Option<usize>) -> CoreResult<()>;
+    /// Advance `n_steps`.
+    fn step(&mut self, n_steps: u64);
+    /// Snapshot of the fleet.
+    fn snapshot(&self, snap: &mut Snapshot);
+    /// See [`Fleet::run`].
+    fn run(
+        &mut self,
+        n_steps: u64,
+        every: u64,
+        recorder: Option<&mut dyn Recorder>,
+        progress: &mut dyn FnMut(u64),
+        cancel: &AtomicBool,
+    ) -> CoreResult<RunReport>;
+    /// Summary of `steps` steps in `wall_s` seconds.
+    fn report(&self, steps: u64, wall_s: f64) -> RunReport;
+}
+
+fn check_len(what: &str, expected: usize, found: usize) -> CoreResult<()> {
+    if expected == found {
+        Ok(())
+    } else {
+        Err(CoreError::ShapeMismatch { what: what.to_string(), expected, found })
+    }
+}
+
+impl<V: Vessel> AnyFleet for Fleet<V> {
+    fn info(&self) -> VesselInfo {
+        self.model.info()
+    }
+    fn len(&self) -> usize {
+        self.slots.len()
+    }
+    fn nx(&self) -> usize {
+        V::State::DIM
+    }
+    fn n_inputs(&self) -> usize {
+        V::Input::DIM
+    }
+    fn t(&self) -> f64 {
+        Fleet::t(self)
+    }
+    fn config(&self) -> StepConfig {
+        self.config
+    }
+    fn states_into(&self, out: &mut [f64]) -> CoreResult<()> {
+        let nx = V::State::DIM;
+        check_len("states buffer (n × nx)", self.slots.len() * nx, out.len())?;
+        for (o, s) in out.chunks_exact_mut(nx).zip(&self.slots) {
+            o.copy_from_slice(s.x.as_slice());
+        }
+        Ok(())
+    }
+    fn set_states(&mut self, x: &[f64]) -> CoreResult<()> {
+        let nx = V::State::DIM;
+        check_len("states (n × nx)", self.slots.len() * nx, x.len())?;
+        let info = self.model.info();
+        for (i, row) in x.chunks_exact(nx).enumerate() {
+            if let Some(k) = row.iter().position(|v| !v.is_finite()) {
+                return Err(CoreError::OutOfRange {
+                    name: format!("state[{i}].{}", info.states[k].name),
+                    value: row[k],
+                    allowed: "finite".into(),
+                });
+            }
+            if let Err(reason) = self.model.check_domain(&V::State::from_slice(row)) {
+                return Err(CoreError::OutOfRange { name: format!("state[{i}]"), value: f64::NAN, allowed: reason });
+            }
+        }
+        for (i, row) in x.chunks_exact(nx).enumerate() {
+            self.set_state(i, V::State::from_slice(row))?;
+        }
+        Ok(())
+    }
+    fn inputs_into(&self, out: &mut [f64]) -> CoreResult<()> {
+        let nu = V::Input::DIM;
+        check_len("inputs buffer (n × nu)", self.slots.len() * nu, out.len())?;
+        for (o, s) in out.chunks_exact_mut(nu).zip(&self.slots) {
+            o.copy_from_slice(s.u.as_slice());
+        }
+        Ok(())
+    }
+    fn set_inputs(&mut self, u: &[f64]) -> CoreResult<()> {
+        let nu = V::Input::DIM;
+        let n = self.slots.len();
+        let broadcast = u.len() == nu;
+        if !broadcast {
+            check_len("inputs (n × nu, or nu to broadcast)", n * nu, u.len())?;
+        }
+        let info = self.model.info();
+        if let Some(k) = u.iter().position(|v| !v.is_finite()) {
+            return Err(CoreError::OutOfRange {
+                name: format!("input.{}", info.inputs[k % nu].name),
+                value: u[k],
+                allowed: "finite".into(),
+            });
+        }
+        for (i, s) in self.slots.iter_mut().enumerate() {
+            let row = if broadcast { u } else { &u[i * nu..(i + 1) * nu] };
+            s.u = V::Input::from_slice(row);
+        }
+        Ok(())
+    }
+    fn eta_into(&self, out: &mut [f64]) -> CoreResult<()> {
+        check_len("eta buffer (n × 6)", self.slots.len() * 6, out.len())?;
+        for (o, s) in out.chunks_exact_mut(6).zip(&self.slots) {
+            o.copy_from_slice(&self.model.eta(&s.x));
+        }
+        Ok(())
+    }
+    fn nu_into(&self, out: &mut [f64]) -> CoreResult<()> {
+        check_len("nu buffer (n × 6)", self.slots.len() * 6, out.len())?;
+        for (o, s) in out.chunks_exact_mut(6).zip(&self.slots) {
+            o.copy_from_slice(&self.model.nu(&s.x));
+        }
+        Ok(())
+    }
+    fn statuses(&self) -> Vec<VesselStatus> {
+        self.slots.iter().map(|s| s.status.clone()).collect()
+    }
+    fn set_controller(&mut self, i: usize, c: Option<Box<dyn Controller>>) -> CoreResult<()> {
+        Fleet::set_controller(self, i, c)
+    }
+    fn add_disturbance(&mut self, i: usize, d: Box<dyn Disturbance>) -> CoreResult<()> {
+        Fleet::add_disturbance(self, i, d)
+    }
+    fn clear_disturbances(&mut self, i: usize) -> CoreResult<()> {
+        Fleet::clear_disturbances(self, i)
+    }
+    fn set_threads(&mut self, threads: Option<usize>) -> CoreResult<()> {
+        Fleet::set_threads(self, threads)
+    }
+    fn step(&mut self, n_steps: u64) {
+        Fleet::step(self, n_steps)
+    }
+    fn snapshot(&self, snap: &mut Snapshot) {
+        Fleet::snapshot(self, snap)
+    }
+    fn run(
+        &mut self,
+        n_steps: u64,
+        every: u64,
+        recorder: Option<&mut dyn Recorder>,
+        progress: &mut dyn FnMut(u64),
+        cancel: &AtomicBool,
+    ) -> CoreResult<RunReport> {
+        Fleet::run(self, n_steps, every, recorder, progress, cancel)
+    }
+    fn report(&self, steps: u64, wall_s: f64) -> RunReport {
+        Fleet::report(self, steps, wall_s)
+    }
+}

@@ -1,0 +1,210 @@
+//! Fixed-step integrators (Fossen 1994 app. B.2): forward Euler, Adams–Bashforth 2, Heun, RK4.
+//!
+//! Runge–Kutta methods are data ([`ButcherTableau`]) fed to one generic stepper, [`rk_step`];
+//! the multistep Adams–Bashforth 2 keeps the previous derivative in [`IntegratorState`].
+//! Everything is generic over the state type and the right-hand side, so the hot loop is
+//! monomorphised and allocation-free.
+
+mod tableau;
+
+pub use tableau::{ButcherTableau, EULER, HEUN, RK4};
+
+use crate::vessel::StateVector;
+use std::fmt;
+use std::str::FromStr;
+
+/// Which integration method a fleet uses. Plain `Copy` data.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Forward Euler, order 1.
+    Euler,
+    /// Adams–Bashforth 2: x⁺ = x + h (3/2 fₖ − 1/2 fₖ₋₁), first step forward Euler; order 2.
+    #[serde(rename = "ab2")]
+    AdamsBashforth2,
+    /// Heun (RK2), order 2.
+    Heun,
+    /// Classic RK4, order 4 (default).
+    #[default]
+    Rk4,
+}
+
+impl Method {
+    /// Every method, in the order of `Method::NAMES`.
+    pub const ALL: [Method; 4] = [Method::Euler, Method::AdamsBashforth2, Method::Heun, Method::Rk4];
+    /// Names accepted by `FromStr` (scenario files, CLI, Python).
+    pub const NAMES: [&'static str; 4] = ["euler", "ab2", "heun", "rk4"];
+
+    /// The method's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Euler => "euler",
+            Method::AdamsBashforth2 => "ab2",
+            Method::Heun => "heun",
+            Method::Rk4 => "rk4",
+        }
+    }
+
+    /// Global order of accuracy.
+    pub fn order(self) -> u32 {
+        match self {
+            Method::Euler => 1,
+            Method::AdamsBashforth2 | Method::Heun => 2,
+            Method::Rk4 => 4,
+        }
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.to_ascii_lowercase().as_str() {
+            "euler" => Ok(Method::Euler),
+            "ab2" | "adams_bashforth2" | "adams-bashforth2" => Ok(Method::AdamsBashforth2),
+            "heun" | "rk2" => Ok(Method::Heun),
+            "rk4" => Ok(Method::Rk4),
+            _ => Err(format!("unknown integrator '{s}'; allowed: {}", Method::NAMES.join(", "))),
+        }
+    }
+}
+
+/// Per-trajectory memory of an integrator: the previous derivative for Adams–Bashforth 2.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IntegratorState<X> {
+    previous_derivative: Option<X>,
+}
+
+impl<X> Default for IntegratorState<X> {
+    fn default() -> Self {
+        IntegratorState { previous_derivative: None }
+    }
+}
+
+impl<X> IntegratorState<X> {
+    /// Forget the history (after the state was set from outside).
+    pub fn reset(&mut self) {
+        self.previous_derivative = None;
+    }
+}
+
+/// One explicit Runge–Kutta step of size `h` from (t, x) with right-hand side `f`.
+#[inline(always)]
+pub fn rk_step<X: StateVector, const S: usize>(
+    tableau: &ButcherTableau<S>,
+    t: f64,
+    x: &X,
+    h: f64,
+    mut f: impl FnMut(f64, &X) -> X,
+) -> X {
+    let mut k = [X::zeros(); S];
+    for i in 0..S {
+        let mut xi = *x;
+        for j in 0..i {
+            let a = tableau.a[i][j];
+            if a != 0.0 {
+                xi = xi + k[j] * (h * a);
+            }
+        }
+        k[i] = f(t + tableau.c[i] * h, &xi);
+    }
+    let mut acc = X::zeros();
+    for i in 0..S {
+        acc = acc + k[i] * tableau.b[i];
+    }
+    *x + acc * h
+}
+
+/// One Adams–Bashforth 2 step x⁺ = x + h (3/2 fₖ − 1/2 fₖ₋₁); forward Euler when there is no
+/// previous derivative (first step).
+#[inline(always)]
+pub fn ab2_step<X: StateVector>(
+    memory: &mut IntegratorState<X>,
+    t: f64,
+    x: &X,
+    h: f64,
+    mut f: impl FnMut(f64, &X) -> X,
+) -> X {
+    let fk = f(t, x);
+    let next = match memory.previous_derivative {
+        Some(fp) => *x + (fk * 1.5 + fp * -0.5) * h,
+        None => *x + fk * h,
+    };
+    memory.previous_derivative = Some(fk);
+    next
+}
+
+/// One step of `method` of size `h` from (t, x).
+#[inline(always)]
+pub fn step<X: StateVector>(
+    method: Method,
+    memory: &mut IntegratorState<X>,
+    t: f64,
+    x: &X,
+    h: f64,
+    f: impl FnMut(f64, &X) -> X,
+) -> X {
+    match method {
+        Method::Euler => rk_step(&EULER, t, x, h, f),
+        Method::AdamsBashforth2 => ab2_step(memory, t, x, h, f),
+        Method::Heun => rk_step(&HEUN, t, x, h, f),
+        Method::Rk4 => rk_step(&RK4, t, x, h, f),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_models::{damped_oscillator_exact, damped_oscillator_rhs};
+    use nalgebra::SVector;
+
+    fn global_error(method: Method, h: f64) -> f64 {
+        let t_end = 4.0;
+        let n = (t_end / h).round() as usize;
+        let mut x = SVector::<f64, 2>::new(1.0, 0.0);
+        let mut mem = IntegratorState::default();
+        for k in 0..n {
+            x = step(method, &mut mem, k as f64 * h, &x, h, damped_oscillator_rhs);
+        }
+        (x - damped_oscillator_exact(t_end)).norm()
+    }
+
+    #[test]
+    fn order_of_convergence() {
+        // Halving h divides the global error by 2^order: 2 (Euler), 4 (AB2, second order even with
+        // its Euler starting step, whose local error is O(h²)), 4 (Heun), 16 (RK4).
+        for method in Method::ALL {
+            let e1 = global_error(method, 0.02);
+            let e2 = global_error(method, 0.01);
+            let ratio = e1 / e2;
+            let expected = 2f64.powi(method.order() as i32);
+            assert!(
+                (ratio / expected - 1.0).abs() < 0.06,
+                "{method}: error ratio {ratio:.4}, expected {expected} (errors {e1:e}, {e2:e})"
+            );
+        }
+    }
+
+    #[test]
+    fn rk4_tableau_is_consistent() {
+        for (i, row) in RK4.a.iter().enumerate() {
+            let sum: f64 = row.iter().sum();
+            assert_eq!(sum, RK4.c[i]);
+        }
+        assert!((RK4.b.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn method_names_round_trip() {
+        for (m, n) in Method::ALL.iter().zip(Method::NAMES) {
+            assert_eq!(n.parse::<Method>().unwrap(), *m);
+            assert_eq!(m.name(), n);
+        }
+        assert!("rk45".parse::<Method>().unwrap_err().contains("allowed: euler, ab2, heun, rk4"));
+    }
+}

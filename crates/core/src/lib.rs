@@ -1,0 +1,30 @@
+//! vesselsim-core: kinematics, hydrodynamic building blocks, the `Vessel` trait and the model
+//! library, fixed-step integrators, the `Disturbance` and `Controller` traits, `Fleet` (parallel
+//! stepping) and recorders. Conventions: SI units, NED earth frame, body frame x forward, y
+//! starboard, z down; equations cite Fossen (1994) unless said otherwise.
+
+pub mod angle;
+pub mod controller;
+pub mod disturbance;
+pub mod error;
+pub mod fleet;
+pub mod integrator;
+pub mod kinematics;
+pub mod recorder;
+pub mod test_models;
+pub mod vessel;
+pub mod vessels;
+
+pub use rand_core;
+
+/// The names most users need.
+pub mod prelude {
+    pub use crate::controller::{Controller, Observation};
+    pub use crate::disturbance::Disturbance;
+    pub use crate::error::{CoreError, CoreResult};
+    pub use crate::fleet::{AnyFleet, Fleet, RunReport, StepConfig, VesselStatus};
+    pub use crate::integrator::Method;
+    pub use crate::recorder::{McapRecorder, RecordMeta, Recorder, Snapshot};
+    pub use crate::vessel::{Loads, StateVector, Vessel, VesselInfo};
+    pub use crate::vessels::Mariner;
+}

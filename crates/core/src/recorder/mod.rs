@@ -1,0 +1,34 @@
+//! Recording: the `Recorder` trait, fleet snapshots, and the MCAP recorder.
+
+mod mcap_recorder;
+
+pub use mcap_recorder::{McapRecorder, RecordMeta};
+
+use crate::error::CoreResult;
+
+/// The fleet at one instant, flat and owned so it can be handed to a writer thread.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Snapshot {
+    /// Time (s).
+    pub t: f64,
+    /// Step count k (t = k·dt).
+    pub step: u64,
+    /// States, (n × nx) row-major.
+    pub states: Vec<f64>,
+    /// Inputs, (n × nu) row-major.
+    pub inputs: Vec<f64>,
+    /// Pose η per vessel.
+    pub eta: Vec<[f64; 6]>,
+    /// Velocity ν per vessel.
+    pub nu: Vec<[f64; 6]>,
+    /// Diverged flag per vessel.
+    pub diverged: Vec<bool>,
+    /// Extra named values per vessel (controller and disturbance internals).
+    pub extras: Vec<Vec<(String, f64)>>,
+}
+
+/// Receives decimated snapshots of a run.
+pub trait Recorder: Send {
+    /// Record one snapshot.
+    fn record(&mut self, snapshot: &Snapshot) -> CoreResult<()>;
+}

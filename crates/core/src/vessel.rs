@@ -1,0 +1,144 @@
+//! The `Vessel` trait: continuous-time dynamics ẋ = f(t, x, u, loads) of one craft, and what a
+//! model tells about itself (state and input names, units, limits, parameters).
+
+use nalgebra::SVector;
+use std::fmt::Debug;
+use std::ops::{Add, Mul};
+
+/// A fixed-size vector of f64 (`nalgebra::SVector<f64, N>`), so integrators monomorphise and inline.
+pub trait StateVector:
+    Copy + Send + Sync + Debug + PartialEq + Add<Output = Self> + Mul<f64, Output = Self> + 'static
+{
+    /// Number of elements.
+    const DIM: usize;
+    /// The zero vector.
+    fn zeros() -> Self;
+    /// The elements, in order.
+    fn as_slice(&self) -> &[f64];
+    /// The elements, mutable.
+    fn as_mut_slice(&mut self) -> &mut [f64];
+    /// Copy from a slice of exactly `DIM` elements (caller checks the length).
+    fn from_slice(s: &[f64]) -> Self {
+        let mut x = Self::zeros();
+        x.as_mut_slice().copy_from_slice(s);
+        x
+    }
+    /// True if every element is finite.
+    fn all_finite(&self) -> bool {
+        self.as_slice().iter().all(|v| v.is_finite())
+    }
+}
+
+impl<const N: usize> StateVector for SVector<f64, N> {
+    const DIM: usize = N;
+    #[inline]
+    fn zeros() -> Self {
+        SVector::<f64, N>::zeros()
+    }
+    #[inline]
+    fn as_slice(&self) -> &[f64] {
+        nalgebra::Matrix::as_slice(self)
+    }
+    #[inline]
+    fn as_mut_slice(&mut self) -> &mut [f64] {
+        nalgebra::Matrix::as_mut_slice(self)
+    }
+}
+
+/// Environmental loads on one vessel at one instant, summed over its disturbances
+/// (principle of superposition).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Loads {
+    /// Generalised environmental force τ_env = [X Y Z K M N] in body axes {b} (N, N·m).
+    pub tau: [f64; 6],
+    /// Ocean-current velocity in NED {n} (m/s), [north east down]; models use ν_r = ν − ν_c with
+    /// ν_c = [Rᵀ vⁿ_c; 0] for their hydrodynamics (Fossen 1994 eq. 3.11).
+    pub current_ned: [f64; 3],
+}
+
+impl Loads {
+    /// No loads and no current.
+    pub const ZERO: Loads = Loads { tau: [0.0; 6], current_ned: [0.0; 3] };
+}
+
+/// Name and unit of one state or input element.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Signal {
+    /// Identifier, e.g. `u`, `delta`, `delta_c`.
+    pub name: &'static str,
+    /// SI unit, e.g. `m/s`, `rad`.
+    pub unit: &'static str,
+    /// What it is.
+    pub description: &'static str,
+    /// Allowed range [min, max] where the model limits it (inputs: the actuator limit).
+    pub limits: Option<[f64; 2]>,
+}
+
+/// A model parameter a user may set (scenario files, Python).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Parameter {
+    /// Identifier.
+    pub name: &'static str,
+    /// Current value.
+    pub value: f64,
+    /// SI unit.
+    pub unit: &'static str,
+    /// What it is.
+    pub description: &'static str,
+    /// Allowed range.
+    pub range: [f64; 2],
+}
+
+/// Everything a model says about itself (for `vesselsim list`, `describe`, recorders).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct VesselInfo {
+    /// Registry name, e.g. `mariner`.
+    pub name: &'static str,
+    /// One line on the craft and its source.
+    pub description: &'static str,
+    /// State elements in order.
+    pub states: Vec<Signal>,
+    /// Input (actuator command) elements in order.
+    pub inputs: Vec<Signal>,
+    /// Nominal initial state (same order as `states`).
+    pub nominal_state: Vec<f64>,
+    /// Parameters with their current values.
+    pub parameters: Vec<Parameter>,
+}
+
+/// Continuous-time dynamics of one craft: ẋ = f(t, x, u, loads).
+///
+/// The model is immutable (parameters only); the state lives outside it, so one model serves many
+/// states, threads and finite differences. Every model exposes pose η and velocity ν as full
+/// 6-vectors (unused DOFs zero).
+pub trait Vessel: Send + Sync + 'static {
+    /// State vector, e.g. `SVector<f64, 7>`.
+    type State: StateVector;
+    /// Actuator command vector.
+    type Input: StateVector;
+
+    /// Names, units, limits and parameters.
+    fn info(&self) -> VesselInfo;
+
+    /// ẋ = f(t, x, u, loads). Saturations and rate limits of actuators act inside f.
+    fn derivative(&self, t: f64, x: &Self::State, u: &Self::Input, loads: &Loads) -> Self::State;
+
+    /// Pose η = [x y z φ θ ψ] in {n} (m, rad).
+    fn eta(&self, x: &Self::State) -> [f64; 6];
+
+    /// Body velocity ν = [u v w p q r] in {b} (m/s, rad/s), over ground (not relative to water).
+    fn nu(&self, x: &Self::State) -> [f64; 6];
+
+    /// Nominal initial state.
+    fn nominal_state(&self) -> Self::State;
+
+    /// `Err(reason)` if the state has left the model's domain (beyond non-finiteness, which the
+    /// stepper checks itself); the vessel is then marked diverged.
+    fn check_domain(&self, _x: &Self::State) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Projection after each step (e.g. quaternion renormalisation). Default: none.
+    #[inline]
+    fn normalize(&self, _x: &mut Self::State) {}
+}

@@ -1,0 +1,361 @@
+//! Mariner class cargo vessel: 3-DOF nonlinear manoeuvring model in the prime system
+//! (Chislett & Strøm-Tejsen 1965; MSS `mariner.m`; spec `mariner.md`). L = 160.93 m.
+
+use crate::angle::ship_limit;
+use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use nalgebra::SVector;
+
+/// Mariner state in vesselsim's public conventions: `[u v r x y psi delta]` —
+/// u the **total** surge speed over ground (m/s), v sway speed (m/s), r yaw rate (rad/s), x north
+/// and y east position (m), ψ yaw (rad, not wrapped), δ the actual rudder angle (rad), positive δ
+/// turning the ship to starboard.
+pub type MarinerState = SVector<f64, 7>;
+/// Mariner input `[delta_c]`: commanded rudder angle (rad), positive to starboard.
+pub type MarinerInput = SVector<f64, 1>;
+
+/// Length between perpendiculars (m).
+pub const MARINER_LENGTH: f64 = 160.93;
+/// Default nominal speed U0 = 15 knots (m/s).
+pub const MARINER_U0_DEFAULT: f64 = 7.7175;
+/// Rudder angle limit (rad): 40 deg (raised from 30 deg in 2003 for IMO 35 deg manoeuvres).
+pub const MARINER_DELTA_MAX: f64 = 40.0 * std::f64::consts::PI / 180.0;
+/// Rudder rate limit (rad/s): 5 deg/s.
+pub const MARINER_DDELTA_MAX: f64 = 5.0 * std::f64::consts::PI / 180.0;
+/// Water density used to convert dimensional environmental loads to prime forces (kg/m³).
+/// Not part of the source model (which takes no external forces); a documented choice.
+pub const MARINER_RHO: f64 = 1025.0;
+
+// Prime-system coefficients, written exactly as in the source (spec §5).
+const M: f64 = 798e-5;
+const IZ: f64 = 39.2e-5;
+const XG: f64 = -0.023;
+const XUDOT: f64 = -42e-5;
+const YVDOT: f64 = -748e-5;
+const NVDOT: f64 = 4.646e-5;
+const XU: f64 = -184e-5;
+const YRDOT: f64 = -9.354e-5;
+const NRDOT: f64 = -43.8e-5;
+const XUU: f64 = -110e-5;
+const YV: f64 = -1160e-5;
+const NV: f64 = -264e-5;
+const XUUU: f64 = -215e-5;
+const YR: f64 = -499e-5;
+const NR: f64 = -166e-5;
+const XVV: f64 = -899e-5;
+const YVVV: f64 = -8078e-5;
+const NVVV: f64 = 1636e-5;
+const XRR: f64 = 18e-5;
+const YVVR: f64 = 15356e-5;
+const NVVR: f64 = -5483e-5;
+const XDD: f64 = -95e-5;
+const YVU: f64 = -1160e-5;
+const NVU: f64 = -264e-5;
+const XUDD: f64 = -190e-5;
+const YRU: f64 = -499e-5;
+const NRU: f64 = -166e-5;
+const XRV: f64 = 798e-5;
+const YD: f64 = 278e-5;
+const ND: f64 = -139e-5;
+const XVD: f64 = 93e-5;
+const YDDD: f64 = -90e-5;
+const NDDD: f64 = 45e-5;
+const XUVD: f64 = 93e-5;
+const YUD: f64 = 556e-5;
+const NUD: f64 = -278e-5;
+const YUUD: f64 = 278e-5;
+const NUUD: f64 = -139e-5;
+const YVDD: f64 = -4e-5;
+const NVDD: f64 = 13e-5;
+const YVVD: f64 = 1190e-5;
+const NVVD: f64 = -489e-5;
+const Y0: f64 = -4e-5;
+const N0: f64 = 3e-5;
+const Y0U: f64 = -8e-5;
+const N0U: f64 = 6e-5;
+const Y0UU: f64 = -4e-5;
+const N0UU: f64 = 3e-5;
+
+/// The Mariner model (immutable parameters).
+///
+/// Dynamics (spec §4), with the source's internal rudder sign δᵢ = −δ and surge perturbation
+/// u₁ = u_r − U0, relative velocities u_r = u − u_c, v_r = v − v_c (Fossen 1994 eq. 3.11):
+///
+/// $$U = \sqrt{u_r^2 + v_r^2},\quad u' = u_1/U,\ v' = v_r/U,\ r' = rL/U$$
+/// $$\dot u_r = X'\,\tfrac{U^2}{L}/m_{11},\quad
+///   \begin{bmatrix}\dot v_r\\ \dot r\,L/U^2\end{bmatrix}\tfrac{L}{U^2}
+///   = \begin{bmatrix}m_{22}&m_{23}\\m_{32}&m_{33}\end{bmatrix}^{-1}\begin{bmatrix}Y'\\N'\end{bmatrix}$$
+///
+/// and for a current constant in NED, u̇ = u̇_r + r v_c, v̇ = v̇_r − r u_c (environment.md §7.1).
+/// Kinematics use the velocity over ground: ẋ = u cos ψ − v sin ψ, ẏ = u sin ψ + v cos ψ, ψ̇ = r.
+/// Rudder servo: δ̇ = δ_c − δ (T = 1 s) with |δ_c| ≤ 40° and |δ̇| ≤ 5°/s, limits by the source's
+/// rule |x| ≥ max → sign(x) max.
+///
+/// Environmental forces `loads.tau` (X, Y, N) enter as prime forces X/(½ρL²U²), N/(½ρL³U²) with
+/// ρ = [`MARINER_RHO`] (not in the source model).
+///
+/// Domain: the prime system divides by U; a state with U = 0 is out of the domain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mariner {
+    /// Nominal speed U0 (m/s) about which the prime-system surge perturbation is taken.
+    pub u0: f64,
+}
+
+impl Default for Mariner {
+    fn default() -> Self {
+        Mariner { u0: MARINER_U0_DEFAULT }
+    }
+}
+
+/// Prime-system inertia entries m11, m22, m23, m32, m33 and det = m22 m33 − m23 m32 (spec §4.4).
+#[inline]
+fn inertia() -> (f64, f64, f64, f64, f64, f64) {
+    let m11 = M - XUDOT;
+    let m22 = M - YVDOT;
+    let m23 = M * XG - YRDOT;
+    let m32 = M * XG - NVDOT;
+    let m33 = IZ - NRDOT;
+    (m11, m22, m23, m32, m33, m22 * m33 - m23 * m32)
+}
+
+impl Mariner {
+    /// A Mariner with nominal speed `u0` (m/s); the caller validates the range.
+    pub fn new(u0: f64) -> Self {
+        Mariner { u0 }
+    }
+
+    /// The source function in its native conventions: `x` = [u₁ v r x y ψ δᵢ] with u₁ the surge
+    /// perturbation about U0 and δᵢ = −δ, `ui` the commanded rudder (positive to starboard).
+    /// Returns (ẋ, U). Spec §4, §7 (MSS `mariner.m`).
+    pub fn native_derivative(&self, x: &[f64; 7], ui: f64) -> ([f64; 7], f64) {
+        let (xd, u) = self.relative_derivative(x[0], x[1], x[2], x[6], ui, [0.0; 3]);
+        let (spsi, cpsi) = x[5].sin_cos();
+        let ug = self.u0 + x[0];
+        (
+            [xd[0], xd[1], xd[2], cpsi * ug - spsi * x[1], spsi * ug + cpsi * x[1], x[2], xd[3]],
+            u,
+        )
+    }
+
+    /// Hydrodynamic part in native conventions from the relative surge perturbation `u1`, relative
+    /// sway `vr`, yaw rate `r`, internal rudder `di` and command `ui`; `tau` = [X Y N] (N, N·m).
+    /// Returns ([u̇_r, v̇_r, ṙ, δ̇ᵢ], U).
+    #[inline(always)]
+    fn relative_derivative(&self, u1: f64, vr: f64, r: f64, di: f64, ui: f64, tau: [f64; 3]) -> ([f64; 4], f64) {
+        let l = MARINER_LENGTH;
+        let big_u = ((self.u0 + u1) * (self.u0 + u1) + vr * vr).sqrt();
+
+        // rudder command in the internal sign, amplitude limit, servo with rate limit
+        let delta_c = ship_limit(-ui, MARINER_DELTA_MAX);
+        let delta_dot = ship_limit(delta_c - di, MARINER_DDELTA_MAX);
+
+        let (m11, m22, m23, m32, m33, det) = inertia();
+
+        let u = u1 / big_u;
+        let v = vr / big_u;
+        let rr = r * l / big_u;
+        let d = di;
+
+        let mut xp = XU * u + XUU * u * u + XUUU * u * u * u + XVV * v * v + XRR * rr * rr + XRV * rr * v
+            + XDD * d * d + XUDD * u * d * d + XVD * v * d + XUVD * u * v * d;
+        let mut yp = YV * v + YR * rr + YVVV * v * v * v + YVVR * v * v * rr + YVU * v * u + YRU * rr * u
+            + YD * d + YDDD * d * d * d + YUD * u * d + YUUD * u * u * d + YVDD * v * d * d
+            + YVVD * v * v * d + (Y0 + Y0U * u + Y0UU * u * u);
+        let mut np = NV * v + NR * rr + NVVV * v * v * v + NVVR * v * v * rr + NVU * v * u + NRU * rr * u
+            + ND * d + NDDD * d * d * d + NUD * u * d + NUUD * u * u * d + NVDD * v * d * d
+            + NVVD * v * v * d + (N0 + N0U * u + N0UU * u * u);
+        if tau != [0.0; 3] {
+            let q = 0.5 * MARINER_RHO * l * l * big_u * big_u;
+            xp += tau[0] / q;
+            yp += tau[1] / q;
+            np += tau[2] / (q * l);
+        }
+
+        let u2l = big_u * big_u / l;
+        (
+            [
+                xp * u2l / m11,
+                (m33 * yp - m23 * np) * u2l / det,
+                (-m32 * yp + m22 * np) * (u2l / l) / det,
+                delta_dot,
+            ],
+            big_u,
+        )
+    }
+}
+
+impl Vessel for Mariner {
+    type State = MarinerState;
+    type Input = MarinerInput;
+
+    fn info(&self) -> VesselInfo {
+        let deg = std::f64::consts::PI / 180.0;
+        VesselInfo {
+            name: "mariner",
+            description: "Mariner class cargo ship, 3-DOF nonlinear manoeuvring model (Chislett & Strøm-Tejsen 1965), L = 160.93 m, rudder servo 40 deg / 5 deg/s",
+            states: vec![
+                Signal { name: "u", unit: "m/s", description: "total surge speed over ground", limits: None },
+                Signal { name: "v", unit: "m/s", description: "sway speed over ground", limits: None },
+                Signal { name: "r", unit: "rad/s", description: "yaw rate", limits: None },
+                Signal { name: "x", unit: "m", description: "north position", limits: None },
+                Signal { name: "y", unit: "m", description: "east position", limits: None },
+                Signal { name: "psi", unit: "rad", description: "yaw angle (not wrapped)", limits: None },
+                Signal { name: "delta", unit: "rad", description: "actual rudder angle, positive to starboard", limits: None },
+            ],
+            inputs: vec![Signal {
+                name: "delta_c",
+                unit: "rad",
+                description: "commanded rudder angle, positive to starboard (limited to 40 deg, rate 5 deg/s)",
+                limits: Some([-40.0 * deg, 40.0 * deg]),
+            }],
+            nominal_state: self.nominal_state().as_slice().to_vec(),
+            parameters: vec![Parameter {
+                name: "u0",
+                value: self.u0,
+                unit: "m/s",
+                description: "nominal speed U0 of the prime-system surge perturbation (default 15 knots)",
+                range: [0.1, 20.0],
+            }],
+        }
+    }
+
+    #[inline]
+    fn derivative(&self, _t: f64, x: &MarinerState, u: &MarinerInput, loads: &Loads) -> MarinerState {
+        let psi = x[5];
+        let (spsi, cpsi) = psi.sin_cos();
+        let [cn, ce, _] = loads.current_ned;
+        // body-frame current (φ = θ = 0): u_c = V cos(β − ψ), v_c = V sin(β − ψ)
+        let uc = cpsi * cn + spsi * ce;
+        let vc = -spsi * cn + cpsi * ce;
+        let ur = x[0] - uc;
+        let vr = x[1] - vc;
+        let tau = [loads.tau[0], loads.tau[1], loads.tau[5]];
+        let (d, _) = self.relative_derivative(ur - self.u0, vr, x[2], -x[6], u[0], tau);
+        MarinerState::from([
+            d[0] + x[2] * vc,
+            d[1] - x[2] * uc,
+            d[2],
+            cpsi * x[0] - spsi * x[1],
+            spsi * x[0] + cpsi * x[1],
+            x[2],
+            -d[3],
+        ])
+    }
+
+    #[inline]
+    fn eta(&self, x: &MarinerState) -> [f64; 6] {
+        [x[3], x[4], 0.0, 0.0, 0.0, x[5]]
+    }
+
+    #[inline]
+    fn nu(&self, x: &MarinerState) -> [f64; 6] {
+        [x[0], x[1], 0.0, 0.0, 0.0, x[2]]
+    }
+
+    fn nominal_state(&self) -> MarinerState {
+        MarinerState::from([self.u0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    }
+
+    fn check_domain(&self, x: &MarinerState) -> Result<(), String> {
+        // the prime system divides by the speed through water U (MSS has no guard, spec §8)
+        if x[0] == 0.0 && x[1] == 0.0 {
+            return Err("speed U = 0: the prime-system model divides by U".to_string());
+        }
+        Ok(())
+    }
+}
+
+impl Mariner {
+    /// Public state from the native one: u = U0 + u₁, δ = −δᵢ.
+    pub fn from_native(&self, x: &[f64; 7]) -> MarinerState {
+        MarinerState::from([self.u0 + x[0], x[1], x[2], x[3], x[4], x[5], -x[6]])
+    }
+
+    /// Native state from the public one: u₁ = u − U0, δᵢ = −δ.
+    pub fn to_native(&self, x: &MarinerState) -> [f64; 7] {
+        [x[0] - self.u0, x[1], x[2], x[3], x[4], x[5], -x[6]]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rel_close(a: f64, b: f64, rel: f64) -> bool {
+        (a - b).abs() <= rel * b.abs().max(1e-300) || (a - b).abs() <= 1e-18
+    }
+
+    /// Spec §9 spot checks, in native conventions (the source function) and in public conventions.
+    fn check(x: [f64; 7], ui: f64, u0: f64, expect: [f64; 7], u_expect: f64) {
+        let m = Mariner::new(u0);
+        let (xd, big_u) = m.native_derivative(&x, ui);
+        for i in 0..7 {
+            assert!(rel_close(xd[i], expect[i], 1e-12), "native xdot[{i}] = {:e}, expected {:e}", xd[i], expect[i]);
+        }
+        assert!(rel_close(big_u, u_expect, 1e-12));
+        // public conventions: u total, delta = -x7, derivative of delta = -xdot7
+        let xp = m.from_native(&x);
+        let d = m.derivative(0.0, &xp, &MarinerInput::from([ui]), &Loads::ZERO);
+        let public = [expect[0], expect[1], expect[2], expect[3], expect[4], expect[5], -expect[6]];
+        for i in 0..7 {
+            let tol = if i == 5 { 1e-12 } else { 1e-12 };
+            assert!(rel_close(d[i], public[i], tol), "public xdot[{i}] = {:e}, expected {:e}", d[i], public[i]);
+        }
+    }
+
+    #[test]
+    fn spot_check_1_rest() {
+        check([0.0; 7], 0.0, MARINER_U0_DEFAULT, [0.0, -0.00088110909303860615, 8.1606032496635866e-05, 7.7175000000000002, 0.0, 0.0, -0.0], 7.7175000000000002);
+    }
+
+    #[test]
+    fn spot_check_2_rate_limit() {
+        check(
+            [0.5, -0.3, 0.002, 100.0, -50.0, 0.3, 0.05],
+            0.1,
+            MARINER_U0_DEFAULT,
+            [-0.0072018973610211649, 0.0099117730048288877, -3.0543139458590457e-05, 7.9391336613880688, 2.1418363515018761, 0.002, -0.087266462599716474],
+            8.2229742946211388,
+        );
+    }
+
+    #[test]
+    fn spot_check_3_angle_and_rate_limit() {
+        check(
+            [-0.2, 0.1, -0.001, 0.0, 0.0, -1.0, -0.2],
+            -0.8,
+            5.0,
+            [0.00046175199665400931, -0.0054280514320607948, 0.00029237747858721551, 2.6775981666478614, -3.9850304964910901, -0.001, 0.087266462599716474],
+            4.8010415536631212,
+        );
+    }
+
+    #[test]
+    fn spot_check_4_no_limits() {
+        check(
+            [0.3, 0.2, 0.001, 0.0, 0.0, 0.1, -0.01],
+            0.005,
+            MARINER_U0_DEFAULT,
+            [-0.0034423512202772137, -0.012491973450562542, -0.00018910043824033165, 7.9574792117872066, 0.99941525102154982, 0.001, 0.0050000000000000001],
+            8.0199941552347784,
+        );
+    }
+
+    #[test]
+    fn positive_rudder_turns_to_starboard() {
+        let m = Mariner::default();
+        let mut x = m.nominal_state();
+        x[6] = 0.1; // rudder 0.1 rad to starboard
+        let d_pos = m.derivative(0.0, &x, &MarinerInput::from([0.1]), &Loads::ZERO);
+        x[6] = 0.0;
+        let d_zero = m.derivative(0.0, &x, &MarinerInput::from([0.0]), &Loads::ZERO);
+        assert!(d_pos[2] > d_zero[2], "positive rudder must increase r_dot");
+    }
+
+    #[test]
+    fn zero_speed_is_out_of_domain() {
+        let m = Mariner::default();
+        let x = MarinerState::from([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert!(m.check_domain(&x).unwrap_err().contains("U = 0"));
+        assert!(m.check_domain(&m.nominal_state()).is_ok());
+    }
+}

@@ -1,0 +1,6 @@
+//! The model library: each craft of `../shared/specs` behind the `Vessel` trait, in vesselsim's
+//! public conventions (total speeds, positive rudder to starboard, SI units).
+
+pub mod mariner;
+
+pub use mariner::{Mariner, MarinerInput, MarinerState};

@@ -1,0 +1,1 @@
+pub use vesselsim_core as core;
