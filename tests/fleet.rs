@@ -1,0 +1,182 @@
+//! Fleet behaviour across crates: determinism over thread counts, divergence isolation, current
+//! drift, and the heading autopilot on the Mariner.
+
+use vesselsim::control::{HeadingPid, HeadingPidGains, ZigZag};
+use vesselsim::core::prelude::*;
+use vesselsim::core::rand_core::RngCore;
+use vesselsim::env::ConstantCurrent;
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// A disturbance with a random (per-vessel stream) yaw moment, to make determinism testable.
+#[derive(Clone)]
+struct RandomYawMoment {
+    n: f64,
+}
+
+impl Disturbance for RandomYawMoment {
+    fn name(&self) -> &'static str {
+        "random_yaw_moment"
+    }
+    fn advance(&mut self, _t: f64, _dt: f64, rng: &mut dyn RngCore) {
+        self.n = (rng.next_u64() as f64 / u64::MAX as f64 - 0.5) * 2e7;
+    }
+    fn add_loads(&self, _t: f64, _eta: &[f64; 6], _nu: &[f64; 6], loads: &mut Loads) {
+        loads.tau[5] += self.n;
+    }
+    fn boxed_clone(&self) -> Box<dyn Disturbance> {
+        Box::new(self.clone())
+    }
+}
+
+/// Produces NaN loads from time `t0` on.
+#[derive(Clone)]
+struct PoisonAfter {
+    t0: f64,
+}
+
+impl Disturbance for PoisonAfter {
+    fn name(&self) -> &'static str {
+        "poison"
+    }
+    fn add_loads(&self, t: f64, _eta: &[f64; 6], _nu: &[f64; 6], loads: &mut Loads) {
+        if t >= self.t0 {
+            loads.tau[1] = f64::NAN;
+        }
+    }
+    fn boxed_clone(&self) -> Box<dyn Disturbance> {
+        Box::new(self.clone())
+    }
+}
+
+fn random_fleet(n: usize, threads: usize) -> Fleet<Mariner> {
+    let mut fleet = Fleet::new(Mariner::default(), n, StepConfig { dt: 0.1, method: Method::Rk4 }, 42).unwrap();
+    fleet.set_threads(Some(threads)).unwrap();
+    for i in 0..n {
+        fleet.add_disturbance(i, Box::new(RandomYawMoment { n: 0.0 })).unwrap();
+        fleet.set_controller(i, Some(Box::new(ZigZag::new(10.0 * DEG, (5.0 + i as f64 % 7.0) * DEG)))).unwrap();
+    }
+    fleet
+}
+
+#[test]
+fn same_seed_is_bit_identical_on_one_and_two_threads() {
+    let n = 257;
+    let mut a = random_fleet(n, 1);
+    let mut b = random_fleet(n, 2);
+    a.step(500);
+    b.step(250);
+    b.step(250);
+    let mut distinct = 0;
+    for i in 0..n {
+        let (xa, xb) = (a.state(i).unwrap(), b.state(i).unwrap());
+        for k in 0..7 {
+            assert_eq!(xa[k].to_bits(), xb[k].to_bits(), "vessel {i} state {k}");
+        }
+        if i > 0 && a.state(i).unwrap()[5] != a.state(i - 1).unwrap()[5] {
+            distinct += 1;
+        }
+    }
+    // the random loads differ per vessel: trajectories are not all the same
+    assert!(distinct > n / 2);
+    // and a different seed gives a different result
+    let mut c = Fleet::new(Mariner::default(), 1, StepConfig::default(), 43).unwrap();
+    c.add_disturbance(0, Box::new(RandomYawMoment { n: 0.0 })).unwrap();
+    c.set_controller(0, Some(Box::new(ZigZag::new(10.0 * DEG, 5.0 * DEG)))).unwrap();
+    c.step(500);
+    assert_ne!(c.state(0).unwrap()[5], a.state(0).unwrap()[5]);
+}
+
+#[test]
+fn a_diverged_vessel_is_frozen_and_the_rest_go_on() {
+    let mut fleet = Fleet::new(Mariner::default(), 3, StepConfig::default(), 0).unwrap();
+    fleet.add_disturbance(1, Box::new(PoisonAfter { t0: 5.05 })).unwrap();
+    fleet.step(100);
+    assert_eq!(fleet.status(0).unwrap(), &VesselStatus::Active);
+    assert_eq!(fleet.status(2).unwrap(), &VesselStatus::Active);
+    match fleet.status(1).unwrap() {
+        VesselStatus::Diverged { t, reason } => {
+            assert!((t - 5.1).abs() < 1e-12, "diverged at {t}");
+            assert!(reason.contains("non-finite state"), "{reason}");
+        }
+        s => panic!("vessel 1 should be diverged, is {s:?}"),
+    }
+    // frozen at its last finite state (t = 5.0), which equals the healthy vessel's at 5.0 s
+    let frozen = *fleet.state(1).unwrap();
+    assert!(frozen.iter().all(|v| v.is_finite()));
+    let mut reference = Fleet::new(Mariner::default(), 1, StepConfig::default(), 0).unwrap();
+    reference.step(50);
+    assert_eq!(&frozen, reference.state(0).unwrap());
+    // the healthy vessels went on to 10 s
+    assert!((fleet.state(0).unwrap()[3] - frozen[3]) > 30.0);
+    let report = fleet.report(100, 1.0);
+    assert_eq!(report.diverged.len(), 1);
+    assert_eq!(report.diverged[0].0, 1);
+}
+
+#[test]
+fn ground_track_drifts_with_the_current() {
+    // Heading-holding autopilot (psi_d = 0), with and without a 1 m/s current towards 60 deg.
+    // Relative-velocity hydrodynamics make the water-relative motion independent of a constant
+    // current, so the ground tracks differ by exactly v_c * t (up to the integrator's error).
+    let beta = 60.0 * DEG;
+    let t_end = 600.0;
+    let run = |current: bool| {
+        let mut f = Fleet::new(Mariner::default(), 1, StepConfig { dt: 0.1, method: Method::Rk4 }, 0).unwrap();
+        f.set_controller(0, Some(Box::new(HeadingPid::new(HeadingPidGains::mariner(), 0.0, 40.0 * DEG).unwrap()))).unwrap();
+        if current {
+            let c = ConstantCurrent::new(1.0, beta).unwrap();
+            // start with the same velocity through the water: over ground = nominal + current
+            let [uc, vc] = c.body_components(0.0);
+            let mut x0 = *f.state(0).unwrap();
+            x0[0] += uc;
+            x0[1] += vc;
+            f.set_state(0, x0).unwrap();
+            f.add_disturbance(0, Box::new(c)).unwrap();
+        }
+        f.step((t_end / 0.1) as u64);
+        *f.state(0).unwrap()
+    };
+    let still = run(false);
+    let drift = run(true);
+    let dx = drift[3] - still[3];
+    let dy = drift[4] - still[4];
+    assert!((dx - t_end * beta.cos()).abs() < 1e-3, "north drift {dx} vs {}", t_end * beta.cos());
+    assert!((dy - t_end * beta.sin()).abs() < 1e-3, "east drift {dy} vs {}", t_end * beta.sin());
+    // heading is held, and the velocity over ground is water velocity + current (body axes)
+    assert!(drift[5].abs() < 1.0 * DEG);
+    let psi = drift[5];
+    let uc = (beta - psi).cos();
+    let vc = (beta - psi).sin();
+    assert!((drift[0] - still[0] - uc).abs() < 1e-3 && (drift[1] - still[1] - vc).abs() < 1e-3);
+}
+
+#[test]
+fn heading_autopilot_turns_the_mariner_to_30_degrees() {
+    // Documented tuning: HeadingPidGains::mariner() (Nomoto pole placement, omega_n = 0.05, zeta = 1),
+    // rudder limit 40 deg, RK4 dt 0.1, step of the set-point from 0 to 30 deg at t = 0.
+    let mut f = Fleet::new(Mariner::default(), 1, StepConfig { dt: 0.1, method: Method::Rk4 }, 0).unwrap();
+    f.set_controller(0, Some(Box::new(HeadingPid::new(HeadingPidGains::mariner(), 30.0 * DEG, 40.0 * DEG).unwrap())))
+        .unwrap();
+    let mut max_psi = f64::MIN;
+    let mut settled_from = None;
+    for k in 0..6000 {
+        f.step(1);
+        let psi = f.state(0).unwrap()[5] / DEG;
+        max_psi = max_psi.max(psi);
+        if (psi - 30.0).abs() > 1.0 {
+            settled_from = None;
+        } else if settled_from.is_none() {
+            settled_from = Some((k + 1) as f64 * 0.1);
+        }
+    }
+    let overshoot = max_psi - 30.0;
+    let settled = settled_from.expect("settles within 1 deg");
+    eprintln!("heading step 0 -> 30 deg: overshoot {overshoot:.3} deg, settled (±1 deg) from t = {settled:.1} s");
+    assert!(overshoot < 5.0, "overshoot {overshoot} deg");
+    // the slowest closed-loop pole is the integral one, -0.00665 rad/s (control.md §2.4): a time
+    // constant of 150 s, so the last degrees of the overshoot decay slowly; measured 402.4 s
+    assert!(settled < 450.0, "settling time {settled} s");
+    let final_psi = f.state(0).unwrap()[5] / DEG;
+    assert!((final_psi - 30.0).abs() < 0.05, "final heading {final_psi}");
+}
