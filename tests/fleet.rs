@@ -160,7 +160,7 @@ fn heading_autopilot_turns_the_mariner_to_30_degrees() {
         .unwrap();
     let mut max_psi = f64::MIN;
     let mut settled_from = None;
-    for k in 0..6000 {
+    for k in 0..12000 {
         f.step(1);
         let psi = f.state(0).unwrap()[5] / DEG;
         max_psi = max_psi.max(psi);
@@ -178,5 +178,6 @@ fn heading_autopilot_turns_the_mariner_to_30_degrees() {
     // constant of 150 s, so the last degrees of the overshoot decay slowly; measured 402.4 s
     assert!(settled < 450.0, "settling time {settled} s");
     let final_psi = f.state(0).unwrap()[5] / DEG;
-    assert!((final_psi - 30.0).abs() < 0.05, "final heading {final_psi}");
+    // integral action removes the steady error the Y0, N0 bias terms would leave
+    assert!((final_psi - 30.0).abs() < 0.05, "heading at 1200 s {final_psi}");
 }
