@@ -321,7 +321,7 @@ impl<V: Vessel> Fleet<V> {
         let mut snap = Snapshot::default();
         if let Some(r) = recorder.as_deref_mut() {
             self.snapshot(&mut snap);
-            r.record(&snap)?;
+            r.record(0, &snap)?;
         }
         // chunks between recorder calls; without a recorder, chunks only bound the latency of
         // progress and cancellation
@@ -337,7 +337,7 @@ impl<V: Vessel> Fleet<V> {
             if let Some(r) = recorder.as_deref_mut() {
                 if self.steps_done % every == 0 || done == n_steps {
                     self.snapshot(&mut snap);
-                    r.record(&snap)?;
+                    r.record(0, &snap)?;
                 }
             }
             progress(done);

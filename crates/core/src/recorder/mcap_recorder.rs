@@ -1,8 +1,9 @@
 //! MCAP recorder: Foxglove-readable logs written on a background thread.
 //!
-//! Per vessel i: `/vessel_i/pose` (`foxglove.PoseInFrame` in frame `ned`) and `/vessel_i/state`
-//! (every named state and input, plus controller/disturbance extras, for the Plot panel); one
-//! `/tf` (`foxglove.FrameTransforms`: `world` (z up) → `ned` → `vessel_i`). JSON message encoding
+//! Per fleet group G and vessel i: `/G/vessel_i/pose` (`foxglove.PoseInFrame` in frame `ned`) and
+//! `/G/vessel_i/state` (every named state and input, plus controller/disturbance extras, for the
+//! Plot panel); one `/tf` (`foxglove.FrameTransforms`: `world` (z up, x east, y north) → `ned` →
+//! `G/vessel_i`), one message per group and snapshot. JSON message encoding
 //! with JSON-Schema schemas, zstd-compressed chunks, MCAP metadata `vesselsim` with the scenario,
 //! seed and version. The file is written as `<path>.tmp-<pid>` and renamed into place by
 //! [`McapRecorder::finish`]; dropping an unfinished recorder deletes the temporary file.
@@ -32,9 +33,20 @@ pub struct RecordMeta {
     pub extra: BTreeMap<String, String>,
 }
 
+/// One group of vessels of one model in a log (a `[[fleet]]` entry of a scenario).
+#[derive(Clone, Debug)]
+pub struct RecordGroup {
+    /// Topic prefix, e.g. `mariner`.
+    pub name: String,
+    /// The model's self-description (state and input names).
+    pub info: VesselInfo,
+    /// Number of vessels.
+    pub n: usize,
+}
+
 /// Writes snapshots to an MCAP file on a background thread.
 pub struct McapRecorder {
-    sender: Option<SyncSender<Snapshot>>,
+    sender: Option<SyncSender<(usize, Snapshot)>>,
     worker: Option<JoinHandle<CoreResult<u64>>>,
     tmp_path: PathBuf,
     path: PathBuf,
@@ -52,15 +64,15 @@ const TF_SCHEMA: &str = r#"{"title":"foxglove.FrameTransforms","type":"object","
 
 struct Channels {
     tf: u16,
-    pose: Vec<u16>,
-    state: Vec<u16>,
+    pose: Vec<Vec<u16>>,
+    state: Vec<Vec<u16>>,
 }
 
 impl McapRecorder {
-    /// Create a recorder for `n` vessels of the model described by `info`, writing to `path`.
+    /// Create a recorder for the vessel `groups`, writing to `path`.
     ///
     /// Errors with [`CoreError::OutputExists`] if `path` exists and `overwrite` is false.
-    pub fn create(path: &Path, info: &VesselInfo, n: usize, meta: &RecordMeta, overwrite: bool) -> CoreResult<Self> {
+    pub fn create(path: &Path, groups: &[RecordGroup], meta: &RecordMeta, overwrite: bool) -> CoreResult<Self> {
         if path.exists() && !overwrite {
             return Err(CoreError::OutputExists { path: path.display().to_string() });
         }
@@ -79,8 +91,8 @@ impl McapRecorder {
             md.insert("scenario".to_string(), meta.scenario.clone());
             md.insert("seed".to_string(), meta.seed.to_string());
             md.insert("version".to_string(), meta.version.clone());
-            md.insert("vessel".to_string(), info.name.to_string());
-            md.insert("vessels".to_string(), n.to_string());
+            let names: Vec<String> = groups.iter().map(|g| format!("{}:{}x{}", g.name, g.info.name, g.n)).collect();
+            md.insert("groups".to_string(), names.join(","));
             for (k, v) in &meta.extra {
                 md.insert(k.clone(), v.clone());
             }
@@ -92,22 +104,28 @@ impl McapRecorder {
             let tf_schema = w
                 .add_schema("foxglove.FrameTransforms", "jsonschema", TF_SCHEMA.as_bytes())
                 .map_err(|e| io_err("adding schema", e))?;
-            let state_schema = w
-                .add_schema(&format!("vesselsim.{}.State", info.name), "jsonschema", state_schema(info).as_bytes())
-                .map_err(|e| io_err("adding schema", e))?;
             let empty = BTreeMap::new();
             let tf = w.add_channel(tf_schema, "/tf", "json", &empty).map_err(|e| io_err("adding channel", e))?;
-            let mut pose = Vec::with_capacity(n);
-            let mut state = Vec::with_capacity(n);
-            for i in 0..n {
-                pose.push(
-                    w.add_channel(pose_schema, &format!("/vessel_{i}/pose"), "json", &empty)
-                        .map_err(|e| io_err("adding channel", e))?,
-                );
-                state.push(
-                    w.add_channel(state_schema, &format!("/vessel_{i}/state"), "json", &empty)
-                        .map_err(|e| io_err("adding channel", e))?,
-                );
+            let mut pose = Vec::with_capacity(groups.len());
+            let mut state = Vec::with_capacity(groups.len());
+            for g in groups {
+                let state_schema = w
+                    .add_schema(&format!("vesselsim.{}.State", g.info.name), "jsonschema", state_schema(&g.info).as_bytes())
+                    .map_err(|e| io_err("adding schema", e))?;
+                let mut gp = Vec::with_capacity(g.n);
+                let mut gs = Vec::with_capacity(g.n);
+                for i in 0..g.n {
+                    gp.push(
+                        w.add_channel(pose_schema, &format!("/{}/vessel_{i}/pose", g.name), "json", &empty)
+                            .map_err(|e| io_err("adding channel", e))?,
+                    );
+                    gs.push(
+                        w.add_channel(state_schema, &format!("/{}/vessel_{i}/state", g.name), "json", &empty)
+                            .map_err(|e| io_err("adding channel", e))?,
+                    );
+                }
+                pose.push(gp);
+                state.push(gs);
             }
             Ok((w, Channels { tf, pose, state }))
         };
@@ -118,11 +136,11 @@ impl McapRecorder {
                 return Err(e);
             }
         };
-        let (sender, receiver) = sync_channel::<Snapshot>(16);
-        let info = info.clone();
+        let (sender, receiver) = sync_channel::<(usize, Snapshot)>(16);
+        let groups = groups.to_vec();
         let worker = std::thread::Builder::new()
             .name("vesselsim-mcap".into())
-            .spawn(move || write_loop(writer, channels, info, receiver))
+            .spawn(move || write_loop(writer, channels, groups, receiver))
             .map_err(|e| io_err("starting the MCAP writer thread", e))?;
         Ok(McapRecorder {
             sender: Some(sender),
@@ -167,9 +185,9 @@ impl McapRecorder {
 }
 
 impl Recorder for McapRecorder {
-    fn record(&mut self, snapshot: &Snapshot) -> CoreResult<()> {
+    fn record(&mut self, group: usize, snapshot: &Snapshot) -> CoreResult<()> {
         match &self.sender {
-            Some(s) => s.send(snapshot.clone()).map_err(|_| {
+            Some(s) => s.send((group, snapshot.clone())).map_err(|_| {
                 // the writer thread stopped: report its error
                 match self.worker.take().map(|h| h.join()) {
                     Some(Ok(Err(e))) => e,
@@ -216,17 +234,21 @@ fn quat_json(phi: f64, theta: f64, psi: f64) -> Value {
 fn write_loop(
     mut w: mcap::Writer<BufWriter<File>>,
     ch: Channels,
-    info: VesselInfo,
-    rx: Receiver<Snapshot>,
+    groups: Vec<RecordGroup>,
+    rx: Receiver<(usize, Snapshot)>,
 ) -> CoreResult<u64> {
-    let nx = info.states.len();
-    let nu = info.inputs.len();
     let mut seq: u32 = 0;
     let mut count = 0u64;
     let half = std::f64::consts::FRAC_1_SQRT_2;
     // world: Foxglove's z-up frame with x = east, y = north; ned: x north, y east, z down.
     let ned_rotation = json!({"x": half, "y": half, "z": 0.0, "w": 0.0});
-    for snap in rx {
+    for (g, snap) in rx {
+        let group = groups.get(g).ok_or_else(|| io_err("MCAP recorder", format!("no group {g}")))?;
+        let info = &group.info;
+        let (nx, nu) = (info.states.len(), info.inputs.len());
+        if snap.eta.len() != group.n || snap.states.len() != group.n * nx {
+            return Err(io_err("MCAP recorder", format!("snapshot of group {} does not match its {} vessels", group.name, group.n)));
+        }
         let (ts, ns) = stamp(snap.t);
         let mut write = |channel_id: u16, v: &Value| -> CoreResult<()> {
             let data = serde_json::to_vec(v).map_err(|e| io_err("encoding a message", e))?;
@@ -249,10 +271,10 @@ fn write_loop(
             let pos = json!({"x": e[0], "y": e[1], "z": e[2]});
             let rot = quat_json(e[3], e[4], e[5]);
             transforms.push(json!({
-                "timestamp": ts, "parent_frame_id": "ned", "child_frame_id": format!("vessel_{i}"),
+                "timestamp": ts, "parent_frame_id": "ned", "child_frame_id": format!("{}/vessel_{i}", group.name),
                 "translation": pos, "rotation": rot,
             }));
-            write(ch.pose[i], &json!({"timestamp": ts, "frame_id": "ned", "pose": {"position": pos, "orientation": rot}}))?;
+            write(ch.pose[g][i], &json!({"timestamp": ts, "frame_id": "ned", "pose": {"position": pos, "orientation": rot}}))?;
             let mut m = Map::new();
             m.insert("t".into(), json!(snap.t));
             m.insert("diverged".into(), json!(snap.diverged[i]));
@@ -267,7 +289,7 @@ fn write_loop(
                     m.insert(k.clone(), json!(v));
                 }
             }
-            write(ch.state[i], &Value::Object(m))?;
+            write(ch.state[g][i], &Value::Object(m))?;
         }
         write(ch.tf, &json!({"transforms": transforms}))?;
         seq = seq.wrapping_add(1);

@@ -2,7 +2,7 @@
 
 mod mcap_recorder;
 
-pub use mcap_recorder::{McapRecorder, RecordMeta};
+pub use mcap_recorder::{McapRecorder, RecordGroup, RecordMeta};
 
 use crate::error::CoreResult;
 
@@ -29,6 +29,6 @@ pub struct Snapshot {
 
 /// Receives decimated snapshots of a run.
 pub trait Recorder: Send {
-    /// Record one snapshot.
-    fn record(&mut self, snapshot: &Snapshot) -> CoreResult<()>;
+    /// Record one snapshot of fleet group `group` (0 for a single fleet).
+    fn record(&mut self, group: usize, snapshot: &Snapshot) -> CoreResult<()>;
 }

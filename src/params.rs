@@ -1,0 +1,116 @@
+//! Named parameters of registry entries (models, disturbances, controllers), as they arrive from
+//! scenario files, the CLI and Python, with validation that names the key and the allowed range.
+
+use std::collections::BTreeMap;
+
+/// One parameter value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamValue {
+    /// A number (integers are accepted as numbers).
+    Number(f64),
+    /// A list of numbers.
+    List(Vec<f64>),
+    /// A string.
+    Text(String),
+    /// A boolean.
+    Bool(bool),
+}
+
+impl ParamValue {
+    /// Type name for error messages.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            ParamValue::Number(_) => "number",
+            ParamValue::List(_) => "list of numbers",
+            ParamValue::Text(_) => "string",
+            ParamValue::Bool(_) => "boolean",
+        }
+    }
+}
+
+/// Parameters by name.
+pub type ParamMap = BTreeMap<String, ParamValue>;
+
+/// A parameter problem: which key, and what is wrong.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{key}: {message}")]
+pub struct ParamError {
+    /// The offending key (relative to the entry, e.g. `omega_n`).
+    pub key: String,
+    /// What is wrong, including the allowed values.
+    pub message: String,
+}
+
+impl ParamError {
+    /// A new error for `key`.
+    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
+        ParamError { key: key.into(), message: message.into() }
+    }
+}
+
+/// Description of one parameter, for `vesselsim list` and validation.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ParamSpec {
+    /// Key.
+    pub name: &'static str,
+    /// Unit (SI, or `deg` for keys ending in `_deg`).
+    pub unit: &'static str,
+    /// Default value, if the parameter is optional.
+    pub default: Option<f64>,
+    /// Allowed closed range.
+    pub range: [f64; 2],
+    /// What it is.
+    pub description: &'static str,
+}
+
+/// Reject keys not in `allowed`.
+pub fn check_keys(params: &ParamMap, allowed: &[&str]) -> Result<(), ParamError> {
+    for k in params.keys() {
+        if !allowed.contains(&k.as_str()) {
+            return Err(ParamError::new(k.clone(), format!("unknown key; allowed: {}", allowed.join(", "))));
+        }
+    }
+    Ok(())
+}
+
+/// The number under `key`, or None if absent; errors on a wrong type, non-finite value or one
+/// outside `range`.
+pub fn number(params: &ParamMap, key: &str, range: [f64; 2]) -> Result<Option<f64>, ParamError> {
+    match params.get(key) {
+        None => Ok(None),
+        Some(ParamValue::Number(v)) => {
+            if v.is_finite() && *v >= range[0] && *v <= range[1] {
+                Ok(Some(*v))
+            } else {
+                Err(ParamError::new(key, format!("value {v} out of range [{}, {}]", range[0], range[1])))
+            }
+        }
+        Some(other) => Err(ParamError::new(key, format!("expected a number, found a {}", other.type_name()))),
+    }
+}
+
+/// The number of `spec` (its default if absent and optional; an error if absent and required).
+pub fn number_of(params: &ParamMap, spec: &ParamSpec) -> Result<f64, ParamError> {
+    match number(params, spec.name, spec.range)? {
+        Some(v) => Ok(v),
+        None => spec.default.ok_or_else(|| ParamError::new(spec.name, "required key is missing")),
+    }
+}
+
+/// The list of numbers under `key`.
+pub fn list(params: &ParamMap, key: &str) -> Result<Option<Vec<f64>>, ParamError> {
+    match params.get(key) {
+        None => Ok(None),
+        Some(ParamValue::List(v)) => {
+            if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
+                return Err(ParamError::new(key, format!("non-finite element {bad}")));
+            }
+            Ok(Some(v.clone()))
+        }
+        Some(ParamValue::Number(v)) => Ok(Some(vec![*v])),
+        Some(other) => Err(ParamError::new(key, format!("expected a list of numbers, found a {}", other.type_name()))),
+    }
+}
+
+/// Degrees to radians.
+pub const DEG: f64 = std::f64::consts::PI / 180.0;
