@@ -188,7 +188,8 @@ fn list(json: bool) {
         }
         println!("    params:");
         for p in m.params {
-            println!("      {:<8} [{}] {} (default {:?}, range {:?})", p.name, p.unit, p.description, p.default, p.range);
+            let d = p.default.map(|d| format!("default {d}")).unwrap_or_else(|| "required".into());
+            println!("      {:<8} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
         }
     }
     println!("Controllers:");

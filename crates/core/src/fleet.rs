@@ -446,7 +446,7 @@ fn step_vessel<V: Vessel>(model: &V, config: StepConfig, k: u64, slot: &mut Vess
 
 /// A fleet with its model type erased, for the CLI, scenario runner and Python. Calls are
 /// coarse (a whole step loop), so the inner loop stays statically dispatched.
-pub trait AnyFleet: Send {
+pub trait AnyFleet: Send + Sync {
     /// The model's self-description.
     fn info(&self) -> VesselInfo;
     /// Number of vessels.

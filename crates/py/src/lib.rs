@@ -1,1 +1,164 @@
+//! `vesselsim._native`: the pyo3 extension module. It only translates between Python and the
+//! umbrella crate's API; the Python package `vesselsim` wraps and documents it.
 
+mod convert;
+mod errors;
+mod fleet;
+
+use crate::convert::{info_dict, params_from_dict};
+use crate::errors::{PyVsError, ParameterError, ScenarioError, VesselsimError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use vesselsim::run::{run_scenario, RunOptions, RunSummary};
+use vesselsim::{registry, Scenario};
+
+/// Names of the models.
+#[pyfunction]
+fn vessels() -> Vec<&'static str> {
+    registry::model_names()
+}
+
+/// Description of model `name` (with parameters `params`).
+#[pyfunction]
+#[pyo3(signature = (name, params=None))]
+fn describe<'py>(py: Python<'py>, name: &str, params: Option<&Bound<'py, PyDict>>) -> PyResult<Bound<'py, PyDict>> {
+    let p = params_from_dict(params)?;
+    let f = registry::model(name, &p).map_err(PyVsError::from)?;
+    info_dict(py, &f.info())
+}
+
+/// The registry (models, controllers, disturbances with parameters) as JSON text.
+#[pyfunction]
+fn catalogue_json() -> String {
+    registry::catalogue().to_string()
+}
+
+fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("vessels", s.vessels)?;
+    d.set_item("steps", s.steps)?;
+    d.set_item("t_end", s.t_end)?;
+    d.set_item("wall_s", s.wall_s)?;
+    d.set_item("vessel_steps_per_s", s.vessel_steps_per_s)?;
+    let div: Vec<(String, usize, f64, String)> = s.diverged.iter().map(|v| (v.fleet.clone(), v.index, v.t, v.reason.clone())).collect();
+    d.set_item("diverged", div)?;
+    d.set_item("diverged_count", s.diverged.len())?;
+    d.set_item("output", s.output.clone())?;
+    d.set_item("messages", s.messages)?;
+    Ok(d)
+}
+
+fn run_checked<'py>(
+    py: Python<'py>,
+    sc: Scenario,
+    out: Option<PathBuf>,
+    overwrite: bool,
+    threads: Option<usize>,
+    seed: Option<u64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cancel = AtomicBool::new(false);
+    let mut pending: Option<PyErr> = None;
+    let result = {
+        let pending = &mut pending;
+        let cancel = &cancel;
+        py.detach(move || {
+            let mut progress = |_done: u64, _total: u64| {
+                if pending.is_none() {
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        *pending = Some(e);
+                        cancel.store(true, Ordering::Relaxed);
+                    }
+                }
+            };
+            run_scenario(&sc, RunOptions { out, overwrite, threads, seed, progress: Some(&mut progress), cancel: Some(cancel) })
+        })
+    };
+    if let Some(e) = pending {
+        return Err(e);
+    }
+    let summary = result.map_err(PyVsError::from)?;
+    summary_dict(py, &summary)
+}
+
+/// Run the scenario file at `path`.
+#[pyfunction]
+#[pyo3(signature = (path, out=None, overwrite=false, threads=None, seed=None))]
+fn run_scenario_file<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    out: Option<PathBuf>,
+    overwrite: bool,
+    threads: Option<usize>,
+    seed: Option<u64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let sc = Scenario::from_file(&path).map_err(PyVsError::from)?;
+    run_checked(py, sc, out, overwrite, threads, seed)
+}
+
+/// Run a scenario given as TOML text (`origin` names it in errors).
+#[pyfunction]
+#[pyo3(signature = (text, origin="<dict>", out=None, overwrite=false, threads=None, seed=None))]
+fn run_scenario_text<'py>(
+    py: Python<'py>,
+    text: &str,
+    origin: &str,
+    out: Option<PathBuf>,
+    overwrite: bool,
+    threads: Option<usize>,
+    seed: Option<u64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let sc = Scenario::from_toml_str(text, origin).map_err(PyVsError::from)?;
+    run_checked(py, sc, out, overwrite, threads, seed)
+}
+
+/// Convert a scenario given as JSON text (from a Python dict) to TOML text.
+#[pyfunction]
+fn scenario_json_to_toml(json: &str) -> PyResult<String> {
+    let v: serde_json::Value = serde_json::from_str(json).map_err(|e| ScenarioError::new_err(format!("<dict>: {e}")))?;
+    let t = toml::Value::try_from(v).map_err(|e| ScenarioError::new_err(format!("<dict>: {e}")))?;
+    toml::to_string(&t).map_err(|e| ScenarioError::new_err(format!("<dict>: {e}")))
+}
+
+/// The built-in demo scenario's TOML text.
+#[pyfunction]
+fn demo_scenario() -> &'static str {
+    vesselsim::scenario::DEMO_SCENARIO
+}
+
+/// Run the `vesselsim` command line with `argv` (argv[0] is the program name); returns the exit code.
+#[pyfunction]
+fn cli_main(py: Python<'_>, argv: Vec<String>) -> i32 {
+    py.detach(|| vesselsim::cli::main_with_args(argv))
+}
+
+/// Throughput measurement as `vesselsim bench --json` gives it.
+#[pyfunction]
+#[pyo3(signature = (vessel="mariner", vessels=10_000, steps=1_000, threads=None, integrator="rk4", dt=0.1))]
+#[pyo3(name = "bench")]
+fn bench_fleet(py: Python<'_>, vessel: &str, vessels: usize, steps: u64, threads: Option<usize>, integrator: &str, dt: f64) -> PyResult<String> {
+    let method = integrator.parse().map_err(|m: String| crate::errors::param_error(format!("integrator: {m}")))?;
+    let r = py.detach(|| vesselsim::cli::measure(vessel, vessels, steps, threads, method, dt)).map_err(PyVsError::from)?;
+    Ok(serde_json::to_string(&r).unwrap_or_default())
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", vesselsim::VERSION)?;
+    m.add("VesselsimError", py.get_type::<VesselsimError>())?;
+    m.add("ScenarioError", py.get_type::<ScenarioError>())?;
+    m.add("ParameterError", py.get_type::<ParameterError>())?;
+    m.add_class::<fleet::PyFleet>()?;
+    m.add_function(wrap_pyfunction!(vessels, m)?)?;
+    m.add_function(wrap_pyfunction!(describe, m)?)?;
+    m.add_function(wrap_pyfunction!(catalogue_json, m)?)?;
+    m.add_function(wrap_pyfunction!(run_scenario_file, m)?)?;
+    m.add_function(wrap_pyfunction!(run_scenario_text, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_json_to_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(demo_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(cli_main, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_fleet, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,113 @@
+"""vesselsim: guidance and control simulation of marine craft (Fossen).
+
+The engine is Rust (``vesselsim._native``); this package wraps it with documented, typed Python.
+
+Examples
+--------
+>>> import vesselsim
+>>> "mariner" in vesselsim.vessels()
+True
+>>> fleet = vesselsim.Fleet("mariner", n=4, dt=0.1)
+>>> fleet.state.shape
+(4, 7)
+>>> fleet.step(u=[0.1], steps=10)
+>>> round(fleet.t, 6)
+1.0
+"""
+
+from __future__ import annotations
+
+from vesselsim import _native
+from vesselsim._fleet import Fleet
+from vesselsim._scenario import demo_scenario, run_scenario
+from vesselsim.exceptions import ParameterError, ScenarioError, VesselsimError
+from vesselsim.mcap_io import read_mcap, read_mcap_metadata, to_dataframe
+
+__version__: str = _native.__version__
+
+__all__ = [
+    "Fleet",
+    "ParameterError",
+    "ScenarioError",
+    "VesselsimError",
+    "bench",
+    "catalogue",
+    "demo_scenario",
+    "describe",
+    "read_mcap",
+    "read_mcap_metadata",
+    "run_scenario",
+    "to_dataframe",
+    "vessels",
+]
+
+
+def vessels() -> list[str]:
+    """Names of the models in the library.
+
+    Examples
+    --------
+    >>> vessels()[0]
+    'mariner'
+    """
+    return _native.vessels()
+
+
+def describe(name: str, **params: float) -> dict:
+    """Describe model ``name``: states, inputs (names, units, limits), nominal state, parameters.
+
+    Parameters
+    ----------
+    name : str
+        Model name, one of :func:`vessels`.
+    **params
+        Model parameters (e.g. ``u0=8.0`` for the Mariner's nominal speed, m/s).
+
+    Returns
+    -------
+    dict
+        Keys ``name``, ``description``, ``states``, ``inputs`` (lists of dicts with ``name``,
+        ``unit``, ``description``, ``limits``), ``state_names``, ``input_names``,
+        ``nominal_state`` and ``parameters``.
+
+    Raises
+    ------
+    ValueError
+        Unknown model or invalid parameter.
+
+    Examples
+    --------
+    >>> d = describe("mariner")
+    >>> d["state_names"]
+    ['u', 'v', 'r', 'x', 'y', 'psi', 'delta']
+    >>> d["inputs"][0]["unit"]
+    'rad'
+    """
+    return _native.describe(name, params or None)
+
+
+def catalogue() -> dict:
+    """Every model, controller and disturbance with its parameters (as ``vesselsim list --json``)."""
+    import json
+
+    return json.loads(_native.catalogue_json())
+
+
+def bench(
+    vessel: str = "mariner",
+    vessels: int = 10_000,
+    steps: int = 1_000,
+    threads: int | None = None,
+    integrator: str = "rk4",
+    dt: float = 0.1,
+) -> dict:
+    """Measure stepping throughput, as ``vesselsim bench --json``.
+
+    Returns
+    -------
+    dict
+        ``vessel_steps_per_s``, ``ns_per_vessel_step``, ``wall_s``, ``threads`` and the inputs.
+    """
+    import json
+
+    return json.loads(_native.bench(vessel, vessels, steps, threads, integrator, dt))

@@ -1,0 +1,5 @@
+"""``python -m vesselsim`` is the ``vesselsim`` command."""
+
+from vesselsim._cli import main
+
+main()

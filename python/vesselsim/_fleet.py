@@ -1,0 +1,209 @@
+"""The Python face of ``vesselsim._native.Fleet``."""
+
+from __future__ import annotations
+
+from typing import Any, Optional, Sequence, Union
+
+import numpy as np
+
+from vesselsim import _native
+
+ArrayLike = Union[np.ndarray, Sequence[float], Sequence[Sequence[float]], float]
+
+
+class Fleet:
+    """N vessels of one model, stepped in parallel by the Rust engine.
+
+    All vessels share one immutable model; each has its own state, held commands, optional
+    controller, disturbances and a random stream derived from ``(seed, index)``, so results are
+    bit-identical whatever the thread count (``threads`` or ``RAYON_NUM_THREADS``).
+
+    Parameters
+    ----------
+    vessel : str
+        Model name, one of :func:`vesselsim.vessels`.
+    n : int
+        Number of vessels (>= 1).
+    dt : float, default 0.1
+        Fixed step, s.
+    integrator : {"rk4", "euler", "ab2", "heun"}, default "rk4"
+        Fixed-step method (Fossen 1994 app. B.2).
+    seed : int, default 0
+        Seed of the per-vessel random streams.
+    params : dict, optional
+        Model parameters, e.g. ``{"u0": 8.0}``.
+    threads : int, optional
+        Dedicated worker threads; default: rayon's pool (``RAYON_NUM_THREADS`` or all cores).
+
+    Examples
+    --------
+    >>> import numpy as np, vesselsim
+    >>> f = vesselsim.Fleet("mariner", n=2, dt=0.1)
+    >>> f.state_names
+    ['u', 'v', 'r', 'x', 'y', 'psi', 'delta']
+    >>> f.step(u=np.radians([[10.0], [-10.0]]), steps=600)
+    >>> bool(f.eta[0, 5] > 0 > f.eta[1, 5])   # positive rudder turns to starboard
+    True
+    """
+
+    def __init__(
+        self,
+        vessel: str,
+        n: int,
+        dt: float = 0.1,
+        integrator: str = "rk4",
+        seed: int = 0,
+        params: Optional[dict] = None,
+        threads: Optional[int] = None,
+    ) -> None:
+        self._inner = _native.Fleet(vessel, int(n), float(dt), integrator, int(seed), params, threads)
+
+    # -- description ---------------------------------------------------------------------------
+    @property
+    def vessel(self) -> str:
+        """Model name."""
+        return self._inner.vessel
+
+    @property
+    def n(self) -> int:
+        """Number of vessels."""
+        return self._inner.n
+
+    def __len__(self) -> int:
+        return self._inner.n
+
+    @property
+    def dt(self) -> float:
+        """Step, s."""
+        return self._inner.dt
+
+    @property
+    def integrator(self) -> str:
+        """Integrator name."""
+        return self._inner.integrator
+
+    @property
+    def state_names(self) -> list[str]:
+        """Names of the state columns."""
+        return self._inner.state_names
+
+    @property
+    def input_names(self) -> list[str]:
+        """Names of the input columns."""
+        return self._inner.input_names
+
+    def describe(self) -> dict:
+        """The model description (see :func:`vesselsim.describe`)."""
+        return self._inner.describe()
+
+    # -- state ---------------------------------------------------------------------------------
+    @property
+    def t(self) -> float:
+        """Simulation time, s (k·dt)."""
+        return self._inner.t
+
+    @property
+    def state(self) -> np.ndarray:
+        """States, shape (n, nx), in the model's units (a copy)."""
+        return self._inner.state
+
+    def set_state(self, x: ArrayLike) -> None:
+        """Set every state from an array of shape (n, nx).
+
+        Raises
+        ------
+        ValueError
+            Wrong shape, a non-finite value, or a state outside the model's domain.
+        """
+        arr = np.ascontiguousarray(x, dtype=np.float64)
+        self._inner.set_state(arr)
+
+    @property
+    def inputs(self) -> np.ndarray:
+        """Held commands, shape (n, nu)."""
+        return self._inner.inputs
+
+    @property
+    def eta(self) -> np.ndarray:
+        """Poses η = [x y z φ θ ψ] in NED, shape (n, 6), m and rad."""
+        return self._inner.eta
+
+    @property
+    def nu(self) -> np.ndarray:
+        """Body velocities ν = [u v w p q r] over ground, shape (n, 6), m/s and rad/s."""
+        return self._inner.nu
+
+    @property
+    def diverged(self) -> np.ndarray:
+        """Diverged flags, shape (n,), bool. A diverged vessel is frozen at its last valid state."""
+        return self._inner.diverged
+
+    @property
+    def divergence(self) -> list[Optional[tuple[float, str]]]:
+        """Per vessel: None, or (time in s, reason) of its divergence."""
+        return self._inner.divergence
+
+    # -- stepping ------------------------------------------------------------------------------
+    def step(self, u: Optional[ArrayLike] = None, steps: int = 1) -> None:
+        """Advance ``steps`` steps, with commands ``u`` held over them.
+
+        Parameters
+        ----------
+        u : array_like, optional
+            Commands of shape (n, nu), or (nu,) for the same command on every vessel. Omitted:
+            keep the held commands. Vessels with a controller get theirs from it each step.
+        steps : int, default 1
+            Number of steps. The GIL is released while stepping; Ctrl-C raises
+            KeyboardInterrupt between chunks.
+
+        Raises
+        ------
+        ValueError
+            Wrong shape or non-finite commands.
+        """
+        if steps < 0:
+            raise ValueError(f"steps: must be >= 0, got {steps}")
+        arr = None if u is None else np.ascontiguousarray(np.atleast_1d(np.asarray(u, dtype=np.float64)))
+        self._inner.step(arr, int(steps))
+
+    def set_controller(self, kind: str, index: Optional[int] = None, **params: Any) -> None:
+        """Give vessel ``index`` (None: every vessel) a controller.
+
+        Parameters
+        ----------
+        kind : {"heading_pid", "constant", "zigzag"}
+            Controller name (``vesselsim list`` shows each one's parameters).
+        index : int, optional
+            Vessel index; None for all.
+        **params
+            E.g. ``heading_deg=30, omega_n=0.05, zeta=1.0`` or ``kp=..., kd=..., ki=...``.
+
+        Examples
+        --------
+        >>> f = Fleet("mariner", n=1)
+        >>> f.set_controller("heading_pid", heading_deg=30.0)
+        """
+        self._inner.set_controller(kind, index, **params)
+
+    def remove_controller(self, index: Optional[int] = None) -> None:
+        """Remove the controller of vessel ``index`` (None: all); commands are then held."""
+        self._inner.remove_controller(index)
+
+    def add_disturbance(self, kind: str, index: Optional[int] = None, **params: Any) -> None:
+        """Add a disturbance to vessel ``index`` (None: every vessel).
+
+        Parameters
+        ----------
+        kind : {"current"}
+            Disturbance name.
+        **params
+            E.g. ``speed=1.0, direction_deg=45.0`` (direction the water flows towards).
+        """
+        self._inner.add_disturbance(kind, index, **params)
+
+    def clear_disturbances(self, index: Optional[int] = None) -> None:
+        """Remove the disturbances of vessel ``index`` (None: all)."""
+        self._inner.clear_disturbances(index)
+
+    def __repr__(self) -> str:
+        return repr(self._inner)

@@ -1,0 +1,130 @@
+"""The Python Fleet: shapes, conventions, errors, controllers, disturbances, determinism."""
+
+import math
+
+import numpy as np
+import pytest
+
+import vesselsim
+
+DEG = math.pi / 180.0
+
+
+def test_registry_and_describe():
+    assert vesselsim.vessels() == ["mariner"]
+    d = vesselsim.describe("mariner")
+    assert d["state_names"] == ["u", "v", "r", "x", "y", "psi", "delta"]
+    assert d["input_names"] == ["delta_c"]
+    assert d["states"][0]["unit"] == "m/s"
+    lo, hi = d["inputs"][0]["limits"]
+    assert hi == pytest.approx(40 * DEG, rel=1e-15) and lo == -hi
+    assert d["nominal_state"] == [7.7175, 0, 0, 0, 0, 0, 0]
+    assert d["parameters"]["u0"]["value"] == 7.7175
+    assert vesselsim.describe("mariner", u0=5.0)["nominal_state"][0] == 5.0
+    with pytest.raises(ValueError, match="unknown vessel 'tug'; allowed: mariner"):
+        vesselsim.describe("tug")
+    with pytest.raises(ValueError, match="u0"):
+        vesselsim.describe("mariner", u0=-1.0)
+
+
+def test_fleet_shapes_and_nominal_state():
+    f = vesselsim.Fleet("mariner", n=5, dt=0.1, integrator="rk4", seed=3)
+    assert f.state.shape == (5, 7) and f.eta.shape == (5, 6) and f.nu.shape == (5, 6)
+    assert f.diverged.shape == (5,) and f.diverged.dtype == bool and not f.diverged.any()
+    np.testing.assert_array_equal(f.state[:, 0], 7.7175)
+    np.testing.assert_array_equal(f.nu[:, 0], 7.7175)
+    assert f.t == 0.0 and len(f) == 5
+
+
+def test_step_matches_reference_checkpoint():
+    # mariner_turn35_rk4_dt0.1 at t = 100 s (native: u perturbation, delta = -rudder)
+    f = vesselsim.Fleet("mariner", n=1, dt=0.1, integrator="rk4")
+    f.step(u=[35 * DEG], steps=1000)
+    x = f.state[0]
+    ref = [-1.51463242449887, -0.842656467073619, 0.0120559514401167, 547.457375780471,
+           322.553366796995, 1.37943532862574, -0.610865238198015]
+    native = [x[0] - 7.7175, x[1], x[2], x[3], x[4], x[5], -x[6]]
+    np.testing.assert_allclose(native, ref, rtol=1e-9, atol=1e-9)
+    assert f.t == pytest.approx(100.0, abs=1e-12)
+
+
+def test_per_vessel_and_broadcast_commands():
+    f = vesselsim.Fleet("mariner", n=3)
+    f.step(u=np.array([[10.0], [0.0], [-10.0]]) * DEG, steps=600)
+    psi = f.eta[:, 5]
+    assert psi[0] > 0.3 and psi[2] < -0.3
+    np.testing.assert_allclose(f.inputs[:, 0], [10 * DEG, 0, -10 * DEG])
+    g = vesselsim.Fleet("mariner", n=3)
+    g.step(u=[5 * DEG], steps=10)
+    np.testing.assert_array_equal(g.inputs[:, 0], 5 * DEG)
+
+
+def test_bad_input_raises_value_error():
+    f = vesselsim.Fleet("mariner", n=2)
+    with pytest.raises(ValueError, match=r"u: expected shape \(2, 1\) or \(1,\), got \(3, 1\)"):
+        f.step(u=np.zeros((3, 1)))
+    with pytest.raises(ValueError, match="finite"):
+        f.step(u=[float("nan")])
+    with pytest.raises(ValueError, match=r"state: expected shape \(2, 7\)"):
+        f.set_state(np.zeros((2, 6)))
+    bad = f.state
+    bad[1, 0] = bad[1, 1] = 0.0
+    with pytest.raises(ValueError, match="U = 0"):
+        f.set_state(bad)
+    with pytest.raises(ValueError, match="integrator"):
+        vesselsim.Fleet("mariner", n=1, integrator="rk45")
+    with pytest.raises(ValueError, match="dt"):
+        vesselsim.Fleet("mariner", n=1, dt=0.0)
+    with pytest.raises(ValueError, match="at least 1"):
+        vesselsim.Fleet("mariner", n=0)
+    with pytest.raises(ValueError, match="unknown controller"):
+        f.set_controller("lqr")
+    with pytest.raises(ValueError, match="omega_n"):
+        f.set_controller("heading_pid", omega_n=100.0)
+    with pytest.raises(ValueError, match="unknown key"):
+        f.add_disturbance("current", speed=1.0, heading=3.0)
+    with pytest.raises(ValueError, match="index 5 out of range"):
+        f.add_disturbance("current", index=5, speed=1.0)
+
+
+def test_set_state_round_trip():
+    f = vesselsim.Fleet("mariner", n=2)
+    x = f.state
+    x[:, 5] = [0.5, -0.5]
+    f.set_state(x)
+    np.testing.assert_array_equal(f.state, x)
+    np.testing.assert_array_equal(f.eta[:, 5], [0.5, -0.5])
+
+
+def test_heading_autopilot_and_current():
+    f = vesselsim.Fleet("mariner", n=2)
+    f.set_controller("heading_pid", heading_deg=30.0, omega_n=0.05, zeta=1.0)
+    f.add_disturbance("current", index=1, speed=1.0, direction_deg=90.0)
+    f.step(steps=8000)
+    np.testing.assert_allclose(f.eta[:, 5] / DEG, 30.0, atol=1.0)
+    # the vessel in the eastward current is set east of the one in still water
+    assert f.eta[1, 1] - f.eta[0, 1] > 500.0
+
+
+def test_same_seed_same_result_for_any_thread_count():
+    def run(threads):
+        f = vesselsim.Fleet("mariner", n=64, seed=9, threads=threads)
+        f.set_controller("zigzag", rudder_deg=10.0, switch_deg=10.0)
+        f.step(steps=500)
+        return f.state
+
+    np.testing.assert_array_equal(run(1), run(2))
+
+
+def test_step_zero_and_negative():
+    f = vesselsim.Fleet("mariner", n=1)
+    f.step(steps=0)
+    assert f.t == 0.0
+    with pytest.raises(ValueError):
+        f.step(steps=-1)
+
+
+def test_bench_reports_throughput():
+    r = vesselsim.bench(vessels=100, steps=10, threads=1)
+    assert r["vessels"] == 100 and r["threads"] == 1
+    assert r["ns_per_vessel_step"] == pytest.approx(1e9 / r["vessel_steps_per_s"])

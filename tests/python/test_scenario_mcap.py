@@ -1,0 +1,138 @@
+"""Scenario runs from Python, MCAP round trip with the `mcap` reader, and the CLI."""
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import vesselsim
+
+DEG = math.pi / 180.0
+
+
+def scenario(duration=20.0, every=10, count=3):
+    return {
+        "simulation": {"dt": 0.1, "duration": duration, "integrator": "rk4", "seed": 5},
+        "fleet": [
+            {
+                "vessel": "mariner",
+                "count": count,
+                "initial": {"psi_deg": 10.0},
+                "controller": {"type": "heading_pid", "heading_deg": 20.0},
+                "disturbances": [{"type": "current", "speed": 0.5, "direction_deg": 90.0}],
+            }
+        ],
+        "record": {"every": every},
+    }
+
+
+def test_run_scenario_dict_and_mcap_round_trip(tmp_path):
+    out = tmp_path / "run.mcap"
+    s = vesselsim.run_scenario(scenario(), out=out)
+    assert s["vessels"] == 3 and s["steps"] == 200 and s["diverged_count"] == 0
+    assert s["output"] == str(out) and out.exists()
+    rows = 200 // 10 + 1
+    assert s["messages"] == rows * (3 * 2 + 1)
+    assert not [p for p in os.listdir(tmp_path) if ".tmp" in p]
+
+    data = vesselsim.read_mcap(out)
+    assert set(data) == {"/tf", *(f"/mariner/vessel_{i}/{k}" for i in range(3) for k in ("pose", "state"))}
+    st = data["/mariner/vessel_0/state"]
+    assert len(st["t"]) == rows
+    np.testing.assert_allclose(st["t"], np.arange(rows) * 1.0, atol=1e-12)
+    np.testing.assert_allclose(st["log_time"], st["t"], atol=1e-9)
+    assert st["psi"][0] == pytest.approx(10.0 * DEG, rel=1e-15)
+    assert st["u"][0] == 7.7175
+    assert {"v", "r", "x", "y", "delta", "delta_c", "diverged", "heading_pid.psi_d", "current.speed"} <= set(st)
+    assert st["current.speed"][0] == 0.5
+    pose = data["/mariner/vessel_0/pose"]
+    np.testing.assert_array_equal(pose["pose.position.x"], st["x"])
+    np.testing.assert_array_equal(pose["pose.position.y"], st["y"])
+    # orientation: yaw-only quaternion (w, z) = (cos psi/2, sin psi/2)
+    np.testing.assert_allclose(pose["pose.orientation.w"], np.cos(st["psi"] / 2), atol=1e-15)
+    np.testing.assert_allclose(pose["pose.orientation.z"], np.sin(st["psi"] / 2), atol=1e-15)
+    assert list(data["/tf"]["n_transforms"]) == [4] * rows
+
+    # the same run through the Python Fleet gives the same final state
+    f = vesselsim.Fleet("mariner", n=1, dt=0.1, seed=5)
+    x0 = f.state
+    x0[0, 5] = 10.0 * DEG
+    f.set_state(x0)
+    f.set_controller("heading_pid", heading_deg=20.0)
+    f.add_disturbance("current", speed=0.5, direction_deg=90.0)
+    f.step(steps=200)
+    assert f.state[0, 5] == st["psi"][-1]
+    assert f.state[0, 3] == st["x"][-1]
+
+    meta = vesselsim.read_mcap_metadata(out)["vesselsim"]
+    assert meta["seed"] == "5" and meta["version"] == vesselsim.__version__
+    assert meta["integrator"] == "rk4" and "heading_pid" in meta["scenario"]
+
+
+def test_existing_output_is_not_overwritten(tmp_path):
+    out = tmp_path / "run.mcap"
+    out.write_bytes(b"keep me")
+    with pytest.raises(FileExistsError, match="--force / overwrite=True"):
+        vesselsim.run_scenario(scenario(), out=out)
+    assert out.read_bytes() == b"keep me"
+    vesselsim.run_scenario(scenario(), out=out, overwrite=True)
+    assert out.read_bytes()[:8] == b"\x89MCAP0\r\n"
+
+
+def test_scenario_errors_name_the_key(tmp_path):
+    bad = scenario()
+    bad["fleet"][0]["controller"]["omega_n"] = 99.0
+    with pytest.raises(ValueError, match=r"fleet\[0\]\.controller\.omega_n: value 99 out of range"):
+        vesselsim.run_scenario(bad)
+    p = tmp_path / "s.toml"
+    p.write_text('[simulation]\ndt = 0.1\nduration = 1.0\nsed = 3\n[[fleet]]\nvessel = "mariner"\n')
+    with pytest.raises(vesselsim.ScenarioError, match=r"s\.toml:4: .*sed"):
+        vesselsim.run_scenario(p)
+    with pytest.raises(ValueError, match=r"fleet\[0\]\.vessel: unknown vessel"):
+        vesselsim.run_scenario({"simulation": {"dt": 0.1, "duration": 1.0}, "fleet": [{"vessel": "x"}]})
+
+
+def test_scenario_file_run(tmp_path):
+    p = tmp_path / "s.toml"
+    out = tmp_path / "o.mcap"
+    p.write_text(
+        '[simulation]\ndt = 0.05\nduration = 5.0\nintegrator = "euler"\n'
+        '[[fleet]]\nvessel = "mariner"\ncount = 2\ncontroller = { type = "constant", delta_c_deg = 10.0 }\n'
+        f'[record]\npath = "{out}"\nevery = 20\n'
+    )
+    s = vesselsim.run_scenario(p)
+    assert s["steps"] == 100 and s["output"] == str(out)
+    st = vesselsim.read_mcap(out)["/mariner/vessel_1/state"]
+    np.testing.assert_allclose(st["delta_c"][1:], 10 * DEG, rtol=1e-15)
+    df = vesselsim.to_dataframe(out, "/mariner/vessel_1/state")
+    assert list(df.index) == pytest.approx([0, 1, 2, 3, 4, 5])
+
+
+def test_cli_console_script(tmp_path):
+    exe = os.path.join(os.path.dirname(sys.executable), "vesselsim")
+    assert os.path.exists(exe), "pip install . puts `vesselsim` on the PATH"
+    listing = json.loads(subprocess.run([exe, "list", "--json"], check=True, capture_output=True, text=True).stdout)
+    assert [m["name"] for m in listing["models"]] == ["mariner"]
+    assert {c["name"] for c in listing["controllers"]} >= {"constant", "heading_pid"}
+    assert listing["disturbances"][0]["name"] == "current"
+    bench = json.loads(subprocess.run([exe, "bench", "--vessels", "50", "--steps", "20", "--json"], check=True,
+                                      capture_output=True, text=True).stdout)
+    assert bench["vessel_steps_per_s"] > 0 and bench["ns_per_vessel_step"] > 0
+    # the built-in demo writes vesselsim-demo.mcap in the working directory, and refuses to overwrite
+    r = subprocess.run([exe, "run", "--quiet"], cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "vessels      100" in r.stdout and "diverged     0" in r.stdout
+    assert (tmp_path / "vesselsim-demo.mcap").exists()
+    r = subprocess.run([exe, "run", "--quiet"], cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 1 and "exists" in r.stderr
+    data = vesselsim.read_mcap(tmp_path / "vesselsim-demo.mcap")
+    assert len(data["/mariner/vessel_99/state"]["t"]) == 601
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[simulation]\ndt = 0.1\nduration = 1.0\n[[fleet]]\nvessel = \"mariner\"\ncount = -3\n")
+    r = subprocess.run([exe, "run", str(bad), "-o", str(tmp_path / "b.mcap")], capture_output=True, text=True)
+    assert r.returncode == 1 and "bad.toml:6: fleet[0].count" in r.stderr
+    assert not (tmp_path / "b.mcap").exists()
