@@ -1,1 +1,75 @@
-fn main(){}
+//! Fleet stepping throughput, end to end: the Mariner with RK4 at dt = 0.1 s for fleets of 1, 1000
+//! and 100 000 vessels (rayon's global pool: `RAYON_NUM_THREADS` or all cores), and on one thread
+//! the fleet against a bare hand-written RK4 loop over the same derivative (the cost of the fleet
+//! machinery: controller/disturbance hooks, divergence checks, integrator dispatch).
+//!
+//! `cargo bench --bench fleet_step`; throughput is reported in vessel-steps per second.
+
+use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use vesselsim::core::prelude::*;
+use vesselsim::core::vessels::{MarinerInput, MarinerState};
+
+const DT: f64 = 0.1;
+const STEPS: u64 = 10;
+/// Steps per iteration of the one-thread comparison (amortises the per-call pool hand-off).
+const LONG_STEPS: u64 = 100;
+
+fn rudder_fleet(n: usize, threads: Option<usize>) -> Fleet<Mariner> {
+    let mut f = Fleet::new(Mariner::default(), n, StepConfig { dt: DT, method: Method::Rk4 }, 0).unwrap();
+    f.set_threads(threads).unwrap();
+    for i in 0..n {
+        f.set_input(i, MarinerInput::from([10f64.to_radians()])).unwrap();
+    }
+    f
+}
+
+fn fleet_sizes(c: &mut Criterion) {
+    let mut g = c.benchmark_group("fleet_step_rk4");
+    for &n in &[1usize, 1000, 100_000] {
+        if n >= 100_000 {
+            g.sample_size(10);
+        }
+        g.throughput(Throughput::Elements(n as u64 * STEPS));
+        let mut fleet = rudder_fleet(n, None);
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| b.iter(|| fleet.step(STEPS)));
+    }
+    g.finish();
+}
+
+/// The same work as a 1-thread fleet, written by hand: RK4 over a Vec of states.
+fn bare_rk4(model: &Mariner, xs: &mut [MarinerState], u: &MarinerInput, steps: u64, k0: u64) {
+    let l = Loads::ZERO;
+    for x in xs.iter_mut() {
+        for k in k0..k0 + steps {
+            let t = k as f64 * DT;
+            let k1 = model.derivative(t, x, u, &l);
+            let k2 = model.derivative(t + 0.5 * DT, &(*x + k1 * (0.5 * DT)), u, &l);
+            let k3 = model.derivative(t + 0.5 * DT, &(*x + k2 * (0.5 * DT)), u, &l);
+            let k4 = model.derivative(t + DT, &(*x + k3 * DT), u, &l);
+            *x += (k1 + (k2 + k3) * 2.0 + k4) * (DT / 6.0);
+        }
+    }
+}
+
+fn machinery_overhead(c: &mut Criterion) {
+    let n = 1000;
+    let mut g = c.benchmark_group("one_thread_1000_vessels");
+    g.sample_size(20);
+    g.throughput(Throughput::Elements(n as u64 * LONG_STEPS));
+    let mut fleet = rudder_fleet(n, Some(1));
+    g.bench_function("fleet", |b| b.iter(|| fleet.step(LONG_STEPS)));
+    let model = Mariner::default();
+    let mut xs = vec![model.nominal_state(); n];
+    let u = MarinerInput::from([10f64.to_radians()]);
+    let mut k0 = 0;
+    g.bench_function("bare_rk4_loop", |b| {
+        b.iter(|| {
+            bare_rk4(&model, black_box(&mut xs), &u, LONG_STEPS, k0);
+            k0 += LONG_STEPS;
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, fleet_sizes, machinery_overhead);
+criterion_main!(benches);

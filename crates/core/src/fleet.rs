@@ -7,7 +7,7 @@
 use crate::controller::{Controller, Observation};
 use crate::disturbance::Disturbance;
 use crate::error::{CoreError, CoreResult};
-use crate::integrator::{self, IntegratorState, Method};
+use crate::integrator::{AdamsBashforth2, ClassicRk4, ForwardEuler, HeunRk2, Integrator, IntegratorState, Method};
 use crate::recorder::{Recorder, Snapshot};
 use crate::vessel::{Loads, StateVector, Vessel, VesselInfo};
 use rand_chacha::ChaCha8Rng;
@@ -258,12 +258,11 @@ impl<V: Vessel> Fleet<V> {
             slots
                 .par_iter_mut()
                 .with_min_len(MIN_VESSELS_PER_TASK)
-                .for_each(|slot| {
-                    for k in k0..k0 + n_steps {
-                        if !step_vessel(model, config, k, slot) {
-                            break;
-                        }
-                    }
+                .for_each(|slot| match config.method {
+                    Method::Euler => advance_vessel(model, &ForwardEuler, config.dt, k0, n_steps, slot),
+                    Method::AdamsBashforth2 => advance_vessel(model, &AdamsBashforth2, config.dt, k0, n_steps, slot),
+                    Method::Heun => advance_vessel(model, &HeunRk2, config.dt, k0, n_steps, slot),
+                    Method::Rk4 => advance_vessel(model, &ClassicRk4, config.dt, k0, n_steps, slot),
                 });
         };
         match &self.pool {
@@ -400,48 +399,87 @@ pub(crate) fn environment_loads<V: Vessel>(model: &V, disturbances: &[Box<dyn Di
     loads
 }
 
-/// One step of one vessel, in named stages: control (sample and hold), advance disturbances,
-/// integrate ν̇ and η̇ with environment loads per stage, project, check the state.
-/// Returns false if the vessel is (now) diverged.
+/// Steps k0 .. k0 + n of one vessel with integrator `method` (dispatched once, outside the loop).
+///
+/// Each step is a short list of named stages: control (sample and hold), environment (advance
+/// the disturbances' own state), integrate (ν̇ and η̇ with the environment loads at every stage),
+/// project, check. State and input are kept in locals over the loop and written back at the end.
 #[inline(always)]
-fn step_vessel<V: Vessel>(model: &V, config: StepConfig, k: u64, slot: &mut VesselSlot<V>) -> bool {
+fn advance_vessel<V: Vessel, I: Integrator>(model: &V, method: &I, dt: f64, k0: u64, n: u64, slot: &mut VesselSlot<V>) {
     if slot.status.is_diverged() {
-        return false;
+        return;
     }
-    let dt = config.dt;
-    let t = k as f64 * dt;
-    // control: measurement at the start of the step, command held over the step
-    if let Some(c) = slot.controller.as_mut() {
-        let eta = model.eta(&slot.x);
-        let nu = model.nu(&slot.x);
-        let obs = Observation { t, eta: &eta, nu: &nu, state: slot.x.as_slice() };
-        c.control(t, dt, &obs, slot.u.as_mut_slice());
+    let mut x = slot.x;
+    let mut u = slot.u;
+    for k in k0..k0 + n {
+        let t = k as f64 * dt;
+        if let Some(c) = slot.controller.as_mut() {
+            control_stage(model, c.as_mut(), t, dt, &x, &mut u);
+        }
+        for d in slot.disturbances.iter_mut() {
+            d.advance(t, dt, &mut slot.rng);
+        }
+        let mut next = integrate_stage(model, method, &slot.disturbances, &mut slot.memory, t, dt, &x, &u);
+        model.normalize(&mut next);
+        if let Err(status) = check_stage(model, &next, (k + 1) as f64 * dt) {
+            slot.status = status;
+            break;
+        }
+        x = next;
     }
-    // environment: disturbances own state from t to t + dt
-    for d in slot.disturbances.iter_mut() {
-        d.advance(t, dt, &mut slot.rng);
+    slot.x = x;
+    slot.u = u;
+}
+
+/// Control: the controller sees the state at the start of the step; its command is held.
+#[inline(always)]
+fn control_stage<V: Vessel>(model: &V, c: &mut dyn Controller, t: f64, dt: f64, x: &V::State, u: &mut V::Input) {
+    let eta = model.eta(x);
+    let nu = model.nu(x);
+    let obs = Observation { t, eta: &eta, nu: &nu, state: x.as_slice() };
+    c.control(t, dt, &obs, u.as_mut_slice());
+}
+
+/// Integrate one step; the undisturbed case skips the loads entirely.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn integrate_stage<V: Vessel, I: Integrator>(
+    model: &V,
+    method: &I,
+    disturbances: &[Box<dyn Disturbance>],
+    memory: &mut IntegratorState<V::State>,
+    t: f64,
+    dt: f64,
+    x: &V::State,
+    u: &V::Input,
+) -> V::State {
+    if disturbances.is_empty() {
+        method.step(memory, t, x, dt, #[inline(always)] |ts, xs| model.derivative(ts, xs, u, &Loads::ZERO))
+    } else {
+        method.step(memory, t, x, dt, #[inline(always)] |ts, xs| {
+            let loads = environment_loads(model, disturbances, ts, xs);
+            model.derivative(ts, xs, u, &loads)
+        })
     }
-    // integrate
-    let u = slot.u;
-    let disturbances = &slot.disturbances;
-    let mut next = integrator::step(config.method, &mut slot.memory, t, &slot.x, dt, |ts, xs| {
-        let loads = environment_loads(model, disturbances, ts, xs);
-        model.derivative(ts, xs, &u, &loads)
-    });
-    model.normalize(&mut next);
-    // check: non-finite or out of the domain freezes the vessel at its last valid state
-    let t_next = (k + 1) as f64 * dt;
-    if let Some(idx) = next.as_slice().iter().position(|v| !v.is_finite()) {
-        let name = model.info().states.get(idx).map(|s| s.name).unwrap_or("?");
-        slot.status = VesselStatus::Diverged { t: t_next, reason: format!("non-finite state '{name}'") };
-        return false;
+}
+
+/// Check: a non-finite state or one outside the model's domain freezes the vessel at its last
+/// valid state from time `t_next`.
+#[inline(always)]
+fn check_stage<V: Vessel>(model: &V, next: &V::State, t_next: f64) -> Result<(), VesselStatus> {
+    if !next.all_finite() {
+        return Err(non_finite_status(model, next, t_next));
     }
-    if let Err(reason) = model.check_domain(&next) {
-        slot.status = VesselStatus::Diverged { t: t_next, reason };
-        return false;
-    }
-    slot.x = next;
-    true
+    model.check_domain(next).map_err(|reason| VesselStatus::Diverged { t: t_next, reason })
+}
+
+/// The status of a vessel whose state turned non-finite (kept out of the hot loop).
+#[cold]
+#[inline(never)]
+fn non_finite_status<V: Vessel>(model: &V, x: &V::State, t: f64) -> VesselStatus {
+    let idx = x.as_slice().iter().position(|v| !v.is_finite()).unwrap_or(0);
+    let name = model.info().states.get(idx).map(|s| s.name).unwrap_or("?");
+    VesselStatus::Diverged { t, reason: format!("non-finite state '{name}'") }
 }
 
 /// A fleet with its model type erased, for the CLI, scenario runner and Python. Calls are

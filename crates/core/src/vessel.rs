@@ -23,9 +23,11 @@ pub trait StateVector:
         x.as_mut_slice().copy_from_slice(s);
         x
     }
-    /// True if every element is finite.
+    /// True if every element is finite. Branch-free: v·0 is 0 for finite v and NaN for ±∞ or
+    /// NaN, so the sum is 0 exactly when every element is finite.
+    #[inline(always)]
     fn all_finite(&self) -> bool {
-        self.as_slice().iter().all(|v| v.is_finite())
+        self.as_slice().iter().fold(0.0, |acc, v| acc + v * 0.0) == 0.0
     }
 }
 

@@ -113,11 +113,15 @@ pub fn rk_step<X: StateVector, const S: usize>(
         }
         k[i] = f(t + tableau.c[i] * h, &xi);
     }
-    let mut acc = X::zeros();
-    for i in 0..S {
-        acc = acc + k[i] * tableau.b[i];
+    // x⁺ = x + h Σ bᵢ kᵢ, accumulated from the first weight (no zero vector to add to)
+    let mut acc = k[0] * (h * tableau.b[0]);
+    for i in 1..S {
+        let b = tableau.b[i];
+        if b != 0.0 {
+            acc = acc + k[i] * (h * b);
+        }
     }
-    *x + acc * h
+    *x + acc
 }
 
 /// One Adams–Bashforth 2 step x⁺ = x + h (3/2 fₖ − 1/2 fₖ₋₁); forward Euler when there is no
@@ -139,7 +143,75 @@ pub fn ab2_step<X: StateVector>(
     next
 }
 
-/// One step of `method` of size `h` from (t, x).
+/// A fixed-step method: one step of size `h` from (t, x) with right-hand side `f`, using the
+/// trajectory's `memory` if the method is multistep. Implemented by every [`ButcherTableau`]
+/// (one generic explicit Runge–Kutta stepper) and by [`AdamsBashforth2`].
+pub trait Integrator: Copy + Send + Sync {
+    /// One step.
+    fn step<X: StateVector, F: FnMut(f64, &X) -> X>(&self, memory: &mut IntegratorState<X>, t: f64, x: &X, h: f64, f: F) -> X;
+}
+
+/// A zero-sized integrator for one constant tableau, so the coefficients are compile-time
+/// constants in the monomorphised stepper (stages unrolled, zero terms dropped).
+macro_rules! explicit_rk {
+    ($(#[$doc:meta])* $name:ident, $tableau:ident) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct $name;
+
+        impl Integrator for $name {
+            #[inline(always)]
+            fn step<X: StateVector, F: FnMut(f64, &X) -> X>(&self, _memory: &mut IntegratorState<X>, t: f64, x: &X, h: f64, f: F) -> X {
+                rk_step(&$tableau, t, x, h, f)
+            }
+        }
+    };
+}
+
+explicit_rk!(
+    /// Forward Euler ([`EULER`]).
+    ForwardEuler,
+    EULER
+);
+explicit_rk!(
+    /// Heun's method ([`HEUN`]).
+    HeunRk2,
+    HEUN
+);
+/// The classic fourth-order Runge–Kutta method ([`RK4`]), its four stages written out so the
+/// compiler keeps them in registers (a generic stage loop around an inlined derivative is not
+/// unrolled). The operations are exactly those of [`rk_step`] with [`RK4`], in the same order,
+/// so both give bit-identical results (tested).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ClassicRk4;
+
+impl Integrator for ClassicRk4 {
+    #[inline(always)]
+    fn step<X: StateVector, F: FnMut(f64, &X) -> X>(&self, _memory: &mut IntegratorState<X>, t: f64, x: &X, h: f64, mut f: F) -> X {
+        let a = &RK4.a;
+        let b = &RK4.b;
+        let c = &RK4.c;
+        let k1 = f(t + c[0] * h, x);
+        let k2 = f(t + c[1] * h, &(*x + k1 * (h * a[1][0])));
+        let k3 = f(t + c[2] * h, &(*x + k2 * (h * a[2][1])));
+        let k4 = f(t + c[3] * h, &(*x + k3 * (h * a[3][2])));
+        *x + (k1 * (h * b[0]) + k2 * (h * b[1]) + k3 * (h * b[2]) + k4 * (h * b[3]))
+    }
+}
+
+/// The two-step Adams–Bashforth method (Fossen 1994 app. B.2), see [`ab2_step`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AdamsBashforth2;
+
+impl Integrator for AdamsBashforth2 {
+    #[inline(always)]
+    fn step<X: StateVector, F: FnMut(f64, &X) -> X>(&self, memory: &mut IntegratorState<X>, t: f64, x: &X, h: f64, f: F) -> X {
+        ab2_step(memory, t, x, h, f)
+    }
+}
+
+/// One step of `method` of size `h` from (t, x) (dispatching on the method at each call; hot
+/// loops dispatch once and use [`Integrator`] directly).
 #[inline(always)]
 pub fn step<X: StateVector>(
     method: Method,
@@ -187,6 +259,20 @@ mod tests {
                 (ratio / expected - 1.0).abs() < 0.06,
                 "{method}: error ratio {ratio:.4}, expected {expected} (errors {e1:e}, {e2:e})"
             );
+        }
+    }
+
+    #[test]
+    fn unrolled_rk4_is_bitwise_the_tableau_stepper() {
+        let f = |t: f64, x: &SVector<f64, 3>| SVector::<f64, 3>::new(x[1] * t.cos(), -x[0] * x[2] + 0.3, (x[0] * x[1]).sin());
+        let mut mem = IntegratorState::default();
+        let mut x = SVector::<f64, 3>::new(0.3, -1.2, 2.5);
+        for k in 0..200 {
+            let t = k as f64 * 0.037;
+            let a = ClassicRk4.step(&mut mem, t, &x, 0.037, f);
+            let b = rk_step(&RK4, t, &x, 0.037, f);
+            assert_eq!(a, b, "step {k}");
+            x = a;
         }
     }
 

@@ -150,19 +150,22 @@ impl Mariner {
 
         let (m11, m22, m23, m32, m33, det) = inertia();
 
-        let u = u1 / big_u;
-        let v = vr / big_u;
-        let rr = r * l / big_u;
+        let inv_u = 1.0 / big_u;
+        let u = u1 * inv_u;
+        let v = vr * inv_u;
+        let rr = r * l * inv_u;
         let d = di;
+        let (uu, vv, dd) = (u * u, v * v, d * d);
 
-        let mut xp = XU * u + XUU * u * u + XUUU * u * u * u + XVV * v * v + XRR * rr * rr + XRV * rr * v
-            + XDD * d * d + XUDD * u * d * d + XVD * v * d + XUVD * u * v * d;
-        let mut yp = YV * v + YR * rr + YVVV * v * v * v + YVVR * v * v * rr + YVU * v * u + YRU * rr * u
-            + YD * d + YDDD * d * d * d + YUD * u * d + YUUD * u * u * d + YVDD * v * d * d
-            + YVVD * v * v * d + (Y0 + Y0U * u + Y0UU * u * u);
-        let mut np = NV * v + NR * rr + NVVV * v * v * v + NVVR * v * v * rr + NVU * v * u + NRU * rr * u
-            + ND * d + NDDD * d * d * d + NUD * u * d + NUUD * u * u * d + NVDD * v * d * d
-            + NVVD * v * v * d + (N0 + N0U * u + N0UU * u * u);
+        // X', Y', N' of spec §4.5, terms grouped by common factors
+        let mut xp = u * (XU + u * (XUU + XUUU * u)) + XVV * vv + rr * (XRR * rr + XRV * v)
+            + dd * (XDD + XUDD * u) + v * d * (XVD + XUVD * u);
+        let mut yp = v * (YV + YVU * u + YVVV * vv + YVVR * v * rr) + rr * (YR + YRU * u)
+            + d * (YD + YUD * u + YUUD * uu + YDDD * dd + YVDD * v * d + YVVD * vv)
+            + (Y0 + Y0U * u + Y0UU * uu);
+        let mut np = v * (NV + NVU * u + NVVV * vv + NVVR * v * rr) + rr * (NR + NRU * u)
+            + d * (ND + NUD * u + NUUD * uu + NDDD * dd + NVDD * v * d + NVVD * vv)
+            + (N0 + N0U * u + N0UU * uu);
         if tau != [0.0; 3] {
             let q = 0.5 * MARINER_RHO * l * l * big_u * big_u;
             xp += tau[0] / q;
@@ -170,12 +173,14 @@ impl Mariner {
             np += tau[2] / (q * l);
         }
 
+        // dimensional accelerations; the coupled sway-yaw inertia solved explicitly (spec §4.6–7)
         let u2l = big_u * big_u / l;
+        let s = u2l / det;
         (
             [
-                xp * u2l / m11,
-                (m33 * yp - m23 * np) * u2l / det,
-                (-m32 * yp + m22 * np) * (u2l / l) / det,
+                xp * (u2l / m11),
+                (m33 * yp - m23 * np) * s,
+                (-m32 * yp + m22 * np) * (s / l),
                 delta_dot,
             ],
             big_u,
@@ -218,7 +223,7 @@ impl Vessel for Mariner {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivative(&self, _t: f64, x: &MarinerState, u: &MarinerInput, loads: &Loads) -> MarinerState {
         let psi = x[5];
         let (spsi, cpsi) = psi.sin_cos();
@@ -255,6 +260,7 @@ impl Vessel for Mariner {
         MarinerState::from([self.u0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     }
 
+    #[inline]
     fn check_domain(&self, x: &MarinerState) -> Result<(), String> {
         // the prime system divides by the speed through water U (MSS has no guard, spec §8)
         if x[0] == 0.0 && x[1] == 0.0 {
