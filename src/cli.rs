@@ -17,7 +17,11 @@ use vesselsim_core::integrator::Method;
 pub const DEMO_OUTPUT: &str = "vesselsim-demo.mcap";
 
 #[derive(Parser, Debug)]
-#[command(name = "vesselsim", version, about = "Guidance and control simulation of marine craft (Fossen)")]
+#[command(
+    name = "vesselsim",
+    version,
+    about = "Guidance and control simulation of marine craft (Fossen)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -107,24 +111,53 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             list(json);
             Ok(())
         }
-        Command::Run { scenario, out, threads, seed, force, json, quiet } => {
+        Command::Run {
+            scenario,
+            out,
+            threads,
+            seed,
+            force,
+            json,
+            quiet,
+        } => {
             let (sc, out) = match scenario {
                 Some(path) => (Scenario::from_file(&path)?, out),
-                None => (Scenario::demo(), Some(out.unwrap_or_else(|| PathBuf::from(DEMO_OUTPUT)))),
+                None => (
+                    Scenario::demo(),
+                    Some(out.unwrap_or_else(|| PathBuf::from(DEMO_OUTPUT))),
+                ),
             };
             let summary = run_cli(&sc, out, threads, seed, force, quiet || json)?;
             if json {
-                println!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&summary).unwrap_or_default()
+                );
             } else {
                 print_summary(&sc, &summary);
             }
             Ok(())
         }
-        Command::Bench { vessel, vessels, steps, threads, integrator, dt, json } => bench(&vessel, vessels, steps, threads, &integrator, dt, json),
+        Command::Bench {
+            vessel,
+            vessels,
+            steps,
+            threads,
+            integrator,
+            dt,
+            json,
+        } => bench(&vessel, vessels, steps, threads, &integrator, dt, json),
     }
 }
 
-fn run_cli(sc: &Scenario, out: Option<PathBuf>, threads: Option<usize>, seed: Option<u64>, force: bool, quiet: bool) -> Result<RunSummary, Error> {
+fn run_cli(
+    sc: &Scenario,
+    out: Option<PathBuf>,
+    threads: Option<usize>,
+    seed: Option<u64>,
+    force: bool,
+    quiet: bool,
+) -> Result<RunSummary, Error> {
     let cancel = Arc::new(AtomicBool::new(false));
     {
         let c = cancel.clone();
@@ -136,15 +169,24 @@ fn run_cli(sc: &Scenario, out: Option<PathBuf>, threads: Option<usize>, seed: Op
     } else {
         let b = indicatif::ProgressBar::new(sc.steps());
         b.set_style(
-            indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} steps ({per_sec}, eta {eta})")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            indicatif::ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} steps ({per_sec}, eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         b
     };
     let mut progress = |done: u64, _total: u64| bar.set_position(done);
     let result = run_scenario(
         sc,
-        RunOptions { out, overwrite: force, threads, seed, progress: Some(&mut progress), cancel: Some(&cancel) },
+        RunOptions {
+            out,
+            overwrite: force,
+            threads,
+            seed,
+            progress: Some(&mut progress),
+            cancel: Some(&cancel),
+        },
     );
     bar.finish_and_clear();
     result
@@ -153,12 +195,18 @@ fn run_cli(sc: &Scenario, out: Option<PathBuf>, threads: Option<usize>, seed: Op
 fn print_summary(sc: &Scenario, s: &RunSummary) {
     println!("vesselsim run: {}", sc.origin);
     println!("  vessels      {}", s.vessels);
-    println!("  steps        {} ({} s at dt {} s, {})", s.steps, s.t_end, sc.dt, sc.method);
+    println!(
+        "  steps        {} ({} s at dt {} s, {})",
+        s.steps, s.t_end, sc.dt, sc.method
+    );
     println!("  wall time    {:.3} s", s.wall_s);
     println!("  throughput   {:.3e} vessel-steps/s", s.vessel_steps_per_s);
     println!("  diverged     {}", s.diverged.len());
     for d in s.diverged.iter().take(10) {
-        println!("    {}[{}] at t = {} s: {}", d.fleet, d.index, d.t, d.reason);
+        println!(
+            "    {}[{}] at t = {} s: {}",
+            d.fleet, d.index, d.t, d.reason
+        );
     }
     match &s.output {
         Some(o) => println!("  output       {} ({} messages)", o, s.messages),
@@ -174,7 +222,9 @@ fn list(json: bool) {
     }
     println!("Models:");
     for m in registry::MODELS {
-        let Ok(f) = registry::model(m.name, &ParamMap::new()) else { continue };
+        let Ok(f) = registry::model(m.name, &ParamMap::new()) else {
+            continue;
+        };
         let info = f.info();
         println!("  {} — {}", info.name, info.description);
         println!("    states:");
@@ -183,29 +233,50 @@ fn list(json: bool) {
         }
         println!("    inputs:");
         for s in &info.inputs {
-            let lim = s.limits.map(|[a, b]| format!(", limits [{a:.6}, {b:.6}]")).unwrap_or_default();
+            let lim = s
+                .limits
+                .map(|[a, b]| format!(", limits [{a:.6}, {b:.6}]"))
+                .unwrap_or_default();
             println!("      {:<8} [{}] {}{}", s.name, s.unit, s.description, lim);
         }
         println!("    params:");
         for p in m.params {
-            let d = p.default.map(|d| format!("default {d}")).unwrap_or_else(|| "required".into());
-            println!("      {:<8} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
+            let d = p
+                .default
+                .map(|d| format!("default {d}"))
+                .unwrap_or_else(|| "required".into());
+            println!(
+                "      {:<8} [{}] {} ({d}, range {:?})",
+                p.name, p.unit, p.description, p.range
+            );
         }
     }
     println!("Controllers:");
     for c in registry::CONTROLLERS {
         println!("  {} — {}", c.name, c.description);
         for p in c.params {
-            let d = p.default.map(|d| format!("default {d}")).unwrap_or_else(|| "no default".into());
-            println!("      {:<17} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
+            let d = p
+                .default
+                .map(|d| format!("default {d}"))
+                .unwrap_or_else(|| "no default".into());
+            println!(
+                "      {:<17} [{}] {} ({d}, range {:?})",
+                p.name, p.unit, p.description, p.range
+            );
         }
     }
     println!("Disturbances:");
     for c in registry::DISTURBANCES {
         println!("  {} — {}", c.name, c.description);
         for p in c.params {
-            let d = p.default.map(|d| format!("default {d}")).unwrap_or_else(|| "required".into());
-            println!("      {:<17} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
+            let d = p
+                .default
+                .map(|d| format!("default {d}"))
+                .unwrap_or_else(|| "required".into());
+            println!(
+                "      {:<17} [{}] {} ({d}, range {:?})",
+                p.name, p.unit, p.description, p.range
+            );
         }
     }
 }
@@ -233,9 +304,19 @@ pub struct BenchResult {
 
 /// Step `vessels` of `vessel` for `steps` steps with a constant 10 deg rudder (no controller,
 /// no disturbance) and time it.
-pub fn measure(vessel: &str, vessels: usize, steps: u64, threads: Option<usize>, method: Method, dt: f64) -> Result<BenchResult, Error> {
+pub fn measure(
+    vessel: &str,
+    vessels: usize,
+    steps: u64,
+    threads: Option<usize>,
+    method: Method,
+    dt: f64,
+) -> Result<BenchResult, Error> {
     if vessels == 0 || steps == 0 {
-        return Err(Error::Param(crate::params::ParamError::new("vessels/steps", "must be >= 1")));
+        return Err(Error::Param(crate::params::ParamError::new(
+            "vessels/steps",
+            "must be >= 1",
+        )));
     }
     let factory = registry::model(vessel, &ParamMap::new())?;
     let mut fleet = factory.fleet(vessels, StepConfig { dt, method }, 0)?;
@@ -264,12 +345,23 @@ pub fn measure(vessel: &str, vessels: usize, steps: u64, threads: Option<usize>,
     })
 }
 
-fn bench(vessel: &str, vessels: usize, steps: u64, threads: Option<usize>, integrator: &str, dt: f64, json: bool) -> Result<(), Error> {
+fn bench(
+    vessel: &str,
+    vessels: usize,
+    steps: u64,
+    threads: Option<usize>,
+    integrator: &str,
+    dt: f64,
+    json: bool,
+) -> Result<(), Error> {
     let method: Method = integrator
         .parse()
         .map_err(|m: String| Error::Param(crate::params::ParamError::new("integrator", m)))?;
     if !(dt > 0.0 && dt.is_finite()) {
-        return Err(Error::Param(crate::params::ParamError::new("dt", format!("value {dt} must be > 0"))));
+        return Err(Error::Param(crate::params::ParamError::new(
+            "dt",
+            format!("value {dt} must be > 0"),
+        )));
     }
     let r = measure(vessel, vessels, steps, threads, method, dt)?;
     if json {

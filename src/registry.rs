@@ -49,11 +49,18 @@ const MARINER_PARAMS: &[ParamSpec] = &[ParamSpec {
 
 fn build_mariner(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     check_keys(p, &["u0"])?;
-    Ok(Box::new(Factory(Mariner::new(number_of(p, &MARINER_PARAMS[0])?))))
+    Ok(Box::new(Factory(Mariner::new(number_of(
+        p,
+        &MARINER_PARAMS[0],
+    )?))))
 }
 
 /// Every model, by name.
-pub static MODELS: &[ModelEntry] = &[ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner }];
+pub static MODELS: &[ModelEntry] = &[ModelEntry {
+    name: "mariner",
+    params: MARINER_PARAMS,
+    build: build_mariner,
+}];
 
 /// Names of the models.
 pub fn model_names() -> Vec<&'static str> {
@@ -63,7 +70,13 @@ pub fn model_names() -> Vec<&'static str> {
 /// The configured model `name` with parameters `params`.
 pub fn model(name: &str, params: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     let entry = MODELS.iter().find(|m| m.name == name).ok_or_else(|| {
-        ParamError::new("vessel", format!("unknown vessel '{name}'; allowed: {}", model_names().join(", ")))
+        ParamError::new(
+            "vessel",
+            format!(
+                "unknown vessel '{name}'; allowed: {}",
+                model_names().join(", ")
+            ),
+        )
     })?;
     (entry.build)(params)
 }
@@ -80,7 +93,13 @@ pub struct DisturbanceEntry {
 }
 
 const CURRENT_PARAMS: &[ParamSpec] = &[
-    ParamSpec { name: "speed", unit: "m/s", default: None, range: [0.0, 10.0], description: "current speed V_c" },
+    ParamSpec {
+        name: "speed",
+        unit: "m/s",
+        default: None,
+        range: [0.0, 10.0],
+        description: "current speed V_c",
+    },
     ParamSpec {
         name: "direction_deg",
         unit: "deg",
@@ -88,7 +107,13 @@ const CURRENT_PARAMS: &[ParamSpec] = &[
         range: [-360.0, 360.0],
         description: "direction the water flows towards, from north clockwise",
     },
-    ParamSpec { name: "vertical", unit: "m/s", default: Some(0.0), range: [-10.0, 10.0], description: "vertical speed w_c, positive down" },
+    ParamSpec {
+        name: "vertical",
+        unit: "m/s",
+        default: Some(0.0),
+        range: [-10.0, 10.0],
+        description: "vertical speed w_c, positive down",
+    },
 ];
 
 fn build_current(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
@@ -96,25 +121,40 @@ fn build_current(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
     let speed = number_of(p, &CURRENT_PARAMS[0])?;
     let dir = number_of(p, &CURRENT_PARAMS[1])? * DEG;
     let w = number_of(p, &CURRENT_PARAMS[2])?;
-    ConstantCurrent::new_3d(speed, dir, w).map(|c| Box::new(c) as Box<dyn Disturbance>).map_err(|e| ParamError::new("speed", e.to_string()))
+    ConstantCurrent::new_3d(speed, dir, w)
+        .map(|c| Box::new(c) as Box<dyn Disturbance>)
+        .map_err(|e| ParamError::new("speed", e.to_string()))
 }
 
 /// Every disturbance kind.
 pub static DISTURBANCES: &[DisturbanceEntry] = &[DisturbanceEntry {
     name: "current",
-    description: "constant ocean current in NED (relative-velocity hydrodynamics, Fossen 1994 eq. 3.11)",
+    description:
+        "constant ocean current in NED (relative-velocity hydrodynamics, Fossen 1994 eq. 3.11)",
     params: CURRENT_PARAMS,
     build: build_current,
 }];
 
 /// The disturbance `kind` with parameters `params`.
 pub fn disturbance(kind: &str, params: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
-    let entry = DISTURBANCES.iter().find(|d| d.name == kind).ok_or_else(|| {
-        let names: Vec<_> = DISTURBANCES.iter().map(|d| d.name).collect();
-        ParamError::new("type", format!("unknown disturbance '{kind}'; allowed: {}", names.join(", ")))
-    })?;
+    let entry = DISTURBANCES
+        .iter()
+        .find(|d| d.name == kind)
+        .ok_or_else(|| {
+            let names: Vec<_> = DISTURBANCES.iter().map(|d| d.name).collect();
+            ParamError::new(
+                "type",
+                format!(
+                    "unknown disturbance '{kind}'; allowed: {}",
+                    names.join(", ")
+                ),
+            )
+        })?;
     (entry.build)(params)
 }
+
+/// Builds a controller from its parameters for a model.
+type ControllerBuilder = fn(&ParamMap, &VesselInfo) -> Result<Box<dyn Controller>, ParamError>;
 
 /// A controller kind.
 pub struct ControllerEntry {
@@ -124,7 +164,7 @@ pub struct ControllerEntry {
     pub description: &'static str,
     /// Parameters (for `constant`, also every input name, and `<input>_deg` for angles).
     pub params: &'static [ParamSpec],
-    build: fn(&ParamMap, &VesselInfo) -> Result<Box<dyn Controller>, ParamError>,
+    build: ControllerBuilder,
 }
 
 const BIG: f64 = 1e12;
@@ -151,7 +191,14 @@ fn build_constant(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>
     let mut u = vec![0.0; nu];
     if let Some(v) = list(p, "u")? {
         if v.len() != nu {
-            return Err(ParamError::new("u", format!("expected {nu} commands ({}), found {}", input_names(info), v.len())));
+            return Err(ParamError::new(
+                "u",
+                format!(
+                    "expected {nu} commands ({}), found {}",
+                    input_names(info),
+                    v.len()
+                ),
+            ));
         }
         u = v;
     }
@@ -169,31 +216,108 @@ fn build_constant(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>
 }
 
 fn input_names(info: &VesselInfo) -> String {
-    info.inputs.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
+    info.inputs
+        .iter()
+        .map(|s| s.name)
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 const HEADING_PID_PARAMS: &[ParamSpec] = &[
-    ParamSpec { name: "heading_deg", unit: "deg", default: Some(0.0), range: [-360.0, 360.0], description: "heading set-point psi_d" },
-    ParamSpec { name: "kp", unit: "rad/rad", default: None, range: [0.0, 1e6], description: "proportional gain (give kp, kd, ki, or omega_n and zeta)" },
-    ParamSpec { name: "kd", unit: "s", default: None, range: [0.0, 1e6], description: "derivative gain on yaw rate" },
-    ParamSpec { name: "ki", unit: "1/s", default: None, range: [0.0, 1e6], description: "integral gain" },
-    ParamSpec { name: "omega_n", unit: "rad/s", default: Some(0.05), range: [1e-4, 10.0], description: "closed-loop natural frequency (Nomoto pole placement)" },
-    ParamSpec { name: "zeta", unit: "-", default: Some(1.0), range: [0.05, 10.0], description: "closed-loop relative damping" },
-    ParamSpec { name: "nomoto_k", unit: "1/s", default: Some(0.184992), range: [1e-6, 100.0], description: "Nomoto gain K (default: the Mariner's)" },
-    ParamSpec { name: "nomoto_t", unit: "s", default: Some(107.21081), range: [1e-3, 1e5], description: "Nomoto time constant T = T1 + T2 - T3 (default: the Mariner's)" },
-    ParamSpec { name: "rudder_limit_deg", unit: "deg", default: None, range: [0.1, 90.0], description: "rudder limit for saturation and anti-windup (default: the model's input limit)" },
-    ParamSpec { name: "channel", unit: "-", default: Some(0.0), range: [0.0, 64.0], description: "index of the rudder command among the inputs" },
+    ParamSpec {
+        name: "heading_deg",
+        unit: "deg",
+        default: Some(0.0),
+        range: [-360.0, 360.0],
+        description: "heading set-point psi_d",
+    },
+    ParamSpec {
+        name: "kp",
+        unit: "rad/rad",
+        default: None,
+        range: [0.0, 1e6],
+        description: "proportional gain (give kp, kd, ki, or omega_n and zeta)",
+    },
+    ParamSpec {
+        name: "kd",
+        unit: "s",
+        default: None,
+        range: [0.0, 1e6],
+        description: "derivative gain on yaw rate",
+    },
+    ParamSpec {
+        name: "ki",
+        unit: "1/s",
+        default: None,
+        range: [0.0, 1e6],
+        description: "integral gain",
+    },
+    ParamSpec {
+        name: "omega_n",
+        unit: "rad/s",
+        default: Some(0.05),
+        range: [1e-4, 10.0],
+        description: "closed-loop natural frequency (Nomoto pole placement)",
+    },
+    ParamSpec {
+        name: "zeta",
+        unit: "-",
+        default: Some(1.0),
+        range: [0.05, 10.0],
+        description: "closed-loop relative damping",
+    },
+    ParamSpec {
+        name: "nomoto_k",
+        unit: "1/s",
+        default: Some(0.184992),
+        range: [1e-6, 100.0],
+        description: "Nomoto gain K (default: the Mariner's)",
+    },
+    ParamSpec {
+        name: "nomoto_t",
+        unit: "s",
+        default: Some(107.21081),
+        range: [1e-3, 1e5],
+        description: "Nomoto time constant T = T1 + T2 - T3 (default: the Mariner's)",
+    },
+    ParamSpec {
+        name: "rudder_limit_deg",
+        unit: "deg",
+        default: None,
+        range: [0.1, 90.0],
+        description:
+            "rudder limit for saturation and anti-windup (default: the model's input limit)",
+    },
+    ParamSpec {
+        name: "channel",
+        unit: "-",
+        default: Some(0.0),
+        range: [0.0, 64.0],
+        description: "index of the rudder command among the inputs",
+    },
 ];
 
 fn build_heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
     let names: Vec<&str> = HEADING_PID_PARAMS.iter().map(|s| s.name).collect();
     check_keys(p, &names)?;
-    let spec = |n: &str| HEADING_PID_PARAMS.iter().find(|s| s.name == n).expect("known spec");
-    let gains = match (number(p, "kp", spec("kp").range)?, number(p, "kd", spec("kd").range)?, number(p, "ki", spec("ki").range)?) {
+    let spec = |n: &str| {
+        HEADING_PID_PARAMS
+            .iter()
+            .find(|s| s.name == n)
+            .expect("known spec")
+    };
+    let gains = match (
+        number(p, "kp", spec("kp").range)?,
+        number(p, "kd", spec("kd").range)?,
+        number(p, "ki", spec("ki").range)?,
+    ) {
         (Some(kp), Some(kd), Some(ki)) => {
             for k in ["omega_n", "zeta", "nomoto_k", "nomoto_t"] {
                 if p.contains_key(k) {
-                    return Err(ParamError::new(k, "give either kp, kd, ki or the pole-placement keys, not both"));
+                    return Err(ParamError::new(
+                        k,
+                        "give either kp, kd, ki or the pole-placement keys, not both",
+                    ));
                 }
             }
             HeadingPidGains { kp, kd, ki }
@@ -205,29 +329,59 @@ fn build_heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controll
             number_of(p, spec("zeta"))?,
         )
         .map_err(|e| ParamError::new("omega_n", e.to_string()))?,
-        _ => return Err(ParamError::new("kp", "give all three of kp, kd, ki (or none, for pole placement)")),
+        _ => {
+            return Err(ParamError::new(
+                "kp",
+                "give all three of kp, kd, ki (or none, for pole placement)",
+            ))
+        }
     };
     let channel = number_of(p, spec("channel"))?;
     if channel.fract() != 0.0 || channel as usize >= info.inputs.len() {
-        return Err(ParamError::new("channel", format!("must be an input index 0..{} ({})", info.inputs.len() - 1, input_names(info))));
+        return Err(ParamError::new(
+            "channel",
+            format!(
+                "must be an input index 0..{} ({})",
+                info.inputs.len() - 1,
+                input_names(info)
+            ),
+        ));
     }
     let channel = channel as usize;
     let limit = match number(p, "rudder_limit_deg", spec("rudder_limit_deg").range)? {
         Some(d) => d * DEG,
         None => match info.inputs[channel].limits {
             Some([lo, hi]) => hi.min(-lo),
-            None => return Err(ParamError::new("rudder_limit_deg", "required: the model's input has no limit")),
+            None => {
+                return Err(ParamError::new(
+                    "rudder_limit_deg",
+                    "required: the model's input has no limit",
+                ))
+            }
         },
     };
     let psi_d = number_of(p, spec("heading_deg"))? * DEG;
-    let mut c = HeadingPid::new(gains, psi_d, limit).map_err(|e| ParamError::new("kp", e.to_string()))?;
+    let mut c =
+        HeadingPid::new(gains, psi_d, limit).map_err(|e| ParamError::new("kp", e.to_string()))?;
     c.channel = channel;
     Ok(Box::new(c))
 }
 
 const ZIGZAG_PARAMS: &[ParamSpec] = &[
-    ParamSpec { name: "rudder_deg", unit: "deg", default: Some(10.0), range: [0.1, 90.0], description: "rudder amplitude delta" },
-    ParamSpec { name: "switch_deg", unit: "deg", default: Some(10.0), range: [0.1, 180.0], description: "heading change psi_sw at which the rudder reverses" },
+    ParamSpec {
+        name: "rudder_deg",
+        unit: "deg",
+        default: Some(10.0),
+        range: [0.1, 90.0],
+        description: "rudder amplitude delta",
+    },
+    ParamSpec {
+        name: "switch_deg",
+        unit: "deg",
+        default: Some(10.0),
+        range: [0.1, 180.0],
+        description: "heading change psi_sw at which the rudder reverses",
+    },
 ];
 
 fn build_zigzag(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
@@ -235,7 +389,10 @@ fn build_zigzag(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, 
     if info.inputs.is_empty() {
         return Err(ParamError::new("type", "the model has no inputs"));
     }
-    Ok(Box::new(ZigZag::new(number_of(p, &ZIGZAG_PARAMS[0])? * DEG, number_of(p, &ZIGZAG_PARAMS[1])? * DEG)))
+    Ok(Box::new(ZigZag::new(
+        number_of(p, &ZIGZAG_PARAMS[0])? * DEG,
+        number_of(p, &ZIGZAG_PARAMS[1])? * DEG,
+    )))
 }
 
 /// Every controller kind.
@@ -251,10 +408,17 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
 ];
 
 /// The controller `kind` for a model described by `info`, with parameters `params`.
-pub fn controller(kind: &str, params: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+pub fn controller(
+    kind: &str,
+    params: &ParamMap,
+    info: &VesselInfo,
+) -> Result<Box<dyn Controller>, ParamError> {
     let entry = CONTROLLERS.iter().find(|d| d.name == kind).ok_or_else(|| {
         let names: Vec<_> = CONTROLLERS.iter().map(|d| d.name).collect();
-        ParamError::new("type", format!("unknown controller '{kind}'; allowed: {}", names.join(", ")))
+        ParamError::new(
+            "type",
+            format!("unknown controller '{kind}'; allowed: {}", names.join(", ")),
+        )
     })?;
     (entry.build)(params, info)
 }

@@ -4,11 +4,11 @@ use crate::error::Result;
 use crate::scenario::Scenario;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 use vesselsim_core::error::CoreError;
-use vesselsim_core::recorder::{McapRecorder, RecordGroup, RecordMeta, Recorder, Snapshot};
-use vesselsim_core::fleet::VesselStatus;
+use vesselsim_core::fleet::{run_lockstep, AnyFleet, VesselStatus};
+use vesselsim_core::recorder::{McapRecorder, RecordGroup, RecordMeta, Recorder};
 
 /// How to run a scenario (overrides of the file, and hooks).
 #[derive(Default)]
@@ -69,13 +69,25 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
     }
     if let Some(t) = opts.threads {
         if t == 0 {
-            return Err(CoreError::OutOfRange { name: "threads".into(), value: 0.0, allowed: ">= 1".into() }.into());
+            return Err(CoreError::OutOfRange {
+                name: "threads".into(),
+                value: 0.0,
+                allowed: ">= 1".into(),
+            }
+            .into());
         }
         scenario.threads = Some(t);
     }
     let mut fleets = scenario.build()?;
-    let out = opts.out.clone().or_else(|| scenario.record.as_ref().and_then(|r| r.path.clone()));
-    let every = scenario.record.as_ref().map(|r| r.every).unwrap_or_else(|| ((1.0 / scenario.dt).round() as u64).max(1));
+    let out = opts
+        .out
+        .clone()
+        .or_else(|| scenario.record.as_ref().and_then(|r| r.path.clone()));
+    let every = scenario
+        .record
+        .as_ref()
+        .map(|r| r.every)
+        .unwrap_or_else(|| ((1.0 / scenario.dt).round() as u64).max(1));
     let mut recorder = match &out {
         None => None,
         Some(path) => {
@@ -83,7 +95,11 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
                 .fleets
                 .iter()
                 .zip(&fleets)
-                .map(|(spec, f)| RecordGroup { name: spec.name.clone(), info: f.info(), n: f.len() })
+                .map(|(spec, f)| RecordGroup {
+                    name: spec.name.clone(),
+                    info: f.info(),
+                    n: f.len(),
+                })
                 .collect();
             let mut extra = BTreeMap::new();
             extra.insert("dt".into(), scenario.dt.to_string());
@@ -91,7 +107,12 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
             extra.insert("integrator".into(), scenario.method.to_string());
             extra.insert("every".into(), every.to_string());
             extra.insert("origin".into(), scenario.origin.clone());
-            let meta = RecordMeta { scenario: scenario.source.clone(), seed: scenario.seed, version: crate::VERSION.into(), extra };
+            let meta = RecordMeta {
+                scenario: scenario.source.clone(),
+                seed: scenario.seed,
+                version: crate::VERSION.into(),
+                extra,
+            };
             Some(McapRecorder::create(path, &groups, &meta, opts.overwrite)?)
         }
     };
@@ -99,35 +120,24 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
     let never = AtomicBool::new(false);
     let cancel = opts.cancel.unwrap_or(&never);
     let start = Instant::now();
-    let mut snap = Snapshot::default();
-    if let Some(r) = recorder.as_mut() {
-        for (g, f) in fleets.iter().enumerate() {
-            f.snapshot(&mut snap);
-            r.record(g, &snap)?;
-        }
-    }
-    let chunk = if recorder.is_some() { every } else { 200 };
-    let mut done = 0u64;
-    while done < total {
-        if cancel.load(Ordering::Relaxed) {
-            return Err(CoreError::Interrupted.into());
-        }
-        let k = chunk.min(total - done);
-        for f in fleets.iter_mut() {
-            f.step(k);
-        }
-        done += k;
-        if let Some(r) = recorder.as_mut() {
-            if done % every == 0 || done == total {
-                for (g, f) in fleets.iter().enumerate() {
-                    f.snapshot(&mut snap);
-                    r.record(g, &snap)?;
-                }
-            }
-        }
+    let mut progress = |done: u64| {
         if let Some(p) = opts.progress.as_mut() {
             p(done, total);
         }
+    };
+    {
+        let mut refs: Vec<&mut dyn AnyFleet> = fleets
+            .iter_mut()
+            .map(|f| -> &mut dyn AnyFleet { f.as_mut() })
+            .collect();
+        run_lockstep(
+            &mut refs,
+            total,
+            every,
+            recorder.as_mut().map(|r| r as &mut dyn Recorder),
+            &mut progress,
+            cancel,
+        )?;
     }
     let messages = match recorder {
         Some(r) => r.finish()?,
@@ -139,7 +149,12 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
     for (spec, f) in scenario.fleets.iter().zip(&fleets) {
         for (i, s) in f.statuses().into_iter().enumerate() {
             if let VesselStatus::Diverged { t, reason } = s {
-                diverged.push(DivergedVessel { fleet: spec.name.clone(), index: i, t, reason });
+                diverged.push(DivergedVessel {
+                    fleet: spec.name.clone(),
+                    index: i,
+                    t,
+                    reason,
+                });
             }
         }
     }

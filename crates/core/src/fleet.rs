@@ -7,7 +7,9 @@
 use crate::controller::{Controller, Observation};
 use crate::disturbance::Disturbance;
 use crate::error::{CoreError, CoreResult};
-use crate::integrator::{AdamsBashforth2, ClassicRk4, ForwardEuler, HeunRk2, Integrator, IntegratorState, Method};
+use crate::integrator::{
+    AdamsBashforth2, ClassicRk4, ForwardEuler, HeunRk2, Integrator, IntegratorState, Method,
+};
 use crate::recorder::{Recorder, Snapshot};
 use crate::vessel::{Loads, StateVector, Vessel, VesselInfo};
 use rand_chacha::ChaCha8Rng;
@@ -29,7 +31,10 @@ pub struct StepConfig {
 impl Default for StepConfig {
     /// dt = 0.1 s, RK4.
     fn default() -> Self {
-        StepConfig { dt: 0.1, method: Method::Rk4 }
+        StepConfig {
+            dt: 0.1,
+            method: Method::Rk4,
+        }
     }
 }
 
@@ -94,7 +99,11 @@ impl<V: Vessel> Fleet<V> {
     /// As [`Fleet::new`] with a shared model.
     pub fn with_model(model: Arc<V>, n: usize, config: StepConfig, seed: u64) -> CoreResult<Self> {
         if !(config.dt > 0.0 && config.dt.is_finite()) {
-            return Err(CoreError::OutOfRange { name: "dt".into(), value: config.dt, allowed: "> 0 s".into() });
+            return Err(CoreError::OutOfRange {
+                name: "dt".into(),
+                value: config.dt,
+                allowed: "> 0 s".into(),
+            });
         }
         let x0 = model.nominal_state();
         let slots = (0..n)
@@ -108,7 +117,14 @@ impl<V: Vessel> Fleet<V> {
                 status: VesselStatus::Active,
             })
             .collect();
-        Ok(Fleet { model, config, slots, steps_done: 0, seed, pool: None })
+        Ok(Fleet {
+            model,
+            config,
+            slots,
+            steps_done: 0,
+            seed,
+            pool: None,
+        })
     }
 
     /// The shared model.
@@ -152,11 +168,21 @@ impl<V: Vessel> Fleet<V> {
         self.pool = match threads {
             None => None,
             Some(0) => {
-                return Err(CoreError::OutOfRange { name: "threads".into(), value: 0.0, allowed: ">= 1".into() })
+                return Err(CoreError::OutOfRange {
+                    name: "threads".into(),
+                    value: 0.0,
+                    allowed: ">= 1".into(),
+                })
             }
-            Some(n) => Some(Arc::new(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| {
-                CoreError::Io { context: "building the thread pool".into(), message: e.to_string() }
-            })?)),
+            Some(n) => Some(Arc::new(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build()
+                    .map_err(|e| CoreError::Io {
+                        context: "building the thread pool".into(),
+                        message: e.to_string(),
+                    })?,
+            )),
         };
         Ok(())
     }
@@ -165,7 +191,10 @@ impl<V: Vessel> Fleet<V> {
         if i < self.slots.len() {
             Ok(())
         } else {
-            Err(CoreError::VesselIndex { index: i, n: self.slots.len() })
+            Err(CoreError::VesselIndex {
+                index: i,
+                n: self.slots.len(),
+            })
         }
     }
 
@@ -188,7 +217,11 @@ impl<V: Vessel> Fleet<V> {
             });
         }
         if let Err(reason) = self.model.check_domain(&x) {
-            return Err(CoreError::OutOfRange { name: format!("state[{i}]"), value: f64::NAN, allowed: reason });
+            return Err(CoreError::OutOfRange {
+                name: format!("state[{i}]"),
+                value: f64::NAN,
+                allowed: reason,
+            });
         }
         let slot = &mut self.slots[i];
         slot.x = x;
@@ -259,8 +292,12 @@ impl<V: Vessel> Fleet<V> {
                 .par_iter_mut()
                 .with_min_len(MIN_VESSELS_PER_TASK)
                 .for_each(|slot| match config.method {
-                    Method::Euler => advance_vessel(model, &ForwardEuler, config.dt, k0, n_steps, slot),
-                    Method::AdamsBashforth2 => advance_vessel(model, &AdamsBashforth2, config.dt, k0, n_steps, slot),
+                    Method::Euler => {
+                        advance_vessel(model, &ForwardEuler, config.dt, k0, n_steps, slot)
+                    }
+                    Method::AdamsBashforth2 => {
+                        advance_vessel(model, &AdamsBashforth2, config.dt, k0, n_steps, slot)
+                    }
                     Method::Heun => advance_vessel(model, &HeunRk2, config.dt, k0, n_steps, slot),
                     Method::Rk4 => advance_vessel(model, &ClassicRk4, config.dt, k0, n_steps, slot),
                 });
@@ -304,45 +341,25 @@ impl<V: Vessel> Fleet<V> {
         }
     }
 
-    /// Run `n_steps` steps, giving a snapshot to `recorder` at the start and every `every` steps
-    /// (and at the end), calling `progress(steps_done_in_run)` between chunks, and stopping early
-    /// with [`CoreError::Interrupted`] when `cancel` is set.
+    /// Run `n_steps` steps, recording every `every` steps; see [`run_lockstep`].
     pub fn run(
         &mut self,
         n_steps: u64,
         every: u64,
-        mut recorder: Option<&mut dyn Recorder>,
+        recorder: Option<&mut dyn Recorder>,
         progress: &mut dyn FnMut(u64),
         cancel: &AtomicBool,
     ) -> CoreResult<RunReport> {
-        let every = every.max(1);
         let start = Instant::now();
-        let mut snap = Snapshot::default();
-        if let Some(r) = recorder.as_deref_mut() {
-            self.snapshot(&mut snap);
-            r.record(0, &snap)?;
-        }
-        // chunks between recorder calls; without a recorder, chunks only bound the latency of
-        // progress and cancellation
-        let chunk = if recorder.is_some() { every } else { every.max(100) };
-        let mut done = 0;
-        while done < n_steps {
-            if cancel.load(Ordering::Relaxed) {
-                return Err(CoreError::Interrupted);
-            }
-            let k = chunk.min(n_steps - done);
-            self.step(k);
-            done += k;
-            if let Some(r) = recorder.as_deref_mut() {
-                if self.steps_done % every == 0 || done == n_steps {
-                    self.snapshot(&mut snap);
-                    r.record(0, &snap)?;
-                }
-            }
-            progress(done);
-        }
-        let wall = start.elapsed().as_secs_f64();
-        Ok(self.report(n_steps, wall))
+        run_lockstep(
+            &mut [self as &mut dyn AnyFleet],
+            n_steps,
+            every,
+            recorder,
+            progress,
+            cancel,
+        )?;
+        Ok(self.report(n_steps, start.elapsed().as_secs_f64()))
     }
 
     /// Summary after a run of `steps` steps taking `wall_s` seconds.
@@ -362,7 +379,11 @@ impl<V: Vessel> Fleet<V> {
             steps,
             t_end: self.t(),
             wall_s,
-            vessel_steps_per_s: if wall_s > 0.0 { vessel_steps / wall_s } else { f64::INFINITY },
+            vessel_steps_per_s: if wall_s > 0.0 {
+                vessel_steps / wall_s
+            } else {
+                f64::INFINITY
+            },
             diverged,
         }
     }
@@ -387,7 +408,12 @@ pub struct RunReport {
 
 /// Sum the loads of a vessel's disturbances at (t, x).
 #[inline(always)]
-pub(crate) fn environment_loads<V: Vessel>(model: &V, disturbances: &[Box<dyn Disturbance>], t: f64, x: &V::State) -> Loads {
+pub(crate) fn environment_loads<V: Vessel>(
+    model: &V,
+    disturbances: &[Box<dyn Disturbance>],
+    t: f64,
+    x: &V::State,
+) -> Loads {
     let mut loads = Loads::ZERO;
     if !disturbances.is_empty() {
         let eta = model.eta(x);
@@ -405,7 +431,14 @@ pub(crate) fn environment_loads<V: Vessel>(model: &V, disturbances: &[Box<dyn Di
 /// the disturbances' own state), integrate (ν̇ and η̇ with the environment loads at every stage),
 /// project, check. State and input are kept in locals over the loop and written back at the end.
 #[inline(always)]
-fn advance_vessel<V: Vessel, I: Integrator>(model: &V, method: &I, dt: f64, k0: u64, n: u64, slot: &mut VesselSlot<V>) {
+fn advance_vessel<V: Vessel, I: Integrator>(
+    model: &V,
+    method: &I,
+    dt: f64,
+    k0: u64,
+    n: u64,
+    slot: &mut VesselSlot<V>,
+) {
     if slot.status.is_diverged() {
         return;
     }
@@ -419,7 +452,16 @@ fn advance_vessel<V: Vessel, I: Integrator>(model: &V, method: &I, dt: f64, k0: 
         for d in slot.disturbances.iter_mut() {
             d.advance(t, dt, &mut slot.rng);
         }
-        let mut next = integrate_stage(model, method, &slot.disturbances, &mut slot.memory, t, dt, &x, &u);
+        let mut next = integrate_stage(
+            model,
+            method,
+            &slot.disturbances,
+            &mut slot.memory,
+            t,
+            dt,
+            &x,
+            &u,
+        );
         model.normalize(&mut next);
         if let Err(status) = check_stage(model, &next, (k + 1) as f64 * dt) {
             slot.status = status;
@@ -433,10 +475,22 @@ fn advance_vessel<V: Vessel, I: Integrator>(model: &V, method: &I, dt: f64, k0: 
 
 /// Control: the controller sees the state at the start of the step; its command is held.
 #[inline(always)]
-fn control_stage<V: Vessel>(model: &V, c: &mut dyn Controller, t: f64, dt: f64, x: &V::State, u: &mut V::Input) {
+fn control_stage<V: Vessel>(
+    model: &V,
+    c: &mut dyn Controller,
+    t: f64,
+    dt: f64,
+    x: &V::State,
+    u: &mut V::Input,
+) {
     let eta = model.eta(x);
     let nu = model.nu(x);
-    let obs = Observation { t, eta: &eta, nu: &nu, state: x.as_slice() };
+    let obs = Observation {
+        t,
+        eta: &eta,
+        nu: &nu,
+        state: x.as_slice(),
+    };
     c.control(t, dt, &obs, u.as_mut_slice());
 }
 
@@ -454,12 +508,26 @@ fn integrate_stage<V: Vessel, I: Integrator>(
     u: &V::Input,
 ) -> V::State {
     if disturbances.is_empty() {
-        method.step(memory, t, x, dt, #[inline(always)] |ts, xs| model.derivative(ts, xs, u, &Loads::ZERO))
+        method.step(
+            memory,
+            t,
+            x,
+            dt,
+            #[inline(always)]
+            |ts, xs| model.derivative(ts, xs, u, &Loads::ZERO),
+        )
     } else {
-        method.step(memory, t, x, dt, #[inline(always)] |ts, xs| {
-            let loads = environment_loads(model, disturbances, ts, xs);
-            model.derivative(ts, xs, u, &loads)
-        })
+        method.step(
+            memory,
+            t,
+            x,
+            dt,
+            #[inline(always)]
+            |ts, xs| {
+                let loads = environment_loads(model, disturbances, ts, xs);
+                model.derivative(ts, xs, u, &loads)
+            },
+        )
     }
 }
 
@@ -470,16 +538,25 @@ fn check_stage<V: Vessel>(model: &V, next: &V::State, t_next: f64) -> Result<(),
     if !next.all_finite() {
         return Err(non_finite_status(model, next, t_next));
     }
-    model.check_domain(next).map_err(|reason| VesselStatus::Diverged { t: t_next, reason })
+    model
+        .check_domain(next)
+        .map_err(|reason| VesselStatus::Diverged { t: t_next, reason })
 }
 
 /// The status of a vessel whose state turned non-finite (kept out of the hot loop).
 #[cold]
 #[inline(never)]
 fn non_finite_status<V: Vessel>(model: &V, x: &V::State, t: f64) -> VesselStatus {
-    let idx = x.as_slice().iter().position(|v| !v.is_finite()).unwrap_or(0);
+    let idx = x
+        .as_slice()
+        .iter()
+        .position(|v| !v.is_finite())
+        .unwrap_or(0);
     let name = model.info().states.get(idx).map(|s| s.name).unwrap_or("?");
-    VesselStatus::Diverged { t, reason: format!("non-finite state '{name}'") }
+    VesselStatus::Diverged {
+        t,
+        reason: format!("non-finite state '{name}'"),
+    }
 }
 
 /// A fleet with its model type erased, for the CLI, scenario runner and Python. Calls are
@@ -527,15 +604,6 @@ pub trait AnyFleet: Send + Sync {
     fn step(&mut self, n_steps: u64);
     /// Snapshot of the fleet.
     fn snapshot(&self, snap: &mut Snapshot);
-    /// See [`Fleet::run`].
-    fn run(
-        &mut self,
-        n_steps: u64,
-        every: u64,
-        recorder: Option<&mut dyn Recorder>,
-        progress: &mut dyn FnMut(u64),
-        cancel: &AtomicBool,
-    ) -> CoreResult<RunReport>;
     /// Summary of `steps` steps in `wall_s` seconds.
     fn report(&self, steps: u64, wall_s: f64) -> RunReport;
 }
@@ -544,7 +612,11 @@ fn check_len(what: &str, expected: usize, found: usize) -> CoreResult<()> {
     if expected == found {
         Ok(())
     } else {
-        Err(CoreError::ShapeMismatch { what: what.to_string(), expected, found })
+        Err(CoreError::ShapeMismatch {
+            what: what.to_string(),
+            expected,
+            found,
+        })
     }
 }
 
@@ -588,7 +660,11 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
                 });
             }
             if let Err(reason) = self.model.check_domain(&V::State::from_slice(row)) {
-                return Err(CoreError::OutOfRange { name: format!("state[{i}]"), value: f64::NAN, allowed: reason });
+                return Err(CoreError::OutOfRange {
+                    name: format!("state[{i}]"),
+                    value: f64::NAN,
+                    allowed: reason,
+                });
             }
         }
         for (i, row) in x.chunks_exact(nx).enumerate() {
@@ -620,7 +696,11 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
             });
         }
         for (i, s) in self.slots.iter_mut().enumerate() {
-            let row = if broadcast { u } else { &u[i * nu..(i + 1) * nu] };
+            let row = if broadcast {
+                u
+            } else {
+                &u[i * nu..(i + 1) * nu]
+            };
             s.u = V::Input::from_slice(row);
         }
         Ok(())
@@ -660,17 +740,54 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
     fn snapshot(&self, snap: &mut Snapshot) {
         Fleet::snapshot(self, snap)
     }
-    fn run(
-        &mut self,
-        n_steps: u64,
-        every: u64,
-        recorder: Option<&mut dyn Recorder>,
-        progress: &mut dyn FnMut(u64),
-        cancel: &AtomicBool,
-    ) -> CoreResult<RunReport> {
-        Fleet::run(self, n_steps, every, recorder, progress, cancel)
-    }
     fn report(&self, steps: u64, wall_s: f64) -> RunReport {
         Fleet::report(self, steps, wall_s)
     }
+}
+
+/// Step several fleets (groups) in lockstep for `n_steps` steps. The recorder gets a snapshot of
+/// every group (group index = position in `fleets`) at the start, every `every` steps and at the
+/// end; `progress(steps done)` is called between chunks; setting `cancel` stops the run with
+/// [`CoreError::Interrupted`] (a recorder dropped unfinished leaves no file).
+pub fn run_lockstep(
+    fleets: &mut [&mut dyn AnyFleet],
+    n_steps: u64,
+    every: u64,
+    mut recorder: Option<&mut dyn Recorder>,
+    progress: &mut dyn FnMut(u64),
+    cancel: &AtomicBool,
+) -> CoreResult<()> {
+    let every = every.max(1);
+    let mut snap = Snapshot::default();
+    let mut record = |fleets: &[&mut dyn AnyFleet],
+                      recorder: &mut Option<&mut dyn Recorder>|
+     -> CoreResult<()> {
+        if let Some(r) = recorder.as_deref_mut() {
+            for (g, f) in fleets.iter().enumerate() {
+                f.snapshot(&mut snap);
+                r.record(g, &snap)?;
+            }
+        }
+        Ok(())
+    };
+    record(fleets, &mut recorder)?;
+    // chunks end at recording times; without a recorder they only bound the latency of progress
+    // reports and cancellation
+    let chunk = if recorder.is_some() { every } else { 200 };
+    let mut done = 0;
+    while done < n_steps {
+        if cancel.load(Ordering::Relaxed) {
+            return Err(CoreError::Interrupted);
+        }
+        let k = chunk.min(n_steps - done);
+        for f in fleets.iter_mut() {
+            f.step(k);
+        }
+        done += k;
+        if done % every == 0 || done == n_steps {
+            record(fleets, &mut recorder)?;
+        }
+        progress(done);
+    }
+    Ok(())
 }

@@ -3,6 +3,9 @@
 //! stepping) and recorders. Conventions: SI units, NED earth frame, body frame x forward, y
 //! starboard, z down; equations cite Fossen (1994) unless said otherwise.
 
+// spot values are written with every digit Octave printed
+#![cfg_attr(test, allow(clippy::excessive_precision))]
+
 pub mod angle;
 pub mod controller;
 pub mod disturbance;

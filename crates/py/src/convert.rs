@@ -11,7 +11,9 @@ pub fn params_from_dict(d: Option<&Bound<'_, PyDict>>) -> PyResult<ParamMap> {
     let mut out = ParamMap::new();
     let Some(d) = d else { return Ok(out) };
     for (k, v) in d.iter() {
-        let key: String = k.extract().map_err(|_| param_error("parameter names must be strings"))?;
+        let key: String = k
+            .extract()
+            .map_err(|_| param_error("parameter names must be strings"))?;
         let value = if v.is_instance_of::<PyBool>() {
             ParamValue::Bool(v.extract()?)
         } else if let Ok(x) = v.extract::<f64>() {
@@ -21,7 +23,10 @@ pub fn params_from_dict(d: Option<&Bound<'_, PyDict>>) -> PyResult<ParamMap> {
         } else if let Ok(l) = v.extract::<Vec<f64>>() {
             ParamValue::List(l)
         } else {
-            return Err(param_error(format!("{key}: expected a number, list of numbers, string or bool, found {}", v.get_type().name()?)));
+            return Err(param_error(format!(
+                "{key}: expected a number, list of numbers, string or bool, found {}",
+                v.get_type().name()?
+            )));
         };
         out.insert(key, value);
     }
@@ -52,8 +57,14 @@ pub fn info_dict<'py>(py: Python<'py>, info: &VesselInfo) -> PyResult<Bound<'py,
     }
     d.set_item("states", states)?;
     d.set_item("inputs", inputs)?;
-    d.set_item("state_names", info.states.iter().map(|s| s.name).collect::<Vec<_>>())?;
-    d.set_item("input_names", info.inputs.iter().map(|s| s.name).collect::<Vec<_>>())?;
+    d.set_item(
+        "state_names",
+        info.states.iter().map(|s| s.name).collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "input_names",
+        info.inputs.iter().map(|s| s.name).collect::<Vec<_>>(),
+    )?;
     d.set_item("nominal_state", info.nominal_state.clone())?;
     let params = PyDict::new(py);
     for p in &info.parameters {

@@ -6,7 +6,7 @@ mod errors;
 mod fleet;
 
 use crate::convert::{info_dict, params_from_dict};
-use crate::errors::{PyVsError, ParameterError, ScenarioError, VesselsimError};
+use crate::errors::{ParameterError, PyVsError, ScenarioError, VesselsimError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
@@ -23,7 +23,11 @@ fn vessels() -> Vec<&'static str> {
 /// Description of model `name` (with parameters `params`).
 #[pyfunction]
 #[pyo3(signature = (name, params=None))]
-fn describe<'py>(py: Python<'py>, name: &str, params: Option<&Bound<'py, PyDict>>) -> PyResult<Bound<'py, PyDict>> {
+fn describe<'py>(
+    py: Python<'py>,
+    name: &str,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
     let p = params_from_dict(params)?;
     let f = registry::model(name, &p).map_err(PyVsError::from)?;
     info_dict(py, &f.info())
@@ -42,7 +46,11 @@ fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyD
     d.set_item("t_end", s.t_end)?;
     d.set_item("wall_s", s.wall_s)?;
     d.set_item("vessel_steps_per_s", s.vessel_steps_per_s)?;
-    let div: Vec<(String, usize, f64, String)> = s.diverged.iter().map(|v| (v.fleet.clone(), v.index, v.t, v.reason.clone())).collect();
+    let div: Vec<(String, usize, f64, String)> = s
+        .diverged
+        .iter()
+        .map(|v| (v.fleet.clone(), v.index, v.t, v.reason.clone()))
+        .collect();
     d.set_item("diverged", div)?;
     d.set_item("diverged_count", s.diverged.len())?;
     d.set_item("output", s.output.clone())?;
@@ -72,7 +80,17 @@ fn run_checked<'py>(
                     }
                 }
             };
-            run_scenario(&sc, RunOptions { out, overwrite, threads, seed, progress: Some(&mut progress), cancel: Some(cancel) })
+            run_scenario(
+                &sc,
+                RunOptions {
+                    out,
+                    overwrite,
+                    threads,
+                    seed,
+                    progress: Some(&mut progress),
+                    cancel: Some(cancel),
+                },
+            )
         })
     };
     if let Some(e) = pending {
@@ -116,7 +134,8 @@ fn run_scenario_text<'py>(
 /// Convert a scenario given as JSON text (from a Python dict) to TOML text.
 #[pyfunction]
 fn scenario_json_to_toml(json: &str) -> PyResult<String> {
-    let v: serde_json::Value = serde_json::from_str(json).map_err(|e| ScenarioError::new_err(format!("<dict>: {e}")))?;
+    let v: serde_json::Value =
+        serde_json::from_str(json).map_err(|e| ScenarioError::new_err(format!("<dict>: {e}")))?;
     let t = toml::Value::try_from(v).map_err(|e| ScenarioError::new_err(format!("<dict>: {e}")))?;
     toml::to_string(&t).map_err(|e| ScenarioError::new_err(format!("<dict>: {e}")))
 }
@@ -137,9 +156,21 @@ fn cli_main(py: Python<'_>, argv: Vec<String>) -> i32 {
 #[pyfunction]
 #[pyo3(signature = (vessel="mariner", vessels=10_000, steps=1_000, threads=None, integrator="rk4", dt=0.1))]
 #[pyo3(name = "bench")]
-fn bench_fleet(py: Python<'_>, vessel: &str, vessels: usize, steps: u64, threads: Option<usize>, integrator: &str, dt: f64) -> PyResult<String> {
-    let method = integrator.parse().map_err(|m: String| crate::errors::param_error(format!("integrator: {m}")))?;
-    let r = py.detach(|| vesselsim::cli::measure(vessel, vessels, steps, threads, method, dt)).map_err(PyVsError::from)?;
+fn bench_fleet(
+    py: Python<'_>,
+    vessel: &str,
+    vessels: usize,
+    steps: u64,
+    threads: Option<usize>,
+    integrator: &str,
+    dt: f64,
+) -> PyResult<String> {
+    let method = integrator
+        .parse()
+        .map_err(|m: String| crate::errors::param_error(format!("integrator: {m}")))?;
+    let r = py
+        .detach(|| vesselsim::cli::measure(vessel, vessels, steps, threads, method, dt))
+        .map_err(PyVsError::from)?;
     Ok(serde_json::to_string(&r).unwrap_or_default())
 }
 

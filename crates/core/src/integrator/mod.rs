@@ -14,7 +14,9 @@ use std::fmt;
 use std::str::FromStr;
 
 /// Which integration method a fleet uses. Plain `Copy` data.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
     /// Forward Euler, order 1.
@@ -31,7 +33,12 @@ pub enum Method {
 
 impl Method {
     /// Every method, in the order of `Method::NAMES`.
-    pub const ALL: [Method; 4] = [Method::Euler, Method::AdamsBashforth2, Method::Heun, Method::Rk4];
+    pub const ALL: [Method; 4] = [
+        Method::Euler,
+        Method::AdamsBashforth2,
+        Method::Heun,
+        Method::Rk4,
+    ];
     /// Names accepted by `FromStr` (scenario files, CLI, Python).
     pub const NAMES: [&'static str; 4] = ["euler", "ab2", "heun", "rk4"];
 
@@ -69,7 +76,10 @@ impl FromStr for Method {
             "ab2" | "adams_bashforth2" | "adams-bashforth2" => Ok(Method::AdamsBashforth2),
             "heun" | "rk2" => Ok(Method::Heun),
             "rk4" => Ok(Method::Rk4),
-            _ => Err(format!("unknown integrator '{s}'; allowed: {}", Method::NAMES.join(", "))),
+            _ => Err(format!(
+                "unknown integrator '{s}'; allowed: {}",
+                Method::NAMES.join(", ")
+            )),
         }
     }
 }
@@ -82,7 +92,9 @@ pub struct IntegratorState<X> {
 
 impl<X> Default for IntegratorState<X> {
     fn default() -> Self {
-        IntegratorState { previous_derivative: None }
+        IntegratorState {
+            previous_derivative: None,
+        }
     }
 }
 
@@ -95,6 +107,7 @@ impl<X> IntegratorState<X> {
 
 /// One explicit Runge–Kutta step of size `h` from (t, x) with right-hand side `f`.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)] // indices i, j are those of the tableau a_ij, b_i, c_i
 pub fn rk_step<X: StateVector, const S: usize>(
     tableau: &ButcherTableau<S>,
     t: f64,
@@ -148,7 +161,14 @@ pub fn ab2_step<X: StateVector>(
 /// (one generic explicit Runge–Kutta stepper) and by [`AdamsBashforth2`].
 pub trait Integrator: Copy + Send + Sync {
     /// One step.
-    fn step<X: StateVector, F: FnMut(f64, &X) -> X>(&self, memory: &mut IntegratorState<X>, t: f64, x: &X, h: f64, f: F) -> X;
+    fn step<X: StateVector, F: FnMut(f64, &X) -> X>(
+        &self,
+        memory: &mut IntegratorState<X>,
+        t: f64,
+        x: &X,
+        h: f64,
+        f: F,
+    ) -> X;
 }
 
 /// A zero-sized integrator for one constant tableau, so the coefficients are compile-time
@@ -187,7 +207,14 @@ pub struct ClassicRk4;
 
 impl Integrator for ClassicRk4 {
     #[inline(always)]
-    fn step<X: StateVector, F: FnMut(f64, &X) -> X>(&self, _memory: &mut IntegratorState<X>, t: f64, x: &X, h: f64, mut f: F) -> X {
+    fn step<X: StateVector, F: FnMut(f64, &X) -> X>(
+        &self,
+        _memory: &mut IntegratorState<X>,
+        t: f64,
+        x: &X,
+        h: f64,
+        mut f: F,
+    ) -> X {
         let a = &RK4.a;
         let b = &RK4.b;
         let c = &RK4.c;
@@ -205,7 +232,14 @@ pub struct AdamsBashforth2;
 
 impl Integrator for AdamsBashforth2 {
     #[inline(always)]
-    fn step<X: StateVector, F: FnMut(f64, &X) -> X>(&self, memory: &mut IntegratorState<X>, t: f64, x: &X, h: f64, f: F) -> X {
+    fn step<X: StateVector, F: FnMut(f64, &X) -> X>(
+        &self,
+        memory: &mut IntegratorState<X>,
+        t: f64,
+        x: &X,
+        h: f64,
+        f: F,
+    ) -> X {
         ab2_step(memory, t, x, h, f)
     }
 }
@@ -264,7 +298,9 @@ mod tests {
 
     #[test]
     fn unrolled_rk4_is_bitwise_the_tableau_stepper() {
-        let f = |t: f64, x: &SVector<f64, 3>| SVector::<f64, 3>::new(x[1] * t.cos(), -x[0] * x[2] + 0.3, (x[0] * x[1]).sin());
+        let f = |t: f64, x: &SVector<f64, 3>| {
+            SVector::<f64, 3>::new(x[1] * t.cos(), -x[0] * x[2] + 0.3, (x[0] * x[1]).sin())
+        };
         let mut mem = IntegratorState::default();
         let mut x = SVector::<f64, 3>::new(0.3, -1.2, 2.5);
         for k in 0..200 {
@@ -291,6 +327,9 @@ mod tests {
             assert_eq!(n.parse::<Method>().unwrap(), *m);
             assert_eq!(m.name(), n);
         }
-        assert!("rk45".parse::<Method>().unwrap_err().contains("allowed: euler, ab2, heun, rk4"));
+        assert!("rk45"
+            .parse::<Method>()
+            .unwrap_err()
+            .contains("allowed: euler, ab2, heun, rk4"));
     }
 }

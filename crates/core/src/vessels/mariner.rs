@@ -102,7 +102,9 @@ pub struct Mariner {
 
 impl Default for Mariner {
     fn default() -> Self {
-        Mariner { u0: MARINER_U0_DEFAULT }
+        Mariner {
+            u0: MARINER_U0_DEFAULT,
+        }
     }
 }
 
@@ -131,7 +133,15 @@ impl Mariner {
         let (spsi, cpsi) = x[5].sin_cos();
         let ug = self.u0 + x[0];
         (
-            [xd[0], xd[1], xd[2], cpsi * ug - spsi * x[1], spsi * ug + cpsi * x[1], x[2], xd[3]],
+            [
+                xd[0],
+                xd[1],
+                xd[2],
+                cpsi * ug - spsi * x[1],
+                spsi * ug + cpsi * x[1],
+                x[2],
+                xd[3],
+            ],
             u,
         )
     }
@@ -140,7 +150,15 @@ impl Mariner {
     /// sway `vr`, yaw rate `r`, internal rudder `di` and command `ui`; `tau` = [X Y N] (N, N·m).
     /// Returns ([u̇_r, v̇_r, ṙ, δ̇ᵢ], U).
     #[inline(always)]
-    fn relative_derivative(&self, u1: f64, vr: f64, r: f64, di: f64, ui: f64, tau: [f64; 3]) -> ([f64; 4], f64) {
+    fn relative_derivative(
+        &self,
+        u1: f64,
+        vr: f64,
+        r: f64,
+        di: f64,
+        ui: f64,
+        tau: [f64; 3],
+    ) -> ([f64; 4], f64) {
         let l = MARINER_LENGTH;
         let big_u = ((self.u0 + u1) * (self.u0 + u1) + vr * vr).sqrt();
 
@@ -158,12 +176,17 @@ impl Mariner {
         let (uu, vv, dd) = (u * u, v * v, d * d);
 
         // X', Y', N' of spec §4.5, terms grouped by common factors
-        let mut xp = u * (XU + u * (XUU + XUUU * u)) + XVV * vv + rr * (XRR * rr + XRV * v)
-            + dd * (XDD + XUDD * u) + v * d * (XVD + XUVD * u);
-        let mut yp = v * (YV + YVU * u + YVVV * vv + YVVR * v * rr) + rr * (YR + YRU * u)
+        let mut xp = u * (XU + u * (XUU + XUUU * u))
+            + XVV * vv
+            + rr * (XRR * rr + XRV * v)
+            + dd * (XDD + XUDD * u)
+            + v * d * (XVD + XUVD * u);
+        let mut yp = v * (YV + YVU * u + YVVV * vv + YVVR * v * rr)
+            + rr * (YR + YRU * u)
             + d * (YD + YUD * u + YUUD * uu + YDDD * dd + YVDD * v * d + YVVD * vv)
             + (Y0 + Y0U * u + Y0UU * uu);
-        let mut np = v * (NV + NVU * u + NVVV * vv + NVVR * v * rr) + rr * (NR + NRU * u)
+        let mut np = v * (NV + NVU * u + NVVV * vv + NVVR * v * rr)
+            + rr * (NR + NRU * u)
             + d * (ND + NUD * u + NUUD * uu + NDDD * dd + NVDD * v * d + NVVD * vv)
             + (N0 + N0U * u + N0UU * uu);
         if tau != [0.0; 3] {
@@ -224,7 +247,13 @@ impl Vessel for Mariner {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &MarinerState, u: &MarinerInput, loads: &Loads) -> MarinerState {
+    fn derivative(
+        &self,
+        _t: f64,
+        x: &MarinerState,
+        u: &MarinerInput,
+        loads: &Loads,
+    ) -> MarinerState {
         let psi = x[5];
         let (spsi, cpsi) = psi.sin_cos();
         let [cn, ce, _] = loads.current_ned;
@@ -295,22 +324,47 @@ mod tests {
         let m = Mariner::new(u0);
         let (xd, big_u) = m.native_derivative(&x, ui);
         for i in 0..7 {
-            assert!(rel_close(xd[i], expect[i], 1e-12), "native xdot[{i}] = {:e}, expected {:e}", xd[i], expect[i]);
+            assert!(
+                rel_close(xd[i], expect[i], 1e-12),
+                "native xdot[{i}] = {:e}, expected {:e}",
+                xd[i],
+                expect[i]
+            );
         }
         assert!(rel_close(big_u, u_expect, 1e-12));
         // public conventions: u total, delta = -x7, derivative of delta = -xdot7
         let xp = m.from_native(&x);
         let d = m.derivative(0.0, &xp, &MarinerInput::from([ui]), &Loads::ZERO);
-        let public = [expect[0], expect[1], expect[2], expect[3], expect[4], expect[5], -expect[6]];
+        let public = [
+            expect[0], expect[1], expect[2], expect[3], expect[4], expect[5], -expect[6],
+        ];
         for i in 0..7 {
-            let tol = if i == 5 { 1e-12 } else { 1e-12 };
-            assert!(rel_close(d[i], public[i], tol), "public xdot[{i}] = {:e}, expected {:e}", d[i], public[i]);
+            assert!(
+                rel_close(d[i], public[i], 1e-12),
+                "public xdot[{i}] = {:e}, expected {:e}",
+                d[i],
+                public[i]
+            );
         }
     }
 
     #[test]
     fn spot_check_1_rest() {
-        check([0.0; 7], 0.0, MARINER_U0_DEFAULT, [0.0, -0.00088110909303860615, 8.1606032496635866e-05, 7.7175000000000002, 0.0, 0.0, -0.0], 7.7175000000000002);
+        check(
+            [0.0; 7],
+            0.0,
+            MARINER_U0_DEFAULT,
+            [
+                0.0,
+                -0.00088110909303860615,
+                8.1606032496635866e-05,
+                7.7175000000000002,
+                0.0,
+                0.0,
+                -0.0,
+            ],
+            7.7175000000000002,
+        );
     }
 
     #[test]
@@ -319,7 +373,15 @@ mod tests {
             [0.5, -0.3, 0.002, 100.0, -50.0, 0.3, 0.05],
             0.1,
             MARINER_U0_DEFAULT,
-            [-0.0072018973610211649, 0.0099117730048288877, -3.0543139458590457e-05, 7.9391336613880688, 2.1418363515018761, 0.002, -0.087266462599716474],
+            [
+                -0.0072018973610211649,
+                0.0099117730048288877,
+                -3.0543139458590457e-05,
+                7.9391336613880688,
+                2.1418363515018761,
+                0.002,
+                -0.087266462599716474,
+            ],
             8.2229742946211388,
         );
     }
@@ -330,7 +392,15 @@ mod tests {
             [-0.2, 0.1, -0.001, 0.0, 0.0, -1.0, -0.2],
             -0.8,
             5.0,
-            [0.00046175199665400931, -0.0054280514320607948, 0.00029237747858721551, 2.6775981666478614, -3.9850304964910901, -0.001, 0.087266462599716474],
+            [
+                0.00046175199665400931,
+                -0.0054280514320607948,
+                0.00029237747858721551,
+                2.6775981666478614,
+                -3.9850304964910901,
+                -0.001,
+                0.087266462599716474,
+            ],
             4.8010415536631212,
         );
     }
@@ -341,7 +411,15 @@ mod tests {
             [0.3, 0.2, 0.001, 0.0, 0.0, 0.1, -0.01],
             0.005,
             MARINER_U0_DEFAULT,
-            [-0.0034423512202772137, -0.012491973450562542, -0.00018910043824033165, 7.9574792117872066, 0.99941525102154982, 0.001, 0.0050000000000000001],
+            [
+                -0.0034423512202772137,
+                -0.012491973450562542,
+                -0.00018910043824033165,
+                7.9574792117872066,
+                0.99941525102154982,
+                0.001,
+                0.0050000000000000001,
+            ],
             8.0199941552347784,
         );
     }
