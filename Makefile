@@ -18,6 +18,7 @@ venv: $(VPY)
 	$(VPY) -m pip install --quiet ".[test]"
 
 test-python: venv
+	cd tests/python && ../../$(VPY) -m mypy.stubtest vesselsim._native && ../../$(VPY) -m mypy -p vesselsim
 	cd tests/python && ../../$(VPY) -m pytest -q -p no:cacheprovider --doctest-modules --pyargs vesselsim .
 
 bench:

@@ -1,19 +1,36 @@
 """Type stubs of the native extension module ``vesselsim._native``."""
 
-from typing import Any, Optional
+from typing import Any, Optional, final
 
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "Fleet",
+    "ParameterError",
+    "ScenarioError",
+    "VesselsimError",
+    "__version__",
+    "bench",
+    "catalogue_json",
+    "cli_main",
+    "demo_scenario",
+    "describe",
+    "run_scenario_file",
+    "run_scenario_text",
+    "scenario_json_to_toml",
+    "vessels",
+]
 __version__: str
 
 class VesselsimError(Exception): ...
 class ScenarioError(ValueError): ...
 class ParameterError(ValueError): ...
 
+@final
 class Fleet:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         vessel: str,
         n: int,
         dt: float = 0.1,
@@ -21,7 +38,7 @@ class Fleet:
         seed: int = 0,
         params: Optional[dict[str, Any]] = None,
         threads: Optional[int] = None,
-    ) -> None: ...
+    ) -> Fleet: ...
     @property
     def vessel(self) -> str: ...
     @property

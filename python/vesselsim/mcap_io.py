@@ -70,7 +70,7 @@ def read_mcap_metadata(path: PathLike) -> dict[str, dict[str, str]]:
 
 def to_dataframe(path: PathLike, topic: str):
     """One topic of a log as a pandas DataFrame indexed by time ``t`` (s)."""
-    import pandas as pd
+    import pandas as pd  # type: ignore[import-untyped]
 
     data = read_mcap(path)
     if topic not in data:

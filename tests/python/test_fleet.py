@@ -128,3 +128,16 @@ def test_bench_reports_throughput():
     r = vesselsim.bench(vessels=100, steps=10, threads=1)
     assert r["vessels"] == 100 and r["threads"] == 1
     assert r["ns_per_vessel_step"] == pytest.approx(1e9 / r["vessel_steps_per_s"])
+
+
+def test_rayon_num_threads_is_honoured():
+    import json
+    import os
+    import subprocess
+    import sys
+
+    code = "import json, vesselsim; print(json.dumps(vesselsim.bench(vessels=64, steps=5)))"
+    for n in ("1", "2"):
+        env = dict(os.environ, RAYON_NUM_THREADS=n)
+        out = subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True, text=True).stdout
+        assert json.loads(out)["threads"] == int(n)
