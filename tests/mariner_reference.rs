@@ -192,7 +192,12 @@ fn checkpoints_zigzag_20_20_euler_dt005() {
 #[test]
 fn every_mariner_reference_file() {
     let Some(dir) = reference_dir() else {
-        eprintln!("SKIPPED every_mariner_reference_file: no reference directory (set VESSELSIM_REFERENCE_DIR)");
+        // written to the process's stderr directly, past the test harness's output capture
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
+            "SKIPPED every_mariner_reference_file: no reference directory (set VESSELSIM_REFERENCE_DIR)"
+        );
         return;
     };
     let mut files: Vec<_> = std::fs::read_dir(dir.join("mss"))
