@@ -136,3 +136,41 @@ def test_cli_console_script(tmp_path):
     r = subprocess.run([exe, "run", str(bad), "-o", str(tmp_path / "b.mcap")], capture_output=True, text=True)
     assert r.returncode == 1 and "bad.toml:6: fleet[0].count" in r.stderr
     assert not (tmp_path / "b.mcap").exists()
+
+
+def _interrupt(code, cwd):
+    import signal
+    import time
+
+    p = subprocess.Popen([sys.executable, "-c", code], cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(0.5)
+    t0 = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=30)
+    return p.returncode, err, time.monotonic() - t0
+
+
+def test_ctrl_c_interrupts_a_long_step(tmp_path):
+    code = (
+        "import vesselsim\n"
+        "f = vesselsim.Fleet('mariner', n=20000)\n"
+        "print('ready', flush=True)\n"
+        "f.step(steps=10**8)\n"
+    )
+    rc, err, latency = _interrupt(code, tmp_path)
+    assert rc != 0 and "KeyboardInterrupt" in err
+    assert latency < 10.0
+
+
+def test_ctrl_c_interrupts_a_run_and_leaves_no_file(tmp_path):
+    code = (
+        "import vesselsim\n"
+        "sc = {'simulation': {'dt': 0.1, 'duration': 1e6}, 'fleet': [{'vessel': 'mariner', 'count': 200}],\n"
+        "      'record': {'every': 100}}\n"
+        "print('ready', flush=True)\n"
+        "vesselsim.run_scenario(sc, out='long.mcap')\n"
+    )
+    rc, err, _ = _interrupt(code, tmp_path)
+    assert rc != 0 and "KeyboardInterrupt" in err
+    assert os.listdir(tmp_path) == []
