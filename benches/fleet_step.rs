@@ -16,20 +16,10 @@ const STEPS: u64 = 10;
 const LONG_STEPS: u64 = 100;
 
 fn rudder_fleet(n: usize, threads: Option<usize>) -> Fleet<Mariner> {
-    let mut f = Fleet::new(
-        Mariner::default(),
-        n,
-        StepConfig {
-            dt: DT,
-            method: Method::Rk4,
-        },
-        0,
-    )
-    .unwrap();
+    let mut f = Fleet::new(Mariner::default(), n, StepConfig { dt: DT, method: Method::Rk4 }, 0).unwrap();
     f.set_threads(threads).unwrap();
     for i in 0..n {
-        f.set_input(i, MarinerInput::from([10f64.to_radians()]))
-            .unwrap();
+        f.set_input(i, MarinerInput::from([10f64.to_radians()])).unwrap();
     }
     f
 }
@@ -42,9 +32,7 @@ fn fleet_sizes(c: &mut Criterion) {
         }
         g.throughput(Throughput::Elements(n as u64 * STEPS));
         let mut fleet = rudder_fleet(n, None);
-        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
-            b.iter(|| fleet.step(STEPS))
-        });
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| b.iter(|| fleet.step(STEPS)));
     }
     g.finish();
 }

@@ -17,11 +17,7 @@ use vesselsim_core::integrator::Method;
 pub const DEMO_OUTPUT: &str = "vesselsim-demo.mcap";
 
 #[derive(Parser, Debug)]
-#[command(
-    name = "vesselsim",
-    version,
-    about = "Guidance and control simulation of marine craft (Fossen)"
-)]
+#[command(name = "vesselsim", version, about = "Guidance and control simulation of marine craft (Fossen)")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -111,42 +107,22 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             list(json);
             Ok(())
         }
-        Command::Run {
-            scenario,
-            out,
-            threads,
-            seed,
-            force,
-            json,
-            quiet,
-        } => {
+        Command::Run { scenario, out, threads, seed, force, json, quiet } => {
             let (sc, out) = match scenario {
                 Some(path) => (Scenario::from_file(&path)?, out),
-                None => (
-                    Scenario::demo(),
-                    Some(out.unwrap_or_else(|| PathBuf::from(DEMO_OUTPUT))),
-                ),
+                None => (Scenario::demo(), Some(out.unwrap_or_else(|| PathBuf::from(DEMO_OUTPUT)))),
             };
             let summary = run_cli(&sc, out, threads, seed, force, quiet || json)?;
             if json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&summary).unwrap_or_default()
-                );
+                println!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
             } else {
                 print_summary(&sc, &summary);
             }
             Ok(())
         }
-        Command::Bench {
-            vessel,
-            vessels,
-            steps,
-            threads,
-            integrator,
-            dt,
-            json,
-        } => bench(&vessel, vessels, steps, threads, &integrator, dt, json),
+        Command::Bench { vessel, vessels, steps, threads, integrator, dt, json } => {
+            bench(&vessel, vessels, steps, threads, &integrator, dt, json)
+        }
     }
 }
 
@@ -179,14 +155,7 @@ fn run_cli(
     let mut progress = |done: u64, _total: u64| bar.set_position(done);
     let result = run_scenario(
         sc,
-        RunOptions {
-            out,
-            overwrite: force,
-            threads,
-            seed,
-            progress: Some(&mut progress),
-            cancel: Some(&cancel),
-        },
+        RunOptions { out, overwrite: force, threads, seed, progress: Some(&mut progress), cancel: Some(&cancel) },
     );
     bar.finish_and_clear();
     result
@@ -195,18 +164,12 @@ fn run_cli(
 fn print_summary(sc: &Scenario, s: &RunSummary) {
     println!("vesselsim run: {}", sc.origin);
     println!("  vessels      {}", s.vessels);
-    println!(
-        "  steps        {} ({} s at dt {} s, {})",
-        s.steps, s.t_end, sc.dt, sc.method
-    );
+    println!("  steps        {} ({} s at dt {} s, {})", s.steps, s.t_end, sc.dt, sc.method);
     println!("  wall time    {:.3} s", s.wall_s);
     println!("  throughput   {:.3e} vessel-steps/s", s.vessel_steps_per_s);
     println!("  diverged     {}", s.diverged.len());
     for d in s.diverged.iter().take(10) {
-        println!(
-            "    {}[{}] at t = {} s: {}",
-            d.fleet, d.index, d.t, d.reason
-        );
+        println!("    {}[{}] at t = {} s: {}", d.fleet, d.index, d.t, d.reason);
     }
     match &s.output {
         Some(o) => println!("  output       {} ({} messages)", o, s.messages),
@@ -233,50 +196,29 @@ fn list(json: bool) {
         }
         println!("    inputs:");
         for s in &info.inputs {
-            let lim = s
-                .limits
-                .map(|[a, b]| format!(", limits [{a:.6}, {b:.6}]"))
-                .unwrap_or_default();
+            let lim = s.limits.map(|[a, b]| format!(", limits [{a:.6}, {b:.6}]")).unwrap_or_default();
             println!("      {:<8} [{}] {}{}", s.name, s.unit, s.description, lim);
         }
         println!("    params:");
         for p in m.params {
-            let d = p
-                .default
-                .map(|d| format!("default {d}"))
-                .unwrap_or_else(|| "required".into());
-            println!(
-                "      {:<8} [{}] {} ({d}, range {:?})",
-                p.name, p.unit, p.description, p.range
-            );
+            let d = p.default.map(|d| format!("default {d}")).unwrap_or_else(|| "required".into());
+            println!("      {:<8} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
         }
     }
     println!("Controllers:");
     for c in registry::CONTROLLERS {
         println!("  {} — {}", c.name, c.description);
         for p in c.params {
-            let d = p
-                .default
-                .map(|d| format!("default {d}"))
-                .unwrap_or_else(|| "no default".into());
-            println!(
-                "      {:<17} [{}] {} ({d}, range {:?})",
-                p.name, p.unit, p.description, p.range
-            );
+            let d = p.default.map(|d| format!("default {d}")).unwrap_or_else(|| "no default".into());
+            println!("      {:<17} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
         }
     }
     println!("Disturbances:");
     for c in registry::DISTURBANCES {
         println!("  {} — {}", c.name, c.description);
         for p in c.params {
-            let d = p
-                .default
-                .map(|d| format!("default {d}"))
-                .unwrap_or_else(|| "required".into());
-            println!(
-                "      {:<17} [{}] {} ({d}, range {:?})",
-                p.name, p.unit, p.description, p.range
-            );
+            let d = p.default.map(|d| format!("default {d}")).unwrap_or_else(|| "required".into());
+            println!("      {:<17} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
         }
     }
 }
@@ -313,10 +255,7 @@ pub fn measure(
     dt: f64,
 ) -> Result<BenchResult, Error> {
     if vessels == 0 || steps == 0 {
-        return Err(Error::Param(crate::params::ParamError::new(
-            "vessels/steps",
-            "must be >= 1",
-        )));
+        return Err(Error::Param(crate::params::ParamError::new("vessels/steps", "must be >= 1")));
     }
     let factory = registry::model(vessel, &ParamMap::new())?;
     let mut fleet = factory.fleet(vessels, StepConfig { dt, method }, 0)?;
@@ -354,14 +293,10 @@ fn bench(
     dt: f64,
     json: bool,
 ) -> Result<(), Error> {
-    let method: Method = integrator
-        .parse()
-        .map_err(|m: String| Error::Param(crate::params::ParamError::new("integrator", m)))?;
+    let method: Method =
+        integrator.parse().map_err(|m: String| Error::Param(crate::params::ParamError::new("integrator", m)))?;
     if !(dt > 0.0 && dt.is_finite()) {
-        return Err(Error::Param(crate::params::ParamError::new(
-            "dt",
-            format!("value {dt} must be > 0"),
-        )));
+        return Err(Error::Param(crate::params::ParamError::new("dt", format!("value {dt} must be > 0"))));
     }
     let r = measure(vessel, vessels, steps, threads, method, dt)?;
     if json {

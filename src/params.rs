@@ -44,10 +44,7 @@ pub struct ParamError {
 impl ParamError {
     /// A new error for `key`.
     pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
-        ParamError {
-            key: key.into(),
-            message: message.into(),
-        }
+        ParamError { key: key.into(), message: message.into() }
     }
 }
 
@@ -70,10 +67,7 @@ pub struct ParamSpec {
 pub fn check_keys(params: &ParamMap, allowed: &[&str]) -> Result<(), ParamError> {
     for k in params.keys() {
         if !allowed.contains(&k.as_str()) {
-            return Err(ParamError::new(
-                k.clone(),
-                format!("unknown key; allowed: {}", allowed.join(", ")),
-            ));
+            return Err(ParamError::new(k.clone(), format!("unknown key; allowed: {}", allowed.join(", "))));
         }
     }
     Ok(())
@@ -88,16 +82,10 @@ pub fn number(params: &ParamMap, key: &str, range: [f64; 2]) -> Result<Option<f6
             if v.is_finite() && *v >= range[0] && *v <= range[1] {
                 Ok(Some(*v))
             } else {
-                Err(ParamError::new(
-                    key,
-                    format!("value {v} out of range [{}, {}]", range[0], range[1]),
-                ))
+                Err(ParamError::new(key, format!("value {v} out of range [{}, {}]", range[0], range[1])))
             }
         }
-        Some(other) => Err(ParamError::new(
-            key,
-            format!("expected a number, found a {}", other.type_name()),
-        )),
+        Some(other) => Err(ParamError::new(key, format!("expected a number, found a {}", other.type_name()))),
     }
 }
 
@@ -105,9 +93,7 @@ pub fn number(params: &ParamMap, key: &str, range: [f64; 2]) -> Result<Option<f6
 pub fn number_of(params: &ParamMap, spec: &ParamSpec) -> Result<f64, ParamError> {
     match number(params, spec.name, spec.range)? {
         Some(v) => Ok(v),
-        None => spec
-            .default
-            .ok_or_else(|| ParamError::new(spec.name, "required key is missing")),
+        None => spec.default.ok_or_else(|| ParamError::new(spec.name, "required key is missing")),
     }
 }
 
@@ -122,10 +108,7 @@ pub fn list(params: &ParamMap, key: &str) -> Result<Option<Vec<f64>>, ParamError
             Ok(Some(v.clone()))
         }
         Some(ParamValue::Number(v)) => Ok(Some(vec![*v])),
-        Some(other) => Err(ParamError::new(
-            key,
-            format!("expected a list of numbers, found a {}", other.type_name()),
-        )),
+        Some(other) => Err(ParamError::new(key, format!("expected a list of numbers, found a {}", other.type_name()))),
     }
 }
 

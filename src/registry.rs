@@ -8,7 +8,7 @@ use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::error::CoreResult;
 use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
-use vesselsim_core::vessels::Mariner;
+use vesselsim_core::vessels::{Lcontainer, Mariner, Supply};
 use vesselsim_env::ConstantCurrent;
 
 /// A model of the library.
@@ -49,18 +49,30 @@ const MARINER_PARAMS: &[ParamSpec] = &[ParamSpec {
 
 fn build_mariner(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     check_keys(p, &["u0"])?;
-    Ok(Box::new(Factory(Mariner::new(number_of(
-        p,
-        &MARINER_PARAMS[0],
-    )?))))
+    Ok(Box::new(Factory(Mariner::new(number_of(p, &MARINER_PARAMS[0])?))))
+}
+
+const NO_PARAMS: &[ParamSpec] = &[];
+
+fn build_supply(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &[])?;
+    Ok(Box::new(Factory(Supply::new())))
+}
+
+const LCONTAINER_PARAMS: &[ParamSpec] =
+    &[ParamSpec { name: "u0", unit: "m/s", default: Some(7.0), range: [0.1, 15.0], description: "service speed U0" }];
+
+fn build_lcontainer(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &["u0"])?;
+    Ok(Box::new(Factory(Lcontainer::new(number_of(p, &LCONTAINER_PARAMS[0])?))))
 }
 
 /// Every model, by name.
-pub static MODELS: &[ModelEntry] = &[ModelEntry {
-    name: "mariner",
-    params: MARINER_PARAMS,
-    build: build_mariner,
-}];
+pub static MODELS: &[ModelEntry] = &[
+    ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
+    ModelEntry { name: "container_linear", params: LCONTAINER_PARAMS, build: build_lcontainer },
+    ModelEntry { name: "supply", params: NO_PARAMS, build: build_supply },
+];
 
 /// Names of the models.
 pub fn model_names() -> Vec<&'static str> {
@@ -70,13 +82,7 @@ pub fn model_names() -> Vec<&'static str> {
 /// The configured model `name` with parameters `params`.
 pub fn model(name: &str, params: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     let entry = MODELS.iter().find(|m| m.name == name).ok_or_else(|| {
-        ParamError::new(
-            "vessel",
-            format!(
-                "unknown vessel '{name}'; allowed: {}",
-                model_names().join(", ")
-            ),
-        )
+        ParamError::new("vessel", format!("unknown vessel '{name}'; allowed: {}", model_names().join(", ")))
     })?;
     (entry.build)(params)
 }
@@ -93,13 +99,7 @@ pub struct DisturbanceEntry {
 }
 
 const CURRENT_PARAMS: &[ParamSpec] = &[
-    ParamSpec {
-        name: "speed",
-        unit: "m/s",
-        default: None,
-        range: [0.0, 10.0],
-        description: "current speed V_c",
-    },
+    ParamSpec { name: "speed", unit: "m/s", default: None, range: [0.0, 10.0], description: "current speed V_c" },
     ParamSpec {
         name: "direction_deg",
         unit: "deg",
@@ -129,27 +129,17 @@ fn build_current(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
 /// Every disturbance kind.
 pub static DISTURBANCES: &[DisturbanceEntry] = &[DisturbanceEntry {
     name: "current",
-    description:
-        "constant ocean current in NED (relative-velocity hydrodynamics, Fossen 1994 eq. 3.11)",
+    description: "constant ocean current in NED (relative-velocity hydrodynamics, Fossen 1994 eq. 3.11)",
     params: CURRENT_PARAMS,
     build: build_current,
 }];
 
 /// The disturbance `kind` with parameters `params`.
 pub fn disturbance(kind: &str, params: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
-    let entry = DISTURBANCES
-        .iter()
-        .find(|d| d.name == kind)
-        .ok_or_else(|| {
-            let names: Vec<_> = DISTURBANCES.iter().map(|d| d.name).collect();
-            ParamError::new(
-                "type",
-                format!(
-                    "unknown disturbance '{kind}'; allowed: {}",
-                    names.join(", ")
-                ),
-            )
-        })?;
+    let entry = DISTURBANCES.iter().find(|d| d.name == kind).ok_or_else(|| {
+        let names: Vec<_> = DISTURBANCES.iter().map(|d| d.name).collect();
+        ParamError::new("type", format!("unknown disturbance '{kind}'; allowed: {}", names.join(", ")))
+    })?;
     (entry.build)(params)
 }
 
@@ -174,7 +164,8 @@ const CONSTANT_PARAMS: &[ParamSpec] = &[ParamSpec {
     unit: "model units",
     default: None,
     range: [-BIG, BIG],
-    description: "all commands as a list in the model's input order; or give each input by name (e.g. delta_c, or delta_c_deg)",
+    description:
+        "all commands as a list in the model's input order; or give each input by name (e.g. delta_c, or delta_c_deg)",
 }];
 
 fn build_constant(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
@@ -193,11 +184,7 @@ fn build_constant(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>
         if v.len() != nu {
             return Err(ParamError::new(
                 "u",
-                format!(
-                    "expected {nu} commands ({}), found {}",
-                    input_names(info),
-                    v.len()
-                ),
+                format!("expected {nu} commands ({}), found {}", input_names(info), v.len()),
             ));
         }
         u = v;
@@ -216,11 +203,7 @@ fn build_constant(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>
 }
 
 fn input_names(info: &VesselInfo) -> String {
-    info.inputs
-        .iter()
-        .map(|s| s.name)
-        .collect::<Vec<_>>()
-        .join(", ")
+    info.inputs.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
 }
 
 const HEADING_PID_PARAMS: &[ParamSpec] = &[
@@ -238,20 +221,8 @@ const HEADING_PID_PARAMS: &[ParamSpec] = &[
         range: [0.0, 1e6],
         description: "proportional gain (give kp, kd, ki, or omega_n and zeta)",
     },
-    ParamSpec {
-        name: "kd",
-        unit: "s",
-        default: None,
-        range: [0.0, 1e6],
-        description: "derivative gain on yaw rate",
-    },
-    ParamSpec {
-        name: "ki",
-        unit: "1/s",
-        default: None,
-        range: [0.0, 1e6],
-        description: "integral gain",
-    },
+    ParamSpec { name: "kd", unit: "s", default: None, range: [0.0, 1e6], description: "derivative gain on yaw rate" },
+    ParamSpec { name: "ki", unit: "1/s", default: None, range: [0.0, 1e6], description: "integral gain" },
     ParamSpec {
         name: "omega_n",
         unit: "rad/s",
@@ -285,8 +256,7 @@ const HEADING_PID_PARAMS: &[ParamSpec] = &[
         unit: "deg",
         default: None,
         range: [0.1, 90.0],
-        description:
-            "rudder limit for saturation and anti-windup (default: the model's input limit)",
+        description: "rudder limit for saturation and anti-windup (default: the model's input limit)",
     },
     ParamSpec {
         name: "channel",
@@ -300,12 +270,7 @@ const HEADING_PID_PARAMS: &[ParamSpec] = &[
 fn build_heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
     let names: Vec<&str> = HEADING_PID_PARAMS.iter().map(|s| s.name).collect();
     check_keys(p, &names)?;
-    let spec = |n: &str| {
-        HEADING_PID_PARAMS
-            .iter()
-            .find(|s| s.name == n)
-            .expect("known spec")
-    };
+    let spec = |n: &str| HEADING_PID_PARAMS.iter().find(|s| s.name == n).expect("known spec");
     let gains = match (
         number(p, "kp", spec("kp").range)?,
         number(p, "kd", spec("kd").range)?,
@@ -314,10 +279,7 @@ fn build_heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controll
         (Some(kp), Some(kd), Some(ki)) => {
             for k in ["omega_n", "zeta", "nomoto_k", "nomoto_t"] {
                 if p.contains_key(k) {
-                    return Err(ParamError::new(
-                        k,
-                        "give either kp, kd, ki or the pole-placement keys, not both",
-                    ));
+                    return Err(ParamError::new(k, "give either kp, kd, ki or the pole-placement keys, not both"));
                 }
             }
             HeadingPidGains { kp, kd, ki }
@@ -329,22 +291,13 @@ fn build_heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controll
             number_of(p, spec("zeta"))?,
         )
         .map_err(|e| ParamError::new("omega_n", e.to_string()))?,
-        _ => {
-            return Err(ParamError::new(
-                "kp",
-                "give all three of kp, kd, ki (or none, for pole placement)",
-            ))
-        }
+        _ => return Err(ParamError::new("kp", "give all three of kp, kd, ki (or none, for pole placement)")),
     };
     let channel = number_of(p, spec("channel"))?;
     if channel.fract() != 0.0 || channel as usize >= info.inputs.len() {
         return Err(ParamError::new(
             "channel",
-            format!(
-                "must be an input index 0..{} ({})",
-                info.inputs.len() - 1,
-                input_names(info)
-            ),
+            format!("must be an input index 0..{} ({})", info.inputs.len() - 1, input_names(info)),
         ));
     }
     let channel = channel as usize;
@@ -352,17 +305,11 @@ fn build_heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controll
         Some(d) => d * DEG,
         None => match info.inputs[channel].limits {
             Some([lo, hi]) => hi.min(-lo),
-            None => {
-                return Err(ParamError::new(
-                    "rudder_limit_deg",
-                    "required: the model's input has no limit",
-                ))
-            }
+            None => return Err(ParamError::new("rudder_limit_deg", "required: the model's input has no limit")),
         },
     };
     let psi_d = number_of(p, spec("heading_deg"))? * DEG;
-    let mut c =
-        HeadingPid::new(gains, psi_d, limit).map_err(|e| ParamError::new("kp", e.to_string()))?;
+    let mut c = HeadingPid::new(gains, psi_d, limit).map_err(|e| ParamError::new("kp", e.to_string()))?;
     c.channel = channel;
     Ok(Box::new(c))
 }
@@ -389,10 +336,7 @@ fn build_zigzag(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, 
     if info.inputs.is_empty() {
         return Err(ParamError::new("type", "the model has no inputs"));
     }
-    Ok(Box::new(ZigZag::new(
-        number_of(p, &ZIGZAG_PARAMS[0])? * DEG,
-        number_of(p, &ZIGZAG_PARAMS[1])? * DEG,
-    )))
+    Ok(Box::new(ZigZag::new(number_of(p, &ZIGZAG_PARAMS[0])? * DEG, number_of(p, &ZIGZAG_PARAMS[1])? * DEG)))
 }
 
 /// Every controller kind.
@@ -408,17 +352,10 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
 ];
 
 /// The controller `kind` for a model described by `info`, with parameters `params`.
-pub fn controller(
-    kind: &str,
-    params: &ParamMap,
-    info: &VesselInfo,
-) -> Result<Box<dyn Controller>, ParamError> {
+pub fn controller(kind: &str, params: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
     let entry = CONTROLLERS.iter().find(|d| d.name == kind).ok_or_else(|| {
         let names: Vec<_> = CONTROLLERS.iter().map(|d| d.name).collect();
-        ParamError::new(
-            "type",
-            format!("unknown controller '{kind}'; allowed: {}", names.join(", ")),
-        )
+        ParamError::new("type", format!("unknown controller '{kind}'; allowed: {}", names.join(", ")))
     })?;
     (entry.build)(params, info)
 }

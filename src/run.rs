@@ -69,25 +69,14 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
     }
     if let Some(t) = opts.threads {
         if t == 0 {
-            return Err(CoreError::OutOfRange {
-                name: "threads".into(),
-                value: 0.0,
-                allowed: ">= 1".into(),
-            }
-            .into());
+            return Err(CoreError::OutOfRange { name: "threads".into(), value: 0.0, allowed: ">= 1".into() }.into());
         }
         scenario.threads = Some(t);
     }
     let mut fleets = scenario.build()?;
-    let out = opts
-        .out
-        .clone()
-        .or_else(|| scenario.record.as_ref().and_then(|r| r.path.clone()));
-    let every = scenario
-        .record
-        .as_ref()
-        .map(|r| r.every)
-        .unwrap_or_else(|| ((1.0 / scenario.dt).round() as u64).max(1));
+    let out = opts.out.clone().or_else(|| scenario.record.as_ref().and_then(|r| r.path.clone()));
+    let every =
+        scenario.record.as_ref().map(|r| r.every).unwrap_or_else(|| ((1.0 / scenario.dt).round() as u64).max(1));
     let mut recorder = match &out {
         None => None,
         Some(path) => {
@@ -95,11 +84,7 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
                 .fleets
                 .iter()
                 .zip(&fleets)
-                .map(|(spec, f)| RecordGroup {
-                    name: spec.name.clone(),
-                    info: f.info(),
-                    n: f.len(),
-                })
+                .map(|(spec, f)| RecordGroup { name: spec.name.clone(), info: f.info(), n: f.len() })
                 .collect();
             let mut extra = BTreeMap::new();
             extra.insert("dt".into(), scenario.dt.to_string());
@@ -126,10 +111,7 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
         }
     };
     {
-        let mut refs: Vec<&mut dyn AnyFleet> = fleets
-            .iter_mut()
-            .map(|f| -> &mut dyn AnyFleet { f.as_mut() })
-            .collect();
+        let mut refs: Vec<&mut dyn AnyFleet> = fleets.iter_mut().map(|f| -> &mut dyn AnyFleet { f.as_mut() }).collect();
         run_lockstep(
             &mut refs,
             total,
@@ -149,12 +131,7 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
     for (spec, f) in scenario.fleets.iter().zip(&fleets) {
         for (i, s) in f.statuses().into_iter().enumerate() {
             if let VesselStatus::Diverged { t, reason } = s {
-                diverged.push(DivergedVessel {
-                    fleet: spec.name.clone(),
-                    index: i,
-                    t,
-                    reason,
-                });
+                diverged.push(DivergedVessel { fleet: spec.name.clone(), index: i, t, reason });
             }
         }
     }

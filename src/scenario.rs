@@ -199,12 +199,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn table_to_params(
-        &self,
-        t: &Spanned<toml::Table>,
-        prefix: &str,
-        skip: &[&str],
-    ) -> Result<ParamMap> {
+    fn table_to_params(&self, t: &Spanned<toml::Table>, prefix: &str, skip: &[&str]) -> Result<ParamMap> {
         let span = t.span();
         let mut out = ParamMap::new();
         for (k, v) in t.get_ref() {
@@ -237,10 +232,7 @@ impl Ctx<'_> {
                     return Err(self.param_err(
                         &span,
                         prefix,
-                        ParamError::new(
-                            k.clone(),
-                            format!("unsupported value type {}", other.type_str()),
-                        ),
+                        ParamError::new(k.clone(), format!("unsupported value type {}", other.type_str())),
                     ))
                 }
             };
@@ -272,21 +264,12 @@ impl Scenario {
         let ctx = Ctx { file: origin, src };
         let file: FileToml = toml::from_str(src).map_err(|e| {
             let line = e.span().map(|s| ctx.line_of(s.start));
-            Error::Scenario {
-                file: origin.into(),
-                line,
-                key: "-".into(),
-                message: e.message().to_string(),
-            }
+            Error::Scenario { file: origin.into(), line, key: "-".into(), message: e.message().to_string() }
         })?;
         let sim = file.simulation.get_ref();
         let dt = *sim.dt.get_ref();
         if !(dt > 0.0 && dt <= 10.0) {
-            return Err(ctx.err(
-                sim.dt.span(),
-                "simulation.dt",
-                format!("value {dt} out of range (0, 10] s"),
-            ));
+            return Err(ctx.err(sim.dt.span(), "simulation.dt", format!("value {dt} out of range (0, 10] s")));
         }
         let duration = *sim.duration.get_ref();
         if !(duration >= dt && duration <= 1e8) {
@@ -306,21 +289,12 @@ impl Scenario {
         }
         let method = match &sim.integrator {
             None => Method::Rk4,
-            Some(s) => s
-                .get_ref()
-                .parse::<Method>()
-                .map_err(|m| ctx.err(s.span(), "simulation.integrator", m))?,
+            Some(s) => s.get_ref().parse::<Method>().map_err(|m| ctx.err(s.span(), "simulation.integrator", m))?,
         };
         let seed = match &sim.seed {
             None => 0,
             Some(s) if *s.get_ref() >= 0 => *s.get_ref() as u64,
-            Some(s) => {
-                return Err(ctx.err(
-                    s.span(),
-                    "simulation.seed",
-                    format!("value {} must be >= 0", s.get_ref()),
-                ))
-            }
+            Some(s) => return Err(ctx.err(s.span(), "simulation.seed", format!("value {} must be >= 0", s.get_ref()))),
         };
         let threads = match &sim.threads {
             None => None,
@@ -353,11 +327,7 @@ impl Scenario {
                     None => 1,
                     Some(e) if *e.get_ref() >= 1 => *e.get_ref() as u64,
                     Some(e) => {
-                        return Err(ctx.err(
-                            e.span(),
-                            "record.every",
-                            format!("value {} must be >= 1", e.get_ref()),
-                        ))
+                        return Err(ctx.err(e.span(), "record.every", format!("value {} must be >= 1", e.get_ref())))
                     }
                 };
                 let path = match &r.path {
@@ -368,17 +338,7 @@ impl Scenario {
                 Some(RecordSpec { path, every })
             }
         };
-        Ok(Scenario {
-            origin: origin.into(),
-            source: src.into(),
-            dt,
-            duration,
-            method,
-            seed,
-            threads,
-            fleets,
-            record,
-        })
+        Ok(Scenario { origin: origin.into(), source: src.into(), dt, duration, method, seed, threads, fleets, record })
     }
 
     /// Number of steps, duration / dt.
@@ -393,10 +353,7 @@ impl Scenario {
 
     /// Build every fleet group, with initial states, dispersion, controllers and disturbances.
     pub fn build(&self) -> Result<Vec<Box<dyn AnyFleet>>> {
-        let config = StepConfig {
-            dt: self.dt,
-            method: self.method,
-        };
+        let config = StepConfig { dt: self.dt, method: self.method };
         let mut out = Vec::with_capacity(self.fleets.len());
         for (g, spec) in self.fleets.iter().enumerate() {
             out.push(build_fleet(spec, g, config, self.seed, self.threads)?);
@@ -465,31 +422,16 @@ fn state_overrides(
     let mut out = Vec::new();
     for (k, v) in &p {
         let (name, scale) = match k.strip_suffix("_deg") {
-            Some(base)
-                if info
-                    .states
-                    .iter()
-                    .any(|s| s.name == base && s.unit == "rad") =>
-            {
-                (base, DEG)
-            }
+            Some(base) if info.states.iter().any(|s| s.name == base && s.unit == "rad") => (base, DEG),
             _ => (k.as_str(), 1.0),
         };
         let Some(idx) = info.states.iter().position(|s| s.name == name) else {
             let mut names: Vec<String> = info.states.iter().map(|s| s.name.to_string()).collect();
-            names.extend(
-                info.states
-                    .iter()
-                    .filter(|s| s.unit == "rad")
-                    .map(|s| format!("{}_deg", s.name)),
-            );
+            names.extend(info.states.iter().filter(|s| s.unit == "rad").map(|s| format!("{}_deg", s.name)));
             return Err(ctx.param_err(
                 &t.span(),
                 prefix,
-                ParamError::new(
-                    k.clone(),
-                    format!("unknown state; allowed: {}", names.join(", ")),
-                ),
+                ParamError::new(k.clone(), format!("unknown state; allowed: {}", names.join(", "))),
             ));
         };
         match v {
@@ -498,10 +440,7 @@ fn state_overrides(
                 return Err(ctx.param_err(
                     &t.span(),
                     prefix,
-                    ParamError::new(
-                        k.clone(),
-                        format!("expected a finite number, found {other:?}"),
-                    ),
+                    ParamError::new(k.clone(), format!("expected a finite number, found {other:?}")),
                 ))
             }
         }
@@ -509,12 +448,7 @@ fn state_overrides(
     Ok(out)
 }
 
-fn parse_fleet(
-    ctx: &Ctx,
-    g: usize,
-    f: &Spanned<FleetToml>,
-    previous: &[FleetSpec],
-) -> Result<FleetSpec> {
+fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpec]) -> Result<FleetSpec> {
     let prefix = format!("fleet[{g}]");
     let fl = f.get_ref();
     let vessel = fl.vessel.get_ref().clone();
@@ -524,11 +458,7 @@ fn parse_fleet(
     };
     let factory = registry::model(&vessel, &params).map_err(|e| match e.key.as_str() {
         "vessel" => ctx.err(fl.vessel.span(), format!("{prefix}.vessel"), e.message),
-        _ => ctx.param_err(
-            &fl.params.as_ref().map(|p| p.span()).unwrap_or(f.span()),
-            &format!("{prefix}.params"),
-            e,
-        ),
+        _ => ctx.param_err(&fl.params.as_ref().map(|p| p.span()).unwrap_or(f.span()), &format!("{prefix}.params"), e),
     })?;
     let info = factory.info();
     let count = match &fl.count {
@@ -545,11 +475,7 @@ fn parse_fleet(
     let name = match &fl.name {
         Some(n) => {
             let s = n.get_ref();
-            if s.is_empty()
-                || !s
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-            {
+            if s.is_empty() || !s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
                 return Err(ctx.err(
                     n.span(),
                     format!("{prefix}.name"),
@@ -557,11 +483,7 @@ fn parse_fleet(
                 ));
             }
             if previous.iter().any(|p| &p.name == s) {
-                return Err(ctx.err(
-                    n.span(),
-                    format!("{prefix}.name"),
-                    format!("'{s}' is used by another fleet"),
-                ));
+                return Err(ctx.err(n.span(), format!("{prefix}.name"), format!("'{s}' is used by another fleet")));
             }
             s.clone()
         }
@@ -587,9 +509,7 @@ fn parse_fleet(
         for &(k, v) in &initial {
             x[k] = v;
         }
-        probe
-            .set_states(&x)
-            .map_err(|e| ctx.err(t.span(), format!("{prefix}.initial"), e.to_string()))?;
+        probe.set_states(&x).map_err(|e| ctx.err(t.span(), format!("{prefix}.initial"), e.to_string()))?;
     }
     let disperse = match &fl.disperse {
         None => vec![],
@@ -609,16 +529,8 @@ fn parse_fleet(
     let typed = |t: &Spanned<toml::Table>, what: &str| -> Result<(String, ParamMap)> {
         let kind = match t.get_ref().get("type") {
             Some(toml::Value::String(s)) => s.clone(),
-            Some(_) => {
-                return Err(ctx.param_err(
-                    &t.span(),
-                    what,
-                    ParamError::new("type", "expected a string"),
-                ))
-            }
-            None => {
-                return Err(ctx.err(t.span(), format!("{what}.type"), "required key is missing"))
-            }
+            Some(_) => return Err(ctx.param_err(&t.span(), what, ParamError::new("type", "expected a string"))),
+            None => return Err(ctx.err(t.span(), format!("{what}.type"), "required key is missing")),
         };
         Ok((kind, ctx.table_to_params(t, what, &["type"])?))
     };
@@ -627,8 +539,7 @@ fn parse_fleet(
         Some(t) => {
             let what = format!("{prefix}.controller");
             let (kind, p) = typed(t, &what)?;
-            registry::controller(&kind, &p, &info)
-                .map_err(|e| ctx.param_err(&t.span(), &what, e))?;
+            registry::controller(&kind, &p, &info).map_err(|e| ctx.param_err(&t.span(), &what, e))?;
             Some((kind, p))
         }
     };
@@ -639,16 +550,7 @@ fn parse_fleet(
         registry::disturbance(&kind, &p).map_err(|e| ctx.param_err(&t.span(), &what, e))?;
         disturbances.push((kind, p));
     }
-    Ok(FleetSpec {
-        name,
-        vessel,
-        count,
-        params,
-        initial,
-        disperse,
-        controller,
-        disturbances,
-    })
+    Ok(FleetSpec { name, vessel, count, params, initial, disperse, controller, disturbances })
 }
 
 #[cfg(test)]
@@ -656,9 +558,7 @@ mod tests {
     use super::*;
 
     fn err_of(src: &str) -> String {
-        Scenario::from_toml_str(src, "s.toml")
-            .unwrap_err()
-            .to_string()
+        Scenario::from_toml_str(src, "s.toml").unwrap_err().to_string()
     }
 
     const HEAD: &str = "[simulation]\ndt = 0.1\nduration = 10.0\n";
@@ -673,69 +573,42 @@ mod tests {
 
     #[test]
     fn unknown_key_names_key_and_line() {
-        let e = err_of(
-            "[simulation]\ndt = 0.1\nduration = 10.0\nbogus = 3\n[[fleet]]\nvessel = \"mariner\"\n",
-        );
+        let e = err_of("[simulation]\ndt = 0.1\nduration = 10.0\nbogus = 3\n[[fleet]]\nvessel = \"mariner\"\n");
         assert!(e.starts_with("s.toml:4:"), "{e}");
         assert!(e.contains("bogus"), "{e}");
     }
 
     #[test]
     fn wrong_type_names_line() {
-        let e = err_of(
-            "[simulation]\ndt = \"fast\"\nduration = 10.0\n[[fleet]]\nvessel = \"mariner\"\n",
-        );
+        let e = err_of("[simulation]\ndt = \"fast\"\nduration = 10.0\n[[fleet]]\nvessel = \"mariner\"\n");
         assert!(e.starts_with("s.toml:2:"), "{e}");
     }
 
     #[test]
     fn out_of_range_values() {
-        let e =
-            err_of("[simulation]\ndt = -0.1\nduration = 10.0\n[[fleet]]\nvessel = \"mariner\"\n");
-        assert!(
-            e.contains("s.toml:2: simulation.dt") && e.contains("out of range"),
-            "{e}"
-        );
-        let e = err_of(&format!(
-            "{HEAD}[[fleet]]\nvessel = \"mariner\"\ncount = 0\n"
-        ));
+        let e = err_of("[simulation]\ndt = -0.1\nduration = 10.0\n[[fleet]]\nvessel = \"mariner\"\n");
+        assert!(e.contains("s.toml:2: simulation.dt") && e.contains("out of range"), "{e}");
+        let e = err_of(&format!("{HEAD}[[fleet]]\nvessel = \"mariner\"\ncount = 0\n"));
         assert!(e.contains("s.toml:6: fleet[0].count"), "{e}");
-        let e = err_of(&format!("{HEAD}[[fleet]]\nvessel = \"mariner\"\ncontroller = {{ type = \"heading_pid\", omega_n = 50.0 }}\n"));
-        assert!(
-            e.contains("s.toml:6: fleet[0].controller.omega_n") && e.contains("out of range"),
-            "{e}"
-        );
-        let e = err_of(&format!("{HEAD}[[fleet]]\nvessel = \"mariner\"\n\n[[fleet.disturbances]]\ntype = \"current\"\nspeed = -2\n"));
-        assert!(
-            e.contains("s.toml:9: fleet[0].disturbances[0].speed"),
-            "{e}"
-        );
+        let e = err_of(&format!(
+            "{HEAD}[[fleet]]\nvessel = \"mariner\"\ncontroller = {{ type = \"heading_pid\", omega_n = 50.0 }}\n"
+        ));
+        assert!(e.contains("s.toml:6: fleet[0].controller.omega_n") && e.contains("out of range"), "{e}");
+        let e = err_of(&format!(
+            "{HEAD}[[fleet]]\nvessel = \"mariner\"\n\n[[fleet.disturbances]]\ntype = \"current\"\nspeed = -2\n"
+        ));
+        assert!(e.contains("s.toml:9: fleet[0].disturbances[0].speed"), "{e}");
         let e = err_of(&format!("{HEAD}[[fleet]]\nvessel = \"submarine\"\n"));
-        assert!(
-            e.contains("s.toml:5: fleet[0].vessel") && e.contains("allowed: mariner"),
-            "{e}"
-        );
-        let e = err_of(&format!(
-            "{HEAD}[[fleet]]\nvessel = \"mariner\"\ninitial = {{ speed = 3 }}\n"
-        ));
-        assert!(
-            e.contains("fleet[0].initial.speed") && e.contains("allowed: u, v"),
-            "{e}"
-        );
-        let e = err_of(&format!(
-            "{HEAD}[[fleet]]\nvessel = \"mariner\"\n[simulation.x]\n"
-        ));
+        assert!(e.contains("s.toml:5: fleet[0].vessel") && e.contains("allowed: mariner, "), "{e}");
+        let e = err_of(&format!("{HEAD}[[fleet]]\nvessel = \"mariner\"\ninitial = {{ speed = 3 }}\n"));
+        assert!(e.contains("fleet[0].initial.speed") && e.contains("allowed: u, v"), "{e}");
+        let e = err_of(&format!("{HEAD}[[fleet]]\nvessel = \"mariner\"\n[simulation.x]\n"));
         assert!(e.starts_with("s.toml:"), "{e}");
-        let e =
-            err_of("[simulation]\ndt = 0.1\nduration = 10.05\n[[fleet]]\nvessel = \"mariner\"\n");
+        let e = err_of("[simulation]\ndt = 0.1\nduration = 10.05\n[[fleet]]\nvessel = \"mariner\"\n");
         assert!(e.contains("not a whole number of steps"), "{e}");
-        let e = err_of(&format!(
-            "{HEAD}[[fleet]]\nvessel = \"mariner\"\nparams = {{ u0 = 99 }}\n"
-        ));
+        let e = err_of(&format!("{HEAD}[[fleet]]\nvessel = \"mariner\"\nparams = {{ u0 = 99 }}\n"));
         assert!(e.contains("s.toml:6: fleet[0].params.u0"), "{e}");
-        let e = err_of(&format!(
-            "{HEAD}[[fleet]]\nvessel = \"mariner\"\ninitial = {{ u = 0.0 }}\n"
-        ));
+        let e = err_of(&format!("{HEAD}[[fleet]]\nvessel = \"mariner\"\ninitial = {{ u = 0.0 }}\n"));
         assert!(e.contains("U = 0"), "{e}");
     }
 

@@ -51,30 +51,11 @@ impl Disturbance for PoisonAfter {
 }
 
 fn random_fleet(n: usize, threads: usize) -> Fleet<Mariner> {
-    let mut fleet = Fleet::new(
-        Mariner::default(),
-        n,
-        StepConfig {
-            dt: 0.1,
-            method: Method::Rk4,
-        },
-        42,
-    )
-    .unwrap();
+    let mut fleet = Fleet::new(Mariner::default(), n, StepConfig { dt: 0.1, method: Method::Rk4 }, 42).unwrap();
     fleet.set_threads(Some(threads)).unwrap();
     for i in 0..n {
-        fleet
-            .add_disturbance(i, Box::new(RandomYawMoment { n: 0.0 }))
-            .unwrap();
-        fleet
-            .set_controller(
-                i,
-                Some(Box::new(ZigZag::new(
-                    10.0 * DEG,
-                    (5.0 + i as f64 % 7.0) * DEG,
-                ))),
-            )
-            .unwrap();
+        fleet.add_disturbance(i, Box::new(RandomYawMoment { n: 0.0 })).unwrap();
+        fleet.set_controller(i, Some(Box::new(ZigZag::new(10.0 * DEG, (5.0 + i as f64 % 7.0) * DEG)))).unwrap();
     }
     fleet
 }
@@ -101,10 +82,8 @@ fn same_seed_is_bit_identical_on_one_and_two_threads() {
     assert!(distinct > n / 2);
     // and a different seed gives a different result
     let mut c = Fleet::new(Mariner::default(), 1, StepConfig::default(), 43).unwrap();
-    c.add_disturbance(0, Box::new(RandomYawMoment { n: 0.0 }))
-        .unwrap();
-    c.set_controller(0, Some(Box::new(ZigZag::new(10.0 * DEG, 5.0 * DEG))))
-        .unwrap();
+    c.add_disturbance(0, Box::new(RandomYawMoment { n: 0.0 })).unwrap();
+    c.set_controller(0, Some(Box::new(ZigZag::new(10.0 * DEG, 5.0 * DEG)))).unwrap();
     c.step(500);
     assert_ne!(c.state(0).unwrap()[5], a.state(0).unwrap()[5]);
 }
@@ -112,9 +91,7 @@ fn same_seed_is_bit_identical_on_one_and_two_threads() {
 #[test]
 fn a_diverged_vessel_is_frozen_and_the_rest_go_on() {
     let mut fleet = Fleet::new(Mariner::default(), 3, StepConfig::default(), 0).unwrap();
-    fleet
-        .add_disturbance(1, Box::new(PoisonAfter { t0: 5.05 }))
-        .unwrap();
+    fleet.add_disturbance(1, Box::new(PoisonAfter { t0: 5.05 })).unwrap();
     fleet.step(100);
     assert_eq!(fleet.status(0).unwrap(), &VesselStatus::Active);
     assert_eq!(fleet.status(2).unwrap(), &VesselStatus::Active);
@@ -146,23 +123,9 @@ fn ground_track_drifts_with_the_current() {
     let beta = 60.0 * DEG;
     let t_end = 600.0;
     let run = |current: bool| {
-        let mut f = Fleet::new(
-            Mariner::default(),
-            1,
-            StepConfig {
-                dt: 0.1,
-                method: Method::Rk4,
-            },
-            0,
-        )
-        .unwrap();
-        f.set_controller(
-            0,
-            Some(Box::new(
-                HeadingPid::new(HeadingPidGains::mariner(), 0.0, 40.0 * DEG).unwrap(),
-            )),
-        )
-        .unwrap();
+        let mut f = Fleet::new(Mariner::default(), 1, StepConfig { dt: 0.1, method: Method::Rk4 }, 0).unwrap();
+        f.set_controller(0, Some(Box::new(HeadingPid::new(HeadingPidGains::mariner(), 0.0, 40.0 * DEG).unwrap())))
+            .unwrap();
         if current {
             let c = ConstantCurrent::new(1.0, beta).unwrap();
             // start with the same velocity through the water: over ground = nominal + current
@@ -180,16 +143,8 @@ fn ground_track_drifts_with_the_current() {
     let drift = run(true);
     let dx = drift[3] - still[3];
     let dy = drift[4] - still[4];
-    assert!(
-        (dx - t_end * beta.cos()).abs() < 1e-3,
-        "north drift {dx} vs {}",
-        t_end * beta.cos()
-    );
-    assert!(
-        (dy - t_end * beta.sin()).abs() < 1e-3,
-        "east drift {dy} vs {}",
-        t_end * beta.sin()
-    );
+    assert!((dx - t_end * beta.cos()).abs() < 1e-3, "north drift {dx} vs {}", t_end * beta.cos());
+    assert!((dy - t_end * beta.sin()).abs() < 1e-3, "east drift {dy} vs {}", t_end * beta.sin());
     // heading is held, and the velocity over ground is water velocity + current (body axes)
     assert!(drift[5].abs() < 1.0 * DEG);
     let psi = drift[5];
@@ -202,23 +157,9 @@ fn ground_track_drifts_with_the_current() {
 fn heading_autopilot_turns_the_mariner_to_30_degrees() {
     // Documented tuning: HeadingPidGains::mariner() (Nomoto pole placement, omega_n = 0.05, zeta = 1),
     // rudder limit 40 deg, RK4 dt 0.1, step of the set-point from 0 to 30 deg at t = 0.
-    let mut f = Fleet::new(
-        Mariner::default(),
-        1,
-        StepConfig {
-            dt: 0.1,
-            method: Method::Rk4,
-        },
-        0,
-    )
-    .unwrap();
-    f.set_controller(
-        0,
-        Some(Box::new(
-            HeadingPid::new(HeadingPidGains::mariner(), 30.0 * DEG, 40.0 * DEG).unwrap(),
-        )),
-    )
-    .unwrap();
+    let mut f = Fleet::new(Mariner::default(), 1, StepConfig { dt: 0.1, method: Method::Rk4 }, 0).unwrap();
+    f.set_controller(0, Some(Box::new(HeadingPid::new(HeadingPidGains::mariner(), 30.0 * DEG, 40.0 * DEG).unwrap())))
+        .unwrap();
     let mut max_psi = f64::MIN;
     let mut settled_from = None;
     for k in 0..12000 {
@@ -240,8 +181,5 @@ fn heading_autopilot_turns_the_mariner_to_30_degrees() {
     assert!(settled < 450.0, "settling time {settled} s");
     let final_psi = f.state(0).unwrap()[5] / DEG;
     // integral action removes the steady error the Y0, N0 bias terms would leave
-    assert!(
-        (final_psi - 30.0).abs() < 0.05,
-        "heading at 1200 s {final_psi}"
-    );
+    assert!((final_psi - 30.0).abs() < 0.05, "heading at 1200 s {final_psi}");
 }

@@ -207,19 +207,13 @@ fn every_mariner_reference_file() {
         .filter(|n| n.starts_with("mariner_") && n.ends_with(".csv"))
         .collect();
     files.sort();
-    assert_eq!(
-        files.len(),
-        15,
-        "expected the 15 mariner reference files, found {files:?}"
-    );
+    assert_eq!(files.len(), 15, "expected the 15 mariner reference files, found {files:?}");
     for name in files {
         let (man, method, dt) = parse_name(&name).unwrap_or_else(|| panic!("cannot parse {name}"));
         let text = std::fs::read_to_string(dir.join("mss").join(&name)).unwrap();
         let mut lines = text.lines();
         assert_eq!(lines.next().unwrap(), "t,u,v,r,x,y,psi,delta,delta_c,U");
-        let rows: Vec<Vec<f64>> = lines
-            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-            .collect();
+        let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
         let times: Vec<f64> = rows.iter().map(|r| r[0]).collect();
         let got = run_mariner(man, method, dt, &times);
         let mut worst = 0.0f64;
@@ -227,27 +221,13 @@ fn every_mariner_reference_file() {
             for i in 0..7 {
                 let err = (x[i] - row[1 + i]).abs() / row[1 + i].abs().max(1.0);
                 worst = worst.max(err);
-                assert!(
-                    err <= TOL,
-                    "{name} t = {}: state {i} = {:.15e}, reference {:.15e}",
-                    row[0],
-                    x[i],
-                    row[1 + i]
-                );
+                assert!(err <= TOL, "{name} t = {}: state {i} = {:.15e}, reference {:.15e}", row[0], x[i], row[1 + i]);
             }
-            assert!(
-                close(*ui, row[8], 1e-12),
-                "{name} t = {}: command {ui} vs {}",
-                row[0],
-                row[8]
-            );
+            assert!(close(*ui, row[8], 1e-12), "{name} t = {}: command {ui} vs {}", row[0], row[8]);
             let model = Mariner::default();
             let (_, big_u) = model.native_derivative(x, *ui);
             assert!(close(big_u, row[9], TOL), "{name} t = {}: U", row[0]);
         }
-        eprintln!(
-            "{name}: {} rows, worst relative error {worst:.2e}",
-            rows.len()
-        );
+        eprintln!("{name}: {} rows, worst relative error {worst:.2e}", rows.len());
     }
 }

@@ -46,14 +46,7 @@ fn round_trip_with_the_mcap_crate() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run.mcap");
     let sc = Scenario::from_toml_str(SCENARIO, "roundtrip.toml").unwrap();
-    let summary = run_scenario(
-        &sc,
-        RunOptions {
-            out: Some(out.clone()),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let summary = run_scenario(&sc, RunOptions { out: Some(out.clone()), ..Default::default() }).unwrap();
     assert_eq!(summary.vessels, 5);
     assert_eq!(summary.steps, 300);
     let rows = 300 / 50 + 1;
@@ -101,10 +94,7 @@ fn round_trip_with_the_mcap_crate() {
 
     // metadata
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
-    assert!(summary
-        .chunk_indexes
-        .iter()
-        .all(|c| c.compression == "zstd"));
+    assert!(summary.chunk_indexes.iter().all(|c| c.compression == "zstd"));
     assert!(!summary.metadata_indexes.is_empty());
     let md_index = &summary.metadata_indexes[0];
     assert_eq!(md_index.name, "vesselsim");
@@ -121,25 +111,10 @@ fn existing_output_is_kept_unless_overwrite() {
     let out = dir.path().join("run.mcap");
     std::fs::write(&out, b"precious").unwrap();
     let sc = Scenario::from_toml_str(SCENARIO, "roundtrip.toml").unwrap();
-    let err = run_scenario(
-        &sc,
-        RunOptions {
-            out: Some(out.clone()),
-            ..Default::default()
-        },
-    )
-    .unwrap_err();
+    let err = run_scenario(&sc, RunOptions { out: Some(out.clone()), ..Default::default() }).unwrap_err();
     assert!(err.to_string().contains("exists"), "{err}");
     assert_eq!(std::fs::read(&out).unwrap(), b"precious");
-    run_scenario(
-        &sc,
-        RunOptions {
-            out: Some(out.clone()),
-            overwrite: true,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    run_scenario(&sc, RunOptions { out: Some(out.clone()), overwrite: true, ..Default::default() }).unwrap();
     assert_eq!(&std::fs::read(&out).unwrap()[..5], b"\x89MCAP");
     assert!(leftovers(dir.path()).is_empty());
 }
@@ -170,9 +145,5 @@ fn an_interrupted_run_leaves_no_file() {
     assert!(err.to_string().contains("interrupted"), "{err}");
     assert_eq!(seen, 100);
     assert!(!out.exists());
-    assert!(
-        leftovers(dir.path()).is_empty(),
-        "{:?}",
-        leftovers(dir.path())
-    );
+    assert!(leftovers(dir.path()).is_empty(), "{:?}", leftovers(dir.path()));
 }

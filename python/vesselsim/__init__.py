@@ -47,8 +47,8 @@ def vessels() -> list[str]:
 
     Examples
     --------
-    >>> vessels()[0]
-    'mariner'
+    >>> "mariner" in vessels()
+    True
     """
     return _native.vessels()
 

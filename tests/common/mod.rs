@@ -2,6 +2,8 @@
 //! and reading the reference directory.
 #![allow(dead_code)]
 
+pub mod reference;
+
 use std::path::PathBuf;
 use vesselsim::control::{ConstantCommand, ZigZag};
 use vesselsim::core::prelude::*;
@@ -31,10 +33,7 @@ pub fn parse_name(name: &str) -> Option<(Manoeuvre, Method, f64)> {
     let parts: Vec<&str> = stem.split('_').collect();
     let deg = std::f64::consts::PI / 180.0;
     let (man, rest) = if parts[0].starts_with("turn") {
-        (
-            Manoeuvre::Turn(parts[0][4..].parse::<f64>().ok()? * deg),
-            &parts[1..],
-        )
+        (Manoeuvre::Turn(parts[0][4..].parse::<f64>().ok()? * deg), &parts[1..])
     } else if parts[0].starts_with("zz") {
         let d: f64 = parts[0][2..].parse().ok()?;
         let s: f64 = parts[1].parse().ok()?;
@@ -68,11 +67,7 @@ pub fn run_mariner(man: Manoeuvre, method: Method, dt: f64, times: &[f64]) -> Ve
         let probe = match man {
             Manoeuvre::Turn(d) => d,
             Manoeuvre::ZigZag(d, s) => {
-                let prev = if k == 0 {
-                    d
-                } else {
-                    fleet.input(0).unwrap()[0]
-                };
+                let prev = if k == 0 { d } else { fleet.input(0).unwrap()[0] };
                 if prev > 0.0 && x[5] >= s {
                     -d
                 } else if prev < 0.0 && x[5] <= -s {

@@ -11,7 +11,7 @@ DEG = math.pi / 180.0
 
 
 def test_registry_and_describe():
-    assert vesselsim.vessels() == ["mariner"]
+    assert {"mariner", "container_linear", "supply"} <= set(vesselsim.vessels())
     d = vesselsim.describe("mariner")
     assert d["state_names"] == ["u", "v", "r", "x", "y", "psi", "delta"]
     assert d["input_names"] == ["delta_c"]
@@ -21,7 +21,7 @@ def test_registry_and_describe():
     assert d["nominal_state"] == [7.7175, 0, 0, 0, 0, 0, 0]
     assert d["parameters"]["u0"]["value"] == 7.7175
     assert vesselsim.describe("mariner", u0=5.0)["nominal_state"][0] == 5.0
-    with pytest.raises(ValueError, match="unknown vessel 'tug'; allowed: mariner"):
+    with pytest.raises(ValueError, match="unknown vessel 'tug'; allowed: mariner, "):
         vesselsim.describe("tug")
     with pytest.raises(ValueError, match="u0"):
         vesselsim.describe("mariner", u0=-1.0)

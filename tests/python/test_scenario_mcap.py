@@ -116,7 +116,7 @@ def test_cli_console_script(tmp_path):
     exe = os.path.join(os.path.dirname(sys.executable), "vesselsim")
     assert os.path.exists(exe), "pip install . puts `vesselsim` on the PATH"
     listing = json.loads(subprocess.run([exe, "list", "--json"], check=True, capture_output=True, text=True).stdout)
-    assert [m["name"] for m in listing["models"]] == ["mariner"]
+    assert [m["name"] for m in listing["models"]] == vesselsim.vessels()
     assert {c["name"] for c in listing["controllers"]} >= {"constant", "heading_pid"}
     assert listing["disturbances"][0]["name"] == "current"
     bench = json.loads(subprocess.run([exe, "bench", "--vessels", "50", "--steps", "20", "--json"], check=True,

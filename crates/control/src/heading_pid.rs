@@ -23,11 +23,7 @@ impl HeadingPidGains {
     pub fn from_nomoto(k: f64, t: f64, omega_n: f64, zeta: f64) -> CoreResult<Self> {
         for (name, v) in [("K", k), ("T", t), ("omega_n", omega_n), ("zeta", zeta)] {
             if !(v > 0.0 && v.is_finite()) {
-                return Err(CoreError::OutOfRange {
-                    name: name.into(),
-                    value: v,
-                    allowed: "> 0".into(),
-                });
+                return Err(CoreError::OutOfRange { name: name.into(), value: v, allowed: "> 0".into() });
             }
         }
         let kd = (2.0 * zeta * omega_n * t - 1.0) / k;
@@ -39,11 +35,7 @@ impl HeadingPidGains {
             });
         }
         let kp = t * omega_n * omega_n / k;
-        Ok(HeadingPidGains {
-            kp,
-            kd,
-            ki: omega_n / 10.0 * kp,
-        })
+        Ok(HeadingPidGains { kp, kd, ki: omega_n / 10.0 * kp })
     }
 
     /// The documented Mariner tuning: Nomoto K = 0.184992 1/s, T = T1 + T2 − T3 = 107.211 s
@@ -51,8 +43,7 @@ impl HeadingPidGains {
     /// K_i = 0.00724433 1/s.
     pub fn mariner() -> Self {
         // T = T1 + T2 - T3 with the Mariner's T1 = 117.978, T2 = 7.76301, T3 = 18.5302
-        Self::from_nomoto(0.184992, 117.978 + 7.76301 - 18.5302, 0.05, 1.0)
-            .expect("valid constants")
+        Self::from_nomoto(0.184992, 117.978 + 7.76301 - 18.5302, 0.05, 1.0).expect("valid constants")
     }
 }
 
@@ -80,11 +71,7 @@ impl HeadingPid {
     pub fn new(gains: HeadingPidGains, psi_d: f64, delta_max: f64) -> CoreResult<Self> {
         for (name, v) in [("kp", gains.kp), ("kd", gains.kd), ("ki", gains.ki)] {
             if !(v >= 0.0 && v.is_finite()) {
-                return Err(CoreError::OutOfRange {
-                    name: name.into(),
-                    value: v,
-                    allowed: ">= 0, finite".into(),
-                });
+                return Err(CoreError::OutOfRange { name: name.into(), value: v, allowed: ">= 0, finite".into() });
             }
         }
         if !(delta_max > 0.0 && delta_max.is_finite()) {
@@ -95,20 +82,9 @@ impl HeadingPid {
             });
         }
         if !psi_d.is_finite() {
-            return Err(CoreError::OutOfRange {
-                name: "psi_d".into(),
-                value: psi_d,
-                allowed: "finite".into(),
-            });
+            return Err(CoreError::OutOfRange { name: "psi_d".into(), value: psi_d, allowed: "finite".into() });
         }
-        Ok(HeadingPid {
-            gains,
-            psi_d,
-            delta_max,
-            channel: 0,
-            z: 0.0,
-            last_error: 0.0,
-        })
+        Ok(HeadingPid { gains, psi_d, delta_max, channel: 0, z: 0.0, last_error: 0.0 })
     }
 
     /// The integral state z (rad·s).
@@ -165,29 +141,17 @@ mod tests {
 
     #[test]
     fn bad_tuning_is_an_error() {
-        assert!(HeadingPidGains::from_nomoto(0.18, 100.0, 0.001, 1.0)
-            .unwrap_err()
-            .to_string()
-            .contains("omega_n"));
+        assert!(HeadingPidGains::from_nomoto(0.18, 100.0, 0.001, 1.0).unwrap_err().to_string().contains("omega_n"));
         assert!(HeadingPid::new(HeadingPidGains::mariner(), 0.0, 0.0).is_err());
     }
 
     #[test]
     fn anti_windup_limits_the_integral() {
-        let g = HeadingPidGains {
-            kp: 1.0,
-            kd: 0.0,
-            ki: 0.5,
-        };
+        let g = HeadingPidGains { kp: 1.0, kd: 0.0, ki: 0.5 };
         let mut c = HeadingPid::new(g, 1.0, 0.1).unwrap();
         let eta = [0.0; 6];
         let nu = [0.0; 6];
-        let obs = Observation {
-            t: 0.0,
-            eta: &eta,
-            nu: &nu,
-            state: &[],
-        };
+        let obs = Observation { t: 0.0, eta: &eta, nu: &nu, state: &[] };
         let mut u = [0.0];
         for _ in 0..10_000 {
             c.control(0.0, 0.1, &obs, &mut u);

@@ -21,13 +21,7 @@ pub struct ZigZag {
 impl ZigZag {
     /// A δ/ψ_sw zig-zag (rad) on input 0.
     pub fn new(delta: f64, psi_switch: f64) -> Self {
-        ZigZag {
-            delta,
-            psi_switch,
-            channel: 0,
-            side: 1.0,
-            psi0: None,
-        }
+        ZigZag { delta, psi_switch, channel: 0, side: 1.0, psi0: None }
     }
 }
 

@@ -14,10 +14,7 @@ fn derivative(c: &mut Criterion) {
     c.bench_function("mariner_derivative", |b| {
         b.iter(|| m.derivative(0.0, black_box(&x), black_box(&u), &Loads::ZERO))
     });
-    let current = Loads {
-        tau: [0.0; 6],
-        current_ned: [0.5, 0.2, 0.0],
-    };
+    let current = Loads { tau: [0.0; 6], current_ned: [0.5, 0.2, 0.0] };
     c.bench_function("mariner_derivative_with_current", |b| {
         b.iter(|| m.derivative(0.0, black_box(&x), black_box(&u), &current))
     });

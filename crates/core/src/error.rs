@@ -13,18 +13,10 @@ pub enum CoreError {
     QuaternionNotUnit { norm: f64, tolerance: f64 },
     /// A buffer or array with the wrong number of elements.
     #[error("{what}: expected {expected} values, found {found}")]
-    ShapeMismatch {
-        what: String,
-        expected: usize,
-        found: usize,
-    },
+    ShapeMismatch { what: String, expected: usize, found: usize },
     /// A parameter outside its allowed range.
     #[error("{name} = {value} is out of range: {allowed}")]
-    OutOfRange {
-        name: String,
-        value: f64,
-        allowed: String,
-    },
+    OutOfRange { name: String, value: f64, allowed: String },
     /// An index past the end of the fleet.
     #[error("vessel index {index} out of range for a fleet of {n}")]
     VesselIndex { index: usize, n: usize },
@@ -57,10 +49,6 @@ pub fn ensure_range(name: &str, value: f64, lo: f64, hi: f64) -> CoreResult<f64>
     if value.is_finite() && value >= lo && value <= hi {
         Ok(value)
     } else {
-        Err(CoreError::OutOfRange {
-            name: name.to_string(),
-            value,
-            allowed: format!("[{lo}, {hi}]"),
-        })
+        Err(CoreError::OutOfRange { name: name.to_string(), value, allowed: format!("[{lo}, {hi}]") })
     }
 }

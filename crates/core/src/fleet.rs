@@ -7,9 +7,7 @@
 use crate::controller::{Controller, Observation};
 use crate::disturbance::Disturbance;
 use crate::error::{CoreError, CoreResult};
-use crate::integrator::{
-    AdamsBashforth2, ClassicRk4, ForwardEuler, HeunRk2, Integrator, IntegratorState, Method,
-};
+use crate::integrator::{AdamsBashforth2, ClassicRk4, ForwardEuler, HeunRk2, Integrator, IntegratorState, Method};
 use crate::recorder::{Recorder, Snapshot};
 use crate::vessel::{Loads, StateVector, Vessel, VesselInfo};
 use rand_chacha::ChaCha8Rng;
@@ -31,10 +29,7 @@ pub struct StepConfig {
 impl Default for StepConfig {
     /// dt = 0.1 s, RK4.
     fn default() -> Self {
-        StepConfig {
-            dt: 0.1,
-            method: Method::Rk4,
-        }
+        StepConfig { dt: 0.1, method: Method::Rk4 }
     }
 }
 
@@ -99,11 +94,7 @@ impl<V: Vessel> Fleet<V> {
     /// As [`Fleet::new`] with a shared model.
     pub fn with_model(model: Arc<V>, n: usize, config: StepConfig, seed: u64) -> CoreResult<Self> {
         if !(config.dt > 0.0 && config.dt.is_finite()) {
-            return Err(CoreError::OutOfRange {
-                name: "dt".into(),
-                value: config.dt,
-                allowed: "> 0 s".into(),
-            });
+            return Err(CoreError::OutOfRange { name: "dt".into(), value: config.dt, allowed: "> 0 s".into() });
         }
         let x0 = model.nominal_state();
         let slots = (0..n)
@@ -117,14 +108,7 @@ impl<V: Vessel> Fleet<V> {
                 status: VesselStatus::Active,
             })
             .collect();
-        Ok(Fleet {
-            model,
-            config,
-            slots,
-            steps_done: 0,
-            seed,
-            pool: None,
-        })
+        Ok(Fleet { model, config, slots, steps_done: 0, seed, pool: None })
     }
 
     /// The shared model.
@@ -165,25 +149,16 @@ impl<V: Vessel> Fleet<V> {
     /// Step on a dedicated pool of `threads` threads (None: rayon's global pool, which honours
     /// `RAYON_NUM_THREADS`).
     pub fn set_threads(&mut self, threads: Option<usize>) -> CoreResult<()> {
-        self.pool = match threads {
-            None => None,
-            Some(0) => {
-                return Err(CoreError::OutOfRange {
-                    name: "threads".into(),
-                    value: 0.0,
-                    allowed: ">= 1".into(),
-                })
-            }
-            Some(n) => Some(Arc::new(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
-                    .build()
-                    .map_err(|e| CoreError::Io {
-                        context: "building the thread pool".into(),
-                        message: e.to_string(),
-                    })?,
-            )),
-        };
+        self.pool =
+            match threads {
+                None => None,
+                Some(0) => {
+                    return Err(CoreError::OutOfRange { name: "threads".into(), value: 0.0, allowed: ">= 1".into() })
+                }
+                Some(n) => Some(Arc::new(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| {
+                    CoreError::Io { context: "building the thread pool".into(), message: e.to_string() }
+                })?)),
+            };
         Ok(())
     }
 
@@ -191,10 +166,7 @@ impl<V: Vessel> Fleet<V> {
         if i < self.slots.len() {
             Ok(())
         } else {
-            Err(CoreError::VesselIndex {
-                index: i,
-                n: self.slots.len(),
-            })
+            Err(CoreError::VesselIndex { index: i, n: self.slots.len() })
         }
     }
 
@@ -217,11 +189,7 @@ impl<V: Vessel> Fleet<V> {
             });
         }
         if let Err(reason) = self.model.check_domain(&x) {
-            return Err(CoreError::OutOfRange {
-                name: format!("state[{i}]"),
-                value: f64::NAN,
-                allowed: reason,
-            });
+            return Err(CoreError::OutOfRange { name: format!("state[{i}]"), value: f64::NAN, allowed: reason });
         }
         let slot = &mut self.slots[i];
         slot.x = x;
@@ -288,19 +256,12 @@ impl<V: Vessel> Fleet<V> {
         let k0 = self.steps_done;
         let slots = &mut self.slots;
         let mut work = move || {
-            slots
-                .par_iter_mut()
-                .with_min_len(MIN_VESSELS_PER_TASK)
-                .for_each(|slot| match config.method {
-                    Method::Euler => {
-                        advance_vessel(model, &ForwardEuler, config.dt, k0, n_steps, slot)
-                    }
-                    Method::AdamsBashforth2 => {
-                        advance_vessel(model, &AdamsBashforth2, config.dt, k0, n_steps, slot)
-                    }
-                    Method::Heun => advance_vessel(model, &HeunRk2, config.dt, k0, n_steps, slot),
-                    Method::Rk4 => advance_vessel(model, &ClassicRk4, config.dt, k0, n_steps, slot),
-                });
+            slots.par_iter_mut().with_min_len(MIN_VESSELS_PER_TASK).for_each(|slot| match config.method {
+                Method::Euler => advance_vessel(model, &ForwardEuler, config.dt, k0, n_steps, slot),
+                Method::AdamsBashforth2 => advance_vessel(model, &AdamsBashforth2, config.dt, k0, n_steps, slot),
+                Method::Heun => advance_vessel(model, &HeunRk2, config.dt, k0, n_steps, slot),
+                Method::Rk4 => advance_vessel(model, &ClassicRk4, config.dt, k0, n_steps, slot),
+            });
         };
         match &self.pool {
             Some(pool) => pool.install(work),
@@ -351,14 +312,7 @@ impl<V: Vessel> Fleet<V> {
         cancel: &AtomicBool,
     ) -> CoreResult<RunReport> {
         let start = Instant::now();
-        run_lockstep(
-            &mut [self as &mut dyn AnyFleet],
-            n_steps,
-            every,
-            recorder,
-            progress,
-            cancel,
-        )?;
+        run_lockstep(&mut [self as &mut dyn AnyFleet], n_steps, every, recorder, progress, cancel)?;
         Ok(self.report(n_steps, start.elapsed().as_secs_f64()))
     }
 
@@ -379,11 +333,7 @@ impl<V: Vessel> Fleet<V> {
             steps,
             t_end: self.t(),
             wall_s,
-            vessel_steps_per_s: if wall_s > 0.0 {
-                vessel_steps / wall_s
-            } else {
-                f64::INFINITY
-            },
+            vessel_steps_per_s: if wall_s > 0.0 { vessel_steps / wall_s } else { f64::INFINITY },
             diverged,
         }
     }
@@ -431,14 +381,7 @@ pub(crate) fn environment_loads<V: Vessel>(
 /// the disturbances' own state), integrate (ν̇ and η̇ with the environment loads at every stage),
 /// project, check. State and input are kept in locals over the loop and written back at the end.
 #[inline(always)]
-fn advance_vessel<V: Vessel, I: Integrator>(
-    model: &V,
-    method: &I,
-    dt: f64,
-    k0: u64,
-    n: u64,
-    slot: &mut VesselSlot<V>,
-) {
+fn advance_vessel<V: Vessel, I: Integrator>(model: &V, method: &I, dt: f64, k0: u64, n: u64, slot: &mut VesselSlot<V>) {
     if slot.status.is_diverged() {
         return;
     }
@@ -452,16 +395,7 @@ fn advance_vessel<V: Vessel, I: Integrator>(
         for d in slot.disturbances.iter_mut() {
             d.advance(t, dt, &mut slot.rng);
         }
-        let mut next = integrate_stage(
-            model,
-            method,
-            &slot.disturbances,
-            &mut slot.memory,
-            t,
-            dt,
-            &x,
-            &u,
-        );
+        let mut next = integrate_stage(model, method, &slot.disturbances, &mut slot.memory, t, dt, &x, &u);
         model.normalize(&mut next);
         if let Err(status) = check_stage(model, &next, (k + 1) as f64 * dt) {
             slot.status = status;
@@ -475,22 +409,10 @@ fn advance_vessel<V: Vessel, I: Integrator>(
 
 /// Control: the controller sees the state at the start of the step; its command is held.
 #[inline(always)]
-fn control_stage<V: Vessel>(
-    model: &V,
-    c: &mut dyn Controller,
-    t: f64,
-    dt: f64,
-    x: &V::State,
-    u: &mut V::Input,
-) {
+fn control_stage<V: Vessel>(model: &V, c: &mut dyn Controller, t: f64, dt: f64, x: &V::State, u: &mut V::Input) {
     let eta = model.eta(x);
     let nu = model.nu(x);
-    let obs = Observation {
-        t,
-        eta: &eta,
-        nu: &nu,
-        state: x.as_slice(),
-    };
+    let obs = Observation { t, eta: &eta, nu: &nu, state: x.as_slice() };
     c.control(t, dt, &obs, u.as_mut_slice());
 }
 
@@ -538,25 +460,16 @@ fn check_stage<V: Vessel>(model: &V, next: &V::State, t_next: f64) -> Result<(),
     if !next.all_finite() {
         return Err(non_finite_status(model, next, t_next));
     }
-    model
-        .check_domain(next)
-        .map_err(|reason| VesselStatus::Diverged { t: t_next, reason })
+    model.check_domain(next).map_err(|reason| VesselStatus::Diverged { t: t_next, reason })
 }
 
 /// The status of a vessel whose state turned non-finite (kept out of the hot loop).
 #[cold]
 #[inline(never)]
 fn non_finite_status<V: Vessel>(model: &V, x: &V::State, t: f64) -> VesselStatus {
-    let idx = x
-        .as_slice()
-        .iter()
-        .position(|v| !v.is_finite())
-        .unwrap_or(0);
+    let idx = x.as_slice().iter().position(|v| !v.is_finite()).unwrap_or(0);
     let name = model.info().states.get(idx).map(|s| s.name).unwrap_or("?");
-    VesselStatus::Diverged {
-        t,
-        reason: format!("non-finite state '{name}'"),
-    }
+    VesselStatus::Diverged { t, reason: format!("non-finite state '{name}'") }
 }
 
 /// A fleet with its model type erased, for the CLI, scenario runner and Python. Calls are
@@ -612,11 +525,7 @@ fn check_len(what: &str, expected: usize, found: usize) -> CoreResult<()> {
     if expected == found {
         Ok(())
     } else {
-        Err(CoreError::ShapeMismatch {
-            what: what.to_string(),
-            expected,
-            found,
-        })
+        Err(CoreError::ShapeMismatch { what: what.to_string(), expected, found })
     }
 }
 
@@ -660,11 +569,7 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
                 });
             }
             if let Err(reason) = self.model.check_domain(&V::State::from_slice(row)) {
-                return Err(CoreError::OutOfRange {
-                    name: format!("state[{i}]"),
-                    value: f64::NAN,
-                    allowed: reason,
-                });
+                return Err(CoreError::OutOfRange { name: format!("state[{i}]"), value: f64::NAN, allowed: reason });
             }
         }
         for (i, row) in x.chunks_exact(nx).enumerate() {
@@ -696,11 +601,7 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
             });
         }
         for (i, s) in self.slots.iter_mut().enumerate() {
-            let row = if broadcast {
-                u
-            } else {
-                &u[i * nu..(i + 1) * nu]
-            };
+            let row = if broadcast { u } else { &u[i * nu..(i + 1) * nu] };
             s.u = V::Input::from_slice(row);
         }
         Ok(())
@@ -759,9 +660,7 @@ pub fn run_lockstep(
 ) -> CoreResult<()> {
     let every = every.max(1);
     let mut snap = Snapshot::default();
-    let mut record = |fleets: &[&mut dyn AnyFleet],
-                      recorder: &mut Option<&mut dyn Recorder>|
-     -> CoreResult<()> {
+    let mut record = |fleets: &[&mut dyn AnyFleet], recorder: &mut Option<&mut dyn Recorder>| -> CoreResult<()> {
         if let Some(r) = recorder.as_deref_mut() {
             for (g, f) in fleets.iter().enumerate() {
                 f.snapshot(&mut snap);

@@ -54,17 +54,7 @@ pub fn tzyx(phi: f64, theta: f64) -> CoreResult<Matrix3<f64>> {
     if cth.is_nan() || cth.abs() <= f64::EPSILON {
         return Err(CoreError::EulerSingularity { theta });
     }
-    Ok(Matrix3::new(
-        1.0,
-        sphi * sth / cth,
-        cphi * sth / cth,
-        0.0,
-        cphi,
-        -sphi,
-        0.0,
-        sphi / cth,
-        cphi / cth,
-    ))
+    Ok(Matrix3::new(1.0, sphi * sth / cth, cphi * sth / cth, 0.0, cphi, -sphi, 0.0, sphi / cth, cphi / cth))
 }
 
 /// The 6×6 kinematic transform J(η) = diag(R(Θ), T(Θ)) with η̇ = J(η) ν (Fossen 1994 eq. 2.40).
@@ -84,10 +74,7 @@ pub fn eulerang(eta: &[f64; 6]) -> CoreResult<Matrix6<f64>> {
 pub fn rquat(q: &Vector4<f64>) -> CoreResult<Matrix3<f64>> {
     let norm = q.norm();
     if norm.is_nan() || (norm - 1.0).abs() > QUATERNION_UNIT_TOLERANCE {
-        return Err(CoreError::QuaternionNotUnit {
-            norm,
-            tolerance: QUATERNION_UNIT_TOLERANCE,
-        });
+        return Err(CoreError::QuaternionNotUnit { norm, tolerance: QUATERNION_UNIT_TOLERANCE });
     }
     let s = skew(&Vector3::new(q[1], q[2], q[3]));
     Ok(Matrix3::identity() + 2.0 * q[0] * s + 2.0 * s * s)
@@ -120,10 +107,7 @@ pub fn euler2q(phi: f64, theta: f64, psi: f64) -> Vector4<f64> {
 pub fn q2euler(q: &Vector4<f64>) -> CoreResult<Vector3<f64>> {
     let n = q.norm();
     if !(n > 0.0 && n.is_finite()) {
-        return Err(CoreError::QuaternionNotUnit {
-            norm: n,
-            tolerance: QUATERNION_UNIT_TOLERANCE,
-        });
+        return Err(CoreError::QuaternionNotUnit { norm: n, tolerance: QUATERNION_UNIT_TOLERANCE });
     }
     let r = rquat(&(q / n))?;
     let phi = r[(2, 1)].atan2(r[(2, 2)]);
@@ -150,12 +134,7 @@ mod tests {
     fn assert_mat3(m: &Matrix3<f64>, rows: [[f64; 3]; 3]) {
         for i in 0..3 {
             for j in 0..3 {
-                assert!(
-                    close(m[(i, j)], rows[i][j]),
-                    "({i},{j}): {} vs {}",
-                    m[(i, j)],
-                    rows[i][j]
-                );
+                assert!(close(m[(i, j)], rows[i][j]), "({i},{j}): {} vs {}", m[(i, j)], rows[i][j]);
             }
         }
     }
@@ -166,21 +145,9 @@ mod tests {
         assert_mat3(
             &rzyx(0.1, -0.2, 0.3),
             [
-                [
-                    0.93629336358419923,
-                    -0.31299182578546797,
-                    -0.15934507930797789,
-                ],
-                [
-                    0.28962947762551555,
-                    0.94470248599489426,
-                    -0.1537919979889642,
-                ],
-                [
-                    0.19866933079506122,
-                    0.09784339500725571,
-                    0.97517032720181596,
-                ],
+                [0.93629336358419923, -0.31299182578546797, -0.15934507930797789],
+                [0.28962947762551555, 0.94470248599489426, -0.1537919979889642],
+                [0.19866933079506122, 0.09784339500725571, 0.97517032720181596],
             ],
         );
     }
@@ -197,15 +164,9 @@ mod tests {
         );
         let half_pi = std::f64::consts::FRAC_PI_2;
         for theta in [half_pi, -half_pi, 3.0 * half_pi, f64::NAN] {
-            assert!(
-                matches!(tzyx(0.3, theta), Err(CoreError::EulerSingularity { .. })),
-                "{theta}"
-            );
+            assert!(matches!(tzyx(0.3, theta), Err(CoreError::EulerSingularity { .. })), "{theta}");
         }
-        assert!(tzyx(0.3, half_pi - 1e-9)
-            .unwrap()
-            .iter()
-            .all(|v| v.is_finite()));
+        assert!(tzyx(0.3, half_pi - 1e-9).unwrap().iter().all(|v| v.is_finite()));
         let j = eulerang(&[0.0, 0.0, 0.0, 0.0, f64::INFINITY, 0.0]);
         assert!(j.is_err());
     }
@@ -213,57 +174,24 @@ mod tests {
     #[test]
     fn quaternion_spot_values() {
         let q = Vector4::new(0.9, 0.1, -0.2, 0.3).normalize();
-        let expect = [
-            0.92338051687663858,
-            0.1025978352085154,
-            -0.2051956704170308,
-            0.30779350562554614,
-        ];
+        let expect = [0.92338051687663858, 0.1025978352085154, -0.2051956704170308, 0.30779350562554614];
         for i in 0..4 {
             assert!(close(q[i], expect[i]));
         }
         assert_mat3(
             &rquat(&q).unwrap(),
             [
-                [
-                    0.72631578947368436,
-                    -0.61052631578947347,
-                    -0.31578947368421045,
-                ],
-                [
-                    0.52631578947368396,
-                    0.78947368421052644,
-                    -0.3157894736842104,
-                ],
-                [
-                    0.44210526315789461,
-                    0.063157894736842107,
-                    0.89473684210526316,
-                ],
+                [0.72631578947368436, -0.61052631578947347, -0.31578947368421045],
+                [0.52631578947368396, 0.78947368421052644, -0.3157894736842104],
+                [0.44210526315789461, 0.063157894736842107, 0.89473684210526316],
             ],
         );
         let t = tquat(&q);
         let rows = [
-            [
-                -0.051298917604257699,
-                0.1025978352085154,
-                -0.15389675281277307,
-            ],
-            [
-                0.46169025843831929,
-                -0.15389675281277307,
-                -0.1025978352085154,
-            ],
-            [
-                0.15389675281277307,
-                0.46169025843831929,
-                -0.051298917604257699,
-            ],
-            [
-                0.1025978352085154,
-                0.051298917604257699,
-                0.46169025843831929,
-            ],
+            [-0.051298917604257699, 0.1025978352085154, -0.15389675281277307],
+            [0.46169025843831929, -0.15389675281277307, -0.1025978352085154],
+            [0.15389675281277307, 0.46169025843831929, -0.051298917604257699],
+            [0.1025978352085154, 0.051298917604257699, 0.46169025843831929],
         ];
         for i in 0..4 {
             for j in 0..3 {
@@ -271,28 +199,16 @@ mod tests {
             }
         }
         let e = q2euler(&q).unwrap();
-        let expect = [
-            0.070471344578795628,
-            -0.45794442046709438,
-            0.627070662589018,
-        ];
+        let expect = [0.070471344578795628, -0.45794442046709438, 0.627070662589018];
         for i in 0..3 {
             assert!(close(e[i], expect[i]), "{} vs {}", e[i], expect[i]);
         }
         let q2 = euler2q(0.1, -0.2, 0.3);
-        let expect = [
-            0.98185617286608096,
-            0.064071347706071161,
-            -0.09115754934299071,
-            0.1534393020242226,
-        ];
+        let expect = [0.98185617286608096, 0.064071347706071161, -0.09115754934299071, 0.1534393020242226];
         for i in 0..4 {
             assert!(close(q2[i], expect[i]));
         }
-        assert!(matches!(
-            rquat(&Vector4::new(1.0, 0.1, 0.0, 0.0)),
-            Err(CoreError::QuaternionNotUnit { .. })
-        ));
+        assert!(matches!(rquat(&Vector4::new(1.0, 0.1, 0.0, 0.0)), Err(CoreError::QuaternionNotUnit { .. })));
     }
 
     #[test]

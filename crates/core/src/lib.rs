@@ -8,6 +8,7 @@
 
 pub mod angle;
 pub mod controller;
+pub mod current;
 pub mod disturbance;
 pub mod error;
 pub mod fleet;

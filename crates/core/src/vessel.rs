@@ -60,10 +60,7 @@ pub struct Loads {
 
 impl Loads {
     /// No loads and no current.
-    pub const ZERO: Loads = Loads {
-        tau: [0.0; 6],
-        current_ned: [0.0; 3],
-    };
+    pub const ZERO: Loads = Loads { tau: [0.0; 6], current_ned: [0.0; 3] };
 }
 
 /// Name and unit of one state or input element.

@@ -30,17 +30,8 @@ impl ConstantCurrent {
     pub fn new_3d(speed: f64, direction: f64, vertical: f64) -> CoreResult<Self> {
         ensure_range("current.speed", speed, 0.0, MAX_CURRENT_SPEED)?;
         ensure_range("current.direction", direction, -100.0, 100.0)?;
-        ensure_range(
-            "current.vertical",
-            vertical,
-            -MAX_CURRENT_SPEED,
-            MAX_CURRENT_SPEED,
-        )?;
-        Ok(ConstantCurrent {
-            speed,
-            direction,
-            vertical,
-        })
+        ensure_range("current.vertical", vertical, -MAX_CURRENT_SPEED, MAX_CURRENT_SPEED)?;
+        Ok(ConstantCurrent { speed, direction, vertical })
     }
 
     /// Velocity in NED (m/s).
@@ -106,10 +97,7 @@ mod tests {
 
     #[test]
     fn bad_values_are_errors() {
-        assert!(ConstantCurrent::new(-1.0, 0.0)
-            .unwrap_err()
-            .to_string()
-            .contains("current.speed"));
+        assert!(ConstantCurrent::new(-1.0, 0.0).unwrap_err().to_string().contains("current.speed"));
         assert!(ConstantCurrent::new(f64::NAN, 0.0).is_err());
         assert!(ConstantCurrent::new(11.0, 0.0).is_err());
     }

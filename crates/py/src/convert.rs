@@ -11,9 +11,7 @@ pub fn params_from_dict(d: Option<&Bound<'_, PyDict>>) -> PyResult<ParamMap> {
     let mut out = ParamMap::new();
     let Some(d) = d else { return Ok(out) };
     for (k, v) in d.iter() {
-        let key: String = k
-            .extract()
-            .map_err(|_| param_error("parameter names must be strings"))?;
+        let key: String = k.extract().map_err(|_| param_error("parameter names must be strings"))?;
         let value = if v.is_instance_of::<PyBool>() {
             ParamValue::Bool(v.extract()?)
         } else if let Ok(x) = v.extract::<f64>() {
@@ -57,14 +55,8 @@ pub fn info_dict<'py>(py: Python<'py>, info: &VesselInfo) -> PyResult<Bound<'py,
     }
     d.set_item("states", states)?;
     d.set_item("inputs", inputs)?;
-    d.set_item(
-        "state_names",
-        info.states.iter().map(|s| s.name).collect::<Vec<_>>(),
-    )?;
-    d.set_item(
-        "input_names",
-        info.inputs.iter().map(|s| s.name).collect::<Vec<_>>(),
-    )?;
+    d.set_item("state_names", info.states.iter().map(|s| s.name).collect::<Vec<_>>())?;
+    d.set_item("input_names", info.inputs.iter().map(|s| s.name).collect::<Vec<_>>())?;
     d.set_item("nominal_state", info.nominal_state.clone())?;
     let params = PyDict::new(py);
     for p in &info.parameters {

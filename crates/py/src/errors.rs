@@ -1,31 +1,19 @@
 //! Python exceptions: one tree under `VesselsimError`, and the mapping from Rust errors.
 
 use pyo3::create_exception;
-use pyo3::exceptions::{
-    PyException, PyFileExistsError, PyKeyboardInterrupt, PyOSError, PyValueError,
-};
+use pyo3::exceptions::{PyException, PyFileExistsError, PyKeyboardInterrupt, PyOSError, PyValueError};
 use pyo3::PyErr;
 use vesselsim::core::error::CoreError;
 use vesselsim::Error;
 
-create_exception!(
-    _native,
-    VesselsimError,
-    PyException,
-    "Base class of vesselsim's errors."
-);
+create_exception!(_native, VesselsimError, PyException, "Base class of vesselsim's errors.");
 create_exception!(
     _native,
     ScenarioError,
     PyValueError,
     "A scenario file or dict is invalid (names file, line and key)."
 );
-create_exception!(
-    _native,
-    ParameterError,
-    PyValueError,
-    "A parameter, shape or value is invalid."
-);
+create_exception!(_native, ParameterError, PyValueError, "A parameter, shape or value is invalid.");
 
 /// Newtype so `?` converts vesselsim errors into Python exceptions.
 pub struct PyVsError(pub Error);

@@ -25,9 +25,7 @@ fn indices(index: Option<usize>, n: usize) -> PyResult<Vec<usize>> {
     match index {
         None => Ok((0..n).collect()),
         Some(i) if i < n => Ok(vec![i]),
-        Some(i) => Err(param_error(format!(
-            "index {i} out of range for a fleet of {n}"
-        ))),
+        Some(i) => Err(param_error(format!("index {i} out of range for a fleet of {n}"))),
     }
 }
 
@@ -41,16 +39,9 @@ fn shape_str(shape: &[usize]) -> String {
 }
 
 impl PyFleet {
-    fn to_2d<'py>(
-        &self,
-        py: Python<'py>,
-        data: Vec<f64>,
-        cols: usize,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn to_2d<'py>(&self, py: Python<'py>, data: Vec<f64>, cols: usize) -> PyResult<Bound<'py, PyAny>> {
         let rows = self.inner.len();
-        Ok(PyArray1::from_vec(py, data)
-            .reshape([rows, cols])?
-            .into_any())
+        Ok(PyArray1::from_vec(py, data).reshape([rows, cols])?.into_any())
     }
 }
 
@@ -70,20 +61,12 @@ impl PyFleet {
         if n == 0 {
             return Err(param_error("n: a fleet needs at least 1 vessel"));
         }
-        let method: Method = integrator
-            .parse()
-            .map_err(|m: String| param_error(format!("integrator: {m}")))?;
+        let method: Method = integrator.parse().map_err(|m: String| param_error(format!("integrator: {m}")))?;
         let params = params_from_dict(params)?;
         let factory = registry::model(vessel, &params).map_err(PyVsError::from)?;
-        let mut inner = factory
-            .fleet(n, StepConfig { dt, method }, seed)
-            .map_err(PyVsError::from)?;
+        let mut inner = factory.fleet(n, StepConfig { dt, method }, seed).map_err(PyVsError::from)?;
         inner.set_threads(threads).map_err(PyVsError::from)?;
-        Ok(PyFleet {
-            info: factory.info(),
-            inner,
-            vessel: vessel.to_string(),
-        })
+        Ok(PyFleet { info: factory.info(), inner, vessel: vessel.to_string() })
     }
 
     /// Registry name of the model.
@@ -161,14 +144,9 @@ impl PyFleet {
     fn set_state(&mut self, x: PyReadonlyArrayDyn<'_, f64>) -> PyResult<()> {
         let (n, nx) = (self.inner.len(), self.inner.nx());
         if x.shape() != [n, nx] {
-            return Err(param_error(format!(
-                "state: expected shape ({n}, {nx}), got {}",
-                shape_str(x.shape())
-            )));
+            return Err(param_error(format!("state: expected shape ({n}, {nx}), got {}", shape_str(x.shape()))));
         }
-        let data = x
-            .as_slice()
-            .map_err(|_| param_error("state: array must be C-contiguous"))?;
+        let data = x.as_slice().map_err(|_| param_error("state: array must be C-contiguous"))?;
         self.inner.set_states(data).map_err(PyVsError::from)?;
         Ok(())
     }
@@ -200,12 +178,7 @@ impl PyFleet {
     /// Diverged flags, (n,) bool.
     #[getter]
     fn diverged<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        let v: Vec<bool> = self
-            .inner
-            .statuses()
-            .iter()
-            .map(|s| s.is_diverged())
-            .collect();
+        let v: Vec<bool> = self.inner.statuses().iter().map(|s| s.is_diverged()).collect();
         PyArray1::from_vec(py, v)
     }
 
@@ -225,24 +198,14 @@ impl PyFleet {
     /// Set the held commands from (n, nu) or (nu,) float64 (if given), then advance `steps` steps
     /// with the GIL released; Ctrl-C raises KeyboardInterrupt between chunks.
     #[pyo3(signature = (u=None, steps=1))]
-    fn step(
-        &mut self,
-        py: Python<'_>,
-        u: Option<PyReadonlyArrayDyn<'_, f64>>,
-        steps: u64,
-    ) -> PyResult<()> {
+    fn step(&mut self, py: Python<'_>, u: Option<PyReadonlyArrayDyn<'_, f64>>, steps: u64) -> PyResult<()> {
         let (n, nu) = (self.inner.len(), self.inner.n_inputs());
         if let Some(u) = u {
             let shape = u.shape();
             if !(shape == [n, nu] || shape == [nu]) {
-                return Err(param_error(format!(
-                    "u: expected shape ({n}, {nu}) or ({nu},), got {}",
-                    shape_str(shape)
-                )));
+                return Err(param_error(format!("u: expected shape ({n}, {nu}) or ({nu},), got {}", shape_str(shape))));
             }
-            let data = u
-                .as_slice()
-                .map_err(|_| param_error("u: array must be C-contiguous"))?;
+            let data = u.as_slice().map_err(|_| param_error("u: array must be C-contiguous"))?;
             self.inner.set_inputs(data).map_err(PyVsError::from)?;
         }
         let chunk = (CHUNK_VESSEL_STEPS / n as u64).max(1);
@@ -259,18 +222,11 @@ impl PyFleet {
 
     /// Give vessel `index` (None: every vessel) a controller of `kind` with its parameters.
     #[pyo3(signature = (kind, index=None, **params))]
-    fn set_controller(
-        &mut self,
-        kind: &str,
-        index: Option<usize>,
-        params: Option<&Bound<'_, PyDict>>,
-    ) -> PyResult<()> {
+    fn set_controller(&mut self, kind: &str, index: Option<usize>, params: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
         let p = params_from_dict(params)?;
         let proto = registry::controller(kind, &p, &self.info).map_err(PyVsError::from)?;
         for i in indices(index, self.inner.len())? {
-            self.inner
-                .set_controller(i, Some(proto.boxed_clone()))
-                .map_err(PyVsError::from)?;
+            self.inner.set_controller(i, Some(proto.boxed_clone())).map_err(PyVsError::from)?;
         }
         Ok(())
     }
@@ -279,9 +235,7 @@ impl PyFleet {
     #[pyo3(signature = (index=None))]
     fn remove_controller(&mut self, index: Option<usize>) -> PyResult<()> {
         for i in indices(index, self.inner.len())? {
-            self.inner
-                .set_controller(i, None)
-                .map_err(PyVsError::from)?;
+            self.inner.set_controller(i, None).map_err(PyVsError::from)?;
         }
         Ok(())
     }
@@ -297,9 +251,7 @@ impl PyFleet {
         let p = params_from_dict(params)?;
         let proto = registry::disturbance(kind, &p).map_err(PyVsError::from)?;
         for i in indices(index, self.inner.len())? {
-            self.inner
-                .add_disturbance(i, proto.boxed_clone())
-                .map_err(PyVsError::from)?;
+            self.inner.add_disturbance(i, proto.boxed_clone()).map_err(PyVsError::from)?;
         }
         Ok(())
     }

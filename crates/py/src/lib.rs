@@ -23,11 +23,7 @@ fn vessels() -> Vec<&'static str> {
 /// Description of model `name` (with parameters `params`).
 #[pyfunction]
 #[pyo3(signature = (name, params=None))]
-fn describe<'py>(
-    py: Python<'py>,
-    name: &str,
-    params: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyDict>> {
+fn describe<'py>(py: Python<'py>, name: &str, params: Option<&Bound<'py, PyDict>>) -> PyResult<Bound<'py, PyDict>> {
     let p = params_from_dict(params)?;
     let f = registry::model(name, &p).map_err(PyVsError::from)?;
     info_dict(py, &f.info())
@@ -46,11 +42,8 @@ fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyD
     d.set_item("t_end", s.t_end)?;
     d.set_item("wall_s", s.wall_s)?;
     d.set_item("vessel_steps_per_s", s.vessel_steps_per_s)?;
-    let div: Vec<(String, usize, f64, String)> = s
-        .diverged
-        .iter()
-        .map(|v| (v.fleet.clone(), v.index, v.t, v.reason.clone()))
-        .collect();
+    let div: Vec<(String, usize, f64, String)> =
+        s.diverged.iter().map(|v| (v.fleet.clone(), v.index, v.t, v.reason.clone())).collect();
     d.set_item("diverged", div)?;
     d.set_item("diverged_count", s.diverged.len())?;
     d.set_item("output", s.output.clone())?;
@@ -82,14 +75,7 @@ fn run_checked<'py>(
             };
             run_scenario(
                 &sc,
-                RunOptions {
-                    out,
-                    overwrite,
-                    threads,
-                    seed,
-                    progress: Some(&mut progress),
-                    cancel: Some(cancel),
-                },
+                RunOptions { out, overwrite, threads, seed, progress: Some(&mut progress), cancel: Some(cancel) },
             )
         })
     };
@@ -165,12 +151,9 @@ fn bench_fleet(
     integrator: &str,
     dt: f64,
 ) -> PyResult<String> {
-    let method = integrator
-        .parse()
-        .map_err(|m: String| crate::errors::param_error(format!("integrator: {m}")))?;
-    let r = py
-        .detach(|| vesselsim::cli::measure(vessel, vessels, steps, threads, method, dt))
-        .map_err(PyVsError::from)?;
+    let method = integrator.parse().map_err(|m: String| crate::errors::param_error(format!("integrator: {m}")))?;
+    let r =
+        py.detach(|| vesselsim::cli::measure(vessel, vessels, steps, threads, method, dt)).map_err(PyVsError::from)?;
     Ok(serde_json::to_string(&r).unwrap_or_default())
 }
 

@@ -14,9 +14,7 @@ use std::fmt;
 use std::str::FromStr;
 
 /// Which integration method a fleet uses. Plain `Copy` data.
-#[derive(
-    Clone, Copy, Debug, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
-)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
     /// Forward Euler, order 1.
@@ -33,12 +31,7 @@ pub enum Method {
 
 impl Method {
     /// Every method, in the order of `Method::NAMES`.
-    pub const ALL: [Method; 4] = [
-        Method::Euler,
-        Method::AdamsBashforth2,
-        Method::Heun,
-        Method::Rk4,
-    ];
+    pub const ALL: [Method; 4] = [Method::Euler, Method::AdamsBashforth2, Method::Heun, Method::Rk4];
     /// Names accepted by `FromStr` (scenario files, CLI, Python).
     pub const NAMES: [&'static str; 4] = ["euler", "ab2", "heun", "rk4"];
 
@@ -76,10 +69,7 @@ impl FromStr for Method {
             "ab2" | "adams_bashforth2" | "adams-bashforth2" => Ok(Method::AdamsBashforth2),
             "heun" | "rk2" => Ok(Method::Heun),
             "rk4" => Ok(Method::Rk4),
-            _ => Err(format!(
-                "unknown integrator '{s}'; allowed: {}",
-                Method::NAMES.join(", ")
-            )),
+            _ => Err(format!("unknown integrator '{s}'; allowed: {}", Method::NAMES.join(", "))),
         }
     }
 }
@@ -92,9 +82,7 @@ pub struct IntegratorState<X> {
 
 impl<X> Default for IntegratorState<X> {
     fn default() -> Self {
-        IntegratorState {
-            previous_derivative: None,
-        }
+        IntegratorState { previous_derivative: None }
     }
 }
 
@@ -327,9 +315,6 @@ mod tests {
             assert_eq!(n.parse::<Method>().unwrap(), *m);
             assert_eq!(m.name(), n);
         }
-        assert!("rk45"
-            .parse::<Method>()
-            .unwrap_err()
-            .contains("allowed: euler, ab2, heun, rk4"));
+        assert!("rk45".parse::<Method>().unwrap_err().contains("allowed: euler, ab2, heun, rk4"));
     }
 }

@@ -55,10 +55,7 @@ pub struct McapRecorder {
 }
 
 fn io_err(context: impl Into<String>, e: impl std::fmt::Display) -> CoreError {
-    CoreError::Io {
-        context: context.into(),
-        message: e.to_string(),
-    }
+    CoreError::Io { context: context.into(), message: e.to_string() }
 }
 
 const POSE_SCHEMA: &str = r#"{"title":"foxglove.PoseInFrame","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"frame_id":{"type":"string"},"pose":{"type":"object","properties":{"position":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"orientation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}}}}"#;
@@ -75,69 +72,39 @@ impl McapRecorder {
     /// Create a recorder for the vessel `groups`, writing to `path`.
     ///
     /// Errors with [`CoreError::OutputExists`] if `path` exists and `overwrite` is false.
-    pub fn create(
-        path: &Path,
-        groups: &[RecordGroup],
-        meta: &RecordMeta,
-        overwrite: bool,
-    ) -> CoreResult<Self> {
+    pub fn create(path: &Path, groups: &[RecordGroup], meta: &RecordMeta, overwrite: bool) -> CoreResult<Self> {
         if path.exists() && !overwrite {
-            return Err(CoreError::OutputExists {
-                path: path.display().to_string(),
-            });
+            return Err(CoreError::OutputExists { path: path.display().to_string() });
         }
-        let file_name = path.file_name().ok_or_else(|| {
-            io_err(
-                format!("output path {}", path.display()),
-                "has no file name",
-            )
-        })?;
-        let tmp_path = path.with_file_name(format!(
-            "{}.tmp-{}",
-            file_name.to_string_lossy(),
-            std::process::id()
-        ));
-        let file = File::create(&tmp_path)
-            .map_err(|e| io_err(format!("creating {}", tmp_path.display()), e))?;
+        let file_name =
+            path.file_name().ok_or_else(|| io_err(format!("output path {}", path.display()), "has no file name"))?;
+        let tmp_path = path.with_file_name(format!("{}.tmp-{}", file_name.to_string_lossy(), std::process::id()));
+        let file = File::create(&tmp_path).map_err(|e| io_err(format!("creating {}", tmp_path.display()), e))?;
         let opts = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             .profile("")
             .library(format!("vesselsim {}", meta.version));
         let setup = || -> CoreResult<(mcap::Writer<BufWriter<File>>, Channels)> {
-            let mut w = opts
-                .create(BufWriter::new(file))
-                .map_err(|e| io_err("starting the MCAP file", e))?;
+            let mut w = opts.create(BufWriter::new(file)).map_err(|e| io_err("starting the MCAP file", e))?;
             let mut md = BTreeMap::new();
             md.insert("scenario".to_string(), meta.scenario.clone());
             md.insert("seed".to_string(), meta.seed.to_string());
             md.insert("version".to_string(), meta.version.clone());
-            let names: Vec<String> = groups
-                .iter()
-                .map(|g| format!("{}:{}x{}", g.name, g.info.name, g.n))
-                .collect();
+            let names: Vec<String> = groups.iter().map(|g| format!("{}:{}x{}", g.name, g.info.name, g.n)).collect();
             md.insert("groups".to_string(), names.join(","));
             for (k, v) in &meta.extra {
                 md.insert(k.clone(), v.clone());
             }
-            w.write_metadata(&mcap::records::Metadata {
-                name: "vesselsim".into(),
-                metadata: md,
-            })
-            .map_err(|e| io_err("writing MCAP metadata", e))?;
+            w.write_metadata(&mcap::records::Metadata { name: "vesselsim".into(), metadata: md })
+                .map_err(|e| io_err("writing MCAP metadata", e))?;
             let pose_schema = w
                 .add_schema("foxglove.PoseInFrame", "jsonschema", POSE_SCHEMA.as_bytes())
                 .map_err(|e| io_err("adding schema", e))?;
             let tf_schema = w
-                .add_schema(
-                    "foxglove.FrameTransforms",
-                    "jsonschema",
-                    TF_SCHEMA.as_bytes(),
-                )
+                .add_schema("foxglove.FrameTransforms", "jsonschema", TF_SCHEMA.as_bytes())
                 .map_err(|e| io_err("adding schema", e))?;
             let empty = BTreeMap::new();
-            let tf = w
-                .add_channel(tf_schema, "/tf", "json", &empty)
-                .map_err(|e| io_err("adding channel", e))?;
+            let tf = w.add_channel(tf_schema, "/tf", "json", &empty).map_err(|e| io_err("adding channel", e))?;
             let mut pose = Vec::with_capacity(groups.len());
             let mut state = Vec::with_capacity(groups.len());
             for g in groups {
@@ -152,22 +119,12 @@ impl McapRecorder {
                 let mut gs = Vec::with_capacity(g.n);
                 for i in 0..g.n {
                     gp.push(
-                        w.add_channel(
-                            pose_schema,
-                            &format!("/{}/vessel_{i}/pose", g.name),
-                            "json",
-                            &empty,
-                        )
-                        .map_err(|e| io_err("adding channel", e))?,
+                        w.add_channel(pose_schema, &format!("/{}/vessel_{i}/pose", g.name), "json", &empty)
+                            .map_err(|e| io_err("adding channel", e))?,
                     );
                     gs.push(
-                        w.add_channel(
-                            state_schema,
-                            &format!("/{}/vessel_{i}/state", g.name),
-                            "json",
-                            &empty,
-                        )
-                        .map_err(|e| io_err("adding channel", e))?,
+                        w.add_channel(state_schema, &format!("/{}/vessel_{i}/state", g.name), "json", &empty)
+                            .map_err(|e| io_err("adding channel", e))?,
                     );
                 }
                 pose.push(gp);
@@ -202,9 +159,7 @@ impl McapRecorder {
     pub fn finish(mut self) -> CoreResult<u64> {
         self.sender.take();
         let result = match self.worker.take() {
-            Some(h) => h
-                .join()
-                .map_err(|_| io_err("MCAP writer thread", "panicked"))?,
+            Some(h) => h.join().map_err(|_| io_err("MCAP writer thread", "panicked"))?,
             None => Err(io_err("MCAP writer", "already finished")),
         };
         let count = match result {
@@ -218,20 +173,10 @@ impl McapRecorder {
         if self.path.exists() && !self.overwrite {
             let _ = std::fs::remove_file(&self.tmp_path);
             self.finished = true;
-            return Err(CoreError::OutputExists {
-                path: self.path.display().to_string(),
-            });
+            return Err(CoreError::OutputExists { path: self.path.display().to_string() });
         }
-        std::fs::rename(&self.tmp_path, &self.path).map_err(|e| {
-            io_err(
-                format!(
-                    "renaming {} to {}",
-                    self.tmp_path.display(),
-                    self.path.display()
-                ),
-                e,
-            )
-        })?;
+        std::fs::rename(&self.tmp_path, &self.path)
+            .map_err(|e| io_err(format!("renaming {} to {}", self.tmp_path.display(), self.path.display()), e))?;
         self.finished = true;
         Ok(count)
     }
@@ -271,26 +216,18 @@ impl Drop for McapRecorder {
 
 fn state_schema(info: &VesselInfo) -> String {
     let mut props = Map::new();
-    props.insert(
-        "t".into(),
-        json!({"type": "number", "description": "time (s)"}),
-    );
+    props.insert("t".into(), json!({"type": "number", "description": "time (s)"}));
     props.insert("diverged".into(), json!({"type": "boolean"}));
     for s in info.states.iter().chain(info.inputs.iter()) {
-        props.insert(
-            s.name.into(),
-            json!({"type": "number", "description": format!("{} ({})", s.description, s.unit)}),
-        );
+        props
+            .insert(s.name.into(), json!({"type": "number", "description": format!("{} ({})", s.description, s.unit)}));
     }
     json!({"title": format!("vesselsim.{}.State", info.name), "type": "object", "properties": props}).to_string()
 }
 
 fn stamp(t: f64) -> (Value, u64) {
     let ns = (t * 1e9).round().max(0.0) as u64;
-    (
-        json!({"sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000}),
-        ns,
-    )
+    (json!({"sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000}), ns)
 }
 
 fn quat_json(phi: f64, theta: f64, psi: f64) -> Value {
@@ -310,30 +247,20 @@ fn write_loop(
     // world: Foxglove's z-up frame with x = east, y = north; ned: x north, y east, z down.
     let ned_rotation = json!({"x": half, "y": half, "z": 0.0, "w": 0.0});
     for (g, snap) in rx {
-        let group = groups
-            .get(g)
-            .ok_or_else(|| io_err("MCAP recorder", format!("no group {g}")))?;
+        let group = groups.get(g).ok_or_else(|| io_err("MCAP recorder", format!("no group {g}")))?;
         let info = &group.info;
         let (nx, nu) = (info.states.len(), info.inputs.len());
         if snap.eta.len() != group.n || snap.states.len() != group.n * nx {
             return Err(io_err(
                 "MCAP recorder",
-                format!(
-                    "snapshot of group {} does not match its {} vessels",
-                    group.name, group.n
-                ),
+                format!("snapshot of group {} does not match its {} vessels", group.name, group.n),
             ));
         }
         let (ts, ns) = stamp(snap.t);
         let mut write = |channel_id: u16, v: &Value| -> CoreResult<()> {
             let data = serde_json::to_vec(v).map_err(|e| io_err("encoding a message", e))?;
             w.write_to_known_channel(
-                &mcap::records::MessageHeader {
-                    channel_id,
-                    sequence: seq,
-                    log_time: ns,
-                    publish_time: ns,
-                },
+                &mcap::records::MessageHeader { channel_id, sequence: seq, log_time: ns, publish_time: ns },
                 &data,
             )
             .map_err(|e| io_err("writing a message", e))?;
@@ -377,8 +304,7 @@ fn write_loop(
         write(ch.tf, &json!({"transforms": transforms}))?;
         seq = seq.wrapping_add(1);
     }
-    w.finish()
-        .map_err(|e| io_err("finishing the MCAP file", e))?;
+    w.finish().map_err(|e| io_err("finishing the MCAP file", e))?;
     drop(w);
     Ok(count)
 }

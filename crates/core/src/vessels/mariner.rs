@@ -2,6 +2,7 @@
 //! (Chislett & Strøm-Tejsen 1965; MSS `mariner.m`; spec `mariner.md`). L = 160.93 m.
 
 use crate::angle::ship_limit;
+use crate::current::{surface_current_body, surface_current_rate};
 use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
 use nalgebra::SVector;
 
@@ -102,9 +103,7 @@ pub struct Mariner {
 
 impl Default for Mariner {
     fn default() -> Self {
-        Mariner {
-            u0: MARINER_U0_DEFAULT,
-        }
+        Mariner { u0: MARINER_U0_DEFAULT }
     }
 }
 
@@ -132,33 +131,14 @@ impl Mariner {
         let (xd, u) = self.relative_derivative(x[0], x[1], x[2], x[6], ui, [0.0; 3]);
         let (spsi, cpsi) = x[5].sin_cos();
         let ug = self.u0 + x[0];
-        (
-            [
-                xd[0],
-                xd[1],
-                xd[2],
-                cpsi * ug - spsi * x[1],
-                spsi * ug + cpsi * x[1],
-                x[2],
-                xd[3],
-            ],
-            u,
-        )
+        ([xd[0], xd[1], xd[2], cpsi * ug - spsi * x[1], spsi * ug + cpsi * x[1], x[2], xd[3]], u)
     }
 
     /// Hydrodynamic part in native conventions from the relative surge perturbation `u1`, relative
     /// sway `vr`, yaw rate `r`, internal rudder `di` and command `ui`; `tau` = [X Y N] (N, N·m).
     /// Returns ([u̇_r, v̇_r, ṙ, δ̇ᵢ], U).
     #[inline(always)]
-    fn relative_derivative(
-        &self,
-        u1: f64,
-        vr: f64,
-        r: f64,
-        di: f64,
-        ui: f64,
-        tau: [f64; 3],
-    ) -> ([f64; 4], f64) {
+    fn relative_derivative(&self, u1: f64, vr: f64, r: f64, di: f64, ui: f64, tau: [f64; 3]) -> ([f64; 4], f64) {
         let l = MARINER_LENGTH;
         let big_u = ((self.u0 + u1) * (self.u0 + u1) + vr * vr).sqrt();
 
@@ -199,15 +179,7 @@ impl Mariner {
         // dimensional accelerations; the coupled sway-yaw inertia solved explicitly (spec §4.6–7)
         let u2l = big_u * big_u / l;
         let s = u2l / det;
-        (
-            [
-                xp * (u2l / m11),
-                (m33 * yp - m23 * np) * s,
-                (-m32 * yp + m22 * np) * (s / l),
-                delta_dot,
-            ],
-            big_u,
-        )
+        ([xp * (u2l / m11), (m33 * yp - m23 * np) * s, (-m32 * yp + m22 * np) * (s / l), delta_dot], big_u)
     }
 }
 
@@ -247,26 +219,18 @@ impl Vessel for Mariner {
     }
 
     #[inline(always)]
-    fn derivative(
-        &self,
-        _t: f64,
-        x: &MarinerState,
-        u: &MarinerInput,
-        loads: &Loads,
-    ) -> MarinerState {
+    fn derivative(&self, _t: f64, x: &MarinerState, u: &MarinerInput, loads: &Loads) -> MarinerState {
         let psi = x[5];
         let (spsi, cpsi) = psi.sin_cos();
-        let [cn, ce, _] = loads.current_ned;
-        // body-frame current (φ = θ = 0): u_c = V cos(β − ψ), v_c = V sin(β − ψ)
-        let uc = cpsi * cn + spsi * ce;
-        let vc = -spsi * cn + cpsi * ce;
+        let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
+        let [duc, dvc] = surface_current_rate(x[2], [uc, vc]);
         let ur = x[0] - uc;
         let vr = x[1] - vc;
         let tau = [loads.tau[0], loads.tau[1], loads.tau[5]];
         let (d, _) = self.relative_derivative(ur - self.u0, vr, x[2], -x[6], u[0], tau);
         MarinerState::from([
-            d[0] + x[2] * vc,
-            d[1] - x[2] * uc,
+            d[0] + duc,
+            d[1] + dvc,
             d[2],
             cpsi * x[0] - spsi * x[1],
             spsi * x[0] + cpsi * x[1],
@@ -324,27 +288,15 @@ mod tests {
         let m = Mariner::new(u0);
         let (xd, big_u) = m.native_derivative(&x, ui);
         for i in 0..7 {
-            assert!(
-                rel_close(xd[i], expect[i], 1e-12),
-                "native xdot[{i}] = {:e}, expected {:e}",
-                xd[i],
-                expect[i]
-            );
+            assert!(rel_close(xd[i], expect[i], 1e-12), "native xdot[{i}] = {:e}, expected {:e}", xd[i], expect[i]);
         }
         assert!(rel_close(big_u, u_expect, 1e-12));
         // public conventions: u total, delta = -x7, derivative of delta = -xdot7
         let xp = m.from_native(&x);
         let d = m.derivative(0.0, &xp, &MarinerInput::from([ui]), &Loads::ZERO);
-        let public = [
-            expect[0], expect[1], expect[2], expect[3], expect[4], expect[5], -expect[6],
-        ];
+        let public = [expect[0], expect[1], expect[2], expect[3], expect[4], expect[5], -expect[6]];
         for i in 0..7 {
-            assert!(
-                rel_close(d[i], public[i], 1e-12),
-                "public xdot[{i}] = {:e}, expected {:e}",
-                d[i],
-                public[i]
-            );
+            assert!(rel_close(d[i], public[i], 1e-12), "public xdot[{i}] = {:e}, expected {:e}", d[i], public[i]);
         }
     }
 
@@ -354,15 +306,7 @@ mod tests {
             [0.0; 7],
             0.0,
             MARINER_U0_DEFAULT,
-            [
-                0.0,
-                -0.00088110909303860615,
-                8.1606032496635866e-05,
-                7.7175000000000002,
-                0.0,
-                0.0,
-                -0.0,
-            ],
+            [0.0, -0.00088110909303860615, 8.1606032496635866e-05, 7.7175000000000002, 0.0, 0.0, -0.0],
             7.7175000000000002,
         );
     }

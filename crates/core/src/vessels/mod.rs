@@ -4,3 +4,8 @@
 pub mod mariner;
 
 pub use mariner::{Mariner, MarinerInput, MarinerState};
+pub mod lcontainer;
+pub mod supply;
+
+pub use lcontainer::Lcontainer;
+pub use supply::Supply;

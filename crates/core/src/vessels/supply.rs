@@ -1,0 +1,182 @@
+//! Offshore supply vessel: linear 3-DOF low-speed (DP) model (Fossen, Sagatun & Sørensen 1996;
+//! MSS `supply.m`; spec `supply.md`). L = 76.2 m, mass 6000 t, valid for U < 3 m/s.
+
+use crate::current::{surface_current_body, surface_current_rate};
+use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use nalgebra::{Matrix3, SVector, Vector3};
+
+/// Supply state `[x y psi u v r]` (m, m, rad, m/s, m/s, rad/s) — the source's order, positions first.
+pub type SupplyState = SVector<f64, 6>;
+/// Supply input τ = `[X Y N]` in body axes (N, N, N·m).
+pub type SupplyInput = SVector<f64, 3>;
+
+/// Length (m).
+pub const SUPPLY_LENGTH: f64 = 76.2;
+/// Mass (kg).
+pub const SUPPLY_MASS: f64 = 6000e3;
+
+/// The supply vessel, with its dimensional M and D from the "bis" system (spec §3):
+/// M = m T⁻² (T M'' T⁻¹), D = m T⁻² (√(g/L) T D'' T⁻¹), T = diag(1, 1, 1/L).
+///
+/// $$\dot\eta = R(\psi)\nu,\qquad \dot\nu_r = M^{-1}(\tau + \tau_{env} - D\nu_r)$$
+/// with ν_r = ν − ν_c and ν̇ = ν̇_r + ν̇_c for a current constant in NED. Like the source, the
+/// explicit inverse M⁻¹ is formed and ν̇ = (−M⁻¹D) ν_r + M⁻¹ τ. No Coriolis or nonlinear terms.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Supply {
+    m: Matrix3<f64>,
+    d: Matrix3<f64>,
+    minv: Matrix3<f64>,
+    minus_minv_d: Matrix3<f64>,
+}
+
+impl Default for Supply {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Supply {
+    /// The model with the source's coefficients.
+    pub fn new() -> Self {
+        let l = SUPPLY_LENGTH;
+        let g = 9.81;
+        let mass = SUPPLY_MASS;
+        let m2 = Matrix3::new(1.1274, 0.0, 0.0, 0.0, 1.8902, -0.0744, 0.0, -0.0744, 0.1278);
+        let d2 = Matrix3::new(0.0358, 0.0, 0.0, 0.0, 0.1183, -0.0124, 0.0, -0.0041, 0.0308);
+        let t = [1.0, 1.0, 1.0 / l];
+        let tinv = [1.0, 1.0, l];
+        let sg = (g / l).sqrt();
+        let mut m = Matrix3::zeros();
+        let mut d = Matrix3::zeros();
+        for i in 0..3 {
+            for j in 0..3 {
+                m[(i, j)] = mass * (tinv[i] * tinv[i]) * (t[i] * m2[(i, j)] * tinv[j]);
+                d[(i, j)] = mass * (tinv[i] * tinv[i]) * (sg * t[i] * d2[(i, j)] * tinv[j]);
+            }
+        }
+        let minv = m.try_inverse().expect("M is positive definite");
+        Supply { m, d, minus_minv_d: -(minv * d), minv }
+    }
+
+    /// Mass matrix M (kg, kg·m, kg·m²).
+    pub fn mass_matrix(&self) -> &Matrix3<f64> {
+        &self.m
+    }
+
+    /// Linear damping matrix D.
+    pub fn damping_matrix(&self) -> &Matrix3<f64> {
+        &self.d
+    }
+}
+
+impl Vessel for Supply {
+    type State = SupplyState;
+    type Input = SupplyInput;
+
+    fn info(&self) -> VesselInfo {
+        VesselInfo {
+            name: "supply",
+            description: "Offshore supply vessel, linear 3-DOF DP model (Fossen, Sagatun & Sørensen 1996), L = 76.2 m, 6000 t, U < 3 m/s",
+            states: vec![
+                Signal { name: "x", unit: "m", description: "north position", limits: None },
+                Signal { name: "y", unit: "m", description: "east position", limits: None },
+                Signal { name: "psi", unit: "rad", description: "yaw angle", limits: None },
+                Signal { name: "u", unit: "m/s", description: "surge speed over ground", limits: None },
+                Signal { name: "v", unit: "m/s", description: "sway speed over ground", limits: None },
+                Signal { name: "r", unit: "rad/s", description: "yaw rate", limits: None },
+            ],
+            inputs: vec![
+                Signal { name: "tau_x", unit: "N", description: "surge force X", limits: None },
+                Signal { name: "tau_y", unit: "N", description: "sway force Y", limits: None },
+                Signal { name: "tau_n", unit: "N*m", description: "yaw moment N", limits: None },
+            ],
+            nominal_state: vec![0.0; 6],
+            parameters: Vec::<Parameter>::new(),
+        }
+    }
+
+    #[inline(always)]
+    fn derivative(&self, _t: f64, x: &SupplyState, u: &SupplyInput, loads: &Loads) -> SupplyState {
+        let (spsi, cpsi) = x[2].sin_cos();
+        let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
+        let [duc, dvc] = surface_current_rate(x[5], [uc, vc]);
+        let nu_r = Vector3::new(x[3] - uc, x[4] - vc, x[5]);
+        let tau = Vector3::new(u[0] + loads.tau[0], u[1] + loads.tau[1], u[2] + loads.tau[5]);
+        let nu_dot = self.minus_minv_d * nu_r + self.minv * tau;
+        SupplyState::from([
+            cpsi * x[3] - spsi * x[4],
+            spsi * x[3] + cpsi * x[4],
+            x[5],
+            nu_dot[0] + duc,
+            nu_dot[1] + dvc,
+            nu_dot[2],
+        ])
+    }
+
+    #[inline]
+    fn eta(&self, x: &SupplyState) -> [f64; 6] {
+        [x[0], x[1], 0.0, 0.0, 0.0, x[2]]
+    }
+
+    #[inline]
+    fn nu(&self, x: &SupplyState) -> [f64; 6] {
+        [x[3], x[4], 0.0, 0.0, 0.0, x[5]]
+    }
+
+    fn nominal_state(&self) -> SupplyState {
+        SupplyState::zeros()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        if b == 0.0 {
+            a.abs()
+        } else {
+            ((a - b) / b).abs()
+        }
+    }
+
+    #[test]
+    fn matrices_match_the_spec() {
+        let s = Supply::new();
+        let m = [[6764400.0, 0.0, 0.0], [0.0, 11341200.0, -34015680.0], [0.0, -34015679.999999993, 4452378192.0]];
+        let d = [
+            [77071.053422089361, 0.0, 0.0],
+            [0.0, 254678.92792830087, -2034159.1328900501],
+            [0.0, -672584.87458461348, 385007267.62319618],
+        ];
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!(rel(s.m[(i, j)], m[i][j]) < 1e-15, "M{i}{j}");
+                assert!(rel(s.d[(i, j)], d[i][j]) < 1e-14, "D{i}{j}");
+            }
+        }
+    }
+
+    #[test]
+    fn spot_values() {
+        let s = Supply::new();
+        let d = s.derivative(0.0, &SupplyState::zeros(), &SupplyInput::new(1e5, 0.0, 0.0), &Loads::ZERO);
+        let e = [0.0, 0.0, 0.0, 0.014783277156880138, 0.0, 0.0];
+        for i in 0..6 {
+            assert!(rel(d[i], e[i]) < 1e-12, "spot 1 [{i}] {} vs {}", d[i], e[i]);
+        }
+        let x = SupplyState::from([10.0, -5.0, 0.5, 1.0, 0.5, 0.01]);
+        let d = s.derivative(0.0, &x, &SupplyInput::new(2e5, -1e5, 5e6), &Loads::ZERO);
+        let e = [
+            0.63786979258827126,
+            0.91821681954938938,
+            0.01,
+            0.018172926878645652,
+            -0.017655229466668435,
+            0.00019891956320937355,
+        ];
+        for i in 0..6 {
+            assert!(rel(d[i], e[i]) < 1e-12, "spot 2 [{i}] {} vs {}", d[i], e[i]);
+        }
+    }
+}

@@ -1,0 +1,188 @@
+//! The library models against the MSS reference runs: literal checkpoint rows always, every row
+//! of every file when the reference directory is there (else "SKIPPED" on stderr).
+#![allow(clippy::excessive_precision)]
+
+mod common;
+use common::reference::RefRun;
+use std::io::Write;
+use vesselsim::core::integrator::Method;
+use vesselsim::params::ParamMap;
+
+fn skipped(name: &str) {
+    let _ = writeln!(std::io::stderr(), "SKIPPED {name}: no reference directory (set VESSELSIM_REFERENCE_DIR)");
+}
+
+fn full(run: &RefRun, files: &[&str], test: &str) {
+    for f in files {
+        match run_for(run, f).compare_file(f) {
+            Some(worst) => eprintln!("{f}: worst relative error {worst:.2e}"),
+            None => return skipped(test),
+        }
+    }
+}
+
+/// The same run with the integrator and step of file `f` (`..._<method>_dt<step>.csv`).
+fn run_for<'a>(run: &RefRun<'a>, f: &str) -> RefRun<'a> {
+    let stem = f.trim_end_matches(".csv");
+    let mut parts = stem.rsplitn(3, '_');
+    let dt: f64 = parts.next().unwrap().trim_start_matches("dt").parse().unwrap();
+    let method: Method = parts.next().unwrap().parse().unwrap();
+    RefRun {
+        vessel: run.vessel,
+        params: run.params.clone(),
+        method,
+        dt,
+        n_states: run.n_states,
+        to_public: run.to_public,
+        inputs: run.inputs,
+        tol: run.tol,
+    }
+}
+
+// ---------------------------------------------------------------------------------------- supply
+
+fn supply_run(method: Method) -> RefRun<'static> {
+    RefRun {
+        vessel: "supply",
+        params: ParamMap::new(),
+        method,
+        dt: 0.1,
+        n_states: 6,
+        to_public: |x| x.to_vec(),
+        inputs: |u| u[..3].to_vec(),
+        tol: 1e-9,
+    }
+}
+
+#[test]
+fn supply_checkpoints() {
+    let rk4 = [
+        vec![0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 50000.0, 20000.0, 1000000.0],
+        vec![
+            100.0,
+            24.9644131083732,
+            9.90626058552053,
+            0.246390548753654,
+            0.441136507347653,
+            0.0904351490025976,
+            0.00277610201733467,
+            50000.0,
+            20000.0,
+            1000000.0,
+        ],
+        vec![
+            300.0,
+            111.35429907379,
+            84.0782972553611,
+            0.801178814170431,
+            0.627489130913877,
+            0.100566527824142,
+            0.00277327346559756,
+            50000.0,
+            20000.0,
+            1000000.0,
+        ],
+    ];
+    supply_run(Method::Rk4).compare_rows(&rk4, "supply rk4");
+    let euler = [
+        vec![0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 50000.0, 20000.0, 1000000.0],
+        vec![
+            300.0,
+            111.360689112345,
+            84.0661246285562,
+            0.801178826630463,
+            0.627530525551888,
+            0.100567390806157,
+            0.00277327318534225,
+            50000.0,
+            20000.0,
+            1000000.0,
+        ],
+    ];
+    supply_run(Method::Euler).compare_rows(&euler, "supply euler");
+}
+
+#[test]
+fn supply_every_reference_row() {
+    full(
+        &supply_run(Method::Rk4),
+        &["supply_consttau_rk4_dt0.1.csv", "supply_consttau_euler_dt0.1.csv"],
+        "supply_every_reference_row",
+    );
+}
+
+// ------------------------------------------------------------------------------ container_linear
+
+fn lcontainer_run(method: Method) -> RefRun<'static> {
+    RefRun {
+        vessel: "container_linear",
+        params: ParamMap::new(),
+        method,
+        dt: 0.1,
+        n_states: 9,
+        to_public: |x| x.to_vec(),
+        inputs: |u| vec![u[0]],
+        tol: 1e-9,
+    }
+}
+
+#[test]
+fn container_linear_checkpoints() {
+    let x0 = vec![0.0, 7.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.174532925199433];
+    let rk4 = [
+        x0.clone(),
+        vec![
+            100.0,
+            7.0,
+            -1.00088770400222,
+            0.0124526370183548,
+            674.747580271726,
+            144.018893340144,
+            0.763284167999184,
+            -0.00127892279006588,
+            -0.106215188886712,
+            0.174532925199433,
+            0.174532925199433,
+        ],
+        vec![
+            1500.0,
+            7.0,
+            -1.86397693220313,
+            0.0211028996553194,
+            425.879878708495,
+            954.83005332704,
+            28.663989456382,
+            -7.3796166671761e-09,
+            -0.20369192285343,
+            0.174532925199433,
+            0.174532925199433,
+        ],
+    ];
+    lcontainer_run(Method::Rk4).compare_rows(&rk4, "Lcontainer rk4");
+    let euler = [
+        x0,
+        vec![
+            300.0,
+            7.0,
+            -1.68978000910484,
+            0.0193494798331996,
+            241.735981265117,
+            904.487125420156,
+            4.06982522378799,
+            -0.000439982466064202,
+            -0.184014310748674,
+            0.174532925199433,
+            0.174532925199433,
+        ],
+    ];
+    lcontainer_run(Method::Euler).compare_rows(&euler, "Lcontainer euler");
+}
+
+#[test]
+fn container_linear_every_reference_row() {
+    full(
+        &lcontainer_run(Method::Rk4),
+        &["Lcontainer_turn10_rk4_dt0.1.csv", "Lcontainer_turn10_euler_dt0.1.csv"],
+        "container_linear_every_reference_row",
+    );
+}
