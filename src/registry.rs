@@ -8,7 +8,7 @@ use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::error::CoreResult;
 use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
-use vesselsim_core::vessels::{Lcontainer, Mariner, Supply};
+use vesselsim_core::vessels::{Container, Lcontainer, Mariner, Supply};
 use vesselsim_env::ConstantCurrent;
 
 /// A model of the library.
@@ -67,9 +67,15 @@ fn build_lcontainer(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(Lcontainer::new(number_of(p, &LCONTAINER_PARAMS[0])?))))
 }
 
+fn build_container(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &[])?;
+    Ok(Box::new(Factory(Container)))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
+    ModelEntry { name: "container", params: NO_PARAMS, build: build_container },
     ModelEntry { name: "container_linear", params: LCONTAINER_PARAMS, build: build_lcontainer },
     ModelEntry { name: "supply", params: NO_PARAMS, build: build_supply },
 ];

@@ -186,3 +186,85 @@ fn container_linear_every_reference_row() {
         "container_linear_every_reference_row",
     );
 }
+
+// ------------------------------------------------------------------------------------- container
+
+fn container_run(method: Method) -> RefRun<'static> {
+    RefRun {
+        vessel: "container",
+        params: ParamMap::new(),
+        method,
+        dt: 0.1,
+        n_states: 10,
+        to_public: |x| x.to_vec(),
+        inputs: |u| u[..2].to_vec(),
+        tol: 1e-9,
+    }
+}
+
+#[test]
+fn container_checkpoints() {
+    let x0 = vec![0.0, 7.3296, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 70.0, 0.174532925199433, 70.0];
+    let rk4 = [
+        x0.clone(),
+        vec![
+            200.0,
+            6.10170195067484,
+            -0.72118154820355,
+            0.00848112979147941,
+            998.631741718119,
+            675.81660369468,
+            1.57486718889125,
+            0.000125284900448502,
+            -0.0746033939612923,
+            0.174532925199433,
+            70.0,
+            0.174532925199433,
+            70.0,
+        ],
+        vec![
+            1600.0,
+            5.82891878923909,
+            -0.69540298419556,
+            0.00823375471520662,
+            572.207754590614,
+            109.129963177297,
+            13.0992425784404,
+            1.34764529420324e-10,
+            -0.0670595502311122,
+            0.174532925199433,
+            70.0,
+            0.174532925199433,
+            70.0,
+        ],
+    ];
+    container_run(Method::Rk4).compare_rows(&rk4, "container rk4");
+    let euler = [
+        x0,
+        vec![
+            200.0,
+            6.10147018367841,
+            -0.720871487760563,
+            0.00847815881909868,
+            999.217473286845,
+            675.146082965779,
+            1.57448303154381,
+            0.000189338449577737,
+            -0.0757121997234523,
+            0.174532925199433,
+            70.0,
+            0.174532925199433,
+            70.0,
+        ],
+    ];
+    container_run(Method::Euler).compare_rows(&euler, "container euler");
+}
+
+#[test]
+fn container_every_reference_row() {
+    full(
+        &container_run(Method::Rk4),
+        &["container_turn10_rk4_dt0.1.csv", "container_turn10_euler_dt0.1.csv"],
+        "container_every_reference_row",
+    );
+}

@@ -9,3 +9,6 @@ pub mod supply;
 
 pub use lcontainer::Lcontainer;
 pub use supply::Supply;
+pub mod container;
+
+pub use container::Container;
