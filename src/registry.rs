@@ -8,7 +8,7 @@ use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::error::CoreResult;
 use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
-use vesselsim_core::vessels::{Container, Lcontainer, Mariner, Supply};
+use vesselsim_core::vessels::{Container, Lcontainer, Mariner, Supply, Tanker};
 use vesselsim_env::ConstantCurrent;
 
 /// A model of the library.
@@ -72,12 +72,27 @@ fn build_container(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(Container)))
 }
 
+const TANKER_PARAMS: &[ParamSpec] = &[ParamSpec {
+    name: "depth",
+    unit: "m",
+    default: Some(100.0),
+    range: [18.5, 1e9],
+    description: "water depth h (>= 18.5 m, above the 18.46 m draft; shallow-water effects below about 5 drafts)",
+}];
+
+fn build_tanker(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &["depth"])?;
+    let t = Tanker::new(number_of(p, &TANKER_PARAMS[0])?).map_err(|e| ParamError::new("depth", e))?;
+    Ok(Box::new(Factory(t)))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
     ModelEntry { name: "container", params: NO_PARAMS, build: build_container },
     ModelEntry { name: "container_linear", params: LCONTAINER_PARAMS, build: build_lcontainer },
     ModelEntry { name: "supply", params: NO_PARAMS, build: build_supply },
+    ModelEntry { name: "tanker", params: TANKER_PARAMS, build: build_tanker },
 ];
 
 /// Names of the models.

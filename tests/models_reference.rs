@@ -268,3 +268,110 @@ fn container_every_reference_row() {
         "container_every_reference_row",
     );
 }
+
+// ---------------------------------------------------------------------------------------- tanker
+
+fn tanker_run(method: Method) -> RefRun<'static> {
+    let mut params = ParamMap::new();
+    params.insert("depth".into(), vesselsim::params::ParamValue::Number(100.0));
+    RefRun {
+        vessel: "tanker",
+        params,
+        method,
+        dt: 0.1,
+        n_states: 8,
+        // the source's rudder is positive to port: vesselsim's delta = -delta_source
+        to_public: |x| {
+            let mut p = x.to_vec();
+            p[6] = -p[6];
+            p
+        },
+        inputs: |u| vec![-u[0], u[1]],
+        tol: 1e-9,
+    }
+}
+
+#[test]
+fn tanker_checkpoints() {
+    let x0 = vec![0.0, 8.125, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 80.0, -0.174532925199433, 80.0, 100.0];
+    let rk4 = [
+        x0.clone(),
+        vec![
+            300.0,
+            5.94839588261302,
+            -1.11626352846252,
+            0.00764422342320151,
+            1743.92533987554,
+            964.998187218041,
+            1.68478811875596,
+            -0.174532925199433,
+            80.0,
+            -0.174532925199433,
+            80.0,
+            100.0,
+        ],
+        vec![
+            2100.0,
+            3.83529908085767,
+            -0.885649862021379,
+            0.00633143321935477,
+            1375.83624803496,
+            608.341049643996,
+            13.4083960931445,
+            -0.174532925199433,
+            80.0,
+            -0.174532925199433,
+            80.0,
+            100.0,
+        ],
+    ];
+    tanker_run(Method::Rk4).compare_rows(&rk4, "tanker rk4");
+    let euler = [
+        x0,
+        vec![
+            2100.0,
+            3.8352988075847,
+            -0.88564980603779,
+            0.00633143295899211,
+            1376.5493250907,
+            607.850533650486,
+            13.4079084205231,
+            -0.174532925199433,
+            80.0,
+            -0.174532925199433,
+            80.0,
+            100.0,
+        ],
+    ];
+    tanker_run(Method::Euler).compare_rows(&euler, "tanker euler");
+}
+
+#[test]
+fn tanker_every_reference_row() {
+    full(
+        &tanker_run(Method::Rk4),
+        &["tanker_turn10_rk4_dt0.1.csv", "tanker_turn10_euler_dt0.1.csv"],
+        "tanker_every_reference_row",
+    );
+}
+
+#[test]
+fn tanker_reversing_the_shaft_is_reported_not_computed() {
+    // crash stop: n_c = -80 rpm drives n through the band where the source's c is complex
+    use vesselsim::core::prelude::*;
+    use vesselsim::core::vessels::{tanker::TankerInput, Tanker};
+    let mut f = Fleet::new(Tanker::default(), 1, StepConfig::default(), 0).unwrap();
+    f.set_input(0, TankerInput::from([0.0, -80.0])).unwrap();
+    f.step(2000);
+    match f.status(0).unwrap() {
+        VesselStatus::Diverged { t, reason } => {
+            assert!(reason.contains("complex"), "{reason}");
+            // n(t) = -80 + 160 exp(-t/50) rpm crosses 0 at t = 50 ln 2 = 34.66 s; the band below 0
+            // is entered at the next step
+            assert!((*t - 50.0 * 2f64.ln()).abs() < 0.2, "t = {t}");
+        }
+        s => panic!("expected divergence, got {s:?}"),
+    }
+    let x = f.state(0).unwrap();
+    assert!(x.iter().all(|v| v.is_finite()) && x[7] >= 0.0);
+}

@@ -12,3 +12,6 @@ pub use supply::Supply;
 pub mod container;
 
 pub use container::Container;
+pub mod tanker;
+
+pub use tanker::Tanker;
