@@ -8,7 +8,7 @@ use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::error::CoreResult;
 use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
-use vesselsim_core::vessels::{Container, Lcontainer, Mariner, Supply, Tanker};
+use vesselsim_core::vessels::{Container, Dsrv, Lcontainer, Mariner, Supply, Tanker};
 use vesselsim_env::ConstantCurrent;
 
 /// A model of the library.
@@ -86,11 +86,20 @@ fn build_tanker(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(t)))
 }
 
+const DSRV_PARAMS: &[ParamSpec] =
+    &[ParamSpec { name: "u0", unit: "m/s", default: Some(4.11), range: [0.1, 10.0], description: "cruise speed U0" }];
+
+fn build_dsrv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &["u0"])?;
+    Ok(Box::new(Factory(Dsrv { u0: number_of(p, &DSRV_PARAMS[0])? })))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
     ModelEntry { name: "container", params: NO_PARAMS, build: build_container },
     ModelEntry { name: "container_linear", params: LCONTAINER_PARAMS, build: build_lcontainer },
+    ModelEntry { name: "dsrv", params: DSRV_PARAMS, build: build_dsrv },
     ModelEntry { name: "supply", params: NO_PARAMS, build: build_supply },
     ModelEntry { name: "tanker", params: TANKER_PARAMS, build: build_tanker },
 ];

@@ -375,3 +375,67 @@ fn tanker_reversing_the_shaft_is_reported_not_computed() {
     let x = f.state(0).unwrap();
     assert!(x.iter().all(|v| v.is_finite()) && x[7] >= 0.0);
 }
+
+// ------------------------------------------------------------------------------------------ dsrv
+
+fn dsrv_run(method: Method) -> RefRun<'static> {
+    RefRun {
+        vessel: "dsrv",
+        params: ParamMap::new(),
+        method,
+        dt: 0.05,
+        n_states: 5,
+        to_public: |x| x.to_vec(),
+        inputs: |u| vec![u[0]],
+        tol: 1e-9,
+    }
+}
+
+#[test]
+fn dsrv_checkpoints() {
+    let x0 = vec![0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0872664625997165];
+    let rk4 = [
+        x0.clone(),
+        vec![
+            60.0,
+            0.0550057963878355,
+            2.14683784745408e-13,
+            246.053718182892,
+            16.6561437963403,
+            -0.0542780233076446,
+            0.0872664625997165,
+        ],
+        vec![
+            120.0,
+            0.0550057963880728,
+            5.25999355993128e-17,
+            492.11150434822,
+            33.3300204578529,
+            -0.0542780233071277,
+            0.0872664625997165,
+        ],
+    ];
+    dsrv_run(Method::Rk4).compare_rows(&rk4, "DSRV rk4");
+    let euler = [
+        x0,
+        vec![
+            120.0,
+            0.0550057963880728,
+            4.34915696934162e-17,
+            492.111214442256,
+            33.3300087708525,
+            -0.0542780233071277,
+            0.0872664625997165,
+        ],
+    ];
+    dsrv_run(Method::Euler).compare_rows(&euler, "DSRV euler");
+}
+
+#[test]
+fn dsrv_every_reference_row() {
+    full(
+        &dsrv_run(Method::Rk4),
+        &["DSRV_sternplane5_rk4_dt0.05.csv", "DSRV_sternplane5_euler_dt0.05.csv"],
+        "dsrv_every_reference_row",
+    );
+}

@@ -15,3 +15,6 @@ pub use container::Container;
 pub mod tanker;
 
 pub use tanker::Tanker;
+pub mod dsrv;
+
+pub use dsrv::Dsrv;
