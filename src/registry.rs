@@ -8,7 +8,7 @@ use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::error::CoreResult;
 use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
-use vesselsim_core::vessels::{Container, Dsrv, Lcontainer, Mariner, Supply, Tanker};
+use vesselsim_core::vessels::{Container, Dsrv, Lcontainer, Mariner, NorrbinShip, Supply, Tanker};
 use vesselsim_env::ConstantCurrent;
 
 /// A model of the library.
@@ -94,14 +94,44 @@ fn build_dsrv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(Dsrv { u0: number_of(p, &DSRV_PARAMS[0])? })))
 }
 
+const FRIGATE_PARAMS: &[ParamSpec] = &[ParamSpec {
+    name: "speed",
+    unit: "m/s",
+    default: Some(8.5),
+    range: [5.0, 12.0],
+    description: "constant forward speed U (schedules K, T, n3)",
+}];
+
+fn build_frigate(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &["speed"])?;
+    let m = NorrbinShip::frigate(number_of(p, &FRIGATE_PARAMS[0])?).map_err(|e| ParamError::new("speed", e))?;
+    Ok(Box::new(Factory(m)))
+}
+
+const ZEEFAKKEL_PARAMS: &[ParamSpec] = &[ParamSpec {
+    name: "speed",
+    unit: "m/s",
+    default: Some(4.0),
+    range: [1.0, 7.0],
+    description: "constant forward speed U (schedules K, T)",
+}];
+
+fn build_zeefakkel(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &["speed"])?;
+    let m = NorrbinShip::zeefakkel(number_of(p, &ZEEFAKKEL_PARAMS[0])?).map_err(|e| ParamError::new("speed", e))?;
+    Ok(Box::new(Factory(m)))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
     ModelEntry { name: "container", params: NO_PARAMS, build: build_container },
     ModelEntry { name: "container_linear", params: LCONTAINER_PARAMS, build: build_lcontainer },
     ModelEntry { name: "dsrv", params: DSRV_PARAMS, build: build_dsrv },
+    ModelEntry { name: "frigate", params: FRIGATE_PARAMS, build: build_frigate },
     ModelEntry { name: "supply", params: NO_PARAMS, build: build_supply },
     ModelEntry { name: "tanker", params: TANKER_PARAMS, build: build_tanker },
+    ModelEntry { name: "zeefakkel", params: ZEEFAKKEL_PARAMS, build: build_zeefakkel },
 ];
 
 /// Names of the models.

@@ -439,3 +439,56 @@ fn dsrv_every_reference_row() {
         "dsrv_every_reference_row",
     );
 }
+
+// ------------------------------------------------------------------------------------- frigate
+
+/// The frigate's 10/10 zig-zag at 8.5 m/s (RK4, dt 0.1): rows [t, psi, r, delta].
+fn frigate_zigzag(rows: &[[f64; 4]], label: &str) -> f64 {
+    use vesselsim::control::ZigZag;
+    use vesselsim::core::prelude::*;
+    use vesselsim::core::vessels::NorrbinShip;
+    let deg = std::f64::consts::PI / 180.0;
+    let mut f =
+        Fleet::new(NorrbinShip::frigate(8.5).unwrap(), 1, StepConfig { dt: 0.1, method: Method::Rk4 }, 0).unwrap();
+    f.set_controller(0, Some(Box::new(ZigZag::new(10.0 * deg, 10.0 * deg)))).unwrap();
+    let mut worst = 0.0f64;
+    for row in rows {
+        let k = (row[0] / 0.1).round() as u64;
+        f.step(k - f.steps_done());
+        let x = f.state(0).unwrap();
+        for i in 0..3 {
+            let err = (x[i] - row[1 + i]).abs() / row[1 + i].abs().max(1.0);
+            worst = worst.max(err);
+            assert!(err <= 1e-9, "{label} t = {}: state {i} = {:e} vs {:e}", row[0], x[i], row[1 + i]);
+        }
+    }
+    worst
+}
+
+#[test]
+fn frigate_zigzag_checkpoints() {
+    frigate_zigzag(
+        &[
+            [100.0, -0.240051660871176, 0.0126053971831217, 0.174532925199415],
+            [333.0, -0.0238342343014757, 0.019242020537728, 0.174532925199433],
+            [600.0, 0.157047286696819, -0.0161220710575749, -0.174532925199433],
+        ],
+        "frigate zz10_10",
+    );
+}
+
+#[test]
+fn frigate_every_reference_row() {
+    let Some(dir) = common::reference_dir() else { return skipped("frigate_every_reference_row") };
+    let text = std::fs::read_to_string(dir.join("mss/frigate_zz10_10_rk4_dt0.1.csv")).unwrap();
+    let rows: Vec<[f64; 4]> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[3]]
+        })
+        .collect();
+    let worst = frigate_zigzag(&rows, "frigate_zz10_10_rk4_dt0.1.csv");
+    eprintln!("frigate_zz10_10_rk4_dt0.1.csv: worst relative error {worst:.2e}");
+}

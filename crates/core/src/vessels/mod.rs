@@ -18,3 +18,6 @@ pub use tanker::Tanker;
 pub mod dsrv;
 
 pub use dsrv::Dsrv;
+pub mod norrbin_ship;
+
+pub use norrbin_ship::NorrbinShip;
