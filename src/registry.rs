@@ -8,7 +8,8 @@ use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::error::CoreResult;
 use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
-use vesselsim_core::vessels::{Container, Dsrv, Lcontainer, Mariner, NorrbinShip, Supply, Tanker};
+use vesselsim_core::vessels::clarke83::HullDimensions;
+use vesselsim_core::vessels::{Clarke83, Container, Dsrv, Lcontainer, Mariner, NorrbinShip, Supply, Tanker};
 use vesselsim_env::ConstantCurrent;
 
 /// A model of the library.
@@ -122,9 +123,70 @@ fn build_zeefakkel(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(m)))
 }
 
+const CLARKE83_PARAMS: &[ParamSpec] = &[
+    ParamSpec { name: "length", unit: "m", default: Some(100.0), range: [1.0, 500.0], description: "length L" },
+    ParamSpec { name: "beam", unit: "m", default: Some(20.0), range: [0.1, 100.0], description: "beam B" },
+    ParamSpec { name: "draft", unit: "m", default: Some(10.0), range: [0.1, 50.0], description: "draft T" },
+    ParamSpec {
+        name: "block_coefficient",
+        unit: "-",
+        default: Some(0.8),
+        range: [0.1, 1.0],
+        description: "block coefficient Cb",
+    },
+    ParamSpec {
+        name: "r66",
+        unit: "m",
+        default: Some(27.0),
+        range: [0.1, 200.0],
+        description: "yaw radius of gyration about the CG",
+    },
+    ParamSpec {
+        name: "xg",
+        unit: "m",
+        default: Some(-3.0),
+        range: [-100.0, 100.0],
+        description: "CG x from the body origin, positive forward",
+    },
+    ParamSpec {
+        name: "t_surge",
+        unit: "s",
+        default: None,
+        range: [0.1, 1e5],
+        description: "surge time constant (default: L in seconds)",
+    },
+    ParamSpec {
+        name: "speed",
+        unit: "m/s",
+        default: Some(5.0),
+        range: [0.0, 30.0],
+        description: "design speed U at which N(U) is evaluated",
+    },
+];
+
+fn build_clarke83(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    let names: Vec<&str> = CLARKE83_PARAMS.iter().map(|s| s.name).collect();
+    check_keys(p, &names)?;
+    let get = |i: usize| number_of(p, &CLARKE83_PARAMS[i]);
+    let length = get(0)?;
+    let t_surge = number(p, "t_surge", CLARKE83_PARAMS[6].range)?.unwrap_or(length);
+    let hull = HullDimensions {
+        length,
+        beam: get(1)?,
+        draft: get(2)?,
+        block_coefficient: get(3)?,
+        r66: get(4)?,
+        xg: get(5)?,
+        t_surge,
+    };
+    let m = Clarke83::new(hull, get(7)?).map_err(|e| ParamError::new("length", e))?;
+    Ok(Box::new(Factory(m)))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
+    ModelEntry { name: "clarke83", params: CLARKE83_PARAMS, build: build_clarke83 },
     ModelEntry { name: "container", params: NO_PARAMS, build: build_container },
     ModelEntry { name: "container_linear", params: LCONTAINER_PARAMS, build: build_lcontainer },
     ModelEntry { name: "dsrv", params: DSRV_PARAMS, build: build_dsrv },

@@ -492,3 +492,60 @@ fn frigate_every_reference_row() {
     let worst = frigate_zigzag(&rows, "frigate_zz10_10_rk4_dt0.1.csv");
     eprintln!("frigate_zz10_10_rk4_dt0.1.csv: worst relative error {worst:.2e}");
 }
+
+// ------------------------------------------------------------------------------------ clarke83
+
+fn clarke83_run(method: Method) -> RefRun<'static> {
+    RefRun {
+        vessel: "clarke83",
+        params: ParamMap::new(),
+        method,
+        dt: 0.1,
+        n_states: 6,
+        to_public: |x| x.to_vec(),
+        // exact inputs from the reference README (the CSV's %.15g does not round-trip them)
+        inputs: |_| vec![960580.23716230399, -2e5, 1e7],
+        tol: 1e-9,
+    }
+}
+
+#[test]
+fn clarke83_checkpoints() {
+    let x0 = vec![0.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let rk4 = [
+        x0.clone(),
+        vec![
+            100.0,
+            5.0,
+            -0.0508343355107294,
+            0.00750129604380459,
+            467.003457326942,
+            144.665420519356,
+            0.685189238373567,
+        ],
+        vec![
+            300.0,
+            5.0,
+            -0.0509226637330879,
+            0.00749427891020378,
+            599.580429793844,
+            1043.98556013915,
+            2.18403385982256,
+        ],
+    ];
+    clarke83_run(Method::Rk4).compare_rows(&rk4, "clarke83 rk4");
+    let euler = [
+        x0,
+        vec![300.0, 5.0, -0.0509226637759173, 0.0074942789094199, 599.971169663089, 1043.76048052823, 2.18403385980403],
+    ];
+    clarke83_run(Method::Euler).compare_rows(&euler, "clarke83 euler");
+}
+
+#[test]
+fn clarke83_every_reference_row() {
+    full(
+        &clarke83_run(Method::Rk4),
+        &["clarke83_consttau_rk4_dt0.1.csv", "clarke83_consttau_euler_dt0.1.csv"],
+        "clarke83_every_reference_row",
+    );
+}

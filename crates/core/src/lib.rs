@@ -6,6 +6,7 @@
 // spot values are written with every digit Octave printed
 #![cfg_attr(test, allow(clippy::excessive_precision))]
 
+pub mod added_mass;
 pub mod angle;
 pub mod controller;
 pub mod current;

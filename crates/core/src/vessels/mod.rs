@@ -21,3 +21,6 @@ pub use dsrv::Dsrv;
 pub mod norrbin_ship;
 
 pub use norrbin_ship::NorrbinShip;
+pub mod clarke83;
+
+pub use clarke83::Clarke83;
