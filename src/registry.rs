@@ -9,7 +9,9 @@ use vesselsim_core::error::CoreResult;
 use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::clarke83::HullDimensions;
-use vesselsim_core::vessels::{Clarke83, Container, Dsrv, Lcontainer, Mariner, NorrbinShip, Supply, Tanker};
+use vesselsim_core::vessels::{
+    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NorrbinShip, Supply, Tanker,
+};
 use vesselsim_env::ConstantCurrent;
 
 /// A model of the library.
@@ -183,6 +185,11 @@ fn build_clarke83(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(m)))
 }
 
+fn build_naval_vessel(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &[])?;
+    Ok(Box::new(Factory(NavalVessel::new())))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
@@ -191,6 +198,7 @@ pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "container_linear", params: LCONTAINER_PARAMS, build: build_lcontainer },
     ModelEntry { name: "dsrv", params: DSRV_PARAMS, build: build_dsrv },
     ModelEntry { name: "frigate", params: FRIGATE_PARAMS, build: build_frigate },
+    ModelEntry { name: "naval_vessel", params: NO_PARAMS, build: build_naval_vessel },
     ModelEntry { name: "supply", params: NO_PARAMS, build: build_supply },
     ModelEntry { name: "tanker", params: TANKER_PARAMS, build: build_tanker },
     ModelEntry { name: "zeefakkel", params: ZEEFAKKEL_PARAMS, build: build_zeefakkel },

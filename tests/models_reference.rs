@@ -549,3 +549,73 @@ fn clarke83_every_reference_row() {
         "clarke83_every_reference_row",
     );
 }
+
+// -------------------------------------------------------------------------------- naval_vessel
+
+fn naval_run(method: Method) -> RefRun<'static> {
+    RefRun {
+        vessel: "naval_vessel",
+        params: ParamMap::new(),
+        method,
+        dt: 0.05,
+        n_states: 8,
+        to_public: |x| x.to_vec(),
+        inputs: |_| vec![125440.0, 0.0, 0.0, 1e6],
+        tol: 1e-9,
+    }
+}
+
+#[test]
+fn naval_vessel_checkpoints() {
+    let x0 = vec![0.0, 8.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let rk4 = [
+        x0.clone(),
+        vec![
+            100.0,
+            7.62689329600081,
+            -0.589387776091643,
+            1.54707862119575e-07,
+            0.0350358506173456,
+            -0.0470752572066441,
+            3.34956094058591,
+            26.8625868885025,
+            445.878816651273,
+        ],
+        vec![
+            300.0,
+            7.62634967691751,
+            -0.589384183667074,
+            3.10422451051647e-14,
+            0.0350364316746156,
+            -0.0470729254750343,
+            10.3568401519986,
+            -109.387649849793,
+            372.697718014067,
+        ],
+    ];
+    naval_run(Method::Rk4).compare_rows(&rk4, "navalvessel rk4");
+    let euler = [
+        x0,
+        vec![
+            300.0,
+            7.62634967691383,
+            -0.589384183667019,
+            4.23064133132296e-14,
+            0.0350364316746192,
+            -0.0470729254749978,
+            10.3567039082504,
+            -109.00055258822,
+            372.821643732299,
+        ],
+    ];
+    naval_run(Method::Euler).compare_rows(&euler, "navalvessel euler");
+}
+
+#[test]
+fn naval_vessel_every_reference_row() {
+    full(
+        &naval_run(Method::Rk4),
+        &["navalvessel_turnN1e6_rk4_dt0.05.csv", "navalvessel_turnN1e6_euler_dt0.05.csv"],
+        "naval_vessel_every_reference_row",
+    );
+}

@@ -24,3 +24,6 @@ pub use norrbin_ship::NorrbinShip;
 pub mod clarke83;
 
 pub use clarke83::Clarke83;
+pub mod naval_vessel;
+
+pub use naval_vessel::NavalVessel;
