@@ -10,7 +10,7 @@ use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::clarke83::HullDimensions;
 use vesselsim_core::vessels::{
-    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NorrbinShip, Supply, Tanker,
+    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NorrbinShip, Semisub, Supply, Tanker,
 };
 use vesselsim_env::ConstantCurrent;
 
@@ -190,6 +190,11 @@ fn build_naval_vessel(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError>
     Ok(Box::new(Factory(NavalVessel::new())))
 }
 
+fn build_semisub(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &[])?;
+    Ok(Box::new(Factory(Semisub::default())))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
@@ -199,6 +204,7 @@ pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "dsrv", params: DSRV_PARAMS, build: build_dsrv },
     ModelEntry { name: "frigate", params: FRIGATE_PARAMS, build: build_frigate },
     ModelEntry { name: "naval_vessel", params: NO_PARAMS, build: build_naval_vessel },
+    ModelEntry { name: "semisub", params: NO_PARAMS, build: build_semisub },
     ModelEntry { name: "supply", params: NO_PARAMS, build: build_supply },
     ModelEntry { name: "tanker", params: TANKER_PARAMS, build: build_tanker },
     ModelEntry { name: "zeefakkel", params: ZEEFAKKEL_PARAMS, build: build_zeefakkel },

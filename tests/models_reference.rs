@@ -619,3 +619,72 @@ fn naval_vessel_every_reference_row() {
         "naval_vessel_every_reference_row",
     );
 }
+
+// ------------------------------------------------------------------------------------- semisub
+
+fn semisub_run(method: Method) -> RefRun<'static> {
+    RefRun {
+        vessel: "semisub",
+        params: ParamMap::new(),
+        method,
+        dt: 0.1,
+        n_states: 12,
+        to_public: |x| x.to_vec(),
+        inputs: |u| u[..6].to_vec(),
+        tol: 1e-9,
+    }
+}
+
+#[test]
+fn semisub_checkpoints() {
+    let tau = [100000.0, 50000.0, 0.0, 0.0, 0.0, 2000000.0];
+    let row = |t: f64, x: [f64; 12]| {
+        let mut v = vec![t];
+        v.extend_from_slice(&x);
+        v.extend_from_slice(&tau);
+        v
+    };
+    let rows = [
+        row(0.0, [0.0; 12]),
+        row(
+            100.0,
+            [
+                0.144513328410183,
+                0.0573600372380082,
+                1.33050868451361e-05,
+                -1.62988063025329e-07,
+                -8.25809715577101e-08,
+                0.00165993281883793,
+                8.23607558240338,
+                3.52602814778495,
+                -7.72133271301943e-06,
+                -5.40542334918108e-05,
+                7.21770658586863e-05,
+                0.0997862126510848,
+            ],
+        ),
+        row(
+            300.0,
+            [
+                0.217233591112272,
+                0.11325757429581,
+                2.32244592228151e-05,
+                -1.94760040285212e-07,
+                -1.40477058143985e-07,
+                0.00227864759080917,
+                38.9544358559543,
+                32.1612252174113,
+                -1.30778386712287e-05,
+                -6.29728041915807e-05,
+                7.4130250944393e-05,
+                0.516844487858228,
+            ],
+        ),
+    ];
+    semisub_run(Method::Rk4).compare_rows(&rows, "rig rk4");
+}
+
+#[test]
+fn semisub_every_reference_row() {
+    full(&semisub_run(Method::Rk4), &["rig_consttau_rk4_dt0.1.csv"], "semisub_every_reference_row");
+}

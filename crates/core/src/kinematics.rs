@@ -68,6 +68,15 @@ pub fn eulerang(eta: &[f64; 6]) -> CoreResult<Matrix6<f64>> {
     Ok(j)
 }
 
+/// System transformation matrix H(r) = [I₃ S(r)ᵀ; 0 I₃] (gnc_blocks.md §5; Fossen 2021 eq. 3.29):
+/// a 6×6 matrix about the point r (from the body origin CO) moves to CO as M_CO = H(r)ᵀ M H(r);
+/// H(r)⁻¹ = H(−r).
+pub fn hmtrx(r: &Vector3<f64>) -> Matrix6<f64> {
+    let mut h = Matrix6::identity();
+    h.fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(r).transpose());
+    h
+}
+
 /// Rotation matrix of a unit quaternion, R(q) = I₃ + 2η S(ε) + 2 S(ε)² (Fossen 1994 eq. 2.39).
 ///
 /// Errors with [`CoreError::QuaternionNotUnit`] unless | |q| − 1 | ≤ 1e-6.
@@ -225,6 +234,14 @@ mod tests {
                 assert_eq!(j[(i + 3, k)], 0.0);
             }
         }
+    }
+
+    #[test]
+    fn hmtrx_inverse_is_h_of_minus_r() {
+        let r = Vector3::new(0.3, -1.2, 2.0);
+        let p = hmtrx(&r) * hmtrx(&-r);
+        assert!((p - Matrix6::identity()).abs().max() < 1e-15);
+        assert_eq!(hmtrx(&r)[(0, 4)], r[2]);
     }
 
     proptest! {

@@ -27,3 +27,6 @@ pub use clarke83::Clarke83;
 pub mod naval_vessel;
 
 pub use naval_vessel::NavalVessel;
+pub mod semisub;
+
+pub use semisub::Semisub;
