@@ -9,6 +9,7 @@
 pub mod added_mass;
 pub mod angle;
 pub mod controller;
+pub mod crossflow;
 pub mod current;
 pub mod disturbance;
 pub mod error;
@@ -16,6 +17,7 @@ pub mod fleet;
 pub mod integrator;
 pub mod kinematics;
 pub mod recorder;
+pub mod rigid_body;
 pub mod test_models;
 pub mod vessel;
 pub mod vessels;

@@ -1,0 +1,132 @@
+//! Rigid-body mass and Coriolis–centripetal matrices (gnc_blocks.md §6; Fossen 2021 §3.3).
+
+use crate::kinematics::{hmtrx, skew};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+
+/// M_RB and C_RB(ν₂) about the body origin CO for mass `m` (kg), inertia `ig` about the CG
+/// (kg·m²), CG at `r_g` from CO (m), angular velocity `nu2` = [p q r]:
+///
+/// $$M_{RB}^{CG} = \mathrm{diag}(mI_3, I_g),\quad C_{RB}^{CG} = \begin{bmatrix} mS(\nu_2) & 0\\ 0 & -S(I_g\nu_2)\end{bmatrix}$$
+/// moved to CO with H(r_g) (the linear-velocity-independent parametrisation, so C_RB ν = C_RB ν_r
+/// for an irrotational current).
+pub fn rigid_body_matrices(m: f64, ig: &Matrix3<f64>, r_g: &Vector3<f64>, nu2: &Vector3<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
+    let mut mrb_cg = Matrix6::zeros();
+    mrb_cg.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * m));
+    mrb_cg.fixed_view_mut::<3, 3>(3, 3).copy_from(ig);
+    let mut crb_cg = Matrix6::zeros();
+    crb_cg.fixed_view_mut::<3, 3>(0, 0).copy_from(&(skew(nu2) * m));
+    crb_cg.fixed_view_mut::<3, 3>(3, 3).copy_from(&(-skew(&(ig * nu2))));
+    let h = hmtrx(r_g);
+    (h.transpose() * mrb_cg * h, h.transpose() * crb_cg * h)
+}
+
+/// `rbody(m, R44, R55, R66, ν₂, r_g)`: I_g = m diag(R44², R55², R66²) (radii of gyration, m).
+pub fn rbody(m: f64, r44: f64, r55: f64, r66: f64, nu2: &Vector3<f64>, r_g: &Vector3<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
+    let ig = Matrix3::from_diagonal(&Vector3::new(r44 * r44, r55 * r55, r66 * r66)) * m;
+    rigid_body_matrices(m, &ig, r_g, nu2)
+}
+
+/// Coriolis–centripetal matrix C(ν) of any 6×6 inertia matrix (`m2c`, gnc_blocks.md §6.3): M is
+/// first symmetrised; with a₁ = M₁₁ν₁ + M₁₂ν₂, a₂ = M₂₁ν₁ + M₂₂ν₂,
+/// C = [0 −S(a₁); −S(a₁) −S(a₂)]. Skew-symmetric, so νᵀ C(ν) ν = 0.
+pub fn m2c(m: &Matrix6<f64>, nu: &Vector6<f64>) -> Matrix6<f64> {
+    let ms = (m + m.transpose()) * 0.5;
+    let a = ms * nu;
+    let a1 = Vector3::new(a[0], a[1], a[2]);
+    let a2 = Vector3::new(a[3], a[4], a[5]);
+    let mut c = Matrix6::zeros();
+    c.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(&a1)));
+    c.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-skew(&a1)));
+    c.fixed_view_mut::<3, 3>(3, 3).copy_from(&(-skew(&a2)));
+    c
+}
+
+/// 3-DOF `m2c` for ν = [u v r] and a 3×3 M (symmetrised first).
+pub fn m2c_3dof(m: &Matrix3<f64>, nu: &Vector3<f64>) -> Matrix3<f64> {
+    let ms = (m + m.transpose()) * 0.5;
+    let c13 = -(ms[(1, 1)] * nu[1] + ms[(1, 2)] * nu[2]);
+    let c23 = ms[(0, 0)] * nu[0];
+    Matrix3::new(0.0, 0.0, c13, 0.0, 0.0, c23, -c13, -c23, 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn assert_rows(a: &Matrix6<f64>, rows: [[f64; 6]; 6]) {
+        for i in 0..6 {
+            for j in 0..6 {
+                let e = rows[i][j];
+                let ok = if e == 0.0 { a[(i, j)].abs() < 1e-15 } else { ((a[(i, j)] - e) / e).abs() < 1e-12 };
+                assert!(ok, "[{i},{j}] {:e} vs {e:e}", a[(i, j)]);
+            }
+        }
+    }
+
+    #[test]
+    fn rbody_spot_values() {
+        let (m, c) = rbody(100.0, 0.5, 1.0, 1.2, &Vector3::new(0.1, -0.2, 0.3), &Vector3::new(0.2, 0.0, -0.1));
+        assert_rows(
+            &m,
+            [
+                [100.0, 0.0, 0.0, 0.0, -10.0, 0.0],
+                [0.0, 100.0, 0.0, 10.0, 0.0, 20.0],
+                [0.0, 0.0, 100.0, 0.0, -20.0, 0.0],
+                [0.0, 10.0, 0.0, 26.0, 0.0, 2.0],
+                [-10.0, 0.0, -20.0, 0.0, 105.0, 0.0],
+                [0.0, 20.0, 0.0, 2.0, 0.0, 148.0],
+            ],
+        );
+        assert_rows(
+            &c,
+            [
+                [0.0, -30.0, -20.0, -3.0, 4.0, -6.0],
+                [30.0, 0.0, -10.0, 0.0, -0.99999999999999989, 0.0],
+                [20.0, 10.0, 0.0, 1.0, -2.0, 2.0],
+                [3.0, 0.0, -1.0, 0.0, 43.099999999999994, 20.0],
+                [-4.0, 0.99999999999999989, 2.0, -43.099999999999994, 0.0, 2.7000000000000002],
+                [6.0, 0.0, -2.0, -20.0, -2.7000000000000002, 0.0],
+            ],
+        );
+    }
+
+    #[test]
+    fn m2c_spot_values() {
+        let mut m = Matrix6::from_diagonal(&Vector6::new(10.0, 20.0, 30.0, 1.0, 2.0, 3.0));
+        m[(1, 5)] = 1.5;
+        m[(5, 1)] = 1.5;
+        let c = m2c(&m, &Vector6::new(1.0, 0.2, -0.1, 0.05, -0.02, 0.1));
+        assert_rows(
+            &c,
+            [
+                [0.0, 0.0, 0.0, 0.0, -3.0, -4.1500000000000004],
+                [0.0, 0.0, 0.0, 3.0, 0.0, 10.0],
+                [0.0, 0.0, 0.0, 4.1500000000000004, -10.0, 0.0],
+                [0.0, -3.0, -4.1500000000000004, 0.0, 0.60000000000000009, 0.040000000000000001],
+                [3.0, 0.0, 10.0, -0.60000000000000009, 0.0, 0.050000000000000003],
+                [4.1500000000000004, -10.0, 0.0, -0.040000000000000001, -0.050000000000000003, 0.0],
+            ],
+        );
+        let c3 = m2c_3dof(&Matrix3::new(10.0, 0.0, 0.0, 0.0, 20.0, 1.5, 0.0, 1.2, 30.0), &Vector3::new(1.0, 0.2, 0.1));
+        let e = [[0.0, 0.0, -4.1349999999999998], [0.0, 0.0, 10.0], [4.1349999999999998, -10.0, 0.0]];
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((c3[(i, j)] - e[i][j]).abs() < 1e-14, "[{i},{j}]");
+            }
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn coriolis_does_no_work(nu in prop::array::uniform6(-3.0f64..3.0), rg in prop::array::uniform3(-1.0f64..1.0)) {
+            let nu = Vector6::from(nu);
+            let nu2 = Vector3::new(nu[3], nu[4], nu[5]);
+            let (mrb, crb) = rbody(50.0, 0.4, 0.6, 0.7, &nu2, &Vector3::from(rg));
+            prop_assert!((nu.transpose() * crb * nu)[0].abs() < 1e-9);
+            let ca = m2c(&(mrb * 0.7), &nu);
+            prop_assert!((nu.transpose() * ca * nu)[0].abs() < 1e-9);
+            prop_assert!((ca + ca.transpose()).abs().max() < 1e-12);
+        }
+    }
+}
