@@ -10,7 +10,7 @@ use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::clarke83::HullDimensions;
 use vesselsim_core::vessels::{
-    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NorrbinShip, Semisub, Supply, Tanker,
+    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NorrbinShip, Otter, Semisub, Supply, Tanker,
 };
 use vesselsim_env::ConstantCurrent;
 
@@ -195,6 +195,44 @@ fn build_semisub(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(Semisub::default())))
 }
 
+const OTTER_PARAMS: &[ParamSpec] = &[
+    ParamSpec {
+        name: "payload_mass",
+        unit: "kg",
+        default: Some(25.0),
+        range: [0.0, 100.0],
+        description: "payload mass (documented 0-45 kg)",
+    },
+    ParamSpec {
+        name: "payload_x",
+        unit: "m",
+        default: Some(0.05),
+        range: [-1.0, 1.0],
+        description: "payload x from CO (forward)",
+    },
+    ParamSpec {
+        name: "payload_y",
+        unit: "m",
+        default: Some(0.0),
+        range: [-1.0, 1.0],
+        description: "payload y from CO (starboard)",
+    },
+    ParamSpec {
+        name: "payload_z",
+        unit: "m",
+        default: Some(-0.35),
+        range: [-1.0, 1.0],
+        description: "payload z from CO (down)",
+    },
+];
+
+fn build_otter(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &["payload_mass", "payload_x", "payload_y", "payload_z"])?;
+    let g = |i: usize| number_of(p, &OTTER_PARAMS[i]);
+    let o = Otter::new(g(0)?, [g(1)?, g(2)?, g(3)?]).map_err(|e| ParamError::new("payload_mass", e))?;
+    Ok(Box::new(Factory(o)))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
@@ -204,6 +242,7 @@ pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "dsrv", params: DSRV_PARAMS, build: build_dsrv },
     ModelEntry { name: "frigate", params: FRIGATE_PARAMS, build: build_frigate },
     ModelEntry { name: "naval_vessel", params: NO_PARAMS, build: build_naval_vessel },
+    ModelEntry { name: "otter", params: OTTER_PARAMS, build: build_otter },
     ModelEntry { name: "semisub", params: NO_PARAMS, build: build_semisub },
     ModelEntry { name: "supply", params: NO_PARAMS, build: build_supply },
     ModelEntry { name: "tanker", params: TANKER_PARAMS, build: build_tanker },

@@ -688,3 +688,72 @@ fn semisub_checkpoints() {
 fn semisub_every_reference_row() {
     full(&semisub_run(Method::Rk4), &["rig_consttau_rk4_dt0.1.csv"], "semisub_every_reference_row");
 }
+
+// --------------------------------------------------------------------------------------- otter
+
+fn otter_run(method: Method) -> RefRun<'static> {
+    RefRun {
+        vessel: "otter",
+        params: ParamMap::new(), // default payload: 25 kg at [0.05, 0, -0.35] m, as the reference
+        method,
+        dt: 0.05,
+        n_states: 12,
+        to_public: |x| x.to_vec(),
+        inputs: |u| u[..2].to_vec(),
+        tol: 1e-9,
+    }
+}
+
+#[test]
+fn otter_checkpoints() {
+    let n = [100.0, 50.0];
+    let row = |t: f64, x: [f64; 12]| {
+        let mut v = vec![t];
+        v.extend_from_slice(&x);
+        v.extend_from_slice(&n);
+        v
+    };
+    let rows = [
+        row(0.0, [0.0; 12]),
+        row(
+            50.0,
+            [
+                1.69685493406292,
+                -0.173851577254863,
+                -0.000741441078455348,
+                -0.000151906494809635,
+                -0.00266695290556275,
+                0.277689879675244,
+                5.22940439832329,
+                3.18675254226278,
+                0.0376055640953395,
+                -0.0105386817666042,
+                -0.0254484432175795,
+                13.7230718708288,
+            ],
+        ),
+        row(
+            100.0,
+            [
+                1.69685493406292,
+                -0.173851577254863,
+                -0.000741441078455348,
+                -0.000151906494809636,
+                -0.00266695290556275,
+                0.277689879675244,
+                4.15545034344491,
+                10.6356556997577,
+                0.0376055640953395,
+                -0.0105386817666042,
+                -0.0254484432175795,
+                27.6082082572173,
+            ],
+        ),
+    ];
+    otter_run(Method::Rk4).compare_rows(&rows, "otter rk4");
+}
+
+#[test]
+fn otter_every_reference_row() {
+    full(&otter_run(Method::Rk4), &["otter_n100_50_rk4_dt0.05.csv"], "otter_every_reference_row");
+}

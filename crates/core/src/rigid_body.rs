@@ -9,7 +9,12 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 /// $$M_{RB}^{CG} = \mathrm{diag}(mI_3, I_g),\quad C_{RB}^{CG} = \begin{bmatrix} mS(\nu_2) & 0\\ 0 & -S(I_g\nu_2)\end{bmatrix}$$
 /// moved to CO with H(r_g) (the linear-velocity-independent parametrisation, so C_RB ν = C_RB ν_r
 /// for an irrotational current).
-pub fn rigid_body_matrices(m: f64, ig: &Matrix3<f64>, r_g: &Vector3<f64>, nu2: &Vector3<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
+pub fn rigid_body_matrices(
+    m: f64,
+    ig: &Matrix3<f64>,
+    r_g: &Vector3<f64>,
+    nu2: &Vector3<f64>,
+) -> (Matrix6<f64>, Matrix6<f64>) {
     let mut mrb_cg = Matrix6::zeros();
     mrb_cg.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * m));
     mrb_cg.fixed_view_mut::<3, 3>(3, 3).copy_from(ig);
@@ -21,7 +26,14 @@ pub fn rigid_body_matrices(m: f64, ig: &Matrix3<f64>, r_g: &Vector3<f64>, nu2: &
 }
 
 /// `rbody(m, R44, R55, R66, ν₂, r_g)`: I_g = m diag(R44², R55², R66²) (radii of gyration, m).
-pub fn rbody(m: f64, r44: f64, r55: f64, r66: f64, nu2: &Vector3<f64>, r_g: &Vector3<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
+pub fn rbody(
+    m: f64,
+    r44: f64,
+    r55: f64,
+    r66: f64,
+    nu2: &Vector3<f64>,
+    r_g: &Vector3<f64>,
+) -> (Matrix6<f64>, Matrix6<f64>) {
     let ig = Matrix3::from_diagonal(&Vector3::new(r44 * r44, r55 * r55, r66 * r66)) * m;
     rigid_body_matrices(m, &ig, r_g, nu2)
 }

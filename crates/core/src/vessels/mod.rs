@@ -30,3 +30,6 @@ pub use naval_vessel::NavalVessel;
 pub mod semisub;
 
 pub use semisub::Semisub;
+pub mod otter;
+
+pub use otter::Otter;

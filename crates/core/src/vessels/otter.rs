@@ -1,0 +1,420 @@
+//! Maritime Robotics Otter USV: 6-DOF catamaran with payload trim, pontoon hydrostatics and two
+//! propellers (MSS `otter.m`; spec `otter.md`; Fossen 2021). L = 2.0 m, hull 55 kg.
+
+use crate::added_mass::surge_added_mass_soding;
+use crate::crossflow::{cross_flow_drag, CrossFlowModel};
+use crate::kinematics::{hmtrx, rzyx, skew};
+use crate::rigid_body::{m2c, rigid_body_matrices};
+use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
+
+/// State `[u v w p q r x y z phi theta psi]`: ν over ground (m/s, rad/s), then η in NED (m, rad).
+pub type OtterState = SVector<f64, 12>;
+/// Input `[n_left, n_right]`: propeller shaft speeds (rad/s); left faster turns to starboard.
+pub type OtterInput = SVector<f64, 2>;
+
+const G: f64 = 9.81;
+const RHO: f64 = 1025.0;
+const L: f64 = 2.0;
+const B: f64 = 1.08;
+const M_HULL: f64 = 55.0;
+const T_SWAY: f64 = 1.0;
+const T_YAW: f64 = 1.0;
+const UMAX: f64 = 6.0 * 0.5144;
+const B_PONT: f64 = 0.25;
+const Y_PONT: f64 = 0.395;
+const CW_PONT: f64 = 0.75;
+const CB_PONT: f64 = 0.4;
+const K_POS: f64 = 0.02216 / 2.0;
+const K_NEG: f64 = 0.01289 / 2.0;
+const LCF: f64 = -0.2;
+
+/// The Otter with a payload of `payload_mass` kg at `payload_position` from CO (m).
+///
+/// $$\dot\nu = \dot\nu_c + M^{-1}\big(\tau + \tau_{damp} + \tau_{cf} - C(\nu_r)\nu_r - G(\eta - \eta_0)\big),\quad \dot\eta = J(\eta - \eta_0)\,\nu$$
+/// with M = M_RB + M_A (payload in M_RB, hull mass in the Söding surge added mass),
+/// C = C_RB(ν₂) + C_A(ν_r), pontoon hydrostatics G moved to the centre of flotation, linear
+/// damping from time constants and natural frequencies plus N_r(1 + 10|r|)r, Hoerner cross-flow
+/// drag by strips, and the payload's trim offset η₀ = [0 0 G₃₋₅⁻¹g₀ 0] (spec §4). Quirk kept: the
+/// kinematics use the trim-shifted Euler angles. Thrust k n|n| with k = 0.01108 (n > 0) or
+/// 0.006445, n clipped to [−101.7, 103.9] rad/s. Environmental forces `loads.tau` add to τ.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Otter {
+    payload_mass: f64,
+    payload_position: Vector3<f64>,
+    draft: f64,
+    ig: Matrix3<f64>,
+    rg: Vector3<f64>,
+    m: Matrix6<f64>,
+    minv: Matrix6<f64>,
+    ma: Matrix6<f64>,
+    g: Matrix6<f64>,
+    g345_inv: Matrix3<f64>,
+    damping: [f64; 6],
+    n_min: f64,
+    n_max: f64,
+}
+
+impl Default for Otter {
+    /// The SIMotter configuration: 25 kg at [0.05, 0, −0.35] m.
+    fn default() -> Self {
+        Self::new(25.0, [0.05, 0.0, -0.35]).expect("valid payload")
+    }
+}
+
+impl Otter {
+    /// Shaft speed limits [n_min, n_max] (rad/s).
+    pub fn shaft_limits(&self) -> [f64; 2] {
+        [self.n_min, self.n_max]
+    }
+
+    /// Mass matrix M (spec §5 for the default payload).
+    pub fn mass_matrix(&self) -> &Matrix6<f64> {
+        &self.m
+    }
+
+    /// An Otter carrying `payload_mass` kg (0–100) at `payload_position` (m, each within ±1 m).
+    pub fn new(payload_mass: f64, payload_position: [f64; 3]) -> Result<Self, String> {
+        if !(0.0..=100.0).contains(&payload_mass) {
+            return Err(format!("payload_mass = {payload_mass} kg: allowed [0, 100] (documented 0-45)"));
+        }
+        if payload_position.iter().any(|v| !(v.abs() <= 1.0)) {
+            return Err(format!("payload_position = {payload_position:?} m: each coordinate within [-1, 1]"));
+        }
+        let mp = payload_mass;
+        let rp = Vector3::from(payload_position);
+        let rg_hull = Vector3::new(0.2, 0.0, -0.2);
+        let (r44, r55, r66) = (0.4 * B, 0.25 * L, 0.25 * L);
+        let nabla = (M_HULL + mp) / RHO;
+        let t = nabla / (2.0 * CB_PONT * B_PONT * L);
+        let ig_cg = Matrix3::from_diagonal(&Vector3::new(r44 * r44, r55 * r55, r66 * r66)) * M_HULL;
+        let rg = (rg_hull * M_HULL + rp * mp) / (M_HULL + mp);
+        let (r_hull, r_pay) = (rg_hull - rg, rp - rg);
+        let ig = ig_cg - skew(&r_hull) * skew(&r_hull) * M_HULL - skew(&r_pay) * skew(&r_pay) * mp;
+        let (mrb, _) = rigid_body_matrices(M_HULL + mp, &ig, &rg, &Vector3::zeros());
+        let xudot = -surge_added_mass_soding(M_HULL, L, RHO);
+        let ma = Matrix6::from_diagonal(&Vector6::new(
+            -xudot,
+            1.5 * M_HULL,
+            1.0 * M_HULL,
+            0.2 * ig[(0, 0)],
+            0.8 * ig[(1, 1)],
+            1.7 * ig[(2, 2)],
+        ));
+        let m = mrb + ma;
+        // hydrostatics
+        let aw_pont = CW_PONT * L * B_PONT;
+        let i_t = 2.0
+            * (1.0 / 12.0)
+            * L
+            * B_PONT.powi(3)
+            * (6.0 * CW_PONT.powi(3) / ((1.0 + CW_PONT) * (1.0 + 2.0 * CW_PONT)))
+            + 2.0 * aw_pont * Y_PONT * Y_PONT;
+        let i_l = 0.8 * 2.0 * (1.0 / 12.0) * B_PONT * L.powi(3);
+        let kb = (1.0 / 3.0) * (5.0 * t / 2.0 - 0.5 * nabla / (L * B_PONT));
+        let (bm_t, bm_l) = (i_t / nabla, i_l / nabla);
+        let (km_t, km_l) = (kb + bm_t, kb + bm_l);
+        let kg = t - rg[2];
+        let (gm_t, gm_l) = (km_t - kg, km_l - kg);
+        let g33 = RHO * G * (2.0 * aw_pont);
+        let g44 = RHO * G * nabla * gm_t;
+        let g55 = RHO * G * nabla * gm_l;
+        let g_cf = Matrix6::from_diagonal(&Vector6::new(0.0, 0.0, g33, g44, g55, 0.0));
+        let h = hmtrx(&Vector3::new(LCF, 0.0, 0.0));
+        let g = h.transpose() * g_cf * h;
+        let g345_inv = g.fixed_view::<3, 3>(2, 2).into_owned().try_inverse().ok_or("singular restoring matrix")?;
+        // damping
+        let w3 = (g33 / m[(2, 2)]).sqrt();
+        let w4 = (g44 / m[(3, 3)]).sqrt();
+        let w5 = (g55 / m[(4, 4)]).sqrt();
+        let damping = [
+            -24.4 * G / UMAX,
+            -m[(1, 1)] / T_SWAY,
+            -2.0 * 0.3 * w3 * m[(2, 2)],
+            -2.0 * 0.2 * w4 * m[(3, 3)],
+            -2.0 * 0.4 * w5 * m[(4, 4)],
+            -m[(5, 5)] / T_YAW,
+        ];
+        let minv = m.try_inverse().ok_or("singular mass matrix")?;
+        Ok(Otter {
+            payload_mass: mp,
+            payload_position: rp,
+            draft: t,
+            ig,
+            rg,
+            m,
+            minv,
+            ma,
+            g,
+            g345_inv,
+            damping,
+            n_min: -(0.5 * 13.6 * G / K_NEG).sqrt(),
+            n_max: (0.5 * 24.4 * G / K_POS).sqrt(),
+        })
+    }
+
+    /// The derivative with the current given as speed and direction (the source's V_c, β_c).
+    fn derivative_with_current(
+        &self,
+        x: &OtterState,
+        n: &OtterInput,
+        uc: f64,
+        vc: f64,
+        tau_env: &[f64; 6],
+    ) -> OtterState {
+        let nu = Vector6::from_fn(|i, _| x[i]);
+        let eta = Vector6::from_fn(|i, _| x[6 + i]);
+        let (p, q, r) = (x[3], x[4], x[5]);
+        let nu2 = Vector3::new(p, q, r);
+        let nu_c = Vector6::new(uc, vc, 0.0, 0.0, 0.0, 0.0);
+        let nu_r = nu - nu_c;
+        let nu_c_dot = Vector6::new(vc * r, -uc * r, uc * q - vc * p, 0.0, 0.0, 0.0);
+        // Coriolis
+        let (_, crb) = rigid_body_matrices(M_HULL + self.payload_mass, &self.ig, &self.rg, &nu2);
+        let c = crb + m2c(&self.ma, &nu_r);
+        // damping
+        let d = &self.damping;
+        let tau_damp = Vector6::new(
+            d[0] * nu_r[0],
+            d[1] * nu_r[1],
+            d[2] * nu_r[2],
+            d[3] * nu_r[3],
+            d[4] * nu_r[4],
+            d[5] * (1.0 + 10.0 * nu_r[5].abs()) * nu_r[5],
+        );
+        // propulsion
+        let thrust = |ni: f64| {
+            let ni = ni.clamp(self.n_min, self.n_max);
+            if ni > 0.0 {
+                K_POS * ni * ni.abs()
+            } else {
+                K_NEG * ni * ni.abs()
+            }
+        };
+        let (t1, t2) = (thrust(n[0]), thrust(n[1]));
+        let (l1, l2) = (-Y_PONT, Y_PONT);
+        let tau = Vector6::new(
+            t1 + t2 + tau_env[0],
+            tau_env[1],
+            tau_env[2],
+            tau_env[3],
+            tau_env[4],
+            -l1 * t1 - l2 * t2 + tau_env[5],
+        );
+        let tau_cf = cross_flow_drag(L, B_PONT, self.draft, &nu_r, CrossFlowModel::Hoerner);
+        // payload trim
+        let rot = rzyx(eta[3], eta[4], eta[5]);
+        let f_pay = rot.transpose() * Vector3::new(0.0, 0.0, self.payload_mass * G);
+        let m_pay = skew(&self.payload_position) * f_pay;
+        let g0 = Vector3::new(f_pay[2], m_pay[0], m_pay[1]);
+        let e0 = self.g345_inv * g0;
+        let eta_s = Vector6::new(eta[0], eta[1], eta[2] - e0[0], eta[3] - e0[1], eta[4] - e0[2], eta[5]);
+        let nu_dot = nu_c_dot + self.minv * (tau + tau_damp + tau_cf - c * nu_r - self.g * eta_s);
+        // kinematics with the shifted angles (source quirk)
+        let rs = rzyx(eta_s[3], eta_s[4], eta_s[5]);
+        let pos_dot = rs * Vector3::new(x[0], x[1], x[2]);
+        let (sphi, cphi) = eta_s[3].sin_cos();
+        let (sth, cth) = eta_s[4].sin_cos();
+        OtterState::from([
+            nu_dot[0],
+            nu_dot[1],
+            nu_dot[2],
+            nu_dot[3],
+            nu_dot[4],
+            nu_dot[5],
+            pos_dot[0],
+            pos_dot[1],
+            pos_dot[2],
+            p + (sphi * sth / cth) * q + (cphi * sth / cth) * r,
+            cphi * q - sphi * r,
+            (sphi / cth) * q + (cphi / cth) * r,
+        ])
+    }
+
+    /// The source function with its current arguments V_c (m/s) and β_c (rad).
+    pub fn native_derivative(&self, x: &[f64; 12], n: [f64; 2], v_c: f64, beta_c: f64) -> [f64; 12] {
+        let psi = x[11];
+        let (uc, vc) = (v_c * (beta_c - psi).cos(), v_c * (beta_c - psi).sin());
+        let d = self.derivative_with_current(&OtterState::from(*x), &OtterInput::from(n), uc, vc, &[0.0; 6]);
+        let mut out = [0.0; 12];
+        out.copy_from_slice(d.as_slice());
+        out
+    }
+}
+
+impl Vessel for Otter {
+    type State = OtterState;
+    type Input = OtterInput;
+
+    fn info(&self) -> VesselInfo {
+        let s = |name, unit, description| Signal { name, unit, description, limits: None };
+        let lim = Some([self.n_min, self.n_max]);
+        VesselInfo {
+            name: "otter",
+            description: "Maritime Robotics Otter USV, 6-DOF catamaran with payload and two propellers (Fossen 2021), L = 2 m, 55 kg hull",
+            states: vec![
+                s("u", "m/s", "surge speed over ground"),
+                s("v", "m/s", "sway speed over ground"),
+                s("w", "m/s", "heave speed over ground"),
+                s("p", "rad/s", "roll rate"),
+                s("q", "rad/s", "pitch rate"),
+                s("r", "rad/s", "yaw rate"),
+                s("x", "m", "north position"),
+                s("y", "m", "east position"),
+                s("z", "m", "down position (0 at the no-payload draft)"),
+                s("phi", "rad", "roll angle"),
+                s("theta", "rad", "pitch angle"),
+                s("psi", "rad", "yaw angle"),
+            ],
+            inputs: vec![
+                Signal { name: "n_left", unit: "rad/s", description: "port propeller shaft speed", limits: lim },
+                Signal { name: "n_right", unit: "rad/s", description: "starboard propeller shaft speed", limits: lim },
+            ],
+            nominal_state: vec![0.0; 12],
+            parameters: vec![
+                Parameter { name: "payload_mass", value: self.payload_mass, unit: "kg", description: "payload mass", range: [0.0, 100.0] },
+                Parameter { name: "payload_x", value: self.payload_position[0], unit: "m", description: "payload x from CO", range: [-1.0, 1.0] },
+                Parameter { name: "payload_y", value: self.payload_position[1], unit: "m", description: "payload y from CO", range: [-1.0, 1.0] },
+                Parameter { name: "payload_z", value: self.payload_position[2], unit: "m", description: "payload z from CO (down)", range: [-1.0, 1.0] },
+            ],
+        }
+    }
+
+    #[inline]
+    fn derivative(&self, _t: f64, x: &OtterState, u: &OtterInput, loads: &Loads) -> OtterState {
+        let (spsi, cpsi) = x[11].sin_cos();
+        let [cn, ce, _] = loads.current_ned;
+        let (uc, vc) = (cpsi * cn + spsi * ce, -spsi * cn + cpsi * ce);
+        self.derivative_with_current(x, u, uc, vc, &loads.tau)
+    }
+
+    #[inline]
+    fn eta(&self, x: &OtterState) -> [f64; 6] {
+        [x[6], x[7], x[8], x[9], x[10], x[11]]
+    }
+
+    #[inline]
+    fn nu(&self, x: &OtterState) -> [f64; 6] {
+        [x[0], x[1], x[2], x[3], x[4], x[5]]
+    }
+
+    fn nominal_state(&self) -> OtterState {
+        OtterState::zeros()
+    }
+
+    fn check_domain(&self, x: &OtterState) -> Result<(), String> {
+        if x[10].cos().abs() <= 1e-6 {
+            return Err(format!("Euler-angle singularity: pitch theta = {} rad", x[10]));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(o: &Otter, x: [f64; 12], n: [f64; 2], v_c: f64, beta_c: f64, e: [f64; 12]) {
+        let d = o.native_derivative(&x, n, v_c, beta_c);
+        for i in 0..12 {
+            let err = if e[i] == 0.0 { d[i].abs() } else { ((d[i] - e[i]) / e[i]).abs() };
+            assert!(err < 1e-12 || (e[i] == 0.0 && d[i].abs() < 1e-15), "[{i}] {:e} vs {:e} (rel {err:e})", d[i], e[i]);
+        }
+    }
+
+    #[test]
+    fn mass_matrix_matches_the_spec() {
+        let o = Otter::default();
+        let e = [
+            [85.281521009576394, 0.0, 0.0, 0.0, -19.75, 0.0],
+            [0.0, 162.5, 0.0, 19.75, 0.0, 12.25],
+            [0.0, 0.0, 135.0, 0.0, -12.25, 0.0],
+            [0.0, 19.75, 0.0, 17.657027750000001, 0.0, 2.6375000000000002],
+            [-19.75, 0.0, -12.25, 0.0, 32.893749999999997, 0.0],
+            [0.0, 12.25, 0.0, 2.6375000000000002, 0.0, 40.044921875],
+        ];
+        for i in 0..6 {
+            for j in 0..6 {
+                let err = if e[i][j] == 0.0 { o.m[(i, j)].abs() } else { ((o.m[(i, j)] - e[i][j]) / e[i][j]).abs() };
+                assert!(err < 1e-12, "M[{i},{j}] {:e} vs {:e}", o.m[(i, j)], e[i][j]);
+            }
+        }
+        let [lo, hi] = o.shaft_limits();
+        assert!((lo / -101.73666550381692 - 1.0).abs() < 1e-14 && (hi / 103.93086427398005 - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn spot_values() {
+        let o = Otter::default();
+        check(
+            &o,
+            [0.0; 12],
+            [0.0, 0.0],
+            0.0,
+            0.0,
+            [
+                0.085044813257849017,
+                0.0,
+                1.8499891983498948,
+                0.0,
+                0.36722790018251922,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        );
+        check(
+            &o,
+            [1.5, 0.1, 0.02, 0.01, 0.02, 0.05, 0.0, 0.0, 0.04, 0.02, 0.01, 0.3],
+            [80.0, 60.0],
+            0.3,
+            0.52359877559829882,
+            [
+                -0.69687304907443837,
+                0.048863094983784286,
+                -0.95502126704783719,
+                -1.1936774954111518,
+                -3.9054653561538419,
+                0.18717092067150498,
+                1.4034243277192415,
+                0.53840626677344439,
+                -0.030312510039214396,
+                0.011750714541384277,
+                0.019085460925206733,
+                0.050386607175695222,
+            ],
+        );
+        let o3 = Otter::new(10.0, [0.0, 0.1, -0.2]).unwrap();
+        check(
+            &o3,
+            [-0.3, 0.05, -0.01, -0.02, 0.01, -0.1, 10.0, 5.0, 0.1, -0.03, 0.02, -2.0],
+            [-200.0, 150.0],
+            0.0,
+            0.0,
+            [
+                -0.75196793627019476,
+                -0.2666352156513635,
+                -6.596646282137284,
+                3.6646330189392109,
+                -9.7543460704172542,
+                -1.6950811005873061,
+                0.17001165343856006,
+                0.2523544395608166,
+                -0.0036434227085391404,
+                -0.022770759547035922,
+                0.0061150548720887007,
+                -0.10035080075604197,
+            ],
+        );
+    }
+
+    #[test]
+    fn bad_payload_is_an_error() {
+        assert!(Otter::new(-1.0, [0.0; 3]).unwrap_err().contains("payload_mass"));
+        assert!(Otter::new(10.0, [2.0, 0.0, 0.0]).unwrap_err().contains("payload_position"));
+    }
+}
