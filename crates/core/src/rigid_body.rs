@@ -142,3 +142,35 @@ mod tests {
         }
     }
 }
+
+/// `spheroid(a, b, ν₂, r_g)`: M_RB, C_RB of a prolate spheroid of semi-axes a > b (m) of water
+/// density ρ = 1025 (gnc_blocks.md §6.2): m = 4/3 π ρ a b², I_x = 2/5 m b², I_y = I_z = 1/5 m(a² + b²).
+pub fn spheroid(a: f64, b: f64, nu2: &Vector3<f64>, r_g: &Vector3<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
+    let m = 4.0 / 3.0 * std::f64::consts::PI * 1025.0 * a * b * b;
+    let ix = 2.0 / 5.0 * m * b * b;
+    let iy = 1.0 / 5.0 * m * (a * a + b * b);
+    rigid_body_matrices(m, &Matrix3::from_diagonal(&Vector3::new(ix, iy, iy)), r_g, nu2)
+}
+
+#[cfg(test)]
+mod spheroid_tests {
+    use super::*;
+
+    #[test]
+    fn spheroid_spot_value() {
+        let (m, _) = spheroid(0.8, 0.1, &Vector3::new(0.1, -0.2, 0.3), &Vector3::new(0.0, 0.0, 0.02));
+        let d = [
+            34.348079679248407,
+            34.348079679248407,
+            34.348079679248407,
+            0.15113155058869304,
+            4.4789895901739936,
+            4.4652503583022938,
+        ];
+        for i in 0..6 {
+            assert!((m[(i, i)] / d[i] - 1.0).abs() < 1e-12, "[{i}]");
+        }
+        assert!((m[(0, 4)] / 0.68696159358496811 - 1.0).abs() < 1e-12);
+        assert!((m[(1, 3)] / -0.68696159358496811 - 1.0).abs() < 1e-12);
+    }
+}
