@@ -10,7 +10,8 @@ use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::clarke83::HullDimensions;
 use vesselsim_core::vessels::{
-    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NorrbinShip, Otter, Semisub, Supply, Tanker,
+    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NorrbinShip, Otter, Remus100, Remus100Quat, Semisub,
+    Supply, Tanker,
 };
 use vesselsim_env::ConstantCurrent;
 
@@ -233,6 +234,34 @@ fn build_otter(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(o)))
 }
 
+const REMUS_PARAMS: &[ParamSpec] = &[ParamSpec {
+    name: "corrected_surge_fade",
+    unit: "0/1",
+    default: Some(0.0),
+    range: [0.0, 1.0],
+    description: "1: surge damping fade exp(-3 sqrt(u^2+v^2)); 0 (default): the source's exp(-3 sqrt(u+v^2))",
+}];
+
+fn remus_option(p: &ParamMap) -> Result<bool, ParamError> {
+    check_keys(p, &["corrected_surge_fade"])?;
+    let v = match p.get("corrected_surge_fade") {
+        Some(crate::params::ParamValue::Bool(b)) => return Ok(*b),
+        _ => number_of(p, &REMUS_PARAMS[0])?,
+    };
+    if v != 0.0 && v != 1.0 {
+        return Err(ParamError::new("corrected_surge_fade", format!("value {v}: allowed 0, 1, true, false")));
+    }
+    Ok(v == 1.0)
+}
+
+fn build_remus100(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    Ok(Box::new(Factory(Remus100::new(remus_option(p)?))))
+}
+
+fn build_remus100_quat(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    Ok(Box::new(Factory(Remus100Quat::new(remus_option(p)?))))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
@@ -243,6 +272,8 @@ pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "frigate", params: FRIGATE_PARAMS, build: build_frigate },
     ModelEntry { name: "naval_vessel", params: NO_PARAMS, build: build_naval_vessel },
     ModelEntry { name: "otter", params: OTTER_PARAMS, build: build_otter },
+    ModelEntry { name: "remus100", params: REMUS_PARAMS, build: build_remus100 },
+    ModelEntry { name: "remus100_quat", params: REMUS_PARAMS, build: build_remus100_quat },
     ModelEntry { name: "semisub", params: NO_PARAMS, build: build_semisub },
     ModelEntry { name: "supply", params: NO_PARAMS, build: build_supply },
     ModelEntry { name: "tanker", params: TANKER_PARAMS, build: build_tanker },

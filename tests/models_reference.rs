@@ -757,3 +757,109 @@ fn otter_checkpoints() {
 fn otter_every_reference_row() {
     full(&otter_run(Method::Rk4), &["otter_n100_50_rk4_dt0.05.csv"], "otter_every_reference_row");
 }
+
+// ------------------------------------------------------------------------------------ remus100
+
+fn remus_run(vessel: &'static str) -> RefRun<'static> {
+    RefRun {
+        vessel,
+        params: ParamMap::new(),
+        method: Method::Rk4,
+        dt: 0.05,
+        n_states: 12,
+        to_public: if vessel == "remus100" {
+            |x| x.to_vec()
+        } else {
+            // Euler reference rows -> quaternion state
+            |x| {
+                let q = vesselsim::core::kinematics::euler2q(x[9], x[10], x[11]);
+                let mut v = x[..9].to_vec();
+                v.extend_from_slice(q.as_slice());
+                v
+            }
+        },
+        inputs: |u| u[..3].to_vec(),
+        // the reference README allows 1e-6 for remus100 (table interpolation); it matches to 2e-14
+        tol: 1e-9,
+    }
+}
+
+fn remus_rows() -> Vec<Vec<f64>> {
+    let u = [0.0872664625997165, 0.0872664625997165, 1000.0];
+    let row = |t: f64, x: [f64; 12]| {
+        let mut v = vec![t];
+        v.extend_from_slice(&x);
+        v.extend_from_slice(&u);
+        v
+    };
+    vec![
+        row(0.0, [1.6642, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+        row(
+            60.0,
+            [
+                1.65068756823059,
+                -0.12402509484191,
+                -0.0165471422022092,
+                0.00571941233178975,
+                0.000528910400792006,
+                0.0388383302793165,
+                33.4627300654819,
+                69.7175188809973,
+                12.9300196324683,
+                0.013629454303337,
+                -0.148196029166609,
+                2.37556302041892,
+            ],
+        ),
+        row(
+            120.0,
+            [
+                1.65068825456934,
+                -0.123916174877575,
+                -0.0165431474985103,
+                0.00598890962740167,
+                0.000529273204032941,
+                0.0387250459651967,
+                -39.4627821547101,
+                44.3326036146303,
+                26.4717946287932,
+                0.0136493311647763,
+                -0.14819597589866,
+                4.72861693742759,
+            ],
+        ),
+    ]
+}
+
+#[test]
+fn remus100_checkpoints() {
+    remus_run("remus100").compare_rows(&remus_rows(), "remus100 rk4");
+}
+
+#[test]
+fn remus100_every_reference_row() {
+    full(&remus_run("remus100"), &["remus100_rudder5_stern5_rk4_dt0.05.csv"], "remus100_every_reference_row");
+}
+
+#[test]
+fn remus100_quaternion_variant_follows_the_euler_reference() {
+    // same physics, different attitude parametrisation: RK4 truncation differs at O(dt^4)
+    use vesselsim::core::prelude::*;
+    use vesselsim::core::vessels::{remus100::Remus100Input, Remus100Quat};
+    let rows = remus_rows();
+    let mut f = Fleet::new(Remus100Quat::default(), 1, StepConfig { dt: 0.05, method: Method::Rk4 }, 0).unwrap();
+    f.set_input(0, Remus100Input::new(rows[0][13], rows[0][14], rows[0][15])).unwrap();
+    let mut worst = 0.0f64;
+    for row in &rows[1..] {
+        f.step((row[0] / 0.05).round() as u64 - f.steps_done());
+        let eta = f.model().eta(f.state(0).unwrap());
+        let nu = f.model().nu(f.state(0).unwrap());
+        for i in 0..6 {
+            // attitude from the quaternion is wrapped to (-pi, pi]; the reference yaw is not
+            let de = if i >= 3 { vesselsim::core::angle::ssa(eta[i] - row[7 + i]) } else { eta[i] - row[7 + i] };
+            worst = worst.max((nu[i] - row[1 + i]).abs()).max(de.abs());
+        }
+    }
+    eprintln!("remus100_quat vs Euler reference: worst absolute difference {worst:.2e}");
+    assert!(worst < 1e-6, "{worst}");
+}

@@ -33,3 +33,6 @@ pub use semisub::Semisub;
 pub mod otter;
 
 pub use otter::Otter;
+pub mod remus100;
+
+pub use remus100::{Remus100, Remus100Quat};
