@@ -10,8 +10,8 @@ use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::clarke83::HullDimensions;
 use vesselsim_core::vessels::{
-    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NorrbinShip, Otter, Remus100, Remus100Quat, Semisub,
-    Supply, Tanker,
+    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NorrbinShip, Osv, Otter, Remus100, Remus100Quat,
+    Semisub, Supply, Tanker,
 };
 use vesselsim_env::ConstantCurrent;
 
@@ -262,6 +262,11 @@ fn build_remus100_quat(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError
     Ok(Box::new(Factory(Remus100Quat::new(remus_option(p)?))))
 }
 
+fn build_osv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &[])?;
+    Ok(Box::new(Factory(Osv::new())))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
@@ -271,6 +276,7 @@ pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "dsrv", params: DSRV_PARAMS, build: build_dsrv },
     ModelEntry { name: "frigate", params: FRIGATE_PARAMS, build: build_frigate },
     ModelEntry { name: "naval_vessel", params: NO_PARAMS, build: build_naval_vessel },
+    ModelEntry { name: "osv", params: NO_PARAMS, build: build_osv },
     ModelEntry { name: "otter", params: OTTER_PARAMS, build: build_otter },
     ModelEntry { name: "remus100", params: REMUS_PARAMS, build: build_remus100 },
     ModelEntry { name: "remus100_quat", params: REMUS_PARAMS, build: build_remus100_quat },

@@ -36,6 +36,7 @@ fn run_for<'a>(run: &RefRun<'a>, f: &str) -> RefRun<'a> {
         to_public: run.to_public,
         inputs: run.inputs,
         tol: run.tol,
+        current: run.current,
     }
 }
 
@@ -51,6 +52,7 @@ fn supply_run(method: Method) -> RefRun<'static> {
         to_public: |x| x.to_vec(),
         inputs: |u| u[..3].to_vec(),
         tol: 1e-9,
+        current: None,
     }
 }
 
@@ -123,6 +125,7 @@ fn lcontainer_run(method: Method) -> RefRun<'static> {
         to_public: |x| x.to_vec(),
         inputs: |u| vec![u[0]],
         tol: 1e-9,
+        current: None,
     }
 }
 
@@ -199,6 +202,7 @@ fn container_run(method: Method) -> RefRun<'static> {
         to_public: |x| x.to_vec(),
         inputs: |u| u[..2].to_vec(),
         tol: 1e-9,
+        current: None,
     }
 }
 
@@ -288,6 +292,7 @@ fn tanker_run(method: Method) -> RefRun<'static> {
         },
         inputs: |u| vec![-u[0], u[1]],
         tol: 1e-9,
+        current: None,
     }
 }
 
@@ -388,6 +393,7 @@ fn dsrv_run(method: Method) -> RefRun<'static> {
         to_public: |x| x.to_vec(),
         inputs: |u| vec![u[0]],
         tol: 1e-9,
+        current: None,
     }
 }
 
@@ -506,6 +512,7 @@ fn clarke83_run(method: Method) -> RefRun<'static> {
         // exact inputs from the reference README (the CSV's %.15g does not round-trip them)
         inputs: |_| vec![960580.23716230399, -2e5, 1e7],
         tol: 1e-9,
+        current: None,
     }
 }
 
@@ -562,6 +569,7 @@ fn naval_run(method: Method) -> RefRun<'static> {
         to_public: |x| x.to_vec(),
         inputs: |_| vec![125440.0, 0.0, 0.0, 1e6],
         tol: 1e-9,
+        current: None,
     }
 }
 
@@ -632,6 +640,7 @@ fn semisub_run(method: Method) -> RefRun<'static> {
         to_public: |x| x.to_vec(),
         inputs: |u| u[..6].to_vec(),
         tol: 1e-9,
+        current: None,
     }
 }
 
@@ -701,6 +710,7 @@ fn otter_run(method: Method) -> RefRun<'static> {
         to_public: |x| x.to_vec(),
         inputs: |u| u[..2].to_vec(),
         tol: 1e-9,
+        current: None,
     }
 }
 
@@ -781,6 +791,7 @@ fn remus_run(vessel: &'static str) -> RefRun<'static> {
         inputs: |u| u[..3].to_vec(),
         // the reference README allows 1e-6 for remus100 (table interpolation); it matches to 2e-14
         tol: 1e-9,
+        current: None,
     }
 }
 
@@ -862,4 +873,114 @@ fn remus100_quaternion_variant_follows_the_euler_reference() {
     }
     eprintln!("remus100_quat vs Euler reference: worst absolute difference {worst:.2e}");
     assert!(worst < 1e-6, "{worst}");
+}
+
+// ----------------------------------------------------------------------------------------- osv
+
+fn osv_run(dp: bool) -> RefRun<'static> {
+    RefRun {
+        vessel: "osv",
+        params: ParamMap::new(),
+        method: Method::Rk4,
+        dt: 0.05,
+        n_states: 12,
+        to_public: |x| x.to_vec(),
+        // exact inputs from the reference README (the CSV's %.15g does not round-trip the angles)
+        inputs: if dp {
+            |_| {
+                let d = std::f64::consts::PI / 180.0;
+                vec![80.0, -80.0, 35.0, 35.0, -150.0 * d, -140.0 * d]
+            }
+        } else {
+            |_| vec![0.0, 0.0, 150.0, 200.0, 0.0, 0.0]
+        },
+        tol: 1e-9,
+        current: if dp { Some([0.5, 30.0]) } else { None },
+    }
+}
+
+#[test]
+fn osv_checkpoints() {
+    let d = std::f64::consts::PI / 180.0;
+    let mut x0 = vec![0.0; 13];
+    x0[10] = 5.0 * d;
+    x0[11] = 2.0 * d;
+    let dp = [
+        x0,
+        vec![
+            100.0,
+            -0.0680547150505182,
+            0.0133182653393049,
+            -5.22257431223784e-07,
+            3.06684801581086e-06,
+            -6.66510902863529e-09,
+            0.000355024103977257,
+            -4.9074890247025,
+            2.62266697478161,
+            -6.96622663691649e-07,
+            1.13560330628547e-05,
+            -2.30998337220541e-07,
+            0.0297783189209111,
+        ],
+        vec![
+            200.0,
+            -0.0755567099465031,
+            -0.00448367029251992,
+            4.93304946999994e-08,
+            -1.16860408308174e-08,
+            5.0332642502778e-09,
+            0.000350449334417806,
+            -12.2577333196008,
+            2.68020734091847,
+            -2.23339796361208e-08,
+            1.13948463020998e-05,
+            6.01570368736952e-09,
+            0.0650546931460588,
+        ],
+    ];
+    osv_run(true).compare_rows(&dp, "osv dp");
+    let transit = [
+        vec![0.0; 13],
+        vec![
+            150.0,
+            7.67943759054124,
+            -0.413813781443946,
+            -0.000216561214769796,
+            -7.1234598354302e-06,
+            -9.87781141302607e-07,
+            0.00179453915193256,
+            940.172682992836,
+            36.2705569901096,
+            9.15794626404932e-05,
+            -0.00052268044706162,
+            -3.03758129080745e-07,
+            0.147553968614752,
+        ],
+        vec![
+            300.0,
+            7.66302304246884,
+            -0.632871103920213,
+            -0.000746527734825523,
+            -1.22663281173385e-06,
+            -2.84411712921363e-06,
+            0.00250345051888231,
+            2057.32987131096,
+            305.092120408216,
+            0.000306700994095247,
+            -0.00113295156567229,
+            -3.91784851545965e-06,
+            0.487147407210601,
+        ],
+    ];
+    osv_run(false).compare_rows(&transit, "osv transit");
+}
+
+#[test]
+fn osv_every_reference_row() {
+    for (dp, f) in [(true, "osv_dp_rk4_dt0.05.csv"), (false, "osv_transit_rk4_dt0.05.csv")] {
+        match osv_run(dp).compare_file(f) {
+            Some(worst) => eprintln!("{f}: worst relative error {worst:.2e}"),
+            None => return skipped("osv_every_reference_row"),
+        }
+    }
 }

@@ -23,12 +23,21 @@ pub struct RefRun<'a> {
     pub inputs: fn(&[f64]) -> Vec<f64>,
     /// Relative tolerance (absolute near zero).
     pub tol: f64,
+    /// A constant current [speed m/s, direction deg (towards)], if the run has one.
+    pub current: Option<[f64; 2]>,
 }
 
 impl RefRun<'_> {
     fn fleet(&self) -> Box<dyn AnyFleet> {
         let f = registry::model(self.vessel, &self.params).expect("model");
-        f.fleet(1, StepConfig { dt: self.dt, method: self.method }, 0).expect("fleet")
+        let mut fleet = f.fleet(1, StepConfig { dt: self.dt, method: self.method }, 0).expect("fleet");
+        if let Some([speed, dir]) = self.current {
+            let mut p = ParamMap::new();
+            p.insert("speed".into(), vesselsim::params::ParamValue::Number(speed));
+            p.insert("direction_deg".into(), vesselsim::params::ParamValue::Number(dir));
+            fleet.add_disturbance(0, registry::disturbance("current", &p).expect("current")).unwrap();
+        }
+        fleet
     }
 
     /// Compare at rows [t, native states..., native inputs...]; returns the worst relative error.

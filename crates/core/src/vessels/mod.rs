@@ -36,3 +36,6 @@ pub use otter::Otter;
 pub mod remus100;
 
 pub use remus100::{Remus100, Remus100Quat};
+pub mod osv;
+
+pub use osv::Osv;

@@ -1,0 +1,334 @@
+//! Offshore supply vessel: 6-DOF nonlinear model with two bow tunnel and two stern azimuth
+//! thrusters (Fossen 2021 eqs. 6.111–6.116, §11.2.1; MSS `osv.m`; spec `osv.md`). L = 83 m.
+
+use crate::added_mass::surge_added_mass_soding;
+use crate::crossflow::{cross_flow_drag, CrossFlowModel};
+use crate::damping::damping_surface;
+use crate::kinematics::rzyx;
+use crate::restoring::gmtrx;
+use crate::rigid_body::{m2c, rbody};
+use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use nalgebra::{Matrix6, SVector, Vector3, Vector6};
+
+/// State `[u v w p q r x y z phi theta psi]` (m/s, rad/s, m, rad).
+pub type OsvState = SVector<f64, 12>;
+/// Input `[n1_rpm, n2_rpm, n3_rpm, n4_rpm, alpha1, alpha2]`: tunnel thrusters 1, 2 and azimuth
+/// thrusters 3 (starboard), 4 (port) propeller speeds (rpm), azimuth angles (rad, 0 = forward).
+pub type OsvInput = SVector<f64, 6>;
+
+const L: f64 = 83.0;
+const B: f64 = 18.0;
+const T: f64 = 5.0;
+const RHO: f64 = 1025.0;
+const CB: f64 = 0.65;
+const K_MAX: [f64; 4] = [300e3, 300e3, 420e3, 655e3];
+const N_MAX: [f64; 4] = [140.0, 140.0, 150.0, 200.0];
+const L_X: [f64; 4] = [37.0, 35.0, -L / 2.0, -L / 2.0];
+const L_Y: [f64; 4] = [0.0, 0.0, 7.0, -7.0];
+const U_MAX: f64 = 7.7;
+
+/// The OSV (no parameters; all constants of spec §3 computed once).
+///
+/// $$\dot\nu = \dot\nu_c + M^{-1}\big(\tau_{thr} + \tau_{drag} + \tau_{cf} - (C_{RB} + C_A + D)\nu_r - G\eta\big),\quad \dot\eta = J(\eta)\nu$$
+/// with C_A = m2c(M_A, ν) on the absolute velocity (source quirk, kept), D(1,1) = 0 and the
+/// blended surge drag X_s = σX_u u_r + (1 − σ)X_uu|u_r|u_r, σ = 1 − tanh(u_r/2), Hoerner
+/// cross-flow, thrust K_i |n_i| n_i through the thrust configuration matrix. No actuator limits
+/// (as the source); propeller speeds in rpm. Environmental forces `loads.tau` add to τ.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Osv {
+    m: Matrix6<f64>,
+    minv: Matrix6<f64>,
+    ma: Matrix6<f64>,
+    d: Matrix6<f64>,
+    g: Matrix6<f64>,
+    mass: f64,
+    r_bg: Vector3<f64>,
+    gyration: [f64; 3],
+    xu: f64,
+    xuu: f64,
+}
+
+impl Default for Osv {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Osv {
+    /// The OSV.
+    pub fn new() -> Self {
+        let nabla = CB * L * B * T;
+        let mass = RHO * nabla;
+        let r_bg = Vector3::new(-4.5, 0.0, -1.2);
+        let cw = 0.8;
+        let awp = cw * B * L;
+        let kb = (1.0 / 3.0) * (5.0 * T / 2.0 - nabla / awp);
+        let k_ms = 6.0 * cw * cw * cw / ((1.0 + cw) * (1.0 + 2.0 * cw));
+        let r_bb = Vector3::new(-4.5, 0.0, T - kb);
+        let bg = r_bb[2] - r_bg[2];
+        let i_t = k_ms * B * B * B * L / 12.0;
+        let i_l = 0.7 * L * L * L * B / 12.0;
+        let gm_t = i_t / nabla - bg;
+        let gm_l = i_l / nabla - bg;
+        let g = gmtrx(nabla, awp, gm_t, gm_l, -0.5, &Vector3::zeros());
+        let gyration = [0.35 * B, 0.25 * L, 0.25 * L];
+        let (mrb, _) = rbody(mass, gyration[0], gyration[1], gyration[2], &Vector3::zeros(), &r_bg);
+        #[rustfmt::skip]
+        let ma = Matrix6::new(
+            0.0006, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0020, 0.0, 0.0031, 0.0, -0.0091,
+            0.0, 0.0, 0.0083, 0.0, 0.0907, 0.0,
+            0.0, 0.0031, 0.0, 0.0748, 0.0, -0.1127,
+            0.0, 0.0, 0.0907, 0.0, 3.9875, 0.0,
+            0.0, -0.0091, 0.0, -0.1127, 0.0, 1.2416,
+        ) * 1e9;
+        let m = mrb + ma;
+        let mut d = damping_surface([100.0, 100.0, 1.0], [0.15, 0.3], &m, &g);
+        d[(0, 0)] = 0.0;
+        let a11 = surge_added_mass_soding(mass, L, RHO);
+        let thrust_max = K_MAX[2] + K_MAX[3];
+        Osv {
+            minv: m.try_inverse().expect("M has full rank"),
+            m,
+            ma,
+            d,
+            g,
+            mass,
+            r_bg,
+            gyration,
+            xu: -(mass + a11) / 100.0,
+            xuu: -thrust_max / (U_MAX * U_MAX),
+        }
+    }
+
+    /// Mass matrix M = M_RB + M_A.
+    pub fn mass_matrix(&self) -> &Matrix6<f64> {
+        &self.m
+    }
+
+    /// Body forces [X, Y, N] of the thrusters for speeds n (rpm) and azimuth angles (rad).
+    pub fn thruster_forces(&self, u: &OsvInput) -> [f64; 3] {
+        let (s1, c1) = u[4].sin_cos();
+        let (s2, c2) = u[5].sin_cos();
+        let k = |i: usize| K_MAX[i] / (N_MAX[i] * N_MAX[i]) * u[i].abs() * u[i];
+        let f = [k(0), k(1), k(2), k(3)];
+        [
+            c1 * f[2] + c2 * f[3],
+            f[0] + f[1] + s1 * f[2] + s2 * f[3],
+            L_X[0] * f[0] + L_X[1] * f[1] + (L_X[2] * s1 - L_Y[2] * c1) * f[2] + (L_X[3] * s2 - L_Y[3] * c2) * f[3],
+        ]
+    }
+
+    fn derivative_with_current(&self, x: &OsvState, u: &OsvInput, vc: [f64; 2], tau_env: &[f64; 6]) -> OsvState {
+        let nu = Vector6::from_fn(|i, _| x[i]);
+        let (p, q, r) = (x[3], x[4], x[5]);
+        let nu_c_dot = Vector6::new(vc[1] * r, -vc[0] * r, vc[0] * q - vc[1] * p, 0.0, 0.0, 0.0);
+        let nu_r = nu - Vector6::new(vc[0], vc[1], 0.0, 0.0, 0.0, 0.0);
+        let (_, crb) =
+            rbody(self.mass, self.gyration[0], self.gyration[1], self.gyration[2], &Vector3::new(p, q, r), &self.r_bg);
+        let ca = m2c(&self.ma, &nu);
+        let ur = nu_r[0];
+        let sigma = 1.0 - (ur / 2.0).tanh();
+        let x_s = sigma * self.xu * ur + (1.0 - sigma) * self.xuu * ur.abs() * ur;
+        let tau_drag = Vector6::new(x_s, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let tau_cf = cross_flow_drag(L, B, T, &nu_r, CrossFlowModel::Hoerner);
+        let [tx, ty, tn] = self.thruster_forces(u);
+        let tau_thr = Vector6::new(tx, ty, 0.0, 0.0, 0.0, tn) + Vector6::from_column_slice(tau_env);
+        let eta = Vector6::from_fn(|i, _| x[6 + i]);
+        let nu_dot = nu_c_dot + self.minv * (tau_thr + tau_drag + tau_cf - (crb + ca + self.d) * nu_r - self.g * eta);
+        let (phi, theta, psi) = (x[9], x[10], x[11]);
+        let pos = rzyx(phi, theta, psi) * Vector3::new(x[0], x[1], x[2]);
+        let (sphi, cphi) = phi.sin_cos();
+        let (sth, cth) = theta.sin_cos();
+        OsvState::from([
+            nu_dot[0],
+            nu_dot[1],
+            nu_dot[2],
+            nu_dot[3],
+            nu_dot[4],
+            nu_dot[5],
+            pos[0],
+            pos[1],
+            pos[2],
+            p + (sphi * sth / cth) * q + (cphi * sth / cth) * r,
+            cphi * q - sphi * r,
+            (sphi / cth) * q + (cphi / cth) * r,
+        ])
+    }
+
+    /// The source function with its current arguments V_c (m/s), β_c (rad).
+    pub fn native_derivative(&self, x: &[f64; 12], u: [f64; 6], v_c: f64, beta_c: f64) -> [f64; 12] {
+        let psi = x[11];
+        let vc = [v_c * (beta_c - psi).cos(), v_c * (beta_c - psi).sin()];
+        let d = self.derivative_with_current(&OsvState::from(*x), &OsvInput::from(u), vc, &[0.0; 6]);
+        let mut out = [0.0; 12];
+        out.copy_from_slice(d.as_slice());
+        out
+    }
+}
+
+impl Vessel for Osv {
+    type State = OsvState;
+    type Input = OsvInput;
+
+    fn info(&self) -> VesselInfo {
+        let s = |name, unit, description| Signal { name, unit, description, limits: None };
+        VesselInfo {
+            name: "osv",
+            description: "Offshore supply vessel, 6-DOF nonlinear with 2 tunnel + 2 azimuth thrusters (Fossen 2021), L = 83 m, B = 18 m, T = 5 m",
+            states: vec![
+                s("u", "m/s", "surge speed over ground"),
+                s("v", "m/s", "sway speed over ground"),
+                s("w", "m/s", "heave speed over ground"),
+                s("p", "rad/s", "roll rate"),
+                s("q", "rad/s", "pitch rate"),
+                s("r", "rad/s", "yaw rate"),
+                s("x", "m", "north position"),
+                s("y", "m", "east position"),
+                s("z", "m", "down position"),
+                s("phi", "rad", "roll angle"),
+                s("theta", "rad", "pitch angle"),
+                s("psi", "rad", "yaw angle"),
+            ],
+            inputs: vec![
+                s("n1_rpm", "rpm", "bow tunnel thruster 1 (x = 37 m), 140 rpm gives 300 kN"),
+                s("n2_rpm", "rpm", "bow tunnel thruster 2 (x = 35 m), 140 rpm gives 300 kN"),
+                s("n3_rpm", "rpm", "starboard azimuth thruster (y = 7 m), 150 rpm gives 420 kN"),
+                s("n4_rpm", "rpm", "port azimuth thruster (y = -7 m), 200 rpm gives 655 kN"),
+                s("alpha1", "rad", "azimuth angle of thruster 3 (0 = forward)"),
+                s("alpha2", "rad", "azimuth angle of thruster 4 (0 = forward)"),
+            ],
+            nominal_state: vec![0.0; 12],
+            parameters: Vec::<Parameter>::new(),
+        }
+    }
+
+    #[inline]
+    fn derivative(&self, _t: f64, x: &OsvState, u: &OsvInput, loads: &Loads) -> OsvState {
+        let (spsi, cpsi) = x[11].sin_cos();
+        let [cn, ce, _] = loads.current_ned;
+        self.derivative_with_current(x, u, [cpsi * cn + spsi * ce, -spsi * cn + cpsi * ce], &loads.tau)
+    }
+
+    #[inline]
+    fn eta(&self, x: &OsvState) -> [f64; 6] {
+        [x[6], x[7], x[8], x[9], x[10], x[11]]
+    }
+
+    #[inline]
+    fn nu(&self, x: &OsvState) -> [f64; 6] {
+        [x[0], x[1], x[2], x[3], x[4], x[5]]
+    }
+
+    fn nominal_state(&self) -> OsvState {
+        OsvState::zeros()
+    }
+
+    fn check_domain(&self, x: &OsvState) -> Result<(), String> {
+        if x[10].cos().abs() <= 1e-6 {
+            return Err(format!("Euler-angle singularity: pitch theta = {} rad", x[10]));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(x: [f64; 12], u: [f64; 6], v_c: f64, beta_c: f64, e: [f64; 12]) {
+        let d = Osv::new().native_derivative(&x, u, v_c, beta_c);
+        for i in 0..12 {
+            let ok = if e[i] == 0.0 { d[i].abs() < 1e-15 } else { ((d[i] - e[i]) / e[i]).abs() < 1e-12 };
+            assert!(ok, "[{i}] {:e} vs {:e}", d[i], e[i]);
+        }
+    }
+
+    #[test]
+    fn mass_matrix_matches_the_spec() {
+        let m = Osv::new().m;
+        let e = [
+            [5576887.5, 0.0, 0.0, 0.0, -5972265.0, 0.0],
+            [0.0, 6976887.5, 0.0, 9072265.0, 0.0, -31495993.75],
+            [0.0, 0.0, 13276887.5, 0.0, 113095993.75, 0.0],
+            [0.0, 9072265.0, 0.0, 279499382.875, 0.0, -139575192.5],
+            [-5972265.0, 0.0, 113095993.75, 0.0, 6238309814.09375, 0.0],
+            [0.0, -31495993.75, 0.0, -139575192.5, 0.0, 3485243096.09375],
+        ];
+        for i in 0..6 {
+            for j in 0..6 {
+                let ok = if e[i][j] == 0.0 {
+                    m[(i, j)].abs() < 1e-9
+                } else {
+                    ((m[(i, j)] - e[i][j]) / e[i][j]).abs() < 1e-12
+                };
+                assert!(ok, "M[{i},{j}] {:e} vs {:e}", m[(i, j)], e[i][j]);
+            }
+        }
+    }
+
+    #[test]
+    fn spot_values() {
+        check([0.0; 12], [0.0; 6], 0.0, 0.0, [0.0; 12]);
+        check(
+            [5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 150.0, 200.0, 0.0, 0.0],
+            0.0,
+            0.0,
+            [
+                0.11204086364897528,
+                0.0020074421515312172,
+                -0.0010805624627422958,
+                0.00018326514430494338,
+                0.00012685247088650641,
+                0.00049747050792418488,
+                5.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        );
+        check(
+            [3.0, 0.5, 0.1, 0.01, -0.005, 0.02, 10.0, -5.0, 0.2, 0.05, -0.02, 0.7],
+            [100.0, -80.0, 120.0, 150.0, 0.3, -0.2],
+            0.5,
+            1.0,
+            [
+                0.13370504650261383,
+                -0.11205413501155759,
+                -0.48107441024212699,
+                -0.029089632742091708,
+                0.030501720562910603,
+                -0.021832326220286677,
+                1.9736712197758761,
+                2.3087784005633067,
+                0.18483563866511971,
+                0.0096054452040600403,
+                -0.0059933346873883983,
+                0.01972905504102886,
+            ],
+        );
+        check(
+            [-1.0, 0.2, 0.0, 0.0, 0.0, -0.01, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [-140.0, 140.0, -150.0, -200.0, std::f64::consts::FRAC_PI_2, -std::f64::consts::FRAC_PI_2],
+            0.0,
+            0.0,
+            [
+                0.0099638608379217144,
+                0.054816809074334685,
+                -0.00014793531776365588,
+                0.0019509130393771134,
+                1.7366844802358046e-05,
+                0.007897637389434109,
+                -1.0,
+                0.2,
+                0.0,
+                0.0,
+                0.0,
+                -0.01,
+            ],
+        );
+    }
+}
