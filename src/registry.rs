@@ -10,8 +10,8 @@ use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::clarke83::HullDimensions;
 use vesselsim_core::vessels::{
-    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NorrbinShip, Osv, Otter, Remus100, Remus100Quat,
-    Semisub, Supply, Tanker,
+    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NorrbinShip, NpsAuv, Osv, Otter, Remus100,
+    Remus100Quat, Semisub, Supply, Tanker,
 };
 use vesselsim_env::ConstantCurrent;
 
@@ -267,6 +267,11 @@ fn build_osv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(Osv::new())))
 }
 
+fn build_nps_auv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &[])?;
+    Ok(Box::new(Factory(NpsAuv::new())))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
@@ -276,6 +281,7 @@ pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "dsrv", params: DSRV_PARAMS, build: build_dsrv },
     ModelEntry { name: "frigate", params: FRIGATE_PARAMS, build: build_frigate },
     ModelEntry { name: "naval_vessel", params: NO_PARAMS, build: build_naval_vessel },
+    ModelEntry { name: "nps_auv", params: NO_PARAMS, build: build_nps_auv },
     ModelEntry { name: "osv", params: NO_PARAMS, build: build_osv },
     ModelEntry { name: "otter", params: OTTER_PARAMS, build: build_otter },
     ModelEntry { name: "remus100", params: REMUS_PARAMS, build: build_remus100 },

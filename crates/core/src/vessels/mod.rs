@@ -39,3 +39,6 @@ pub use remus100::{Remus100, Remus100Quat};
 pub mod osv;
 
 pub use osv::Osv;
+pub mod npsauv;
+
+pub use npsauv::NpsAuv;
