@@ -49,7 +49,7 @@ impl ParamError {
 }
 
 /// Description of one parameter, for `vesselsim list` and validation.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct ParamSpec {
     /// Key.
     pub name: &'static str,

@@ -9,9 +9,10 @@ use vesselsim_core::error::CoreResult;
 use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::clarke83::HullDimensions;
+use vesselsim_core::vessels::nomoto_ship;
 use vesselsim_core::vessels::{
-    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NorrbinShip, NpsAuv, Osv, Otter, Remus100,
-    Remus100Quat, Semisub, Supply, Tanker,
+    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, Nomoto1, Nomoto2, NorrbinShip, NpsAuv, Osv, Otter,
+    Remus100, Remus100Quat, Semisub, Supply, Tanker,
 };
 use vesselsim_env::ConstantCurrent;
 
@@ -272,6 +273,116 @@ fn build_nps_auv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(NpsAuv::new())))
 }
 
+const MARINER_T: f64 = nomoto_ship::MARINER_T1 + nomoto_ship::MARINER_T2 - nomoto_ship::MARINER_T3;
+
+macro_rules! spec {
+    ($name:expr, $unit:expr, $default:expr, $lo:expr, $hi:expr, $desc:expr) => {
+        ParamSpec { name: $name, unit: $unit, default: Some($default), range: [$lo, $hi], description: $desc }
+    };
+}
+
+const NOMOTO_COMMON: [ParamSpec; 3] = [
+    spec!("speed", "m/s", 7.7175, 0.0, 30.0, "forward speed U (position kinematics only)"),
+    spec!("rudder_limit_deg", "deg", 20.0, 0.1, 90.0, "rudder angle limit"),
+    spec!("rudder_rate_deg", "deg/s", 5.0, 0.1, 90.0, "rudder rate limit"),
+];
+
+const NOMOTO1_PARAMS: &[ParamSpec] = &[
+    spec!("k", "1/s", nomoto_ship::MARINER_K, -10.0, 10.0, "Nomoto gain K (default: the Mariner)"),
+    spec!("t", "s", MARINER_T, -1e4, 1e4, "time constant T = T1 + T2 - T3 (default: the Mariner)"),
+    NOMOTO_COMMON[0],
+    NOMOTO_COMMON[1],
+    NOMOTO_COMMON[2],
+];
+
+const NORRBIN_PARAMS: &[ParamSpec] = &[
+    NOMOTO1_PARAMS[0],
+    NOMOTO1_PARAMS[1],
+    spec!("n3", "-", nomoto_ship::MARINER_NORRBIN[0], -1e9, 1e9, "H_N cubic coefficient (default: Mariner fit)"),
+    spec!("n2", "-", nomoto_ship::MARINER_NORRBIN[1], -1e9, 1e9, "H_N quadratic coefficient"),
+    spec!("n1", "-", nomoto_ship::MARINER_NORRBIN[2], -1e9, 1e9, "H_N linear coefficient (1 stable, -1 unstable)"),
+    spec!("n0", "-", nomoto_ship::MARINER_NORRBIN[3], -1e9, 1e9, "H_N bias"),
+    NOMOTO_COMMON[0],
+    NOMOTO_COMMON[1],
+    NOMOTO_COMMON[2],
+];
+
+const NOMOTO2_PARAMS: &[ParamSpec] = &[
+    NOMOTO1_PARAMS[0],
+    spec!("t1", "s", nomoto_ship::MARINER_T1, -1e4, 1e4, "time constant T1 (default: the Mariner)"),
+    spec!("t2", "s", nomoto_ship::MARINER_T2, -1e4, 1e4, "time constant T2"),
+    spec!("t3", "s", nomoto_ship::MARINER_T3, -1e4, 1e4, "zero time constant T3"),
+    NOMOTO_COMMON[0],
+    NOMOTO_COMMON[1],
+    NOMOTO_COMMON[2],
+];
+
+const BECH_PARAMS: &[ParamSpec] = &[
+    NOMOTO2_PARAMS[0],
+    NOMOTO2_PARAMS[1],
+    NOMOTO2_PARAMS[2],
+    NOMOTO2_PARAMS[3],
+    spec!("b3", "-", nomoto_ship::MARINER_BECH[0], -1e9, 1e9, "H_B cubic coefficient (default: Mariner fit)"),
+    spec!("b2", "-", nomoto_ship::MARINER_BECH[1], -1e9, 1e9, "H_B quadratic coefficient"),
+    spec!("b1", "-", nomoto_ship::MARINER_BECH[2], -1e9, 1e9, "H_B linear coefficient"),
+    spec!("b0", "-", nomoto_ship::MARINER_BECH[3], -1e9, 1e9, "H_B bias (rudder for a straight course)"),
+    NOMOTO_COMMON[0],
+    NOMOTO_COMMON[1],
+    NOMOTO_COMMON[2],
+];
+
+/// Read every spec'd value in order, rejecting unknown keys.
+fn values(p: &ParamMap, specs: &[ParamSpec]) -> Result<Vec<f64>, ParamError> {
+    let names: Vec<&str> = specs.iter().map(|s| s.name).collect();
+    check_keys(p, &names)?;
+    specs.iter().map(|s| number_of(p, s)).collect()
+}
+
+fn servo(v: &[f64]) -> nomoto_ship::RudderServo {
+    let n = v.len();
+    nomoto_ship::RudderServo { max_angle: v[n - 2] * DEG, max_rate: v[n - 1] * DEG }
+}
+
+fn nonzero(name: &str, v: f64) -> Result<f64, ParamError> {
+    if v == 0.0 {
+        Err(ParamError::new(name, "must not be 0"))
+    } else {
+        Ok(v)
+    }
+}
+
+fn build_nomoto1(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    let v = values(p, NOMOTO1_PARAMS)?;
+    let mut m = Nomoto1::linear(v[0], nonzero("t", v[1])?, v[2]);
+    m.servo = servo(&v);
+    Ok(Box::new(Factory(m)))
+}
+
+fn build_norrbin(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    let v = values(p, NORRBIN_PARAMS)?;
+    let mut m = Nomoto1::norrbin(v[0], nonzero("t", v[1])?, [v[2], v[3], v[4], v[5]], v[6]);
+    m.servo = servo(&v);
+    Ok(Box::new(Factory(m)))
+}
+
+fn build_nomoto2(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    let v = values(p, NOMOTO2_PARAMS)?;
+    nonzero("t1", v[1])?;
+    nonzero("t2", v[2])?;
+    let mut m = Nomoto2::linear(nonzero("k", v[0])?, v[1], v[2], v[3], v[4]);
+    m.servo = servo(&v);
+    Ok(Box::new(Factory(m)))
+}
+
+fn build_bech(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    let v = values(p, BECH_PARAMS)?;
+    nonzero("t1", v[1])?;
+    nonzero("t2", v[2])?;
+    let mut m = Nomoto2::bech(nonzero("k", v[0])?, v[1], v[2], v[3], [v[4], v[5], v[6], v[7]], v[8]);
+    m.servo = servo(&v);
+    Ok(Box::new(Factory(m)))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
@@ -280,6 +391,10 @@ pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "container_linear", params: LCONTAINER_PARAMS, build: build_lcontainer },
     ModelEntry { name: "dsrv", params: DSRV_PARAMS, build: build_dsrv },
     ModelEntry { name: "frigate", params: FRIGATE_PARAMS, build: build_frigate },
+    ModelEntry { name: "bech", params: BECH_PARAMS, build: build_bech },
+    ModelEntry { name: "nomoto1", params: NOMOTO1_PARAMS, build: build_nomoto1 },
+    ModelEntry { name: "nomoto2", params: NOMOTO2_PARAMS, build: build_nomoto2 },
+    ModelEntry { name: "norrbin", params: NORRBIN_PARAMS, build: build_norrbin },
     ModelEntry { name: "naval_vessel", params: NO_PARAMS, build: build_naval_vessel },
     ModelEntry { name: "nps_auv", params: NO_PARAMS, build: build_nps_auv },
     ModelEntry { name: "osv", params: NO_PARAMS, build: build_osv },
@@ -596,4 +711,50 @@ pub fn catalogue() -> serde_json::Value {
         .map(|d| serde_json::json!({"name": d.name, "description": d.description, "params": d.params}))
         .collect();
     serde_json::json!({"models": models, "disturbances": dist, "controllers": ctrl})
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vesselsim_core::integrator::Method;
+
+    #[test]
+    fn every_model_builds_describes_itself_and_steps() {
+        for entry in MODELS {
+            let f = model(entry.name, &ParamMap::new()).unwrap_or_else(|e| panic!("{}: {e}", entry.name));
+            let info = f.info();
+            assert_eq!(info.name, entry.name);
+            let mut fleet = f.fleet(2, StepConfig { dt: 0.05, method: Method::Rk4 }, 0).unwrap();
+            assert_eq!(info.states.len(), fleet.nx(), "{}", entry.name);
+            assert_eq!(info.inputs.len(), fleet.n_inputs(), "{}", entry.name);
+            assert_eq!(info.nominal_state.len(), fleet.nx(), "{}", entry.name);
+            // every spec'd parameter with a default is accepted at its default
+            let mut p = ParamMap::new();
+            for s in entry.params {
+                if let Some(d) = s.default {
+                    p.insert(s.name.to_string(), crate::params::ParamValue::Number(d));
+                }
+            }
+            model(entry.name, &p).unwrap_or_else(|e| panic!("{} with defaults: {e}", entry.name));
+            fleet.step(20);
+            let mut x = vec![0.0; 2 * fleet.nx()];
+            fleet.states_into(&mut x).unwrap();
+            assert!(x.iter().all(|v| v.is_finite()), "{}", entry.name);
+            assert!(fleet.statuses().iter().all(|s| !s.is_diverged()), "{}: {:?}", entry.name, fleet.statuses());
+            assert!(model(entry.name, &[("bogus".to_string(), crate::params::ParamValue::Number(1.0))].into()).is_err());
+        }
+    }
+
+    #[test]
+    fn parameter_errors_name_the_key() {
+        let depth = [("depth".to_string(), crate::params::ParamValue::Number(10.0))].into();
+        let e = model("tanker", &depth).err().unwrap();
+        assert!(e.key == "depth" && e.message.contains("out of range"), "{e}");
+        let speed = [("speed".to_string(), crate::params::ParamValue::Number(13.0))].into();
+        assert!(model("frigate", &speed).err().unwrap().message.contains("out of range"));
+        let pm = [("payload_mass".to_string(), crate::params::ParamValue::Number(-5.0))].into();
+        assert_eq!(model("otter", &pm).err().unwrap().key, "payload_mass");
+        let t = [("t".to_string(), crate::params::ParamValue::Number(0.0))].into();
+        assert!(model("nomoto1", &t).err().unwrap().message.contains("must not be 0"));
+    }
 }

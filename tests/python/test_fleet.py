@@ -141,3 +141,29 @@ def test_rayon_num_threads_is_honoured():
         env = dict(os.environ, RAYON_NUM_THREADS=n)
         out = subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True, text=True).stdout
         assert json.loads(out)["threads"] == int(n)
+
+
+def test_model_library_from_python():
+    names = vesselsim.vessels()
+    for name in ["tanker", "container", "container_linear", "dsrv", "nps_auv", "remus100", "remus100_quat", "otter",
+                 "supply", "frigate", "zeefakkel", "naval_vessel", "clarke83", "osv", "semisub",
+                 "nomoto1", "nomoto2", "norrbin", "bech"]:
+        assert name in names
+        d = vesselsim.describe(name)
+        f = vesselsim.Fleet(name, n=2, dt=0.05)
+        assert f.state.shape == (2, len(d["state_names"]))
+        f.step(steps=10)
+        assert not f.diverged.any(), (name, f.divergence)
+    # parameters a user varies are model parameters
+    shallow = vesselsim.Fleet("tanker", n=1, params={"depth": 25.0})
+    assert shallow.describe()["parameters"]["depth"]["value"] == 25.0
+    heavy = vesselsim.Fleet("otter", n=1, params={"payload_mass": 40.0, "payload_x": 0.0})
+    assert heavy.describe()["parameters"]["payload_mass"]["value"] == 40.0
+    with pytest.raises(ValueError, match="depth"):
+        vesselsim.Fleet("tanker", n=1, params={"depth": 10.0})
+
+
+def test_tanker_positive_rudder_turns_to_starboard():
+    f = vesselsim.Fleet("tanker", n=1, dt=0.1, params={"depth": 100.0})
+    f.step(u=[np.radians(10.0), 80.0], steps=3000)
+    assert f.eta[0, 5] > 0.5

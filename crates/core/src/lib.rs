@@ -18,6 +18,7 @@ pub mod fleet;
 pub mod integrator;
 pub mod kinematics;
 pub mod lift_drag;
+pub mod nomoto;
 pub mod recorder;
 pub mod restoring;
 pub mod rigid_body;

@@ -42,3 +42,6 @@ pub use osv::Osv;
 pub mod npsauv;
 
 pub use npsauv::NpsAuv;
+pub mod nomoto_ship;
+
+pub use nomoto_ship::{Nomoto1, Nomoto2};
