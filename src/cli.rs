@@ -201,8 +201,8 @@ fn list(json: bool) {
         }
         println!("    params:");
         for p in m.params {
-            let d = p.default.map(|d| format!("default {d}")).unwrap_or_else(|| "required".into());
-            println!("      {:<8} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
+            let d = p.default.map(|d| format!("default {d}, ")).unwrap_or_default();
+            println!("      {:<8} [{}] {} ({d}range {:?})", p.name, p.unit, p.description, p.range);
         }
     }
     println!("Controllers:");

@@ -7,12 +7,13 @@ use vesselsim_core::controller::Controller;
 use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::error::CoreResult;
 use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
+use vesselsim_core::nalgebra;
 use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::clarke83::HullDimensions;
 use vesselsim_core::vessels::nomoto_ship;
 use vesselsim_core::vessels::{
     Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, Nomoto1, Nomoto2, NorrbinShip, NpsAuv, Osv, Otter,
-    Remus100, Remus100Quat, Semisub, Supply, Tanker,
+    Remus100, Remus100Quat, RigidBodyCraft, Semisub, Supply, Tanker,
 };
 use vesselsim_env::ConstantCurrent;
 
@@ -383,6 +384,144 @@ fn build_bech(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(m)))
 }
 
+const RIGID_BODY_PARAMS: &[ParamSpec] = &[
+    spec!("mass", "kg", 100.0, 1e-6, 1e10, "mass m"),
+    ParamSpec {
+        name: "inertia",
+        unit: "kg*m^2",
+        default: None,
+        range: [-1e12, 1e12],
+        description: "inertia about the CG: 3 (diagonal) or 9 (row-major) numbers (default diag(10, 10, 10))",
+    },
+    ParamSpec {
+        name: "r_g",
+        unit: "m",
+        default: None,
+        range: [-1e3, 1e3],
+        description: "CG from the body origin: 3 numbers",
+    },
+    ParamSpec {
+        name: "r_b",
+        unit: "m",
+        default: None,
+        range: [-1e3, 1e3],
+        description: "CB from the body origin: 3 numbers",
+    },
+    ParamSpec {
+        name: "added_mass",
+        unit: "kg, kg*m, kg*m^2",
+        default: None,
+        range: [-1e12, 1e12],
+        description: "M_A: 6 (diagonal) or 36 (row-major) numbers (default 0)",
+    },
+    ParamSpec {
+        name: "damping_linear",
+        unit: "N*s/m, ...",
+        default: None,
+        range: [-1e12, 1e12],
+        description: "D_L: 6 (diagonal) or 36 (row-major) numbers (default diag(10, 10, 10, 1, 1, 1))",
+    },
+    ParamSpec {
+        name: "damping_quadratic",
+        unit: "N*s^2/m^2, ...",
+        default: None,
+        range: [-1e12, 1e12],
+        description: "diagonal of the quadratic damping: 6 numbers",
+    },
+    ParamSpec {
+        name: "buoyancy",
+        unit: "N",
+        default: None,
+        range: [0.0, 1e12],
+        description: "buoyancy B (submerged restoring; default W = m g, neutral)",
+    },
+    ParamSpec {
+        name: "restoring_matrix",
+        unit: "N/m, N*m/rad",
+        default: None,
+        range: [-1e15, 1e15],
+        description: "linear restoring G (floating): 6 or 36 numbers; replaces the submerged model",
+    },
+    ParamSpec {
+        name: "thrusters",
+        unit: "-",
+        default: None,
+        range: [-1e12, 1e12],
+        description: "thruster configuration B (tau = B u): 36 row-major numbers (default identity)",
+    },
+    spec!("coriolis", "0/1", 1.0, 0.0, 1.0, "include C_RB + C_A (0: linear model)"),
+];
+
+fn matrix_param<const N: usize>(
+    p: &ParamMap,
+    key: &str,
+    default: nalgebra::SMatrix<f64, N, N>,
+) -> Result<nalgebra::SMatrix<f64, N, N>, ParamError> {
+    match list(p, key)? {
+        None => Ok(default),
+        Some(v) if v.len() == N => {
+            Ok(nalgebra::SMatrix::<f64, N, N>::from_diagonal(&nalgebra::SVector::<f64, N>::from_column_slice(&v)))
+        }
+        Some(v) if v.len() == N * N => Ok(nalgebra::SMatrix::<f64, N, N>::from_row_slice(&v)),
+        Some(v) => Err(ParamError::new(
+            key,
+            format!("expected {N} (diagonal) or {} (row-major) numbers, found {}", N * N, v.len()),
+        )),
+    }
+}
+
+fn vector3_param(p: &ParamMap, key: &str) -> Result<nalgebra::Vector3<f64>, ParamError> {
+    match list(p, key)? {
+        None => Ok(nalgebra::Vector3::zeros()),
+        Some(v) if v.len() == 3 => Ok(nalgebra::Vector3::from_column_slice(&v)),
+        Some(v) => Err(ParamError::new(key, format!("expected 3 numbers, found {}", v.len()))),
+    }
+}
+
+fn build_rigid_body(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    use vesselsim_core::vessels::rigid_body::{Restoring, RigidBodyParams};
+    let names: Vec<&str> = RIGID_BODY_PARAMS.iter().map(|s| s.name).collect();
+    check_keys(p, &names)?;
+    let d = RigidBodyParams::default();
+    let mass = number_of(p, &RIGID_BODY_PARAMS[0])?;
+    let coriolis = match p.get("coriolis") {
+        Some(crate::params::ParamValue::Bool(b)) => *b,
+        _ => number_of(p, &RIGID_BODY_PARAMS[10])? != 0.0,
+    };
+    let restoring = if p.contains_key("restoring_matrix") {
+        if p.contains_key("buoyancy") {
+            return Err(ParamError::new(
+                "buoyancy",
+                "give either buoyancy (submerged) or restoring_matrix (floating), not both",
+            ));
+        }
+        Restoring::Linear(matrix_param(p, "restoring_matrix", nalgebra::Matrix6::zeros())?)
+    } else {
+        Restoring::Submerged { buoyancy: number(p, "buoyancy", RIGID_BODY_PARAMS[7].range)?.unwrap_or(mass * d.g) }
+    };
+    let params = RigidBodyParams {
+        mass,
+        inertia: matrix_param(p, "inertia", d.inertia)?,
+        r_g: vector3_param(p, "r_g")?,
+        r_b: vector3_param(p, "r_b")?,
+        added_mass: matrix_param(p, "added_mass", d.added_mass)?,
+        damping_linear: matrix_param(p, "damping_linear", d.damping_linear)?,
+        damping_quadratic: match list(p, "damping_quadratic")? {
+            None => d.damping_quadratic,
+            Some(v) if v.len() == 6 => nalgebra::Vector6::from_column_slice(&v),
+            Some(v) => {
+                return Err(ParamError::new("damping_quadratic", format!("expected 6 numbers, found {}", v.len())))
+            }
+        },
+        restoring,
+        thrusters: matrix_param(p, "thrusters", d.thrusters)?,
+        coriolis,
+        g: d.g,
+    };
+    let craft = RigidBodyCraft::new(params).map_err(|e| ParamError::new("mass", e))?;
+    Ok(Box::new(Factory(craft)))
+}
+
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "mariner", params: MARINER_PARAMS, build: build_mariner },
@@ -401,6 +540,7 @@ pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "otter", params: OTTER_PARAMS, build: build_otter },
     ModelEntry { name: "remus100", params: REMUS_PARAMS, build: build_remus100 },
     ModelEntry { name: "remus100_quat", params: REMUS_PARAMS, build: build_remus100_quat },
+    ModelEntry { name: "rigid_body", params: RIGID_BODY_PARAMS, build: build_rigid_body },
     ModelEntry { name: "semisub", params: NO_PARAMS, build: build_semisub },
     ModelEntry { name: "supply", params: NO_PARAMS, build: build_supply },
     ModelEntry { name: "tanker", params: TANKER_PARAMS, build: build_tanker },

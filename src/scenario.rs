@@ -613,6 +613,26 @@ mod tests {
     }
 
     #[test]
+    fn a_user_defined_rigid_body_from_a_scenario() {
+        let src = format!(
+            "{HEAD}[[fleet]]\nvessel = \"rigid_body\"\ncount = 2\n\
+             controller = {{ type = \"constant\", u = [20.0, 0, 0, 0, 0, 0] }}\n\
+             [fleet.params]\nmass = 50.0\ninertia = [2.0, 5.0, 5.0]\nr_g = [0.0, 0.0, 0.05]\n\
+             added_mass = [2, 30, 30, 0.2, 3, 3]\ndamping_linear = [5, 20, 20, 1, 5, 5]\n\
+             damping_quadratic = [1, 10, 10, 0.1, 1, 1]\n"
+        );
+        let s = Scenario::from_toml_str(&src, "s.toml").unwrap();
+        let mut f = s.build().unwrap();
+        f[0].step(100);
+        let mut x = vec![0.0; 24];
+        f[0].states_into(&mut x).unwrap();
+        assert!(x[0] > 0.1 && x[6] > 0.1, "the body moves forward: {x:?}");
+        let bad = src.replace("inertia = [2.0, 5.0, 5.0]", "inertia = [2.0, 5.0]");
+        let e = Scenario::from_toml_str(&bad, "s.toml").unwrap_err().to_string();
+        assert!(e.contains("s.toml:10: fleet[0].params.inertia") && e.contains("expected 3 (diagonal) or 9"), "{e}");
+    }
+
+    #[test]
     fn initial_and_dispersion_are_applied_deterministically() {
         let src = format!("{HEAD}seed = 7\n[[fleet]]\nvessel = \"mariner\"\ncount = 5\ninitial = {{ psi_deg = 10.0, u = 5.0 }}\ndisperse = {{ psi_deg = 5.0 }}\n");
         let s = Scenario::from_toml_str(&src, "s.toml").unwrap();

@@ -167,3 +167,19 @@ def test_tanker_positive_rudder_turns_to_starboard():
     f = vesselsim.Fleet("tanker", n=1, dt=0.1, params={"depth": 100.0})
     f.step(u=[np.radians(10.0), 80.0], steps=3000)
     assert f.eta[0, 5] > 0.5
+
+
+def test_user_defined_rigid_body():
+    params = {
+        "mass": 50.0,
+        "inertia": [2.0, 5.0, 5.0],
+        "r_g": [0.0, 0.0, 0.05],
+        "added_mass": [2.0, 30.0, 30.0, 0.2, 3.0, 3.0],
+        "damping_linear": [5.0, 20.0, 20.0, 1.0, 5.0, 5.0],
+    }
+    f = vesselsim.Fleet("rigid_body", n=1, dt=0.05, params=params)
+    f.step(u=[20.0, 0, 0, 0, 0, 0], steps=2000)
+    # steady surge speed X / D11 = 20 / 5 = 4 m/s
+    assert f.nu[0, 0] == pytest.approx(4.0, rel=1e-3)
+    with pytest.raises(ValueError, match="inertia"):
+        vesselsim.Fleet("rigid_body", n=1, params={"inertia": [1.0, 2.0]})

@@ -3,8 +3,10 @@
 //! stepping) and recorders. Conventions: SI units, NED earth frame, body frame x forward, y
 //! starboard, z down; equations cite Fossen (1994) unless said otherwise.
 
-// spot values are written with every digit Octave printed
-#![cfg_attr(test, allow(clippy::excessive_precision))]
+// spot values and source coefficients are written with every digit Octave printed
+#![allow(clippy::excessive_precision)]
+// tests index spot-value tables by (i, j) like the spec does
+#![cfg_attr(test, allow(clippy::needless_range_loop, clippy::field_reassign_with_default))]
 
 pub mod added_mass;
 pub mod angle;
@@ -26,6 +28,7 @@ pub mod test_models;
 pub mod vessel;
 pub mod vessels;
 
+pub use nalgebra;
 pub use rand_core;
 
 /// The names most users need.

@@ -45,3 +45,6 @@ pub use npsauv::NpsAuv;
 pub mod nomoto_ship;
 
 pub use nomoto_ship::{Nomoto1, Nomoto2};
+pub mod rigid_body;
+
+pub use rigid_body::RigidBodyCraft;

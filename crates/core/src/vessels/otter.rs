@@ -78,7 +78,7 @@ impl Otter {
         if !(0.0..=100.0).contains(&payload_mass) {
             return Err(format!("payload_mass = {payload_mass} kg: allowed [0, 100] (documented 0-45)"));
         }
-        if payload_position.iter().any(|v| !(v.abs() <= 1.0)) {
+        if payload_position.iter().any(|v| v.is_nan() || v.abs() > 1.0) {
             return Err(format!("payload_position = {payload_position:?} m: each coordinate within [-1, 1]"));
         }
         let mp = payload_mass;

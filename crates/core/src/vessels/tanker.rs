@@ -92,7 +92,7 @@ impl Default for Tanker {
 impl Tanker {
     /// A tanker in water of depth `depth` m; errors below 18.5 m (depth must exceed the draft).
     pub fn new(depth: f64) -> Result<Self, String> {
-        if !(depth >= TANKER_MIN_DEPTH) {
+        if depth.is_nan() || depth < TANKER_MIN_DEPTH {
             return Err(format!(
                 "depth = {depth} m: must be >= {TANKER_MIN_DEPTH} m (larger than the draft {TANKER_DRAFT} m)"
             ));

@@ -1,0 +1,361 @@
+//! A user-defined 6-DOF craft from parameters alone (Fossen 1994 eq. 2.172):
+//! M ν̇ + C(ν)ν + D(ν)ν + g(η) = τ, τ = B u.
+
+use crate::kinematics::rzyx;
+use crate::restoring::g_rvect;
+use crate::rigid_body::m2c;
+use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
+
+/// State `[u v w p q r x y z phi theta psi]` (m/s, rad/s, m, rad).
+pub type RigidBodyState = SVector<f64, 12>;
+/// Input: six actuator commands, mapped to τ by the thruster configuration matrix B (6×6);
+/// with the default B = I they are τ = [X Y Z K M N] (N, N·m).
+pub type RigidBodyInput = SVector<f64, 6>;
+
+/// How the craft is restored.
+#[derive(Clone, Debug, PartialEq)]
+#[allow(clippy::large_enum_variant)] // built once per model, never in a hot loop
+pub enum Restoring {
+    /// Submerged body with weight W = m g and buoyancy B (N), CB at r_b:
+    /// g(η) = gRvect(W, B, R, r_g, r_b) (gnc_blocks.md §11.2).
+    Submerged {
+        /// Buoyancy (N).
+        buoyancy: f64,
+    },
+    /// Floating vessel with linear spring stiffness: g(η) = G η (e.g. from `Gmtrx`).
+    Linear(Matrix6<f64>),
+}
+
+/// Parameters of a user-defined craft.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigidBodyParams {
+    /// Mass m (kg), > 0.
+    pub mass: f64,
+    /// Inertia about the CG (kg·m²), symmetric positive definite.
+    pub inertia: Matrix3<f64>,
+    /// CG from the body origin (m).
+    pub r_g: Vector3<f64>,
+    /// CB from the body origin (m).
+    pub r_b: Vector3<f64>,
+    /// Added-mass matrix M_A (6×6).
+    pub added_mass: Matrix6<f64>,
+    /// Linear damping D_L (6×6).
+    pub damping_linear: Matrix6<f64>,
+    /// Quadratic damping: D_q(ν_r)ν_r = diag(d) |ν_r| ∘ ν_r.
+    pub damping_quadratic: Vector6<f64>,
+    /// Restoring model.
+    pub restoring: Restoring,
+    /// Thruster configuration matrix B: τ = B u.
+    pub thrusters: Matrix6<f64>,
+    /// Include the Coriolis–centripetal terms C_RB(ν_r) + C_A(ν_r) (false: a linear model).
+    pub coriolis: bool,
+    /// Gravity (m/s²).
+    pub g: f64,
+}
+
+impl Default for RigidBodyParams {
+    /// A neutrally buoyant 100 kg body with unit inertia, no added mass, light damping.
+    fn default() -> Self {
+        RigidBodyParams {
+            mass: 100.0,
+            inertia: Matrix3::identity() * 10.0,
+            r_g: Vector3::zeros(),
+            r_b: Vector3::zeros(),
+            added_mass: Matrix6::zeros(),
+            damping_linear: Matrix6::from_diagonal(&Vector6::new(10.0, 10.0, 10.0, 1.0, 1.0, 1.0)),
+            damping_quadratic: Vector6::zeros(),
+            restoring: Restoring::Submerged { buoyancy: 100.0 * 9.81 },
+            thrusters: Matrix6::identity(),
+            coriolis: true,
+            g: 9.81,
+        }
+    }
+}
+
+/// The craft: M = M_RB + M_A with M_RB = H(r_g)ᵀ diag(m I₃, I_g) H(r_g); C_RB(ν_r) and
+/// C_A(ν_r) from the skew-symmetric parametrisation `m2c` (Fossen 1994 eqs. 2.100–2.102, 2.125),
+/// so νᵀC(ν)ν = 0; D(ν_r) = D_L + diag(d_q)|ν_r|; hydrodynamics on ν_r = ν − ν_c and
+/// ν̇ = ν̇_r − S(ω) v_c for a current constant in NED; η̇ = J(η) ν.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigidBodyCraft {
+    params: RigidBodyParams,
+    mrb: Matrix6<f64>,
+    minv: Matrix6<f64>,
+}
+
+impl RigidBodyCraft {
+    /// Build and validate: m > 0, finite entries, M = M_RB + M_A invertible and I_g symmetric.
+    pub fn new(params: RigidBodyParams) -> Result<Self, String> {
+        if !(params.mass > 0.0 && params.mass.is_finite()) {
+            return Err(format!("mass = {}: must be > 0", params.mass));
+        }
+        let ig = params.inertia;
+        if (ig - ig.transpose()).abs().max() > 1e-9 * ig.abs().max().max(1.0) {
+            return Err("inertia: must be symmetric".into());
+        }
+        if ig.symmetric_eigenvalues().iter().any(|&e| e <= 0.0) {
+            return Err("inertia: must be positive definite".into());
+        }
+        let finite = |m: &[f64]| m.iter().all(|v| v.is_finite());
+        if !finite(params.added_mass.as_slice())
+            || !finite(params.damping_linear.as_slice())
+            || !finite(params.thrusters.as_slice())
+        {
+            return Err("added_mass, damping_linear and thrusters must be finite".into());
+        }
+        let (mrb, _) = crate::rigid_body::rigid_body_matrices(params.mass, &ig, &params.r_g, &Vector3::zeros());
+        let minv = (mrb + params.added_mass).try_inverse().ok_or("mass matrix M_RB + M_A is singular")?;
+        Ok(RigidBodyCraft { params, mrb, minv })
+    }
+
+    /// Parameters.
+    pub fn params(&self) -> &RigidBodyParams {
+        &self.params
+    }
+
+    /// M = M_RB + M_A.
+    pub fn mass_matrix(&self) -> Matrix6<f64> {
+        self.mrb + self.params.added_mass
+    }
+
+    /// C(ν) = C_RB(ν) + C_A(ν) (skew-symmetric parametrisation).
+    pub fn coriolis(&self, nu: &Vector6<f64>) -> Matrix6<f64> {
+        m2c(&self.mrb, nu) + m2c(&self.params.added_mass, nu)
+    }
+
+    /// Kinetic energy ½ νᵀ M ν (J).
+    pub fn kinetic_energy(&self, nu: &Vector6<f64>) -> f64 {
+        0.5 * (nu.transpose() * self.mass_matrix() * nu)[0]
+    }
+}
+
+impl Vessel for RigidBodyCraft {
+    type State = RigidBodyState;
+    type Input = RigidBodyInput;
+
+    fn info(&self) -> VesselInfo {
+        let s = |name, unit, description| Signal { name, unit, description, limits: None };
+        let p = &self.params;
+        VesselInfo {
+            name: "rigid_body",
+            description: "User-defined 6-DOF craft: M nu' + C(nu) nu + D(nu) nu + g(eta) = B u (Fossen 1994 eq. 2.172)",
+            states: vec![
+                s("u", "m/s", "surge speed over ground"),
+                s("v", "m/s", "sway speed over ground"),
+                s("w", "m/s", "heave speed over ground"),
+                s("p", "rad/s", "roll rate"),
+                s("q", "rad/s", "pitch rate"),
+                s("r", "rad/s", "yaw rate"),
+                s("x", "m", "north position"),
+                s("y", "m", "east position"),
+                s("z", "m", "down position"),
+                s("phi", "rad", "roll angle"),
+                s("theta", "rad", "pitch angle"),
+                s("psi", "rad", "yaw angle"),
+            ],
+            inputs: (0..6)
+                .map(|i| Signal {
+                    name: ["u1", "u2", "u3", "u4", "u5", "u6"][i],
+                    unit: "-",
+                    description: "actuator command (tau = B u; default B = I: tau_X..tau_N in N, N*m)",
+                    limits: None,
+                })
+                .collect(),
+            nominal_state: vec![0.0; 12],
+            parameters: vec![Parameter {
+                name: "mass",
+                value: p.mass,
+                unit: "kg",
+                description: "mass",
+                range: [1e-6, 1e10],
+            }],
+        }
+    }
+
+    #[inline]
+    fn derivative(&self, _t: f64, x: &RigidBodyState, u: &RigidBodyInput, loads: &Loads) -> RigidBodyState {
+        let p = &self.params;
+        let (phi, theta, psi) = (x[9], x[10], x[11]);
+        let r = rzyx(phi, theta, psi);
+        let omega = Vector3::new(x[3], x[4], x[5]);
+        let vc = r.transpose() * Vector3::from(loads.current_ned);
+        let dvc = -omega.cross(&vc);
+        let nu = Vector6::from_fn(|i, _| x[i]);
+        let nu_r = nu - Vector6::new(vc[0], vc[1], vc[2], 0.0, 0.0, 0.0);
+        let eta = Vector6::from_fn(|i, _| x[6 + i]);
+        let g = match &p.restoring {
+            Restoring::Submerged { buoyancy } => g_rvect(p.mass * p.g, *buoyancy, &r, &p.r_g, &p.r_b),
+            Restoring::Linear(gm) => gm * eta,
+        };
+        let mut hydro = p.damping_linear * nu_r + p.damping_quadratic.component_mul(&nu_r.abs()).component_mul(&nu_r);
+        if p.coriolis {
+            hydro += self.coriolis(&nu_r) * nu_r;
+        }
+        let tau = p.thrusters * u + Vector6::from_column_slice(&loads.tau);
+        let nu_dot = self.minv * (tau - hydro - g);
+        let pos = r * Vector3::new(x[0], x[1], x[2]);
+        let (sphi, cphi) = phi.sin_cos();
+        let (sth, cth) = theta.sin_cos();
+        let (pp, q, rr) = (x[3], x[4], x[5]);
+        RigidBodyState::from([
+            nu_dot[0] + dvc[0],
+            nu_dot[1] + dvc[1],
+            nu_dot[2] + dvc[2],
+            nu_dot[3],
+            nu_dot[4],
+            nu_dot[5],
+            pos[0],
+            pos[1],
+            pos[2],
+            pp + (sphi * sth / cth) * q + (cphi * sth / cth) * rr,
+            cphi * q - sphi * rr,
+            (sphi / cth) * q + (cphi / cth) * rr,
+        ])
+    }
+
+    fn eta(&self, x: &RigidBodyState) -> [f64; 6] {
+        [x[6], x[7], x[8], x[9], x[10], x[11]]
+    }
+
+    fn nu(&self, x: &RigidBodyState) -> [f64; 6] {
+        [x[0], x[1], x[2], x[3], x[4], x[5]]
+    }
+
+    fn nominal_state(&self) -> RigidBodyState {
+        RigidBodyState::zeros()
+    }
+
+    fn check_domain(&self, x: &RigidBodyState) -> Result<(), String> {
+        if x[10].cos().abs() <= 1e-6 {
+            return Err(format!("Euler-angle singularity: pitch theta = {} rad", x[10]));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrator::{ClassicRk4, Integrator, IntegratorState};
+    use proptest::prelude::*;
+
+    fn body() -> RigidBodyCraft {
+        let mut added = Matrix6::from_diagonal(&Vector6::new(5.0, 60.0, 60.0, 0.5, 8.0, 8.0));
+        added[(1, 5)] = 2.0;
+        added[(5, 1)] = 2.0;
+        RigidBodyCraft::new(RigidBodyParams {
+            mass: 120.0,
+            inertia: Matrix3::new(4.0, 0.1, 0.0, 0.1, 30.0, 0.0, 0.0, 0.0, 30.0),
+            r_g: Vector3::new(0.05, 0.0, 0.02),
+            r_b: Vector3::new(0.05, 0.0, 0.0),
+            added_mass: added,
+            damping_linear: Matrix6::from_diagonal(&Vector6::new(8.0, 40.0, 40.0, 2.0, 20.0, 20.0)),
+            damping_quadratic: Vector6::new(5.0, 50.0, 50.0, 1.0, 10.0, 10.0),
+            restoring: Restoring::Submerged { buoyancy: 120.0 * 9.81 },
+            ..RigidBodyParams::default()
+        })
+        .unwrap()
+    }
+
+    proptest! {
+        #[test]
+        fn coriolis_is_skew_and_does_no_work(nu in prop::array::uniform6(-3.0f64..3.0)) {
+            let b = body();
+            let nu = Vector6::from(nu);
+            let c = b.coriolis(&nu);
+            prop_assert!((nu.transpose() * c * nu)[0].abs() < 1e-9);
+            prop_assert!((c + c.transpose()).abs().max() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn unforced_damped_neutral_body_loses_kinetic_energy_monotonically() {
+        // W = B and the CB at the CG: the restoring forces vanish and store no potential energy,
+        // so the kinetic energy alone must fall
+        let mut p = body().params().clone();
+        p.r_b = p.r_g;
+        let b = RigidBodyCraft::new(p).unwrap();
+        let mut x = RigidBodyState::zeros();
+        x.as_mut_slice()[..6].copy_from_slice(&[1.5, -0.4, 0.3, 0.5, -0.3, 0.8]);
+        let u = RigidBodyInput::zeros();
+        let mut mem = IntegratorState::default();
+        let e0 = b.kinetic_energy(&Vector6::from_fn(|i, _| x[i]));
+        let mut e_prev = e0;
+        for k in 0..2000 {
+            x = ClassicRk4.step(&mut mem, k as f64 * 0.01, &x, 0.01, |t, xs| b.derivative(t, xs, &u, &Loads::ZERO));
+            let e = b.kinetic_energy(&Vector6::from_fn(|i, _| x[i]));
+            assert!(e < e_prev, "step {k}: kinetic energy rose from {e_prev} to {e}");
+            e_prev = e;
+        }
+        // dE/dt = -nu^T D(nu) nu <= -lambda_min(D_L) |nu|^2 <= -2 lambda_min(D_L)/lambda_max(M) E (C does
+        // no work, quadratic damping only dissipates), so E(20 s) <= E0 exp(-40 lambda_min/lambda_max)
+        let m = b.mass_matrix();
+        let ms = (m + m.transpose()) * 0.5;
+        let lmax = ms.symmetric_eigenvalues().max();
+        let lmin = b.params().damping_linear.symmetric_eigenvalues().min();
+        let bound = e0 * (-2.0 * 20.0 * lmin / lmax).exp();
+        assert!(e_prev <= bound, "E(20 s) = {e_prev} above the bound {bound}");
+    }
+
+    #[test]
+    fn body_at_rest_with_w_equal_b_stays_at_rest() {
+        let b = body();
+        let mut x = RigidBodyState::zeros();
+        x[6] = 3.0;
+        x[8] = 10.0;
+        let d = b.derivative(0.0, &x, &RigidBodyInput::zeros(), &Loads::ZERO);
+        assert!(d.iter().all(|v| *v == 0.0), "{d:?}");
+    }
+
+    #[test]
+    fn the_semisub_as_a_rigid_body_matches_the_library_model() {
+        use crate::vessels::semisub::{rig_matrices, RigData, Semisub};
+        let data = RigData::default();
+        let rig = rig_matrices(&data);
+        let m = data.mass;
+        let [rx, ry, rz] = data.gyration;
+        let craft = RigidBodyCraft::new(RigidBodyParams {
+            mass: m,
+            inertia: Matrix3::from_diagonal(&Vector3::new(m * rx * rx, m * ry * ry, m * rz * rz)),
+            r_g: Vector3::from(data.r_cg),
+            r_b: Vector3::zeros(),
+            added_mass: rig.ma,
+            damping_linear: rig.d,
+            damping_quadratic: Vector6::zeros(),
+            restoring: Restoring::Linear(rig.g),
+            thrusters: Matrix6::identity(),
+            coriolis: false,
+            g: data.g,
+        })
+        .unwrap();
+        assert!((craft.mass_matrix() - rig.m).abs().max() <= 1e-12 * rig.m.abs().max());
+        let semi = Semisub::default();
+        let u = RigidBodyInput::from([1e5, 5e4, 0.0, 0.0, 0.0, 2e6]);
+        let (mut xa, mut xb) = (RigidBodyState::zeros(), RigidBodyState::zeros());
+        let (mut ma, mut mb) = (IntegratorState::default(), IntegratorState::default());
+        for k in 0..3000 {
+            let t = k as f64 * 0.1;
+            xa = ClassicRk4.step(&mut ma, t, &xa, 0.1, |tt, xs| craft.derivative(tt, xs, &u, &Loads::ZERO));
+            // the semisub's state is [nu eta] in the same order
+            xb = ClassicRk4.step(&mut mb, t, &xb, 0.1, |tt, xs| semi.derivative(tt, xs, &u, &Loads::ZERO));
+        }
+        for i in 0..12 {
+            assert!((xa[i] - xb[i]).abs() <= 1e-9 * xb[i].abs().max(1.0), "state {i}: {} vs {}", xa[i], xb[i]);
+        }
+        assert!(xa[6] > 30.0, "the rig moved: x = {}", xa[6]);
+    }
+
+    #[test]
+    fn bad_parameters_are_errors() {
+        let mut p = RigidBodyParams::default();
+        p.mass = 0.0;
+        assert!(RigidBodyCraft::new(p).unwrap_err().contains("mass"));
+        let mut p = RigidBodyParams::default();
+        p.inertia[(0, 1)] = 5.0;
+        assert!(RigidBodyCraft::new(p).unwrap_err().contains("symmetric"));
+        let mut p = RigidBodyParams::default();
+        p.inertia = Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0));
+        assert!(RigidBodyCraft::new(p).unwrap_err().contains("positive definite"));
+    }
+}
