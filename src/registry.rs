@@ -17,6 +17,13 @@ use vesselsim_core::vessels::{
 };
 use vesselsim_env::ConstantCurrent;
 
+/// A [`ParamSpec`] with a default.
+macro_rules! spec {
+    ($name:expr, $unit:expr, $default:expr, $lo:expr, $hi:expr, $desc:expr) => {
+        ParamSpec { name: $name, unit: $unit, default: Some($default), range: [$lo, $hi], description: $desc }
+    };
+}
+
 /// A model of the library.
 pub struct ModelEntry {
     /// Registry name.
@@ -269,18 +276,26 @@ fn build_osv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(Osv::new())))
 }
 
+const NPS_PARAMS: &[ParamSpec] = &[spec!(
+    "corrected_crossflow",
+    "0/1",
+    0.0,
+    0.0,
+    1.0,
+    "1: pitch cross-flow moment from the strip heave velocity w - x q; 0 (default): the source's w + x q"
+)];
+
 fn build_nps_auv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &[])?;
-    Ok(Box::new(Factory(NpsAuv::new())))
+    check_keys(p, &["corrected_crossflow"])?;
+    let mut m = NpsAuv::new();
+    m.corrected_crossflow = match p.get("corrected_crossflow") {
+        Some(crate::params::ParamValue::Bool(b)) => *b,
+        _ => number_of(p, &NPS_PARAMS[0])? != 0.0,
+    };
+    Ok(Box::new(Factory(m)))
 }
 
 const MARINER_T: f64 = nomoto_ship::MARINER_T1 + nomoto_ship::MARINER_T2 - nomoto_ship::MARINER_T3;
-
-macro_rules! spec {
-    ($name:expr, $unit:expr, $default:expr, $lo:expr, $hi:expr, $desc:expr) => {
-        ParamSpec { name: $name, unit: $unit, default: Some($default), range: [$lo, $hi], description: $desc }
-    };
-}
 
 const NOMOTO_COMMON: [ParamSpec; 3] = [
     spec!("speed", "m/s", 7.7175, 0.0, 30.0, "forward speed U (position kinematics only)"),
@@ -535,7 +550,7 @@ pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "nomoto2", params: NOMOTO2_PARAMS, build: build_nomoto2 },
     ModelEntry { name: "norrbin", params: NORRBIN_PARAMS, build: build_norrbin },
     ModelEntry { name: "naval_vessel", params: NO_PARAMS, build: build_naval_vessel },
-    ModelEntry { name: "nps_auv", params: NO_PARAMS, build: build_nps_auv },
+    ModelEntry { name: "nps_auv", params: NPS_PARAMS, build: build_nps_auv },
     ModelEntry { name: "osv", params: NO_PARAMS, build: build_osv },
     ModelEntry { name: "otter", params: OTTER_PARAMS, build: build_otter },
     ModelEntry { name: "remus100", params: REMUS_PARAMS, build: build_remus100 },

@@ -174,12 +174,13 @@ def test_user_defined_rigid_body():
         "mass": 50.0,
         "inertia": [2.0, 5.0, 5.0],
         "r_g": [0.0, 0.0, 0.05],
-        "added_mass": [2.0, 30.0, 30.0, 0.2, 3.0, 3.0],
+        # equal translational added mass: no Munk moment, so a surge force gives pure surge
+        "added_mass": [30.0, 30.0, 30.0, 0.2, 3.0, 3.0],
         "damping_linear": [5.0, 20.0, 20.0, 1.0, 5.0, 5.0],
     }
     f = vesselsim.Fleet("rigid_body", n=1, dt=0.05, params=params)
-    f.step(u=[20.0, 0, 0, 0, 0, 0], steps=2000)
-    # steady surge speed X / D11 = 20 / 5 = 4 m/s
+    f.step(u=[20.0, 0, 0, 0, 0, 0], steps=4000)
+    # steady surge speed X / D11 = 20 / 5 = 4 m/s, reached with time constant (m + A11)/D11 = 16 s
     assert f.nu[0, 0] == pytest.approx(4.0, rel=1e-3)
     with pytest.raises(ValueError, match="inertia"):
         vesselsim.Fleet("rigid_body", n=1, params={"inertia": [1.0, 2.0]})

@@ -115,7 +115,9 @@ pub enum CrossFlowModel {
 /// for relative velocity ν_r, by 20 strips over 21 stations x_k = −L/2 + k L/20 (the source's
 /// rectangle rule, integrated length 1.05 L), ρ = 1025 (gnc_blocks.md §9):
 /// Y = −Σ ½ρT C_d |v_r + x r|(v_r + x r) dx, N = −Σ ½ρT C_d x |v_r + x r|(v_r + x r) dx, and the
-/// same in heave and pitch with w_r + x q (the source's sign, kept).
+/// same in heave and pitch with w_r + x q (the source's sign, kept). Because the 21 stations are
+/// symmetric about midships, substituting x → −x shows this equals the physically correct strip
+/// velocity w_r − x q with M = −Σ x Z (tested), so no corrected variant is needed here.
 pub fn cross_flow_drag(l: f64, b: f64, t: f64, nu_r: &Vector6<f64>, model: CrossFlowModel) -> Vector6<f64> {
     let rho = 1025.0;
     let n = 20;
@@ -147,6 +149,29 @@ mod tests {
 
     fn rel(a: f64, b: f64) -> f64 {
         ((a - b) / b).abs()
+    }
+
+    #[test]
+    fn source_heave_sign_equals_the_correct_strip_velocity() {
+        // correct form: strip heave velocity w - x q, Z_k = -k |.|(.), M = -sum x Z_k
+        let nu_r = Vector6::new(1.0, 0.2, 0.3, 0.0, 0.07, 0.04);
+        let (l, b, t) = (2.0, 0.25, 0.2);
+        let h = cross_flow_drag(l, b, t, &nu_r, CrossFlowModel::Hoerner);
+        let k = 0.5 * 1025.0 * t * hoerner(b, t) * l / 20.0;
+        let (mut z, mut m) = (0.0, 0.0);
+        for i in 0..=20 {
+            let x = -l / 2.0 + i as f64 * l / 20.0;
+            let w = nu_r[2] - x * nu_r[4];
+            let zk = -k * w.abs() * w;
+            z += zk;
+            m += -x * zk;
+        }
+        assert!(
+            (h[2] - z).abs() < 1e-12 * z.abs() && (h[4] - m).abs() < 1e-12 * m.abs(),
+            "{} {z} / {} {m}",
+            h[2],
+            h[4]
+        );
     }
 
     #[test]

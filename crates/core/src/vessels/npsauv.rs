@@ -140,6 +140,9 @@ const NPROP: f64 = 0.0;
 pub struct NpsAuv {
     minv: Matrix6<f64>,
     m: Matrix6<f64>,
+    /// Use the strip heave velocity w_r − x q also in the pitch-moment sum (the source writes
+    /// w_r + x q there, inconsistent with its heave sum); off by default to match the source.
+    pub corrected_crossflow: bool,
 }
 
 impl Default for NpsAuv {
@@ -181,7 +184,7 @@ impl NpsAuv {
         let tinv = Matrix6::from_diagonal(&Vector6::new(1.0, 1.0, 1.0, L, L, L));
         let ma = -(tinv * a * tinv) * r_n(3);
         let m = mrb + ma;
-        NpsAuv { minv: m.try_inverse().expect("M invertible"), m }
+        NpsAuv { minv: m.try_inverse().expect("M invertible"), m, corrected_crossflow: false }
     }
 
     /// Mass matrix M.
@@ -265,7 +268,9 @@ impl NpsAuv {
             let d = CDY * 0.53 * a * a + CDZ * 0.53 * b * b;
             cy += dxl * d * a / ucf;
             cz += dxl * d * b / ucf;
-            cm += dxl * d * (wr + xl * q) / ucf * xl;
+            // the moment of the strip heave forces is M = -x Z: with Z ∝ -b this is Cm ∝ -b x
+            let w_pitch = if self.corrected_crossflow { -b } else { wr + xl * q };
+            cm += dxl * d * w_pitch / ucf * xl;
             cn += dxl * d * a / ucf * xl;
         }
         let tau_cf = Vector6::new(0.0, -cy, -cz, 0.0, -cm, -cn) * (RHO / 2.0);
@@ -532,6 +537,37 @@ mod tests {
                 1000.0,
             ],
         );
+    }
+
+    #[test]
+    fn corrected_crossflow_pitch_moment_is_the_moment_of_the_heave_strip_forces() {
+        let mut m = NpsAuv::new();
+        let mut x = m.nominal_state();
+        x[2] = 0.3; // w
+        x[4] = 0.05; // q
+        x[5] = 0.02; // r
+        let u = NpsAuvInput::new(0.0, 0.0, 0.0, 0.0, 1000.0);
+        let source = m.derivative(0.0, &x, &u, &Loads::ZERO);
+        m.corrected_crossflow = true;
+        let fixed = m.derivative(0.0, &x, &u, &Loads::ZERO);
+        assert!((source[4] - fixed[4]).abs() > 1e-6, "the options differ in pitch");
+        // independently: tau_M(corrected) - tau_M(source) from the strip sums
+        let (vr, wr, q, r) = (x[1], x[2], x[4], x[5]);
+        let (mut m_fixed, mut m_source) = (0.0, 0.0);
+        for k in 0..=10 {
+            let xl = -L / 2.0 + k as f64 * L / 10.0;
+            let (a, b) = (vr + xl * r, wr - xl * q);
+            let ucf = (a * a + b * b).sqrt() + 1e-6;
+            let d = CDY * 0.53 * a * a + CDZ * 0.53 * b * b;
+            let z_k = -(RHO / 2.0) * (L / 10.0) * d * b / ucf; // heave strip force
+            m_fixed += -xl * z_k;
+            m_source += -(RHO / 2.0) * (L / 10.0) * d * (wr + xl * q) / ucf * xl;
+        }
+        let dtau = nalgebra::Vector6::new(0.0, 0.0, 0.0, 0.0, m_fixed - m_source, 0.0);
+        let dnu = m.minv * dtau;
+        for i in 0..6 {
+            assert!((fixed[i] - source[i] - dnu[i]).abs() < 1e-12 * dnu.abs().max().max(1e-12), "[{i}]");
+        }
     }
 
     #[test]
