@@ -12,8 +12,8 @@ use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::clarke83::HullDimensions;
 use vesselsim_core::vessels::nomoto_ship;
 use vesselsim_core::vessels::{
-    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, Nomoto1, Nomoto2, NorrbinShip, NpsAuv, Osv, Otter,
-    Remus100, Remus100Quat, RigidBodyCraft, Semisub, Supply, Tanker,
+    Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NavalVesselRudder, Nomoto1, Nomoto2, NorrbinShip,
+    NpsAuv, Osv, Otter, Remus100, Remus100Quat, RigidBodyCraft, Semisub, Supply, Tanker,
 };
 use vesselsim_env::ConstantCurrent;
 
@@ -193,6 +193,11 @@ fn build_clarke83(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     };
     let m = Clarke83::new(hull, get(7)?).map_err(|e| ParamError::new("length", e))?;
     Ok(Box::new(Factory(m)))
+}
+
+fn build_naval_vessel_rudder(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
+    check_keys(p, &[])?;
+    Ok(Box::new(Factory(NavalVesselRudder::default())))
 }
 
 fn build_naval_vessel(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
@@ -550,6 +555,7 @@ pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "nomoto2", params: NOMOTO2_PARAMS, build: build_nomoto2 },
     ModelEntry { name: "norrbin", params: NORRBIN_PARAMS, build: build_norrbin },
     ModelEntry { name: "naval_vessel", params: NO_PARAMS, build: build_naval_vessel },
+    ModelEntry { name: "naval_vessel_rudder", params: NO_PARAMS, build: build_naval_vessel_rudder },
     ModelEntry { name: "nps_auv", params: NPS_PARAMS, build: build_nps_auv },
     ModelEntry { name: "osv", params: NO_PARAMS, build: build_osv },
     ModelEntry { name: "otter", params: OTTER_PARAMS, build: build_otter },

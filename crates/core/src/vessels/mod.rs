@@ -26,7 +26,7 @@ pub mod clarke83;
 pub use clarke83::Clarke83;
 pub mod naval_vessel;
 
-pub use naval_vessel::NavalVessel;
+pub use naval_vessel::{NavalVessel, NavalVesselRudder};
 pub mod semisub;
 
 pub use semisub::Semisub;

@@ -252,3 +252,142 @@ mod tests {
         );
     }
 }
+
+/// State `[u v p r phi psi x y delta]`: the naval vessel's states plus the actual rudder angle
+/// (rad, positive to starboard).
+pub type NavalVesselRudderState = SVector<f64, 9>;
+/// Input `[delta_c, tau_x]`: rudder command (rad, positive to starboard) and surge thrust (N).
+pub type NavalVesselRudderInput = SVector<f64, 2>;
+
+/// Rudder force of the MSS Simulink "Rudder" block (spec §6) at effective angle α (rad, the
+/// source's sign: positive gives +Y at the stern, a turn to port) and relative speed V (m/s):
+/// q = ½ρAV², C_L = dC_L sat(α, 23°), τ = [−D, L, −(VCG − ½s_p)L, −LCG L] with ρ = 1025, A = 3 m²,
+/// AR = 3, dC_L = 1.25/stall, C_D = C_L²/(0.9πAR) + 0.0065.
+pub fn naval_rudder_forces(alpha: f64, v: f64) -> [f64; 4] {
+    let stall = 23.0 * std::f64::consts::PI / 180.0;
+    let (rho, a, ar, cd0, sp, lcg) = (1025.0, 3.0, 3.0, 0.0065, 1.5, 19.82);
+    let q = 0.5 * rho * a * v * v;
+    let cl = 1.25 / stall * alpha.clamp(-stall, stall);
+    let lift = cl * q;
+    let drag = (cl * cl / (0.9 * std::f64::consts::PI * ar) + cd0) * q;
+    [-drag, lift, -(VCG - 0.5 * sp) * lift, -lcg * lift]
+}
+
+/// The naval vessel with its optional rudder and steering machine (MSS Simulink demo
+/// `demoNavalVesselMano`, spec §6): δ̇ = sat((sat(δ_c, 45°) − δ)/0.2 s, 20°/s), rudder forces of
+/// [`naval_rudder_forces`] at the speed through the water (the demo feeds a constant 7 m/s; the
+/// actual speed is used here, identical at 7 m/s), plus the commanded surge thrust. vesselsim's
+/// δ is positive to starboard (the block's rudder turns to port for a positive angle).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct NavalVesselRudder {
+    hull: NavalVessel,
+}
+
+impl Vessel for NavalVesselRudder {
+    type State = NavalVesselRudderState;
+    type Input = NavalVesselRudderInput;
+
+    fn info(&self) -> VesselInfo {
+        let mut info = self.hull.info();
+        info.name = "naval_vessel_rudder";
+        info.description = "Naval vessel (Blanke & Christensen 1993) with the MSS rudder and steering machine (45 deg, 20 deg/s, 0.2 s)";
+        info.states.push(Signal {
+            name: "delta",
+            unit: "rad",
+            description: "actual rudder angle, positive to starboard",
+            limits: None,
+        });
+        let d = std::f64::consts::PI / 180.0;
+        info.inputs = vec![
+            Signal {
+                name: "delta_c",
+                unit: "rad",
+                description: "rudder command, positive to starboard (45 deg, 20 deg/s)",
+                limits: Some([-45.0 * d, 45.0 * d]),
+            },
+            Signal {
+                name: "tau_x",
+                unit: "N",
+                description: "surge thrust (1960 U^2 balances the drag at U)",
+                limits: None,
+            },
+        ];
+        info.nominal_state = self.nominal_state().as_slice().to_vec();
+        info
+    }
+
+    #[inline]
+    fn derivative(
+        &self,
+        t: f64,
+        x: &NavalVesselRudderState,
+        u: &NavalVesselRudderInput,
+        loads: &Loads,
+    ) -> NavalVesselRudderState {
+        let d = std::f64::consts::PI / 180.0;
+        let delta_src = -x[8];
+        let delta_c_src = -u[0];
+        let delta_dot_src = ((delta_c_src.clamp(-45.0 * d, 45.0 * d) - delta_src) / 0.2).clamp(-20.0 * d, 20.0 * d);
+        let (spsi, cpsi) = x[5].sin_cos();
+        let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
+        let speed = ((x[0] - uc) * (x[0] - uc) + (x[1] - vc) * (x[1] - vc)).sqrt();
+        let f = naval_rudder_forces(delta_src, speed);
+        let hull_x = NavalVesselState::from_fn(|i, _| x[i]);
+        let tau = NavalVesselInput::new(f[0] + u[1], f[1], f[2], f[3]);
+        let dh = self.hull.derivative(t, &hull_x, &tau, loads);
+        NavalVesselRudderState::from([dh[0], dh[1], dh[2], dh[3], dh[4], dh[5], dh[6], dh[7], -delta_dot_src])
+    }
+
+    #[inline]
+    fn eta(&self, x: &NavalVesselRudderState) -> [f64; 6] {
+        [x[6], x[7], 0.0, x[4], 0.0, x[5]]
+    }
+
+    #[inline]
+    fn nu(&self, x: &NavalVesselRudderState) -> [f64; 6] {
+        [x[0], x[1], 0.0, x[2], 0.0, x[3]]
+    }
+
+    /// 7 m/s straight ahead (the demo's start).
+    fn nominal_state(&self) -> NavalVesselRudderState {
+        let mut x = NavalVesselRudderState::zeros();
+        x[0] = 7.0;
+        x
+    }
+}
+
+#[cfg(test)]
+mod rudder_tests {
+    use super::*;
+
+    fn close(a: f64, b: f64) -> bool {
+        ((a - b) / b).abs() < 1e-12
+    }
+
+    #[test]
+    fn rudder_block_spot_values() {
+        let f = naval_rudder_forces(0.1, 7.0);
+        let e = [-1350.900026711189, 23459.352114493697, -61228.909018828548, -464964.35890926508];
+        assert!((0..4).all(|i| close(f[i], e[i])), "{f:?}");
+        let f = naval_rudder_forces(-0.5, 7.0);
+        let e = [-14367.396904150075, -94171.875, 245788.59375, 1866486.5625];
+        assert!((0..4).all(|i| close(f[i], e[i])), "{f:?}");
+    }
+
+    #[test]
+    fn hull_with_rudder_spot_value_and_starboard_turn() {
+        let m = NavalVesselRudder::default();
+        let mut x = m.nominal_state();
+        x[8] = -0.1; // source rudder +0.1 rad = vesselsim -0.1 (to port)
+        let d = m.derivative(0.0, &x, &NavalVesselRudderInput::new(-0.1, 96040.0), &Loads::ZERO);
+        let e = [-0.0035606408750472702, 0.050857549601307603, -0.020851990430070182, -0.0043328956025419692, 0.0, 0.0];
+        for i in 0..6 {
+            let ok = if e[i] == 0.0 { d[i].abs() < 1e-15 } else { close(d[i], e[i]) };
+            assert!(ok, "[{i}] {:e} vs {:e}", d[i], e[i]);
+        }
+        assert!(d[3] < 0.0, "source-positive rudder turns to port");
+        x[8] = 0.1;
+        let d = m.derivative(0.0, &x, &NavalVesselRudderInput::new(0.1, 96040.0), &Loads::ZERO);
+        assert!(d[3] > 0.0, "vesselsim-positive rudder turns to starboard");
+    }
+}
