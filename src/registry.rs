@@ -239,12 +239,21 @@ const OTTER_PARAMS: &[ParamSpec] = &[
         range: [-1.0, 1.0],
         description: "payload z from CO (down)",
     },
+    spec!(
+        "corrected_kinematics",
+        "0/1",
+        0.0,
+        0.0,
+        1.0,
+        "1: J(eta) with the state's angles; 0 (default): the source's trim-shifted J(eta - eta_0)"
+    ),
 ];
 
 fn build_otter(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &["payload_mass", "payload_x", "payload_y", "payload_z"])?;
+    check_keys(p, &["payload_mass", "payload_x", "payload_y", "payload_z", "corrected_kinematics"])?;
     let g = |i: usize| number_of(p, &OTTER_PARAMS[i]);
-    let o = Otter::new(g(0)?, [g(1)?, g(2)?, g(3)?]).map_err(|e| ParamError::new("payload_mass", e))?;
+    let mut o = Otter::new(g(0)?, [g(1)?, g(2)?, g(3)?]).map_err(|e| ParamError::new("payload_mass", e))?;
+    o.corrected_kinematics = flag(p, &OTTER_PARAMS[4])?;
     Ok(Box::new(Factory(o)))
 }
 
@@ -276,9 +285,34 @@ fn build_remus100_quat(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError
     Ok(Box::new(Factory(Remus100Quat::new(remus_option(p)?))))
 }
 
+/// A 0/1 (or bool) option.
+fn flag(p: &ParamMap, spec: &ParamSpec) -> Result<bool, ParamError> {
+    match p.get(spec.name) {
+        Some(crate::params::ParamValue::Bool(b)) => Ok(*b),
+        _ => {
+            let v = number_of(p, spec)?;
+            if v != 0.0 && v != 1.0 {
+                return Err(ParamError::new(spec.name, format!("value {v}: allowed 0, 1, true, false")));
+            }
+            Ok(v == 1.0)
+        }
+    }
+}
+
+const OSV_PARAMS: &[ParamSpec] = &[spec!(
+    "corrected_added_mass_coriolis",
+    "0/1",
+    0.0,
+    0.0,
+    1.0,
+    "1: C_A(nu_r) on the relative velocity; 0 (default): the source's C_A(nu)"
+)];
+
 fn build_osv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &[])?;
-    Ok(Box::new(Factory(Osv::new())))
+    check_keys(p, &["corrected_added_mass_coriolis"])?;
+    let mut m = Osv::new();
+    m.corrected_added_mass_coriolis = flag(p, &OSV_PARAMS[0])?;
+    Ok(Box::new(Factory(m)))
 }
 
 const NPS_PARAMS: &[ParamSpec] = &[spec!(
@@ -557,7 +591,7 @@ pub static MODELS: &[ModelEntry] = &[
     ModelEntry { name: "naval_vessel", params: NO_PARAMS, build: build_naval_vessel },
     ModelEntry { name: "naval_vessel_rudder", params: NO_PARAMS, build: build_naval_vessel_rudder },
     ModelEntry { name: "nps_auv", params: NPS_PARAMS, build: build_nps_auv },
-    ModelEntry { name: "osv", params: NO_PARAMS, build: build_osv },
+    ModelEntry { name: "osv", params: OSV_PARAMS, build: build_osv },
     ModelEntry { name: "otter", params: OTTER_PARAMS, build: build_otter },
     ModelEntry { name: "remus100", params: REMUS_PARAMS, build: build_remus100 },
     ModelEntry { name: "remus100_quat", params: REMUS_PARAMS, build: build_remus100_quat },

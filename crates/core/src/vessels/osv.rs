@@ -46,6 +46,9 @@ pub struct Osv {
     gyration: [f64; 3],
     xu: f64,
     xuu: f64,
+    /// Added-mass Coriolis C_A(ν_r) on the relative velocity instead of the source's C_A(ν)
+    /// (spec §8); off by default to match the source.
+    pub corrected_added_mass_coriolis: bool,
 }
 
 impl Default for Osv {
@@ -98,6 +101,7 @@ impl Osv {
             gyration,
             xu: -(mass + a11) / 100.0,
             xuu: -thrust_max / (U_MAX * U_MAX),
+            corrected_added_mass_coriolis: false,
         }
     }
 
@@ -126,7 +130,7 @@ impl Osv {
         let nu_r = nu - Vector6::new(vc[0], vc[1], 0.0, 0.0, 0.0, 0.0);
         let (_, crb) =
             rbody(self.mass, self.gyration[0], self.gyration[1], self.gyration[2], &Vector3::new(p, q, r), &self.r_bg);
-        let ca = m2c(&self.ma, &nu);
+        let ca = m2c(&self.ma, if self.corrected_added_mass_coriolis { &nu_r } else { &nu });
         let ur = nu_r[0];
         let sigma = 1.0 - (ur / 2.0).tanh();
         let x_s = sigma * self.xu * ur + (1.0 - sigma) * self.xuu * ur.abs() * ur;
@@ -265,6 +269,22 @@ mod tests {
                 assert!(ok, "M[{i},{j}] {:e} vs {:e}", m[(i, j)], e[i][j]);
             }
         }
+    }
+
+    #[test]
+    fn corrected_added_mass_coriolis_uses_the_relative_velocity() {
+        let mut o = Osv::new();
+        let x = OsvState::from([3.0, 0.5, 0.1, 0.01, -0.005, 0.02, 10.0, -5.0, 0.2, 0.05, -0.02, 0.7]);
+        let u = OsvInput::from([100.0, -80.0, 120.0, 150.0, 0.3, -0.2]);
+        let still = Loads::ZERO;
+        let current = Loads { tau: [0.0; 6], current_ned: [0.4, 0.3, 0.0] };
+        let q0 = o.derivative(0.0, &x, &u, &still);
+        let q1 = o.derivative(0.0, &x, &u, &current);
+        o.corrected_added_mass_coriolis = true;
+        // without current nu_r = nu: both forms agree exactly
+        assert_eq!(q0, o.derivative(0.0, &x, &u, &still));
+        let c1 = o.derivative(0.0, &x, &u, &current);
+        assert!((c1 - q1).abs().max() > 1e-6, "with a current the forms differ");
     }
 
     #[test]

@@ -53,6 +53,9 @@ pub struct Otter {
     damping: [f64; 6],
     n_min: f64,
     n_max: f64,
+    /// Kinematics with the state's Euler angles J(η) instead of the source's trim-shifted
+    /// J(η − η₀) (spec §8); off by default to match the source.
+    pub corrected_kinematics: bool,
 }
 
 impl Default for Otter {
@@ -150,6 +153,7 @@ impl Otter {
             damping,
             n_min: -(0.5 * 13.6 * G / K_NEG).sqrt(),
             n_max: (0.5 * 24.4 * G / K_POS).sqrt(),
+            corrected_kinematics: false,
         })
     }
 
@@ -210,11 +214,12 @@ impl Otter {
         let e0 = self.g345_inv * g0;
         let eta_s = Vector6::new(eta[0], eta[1], eta[2] - e0[0], eta[3] - e0[1], eta[4] - e0[2], eta[5]);
         let nu_dot = nu_c_dot + self.minv * (tau + tau_damp + tau_cf - c * nu_r - self.g * eta_s);
-        // kinematics with the shifted angles (source quirk)
-        let rs = rzyx(eta_s[3], eta_s[4], eta_s[5]);
+        // kinematics with the shifted angles (source quirk) or, corrected, the state's angles
+        let ang = if self.corrected_kinematics { [eta[3], eta[4], eta[5]] } else { [eta_s[3], eta_s[4], eta_s[5]] };
+        let rs = rzyx(ang[0], ang[1], ang[2]);
         let pos_dot = rs * Vector3::new(x[0], x[1], x[2]);
-        let (sphi, cphi) = eta_s[3].sin_cos();
-        let (sth, cth) = eta_s[4].sin_cos();
+        let (sphi, cphi) = ang[0].sin_cos();
+        let (sth, cth) = ang[1].sin_cos();
         OtterState::from([
             nu_dot[0],
             nu_dot[1],
@@ -410,6 +415,25 @@ mod tests {
                 -0.10035080075604197,
             ],
         );
+    }
+
+    #[test]
+    fn corrected_kinematics_uses_the_state_angles() {
+        let mut o = Otter::default();
+        let x = OtterState::from([1.5, 0.1, 0.02, 0.01, 0.02, 0.05, 0.0, 0.0, 0.04, 0.02, 0.01, 0.3]);
+        let u = OtterInput::new(80.0, 60.0);
+        let quirk = o.derivative(0.0, &x, &u, &Loads::ZERO);
+        o.corrected_kinematics = true;
+        let fixed = o.derivative(0.0, &x, &u, &Loads::ZERO);
+        // dynamics identical; position rate = R(phi, theta, psi) nu1 with the state's angles
+        for i in 0..6 {
+            assert_eq!(quirk[i], fixed[i]);
+        }
+        let p = rzyx(x[9], x[10], x[11]) * Vector3::new(x[0], x[1], x[2]);
+        for i in 0..3 {
+            assert!((fixed[6 + i] - p[i]).abs() < 1e-15);
+        }
+        assert!((quirk[8] - fixed[8]).abs() > 1e-3, "the payload trim shifts the source's kinematics");
     }
 
     #[test]
