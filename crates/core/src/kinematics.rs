@@ -57,6 +57,15 @@ pub fn tzyx(phi: f64, theta: f64) -> CoreResult<Matrix3<f64>> {
     Ok(Matrix3::new(1.0, sphi * sth / cth, cphi * sth / cth, 0.0, cphi, -sphi, 0.0, sphi / cth, cphi / cth))
 }
 
+/// Euler-angle rates [φ̇ θ̇ ψ̇] = T(φ, θ) [p q r] (Fossen 1994 eq. 2.26) without the singularity
+/// check of [`tzyx`], for derivative functions whose models check the domain after each step.
+#[inline(always)]
+pub fn euler_rates(phi: f64, theta: f64, p: f64, q: f64, r: f64) -> [f64; 3] {
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    [p + (sphi * sth / cth) * q + (cphi * sth / cth) * r, cphi * q - sphi * r, (sphi / cth) * q + (cphi / cth) * r]
+}
+
 /// The 6×6 kinematic transform J(η) = diag(R(Θ), T(Θ)) with η̇ = J(η) ν (Fossen 1994 eq. 2.40).
 /// `eta` = [x y z φ θ ψ] (m, rad).
 pub fn eulerang(eta: &[f64; 6]) -> CoreResult<Matrix6<f64>> {

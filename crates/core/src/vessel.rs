@@ -76,6 +76,26 @@ pub struct Signal {
     pub limits: Option<[f64; 2]>,
 }
 
+/// The twelve states `[u v w p q r x y z phi theta psi]` of a 6-DOF craft with Euler angles
+/// (ν over ground in {b}, then η in NED), with `z_description` for the down position.
+pub fn signals_6dof(z_description: &'static str) -> Vec<Signal> {
+    let s = |name, unit, description| Signal { name, unit, description, limits: None };
+    vec![
+        s("u", "m/s", "surge speed over ground"),
+        s("v", "m/s", "sway speed over ground"),
+        s("w", "m/s", "heave speed over ground"),
+        s("p", "rad/s", "roll rate"),
+        s("q", "rad/s", "pitch rate"),
+        s("r", "rad/s", "yaw rate"),
+        s("x", "m", "north position"),
+        s("y", "m", "east position"),
+        s("z", "m", z_description),
+        s("phi", "rad", "roll angle"),
+        s("theta", "rad", "pitch angle"),
+        s("psi", "rad", "yaw angle"),
+    ]
+}
+
 /// A model parameter a user may set (scenario files, Python).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Parameter {

@@ -1,7 +1,7 @@
 //! NPS AUV II: 6-DOF nonlinear model with rudder, stern plane, two bow planes and propeller
 //! states (Healey & Lienard 1993; MSS `npsauv.m`; spec `npsauv.md`). L = 5.3 m, 5443 kg.
 
-use crate::kinematics::rzyx;
+use crate::kinematics::{euler_rates, rzyx};
 use crate::restoring::gvect;
 use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
@@ -316,26 +316,10 @@ impl NpsAuv {
         let tau_h = Vector6::new(xh, yh, zh, kh, mh, nh);
         let nu_dot = dnu_c + self.minv * (tau_control + tau_h + tau_cf + tau_hs + Vector6::from_column_slice(tau_env));
         let pos = rzyx(phi, theta, psi) * Vector3::new(u, v, w);
-        let (sphi, cphi) = phi.sin_cos();
-        let (sth, cth) = theta.sin_cos();
+        let er = euler_rates(phi, theta, x[3], x[4], x[5]);
         NpsAuvState::from([
-            nu_dot[0],
-            nu_dot[1],
-            nu_dot[2],
-            nu_dot[3],
-            nu_dot[4],
-            nu_dot[5],
-            pos[0],
-            pos[1],
-            pos[2],
-            p + (sphi * sth / cth) * q + (cphi * sth / cth) * r,
-            cphi * q - sphi * r,
-            (sphi / cth) * q + (cphi / cth) * r,
-            udot[0],
-            udot[1],
-            udot[2],
-            udot[3],
-            udot[4],
+            nu_dot[0], nu_dot[1], nu_dot[2], nu_dot[3], nu_dot[4], nu_dot[5], pos[0], pos[1], pos[2], er[0], er[1],
+            er[2], udot[0], udot[1], udot[2], udot[3], udot[4],
         ])
     }
 }

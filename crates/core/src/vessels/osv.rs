@@ -4,10 +4,10 @@
 use crate::added_mass::surge_added_mass_soding;
 use crate::crossflow::{cross_flow_drag, CrossFlowModel};
 use crate::damping::damping_surface;
-use crate::kinematics::rzyx;
+use crate::kinematics::{euler_rates, rzyx};
 use crate::restoring::gmtrx;
 use crate::rigid_body::{m2c, rbody};
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::vessel::{signals_6dof, Loads, Parameter, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix6, SVector, Vector3, Vector6};
 
 /// State `[u v w p q r x y z phi theta psi]` (m/s, rad/s, m, rad).
@@ -142,21 +142,10 @@ impl Osv {
         let nu_dot = nu_c_dot + self.minv * (tau_thr + tau_drag + tau_cf - (crb + ca + self.d) * nu_r - self.g * eta);
         let (phi, theta, psi) = (x[9], x[10], x[11]);
         let pos = rzyx(phi, theta, psi) * Vector3::new(x[0], x[1], x[2]);
-        let (sphi, cphi) = phi.sin_cos();
-        let (sth, cth) = theta.sin_cos();
+        let er = euler_rates(phi, theta, x[3], x[4], x[5]);
         OsvState::from([
-            nu_dot[0],
-            nu_dot[1],
-            nu_dot[2],
-            nu_dot[3],
-            nu_dot[4],
-            nu_dot[5],
-            pos[0],
-            pos[1],
-            pos[2],
-            p + (sphi * sth / cth) * q + (cphi * sth / cth) * r,
-            cphi * q - sphi * r,
-            (sphi / cth) * q + (cphi / cth) * r,
+            nu_dot[0], nu_dot[1], nu_dot[2], nu_dot[3], nu_dot[4], nu_dot[5], pos[0], pos[1], pos[2], er[0], er[1],
+            er[2],
         ])
     }
 
@@ -180,20 +169,7 @@ impl Vessel for Osv {
         VesselInfo {
             name: "osv",
             description: "Offshore supply vessel, 6-DOF nonlinear with 2 tunnel + 2 azimuth thrusters (Fossen 2021), L = 83 m, B = 18 m, T = 5 m",
-            states: vec![
-                s("u", "m/s", "surge speed over ground"),
-                s("v", "m/s", "sway speed over ground"),
-                s("w", "m/s", "heave speed over ground"),
-                s("p", "rad/s", "roll rate"),
-                s("q", "rad/s", "pitch rate"),
-                s("r", "rad/s", "yaw rate"),
-                s("x", "m", "north position"),
-                s("y", "m", "east position"),
-                s("z", "m", "down position"),
-                s("phi", "rad", "roll angle"),
-                s("theta", "rad", "pitch angle"),
-                s("psi", "rad", "yaw angle"),
-            ],
+            states: signals_6dof("down position"),
             inputs: vec![
                 s("n1_rpm", "rpm", "bow tunnel thruster 1 (x = 37 m), 140 rpm gives 300 kN"),
                 s("n2_rpm", "rpm", "bow tunnel thruster 2 (x = 35 m), 140 rpm gives 300 kN"),

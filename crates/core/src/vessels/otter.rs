@@ -3,9 +3,9 @@
 
 use crate::added_mass::surge_added_mass_soding;
 use crate::crossflow::{cross_flow_drag, CrossFlowModel};
-use crate::kinematics::{hmtrx, rzyx, skew};
+use crate::kinematics::{euler_rates, hmtrx, rzyx, skew};
 use crate::rigid_body::{m2c, rigid_body_matrices};
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::vessel::{signals_6dof, Loads, Parameter, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
 /// State `[u v w p q r x y z phi theta psi]`: ν over ground (m/s, rad/s), then η in NED (m, rad).
@@ -218,21 +218,10 @@ impl Otter {
         let ang = if self.corrected_kinematics { [eta[3], eta[4], eta[5]] } else { [eta_s[3], eta_s[4], eta_s[5]] };
         let rs = rzyx(ang[0], ang[1], ang[2]);
         let pos_dot = rs * Vector3::new(x[0], x[1], x[2]);
-        let (sphi, cphi) = ang[0].sin_cos();
-        let (sth, cth) = ang[1].sin_cos();
+        let er = euler_rates(ang[0], ang[1], x[3], x[4], x[5]);
         OtterState::from([
-            nu_dot[0],
-            nu_dot[1],
-            nu_dot[2],
-            nu_dot[3],
-            nu_dot[4],
-            nu_dot[5],
-            pos_dot[0],
-            pos_dot[1],
-            pos_dot[2],
-            p + (sphi * sth / cth) * q + (cphi * sth / cth) * r,
-            cphi * q - sphi * r,
-            (sphi / cth) * q + (cphi / cth) * r,
+            nu_dot[0], nu_dot[1], nu_dot[2], nu_dot[3], nu_dot[4], nu_dot[5], pos_dot[0], pos_dot[1], pos_dot[2],
+            er[0], er[1], er[2],
         ])
     }
 
@@ -252,25 +241,11 @@ impl Vessel for Otter {
     type Input = OtterInput;
 
     fn info(&self) -> VesselInfo {
-        let s = |name, unit, description| Signal { name, unit, description, limits: None };
         let lim = Some([self.n_min, self.n_max]);
         VesselInfo {
             name: "otter",
             description: "Maritime Robotics Otter USV, 6-DOF catamaran with payload and two propellers (Fossen 2021), L = 2 m, 55 kg hull",
-            states: vec![
-                s("u", "m/s", "surge speed over ground"),
-                s("v", "m/s", "sway speed over ground"),
-                s("w", "m/s", "heave speed over ground"),
-                s("p", "rad/s", "roll rate"),
-                s("q", "rad/s", "pitch rate"),
-                s("r", "rad/s", "yaw rate"),
-                s("x", "m", "north position"),
-                s("y", "m", "east position"),
-                s("z", "m", "down position (0 at the no-payload draft)"),
-                s("phi", "rad", "roll angle"),
-                s("theta", "rad", "pitch angle"),
-                s("psi", "rad", "yaw angle"),
-            ],
+            states: signals_6dof("down position (0 at the no-payload draft)"),
             inputs: vec![
                 Signal { name: "n_left", unit: "rad/s", description: "port propeller shaft speed", limits: lim },
                 Signal { name: "n_right", unit: "rad/s", description: "starboard propeller shaft speed", limits: lim },

@@ -4,7 +4,7 @@
 use crate::added_mass::imlay61;
 use crate::crossflow::{cross_flow_drag, CrossFlowModel};
 use crate::damping::damping_submerged;
-use crate::kinematics::{quat_yaw, rzyx, skew};
+use crate::kinematics::{euler_rates, quat_yaw, rzyx, skew};
 use crate::lift_drag::force_lift_drag;
 use crate::restoring::{g_rvect, gravity_wgs84};
 use crate::rigid_body::{m2c, rigid_body_matrices, spheroid};
@@ -269,23 +269,8 @@ impl Vessel for Remus100 {
         let r = rzyx(phi, theta, psi);
         let nd = self.dynamics.nu_dot(&nu, &r, u, current_body(psi, &loads.current_ned), &loads.tau);
         let p = r * Vector3::new(x[0], x[1], x[2]);
-        let (sphi, cphi) = phi.sin_cos();
-        let (sth, cth) = theta.sin_cos();
-        let (pp, q, rr) = (x[3], x[4], x[5]);
-        Remus100State::from([
-            nd[0],
-            nd[1],
-            nd[2],
-            nd[3],
-            nd[4],
-            nd[5],
-            p[0],
-            p[1],
-            p[2],
-            pp + (sphi * sth / cth) * q + (cphi * sth / cth) * rr,
-            cphi * q - sphi * rr,
-            (sphi / cth) * q + (cphi / cth) * rr,
-        ])
+        let er = euler_rates(phi, theta, x[3], x[4], x[5]);
+        Remus100State::from([nd[0], nd[1], nd[2], nd[3], nd[4], nd[5], p[0], p[1], p[2], er[0], er[1], er[2]])
     }
 
     #[inline]

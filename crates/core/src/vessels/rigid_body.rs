@@ -1,10 +1,10 @@
 //! A user-defined 6-DOF craft from parameters alone (Fossen 1994 eq. 2.172):
 //! M ν̇ + C(ν)ν + D(ν)ν + g(η) = τ, τ = B u.
 
-use crate::kinematics::rzyx;
+use crate::kinematics::{euler_rates, rzyx};
 use crate::restoring::g_rvect;
 use crate::rigid_body::m2c;
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::vessel::{signals_6dof, Loads, Parameter, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
 /// State `[u v w p q r x y z phi theta psi]` (m/s, rad/s, m, rad).
@@ -135,25 +135,11 @@ impl Vessel for RigidBodyCraft {
     type Input = RigidBodyInput;
 
     fn info(&self) -> VesselInfo {
-        let s = |name, unit, description| Signal { name, unit, description, limits: None };
         let p = &self.params;
         VesselInfo {
             name: "rigid_body",
             description: "User-defined 6-DOF craft: M nu' + C(nu) nu + D(nu) nu + g(eta) = B u (Fossen 1994 eq. 2.172)",
-            states: vec![
-                s("u", "m/s", "surge speed over ground"),
-                s("v", "m/s", "sway speed over ground"),
-                s("w", "m/s", "heave speed over ground"),
-                s("p", "rad/s", "roll rate"),
-                s("q", "rad/s", "pitch rate"),
-                s("r", "rad/s", "yaw rate"),
-                s("x", "m", "north position"),
-                s("y", "m", "east position"),
-                s("z", "m", "down position"),
-                s("phi", "rad", "roll angle"),
-                s("theta", "rad", "pitch angle"),
-                s("psi", "rad", "yaw angle"),
-            ],
+            states: signals_6dof("down position"),
             inputs: (0..6)
                 .map(|i| Signal {
                     name: ["u1", "u2", "u3", "u4", "u5", "u6"][i],
@@ -195,9 +181,7 @@ impl Vessel for RigidBodyCraft {
         let tau = p.thrusters * u + Vector6::from_column_slice(&loads.tau);
         let nu_dot = self.minv * (tau - hydro - g);
         let pos = r * Vector3::new(x[0], x[1], x[2]);
-        let (sphi, cphi) = phi.sin_cos();
-        let (sth, cth) = theta.sin_cos();
-        let (pp, q, rr) = (x[3], x[4], x[5]);
+        let er = euler_rates(phi, theta, x[3], x[4], x[5]);
         RigidBodyState::from([
             nu_dot[0] + dvc[0],
             nu_dot[1] + dvc[1],
@@ -208,9 +192,9 @@ impl Vessel for RigidBodyCraft {
             pos[0],
             pos[1],
             pos[2],
-            pp + (sphi * sth / cth) * q + (cphi * sth / cth) * rr,
-            cphi * q - sphi * rr,
-            (sphi / cth) * q + (cphi / cth) * rr,
+            er[0],
+            er[1],
+            er[2],
         ])
     }
 

@@ -1,8 +1,8 @@
 //! Semisubmersible rig: linear 6-DOF low-frequency model from its main dimensions (Fossen's rig
 //! configuration program; MSS `rig.m`, `data_rig.m`, `SIMsemisub.m`; spec `rig.md`).
 
-use crate::kinematics::{hmtrx, rzyx};
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::kinematics::{euler_rates, hmtrx, rzyx};
+use crate::vessel::{signals_6dof, Loads, Parameter, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix6, SVector, Vector3, Vector6};
 use std::f64::consts::PI;
 
@@ -250,20 +250,7 @@ impl Vessel for Semisub {
         VesselInfo {
             name: "semisub",
             description: "Semisubmersible rig, linear 6-DOF low-frequency model from its main dimensions (Fossen's rig program), 27 163 t, draft 23.6 m",
-            states: vec![
-                s("u", "m/s", "surge speed over ground"),
-                s("v", "m/s", "sway speed over ground"),
-                s("w", "m/s", "heave speed over ground"),
-                s("p", "rad/s", "roll rate"),
-                s("q", "rad/s", "pitch rate"),
-                s("r", "rad/s", "yaw rate"),
-                s("x", "m", "north position"),
-                s("y", "m", "east position"),
-                s("z", "m", "down position"),
-                s("phi", "rad", "roll angle"),
-                s("theta", "rad", "pitch angle"),
-                s("psi", "rad", "yaw angle"),
-            ],
+            states: signals_6dof("down position"),
             inputs: names.iter().map(|(n, u)| s(n, u, "generalised force about the origin COO")).collect(),
             nominal_state: vec![0.0; 12],
             parameters: Vec::<Parameter>::new(),
@@ -274,8 +261,7 @@ impl Vessel for Semisub {
     fn derivative(&self, _t: f64, x: &SemisubState, u: &SemisubInput, loads: &Loads) -> SemisubState {
         let (phi, theta, psi) = (x[9], x[10], x[11]);
         let r = rzyx(phi, theta, psi);
-        let (sphi, cphi) = phi.sin_cos();
-        let (sth, cth) = theta.sin_cos();
+        let er = euler_rates(phi, theta, x[3], x[4], x[5]);
         let vc = r.transpose() * Vector3::from(loads.current_ned);
         let w = Vector3::new(x[3], x[4], x[5]);
         let dvc = -w.cross(&vc);
@@ -284,7 +270,6 @@ impl Vessel for Semisub {
         let tau = Vector6::from_fn(|i, _| u[i] + loads.tau[i]);
         let nu_dot = self.minv * (tau - self.matrices.d * nu_r - self.matrices.g * eta);
         let pos_dot = r * Vector3::new(x[0], x[1], x[2]);
-        let (p, q, rr) = (x[3], x[4], x[5]);
         SemisubState::from([
             nu_dot[0] + dvc[0],
             nu_dot[1] + dvc[1],
@@ -295,9 +280,9 @@ impl Vessel for Semisub {
             pos_dot[0],
             pos_dot[1],
             pos_dot[2],
-            p + (sphi * sth / cth) * q + (cphi * sth / cth) * rr,
-            cphi * q - sphi * rr,
-            (sphi / cth) * q + (cphi / cth) * rr,
+            er[0],
+            er[1],
+            er[2],
         ])
     }
 
