@@ -1,6 +1,8 @@
 //! vesselsim-env: environmental disturbances (Fossen 1994 ch. 3) implementing core's
-//! `Disturbance` trait. For now: the constant ocean current.
+//! `Disturbance` trait, and the wave-spectrum mathematics they are built on.
 
 pub mod current;
+pub mod quadrature;
+pub mod spectra;
 
 pub use current::ConstantCurrent;

@@ -1,0 +1,341 @@
+//! Wave spectra S(ω) (one-sided, m²·s), spectral moments and period relations
+//! (environment.md §2; Fossen 1994 §3.2).
+
+use crate::quadrature::integrate;
+
+/// Gravity used by the wind-speed forms (m/s²).
+pub const G: f64 = 9.81;
+
+/// Γ(3/4).
+const GAMMA_3_4: f64 = 1.2254167024651776;
+
+/// Bretschneider's two-parameter shape S(ω) = A ω⁻⁵ exp(−B ω⁻⁴) (environment.md §2.2);
+/// S = 0 for ω ≤ 0.
+#[inline]
+pub fn bretschneider(a: f64, b: f64, w: f64) -> f64 {
+    if w <= 0.0 {
+        return 0.0;
+    }
+    let w4 = w * w * w * w;
+    a / (w4 * w) * (-b / w4).exp()
+}
+
+/// Pierson–Moskowitz constants (A, B) for the mean wind speed V at 19.5 m (m/s), §2.3:
+/// A = 8.1·10⁻³ g², B = 0.74 (g/V)⁴.
+pub fn pierson_moskowitz(v: f64) -> (f64, f64) {
+    (8.1e-3 * G * G, 0.74 * (G / v).powi(4))
+}
+
+/// The period a modified-PM / ITTC spectrum is given by (§2.4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SpectrumPeriod {
+    /// Peak (modal) period Tp (s).
+    Peak(f64),
+    /// Mean period T1 = 2π m0/m1 (s).
+    Mean(f64),
+    /// Zero-crossing period Tz = 2π √(m0/m2) (s).
+    ZeroCrossing(f64),
+}
+
+/// (A, B) of the modified Pierson–Moskowitz (ITTC) spectrum from H_s (m) and a period, with the
+/// exact constants that make m0 = H_s²/16 (§2.4); `ittc_rounded` selects the legacy constants
+/// (487, 1949), (173, 691), (123, 495).
+pub fn modified_pm(hs: f64, period: SpectrumPeriod, ittc_rounded: bool) -> (f64, f64) {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let (b, t) = match period {
+        SpectrumPeriod::Peak(t) => (if ittc_rounded { 1949.0 } else { 1.25 * two_pi.powi(4) }, t),
+        SpectrumPeriod::Mean(t) => (if ittc_rounded { 691.0 } else { (two_pi / GAMMA_3_4).powi(4) }, t),
+        SpectrumPeriod::ZeroCrossing(t) => (if ittc_rounded { 495.0 } else { 16.0 * std::f64::consts::PI.powi(3) }, t),
+    };
+    let t4 = t.powi(4);
+    let a = if ittc_rounded {
+        let a_c = match period {
+            SpectrumPeriod::Peak(_) => 487.0,
+            SpectrumPeriod::Mean(_) => 173.0,
+            SpectrumPeriod::ZeroCrossing(_) => 123.0,
+        };
+        a_c * hs * hs / t4
+    } else {
+        match period {
+            SpectrumPeriod::Peak(_) => 5.0 / 16.0 * hs * hs * (two_pi / t).powi(4),
+            _ => b / t4 * hs * hs / 4.0,
+        }
+    };
+    (a, b / t4)
+}
+
+/// JONSWAP normalisation A_γ (§2.5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum JonswapNormalisation {
+    /// A_γ = 1/I(γ), so that m0 = H_s²/16 exactly (default).
+    #[default]
+    Exact,
+    /// DNV's approximation A_γ = 1 − 0.287 ln γ.
+    Dnv,
+}
+
+#[inline]
+fn jonswap_r(x: f64) -> f64 {
+    let sigma = if x <= 1.0 { 0.07 } else { 0.09 };
+    (-(x - 1.0) * (x - 1.0) / (2.0 * sigma * sigma)).exp()
+}
+
+/// I(γ) = 5 ∫₀^∞ x⁻⁵ exp(−1.25 x⁻⁴) γ^{r̂(x)} dx (§2.5), by adaptive quadrature on [0.05, 1],
+/// [1, 3] and, with x = 1/t, the tail (3, ∞). I(1) = 1.
+pub fn jonswap_integral(gamma: f64) -> f64 {
+    let f = |x: f64| 5.0 * x.powi(-5) * (-1.25 * x.powi(-4)).exp() * gamma.powf(jonswap_r(x));
+    let tail = |t: f64| {
+        if t <= 0.0 {
+            0.0
+        } else {
+            5.0 * t * t * t * (-1.25 * t.powi(4)).exp() * gamma.powf(jonswap_r(1.0 / t))
+        }
+    };
+    let tol = 1e-15;
+    integrate(&f, 0.05, 1.0, tol) + integrate(&f, 1.0, 3.0, tol) + integrate(&tail, 0.0, 1.0 / 3.0, tol)
+}
+
+/// A_γ for `normalisation`.
+pub fn jonswap_normalisation(gamma: f64, normalisation: JonswapNormalisation) -> f64 {
+    match normalisation {
+        JonswapNormalisation::Exact => 1.0 / jonswap_integral(gamma),
+        JonswapNormalisation::Dnv => 1.0 - 0.287 * gamma.ln(),
+    }
+}
+
+/// DNV rule for the peak enhancement from H_s (m) and Tp (s): R = Tp/√H_s; γ = 5 for R ≤ 3.6,
+/// exp(5.75 − 1.15 R) for 3.6 < R < 5, 1 for R ≥ 5.
+pub fn dnv_gamma(hs: f64, tp: f64) -> f64 {
+    let r = tp / hs.sqrt();
+    if r <= 3.6 {
+        5.0
+    } else if r < 5.0 {
+        (5.75 - 1.15 * r).exp()
+    } else {
+        1.0
+    }
+}
+
+/// A JONSWAP spectrum (§2.5) with its normalisation evaluated once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Jonswap {
+    /// Significant wave height H_s (m).
+    pub hs: f64,
+    /// Peak period Tp (s).
+    pub tp: f64,
+    /// Peak enhancement γ ≥ 1.
+    pub gamma: f64,
+    a_gamma: f64,
+}
+
+impl Jonswap {
+    /// JONSWAP(H_s, Tp, γ) with `normalisation`; errors unless H_s > 0, Tp > 0 and 1 ≤ γ ≤ 20.
+    pub fn new(hs: f64, tp: f64, gamma: f64, normalisation: JonswapNormalisation) -> Result<Self, String> {
+        if !(hs > 0.0 && hs.is_finite()) {
+            return Err(format!("hs = {hs}: must be > 0"));
+        }
+        if !(tp > 0.0 && tp.is_finite()) {
+            return Err(format!("tp = {tp}: must be > 0"));
+        }
+        if !(1.0..=20.0).contains(&gamma) {
+            return Err(format!("gamma = {gamma}: allowed [1, 20]"));
+        }
+        Ok(Jonswap { hs, tp, gamma, a_gamma: jonswap_normalisation(gamma, normalisation) })
+    }
+
+    /// Peak frequency ω_p = 2π/Tp (rad/s).
+    pub fn peak_frequency(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.tp
+    }
+
+    /// The normalisation A_γ in use.
+    pub fn a_gamma(&self) -> f64 {
+        self.a_gamma
+    }
+
+    /// S(ω) = A_γ (5/16) H_s² ω_p⁴ ω⁻⁵ exp(−(5/4)(ω_p/ω)⁴) γ^{r(ω)} (m²·s); 0 for ω ≤ 0.
+    pub fn density(&self, w: f64) -> f64 {
+        if w <= 0.0 {
+            return 0.0;
+        }
+        let wp = self.peak_frequency();
+        let x = w / wp;
+        self.a_gamma * 5.0 / 16.0
+            * self.hs
+            * self.hs
+            * wp.powi(4)
+            * w.powi(-5)
+            * (-1.25 * x.powi(-4)).exp()
+            * self.gamma.powf(jonswap_r(x))
+    }
+}
+
+/// Spectral moment m_n = ∫ ω^n S(ω) dω over (0, ∞) for a spectrum peaking at `w_peak`, by
+/// adaptive quadrature on [0.05 ω_p, 3 ω_p] and the tail (3 ω_p, ∞) mapped to t = 1/ω.
+/// `n` < 4 for the ω⁻⁵ tails (m4 diverges).
+pub fn spectral_moment(s: &dyn Fn(f64) -> f64, n: i32, w_peak: f64) -> f64 {
+    let f = |w: f64| w.powi(n) * s(w);
+    let tail = |t: f64| if t <= 0.0 { 0.0 } else { (1.0 / t).powi(n) * s(1.0 / t) / (t * t) };
+    let scale = s(w_peak).abs().max(1e-300) * w_peak.powi(n + 1);
+    let tol = 1e-15 * scale;
+    integrate(&f, 0.05 * w_peak, w_peak, tol)
+        + integrate(&f, w_peak, 3.0 * w_peak, tol)
+        + integrate(&tail, 0.0, 1.0 / (3.0 * w_peak), tol)
+}
+
+/// (H_s, T1, Tz) from the moments: H_s = 4√m0, T1 = 2π m0/m1, Tz = 2π√(m0/m2).
+pub fn wave_statistics(s: &dyn Fn(f64) -> f64, w_peak: f64) -> (f64, f64, f64) {
+    let m0 = spectral_moment(s, 0, w_peak);
+    let m1 = spectral_moment(s, 1, w_peak);
+    let m2 = spectral_moment(s, 2, w_peak);
+    let two_pi = 2.0 * std::f64::consts::PI;
+    (4.0 * m0.sqrt(), two_pi * m0 / m1, two_pi * (m0 / m2).sqrt())
+}
+
+/// cos-2s spreading constant K(s) = Γ(s + 1)/(√π Γ(s + ½)) (§2.7), computed as
+/// 1/∫_{−π/2}^{π/2} cos^{2s}u du by adaptive quadrature (any real s > 0).
+pub fn spreading_constant(s: f64) -> f64 {
+    let pi = std::f64::consts::PI;
+    1.0 / integrate(&|u: f64| u.cos().max(0.0).powf(2.0 * s), -pi / 2.0, pi / 2.0, 1e-15)
+}
+
+/// Weights of `m` equal direction bins over [−π/2, π/2] for the cos-2s law (Σ w = 1).
+pub fn spreading_weights(s: f64, m: usize) -> Vec<f64> {
+    let pi = std::f64::consts::PI;
+    let k = spreading_constant(s);
+    let du = pi / m as f64;
+    (0..m)
+        .map(|j| {
+            let lo = -pi / 2.0 + j as f64 * du;
+            if s == 1.0 {
+                let w = |u: f64| (u + (2.0 * u).sin() / 2.0) / pi;
+                w(lo + du) - w(lo)
+            } else {
+                k * integrate(&|u: f64| u.cos().max(0.0).powf(2.0 * s), lo, lo + du, 1e-15)
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        ((a - b) / b).abs()
+    }
+
+    #[test]
+    fn pierson_moskowitz_spot_values() {
+        let (a, b) = pierson_moskowitz(15.0);
+        assert!(rel(a, 0.77951241) < 1e-12 && rel(b, 0.13537632272544) < 1e-12);
+        for (w, e) in [(0.4, 0.384515715911049), (0.8, 1.70936590510602), (1.2, 0.293469928395545)] {
+            assert!(rel(bretschneider(a, b, w), e) < 1e-10, "S({w})");
+        }
+        let wp = (0.8 * b).powf(0.25);
+        assert!(rel(wp, 0.573664763753948) < 1e-12);
+        let m0 = spectral_moment(&|w| bretschneider(a, b, w), 0, wp);
+        assert!(rel(m0, 1.43952870469999) < 1e-10, "{m0}");
+        assert!(rel(m0, a / (4.0 * b)) < 1e-10);
+    }
+
+    #[test]
+    fn modified_pm_spot_values_and_periods() {
+        let (a, b) = modified_pm(3.0, SpectrumPeriod::Peak(9.0), false);
+        assert!(rel(a, 0.668100761550085) < 1e-12 && rel(b, 0.296933671800038) < 1e-12);
+        for (w, e) in
+            [(0.4, 5.98649560774405e-4), (0.6, 0.869060068546037), (0.8, 0.98754398465702), (1.2, 0.232673001115371)]
+        {
+            assert!(rel(bretschneider(a, b, w), e) < 1e-10, "S({w})");
+        }
+        let wp = 2.0 * std::f64::consts::PI / 9.0;
+        let s = |w: f64| bretschneider(a, b, w);
+        assert!(rel(spectral_moment(&s, 0, wp), 0.5625) < 1e-10);
+        assert!(rel(spectral_moment(&s, 1, wp), 0.508828213938442) < 1e-10);
+        assert!(rel(spectral_moment(&s, 2, wp), 0.543284340825137) < 1e-10);
+        let (hs, t1, tz) = wave_statistics(&s, wp);
+        assert!(rel(hs, 3.0) < 1e-10 && rel(t1, 6.94594293019313) < 1e-10 && rel(tz, 6.39333612887095) < 1e-10);
+        let (a, b) = modified_pm(3.0, SpectrumPeriod::Mean(7.0), false);
+        assert!(rel(bretschneider(a, b, 0.8), 0.978818682517438) < 1e-10);
+        let (a, b) = modified_pm(3.0, SpectrumPeriod::ZeroCrossing(6.5), false);
+        assert!(rel(bretschneider(a, b, 1.2), 0.219778610757242) < 1e-10);
+        let (a, b) = modified_pm(3.0, SpectrumPeriod::Peak(9.0), true);
+        assert!(rel(bretschneider(a, b, 0.8), 0.987151233062035) < 1e-10);
+        // every H_s-parameterised exact form integrates to H_s²/16 (spec §8.8: within 1e-9 H_s²)
+        for hs in [0.5, 3.0, 8.0] {
+            for p in [SpectrumPeriod::Peak(7.0), SpectrumPeriod::Mean(6.0), SpectrumPeriod::ZeroCrossing(5.5)] {
+                let (a, b) = modified_pm(hs, p, false);
+                let wp = (0.8 * b).powf(0.25);
+                let m0 = spectral_moment(&|w| bretschneider(a, b, w), 0, wp);
+                assert!((m0 - hs * hs / 16.0).abs() <= 1e-9 * hs * hs, "{hs} {p:?}: {m0}");
+            }
+        }
+    }
+
+    #[test]
+    fn jonswap_spot_values() {
+        for (g, i) in
+            [(2.0, 1.24562446917554), (3.3, 1.52494860967129), (5.0, 1.85842563933876), (7.0, 2.22516923569822)]
+        {
+            assert!(rel(jonswap_integral(g), i) < 1e-12, "I({g}) = {}", jonswap_integral(g));
+        }
+        assert!(rel(jonswap_integral(1.0), 1.0) < 1e-12);
+        let exact = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
+        let dnv = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Dnv).unwrap();
+        let wp = exact.peak_frequency();
+        let rows = [
+            (0.4, 3.93518851360135e-4, 3.92570321976891e-4),
+            (0.6, 0.669720044320171, 0.668105765516528),
+            (wp, 2.50376681565963, 2.49773178992901),
+            (0.8, 0.894658021474548, 0.89250155700432),
+            (1.2, 0.152946259773709, 0.152577601395715),
+        ];
+        for (w, ed, ee) in rows {
+            assert!(rel(dnv.density(w), ed) < 1e-10, "dnv S({w})");
+            assert!(rel(exact.density(w), ee) < 1e-10, "exact S({w})");
+        }
+        assert!(rel(spectral_moment(&|w| dnv.density(w), 0, wp), 0.563859113891716) < 1e-10);
+        let (hs, t1, tz) = wave_statistics(&|w| exact.density(w), wp);
+        assert!(
+            rel(hs, 3.0) < 1e-10 && rel(t1, 7.50895167050969) < 1e-9 && rel(tz, 6.99659286848446) < 1e-9,
+            "{hs} {t1} {tz}"
+        );
+        for (g, e) in
+            [(2.0, 0.80281017653891), (3.3, 0.65575980308973), (5.0, 0.538089864255106), (7.0, 0.449404020133425)]
+        {
+            assert!(rel(jonswap_normalisation(g, JonswapNormalisation::Exact), e) < 1e-12);
+        }
+        // exact normalisation: m0 = H_s²/16 for several (H_s, Tp, γ)
+        for (hs, tp, g) in [(1.0, 5.0, 1.0), (3.0, 9.0, 3.3), (6.0, 12.0, 5.0), (2.5, 7.0, 7.0)] {
+            let j = Jonswap::new(hs, tp, g, JonswapNormalisation::Exact).unwrap();
+            let m0 = spectral_moment(&|w| j.density(w), 0, j.peak_frequency());
+            assert!((m0 / (hs * hs / 16.0) - 1.0).abs() < 1e-9, "{hs} {tp} {g}: {m0}");
+        }
+        assert!(Jonswap::new(3.0, 9.0, 0.5, JonswapNormalisation::Exact).unwrap_err().contains("gamma"));
+    }
+
+    #[test]
+    fn dnv_gamma_rule() {
+        assert_eq!(dnv_gamma(3.0, 9.0), 1.0);
+        assert!(rel(dnv_gamma(4.0, 8.0), 3.15819290968977) < 1e-12);
+        assert_eq!(dnv_gamma(9.0, 10.0), 5.0);
+        assert!(rel(dnv_gamma(2.0, 6.0), 2.38921105709221) < 1e-12);
+    }
+
+    #[test]
+    fn spreading() {
+        for (s, k) in [(1.0, 0.636619772367581), (2.0, 0.848826363156775), (5.0, 1.2934496962389)] {
+            assert!(rel(spreading_constant(s), k) < 1e-12, "K({s}) = {}", spreading_constant(s));
+        }
+        let w = spreading_weights(1.0, 5);
+        let e = [0.0486346542718686, 0.257816417349268, 0.387097856757728, 0.257816417349268, 0.0486346542718686];
+        for j in 0..5 {
+            assert!(rel(w[j], e[j]) < 1e-12);
+        }
+        for s in [1.0, 2.0, 3.5] {
+            for m in [1, 5, 9] {
+                assert!((spreading_weights(s, m).iter().sum::<f64>() - 1.0).abs() < 1e-12, "s {s} M {m}");
+            }
+        }
+    }
+}
