@@ -15,7 +15,7 @@ use vesselsim_core::vessels::{
     Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NavalVesselRudder, Nomoto1, Nomoto2, NorrbinShip,
     NpsAuv, Osv, Otter, Remus100, Remus100Quat, RigidBodyCraft, Semisub, Supply, Tanker,
 };
-use vesselsim_env::ConstantCurrent;
+use vesselsim_env::{ConstantCurrent, GaussMarkov, GaussMarkovCurrent, Limiter};
 
 /// A [`ParamSpec`] with a default.
 macro_rules! spec {
@@ -654,13 +654,62 @@ fn build_current(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
         .map_err(|e| ParamError::new("speed", e.to_string()))
 }
 
+const GM_CURRENT_PARAMS: &[ParamSpec] = &[
+    spec!("speed", "m/s", 0.5, 0.0, 10.0, "mean current speed"),
+    spec!("direction_deg", "deg", 0.0, -360.0, 360.0, "mean direction the water flows towards"),
+    spec!("mu", "1/s", 0.0, 0.0, 100.0, "speed Gauss-Markov rate mu (0: random walk)"),
+    spec!(
+        "sigma",
+        "m/s",
+        0.01,
+        0.0,
+        10.0,
+        "speed stationary std (mu > 0) or sqrt(q) of the random walk, m/s per sqrt(s)"
+    ),
+    spec!("min_speed", "m/s", 0.0, 0.0, 10.0, "lower speed limit"),
+    spec!("max_speed", "m/s", 1.0, 0.0, 10.0, "upper speed limit"),
+    spec!("direction_mu", "1/s", 0.0, 0.0, 100.0, "direction Gauss-Markov rate (0: random walk)"),
+    spec!("direction_sigma_deg", "deg", 0.0, 0.0, 180.0, "direction std (or sqrt(q) of the random walk)"),
+];
+
+fn build_gm_current(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
+    let mut names: Vec<&str> = GM_CURRENT_PARAMS.iter().map(|s| s.name).collect();
+    names.push("limiter");
+    check_keys(p, &names)?;
+    let limiter = match p.get("limiter") {
+        None => Limiter::Reflect,
+        Some(crate::params::ParamValue::Text(t)) if t == "reflect" => Limiter::Reflect,
+        Some(crate::params::ParamValue::Text(t)) if t == "clamp" => Limiter::Clamp,
+        Some(other) => return Err(ParamError::new("limiter", format!("{other:?}: allowed \"reflect\", \"clamp\""))),
+    };
+    let v: Vec<f64> = GM_CURRENT_PARAMS.iter().map(|s| number_of(p, s)).collect::<Result<_, _>>()?;
+    GaussMarkovCurrent::new(
+        v[0],
+        v[1] * DEG,
+        GaussMarkov { mu: v[2], sigma: v[3] },
+        GaussMarkov { mu: v[6], sigma: v[7] * DEG },
+        [v[4], v[5]],
+        limiter,
+    )
+    .map(|c| Box::new(c) as Box<dyn Disturbance>)
+    .map_err(|e| ParamError::new("speed", e.to_string()))
+}
+
 /// Every disturbance kind.
-pub static DISTURBANCES: &[DisturbanceEntry] = &[DisturbanceEntry {
-    name: "current",
-    description: "constant ocean current in NED (relative-velocity hydrodynamics, Fossen 1994 eq. 3.11)",
-    params: CURRENT_PARAMS,
-    build: build_current,
-}];
+pub static DISTURBANCES: &[DisturbanceEntry] = &[
+    DisturbanceEntry {
+        name: "current",
+        description: "constant ocean current in NED (relative-velocity hydrodynamics, Fossen 1994 eq. 3.11)",
+        params: CURRENT_PARAMS,
+        build: build_current,
+    },
+    DisturbanceEntry {
+        name: "gauss_markov_current",
+        description: "slowly varying current: Gauss-Markov speed and direction with limits (Fossen 1994 eqs. 3.127-3.128); limiter = \"reflect\" | \"clamp\"",
+        params: GM_CURRENT_PARAMS,
+        build: build_gm_current,
+    },
+];
 
 /// The disturbance `kind` with parameters `params`.
 pub fn disturbance(kind: &str, params: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {

@@ -174,3 +174,29 @@ def test_ctrl_c_interrupts_a_run_and_leaves_no_file(tmp_path):
     rc, err, _ = _interrupt(code, tmp_path)
     assert rc != 0 and "KeyboardInterrupt" in err
     assert os.listdir(tmp_path) == []
+
+
+def test_gauss_markov_current_is_recorded_and_reproducible(tmp_path):
+    sc = {
+        "simulation": {"dt": 0.5, "duration": 200.0, "seed": 3},
+        "fleet": [{
+            "vessel": "mariner", "count": 2,
+            "controller": {"type": "heading_pid", "heading_deg": 0.0},
+            "disturbances": [{"type": "gauss_markov_current", "speed": 0.5, "sigma": 0.02, "min_speed": 0.3,
+                              "max_speed": 0.7, "direction_deg": 90.0, "direction_sigma_deg": 1.0}],
+        }],
+        "record": {"every": 2},
+    }
+    runs = []
+    for name in ("a.mcap", "b.mcap"):
+        vesselsim.run_scenario(sc, out=tmp_path / name)
+        runs.append(vesselsim.read_mcap(tmp_path / name))
+    v0 = runs[0]["/mariner/vessel_0/state"]["current.speed"]
+    v1 = runs[0]["/mariner/vessel_1/state"]["current.speed"]
+    assert v0.min() >= 0.3 and v0.max() <= 0.7 and v0.std() > 0.0
+    assert not np.array_equal(v0, v1), "each vessel has its own stream"
+    np.testing.assert_array_equal(v0, runs[1]["/mariner/vessel_0/state"]["current.speed"])
+    with pytest.raises(ValueError, match="limiter"):
+        bad = dict(sc)
+        bad["fleet"] = [dict(sc["fleet"][0], disturbances=[{"type": "gauss_markov_current", "limiter": "bounce"}])]
+        vesselsim.run_scenario(bad)

@@ -102,3 +102,240 @@ mod tests {
         assert!(ConstantCurrent::new(11.0, 0.0).is_err());
     }
 }
+
+/// A standard normal sample from two uniforms of `rng` (Box–Muller).
+pub fn standard_normal(rng: &mut dyn vesselsim_core::rand_core::RngCore) -> f64 {
+    let u = |r: &mut dyn vesselsim_core::rand_core::RngCore| {
+        ((r.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
+    };
+    let (u1, u2) = (u(rng), u(rng));
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+/// What happens when a Gauss–Markov value would leave its limits (environment.md §7.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Limiter {
+    /// Undo the increment, V⁺ = V − (V* − V), then clamp (the seed's limiter; default).
+    #[default]
+    Reflect,
+    /// V⁺ = min(max(V*, V_min), V_max).
+    Clamp,
+}
+
+/// First-order Gauss–Markov process ẋ + μx = w (environment.md §7.4; Fossen 1994 eqs.
+/// 3.127–3.128), exactly discretised: x⁺ = a x + b n, a = e^{−μh}, b = σ√(1 − e^{−2μh}) for μ > 0
+/// (stationary variance σ²), and the random walk x⁺ = x + √(q h) n for μ = 0 (σ² read as q).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GaussMarkov {
+    /// μ ≥ 0 (1/s).
+    pub mu: f64,
+    /// Stationary standard deviation σ (μ > 0), or √q of the random walk (μ = 0).
+    pub sigma: f64,
+}
+
+impl GaussMarkov {
+    /// (a, b) of the exact discretisation with step h (s).
+    pub fn coefficients(&self, h: f64) -> (f64, f64) {
+        if self.mu > 0.0 {
+            let a = (-self.mu * h).exp();
+            (a, self.sigma * (1.0 - (-2.0 * self.mu * h).exp()).sqrt())
+        } else {
+            (1.0, (self.sigma * self.sigma * h).sqrt())
+        }
+    }
+}
+
+/// Apply the limiter to the candidate `v_star` from `v` within [lo, hi].
+pub fn limit(limiter: Limiter, v: f64, v_star: f64, lo: f64, hi: f64) -> f64 {
+    if v_star >= lo && v_star <= hi {
+        return v_star;
+    }
+    match limiter {
+        Limiter::Reflect => (v - (v_star - v)).clamp(lo, hi),
+        Limiter::Clamp => v_star.clamp(lo, hi),
+    }
+}
+
+/// A slowly varying current: speed V = V̄ + x_V and direction β = β̄ + x_β, each a Gauss–Markov
+/// process (§7.4) advanced once per step with the vessel's RNG stream; the speed is kept in
+/// [V_min, V_max] by the limiter, the direction wrapped to (−π, π]. Acts like
+/// [`ConstantCurrent`] over each step (held), so it reaches the models through `Loads`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GaussMarkovCurrent {
+    mean_speed: f64,
+    mean_direction: f64,
+    speed_process: GaussMarkov,
+    direction_process: GaussMarkov,
+    limits: [f64; 2],
+    limiter: Limiter,
+    speed: f64,
+    direction: f64,
+}
+
+impl GaussMarkovCurrent {
+    /// A current of mean speed `mean_speed` (m/s) towards `mean_direction` (rad), speed process
+    /// `speed_process` limited to `limits` (m/s), direction process `direction_process` (rad);
+    /// it starts at the mean.
+    pub fn new(
+        mean_speed: f64,
+        mean_direction: f64,
+        speed_process: GaussMarkov,
+        direction_process: GaussMarkov,
+        limits: [f64; 2],
+        limiter: Limiter,
+    ) -> CoreResult<Self> {
+        ensure_range("current.min_speed", limits[0], 0.0, MAX_CURRENT_SPEED)?;
+        ensure_range("current.max_speed", limits[1], limits[0], MAX_CURRENT_SPEED)?;
+        ensure_range("current.speed", mean_speed, limits[0], limits[1])?;
+        ensure_range("current.direction", mean_direction, -100.0, 100.0)?;
+        for (n, p) in [("current.mu", speed_process.mu), ("current.direction_mu", direction_process.mu)] {
+            ensure_range(n, p, 0.0, 100.0)?;
+        }
+        ensure_range("current.sigma", speed_process.sigma, 0.0, MAX_CURRENT_SPEED)?;
+        ensure_range("current.direction_sigma", direction_process.sigma, 0.0, 10.0)?;
+        Ok(GaussMarkovCurrent {
+            mean_speed,
+            mean_direction,
+            speed_process,
+            direction_process,
+            limits,
+            limiter,
+            speed: mean_speed,
+            direction: mean_direction,
+        })
+    }
+
+    /// Current speed (m/s) and direction (rad).
+    pub fn value(&self) -> (f64, f64) {
+        (self.speed, self.direction)
+    }
+}
+
+fn wrap(a: f64) -> f64 {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let r = a - two_pi * ((a + std::f64::consts::PI) / two_pi).floor();
+    if r <= -std::f64::consts::PI {
+        r + two_pi
+    } else {
+        r
+    }
+}
+
+impl Disturbance for GaussMarkovCurrent {
+    fn name(&self) -> &'static str {
+        "gauss_markov_current"
+    }
+
+    fn advance(&mut self, _t: f64, dt: f64, rng: &mut dyn vesselsim_core::rand_core::RngCore) {
+        let (a, b) = self.speed_process.coefficients(dt);
+        let x = self.speed - self.mean_speed;
+        let v_star = self.mean_speed + a * x + b * standard_normal(rng);
+        self.speed = limit(self.limiter, self.speed, v_star, self.limits[0], self.limits[1]);
+        let (a, b) = self.direction_process.coefficients(dt);
+        let xb = wrap(self.direction - self.mean_direction);
+        self.direction = wrap(self.mean_direction + a * xb + b * standard_normal(rng));
+    }
+
+    #[inline]
+    fn add_loads(&self, _t: f64, _eta: &[f64; 6], _nu: &[f64; 6], loads: &mut Loads) {
+        let (s, c) = self.direction.sin_cos();
+        loads.current_ned[0] += self.speed * c;
+        loads.current_ned[1] += self.speed * s;
+    }
+
+    fn recorded(&self, _t: f64, _eta: &[f64; 6], out: &mut Vec<(String, f64)>) {
+        out.push(("current.speed".into(), self.speed));
+        out.push(("current.direction".into(), self.direction));
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Disturbance> {
+        Box::new(*self)
+    }
+}
+
+#[cfg(test)]
+mod gauss_markov_tests {
+    use super::*;
+    use vesselsim_core::fleet::vessel_rng;
+
+    #[test]
+    fn discretisation_spot_values() {
+        let rows = [
+            (0.01, 0.1, 0.1, 0.999000499833375, 4.46990081843761e-3),
+            (0.01, 0.1, 1.0, 0.990049833749168, 0.0140717186914907),
+            (0.01, 0.1, 10.0, 0.90483741803596, 0.0425757262911648),
+            (0.001, 0.05, 1.0, 0.999000499833375, 2.2349504092188e-3),
+        ];
+        for (mu, sigma, h, a, b) in rows {
+            let (ga, gb) = GaussMarkov { mu, sigma }.coefficients(h);
+            assert!((ga / a - 1.0).abs() < 1e-12 && (gb / b - 1.0).abs() < 1e-12, "{mu} {sigma} {h}");
+        }
+        let (_, b) = GaussMarkov { mu: 0.0, sigma: 1e-2 }.coefficients(1.0); // q = 1e-4
+        assert!((b - 0.01).abs() < 1e-15);
+        assert!((limit(Limiter::Reflect, 0.98, 1.03, 0.0, 1.0) - 0.93).abs() < 1e-15);
+        assert_eq!(limit(Limiter::Clamp, 0.98, 1.03, 0.0, 1.0), 1.0);
+    }
+
+    #[test]
+    fn stationary_mean_and_variance_match_theory() {
+        // M independent processes (one RNG stream each) started at x = 0; after K steps
+        // E x = 0 and Var x = σ²(1 − a^{2K}) exactly. The ensemble estimates have standard errors
+        // σ_x/√M (mean) and Var·√(2/M) (variance, Gaussian); the test allows 5 standard errors.
+        let (mu, sigma) = (0.2, 0.3);
+        let m = 4000usize;
+        for h in [0.01, 0.1, 1.0] {
+            let p = GaussMarkov { mu, sigma };
+            let (a, b) = p.coefficients(h);
+            let k = (20.0 / h) as usize; // 20 s: a^{2K} = e^{-8}
+            let var = sigma * sigma * (1.0 - a.powi(2 * k as i32));
+            let (mut s1, mut s2) = (0.0, 0.0);
+            for i in 0..m {
+                let mut rng = vessel_rng(7, i);
+                let mut x = 0.0;
+                for _ in 0..k {
+                    x = a * x + b * standard_normal(&mut rng);
+                }
+                s1 += x;
+                s2 += x * x;
+            }
+            let mean = s1 / m as f64;
+            let sample_var = s2 / m as f64 - mean * mean;
+            assert!(mean.abs() < 5.0 * var.sqrt() / (m as f64).sqrt(), "h {h}: mean {mean}");
+            assert!((sample_var - var).abs() < 5.0 * var * (2.0 / m as f64).sqrt(), "h {h}: var {sample_var} vs {var}");
+        }
+    }
+
+    #[test]
+    fn limits_hold_and_streams_are_independent() {
+        let c = GaussMarkovCurrent::new(
+            0.5,
+            0.3,
+            GaussMarkov { mu: 0.0, sigma: 0.05 },
+            GaussMarkov { mu: 0.01, sigma: 0.1 },
+            [0.3, 0.7],
+            Limiter::Reflect,
+        )
+        .unwrap();
+        let (mut a, mut b) = (c, c);
+        let (mut ra, mut rb) = (vessel_rng(1, 0), vessel_rng(1, 1));
+        let mut differ = false;
+        for k in 0..20000 {
+            a.advance(k as f64, 1.0, &mut ra);
+            b.advance(k as f64, 1.0, &mut rb);
+            let (va, da) = a.value();
+            assert!((0.3..=0.7).contains(&va), "speed {va}");
+            assert!(da > -std::f64::consts::PI && da <= std::f64::consts::PI);
+            differ |= va != b.value().0;
+        }
+        assert!(differ);
+        assert!(GaussMarkovCurrent::new(
+            0.9,
+            0.0,
+            GaussMarkov { mu: 0.0, sigma: 0.1 },
+            GaussMarkov { mu: 0.0, sigma: 0.0 },
+            [0.0, 0.5],
+            Limiter::Reflect
+        )
+        .is_err());
+    }
+}

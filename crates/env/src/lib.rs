@@ -5,4 +5,4 @@ pub mod current;
 pub mod quadrature;
 pub mod spectra;
 
-pub use current::ConstantCurrent;
+pub use current::{ConstantCurrent, GaussMarkov, GaussMarkovCurrent, Limiter};
