@@ -324,7 +324,8 @@ mod tests {
 
     #[test]
     fn spreading() {
-        for (s, k) in [(1.0, 0.636619772367581), (2.0, 0.848826363156775), (5.0, 1.2934496962389)] {
+        // K(1) = 2/pi (spec value 0.636619772367581)
+        for (s, k) in [(1.0, std::f64::consts::FRAC_2_PI), (2.0, 0.848826363156775), (5.0, 1.2934496962389)] {
             assert!(rel(spreading_constant(s), k) < 1e-12, "K({s}) = {}", spreading_constant(s));
         }
         let w = spreading_weights(1.0, 5);
