@@ -15,6 +15,8 @@ use vesselsim_core::vessels::{
     Clarke83, Container, Dsrv, Lcontainer, Mariner, NavalVessel, NavalVesselRudder, Nomoto1, Nomoto2, NorrbinShip,
     NpsAuv, Osv, Otter, Remus100, Remus100Quat, RigidBodyCraft, Semisub, Supply, Tanker,
 };
+use vesselsim_env::spectra::{Jonswap, JonswapNormalisation};
+use vesselsim_env::waves::WaveElevation;
 use vesselsim_env::{ConstantCurrent, GaussMarkov, GaussMarkovCurrent, Limiter};
 
 /// A [`ParamSpec`] with a default.
@@ -695,6 +697,29 @@ fn build_gm_current(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
     .map_err(|e| ParamError::new("speed", e.to_string()))
 }
 
+const WAVES_PARAMS: &[ParamSpec] = &[
+    spec!("hs", "m", 2.0, 0.01, 30.0, "significant wave height H_s"),
+    spec!("tp", "s", 8.0, 1.0, 30.0, "peak period T_p"),
+    spec!("gamma", "-", 3.3, 1.0, 20.0, "JONSWAP peak enhancement (1: modified Pierson-Moskowitz)"),
+    spec!("direction_deg", "deg", 0.0, -360.0, 360.0, "mean direction the waves travel towards"),
+    spec!("components", "-", 100.0, 1.0, 10000.0, "frequency components over [0.5, 4] omega_p"),
+    spec!("spreading", "-", 1.0, 0.1, 50.0, "cos-2s spreading exponent s"),
+    spec!("directions", "-", 1.0, 1.0, 101.0, "direction bins M (1: long-crested)"),
+];
+
+fn build_waves(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
+    let names: Vec<&str> = WAVES_PARAMS.iter().map(|s| s.name).collect();
+    check_keys(p, &names)?;
+    let v: Vec<f64> = WAVES_PARAMS.iter().map(|s| number_of(p, s)).collect::<Result<_, _>>()?;
+    for (i, key) in [(4, "components"), (6, "directions")] {
+        if v[i].fract() != 0.0 {
+            return Err(ParamError::new(key, format!("value {}: must be a whole number", v[i])));
+        }
+    }
+    let j = Jonswap::new(v[0], v[1], v[2], JonswapNormalisation::Exact).map_err(|e| ParamError::new("hs", e))?;
+    Ok(Box::new(WaveElevation::new(j, v[4] as usize, v[3] * DEG, v[5], v[6] as usize)))
+}
+
 /// Every disturbance kind.
 pub static DISTURBANCES: &[DisturbanceEntry] = &[
     DisturbanceEntry {
@@ -708,6 +733,12 @@ pub static DISTURBANCES: &[DisturbanceEntry] = &[
         description: "slowly varying current: Gauss-Markov speed and direction with limits (Fossen 1994 eqs. 3.127-3.128); limiter = \"reflect\" | \"clamp\"",
         params: GM_CURRENT_PARAMS,
         build: build_gm_current,
+    },
+    DisturbanceEntry {
+        name: "waves",
+        description: "JONSWAP irregular sea (exact normalisation, random frequencies and phases per vessel); records the elevation at the vessel (wave loads: later)",
+        params: WAVES_PARAMS,
+        build: build_waves,
     },
 ];
 

@@ -17,7 +17,7 @@ True
 
 from __future__ import annotations
 
-from vesselsim import _native
+from vesselsim import _native, env
 from vesselsim._fleet import Fleet
 from vesselsim._scenario import demo_scenario, run_scenario
 from vesselsim.exceptions import ParameterError, ScenarioError, VesselsimError
@@ -34,6 +34,7 @@ __all__ = [
     "catalogue",
     "demo_scenario",
     "describe",
+    "env",
     "read_mcap",
     "read_mcap_metadata",
     "run_scenario",

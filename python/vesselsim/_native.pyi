@@ -16,6 +16,10 @@ __all__ = [
     "cli_main",
     "demo_scenario",
     "describe",
+    "jonswap_moment",
+    "jonswap_spectrum",
+    "modified_pm_spectrum",
+    "pierson_moskowitz_spectrum",
     "run_scenario_file",
     "run_scenario_text",
     "scenario_json_to_toml",
@@ -103,3 +107,16 @@ def bench(
     integrator: str = "rk4",
     dt: float = 0.1,
 ) -> str: ...
+def pierson_moskowitz_spectrum(omega: npt.NDArray[np.float64], wind_speed: float) -> npt.NDArray[np.float64]: ...
+def modified_pm_spectrum(
+    omega: npt.NDArray[np.float64],
+    hs: float,
+    tp: Optional[float] = None,
+    t1: Optional[float] = None,
+    tz: Optional[float] = None,
+    ittc_rounded: bool = False,
+) -> npt.NDArray[np.float64]: ...
+def jonswap_spectrum(
+    omega: npt.NDArray[np.float64], hs: float, tp: float, gamma: Optional[float] = None, normalisation: str = "exact"
+) -> npt.NDArray[np.float64]: ...
+def jonswap_moment(hs: float, tp: float, gamma: float, n: int) -> float: ...

@@ -184,3 +184,33 @@ def test_user_defined_rigid_body():
     assert f.nu[0, 0] == pytest.approx(4.0, rel=1e-3)
     with pytest.raises(ValueError, match="inertia"):
         vesselsim.Fleet("rigid_body", n=1, params={"inertia": [1.0, 2.0]})
+
+
+def test_env_spectra_over_numpy_arrays():
+    from vesselsim import env
+
+    w = np.array([0.4, 0.6, 0.8, 1.2])
+    np.testing.assert_allclose(env.jonswap(w, 3.0, 9.0, 3.3),
+                               [3.92570321976891e-4, 0.668105765516528, 0.89250155700432, 0.152577601395715], rtol=1e-10)
+    np.testing.assert_allclose(env.jonswap(w, 3.0, 9.0, 3.3, normalisation="dnv")[1], 0.669720044320171, rtol=1e-10)
+    np.testing.assert_allclose(env.pierson_moskowitz([0.4, 0.8], 15.0), [0.384515715911049, 1.70936590510602], rtol=1e-10)
+    np.testing.assert_allclose(env.modified_pierson_moskowitz([0.8], 3.0, tz=6.5), [0.968223515858548], rtol=1e-10)
+    assert env.jonswap_moment(3.0, 9.0, 3.3, 0) == pytest.approx(0.5625, rel=1e-10)
+    with pytest.raises(ValueError, match="exactly one of tp, t1, tz"):
+        env.modified_pierson_moskowitz(w, 3.0, tp=9.0, tz=6.0)
+    with pytest.raises(ValueError, match="normalisation"):
+        env.jonswap(w, 3.0, 9.0, normalisation="approx")
+
+
+def test_waves_record_the_elevation(tmp_path):
+    sc = {
+        "simulation": {"dt": 0.5, "duration": 100.0, "seed": 2},
+        "fleet": [{"vessel": "mariner", "count": 2,
+                   "disturbances": [{"type": "waves", "hs": 3.0, "tp": 9.0, "gamma": 3.3, "components": 50}]}],
+        "record": {"every": 1},
+    }
+    vesselsim.run_scenario(sc, out=tmp_path / "w.mcap")
+    d = vesselsim.read_mcap(tmp_path / "w.mcap")
+    z0 = d["/mariner/vessel_0/state"]["waves.elevation"][1:]
+    z1 = d["/mariner/vessel_1/state"]["waves.elevation"][1:]
+    assert 0.2 < z0.std() < 2.0 and not np.array_equal(z0, z1)

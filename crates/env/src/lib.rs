@@ -4,5 +4,6 @@
 pub mod current;
 pub mod quadrature;
 pub mod spectra;
+pub mod waves;
 
 pub use current::{ConstantCurrent, GaussMarkov, GaussMarkovCurrent, Limiter};

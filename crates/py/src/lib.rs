@@ -2,6 +2,7 @@
 //! umbrella crate's API; the Python package `vesselsim` wraps and documents it.
 
 mod convert;
+mod env;
 mod errors;
 mod fleet;
 
@@ -174,5 +175,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(demo_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(cli_main, m)?)?;
     m.add_function(wrap_pyfunction!(bench_fleet, m)?)?;
+    m.add_function(wrap_pyfunction!(env::pierson_moskowitz_spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(env::modified_pm_spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(env::jonswap_spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(env::jonswap_moment, m)?)?;
     Ok(())
 }

@@ -1,0 +1,322 @@
+//! Irregular sea realisation: dispersion, encounter frequency, wave components with random
+//! frequencies and phases, and the elevation at a (moving) point (environment.md §3).
+
+use crate::current::standard_normal;
+use crate::quadrature::integrate;
+use vesselsim_core::disturbance::Disturbance;
+use vesselsim_core::rand_core::RngCore;
+use vesselsim_core::vessel::Loads;
+
+/// Wave number k (rad/m) of circular frequency ω (rad/s) in water of depth h (m; `None` = deep):
+/// k = ω²/g in deep water, else Newton on ω² = g k tanh(kh) from k₀/√tanh(k₀h) (§3.4).
+pub fn wave_number(w: f64, depth: Option<f64>, g: f64) -> f64 {
+    let k0 = w * w / g;
+    let Some(h) = depth else { return k0 };
+    let mut k = k0 / (k0 * h).tanh().sqrt();
+    for _ in 0..50 {
+        let th = (k * h).tanh();
+        let f = g * k * th - w * w;
+        let df = g * th + g * k * h * (1.0 - th * th);
+        let dk = f / df;
+        k -= dk;
+        if dk.abs() < 1e-15 * k {
+            break;
+        }
+    }
+    k
+}
+
+/// Frequency of encounter ω_e = ω − k(u cos β_e + v sin β_e), β_e = μ − ψ (§3.5), for a
+/// component of frequency ω and wave number k seen from a craft with body velocities (u, v).
+pub fn encounter_frequency(w: f64, k: f64, u: f64, v: f64, beta_e: f64) -> f64 {
+    w - k * (u * beta_e.cos() + v * beta_e.sin())
+}
+
+/// One wave component.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WaveComponent {
+    /// Amplitude A (m).
+    pub amplitude: f64,
+    /// Circular frequency ω (rad/s).
+    pub frequency: f64,
+    /// Phase φ (rad).
+    pub phase: f64,
+    /// Direction of propagation μ (rad from north, towards).
+    pub direction: f64,
+    /// Wave number k (rad/m).
+    pub wave_number: f64,
+}
+
+/// Energy-exact amplitudes of `n` equal frequency bins over [ω_lo, ω_hi]: A_i = √(2 E_i),
+/// E_i = ∫_bin S dω (§3.2), so Σ A²/2 = ∫ S dω over the band.
+pub fn energy_exact_amplitudes(s: &dyn Fn(f64) -> f64, w_lo: f64, w_hi: f64, n: usize) -> Vec<f64> {
+    let dw = (w_hi - w_lo) / n as f64;
+    (0..n)
+        .map(|i| {
+            let a = w_lo + i as f64 * dw;
+            let e = integrate(s, a, a + dw, 1e-14 * s((a + 0.5 * dw).max(1e-12)).abs().max(1e-30));
+            (2.0 * e).sqrt()
+        })
+        .collect()
+}
+
+/// A sea state realised as a sum of components (§3.2–3.3).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WaveField {
+    /// The components.
+    pub components: Vec<WaveComponent>,
+}
+
+impl WaveField {
+    /// A long- or short-crested realisation of spectrum `s` on [ω_lo, ω_hi] with `n` frequency bins
+    /// and direction weights `weights` (bins of π/M around the mean direction `mean_direction`;
+    /// one weight = long-crested), frequencies uniformly random inside each bin (ρ = 1), random
+    /// phases, energy-exact amplitudes, from `rng`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn realise(
+        s: &dyn Fn(f64) -> f64,
+        w_lo: f64,
+        w_hi: f64,
+        n: usize,
+        mean_direction: f64,
+        weights: &[f64],
+        depth: Option<f64>,
+        rng: &mut dyn RngCore,
+    ) -> WaveField {
+        let uniform = |r: &mut dyn RngCore| ((r.next_u64() >> 11) as f64) * (1.0 / (1u64 << 53) as f64);
+        let amps = energy_exact_amplitudes(s, w_lo, w_hi, n);
+        let dw = (w_hi - w_lo) / n as f64;
+        let m = weights.len();
+        let dmu = std::f64::consts::PI / m as f64;
+        let mut components = Vec::with_capacity(n * m);
+        for (i, a) in amps.iter().enumerate() {
+            for (j, wj) in weights.iter().enumerate() {
+                let w = w_lo + (i as f64 + uniform(rng)) * dw;
+                let mu = if m == 1 {
+                    mean_direction
+                } else {
+                    mean_direction - std::f64::consts::FRAC_PI_2 + (j as f64 + uniform(rng)) * dmu
+                };
+                components.push(WaveComponent {
+                    amplitude: a * wj.sqrt(),
+                    frequency: w,
+                    phase: 2.0 * std::f64::consts::PI * uniform(rng),
+                    direction: mu,
+                    wave_number: wave_number(w, depth, crate::spectra::G),
+                });
+            }
+        }
+        WaveField { components }
+    }
+
+    /// Elevation ζ(x, y, t) = Σ A cos(ω t − k(x cos μ + y sin μ) + φ) (m) at north x, east y (m).
+    pub fn elevation(&self, x: f64, y: f64, t: f64) -> f64 {
+        self.components
+            .iter()
+            .map(|c| {
+                let (s, co) = c.direction.sin_cos();
+                c.amplitude * (c.frequency * t - c.wave_number * (x * co + y * s) + c.phase).cos()
+            })
+            .sum()
+    }
+
+    /// Σ A²/2 (m²): the realisation's variance.
+    pub fn variance(&self) -> f64 {
+        self.components.iter().map(|c| c.amplitude * c.amplitude / 2.0).sum()
+    }
+}
+
+/// A sea state seen by one vessel: the wave elevation at its position is recorded (wave loads
+/// follow in a later step of the environment work). Each vessel draws its own realisation from its
+/// RNG stream on the first step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WaveElevation {
+    spectrum: crate::spectra::Jonswap,
+    band: [f64; 2],
+    n: usize,
+    direction: f64,
+    weights: Vec<f64>,
+    field: Option<WaveField>,
+    t: f64,
+    position: [f64; 2],
+}
+
+impl WaveElevation {
+    /// JONSWAP sea towards `direction` (rad) with `n` frequency bins over the band
+    /// [0.5 ω_p, 4 ω_p] (≥ 99.5 % of m0, §3.1) and cos-2s spreading `spreading` over `m` bins
+    /// (m = 1: long-crested).
+    pub fn new(spectrum: crate::spectra::Jonswap, n: usize, direction: f64, spreading: f64, m: usize) -> Self {
+        let wp = spectrum.peak_frequency();
+        let weights = if m <= 1 { vec![1.0] } else { crate::spectra::spreading_weights(spreading, m) };
+        WaveElevation {
+            spectrum,
+            band: [0.5 * wp, 4.0 * wp],
+            n,
+            direction,
+            weights,
+            field: None,
+            t: 0.0,
+            position: [0.0; 2],
+        }
+    }
+
+    /// The realisation, once drawn.
+    pub fn field(&self) -> Option<&WaveField> {
+        self.field.as_ref()
+    }
+}
+
+impl Disturbance for WaveElevation {
+    fn name(&self) -> &'static str {
+        "waves"
+    }
+
+    fn advance(&mut self, t: f64, _dt: f64, rng: &mut dyn RngCore) {
+        if self.field.is_none() {
+            let sp = self.spectrum;
+            // draw a throw-away normal first so this stream's use differs from a current's
+            let _ = standard_normal(rng);
+            self.field = Some(WaveField::realise(
+                &|w| sp.density(w),
+                self.band[0],
+                self.band[1],
+                self.n,
+                self.direction,
+                &self.weights,
+                None,
+                rng,
+            ));
+        }
+        self.t = t;
+    }
+
+    fn add_loads(&self, _t: f64, _eta: &[f64; 6], _nu: &[f64; 6], _loads: &mut Loads) {}
+
+    fn recorded(&self, t: f64, eta: &[f64; 6], out: &mut Vec<(String, f64)>) {
+        let z = self.field.as_ref().map(|f| f.elevation(eta[0], eta[1], t)).unwrap_or(0.0);
+        out.push(("waves.elevation".into(), z));
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Disturbance> {
+        Box::new(self.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spectra::{Jonswap, JonswapNormalisation};
+
+    fn rel(a: f64, b: f64) -> f64 {
+        ((a - b) / b).abs()
+    }
+
+    #[test]
+    fn dispersion_and_encounter_spot_values() {
+        let g = 9.81;
+        assert!(rel(wave_number(0.8, None, g), 0.0652395514780836) < 1e-12);
+        assert!(rel(wave_number(0.8, Some(20.0), g), 0.0727553226430102) < 1e-12);
+        assert!(rel(wave_number(0.4, Some(20.0), g), 0.0302053901650181) < 1e-12);
+        assert!(rel(wave_number(1.2, Some(50.0), g), 0.14678911463503) < 1e-12);
+        let k = wave_number(0.8, None, g);
+        let d = std::f64::consts::PI / 180.0;
+        for (b, e) in [
+            (0.0, 0.473802242609582),
+            (45.0, 0.569343353741391),
+            (90.0, 0.8),
+            (135.0, 1.03065664625861),
+            (180.0, 1.12619775739042),
+        ] {
+            assert!(rel(encounter_frequency(0.8, k, 5.0, 0.0, b * d), e) < 1e-12, "{b}");
+        }
+        let kh = wave_number(0.8, Some(20.0), g);
+        assert!(rel(encounter_frequency(0.8, kh, 5.0, 0.0, 0.0), 0.436223386784949) < 1e-12);
+        // ω_e(β) + ω_e(β + π) = 2ω
+        assert!(
+            (encounter_frequency(0.8, k, 5.0, 0.0, 0.3)
+                + encounter_frequency(0.8, k, 5.0, 0.0, 0.3 + std::f64::consts::PI)
+                - 1.6)
+                .abs()
+                < 1e-14
+        );
+    }
+
+    #[test]
+    fn energy_exact_amplitudes_spot_values() {
+        let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
+        let a = energy_exact_amplitudes(&|w| j.density(w), 0.3, 1.9, 8);
+        let e = [
+            0.0798579224707795,
+            0.619423849261209,
+            0.682850677766132,
+            0.365005971304853,
+            0.250153570971313,
+            0.175555241892202,
+            0.12751056169578,
+            0.0956453595124939,
+        ];
+        for i in 0..8 {
+            assert!(rel(a[i], e[i]) < 1e-10, "A[{i}] {} vs {}", a[i], e[i]);
+        }
+        let var: f64 = a.iter().map(|x| x * x / 2.0).sum();
+        assert!(rel(var, 0.554190515097283) < 1e-10);
+    }
+
+    #[test]
+    fn deterministic_elevation_spot_values() {
+        let d = std::f64::consts::PI / 180.0;
+        let comp = |a: f64, w: f64, p: f64, mu: f64| WaveComponent {
+            amplitude: a,
+            frequency: w,
+            phase: p,
+            direction: mu * d,
+            wave_number: w * w / 9.81,
+        };
+        let f = WaveField {
+            components: vec![comp(0.5, 0.6, 0.3, 30.0), comp(0.3, 0.9, 2.0, 60.0), comp(0.2, 1.3, 4.5, -20.0)],
+        };
+        assert!(rel(f.elevation(0.0, 0.0, 0.0), 0.310665033712504) < 1e-12);
+        assert!(rel(f.elevation(10.0, -5.0, 3.0), 0.026324943467666) < 1e-10);
+        assert!(rel(f.elevation(120.0, 40.0, 17.5), 0.0925426390691301) < 1e-12);
+    }
+
+    #[test]
+    fn realisation_variance_matches_the_spectrum() {
+        // Σ A²/2 equals the band integral exactly. The mean of ζ² over N samples at spacing dt
+        // differs from Σ A²/2 only by averages of cos(Ω k dt + c) with Ω = ω_i ± ω_j (and 2ω_i),
+        // each bounded by 1/(N |sin(Ω dt/2)|): the test's tolerance is that bound, summed.
+        let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
+        let wp = j.peak_frequency();
+        let mut rng = vesselsim_core::fleet::vessel_rng(5, 0);
+        let f = WaveField::realise(&|w| j.density(w), 0.5 * wp, 4.0 * wp, 200, 0.0, &[1.0], None, &mut rng);
+        let band = crate::quadrature::integrate(&|w| j.density(w), 0.5 * wp, 4.0 * wp, 1e-14);
+        assert!(rel(f.variance(), band) < 1e-9);
+        assert!(band > 0.995 * 0.5625, "band keeps >= 99.5 % of m0: {}", band / 0.5625);
+        let (n, dt) = (200_000, 0.5);
+        let (mut s1, mut s2) = (0.0, 0.0);
+        for k in 0..n {
+            let z = f.elevation(0.0, 0.0, k as f64 * dt);
+            s1 += z;
+            s2 += z * z;
+        }
+        let mean_sq = s2 / n as f64;
+        let avg_bound = |om: f64| 1.0 / (n as f64 * (om * dt / 2.0).sin().abs());
+        let c = &f.components;
+        let mut bound = 0.0;
+        for i in 0..c.len() {
+            bound += c[i].amplitude * c[i].amplitude / 2.0 * avg_bound(2.0 * c[i].frequency);
+            for jj in (i + 1)..c.len() {
+                let (wi, wj) = (c[i].frequency, c[jj].frequency);
+                bound += c[i].amplitude * c[jj].amplitude * (avg_bound(wi - wj) + avg_bound(wi + wj));
+            }
+        }
+        assert!(
+            (mean_sq - f.variance()).abs() <= bound,
+            "mean of zeta^2 {mean_sq} vs {} (bound {bound})",
+            f.variance()
+        );
+        assert!(bound < 0.05 * f.variance(), "the record is long enough for a meaningful test: bound {bound}");
+        let mean_bound: f64 = c.iter().map(|ci| ci.amplitude * avg_bound(ci.frequency)).sum();
+        assert!((s1 / n as f64).abs() <= mean_bound, "mean elevation {} (bound {mean_bound})", s1 / n as f64);
+    }
+}
