@@ -4,6 +4,7 @@
 pub mod current;
 pub mod quadrature;
 pub mod spectra;
+pub mod wave_filter;
 pub mod waves;
 
 pub use current::{ConstantCurrent, GaussMarkov, GaussMarkovCurrent, Limiter};

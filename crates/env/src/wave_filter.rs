@@ -1,0 +1,168 @@
+//! Linear (shaping-filter) wave model h(s) = K_w s/(s² + 2λω₀s + ω₀²) with exact discretisation
+//! (environment.md §4; Fossen 1994 eqs. 3.47, 3.64).
+
+use crate::current::standard_normal;
+use nalgebra::{Matrix2, Vector2};
+use vesselsim_core::nalgebra;
+use vesselsim_core::rand_core::RngCore;
+
+/// How the driving-noise intensity q_w is chosen (§4.2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WaveFilterScaling {
+    /// q_w = 1: the textbook model (variance ≈ m0/π).
+    Fossen,
+    /// q_w = π: the one-sided output spectrum equals |h|².
+    OneSided,
+    /// q_w chosen so that Var(y) = m0 exactly.
+    Variance(f64),
+}
+
+/// The second-order wave model ẋ = A x + E w, y = x₂ with A = [0 1; −ω₀² −2λω₀], E = [0 K_w],
+/// K_w = 2λω₀σ (σ² = max S), white noise of intensity q_w.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WaveFilter {
+    /// ω₀ (rad/s), the (encounter) peak frequency.
+    pub omega0: f64,
+    /// Relative damping λ.
+    pub lambda: f64,
+    /// Gain K_w.
+    pub kw: f64,
+    /// Noise intensity q_w.
+    pub qw: f64,
+}
+
+impl WaveFilter {
+    /// The filter for a spectrum peaking at ω₀ with peak value σ² = S_max, damping λ, scaling.
+    pub fn new(omega0: f64, s_max: f64, lambda: f64, scaling: WaveFilterScaling) -> Result<Self, String> {
+        if !(omega0 > 0.0 && s_max > 0.0 && lambda > 0.0) {
+            return Err(format!("omega0 = {omega0}, s_max = {s_max}, lambda = {lambda}: all must be > 0"));
+        }
+        let sigma = s_max.sqrt();
+        let kw = 2.0 * lambda * omega0 * sigma;
+        let qw = match scaling {
+            WaveFilterScaling::Fossen => 1.0,
+            WaveFilterScaling::OneSided => std::f64::consts::PI,
+            WaveFilterScaling::Variance(m0) => m0 / (lambda * omega0 * s_max),
+        };
+        Ok(WaveFilter { omega0, lambda, kw, qw })
+    }
+
+    /// Stationary covariance P∞ = q_w K_w²/(4λω₀) diag(1/ω₀², 1).
+    pub fn stationary_covariance(&self) -> Matrix2<f64> {
+        let v = self.qw * self.kw * self.kw / (4.0 * self.lambda * self.omega0);
+        Matrix2::new(v / (self.omega0 * self.omega0), 0.0, 0.0, v)
+    }
+
+    /// Φ = e^{Ah} in closed form for λ < 1, = 1 and > 1 (§4.3).
+    pub fn transition(&self, h: f64) -> Matrix2<f64> {
+        let (w0, l) = (self.omega0, self.lambda);
+        let a = l * w0;
+        let e = (-a * h).exp();
+        if l < 1.0 {
+            let wd = w0 * (1.0 - l * l).sqrt();
+            let (s, c) = (wd * h).sin_cos();
+            e * Matrix2::new(c + a / wd * s, s / wd, -(w0 * w0 / wd) * s, c - a / wd * s)
+        } else if l == 1.0 {
+            e * Matrix2::new(1.0 + w0 * h, h, -w0 * w0 * h, 1.0 - w0 * h)
+        } else {
+            let r = w0 * (l * l - 1.0).sqrt();
+            let (s, c) = ((r * h).sinh(), (r * h).cosh());
+            e * Matrix2::new(c + a / r * s, s / r, -(w0 * w0 / r) * s, c - a / r * s)
+        }
+    }
+
+    /// (Φ, Q_d, L) of the exact discretisation: Q_d = P∞ − Φ P∞ Φᵀ, L its lower Cholesky factor.
+    pub fn discretise(&self, h: f64) -> (Matrix2<f64>, Matrix2<f64>, Matrix2<f64>) {
+        let phi = self.transition(h);
+        let p = self.stationary_covariance();
+        let q = p - phi * p * phi.transpose();
+        let l11 = q[(0, 0)].max(0.0).sqrt();
+        let l21 = if l11 > 0.0 { q[(1, 0)] / l11 } else { 0.0 };
+        let l22 = (q[(1, 1)] - l21 * l21).max(0.0).sqrt();
+        (phi, q, Matrix2::new(l11, 0.0, l21, l22))
+    }
+
+    /// One exact step x⁺ = Φx + L n with n ~ N(0, I₂) from `rng`.
+    pub fn step(&self, x: &Vector2<f64>, phi: &Matrix2<f64>, l: &Matrix2<f64>, rng: &mut dyn RngCore) -> Vector2<f64> {
+        let n = Vector2::new(standard_normal(rng), standard_normal(rng));
+        phi * x + l * n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spectra::{Jonswap, JonswapNormalisation};
+
+    fn rel(a: f64, b: f64) -> f64 {
+        ((a - b) / b).abs()
+    }
+
+    fn filter(scaling: WaveFilterScaling) -> WaveFilter {
+        let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
+        let w0 = j.peak_frequency();
+        WaveFilter::new(w0, j.density(w0), 0.1, scaling).unwrap()
+    }
+
+    #[test]
+    fn spot_values() {
+        let f = filter(WaveFilterScaling::Fossen);
+        assert!(rel(f.kw, 0.220668455477248) < 1e-12);
+        let p = f.stationary_covariance();
+        assert!(rel(p[(0, 0)], 0.357773724796472) < 1e-12 && rel(p[(1, 1)], 0.17437457426397) < 1e-12);
+        assert!(rel(filter(WaveFilterScaling::OneSided).stationary_covariance()[(1, 1)], 0.547813881480536) < 1e-12);
+        let fv = filter(WaveFilterScaling::Variance(0.5625));
+        assert!(rel(fv.qw, 3.22581432742873) < 1e-12 && rel(fv.stationary_covariance()[(1, 1)], 0.5625) < 1e-12);
+        let rows = [
+            (
+                0.05,
+                [0.999392242129508, 0.0498157545956458, -0.0242795946074456, 0.992436650633032],
+                [2.01785980341596e-6, 6.04204480436933e-5, 2.41682953359521e-3],
+                [1.42051392228867e-3, 0.0425342174375498, 0.0246509610476029],
+            ),
+            (
+                0.5,
+                [0.941069068030281, 0.473198659223827, -0.230631287390867, 0.874998071074454],
+                [1.87995539154162e-3, 5.45177000279335e-3, 0.0218393621426775],
+                [0.0433584523656186, 0.125737190913123, 0.0776499901091704],
+            ),
+            (
+                5.0,
+                [-0.690005049067419, -0.330547802356632, 0.161104989872071, -0.643851869176582],
+                [0.168382673032347, 2.66022924224731e-3, 0.0928024745398207],
+                [0.410344578412274, 6.48291553537858e-3, 0.304565996700193],
+            ),
+        ];
+        for (h, ph, q, l) in rows {
+            let (p_, q_, l_) = f.discretise(h);
+            let phi = [p_[(0, 0)], p_[(0, 1)], p_[(1, 0)], p_[(1, 1)]];
+            for i in 0..4 {
+                assert!(rel(phi[i], ph[i]) < 1e-12, "h {h} Phi[{i}]");
+            }
+            // Q_d by subtraction loses digits where Φ P Φᵀ ≈ P (small h): tolerance 1e-9 there
+            let tol = if h < 0.1 { 1e-9 } else { 1e-12 };
+            for (got, e) in [
+                (q_[(0, 0)], q[0]),
+                (q_[(0, 1)], q[1]),
+                (q_[(1, 1)], q[2]),
+                (l_[(0, 0)], l[0]),
+                (l_[(1, 0)], l[1]),
+                (l_[(1, 1)], l[2]),
+            ] {
+                assert!(rel(got, e) < tol, "h {h}: {got:e} vs {e:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn exact_discretisation_keeps_the_stationary_variance_at_any_step() {
+        // P⁺ = Φ P Φᵀ + L Lᵀ reproduces P∞ for any h, even beyond the oscillator period (2π/ω₀ = 9 s)
+        let f = filter(WaveFilterScaling::Fossen);
+        let p = f.stationary_covariance();
+        for h in [0.01, 0.5, 5.0, 20.0] {
+            let (phi, _, l) = f.discretise(h);
+            let next = phi * p * phi.transpose() + l * l.transpose();
+            assert!((next - p).abs().max() < 1e-12 * p.abs().max(), "h {h}");
+        }
+    }
+}
