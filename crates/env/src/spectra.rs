@@ -340,3 +340,213 @@ mod tests {
         }
     }
 }
+
+/// One system (wind sea or swell) of the Torsethaugen (1996) spectrum (§2.6.1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TorsethaugenSystem {
+    /// Significant height H_j (m).
+    pub h: f64,
+    /// Peak period T_j (s).
+    pub t: f64,
+    /// Peak enhancement γ_j (≥ 1).
+    pub gamma: f64,
+    /// High-frequency exponent N_j.
+    pub n: f64,
+    /// Exponent M_j.
+    pub m: f64,
+    /// G0(N, M).
+    pub g0: f64,
+    /// A_γ (parametric, or 1/I_j with exact normalisation).
+    pub a_gamma: f64,
+}
+
+fn gamma_fn(x: f64) -> f64 {
+    // Lanczos approximation (g = 7, n = 9), accurate to ~1e-15 for x > 0.5
+    const C: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        return std::f64::consts::PI / ((std::f64::consts::PI * x).sin() * gamma_fn(1.0 - x));
+    }
+    let x = x - 1.0;
+    let mut a = C[0];
+    let t = x + 7.5;
+    for (i, c) in C.iter().enumerate().skip(1) {
+        a += c / (x + i as f64);
+    }
+    (2.0 * std::f64::consts::PI).sqrt() * t.powf(x + 0.5) * (-t).exp() * a
+}
+
+impl TorsethaugenSystem {
+    fn new(h: f64, t: f64, gamma: f64, n: f64, m: f64) -> Self {
+        let g0 = m * (n / m).powf((n - 1.0) / m) / gamma_fn((n - 1.0) / m);
+        let a_gamma = if gamma == 1.0 {
+            1.0
+        } else {
+            let b1m = 2.0 * m.powf(0.28) - 5.3;
+            let c1m = -1.45 * m.powf(0.1) + 0.96;
+            let a2m = 2.2 * m.powf(-3.3) + 0.57;
+            let b2m = -0.58 * m.powf(0.37) + 0.53;
+            let c2m = -1.04 * m.powf(-1.9) + 0.94;
+            let f1 = 4.1 * (n - b1m).powf(c1m);
+            let f2 = a2m * n.powf(b2m) + c2m;
+            (1.0 + f1 * gamma.ln().powf(f2)) / gamma
+        };
+        TorsethaugenSystem { h, t, gamma, n, m, g0, a_gamma }
+    }
+
+    /// S_j(f) (m²/Hz) at frequency f (Hz).
+    fn density_hz(&self, f: f64) -> f64 {
+        if self.h == 0.0 || f <= 0.0 {
+            return 0.0;
+        }
+        let fnn = f * self.t;
+        let sigma = if fnn < 1.0 { 0.07 } else { 0.09 };
+        self.h * self.h * self.t / 16.0
+            * self.g0
+            * self.a_gamma
+            * fnn.powf(-self.n)
+            * (-(self.n / self.m) * fnn.powf(-self.m)).exp()
+            * self.gamma.powf((-(fnn - 1.0) * (fnn - 1.0) / (2.0 * sigma * sigma)).exp())
+    }
+
+    /// 1/I_j: the normalisation that makes this system's m0 = H_j²/16 exactly.
+    fn exact_a_gamma(&self) -> f64 {
+        let f = |x: f64| {
+            let sigma = if x < 1.0 { 0.07 } else { 0.09 };
+            self.g0
+                * x.powf(-self.n)
+                * (-(self.n / self.m) * x.powf(-self.m)).exp()
+                * self.gamma.powf((-(x - 1.0) * (x - 1.0) / (2.0 * sigma * sigma)).exp())
+        };
+        let tail = |t: f64| if t <= 0.0 { 0.0 } else { f(1.0 / t) / (t * t) };
+        let i =
+            integrate(&f, 0.05, 1.0, 1e-15) + integrate(&f, 1.0, 3.0, 1e-15) + integrate(&tail, 0.0, 1.0 / 3.0, 1e-15);
+        1.0 / i
+    }
+}
+
+/// The Torsethaugen (1996) two-peak spectrum (§2.6.1, MSS-compatible), optionally with the
+/// exact per-system normalisation (m0 = H_s²/16).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Torsethaugen {
+    /// Wind sea.
+    pub wind: TorsethaugenSystem,
+    /// Swell.
+    pub swell: TorsethaugenSystem,
+}
+
+impl Torsethaugen {
+    /// From H_s (m) and the primary peak period Tp (s).
+    pub fn new(hs: f64, tp: f64, exact: bool) -> Result<Self, String> {
+        if !(hs > 0.0 && tp > 0.0 && hs.is_finite() && tp.is_finite()) {
+            return Err(format!("hs = {hs}, tp = {tp}: must be > 0"));
+        }
+        let (af, ae, au, a10, a1, kg, kg0, kg1, r, k0, k00, m0, b1) =
+            (6.6, 2.0, 25.0, 0.7, 0.5, 35.0, 3.5, 1.0, 0.857, 0.5, 3.2, 4.0, 2.0);
+        let (a20, a2, a3, s0, s1, b2, b3) = (0.6, 0.3, 6.0, 0.08, 3.0, 0.7, 3.0);
+        let tf = af * hs.powf(1.0 / 3.0);
+        let n = k0 * hs.sqrt() + k00;
+        let (wind, swell) = if tp < tf {
+            let tl = ae * hs.sqrt();
+            let el = (tf - tp) / (tf - tl);
+            let rw = (1.0 - a10) * (-(el / a1) * (el / a1)).exp() + a10;
+            let hw = rw * hs;
+            let sp = 2.0 * std::f64::consts::PI * hw / (G * tp * tp);
+            let gw = (kg * (1.0 + kg0 * (-hs / kg1).exp()) * sp.powf(r)).max(1.0);
+            let hsw = (1.0 - rw * rw).sqrt() * hs;
+            (TorsethaugenSystem::new(hw, tp, gw, n, m0), TorsethaugenSystem::new(hsw, tf + b1, 1.0, n, 4.0))
+        } else {
+            let eu = (tp - tf) / (au - tf);
+            let rs = (1.0 - a20) * (-(eu / a2) * (eu / a2)).exp() + a20;
+            let hsw = rs * hs;
+            let sf = 2.0 * std::f64::consts::PI * hs / (G * tf * tf);
+            let gsw = (kg * (1.0 + kg0 * (-hs / kg1).exp()) * sf.powf(r) * (1.0 + a3 * eu)).max(1.0);
+            let hw = (1.0 - rs * rs).sqrt() * hs;
+            let mw = m0 * (1.0 - b2 * (-hs / b3).exp());
+            let s4 = s0 * (1.0 - (-hs / s1).exp());
+            let g0w = mw * (n / mw).powf((n - 1.0) / mw) / gamma_fn((n - 1.0) / mw);
+            let tw = (g0w * hw * hw / (16.0 * s4 * 0.4f64.powf(n))).powf(1.0 / (n - 1.0));
+            (TorsethaugenSystem::new(hw, tw, 1.0, n, mw), TorsethaugenSystem::new(hsw, tp, gsw, n, m0))
+        };
+        let mut s = Torsethaugen { wind, swell };
+        if exact {
+            s.wind.a_gamma = s.wind.exact_a_gamma();
+            s.swell.a_gamma = s.swell.exact_a_gamma();
+        }
+        Ok(s)
+    }
+
+    /// S(ω) = [S_w(f) + S_sw(f)]/(2π) (m²·s), f = ω/2π.
+    pub fn density(&self, w: f64) -> f64 {
+        let f = w / (2.0 * std::f64::consts::PI);
+        (self.wind.density_hz(f) + self.swell.density_hz(f)) / (2.0 * std::f64::consts::PI)
+    }
+}
+
+#[cfg(test)]
+mod torsethaugen_tests {
+    use super::*;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        ((a - b) / b).abs()
+    }
+
+    fn m0(t: &Torsethaugen) -> f64 {
+        let f = |w: f64| t.density(w);
+        let tail = |x: f64| if x <= 0.0 { 0.0 } else { f(1.0 / x) / (x * x) };
+        integrate(&f, 0.05, 1.0, 1e-15) + integrate(&f, 1.0, 4.0, 1e-15) + integrate(&tail, 0.0, 0.25, 1e-15)
+    }
+
+    #[test]
+    fn wind_dominated_spot_values() {
+        let t = Torsethaugen::new(4.0, 8.0, false).unwrap();
+        let (w, s) = (t.wind, t.swell);
+        assert!(rel(w.h, 3.46854936921627) < 1e-12 && w.t == 8.0 && rel(w.gamma, 2.09046415010887) < 1e-12);
+        assert!(
+            rel(w.n, 4.2) < 1e-14 && rel(w.g0, 3.57250422710494) < 1e-12 && rel(w.a_gamma, 0.841652976159889) < 1e-12
+        );
+        assert!(rel(s.h, 1.99227640484684) < 1e-12 && rel(s.t, 12.4768469429901) < 1e-12 && s.gamma == 1.0);
+        for (om, e) in
+            [(0.4, 0.331092130773748), (0.6, 0.910610578621973), (0.8, 2.28115969960219), (1.2, 0.444660006608511)]
+        {
+            assert!(rel(t.density(om), e) < 1e-11, "S({om}) = {}", t.density(om));
+        }
+        assert!(rel(m0(&t), 1.02907298652647) < 1e-9, "{}", m0(&t));
+        let x = Torsethaugen::new(4.0, 8.0, true).unwrap();
+        assert!(rel(x.wind.a_gamma, 0.810322168581583) < 1e-10 && rel(m0(&x), 1.0) < 1e-9);
+    }
+
+    #[test]
+    fn swell_dominated_spot_values() {
+        let t = Torsethaugen::new(4.0, 14.0, false).unwrap();
+        let (w, s) = (t.wind, t.swell);
+        assert!(rel(w.h, 2.35667799781328) < 1e-12 && rel(w.t, 9.0280400890986) < 1e-12 && w.gamma == 1.0);
+        assert!(rel(w.m, 3.26192801327596) < 1e-12 && rel(w.g0, 4.13310119704107) < 1e-12);
+        assert!(rel(s.h, 3.23203787332741) < 1e-12 && s.t == 14.0 && rel(s.gamma, 3.65315453914758) < 1e-12);
+        assert!(rel(s.a_gamma, 0.678252275528642) < 1e-12);
+        for (om, e) in
+            [(0.4, 1.60355884852471), (0.6, 1.22629136100254), (0.8, 0.787377844218791), (1.2, 0.223723391812604)]
+        {
+            assert!(rel(t.density(om), e) < 1e-11, "S({om}) = {}", t.density(om));
+        }
+        assert!(rel(m0(&t), 1.0220721571846) < 1e-9);
+        let x = Torsethaugen::new(4.0, 14.0, true).unwrap();
+        assert!(rel(x.swell.a_gamma, 0.656072175527889) < 1e-10 && rel(m0(&x), 1.0) < 1e-9);
+    }
+
+    #[test]
+    fn gamma_function() {
+        assert!(rel(gamma_fn(0.75), GAMMA_3_4) < 1e-14);
+        assert!(rel(gamma_fn(5.0), 24.0) < 1e-14);
+        assert!(rel(gamma_fn(0.5), std::f64::consts::PI.sqrt()) < 1e-14);
+    }
+}
