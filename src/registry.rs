@@ -720,6 +720,69 @@ fn build_waves(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
     Ok(Box::new(WaveElevation::new(j, v[4] as usize, v[3] * DEG, v[5], v[6] as usize)))
 }
 
+const WIND_PARAMS: &[ParamSpec] = &[
+    spec!("speed", "m/s", 10.0, 0.0, 100.0, "mean wind speed"),
+    spec!("direction_deg", "deg", 0.0, -360.0, 360.0, "direction the air moves towards"),
+    spec!("loa", "m", 100.0, 1.0, 500.0, "length overall"),
+    spec!("beam", "m", 20.0, 0.5, 100.0, "beam (Isherwood)"),
+    spec!("a_lateral", "m^2", 900.0, 0.1, 1e5, "lateral projected area"),
+    spec!("a_frontal", "m^2", 300.0, 0.1, 1e5, "frontal (transverse) projected area"),
+    spec!("a_superstructure", "m^2", 100.0, 0.0, 1e5, "lateral area of the superstructure (Isherwood)"),
+    spec!("perimeter", "m", 100.0, 0.0, 2000.0, "perimeter of the lateral projection (Isherwood)"),
+    spec!("centroid", "m", 50.0, 0.0, 500.0, "lateral centroid from the bow (Isherwood)"),
+    spec!("masts", "-", 1.0, 0.0, 20.0, "number of mast groups (Isherwood)"),
+    spec!("ship_type", "-", 4.0, 1.0, 17.0, "Blendermann ship type 1..17"),
+    spec!("s_l", "m", 0.0, -250.0, 250.0, "lateral centroid from midships, forward (Blendermann)"),
+    spec!("s_h", "m", 5.0, 0.0, 100.0, "lateral centroid height above the waterline (Blendermann)"),
+];
+
+fn build_wind(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
+    use vesselsim_env::wind::{BlendermannShip, IsherwoodShip, Wind, WindCoefficients};
+    let mut names: Vec<&str> = WIND_PARAMS.iter().map(|s| s.name).collect();
+    names.push("coefficients");
+    check_keys(p, &names)?;
+    let v: Vec<f64> = WIND_PARAMS.iter().map(|s| number_of(p, s)).collect::<Result<_, _>>()?;
+    let coefficients = match p.get("coefficients") {
+        None => WindCoefficients::Isherwood(IsherwoodShip {
+            loa: v[2],
+            beam: v[3],
+            a_lateral: v[4],
+            a_transverse: v[5],
+            a_superstructure: v[6],
+            perimeter: v[7],
+            centroid: v[8],
+            masts: v[9],
+        }),
+        Some(crate::params::ParamValue::Text(t)) if t == "isherwood" => WindCoefficients::Isherwood(IsherwoodShip {
+            loa: v[2],
+            beam: v[3],
+            a_lateral: v[4],
+            a_transverse: v[5],
+            a_superstructure: v[6],
+            perimeter: v[7],
+            centroid: v[8],
+            masts: v[9],
+        }),
+        Some(crate::params::ParamValue::Text(t)) if t == "blendermann" => {
+            if v[10].fract() != 0.0 {
+                return Err(ParamError::new("ship_type", format!("value {}: a whole number 1..17", v[10])));
+            }
+            WindCoefficients::Blendermann(BlendermannShip {
+                ship_type: v[10] as usize - 1,
+                a_frontal: v[5],
+                a_lateral: v[4],
+                loa: v[2],
+                s_l: v[11],
+                s_h: v[12],
+            })
+        }
+        Some(other) => {
+            return Err(ParamError::new("coefficients", format!("{other:?}: allowed \"isherwood\", \"blendermann\"")))
+        }
+    };
+    Ok(Box::new(Wind { speed: v[0], direction: v[1] * DEG, coefficients }))
+}
+
 /// Every disturbance kind.
 pub static DISTURBANCES: &[DisturbanceEntry] = &[
     DisturbanceEntry {
@@ -739,6 +802,12 @@ pub static DISTURBANCES: &[DisturbanceEntry] = &[
         description: "JONSWAP irregular sea (exact normalisation, random frequencies and phases per vessel); records the elevation at the vessel (wave loads: later)",
         params: WAVES_PARAMS,
         build: build_waves,
+    },
+    DisturbanceEntry {
+        name: "wind",
+        description: "mean wind with Isherwood (1972) or Blendermann (1994) loads from the relative wind; coefficients = \"isherwood\" | \"blendermann\"",
+        params: WIND_PARAMS,
+        build: build_wind,
     },
 ];
 

@@ -183,3 +183,29 @@ fn heading_autopilot_turns_the_mariner_to_30_degrees() {
     // integral action removes the steady error the Y0, N0 bias terms would leave
     assert!((final_psi - 30.0).abs() < 0.05, "heading at 1200 s {final_psi}");
 }
+
+#[test]
+fn wind_from_port_pushes_the_mariner_to_starboard() {
+    // a beam wind from port (towards east, heading north) drifts the ship east relative to calm
+    use vesselsim::params::{ParamMap, ParamValue};
+    let mut p = ParamMap::new();
+    p.insert("speed".into(), ParamValue::Number(25.0));
+    p.insert("direction_deg".into(), ParamValue::Number(90.0));
+    p.insert("loa".into(), ParamValue::Number(161.0));
+    p.insert("beam".into(), ParamValue::Number(23.0));
+    p.insert("a_lateral".into(), ParamValue::Number(2000.0));
+    p.insert("a_frontal".into(), ParamValue::Number(400.0));
+    let wind = vesselsim::registry::disturbance("wind", &p).unwrap();
+    let run = |with_wind: bool| {
+        let mut f = Fleet::new(Mariner::default(), 1, StepConfig::default(), 0).unwrap();
+        f.set_controller(0, Some(Box::new(HeadingPid::new(HeadingPidGains::mariner(), 0.0, 40.0 * DEG).unwrap())))
+            .unwrap();
+        if with_wind {
+            f.add_disturbance(0, wind.boxed_clone()).unwrap();
+        }
+        f.step(3000);
+        *f.state(0).unwrap()
+    };
+    let (calm, windy) = (run(false), run(true));
+    assert!(windy[4] - calm[4] > 1.0, "east drift {}", windy[4] - calm[4]);
+}

@@ -6,5 +6,6 @@ pub mod quadrature;
 pub mod spectra;
 pub mod wave_filter;
 pub mod waves;
+pub mod wind;
 
 pub use current::{ConstantCurrent, GaussMarkov, GaussMarkovCurrent, Limiter};
