@@ -59,6 +59,7 @@ const ISH_DEG: [f64; 19] = [
     180.0,
 ];
 #[rustfmt::skip]
+#[allow(clippy::approx_constant)] // 3.14 is Isherwood's A1 at 150 deg, not pi
 const ISH_A: [[f64; 7]; 19] = [
     [2.152, -5.00, 0.243, -0.164, 0.0, 0.0, 0.0], [1.714, -3.33, 0.145, -0.121, 0.0, 0.0, 0.0],
     [1.818, -3.97, 0.211, -0.143, 0.0, 0.0, 0.033], [1.965, -4.81, 0.243, -0.154, 0.0, 0.0, 0.041],
@@ -261,8 +262,8 @@ impl Disturbance for Wind {
     #[inline]
     fn add_loads(&self, _t: f64, eta: &[f64; 6], nu: &[f64; 6], loads: &mut Loads) {
         let l = self.loads(eta[5], nu[0], nu[1]);
-        for i in 0..6 {
-            loads.tau[i] += l[i];
+        for (t, v) in loads.tau.iter_mut().zip(l) {
+            *t += v;
         }
     }
 
