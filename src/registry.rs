@@ -737,9 +737,10 @@ const WIND_PARAMS: &[ParamSpec] = &[
 ];
 
 fn build_wind(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
-    use vesselsim_env::wind::{BlendermannShip, IsherwoodShip, Wind, WindCoefficients};
+    use vesselsim_env::wind::{BlendermannShip, GustSpectrum, IsherwoodShip, Wind, WindCoefficients};
     let mut names: Vec<&str> = WIND_PARAMS.iter().map(|s| s.name).collect();
     names.push("coefficients");
+    names.push("gust");
     check_keys(p, &names)?;
     let v: Vec<f64> = WIND_PARAMS.iter().map(|s| number_of(p, s)).collect::<Result<_, _>>()?;
     let coefficients = match p.get("coefficients") {
@@ -780,7 +781,19 @@ fn build_wind(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
             return Err(ParamError::new("coefficients", format!("{other:?}: allowed \"isherwood\", \"blendermann\"")))
         }
     };
-    Ok(Box::new(Wind { speed: v[0], direction: v[1] * DEG, coefficients }))
+    let gust = match p.get("gust") {
+        None => None,
+        Some(crate::params::ParamValue::Text(t)) if t == "harris" => Some(GustSpectrum::Harris),
+        Some(crate::params::ParamValue::Text(t)) if t == "davenport" => Some(GustSpectrum::Davenport),
+        Some(crate::params::ParamValue::Text(t)) if t == "norsok" => Some(GustSpectrum::Norsok),
+        Some(other) => {
+            return Err(ParamError::new("gust", format!("{other:?}: allowed \"harris\", \"davenport\", \"norsok\"")))
+        }
+    };
+    Ok(Box::new(match gust {
+        None => Wind::new(v[0], v[1] * DEG, coefficients),
+        Some(g) => Wind::gusting(v[0], v[1] * DEG, coefficients, g, 100),
+    }))
 }
 
 /// Every disturbance kind.
@@ -805,7 +818,7 @@ pub static DISTURBANCES: &[DisturbanceEntry] = &[
     },
     DisturbanceEntry {
         name: "wind",
-        description: "mean wind with Isherwood (1972) or Blendermann (1994) loads from the relative wind; coefficients = \"isherwood\" | \"blendermann\"",
+        description: "mean wind with Isherwood (1972) or Blendermann (1994) loads from the relative wind; coefficients = \"isherwood\" | \"blendermann\"; gust = \"harris\" | \"davenport\" | \"norsok\" (100 components)",
         params: WIND_PARAMS,
         build: build_wind,
     },

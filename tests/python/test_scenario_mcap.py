@@ -200,3 +200,27 @@ def test_gauss_markov_current_is_recorded_and_reproducible(tmp_path):
         bad = dict(sc)
         bad["fleet"] = [dict(sc["fleet"][0], disturbances=[{"type": "gauss_markov_current", "limiter": "bounce"}])]
         vesselsim.run_scenario(bad)
+
+
+def test_sea_wind_and_current_are_recorded_next_to_the_state(tmp_path):
+    sc = {
+        "simulation": {"dt": 0.5, "duration": 120.0, "seed": 4},
+        "fleet": [{
+            "vessel": "mariner", "count": 3,
+            "controller": {"type": "heading_pid", "heading_deg": 10.0},
+            "disturbances": [
+                {"type": "waves", "hs": 2.5, "tp": 8.0, "gamma": 3.3, "components": 60, "directions": 5},
+                {"type": "wind", "speed": 15.0, "direction_deg": 200.0, "gust": "harris",
+                 "loa": 161.0, "beam": 23.0, "a_lateral": 2000.0, "a_frontal": 400.0},
+                {"type": "gauss_markov_current", "speed": 0.4, "sigma": 0.01, "min_speed": 0.2, "max_speed": 0.6},
+            ],
+        }],
+        "record": {"every": 2},
+    }
+    s = vesselsim.run_scenario(sc, out=tmp_path / "env.mcap")
+    assert s["diverged_count"] == 0
+    st = vesselsim.read_mcap(tmp_path / "env.mcap")["/mariner/vessel_2/state"]
+    for key in ("waves.elevation", "wind.speed", "wind.direction", "current.speed", "current.direction", "psi", "u"):
+        assert key in st and len(st[key]) == 121
+    assert st["wind.speed"][1:].std() > 0.0, "gusting"
+    assert st["waves.elevation"][1:].std() > 0.0

@@ -215,23 +215,109 @@ pub enum WindCoefficients {
     Blendermann(BlendermannShip),
 }
 
+/// Which gust spectrum a gusting wind uses (§6.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GustSpectrum {
+    /// Harris, κ = 0.0026.
+    Harris,
+    /// Davenport, κ = 0.0026.
+    Davenport,
+    /// NORSOK at 10 m.
+    Norsok,
+}
+
+/// Longitudinal gust ũ(t) = Σ a_i cos(2π f_i t + φ_i) on geometric bins between f_lo = 1/3600 Hz
+/// and f_hi = 0.5 Hz, f_i uniform within its bin, energy-exact a_i = √(2 ∫_bin S_f df) (§6.4).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gust {
+    /// (amplitude m/s, frequency Hz, phase rad) per component.
+    pub components: Vec<(f64, f64, f64)>,
+}
+
+impl Gust {
+    /// A realisation with `n` components for mean speed `u10` (m/s) from `rng`.
+    pub fn realise(
+        spectrum: GustSpectrum,
+        u10: f64,
+        n: usize,
+        rng: &mut dyn vesselsim_core::rand_core::RngCore,
+    ) -> Gust {
+        let uniform = |r: &mut dyn vesselsim_core::rand_core::RngCore| {
+            ((r.next_u64() >> 11) as f64) * (1.0 / (1u64 << 53) as f64)
+        };
+        let s = |f: f64| match spectrum {
+            GustSpectrum::Harris => harris(f, u10, 0.0026),
+            GustSpectrum::Davenport => davenport(f, u10, 0.0026),
+            GustSpectrum::Norsok => norsok(f, u10, 10.0),
+        };
+        let (lo, hi): (f64, f64) = (1.0 / 3600.0, 0.5);
+        let edge = |i: usize| lo * (hi / lo).powf(i as f64 / n as f64);
+        let components = (0..n)
+            .map(|i| {
+                let (a, b) = (edge(i), edge(i + 1));
+                let e = crate::quadrature::integrate(&s, a, b, 1e-12 * s(a).max(1e-30) * (b - a));
+                let f = a + uniform(rng) * (b - a);
+                ((2.0 * e).sqrt(), f, 2.0 * std::f64::consts::PI * uniform(rng))
+            })
+            .collect();
+        Gust { components }
+    }
+
+    /// ũ(t) (m/s).
+    pub fn value(&self, t: f64) -> f64 {
+        self.components.iter().map(|(a, f, p)| a * (2.0 * std::f64::consts::PI * f * t + p).cos()).sum()
+    }
+
+    /// Σ a²/2: the realisation's variance ((m/s)²).
+    pub fn variance(&self) -> f64 {
+        self.components.iter().map(|(a, _, _)| a * a / 2.0).sum()
+    }
+}
+
 /// Mean wind of speed V_w (m/s, at the reference height) towards β_w (rad), loading the vessel with
 /// τ = q [C_X A_FW, C_Y A_LW, 0, C_K A_LW H_m, 0, C_N A_LW L_oa], q = ½ρ_a V_rw² (§6.5), from the
 /// relative wind at each integrator stage.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// With `gust`, V_w(t) = V̄_w + ũ(t) along β_w (longitudinal gust only), the gust realised per
+/// vessel from its RNG stream on the first step.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Wind {
-    /// Speed (m/s).
+    /// Mean speed (m/s).
     pub speed: f64,
     /// Direction the air moves towards (rad).
     pub direction: f64,
     /// Coefficients and ship data.
     pub coefficients: WindCoefficients,
+    /// Gust spectrum and number of components, if gusting.
+    pub gust: Option<(GustSpectrum, usize)>,
+    realisation: Option<Gust>,
+    current_speed: f64,
 }
 
 impl Wind {
-    /// Body loads [X Y Z K M N] for heading ψ and body velocity (u, v).
+    /// A mean wind (no gust).
+    pub fn new(speed: f64, direction: f64, coefficients: WindCoefficients) -> Self {
+        Wind { speed, direction, coefficients, gust: None, realisation: None, current_speed: speed }
+    }
+
+    /// A gusting wind.
+    pub fn gusting(
+        speed: f64,
+        direction: f64,
+        coefficients: WindCoefficients,
+        spectrum: GustSpectrum,
+        components: usize,
+    ) -> Self {
+        Wind { gust: Some((spectrum, components)), ..Self::new(speed, direction, coefficients) }
+    }
+
+    /// Wind speed now (m/s): mean plus gust.
+    pub fn speed_now(&self) -> f64 {
+        self.current_speed
+    }
+
+    /// Body loads [X Y Z K M N] for heading ψ and body velocity (u, v) at the current wind speed.
     pub fn loads(&self, psi: f64, u: f64, v: f64) -> [f64; 6] {
-        let (_, _, vrw, g) = relative_wind(self.speed, self.direction, psi, u, v);
+        let (_, _, vrw, g) = relative_wind(self.current_speed, self.direction, psi, u, v);
         let q = 0.5 * RHO_AIR * vrw * vrw;
         match self.coefficients {
             WindCoefficients::Isherwood(s) => {
@@ -259,6 +345,16 @@ impl Disturbance for Wind {
         "wind"
     }
 
+    fn advance(&mut self, t: f64, _dt: f64, rng: &mut dyn vesselsim_core::rand_core::RngCore) {
+        if let Some((spectrum, n)) = self.gust {
+            if self.realisation.is_none() {
+                self.realisation = Some(Gust::realise(spectrum, self.speed, n, rng));
+            }
+            let g = self.realisation.as_ref().map(|r| r.value(t)).unwrap_or(0.0);
+            self.current_speed = (self.speed + g).max(0.0);
+        }
+    }
+
     #[inline]
     fn add_loads(&self, _t: f64, eta: &[f64; 6], nu: &[f64; 6], loads: &mut Loads) {
         let l = self.loads(eta[5], nu[0], nu[1]);
@@ -268,12 +364,12 @@ impl Disturbance for Wind {
     }
 
     fn recorded(&self, _t: f64, _eta: &[f64; 6], out: &mut Vec<(String, f64)>) {
-        out.push(("wind.speed".into(), self.speed));
+        out.push(("wind.speed".into(), self.current_speed));
         out.push(("wind.direction".into(), self.direction));
     }
 
     fn boxed_clone(&self) -> Box<dyn Disturbance> {
-        Box::new(*self)
+        Box::new(self.clone())
     }
 }
 
@@ -336,8 +432,7 @@ mod tests {
             assert!(close(c.0, a.0, 1e-12) && close(c.1, a.1, 1e-12));
         }
         // loads at V_rw = 20 m/s (q = 244.8 Pa), gamma = 30 deg
-        let w =
-            Wind { speed: 20.0, direction: 180.0 * D - 30.0 * D, coefficients: WindCoefficients::Isherwood(ship()) };
+        let w = Wind::new(20.0, 180.0 * D - 30.0 * D, WindCoefficients::Isherwood(ship()));
         // a craft at rest heading north; wind towards 150 deg comes from 330 deg: 30 deg on the port bow
         let l = w.loads(0.0, 0.0, 0.0);
         assert!(
@@ -345,9 +440,9 @@ mod tests {
             "{l:?}"
         );
         // zero relative wind gives zero load; a port wind pushes to starboard
-        let calm = Wind { speed: 5.0, direction: 0.0, coefficients: WindCoefficients::Isherwood(ship()) };
+        let calm = Wind::new(5.0, 0.0, WindCoefficients::Isherwood(ship()));
         assert!(calm.loads(0.0, 5.0, 0.0).iter().all(|v| v.abs() < 1e-9));
-        let from_port = Wind { speed: 10.0, direction: 90.0 * D, coefficients: WindCoefficients::Isherwood(ship()) };
+        let from_port = Wind::new(10.0, 90.0 * D, WindCoefficients::Isherwood(ship()));
         assert!(from_port.loads(0.0, 0.0, 0.0)[1] > 0.0);
     }
 
@@ -367,6 +462,16 @@ mod tests {
             let ok = |a: f64, b: f64| if b == 0.0 { a.abs() < 1e-12 } else { close(a, b, 1e-12) };
             assert!(ok(x, cx) && ok(y, cy) && ok(k, ck) && ok(n, cn), "{g}: {x} {y} {k} {n}");
         }
+    }
+
+    #[test]
+    fn gust_realisation_carries_the_band_energy() {
+        let mut rng = vesselsim_core::fleet::vessel_rng(3, 0);
+        let g = Gust::realise(GustSpectrum::Harris, 10.0, 200, &mut rng);
+        let band = crate::quadrature::integrate(&|f| harris(f, 10.0, 0.0026), 1.0 / 3600.0, 0.5, 1e-12);
+        assert!(((g.variance() - band) / band).abs() < 1e-6, "{} vs {band}", g.variance());
+        // the band holds most of Harris's total variance 6.67747604713383 κ U10²
+        assert!(band / (6.67747604713383 * 0.0026 * 100.0) > 0.9);
     }
 
     #[test]
