@@ -72,5 +72,37 @@ fn machinery_overhead(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, fleet_sizes, machinery_overhead);
+/// Cost of each disturbance on the Mariner (1000 vessels, 1 thread): undisturbed, constant current,
+/// Gauss–Markov current, mean wind, gusting wind, waves with 100 components (elevation only).
+fn disturbance_cost(c: &mut Criterion) {
+    use vesselsim::params::{ParamMap, ParamValue};
+    let n = 1000;
+    let mut g = c.benchmark_group("mariner_with_disturbance");
+    g.sample_size(20);
+    g.throughput(Throughput::Elements(n as u64 * STEPS));
+    let p = |kv: &[(&str, ParamValue)]| -> ParamMap { kv.iter().map(|(k, v)| (k.to_string(), v.clone())).collect() };
+    let num = ParamValue::Number;
+    let cases: Vec<(&str, Option<(&str, ParamMap)>)> = vec![
+        ("none", None),
+        ("current", Some(("current", p(&[("speed", num(0.5))])))),
+        ("gauss_markov_current", Some(("gauss_markov_current", p(&[("sigma", num(0.01))])))),
+        ("wind", Some(("wind", p(&[("speed", num(15.0))])))),
+        ("gusting_wind", Some(("wind", p(&[("speed", num(15.0)), ("gust", ParamValue::Text("harris".into()))])))),
+        ("waves_100", Some(("waves", p(&[("components", num(100.0))])))),
+    ];
+    for (name, dist) in cases {
+        let mut fleet = rudder_fleet(n, Some(1));
+        if let Some((kind, params)) = &dist {
+            let d = vesselsim::registry::disturbance(kind, params).unwrap();
+            for i in 0..n {
+                fleet.add_disturbance(i, d.boxed_clone()).unwrap();
+            }
+        }
+        fleet.step(1); // realise per-vessel random fields outside the measurement
+        g.bench_function(name, |b| b.iter(|| fleet.step(STEPS)));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, fleet_sizes, machinery_overhead, disturbance_cost);
 criterion_main!(benches);
