@@ -339,3 +339,48 @@ mod gauss_markov_tests {
         .is_err());
     }
 }
+
+/// NED velocity of a 3-D current of speed V_c oriented by the angle of attack α (about y) and the
+/// sideslip β (about z) (environment.md §7.2, F94 eqs. 3.115–3.121):
+/// [V_c cos α cos β, V_c sin β, V_c sin α cos β] (m/s, w positive down).
+pub fn current_3d_ned(speed: f64, alpha: f64, beta: f64) -> [f64; 3] {
+    [speed * alpha.cos() * beta.cos(), speed * beta.sin(), speed * alpha.sin() * beta.cos()]
+}
+
+/// Current speed averaged over the draft T (m) for the 1/7 power-law profile
+/// V_z = v₀((d − z)/d)^{1/7} in depth d (m): V_c = v₀ (7/8)(d/T)[1 − ((d − T)/d)^{8/7}] (§7.3).
+pub fn draft_average_power_law(v0: f64, depth: f64, draft: f64) -> f64 {
+    v0 * (7.0 / 8.0) * (depth / draft) * (1.0 - ((depth - draft) / depth).powf(8.0 / 7.0))
+}
+
+/// Draft average of the linear wind-driven profile V_z = v₀(d₀ − z)/d₀ (z ≤ d₀):
+/// V_c = v₀ (1 − T/(2d₀)) (§7.3).
+pub fn draft_average_linear(v0: f64, d0: f64, draft: f64) -> f64 {
+    v0 * (1.0 - draft / (2.0 * d0))
+}
+
+#[cfg(test)]
+mod current_3d_tests {
+    use super::*;
+    use vesselsim_core::kinematics::rzyx;
+    use vesselsim_core::nalgebra::Vector3;
+
+    #[test]
+    fn spot_values() {
+        let d = std::f64::consts::PI / 180.0;
+        let n = current_3d_ned(0.5, 10.0 * d, 30.0 * d);
+        assert!(
+            (n[0] - 0.426434265976222).abs() < 1e-14
+                && (n[1] - 0.25).abs() < 1e-15
+                && (n[2] - 0.0751918665902176).abs() < 1e-14
+        );
+        let b = rzyx(5.0 * d, -3.0 * d, 45.0 * d).transpose() * Vector3::from(n);
+        assert!(
+            (b[0] - 0.481590985784894).abs() < 1e-14
+                && (b[1] - -0.119920461777258).abs() < 1e-14
+                && (b[2] - 0.0607388282555972).abs() < 1e-14
+        );
+        assert!((draft_average_power_law(1.0, 100.0, 10.0) - 0.992643007151215).abs() < 1e-14);
+        assert!((draft_average_linear(0.3, 50.0, 10.0) - 0.27).abs() < 1e-15);
+    }
+}
