@@ -705,19 +705,35 @@ const WAVES_PARAMS: &[ParamSpec] = &[
     spec!("components", "-", 100.0, 1.0, 10000.0, "frequency components over [0.5, 4] omega_p"),
     spec!("spreading", "-", 1.0, 0.1, 50.0, "cos-2s spreading exponent s"),
     spec!("directions", "-", 1.0, 1.0, 101.0, "direction bins M (1: long-crested)"),
+    ParamSpec {
+        name: "length",
+        unit: "m",
+        default: None,
+        range: [1.0, 500.0],
+        description: "box-hull length: with beam and draft, apply Froude-Krylov loads",
+    },
+    ParamSpec { name: "beam", unit: "m", default: None, range: [0.1, 100.0], description: "box-hull beam" },
+    ParamSpec { name: "draft", unit: "m", default: None, range: [0.1, 50.0], description: "box-hull draft" },
 ];
 
 fn build_waves(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
     let names: Vec<&str> = WAVES_PARAMS.iter().map(|s| s.name).collect();
     check_keys(p, &names)?;
-    let v: Vec<f64> = WAVES_PARAMS.iter().map(|s| number_of(p, s)).collect::<Result<_, _>>()?;
+    let v: Vec<f64> = WAVES_PARAMS[..7].iter().map(|s| number_of(p, s)).collect::<Result<_, _>>()?;
+    let hull: Vec<Option<f64>> =
+        WAVES_PARAMS[7..].iter().map(|s| number(p, s.name, s.range)).collect::<Result<_, _>>()?;
     for (i, key) in [(4, "components"), (6, "directions")] {
         if v[i].fract() != 0.0 {
             return Err(ParamError::new(key, format!("value {}: must be a whole number", v[i])));
         }
     }
     let j = Jonswap::new(v[0], v[1], v[2], JonswapNormalisation::Exact).map_err(|e| ParamError::new("hs", e))?;
-    Ok(Box::new(WaveElevation::new(j, v[4] as usize, v[3] * DEG, v[5], v[6] as usize)))
+    let waves = WaveElevation::new(j, v[4] as usize, v[3] * DEG, v[5], v[6] as usize);
+    Ok(Box::new(match (hull[0], hull[1], hull[2]) {
+        (None, None, None) => waves,
+        (Some(l), Some(b), Some(t)) => waves.with_box_hull(l, b, t),
+        _ => return Err(ParamError::new("length", "give all of length, beam, draft (box hull) or none")),
+    }))
 }
 
 const WIND_PARAMS: &[ParamSpec] = &[
@@ -812,7 +828,7 @@ pub static DISTURBANCES: &[DisturbanceEntry] = &[
     },
     DisturbanceEntry {
         name: "waves",
-        description: "JONSWAP irregular sea (exact normalisation, random frequencies and phases per vessel); records the elevation at the vessel (wave loads: later)",
+        description: "JONSWAP irregular sea (exact normalisation, random frequencies and phases per vessel); records the elevation at the vessel; with length, beam, draft also applies first-order Froude-Krylov box loads",
         params: WAVES_PARAMS,
         build: build_waves,
     },

@@ -5,6 +5,7 @@ pub mod current;
 pub mod quadrature;
 pub mod spectra;
 pub mod wave_filter;
+pub mod wave_loads;
 pub mod waves;
 pub mod wind;
 

@@ -126,9 +126,11 @@ impl WaveField {
     }
 }
 
-/// A sea state seen by one vessel: the wave elevation at its position is recorded (wave loads
-/// follow in a later step of the environment work). Each vessel draws its own realisation from its
-/// RNG stream on the first step.
+/// A sea state seen by one vessel: the wave elevation at its position is recorded and, when a box
+/// hull (L, B, T) is given, the first-order Froude–Krylov loads of every component act on it
+/// (environment.md §5.1, moments about the waterplane centre, taken as the body origin), evaluated
+/// at each integrator stage from the vessel's position and heading. Each vessel draws its own
+/// realisation from its RNG stream on the first step (recorded from then on).
 #[derive(Clone, Debug, PartialEq)]
 pub struct WaveElevation {
     spectrum: crate::spectra::Jonswap,
@@ -137,8 +139,7 @@ pub struct WaveElevation {
     direction: f64,
     weights: Vec<f64>,
     field: Option<WaveField>,
-    t: f64,
-    position: [f64; 2],
+    hull: Option<[f64; 3]>,
 }
 
 impl WaveElevation {
@@ -148,16 +149,38 @@ impl WaveElevation {
     pub fn new(spectrum: crate::spectra::Jonswap, n: usize, direction: f64, spreading: f64, m: usize) -> Self {
         let wp = spectrum.peak_frequency();
         let weights = if m <= 1 { vec![1.0] } else { crate::spectra::spreading_weights(spreading, m) };
-        WaveElevation {
-            spectrum,
-            band: [0.5 * wp, 4.0 * wp],
-            n,
-            direction,
-            weights,
-            field: None,
-            t: 0.0,
-            position: [0.0; 2],
+        WaveElevation { spectrum, band: [0.5 * wp, 4.0 * wp], n, direction, weights, field: None, hull: None }
+    }
+
+    /// Apply Froude–Krylov loads on a box hull of length, beam and draft (m).
+    pub fn with_box_hull(mut self, length: f64, beam: f64, draft: f64) -> Self {
+        self.hull = Some([length, beam, draft]);
+        self
+    }
+
+    /// Wave loads [X Y Z K M N] (N, N·m) at time t for a vessel at NED (x, y) with heading ψ.
+    pub fn box_loads(&self, t: f64, x: f64, y: f64, psi: f64) -> [f64; 6] {
+        let mut tau = [0.0; 6];
+        let (Some(field), Some([l, b, d])) = (self.field.as_ref(), self.hull) else { return tau };
+        for c in &field.components {
+            let (sm, cm) = c.direction.sin_cos();
+            let theta = c.frequency * t - c.wave_number * (x * cm + y * sm) + c.phase;
+            let (st, ct) = theta.sin_cos();
+            let (cs, cc) = crate::wave_loads::froude_krylov_box(
+                l,
+                b,
+                d,
+                c.wave_number,
+                c.direction - psi,
+                None,
+                1025.0,
+                crate::spectra::G,
+            );
+            for i in 0..6 {
+                tau[i] += c.amplitude * (cs[i] * st + cc[i] * ct);
+            }
         }
+        tau
     }
 
     /// The realisation, once drawn.
@@ -171,7 +194,7 @@ impl Disturbance for WaveElevation {
         "waves"
     }
 
-    fn advance(&mut self, t: f64, _dt: f64, rng: &mut dyn RngCore) {
+    fn advance(&mut self, _t: f64, _dt: f64, rng: &mut dyn RngCore) {
         if self.field.is_none() {
             let sp = self.spectrum;
             // draw a throw-away normal first so this stream's use differs from a current's
@@ -187,10 +210,16 @@ impl Disturbance for WaveElevation {
                 rng,
             ));
         }
-        self.t = t;
     }
 
-    fn add_loads(&self, _t: f64, _eta: &[f64; 6], _nu: &[f64; 6], _loads: &mut Loads) {}
+    fn add_loads(&self, t: f64, eta: &[f64; 6], _nu: &[f64; 6], loads: &mut Loads) {
+        if self.hull.is_some() {
+            let tau = self.box_loads(t, eta[0], eta[1], eta[5]);
+            for (l, v) in loads.tau.iter_mut().zip(tau) {
+                *l += v;
+            }
+        }
+    }
 
     fn recorded(&self, t: f64, eta: &[f64; 6], out: &mut Vec<(String, f64)>) {
         let z = self.field.as_ref().map(|f| f.elevation(eta[0], eta[1], t)).unwrap_or(0.0);
@@ -278,6 +307,43 @@ mod tests {
         assert!(rel(f.elevation(0.0, 0.0, 0.0), 0.310665033712504) < 1e-12);
         assert!(rel(f.elevation(10.0, -5.0, 3.0), 0.026324943467666) < 1e-10);
         assert!(rel(f.elevation(120.0, 40.0, 17.5), 0.0925426390691301) < 1e-12);
+    }
+
+    #[test]
+    fn box_loads_sum_the_froude_krylov_components() {
+        let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
+        let mut w = WaveElevation::new(j, 20, 0.4, 1.0, 1).with_box_hull(100.0, 20.0, 8.0);
+        let mut rng = vesselsim_core::fleet::vessel_rng(1, 0);
+        w.advance(0.0, 0.1, &mut rng);
+        let (t, x, y, psi) = (12.5, 30.0, -10.0, 0.1);
+        let got = w.box_loads(t, x, y, psi);
+        let mut e = [0.0; 6];
+        for c in &w.field().unwrap().components {
+            let theta = c.frequency * t - c.wave_number * (x * c.direction.cos() + y * c.direction.sin()) + c.phase;
+            let (cs, cc) = crate::wave_loads::froude_krylov_box(
+                100.0,
+                20.0,
+                8.0,
+                c.wave_number,
+                c.direction - psi,
+                None,
+                1025.0,
+                9.81,
+            );
+            for i in 0..6 {
+                e[i] += c.amplitude * (cs[i] * theta.sin() + cc[i] * theta.cos());
+            }
+        }
+        for i in 0..6 {
+            assert!((got[i] - e[i]).abs() <= 1e-9 * e[i].abs().max(1.0), "[{i}]");
+        }
+        assert!(got.iter().any(|v| v.abs() > 1e3), "a 3 m sea loads a 100 m box: {got:?}");
+        // without a hull, no loads
+        let mut plain = WaveElevation::new(j, 20, 0.4, 1.0, 1);
+        plain.advance(0.0, 0.1, &mut vesselsim_core::fleet::vessel_rng(1, 0));
+        let mut loads = Loads::ZERO;
+        plain.add_loads(t, &[x, y, 0.0, 0.0, 0.0, psi], &[0.0; 6], &mut loads);
+        assert_eq!(loads, Loads::ZERO);
     }
 
     #[test]
