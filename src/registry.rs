@@ -714,6 +714,13 @@ const WAVES_PARAMS: &[ParamSpec] = &[
     },
     ParamSpec { name: "beam", unit: "m", default: None, range: [0.1, 100.0], description: "box-hull beam" },
     ParamSpec { name: "draft", unit: "m", default: None, range: [0.1, 50.0], description: "box-hull draft" },
+    ParamSpec {
+        name: "drift_time_constant",
+        unit: "s",
+        default: None,
+        range: [1.0, 1e5],
+        description: "with a box hull: add second-order drift loads (Gauss-Markov, this time constant)",
+    },
 ];
 
 fn build_waves(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
@@ -721,7 +728,8 @@ fn build_waves(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
     check_keys(p, &names)?;
     let v: Vec<f64> = WAVES_PARAMS[..7].iter().map(|s| number_of(p, s)).collect::<Result<_, _>>()?;
     let hull: Vec<Option<f64>> =
-        WAVES_PARAMS[7..].iter().map(|s| number(p, s.name, s.range)).collect::<Result<_, _>>()?;
+        WAVES_PARAMS[7..10].iter().map(|s| number(p, s.name, s.range)).collect::<Result<_, _>>()?;
+    let drift = number(p, "drift_time_constant", WAVES_PARAMS[10].range)?;
     for (i, key) in [(4, "components"), (6, "directions")] {
         if v[i].fract() != 0.0 {
             return Err(ParamError::new(key, format!("value {}: must be a whole number", v[i])));
@@ -731,7 +739,10 @@ fn build_waves(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
     let waves = WaveElevation::new(j, v[4] as usize, v[3] * DEG, v[5], v[6] as usize);
     Ok(Box::new(match (hull[0], hull[1], hull[2]) {
         (None, None, None) => waves,
-        (Some(l), Some(b), Some(t)) => waves.with_box_hull(l, b, t),
+        (Some(l), Some(b), Some(t)) => match drift {
+            Some(t_d) => waves.with_box_hull(l, b, t).with_drift(t_d),
+            None => waves.with_box_hull(l, b, t),
+        },
         _ => return Err(ParamError::new("length", "give all of length, beam, draft (box hull) or none")),
     }))
 }

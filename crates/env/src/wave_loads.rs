@@ -174,3 +174,95 @@ mod tests {
         assert!((cc[5] - 3615.7433).abs() < 1e-3, "{}", cc[5]);
     }
 }
+
+/// Standard deviations σ₁ of the first-order X, Y, N box loads in a long-crested sea of spectrum
+/// `s` at relative direction χ̄ (rad), σ₁² = ∫(c_s² + c_c²) S dω (§5.2), deep water, ρ = 1025.
+pub fn first_order_load_std(s: &dyn Fn(f64) -> f64, w_peak: f64, l: f64, b: f64, t: f64, chi: f64) -> [f64; 3] {
+    let g = crate::spectra::G;
+    let f = |j: usize| {
+        move |w: f64| {
+            let (cs, cc) = froude_krylov_box(l, b, t, w * w / g, chi, None, 1025.0, g);
+            (cs[j] * cs[j] + cc[j] * cc[j]) * s(w)
+        }
+    };
+    [0usize, 1, 5].map(|j| {
+        let fj = f(j);
+        let tail = |u: f64| if u <= 0.0 { 0.0 } else { fj(1.0 / u) / (u * u) };
+        let scale = fj(w_peak).abs().max(1e-300) * w_peak;
+        let tol = 1e-13 * scale;
+        let v = crate::quadrature::integrate(&fj, 0.05 * w_peak, w_peak, tol)
+            + crate::quadrature::integrate(&fj, w_peak, 3.0 * w_peak, tol)
+            + crate::quadrature::integrate(&tail, 0.0, 1.0 / (3.0 * w_peak), tol);
+        v.sqrt()
+    })
+}
+
+/// Second-order (drift) loads d = d̄ + d̃ on X, Y, N (§5.2): d̃ a Gauss–Markov process per DOF with
+/// time constant T_d and stationary std D_j = 0.01 H_s σ₁,j (the seed's rule of thumb), mean
+/// d̄ = [D_X sgn cos χ̄, D_Y sgn sin χ̄, 0] pushing along the propagation direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DriftLoads {
+    /// D_j (N, N, N·m).
+    pub scale: [f64; 3],
+    /// Mean d̄ (N, N, N·m).
+    pub mean: [f64; 3],
+    /// T_d (s).
+    pub time_constant: f64,
+    /// Slowly varying part d̃ now.
+    pub slow: [f64; 3],
+}
+
+impl DriftLoads {
+    /// From significant height H_s (m), σ₁ of [`first_order_load_std`] and χ̄ (rad), T_d (s).
+    pub fn new(hs: f64, sigma1: [f64; 3], chi: f64, time_constant: f64) -> Self {
+        let scale = sigma1.map(|s| 0.01 * hs * s);
+        let sgn = |x: f64| {
+            if x > 0.0 {
+                1.0
+            } else if x < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        };
+        DriftLoads {
+            scale,
+            mean: [scale[0] * sgn(chi.cos()), scale[1] * sgn(chi.sin()), 0.0],
+            time_constant,
+            slow: [0.0; 3],
+        }
+    }
+
+    /// (a, b_j) of the exact step of length h: d̃⁺ = a d̃ + b_j n.
+    pub fn step_coefficients(&self, h: f64) -> (f64, [f64; 3]) {
+        let a = (-h / self.time_constant).exp();
+        let k = (1.0 - (-2.0 * h / self.time_constant).exp()).sqrt();
+        (a, self.scale.map(|d| d * k))
+    }
+}
+
+#[cfg(test)]
+mod drift_tests {
+    use super::*;
+    use crate::spectra::{Jonswap, JonswapNormalisation};
+
+    #[test]
+    fn drift_defaults_spot_values() {
+        let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
+        let chi = 30f64.to_radians();
+        let s1 = first_order_load_std(&|w| j.density(w), j.peak_frequency(), 100.0, 20.0, 8.0, chi);
+        let e = [1421002.3841721, 820416.109020865, 44998646.8514888];
+        for i in 0..3 {
+            assert!((s1[i] / e[i] - 1.0).abs() < 1e-8, "sigma1[{i}] {} vs {}", s1[i], e[i]);
+        }
+        let d = DriftLoads::new(3.0, s1, chi, 200.0);
+        let e = [42630.0715251631, 24612.4832706259, 1349959.40554466];
+        for i in 0..3 {
+            assert!((d.scale[i] / e[i] - 1.0).abs() < 1e-8);
+        }
+        assert_eq!(d.mean[2], 0.0);
+        assert!(d.mean[0] > 0.0 && d.mean[1] > 0.0, "drift pushes along the propagation direction");
+        let (a, b) = d.step_coefficients(1.0);
+        assert!((a / 0.995012479192682 - 1.0).abs() < 1e-12 && (b[0] / 4252.37180452903 - 1.0).abs() < 1e-8);
+    }
+}

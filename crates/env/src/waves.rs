@@ -140,6 +140,9 @@ pub struct WaveElevation {
     weights: Vec<f64>,
     field: Option<WaveField>,
     hull: Option<[f64; 3]>,
+    /// Drift: D_j(χ̄) tabulated every 5° of χ̄ over [−180°, 180°], T_d, and the unit-variance
+    /// Gauss–Markov states ξ_j (d̃_j = D_j ξ_j).
+    drift: Option<(Vec<[f64; 3]>, f64, [f64; 3])>,
 }
 
 impl WaveElevation {
@@ -149,7 +152,54 @@ impl WaveElevation {
     pub fn new(spectrum: crate::spectra::Jonswap, n: usize, direction: f64, spreading: f64, m: usize) -> Self {
         let wp = spectrum.peak_frequency();
         let weights = if m <= 1 { vec![1.0] } else { crate::spectra::spreading_weights(spreading, m) };
-        WaveElevation { spectrum, band: [0.5 * wp, 4.0 * wp], n, direction, weights, field: None, hull: None }
+        WaveElevation {
+            spectrum,
+            band: [0.5 * wp, 4.0 * wp],
+            n,
+            direction,
+            weights,
+            field: None,
+            hull: None,
+            drift: None,
+        }
+    }
+
+    /// Add second-order drift loads (§5.2) with time constant `t_d` (s) on the box hull: D_j(χ̄)
+    /// is tabulated at construction; needs [`WaveElevation::with_box_hull`] first.
+    pub fn with_drift(mut self, t_d: f64) -> Self {
+        if let Some([l, b, t]) = self.hull {
+            let sp = self.spectrum;
+            let table = (0..=72)
+                .map(|i| {
+                    let chi = (-180.0 + 5.0 * i as f64).to_radians();
+                    let s1 =
+                        crate::wave_loads::first_order_load_std(&|w| sp.density(w), sp.peak_frequency(), l, b, t, chi);
+                    s1.map(|x| 0.01 * sp.hs * x)
+                })
+                .collect();
+            self.drift = Some((table, t_d, [0.0; 3]));
+        }
+        self
+    }
+
+    /// Drift loads [X, Y, N] at relative mean direction χ̄ = μ̄ − ψ (rad).
+    pub fn drift_loads(&self, psi: f64) -> [f64; 3] {
+        let Some((table, _, xi)) = &self.drift else { return [0.0; 3] };
+        let chi = crate::wind::wrap(self.direction - psi);
+        let pos = (chi.to_degrees() + 180.0) / 5.0;
+        let k = (pos.floor() as usize).min(71);
+        let f = pos - k as f64;
+        let d = [0, 1, 2].map(|j| table[k][j] + f * (table[k + 1][j] - table[k][j]));
+        let sgn = |x: f64| {
+            if x > 0.0 {
+                1.0
+            } else if x < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        };
+        [d[0] * (sgn(chi.cos()) + xi[0]), d[1] * (sgn(chi.sin()) + xi[1]), d[2] * xi[2]]
     }
 
     /// Apply Froude–Krylov loads on a box hull of length, beam and draft (m).
@@ -194,7 +244,7 @@ impl Disturbance for WaveElevation {
         "waves"
     }
 
-    fn advance(&mut self, _t: f64, _dt: f64, rng: &mut dyn RngCore) {
+    fn advance(&mut self, _t: f64, dt: f64, rng: &mut dyn RngCore) {
         if self.field.is_none() {
             let sp = self.spectrum;
             // draw a throw-away normal first so this stream's use differs from a current's
@@ -210,6 +260,14 @@ impl Disturbance for WaveElevation {
                 rng,
             ));
         }
+        // drift: unit-variance Gauss-Markov states, exact step
+        if let Some((_, t_d, xi)) = self.drift.as_mut() {
+            let a = (-dt / *t_d).exp();
+            let b = (1.0 - a * a).sqrt();
+            for x in xi.iter_mut() {
+                *x = a * *x + b * standard_normal(rng);
+            }
+        }
     }
 
     fn add_loads(&self, t: f64, eta: &[f64; 6], _nu: &[f64; 6], loads: &mut Loads) {
@@ -218,6 +276,10 @@ impl Disturbance for WaveElevation {
             for (l, v) in loads.tau.iter_mut().zip(tau) {
                 *l += v;
             }
+            let d = self.drift_loads(eta[5]);
+            loads.tau[0] += d[0];
+            loads.tau[1] += d[1];
+            loads.tau[5] += d[2];
         }
     }
 
@@ -344,6 +406,19 @@ mod tests {
         let mut loads = Loads::ZERO;
         plain.add_loads(t, &[x, y, 0.0, 0.0, 0.0, psi], &[0.0; 6], &mut loads);
         assert_eq!(loads, Loads::ZERO);
+    }
+
+    #[test]
+    fn drift_loads_follow_the_tabulated_scales() {
+        let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
+        let w = WaveElevation::new(j, 20, 30f64.to_radians(), 1.0, 1).with_box_hull(100.0, 20.0, 8.0).with_drift(200.0);
+        // heading 0: chi = 30 deg, a table node; with xi = 0 the loads are the mean d = [D_X, D_Y, 0]
+        let d = w.drift_loads(0.0);
+        let e = [42630.0715251631, 24612.4832706259];
+        assert!((d[0] / e[0] - 1.0).abs() < 1e-8 && (d[1] / e[1] - 1.0).abs() < 1e-8 && d[2] == 0.0, "{d:?}");
+        // heading the other way: the drift still pushes along the waves, now astern and to port
+        let back = w.drift_loads(std::f64::consts::PI);
+        assert!(back[0] < 0.0 && back[1] < 0.0);
     }
 
     #[test]
