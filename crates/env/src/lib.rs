@@ -1,6 +1,9 @@
 //! vesselsim-env: environmental disturbances (Fossen 1994 ch. 3) implementing core's
 //! `Disturbance` trait, and the wave-spectrum mathematics they are built on.
 
+// tests index spot-value tables by i like the spec does
+#![cfg_attr(test, allow(clippy::needless_range_loop))]
+
 pub mod current;
 pub mod quadrature;
 pub mod spectra;
