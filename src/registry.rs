@@ -823,6 +823,21 @@ fn build_wind(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
     }))
 }
 
+const WF_PARAMS: &[ParamSpec] = &[
+    spec!("omega0", "rad/s", 0.7, 0.01, 10.0, "(encounter) peak frequency of the wave-frequency motion"),
+    spec!("lambda", "-", 0.1, 0.01, 2.0, "relative damping of the oscillators"),
+    spec!("sigma_north", "m", 0.0, 0.0, 100.0, "RMS of the north offset"),
+    spec!("sigma_east", "m", 0.0, 0.0, 100.0, "RMS of the east offset"),
+    spec!("sigma_yaw_deg", "deg", 0.0, 0.0, 90.0, "RMS of the heading offset"),
+];
+
+fn build_wf_motion(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
+    let v = values(p, WF_PARAMS)?;
+    vesselsim_env::wave_filter::WaveFrequencyMotion::new(v[0], v[1], [v[2], v[3], v[4] * DEG])
+        .map(|w| Box::new(w) as Box<dyn Disturbance>)
+        .map_err(|e| ParamError::new("omega0", e))
+}
+
 /// Every disturbance kind.
 pub static DISTURBANCES: &[DisturbanceEntry] = &[
     DisturbanceEntry {
@@ -848,6 +863,12 @@ pub static DISTURBANCES: &[DisturbanceEntry] = &[
         description: "mean wind with Isherwood (1972) or Blendermann (1994) loads from the relative wind; coefficients = \"isherwood\" | \"blendermann\"; gust = \"harris\" | \"davenport\" | \"norsok\" (100 components)",
         params: WIND_PARAMS,
         build: build_wind,
+    },
+    DisturbanceEntry {
+        name: "wave_frequency_motion",
+        description: "wave-frequency motion added to the measured pose seen by controllers (y = y_L + y_H, Fossen 1994 eq. 3.68)",
+        params: WF_PARAMS,
+        build: build_wf_motion,
     },
 ];
 

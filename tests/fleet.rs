@@ -209,3 +209,37 @@ fn wind_from_port_pushes_the_mariner_to_starboard() {
     let (calm, windy) = (run(false), run(true));
     assert!(windy[4] - calm[4] > 1.0, "east drift {}", windy[4] - calm[4]);
 }
+
+#[test]
+fn controllers_see_the_wave_frequency_motion_in_the_measured_heading() {
+    use std::sync::{Arc, Mutex};
+    use vesselsim::params::{ParamMap, ParamValue};
+    #[derive(Clone)]
+    struct Spy(Arc<Mutex<Vec<(f64, f64)>>>);
+    impl Controller for Spy {
+        fn name(&self) -> &'static str {
+            "spy"
+        }
+        fn control(&mut self, _t: f64, _dt: f64, obs: &Observation, _u: &mut [f64]) {
+            self.0.lock().unwrap().push((obs.eta[5], obs.state[5]));
+        }
+        fn boxed_clone(&self) -> Box<dyn Controller> {
+            Box::new(self.clone())
+        }
+    }
+    let mut p = ParamMap::new();
+    p.insert("sigma_yaw_deg".into(), ParamValue::Number(2.0));
+    let wf = vesselsim::registry::disturbance("wave_frequency_motion", &p).unwrap();
+    let log = Arc::new(Mutex::new(Vec::new()));
+    let mut f = Fleet::new(Mariner::default(), 1, StepConfig::default(), 0).unwrap();
+    f.set_controller(0, Some(Box::new(Spy(log.clone())))).unwrap();
+    f.add_disturbance(0, wf).unwrap();
+    f.step(200);
+    let log = log.lock().unwrap();
+    // step 0 is measured before the first advance (no offset yet); afterwards the measured heading
+    // differs from the true one by an offset of about 2 deg RMS
+    assert_eq!(log[0].0, log[0].1);
+    let d: Vec<f64> = log[1..].iter().map(|(m, t)| m - t).collect();
+    let rms = (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt();
+    assert!(d.iter().all(|x| *x != 0.0) && rms > 0.1 * DEG && rms < 10.0 * DEG, "rms {} deg", rms / DEG);
+}

@@ -16,6 +16,10 @@ pub trait Disturbance: Send + Sync {
     fn advance(&mut self, _t: f64, _dt: f64, _rng: &mut dyn RngCore) {}
     /// Add this disturbance's loads at time t for pose `eta` (in {n}) and velocity `nu` (in {b}).
     fn add_loads(&self, t: f64, eta: &[f64; 6], nu: &[f64; 6], loads: &mut Loads);
+    /// Add this disturbance's contribution to the *measured* pose seen by controllers, e.g.
+    /// wave-frequency motion y = y_L + y_H (Fossen 1994 eq. 3.68). Default: none.
+    fn add_measurement_offset(&self, _t: f64, _eta_offset: &mut [f64; 6]) {}
+
     /// Named scalar values to record next to the vessel's state (e.g. current speed).
     fn recorded(&self, _t: f64, _eta: &[f64; 6], _out: &mut Vec<(String, f64)>) {}
     /// A boxed copy (fleets clone per-vessel disturbances from a template).

@@ -390,7 +390,7 @@ fn advance_vessel<V: Vessel, I: Integrator>(model: &V, method: &I, dt: f64, k0: 
     for k in k0..k0 + n {
         let t = k as f64 * dt;
         if let Some(c) = slot.controller.as_mut() {
-            control_stage(model, c.as_mut(), t, dt, &x, &mut u);
+            control_stage(model, c.as_mut(), &slot.disturbances, t, dt, &x, &mut u);
         }
         for d in slot.disturbances.iter_mut() {
             d.advance(t, dt, &mut slot.rng);
@@ -407,10 +407,28 @@ fn advance_vessel<V: Vessel, I: Integrator>(model: &V, method: &I, dt: f64, k0: 
     slot.u = u;
 }
 
-/// Control: the controller sees the state at the start of the step; its command is held.
+/// Control: the controller sees the state at the start of the step, with the disturbances'
+/// measurement offsets (e.g. wave-frequency motion) added to the pose; its command is held.
 #[inline(always)]
-fn control_stage<V: Vessel>(model: &V, c: &mut dyn Controller, t: f64, dt: f64, x: &V::State, u: &mut V::Input) {
-    let eta = model.eta(x);
+fn control_stage<V: Vessel>(
+    model: &V,
+    c: &mut dyn Controller,
+    disturbances: &[Box<dyn Disturbance>],
+    t: f64,
+    dt: f64,
+    x: &V::State,
+    u: &mut V::Input,
+) {
+    let mut eta = model.eta(x);
+    if !disturbances.is_empty() {
+        let mut offset = [0.0; 6];
+        for d in disturbances {
+            d.add_measurement_offset(t, &mut offset);
+        }
+        for (e, o) in eta.iter_mut().zip(offset) {
+            *e += o;
+        }
+    }
     let nu = model.nu(x);
     let obs = Observation { t, eta: &eta, nu: &nu, state: x.as_slice() };
     c.control(t, dt, &obs, u.as_mut_slice());

@@ -166,3 +166,117 @@ mod tests {
         }
     }
 }
+
+/// Wave-frequency motion added to the measured pose (environment.md §5.3; Fossen 1994 eq. 3.68):
+/// y = y_L + y_H with y_H = x₂ of one §4 oscillator per measured DOF (north, east, yaw), each
+/// discretised exactly, gain from the target RMS σ_H,i: K_w,i = σ_H,i √(4λω₀/q_w) (q_w = 1).
+/// Acts only on what controllers see (and is recorded); the vessel's motion is unchanged.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WaveFrequencyMotion {
+    filters: [WaveFilter; 3],
+    step: Option<(f64, [Matrix2<f64>; 3], [Matrix2<f64>; 3])>,
+    x: [Vector2<f64>; 3],
+}
+
+impl WaveFrequencyMotion {
+    /// Oscillators at ω₀ (rad/s) with damping λ and RMS `sigma` = [σ_x (m), σ_y (m), σ_ψ (rad)]
+    /// (0 disables a DOF).
+    pub fn new(omega0: f64, lambda: f64, sigma: [f64; 3]) -> Result<Self, String> {
+        if !(omega0 > 0.0 && lambda > 0.0) || sigma.iter().any(|s| !(*s >= 0.0 && s.is_finite())) {
+            return Err(format!("omega0 = {omega0}, lambda = {lambda} must be > 0, sigma = {sigma:?} >= 0"));
+        }
+        let filters = sigma.map(|s| WaveFilter { omega0, lambda, kw: s * (4.0 * lambda * omega0).sqrt(), qw: 1.0 });
+        Ok(WaveFrequencyMotion { filters, step: None, x: [Vector2::zeros(); 3] })
+    }
+
+    /// y_H = [north, east, yaw] offsets now.
+    pub fn offsets(&self) -> [f64; 3] {
+        [self.x[0][1], self.x[1][1], self.x[2][1]]
+    }
+
+    /// Stationary variance of each offset (the target σ_H²).
+    pub fn stationary_variance(&self) -> [f64; 3] {
+        self.filters.map(|f| f.stationary_covariance()[(1, 1)])
+    }
+}
+
+impl vesselsim_core::disturbance::Disturbance for WaveFrequencyMotion {
+    fn name(&self) -> &'static str {
+        "wave_frequency_motion"
+    }
+
+    fn advance(&mut self, _t: f64, dt: f64, rng: &mut dyn RngCore) {
+        if self.step.as_ref().is_none_or(|(h, _, _)| *h != dt) {
+            let d = self.filters.map(|f| f.discretise(dt));
+            self.step = Some((dt, d.map(|x| x.0), d.map(|x| x.2)));
+            // start from the stationary distribution
+            for (i, f) in self.filters.iter().enumerate() {
+                let p = f.stationary_covariance();
+                self.x[i] =
+                    Vector2::new(p[(0, 0)].sqrt() * standard_normal(rng), p[(1, 1)].sqrt() * standard_normal(rng));
+            }
+        }
+        if let Some((_, phi, l)) = &self.step {
+            for i in 0..3 {
+                self.x[i] = self.filters[i].step(&self.x[i], &phi[i], &l[i], rng);
+            }
+        }
+    }
+
+    fn add_loads(&self, _t: f64, _eta: &[f64; 6], _nu: &[f64; 6], _loads: &mut vesselsim_core::vessel::Loads) {}
+
+    fn add_measurement_offset(&self, _t: f64, eta_offset: &mut [f64; 6]) {
+        let o = self.offsets();
+        eta_offset[0] += o[0];
+        eta_offset[1] += o[1];
+        eta_offset[5] += o[2];
+    }
+
+    fn recorded(&self, _t: f64, _eta: &[f64; 6], out: &mut Vec<(String, f64)>) {
+        let o = self.offsets();
+        out.push(("wf.north".into(), o[0]));
+        out.push(("wf.east".into(), o[1]));
+        out.push(("wf.yaw".into(), o[2]));
+    }
+
+    fn boxed_clone(&self) -> Box<dyn vesselsim_core::disturbance::Disturbance> {
+        Box::new(self.clone())
+    }
+}
+
+#[cfg(test)]
+mod wf_tests {
+    use super::*;
+    use vesselsim_core::disturbance::Disturbance;
+
+    #[test]
+    fn offsets_have_the_target_rms() {
+        // M independent streams, K steps of h = 0.5 s from the stationary start: the ensemble
+        // variance of each offset equals σ_H² within 5 standard errors σ²√(2/M)
+        let sigma = [0.5, 0.3, 0.02];
+        let m = 3000;
+        let mut acc = [0.0f64; 3];
+        for i in 0..m {
+            let mut w = WaveFrequencyMotion::new(0.7, 0.1, sigma).unwrap();
+            let mut rng = vesselsim_core::fleet::vessel_rng(11, i);
+            for k in 0..40 {
+                w.advance(k as f64 * 0.5, 0.5, &mut rng);
+            }
+            let o = w.offsets();
+            for j in 0..3 {
+                acc[j] += o[j] * o[j];
+            }
+        }
+        let v = WaveFrequencyMotion::new(0.7, 0.1, sigma).unwrap().stationary_variance();
+        for j in 0..3 {
+            assert!((v[j] / (sigma[j] * sigma[j]) - 1.0).abs() < 1e-12);
+            let est = acc[j] / m as f64;
+            assert!((est - v[j]).abs() < 5.0 * v[j] * (2.0 / m as f64).sqrt(), "dof {j}: {est} vs {}", v[j]);
+        }
+        let mut off = [0.0; 6];
+        let mut w = WaveFrequencyMotion::new(0.7, 0.1, sigma).unwrap();
+        w.advance(0.0, 0.5, &mut vesselsim_core::fleet::vessel_rng(1, 0));
+        w.add_measurement_offset(0.0, &mut off);
+        assert!(off[0] != 0.0 && off[1] != 0.0 && off[5] != 0.0 && off[2] == 0.0 && off[3] == 0.0 && off[4] == 0.0);
+    }
+}
