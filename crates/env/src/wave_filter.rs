@@ -167,6 +167,9 @@ mod tests {
     }
 }
 
+/// (h, Φ per DOF, L per DOF) of the exact discretisation at step h.
+type ExactSteps = (f64, [Matrix2<f64>; 3], [Matrix2<f64>; 3]);
+
 /// Wave-frequency motion added to the measured pose (environment.md §5.3; Fossen 1994 eq. 3.68):
 /// y = y_L + y_H with y_H = x₂ of one §4 oscillator per measured DOF (north, east, yaw), each
 /// discretised exactly, gain from the target RMS σ_H,i: K_w,i = σ_H,i √(4λω₀/q_w) (q_w = 1).
@@ -174,7 +177,7 @@ mod tests {
 #[derive(Clone, Debug, PartialEq)]
 pub struct WaveFrequencyMotion {
     filters: [WaveFilter; 3],
-    step: Option<(f64, [Matrix2<f64>; 3], [Matrix2<f64>; 3])>,
+    step: Option<ExactSteps>,
     x: [Vector2<f64>; 3],
 }
 
