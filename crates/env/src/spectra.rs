@@ -550,3 +550,98 @@ mod torsethaugen_tests {
         assert!(rel(gamma_fn(0.5), std::f64::consts::PI.sqrt()) < 1e-14);
     }
 }
+
+/// The simplified Torsethaugen & Haver (2004) two-peak spectrum (§2.6.2): wind sea and swell with
+/// the exact ω⁻⁴ normaliser 3.26/16 (≈ 4/Γ(3/4)/16) and A_γ = (1 + 1.1 (ln γ₁)^1.19)/γ₁ on the
+/// primary system.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TorsethaugenHaver {
+    /// Primary (H1 m, T1 s, γ1).
+    pub primary: (f64, f64, f64),
+    /// Secondary (H2 m, T2 s); γ2 = 1.
+    pub secondary: (f64, f64),
+    a_gamma: f64,
+}
+
+impl TorsethaugenHaver {
+    /// From H_s (m) and the peak period Tp (s).
+    pub fn new(hs: f64, tp: f64) -> Result<Self, String> {
+        if !(hs > 0.0 && tp > 0.0 && hs.is_finite() && tp.is_finite()) {
+            return Err(format!("hs = {hs}, tp = {tp}: must be > 0"));
+        }
+        let (af, ae, au, a10, a1, kg, b1, a20, a2, a3) = (6.6, 2.0, 25.0, 0.7, 0.5, 35.0, 2.0, 0.6, 0.3, 6.0);
+        let tf = af * hs.powf(1.0 / 3.0);
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let (primary, secondary) = if tp <= tf {
+            let el = ((tf - tp) / (tf - ae * hs.sqrt())).min(1.0);
+            let rw = a10 + (1.0 - a10) * (-(el / a1) * (el / a1)).exp();
+            let h1 = rw * hs;
+            let g1 = (kg * (two_pi * h1 / (G * tp * tp)).powf(0.857)).max(1.0);
+            let h2 = (1.0 - rw * rw).sqrt() * hs;
+            ((h1, tp, g1), (h2, tf + b1))
+        } else {
+            let eu = ((tp - tf) / (au - tf)).min(1.0);
+            let rs = a20 + (1.0 - a20) * (-(eu / a2) * (eu / a2)).exp();
+            let h1 = rs * hs;
+            let g1 = (kg * (two_pi * hs / (G * tf * tf)).powf(0.857) * (1.0 + a3 * eu)).max(1.0);
+            let h2 = (1.0 - rs * rs).sqrt() * hs;
+            ((h1, tp, g1), (h2, af * h2.powf(1.0 / 3.0)))
+        };
+        let g1 = primary.2;
+        let a_gamma = (1.0 + 1.1 * g1.ln().powf(1.19)) / g1;
+        Ok(TorsethaugenHaver { primary, secondary, a_gamma })
+    }
+
+    /// A_γ of the primary system.
+    pub fn a_gamma(&self) -> f64 {
+        self.a_gamma
+    }
+
+    /// S(ω) (m²·s).
+    pub fn density(&self, w: f64) -> f64 {
+        if w <= 0.0 {
+            return 0.0;
+        }
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let (h1, t1, g1) = self.primary;
+        let (h2, t2) = self.secondary;
+        let w1 = two_pi / t1;
+        let w2 = two_pi / t2;
+        let sigma = if w <= w1 { 0.07 } else { 0.09 };
+        let r1 = (-(w - w1) * (w - w1) / (2.0 * sigma * sigma * w1 * w1)).exp();
+        let s1 =
+            self.a_gamma * (3.26 / 16.0) * h1 * h1 * w1.powi(3) * w.powi(-4) * (-(w1 / w).powi(4)).exp() * g1.powf(r1);
+        let s2 = (3.26 / 16.0) * h2 * h2 * w2.powi(3) * w.powi(-4) * (-(w2 / w).powi(4)).exp();
+        s1 + s2
+    }
+}
+
+#[cfg(test)]
+mod torsethaugen_haver_tests {
+    use super::*;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        ((a - b) / b).abs()
+    }
+
+    #[test]
+    fn spot_values() {
+        let t = TorsethaugenHaver::new(4.0, 8.0).unwrap();
+        assert!(rel(t.primary.0, 3.46854936921627) < 1e-12 && rel(t.primary.2, 1.96452856487583) < 1e-12);
+        assert!(rel(t.a_gamma(), 0.859940577162187) < 1e-12);
+        assert!(rel(t.secondary.0, 1.99227640484684) < 1e-12 && rel(t.secondary.1, 12.4768469429901) < 1e-12);
+        for (w, e) in
+            [(0.4, 0.327153093581465), (0.6, 0.904393405435407), (0.8, 2.122704287287), (1.2, 0.458220460490399)]
+        {
+            assert!(rel(t.density(w), e) < 1e-11, "S({w}) = {}", t.density(w));
+        }
+        let s = TorsethaugenHaver::new(4.0, 14.0).unwrap();
+        assert!(rel(s.primary.2, 3.43307798112083) < 1e-12 && rel(s.a_gamma(), 0.70257241658729) < 1e-12);
+        assert!(rel(s.secondary.0, 2.35667799781328) < 1e-12 && rel(s.secondary.1, 8.78302295775402) < 1e-12);
+        for (w, e) in
+            [(0.4, 1.56630315590855), (0.6, 1.18721805784272), (0.8, 0.832539710003357), (1.2, 0.240012676405663)]
+        {
+            assert!(rel(s.density(w), e) < 1e-11, "S({w}) = {}", s.density(w));
+        }
+    }
+}
