@@ -283,3 +283,59 @@ mod wf_tests {
         assert!(off[0] != 0.0 && off[1] != 0.0 && off[5] != 0.0 && off[2] == 0.0 && off[3] == 0.0 && off[4] == 0.0);
     }
 }
+
+/// λ of the wave filter fitted to a spectral shape (§4.1): the continuous L2 fit of the normalised
+/// |h(jω)|²/σ² = 4λ²x²/((1 − x²)² + 4λ²x²) to S(xω₀)/S(ω₀) over x ∈ [0.001, 60], minimised by
+/// golden-section search on λ ∈ [0.01, 1].
+pub fn fit_lambda(s: &dyn Fn(f64) -> f64, omega0: f64) -> f64 {
+    let s0 = s(omega0);
+    let cost = |l: f64| {
+        let f = |x: f64| {
+            let h = 4.0 * l * l * x * x / ((1.0 - x * x) * (1.0 - x * x) + 4.0 * l * l * x * x);
+            let d = h - s(x * omega0) / s0;
+            d * d
+        };
+        let tol = 1e-14;
+        crate::quadrature::integrate(&f, 0.001, 0.9, tol)
+            + crate::quadrature::integrate(&f, 0.9, 1.1, tol)
+            + crate::quadrature::integrate(&f, 1.1, 3.0, tol)
+            + crate::quadrature::integrate(&f, 3.0, 60.0, tol)
+    };
+    let (mut a, mut b) = (0.01f64, 1.0f64);
+    let gr = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut c, mut d) = (b - gr * (b - a), a + gr * (b - a));
+    let (mut fc, mut fd) = (cost(c), cost(d));
+    while (b - a).abs() > 1e-13 {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - gr * (b - a);
+            fc = cost(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + gr * (b - a);
+            fd = cost(d);
+        }
+    }
+    0.5 * (a + b)
+}
+
+#[cfg(test)]
+mod fit_tests {
+    use super::*;
+    use crate::spectra::{bretschneider, modified_pm, Jonswap, JonswapNormalisation, SpectrumPeriod};
+
+    #[test]
+    fn lambda_fits_match_the_spec() {
+        let (a, b) = modified_pm(3.0, SpectrumPeriod::Peak(9.0), false);
+        let w0 = 2.0 * std::f64::consts::PI / 9.0;
+        let l_pm = fit_lambda(&|w| bretschneider(a, b, w), w0);
+        assert!((l_pm - 0.256222396907901).abs() < 1e-9, "PM lambda {l_pm}");
+        let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
+        let l_j = fit_lambda(&|w| j.density(w), w0);
+        assert!((l_j - 0.101683941022448).abs() < 1e-9, "JONSWAP lambda {l_j}");
+    }
+}
