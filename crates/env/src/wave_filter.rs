@@ -71,11 +71,40 @@ impl WaveFilter {
         }
     }
 
-    /// (Φ, Q_d, L) of the exact discretisation: Q_d = P∞ − Φ P∞ Φᵀ, L its lower Cholesky factor.
+    /// Q_d by Van Loan's block exponential exp([[−A, q_w E Eᵀ], [0, Aᵀ]] h) = [[·, F12], [0, F22]]:
+    /// Φ = F22ᵀ, Q_d = Φ F12 (§4.3). The 4×4 exponential by scaling and squaring of a Taylor series.
+    pub fn van_loan(&self, h: f64) -> (Matrix2<f64>, Matrix2<f64>) {
+        use nalgebra::Matrix4;
+        let (w0, l) = (self.omega0, self.lambda);
+        let a = Matrix2::new(0.0, 1.0, -w0 * w0, -2.0 * l * w0);
+        let mut m = Matrix4::zeros();
+        m.fixed_view_mut::<2, 2>(0, 0).copy_from(&(-a * h));
+        m[(1, 3)] = self.qw * self.kw * self.kw * h;
+        m.fixed_view_mut::<2, 2>(2, 2).copy_from(&(a.transpose() * h));
+        let norm = m.abs().max();
+        let squarings = if norm > 0.5 { (norm / 0.5).log2().ceil() as u32 } else { 0 };
+        let ms = m / 2f64.powi(squarings as i32);
+        let mut term = Matrix4::identity();
+        let mut e = Matrix4::identity();
+        for k in 1..=20 {
+            term = term * ms / k as f64;
+            e += term;
+        }
+        for _ in 0..squarings {
+            e = e * e;
+        }
+        let f12 = e.fixed_view::<2, 2>(0, 2).into_owned();
+        let phi = e.fixed_view::<2, 2>(2, 2).into_owned().transpose();
+        let q = phi * f12;
+        (phi, (q + q.transpose()) * 0.5)
+    }
+
+    /// (Φ, Q_d, L) of the exact discretisation: Q_d = P∞ − Φ P∞ Φᵀ (Van Loan when ω₀h < 0.01,
+    /// where the subtraction would lose digits), L its lower Cholesky factor.
     pub fn discretise(&self, h: f64) -> (Matrix2<f64>, Matrix2<f64>, Matrix2<f64>) {
         let phi = self.transition(h);
         let p = self.stationary_covariance();
-        let q = p - phi * p * phi.transpose();
+        let q = if self.omega0 * h < 0.01 { self.van_loan(h).1 } else { p - phi * p * phi.transpose() };
         let l11 = q[(0, 0)].max(0.0).sqrt();
         let l21 = if l11 > 0.0 { q[(1, 0)] / l11 } else { 0.0 };
         let l22 = (q[(1, 1)] - l21 * l21).max(0.0).sqrt();
@@ -152,6 +181,29 @@ mod tests {
                 assert!(rel(got, e) < tol, "h {h}: {got:e} vs {e:e}");
             }
         }
+    }
+
+    #[test]
+    fn van_loan_agrees_and_is_accurate_for_tiny_steps() {
+        let f = filter(WaveFilterScaling::Fossen);
+        for h in [0.05, 0.5, 5.0] {
+            let (phi_v, q_v) = f.van_loan(h);
+            let phi = f.transition(h);
+            let p = f.stationary_covariance();
+            let q = p - phi * p * phi.transpose();
+            assert!((phi_v - phi).abs().max() <= 1e-13 * phi.abs().max(), "Phi at h {h}");
+            let tol = if h < 0.1 { 1e-9 } else { 5e-13 };
+            assert!((q_v - q).abs().max() <= tol * q.abs().max(), "Q at h {h}");
+        }
+        // tiny step: Q_d = q K_w² [h³/3, h²/2; h²/2, h] to leading order
+        let h = 1e-5;
+        let (_, q, _) = f.discretise(h);
+        let k2 = f.qw * f.kw * f.kw;
+        assert!(
+            (q[(1, 1)] / (k2 * h) - 1.0).abs() < 1e-4 && (q[(0, 1)] / (k2 * h * h / 2.0) - 1.0).abs() < 1e-4,
+            "{q}"
+        );
+        assert!((q[(0, 0)] / (k2 * h * h * h / 3.0) - 1.0).abs() < 1e-3);
     }
 
     #[test]
