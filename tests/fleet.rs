@@ -243,3 +243,50 @@ fn controllers_see_the_wave_frequency_motion_in_the_measured_heading() {
     let rms = (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt();
     assert!(d.iter().all(|x| *x != 0.0) && rms > 0.1 * DEG && rms < 10.0 * DEG, "rms {} deg", rms / DEG);
 }
+
+#[test]
+fn environment_disturbances_are_bit_identical_on_one_and_two_threads() {
+    use vesselsim::params::{ParamMap, ParamValue};
+    let p = |kv: &[(&str, ParamValue)]| -> ParamMap { kv.iter().map(|(k, v)| (k.to_string(), v.clone())).collect() };
+    let n = ParamValue::Number;
+    let dists = [
+        vesselsim::registry::disturbance("gauss_markov_current", &p(&[("sigma", n(0.02))])).unwrap(),
+        vesselsim::registry::disturbance(
+            "wind",
+            &p(&[("speed", n(15.0)), ("gust", ParamValue::Text("harris".into()))]),
+        )
+        .unwrap(),
+        vesselsim::registry::disturbance(
+            "waves",
+            &p(&[
+                ("components", n(30.0)),
+                ("length", n(160.0)),
+                ("beam", n(23.0)),
+                ("draft", n(8.0)),
+                ("drift_time_constant", n(200.0)),
+            ]),
+        )
+        .unwrap(),
+        vesselsim::registry::disturbance("wave_frequency_motion", &p(&[("sigma_yaw_deg", n(1.0))])).unwrap(),
+    ];
+    let run = |threads: usize| {
+        let mut f = Fleet::new(Mariner::default(), 20, StepConfig::default(), 8).unwrap();
+        f.set_threads(Some(threads)).unwrap();
+        for i in 0..20 {
+            f.set_controller(i, Some(Box::new(HeadingPid::new(HeadingPidGains::mariner(), 0.3, 40.0 * DEG).unwrap())))
+                .unwrap();
+            for d in &dists {
+                f.add_disturbance(i, d.boxed_clone()).unwrap();
+            }
+        }
+        f.step(200);
+        (0..20).map(|i| *f.state(i).unwrap()).collect::<Vec<_>>()
+    };
+    let (a, b) = (run(1), run(2));
+    for i in 0..20 {
+        for k in 0..7 {
+            assert_eq!(a[i][k].to_bits(), b[i][k].to_bits(), "vessel {i} state {k}");
+        }
+    }
+    assert_ne!(a[0][4], a[1][4], "vessels get independent realisations");
+}
