@@ -73,7 +73,8 @@ fn machinery_overhead(c: &mut Criterion) {
 }
 
 /// Cost of each disturbance on the Mariner (1000 vessels, 1 thread): undisturbed, constant current,
-/// Gauss–Markov current, mean wind, gusting wind, waves with 100 components (elevation only).
+/// Gauss–Markov current, mean wind, gusting wind, waves with 100 components (elevation only, and
+/// with Froude–Krylov box loads at every stage).
 fn disturbance_cost(c: &mut Criterion) {
     use vesselsim::params::{ParamMap, ParamValue};
     let n = 1000;
@@ -89,6 +90,10 @@ fn disturbance_cost(c: &mut Criterion) {
         ("wind", Some(("wind", p(&[("speed", num(15.0))])))),
         ("gusting_wind", Some(("wind", p(&[("speed", num(15.0)), ("gust", ParamValue::Text("harris".into()))])))),
         ("waves_100", Some(("waves", p(&[("components", num(100.0))])))),
+        (
+            "waves_100_box_loads",
+            Some(("waves", p(&[("components", num(100.0)), ("length", num(160.0)), ("beam", num(23.0)), ("draft", num(8.0))]))),
+        ),
     ];
     for (name, dist) in cases {
         let mut fleet = rudder_fleet(n, Some(1));
