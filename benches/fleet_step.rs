@@ -92,7 +92,10 @@ fn disturbance_cost(c: &mut Criterion) {
         ("waves_100", Some(("waves", p(&[("components", num(100.0))])))),
         (
             "waves_100_box_loads",
-            Some(("waves", p(&[("components", num(100.0)), ("length", num(160.0)), ("beam", num(23.0)), ("draft", num(8.0))]))),
+            Some((
+                "waves",
+                p(&[("components", num(100.0)), ("length", num(160.0)), ("beam", num(23.0)), ("draft", num(8.0))]),
+            )),
         ),
     ];
     for (name, dist) in cases {

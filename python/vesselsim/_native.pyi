@@ -23,7 +23,9 @@ __all__ = [
     "run_scenario_file",
     "run_scenario_text",
     "scenario_json_to_toml",
+    "torsethaugen_spectrum",
     "vessels",
+    "wave_number",
 ]
 __version__: str
 
@@ -120,3 +122,7 @@ def jonswap_spectrum(
     omega: npt.NDArray[np.float64], hs: float, tp: float, gamma: Optional[float] = None, normalisation: str = "exact"
 ) -> npt.NDArray[np.float64]: ...
 def jonswap_moment(hs: float, tp: float, gamma: float, n: int) -> float: ...
+def torsethaugen_spectrum(
+    omega: npt.NDArray[np.float64], hs: float, tp: float, variant: str = "1996", exact: bool = False
+) -> npt.NDArray[np.float64]: ...
+def wave_number(omega: npt.NDArray[np.float64], depth: Optional[float] = None) -> npt.NDArray[np.float64]: ...

@@ -20,7 +20,14 @@ import numpy.typing as npt
 
 from vesselsim import _native
 
-__all__ = ["jonswap", "jonswap_moment", "modified_pierson_moskowitz", "pierson_moskowitz"]
+__all__ = [
+    "jonswap",
+    "jonswap_moment",
+    "modified_pierson_moskowitz",
+    "pierson_moskowitz",
+    "torsethaugen",
+    "wave_number",
+]
 
 
 def _omega(omega: npt.ArrayLike) -> np.ndarray:
@@ -56,3 +63,16 @@ def jonswap(
 def jonswap_moment(hs: float, tp: float, gamma: float, n: int) -> float:
     """Spectral moment m_n (n = 0..3) of the exactly normalised JONSWAP spectrum."""
     return _native.jonswap_moment(float(hs), float(tp), float(gamma), int(n))
+
+
+def torsethaugen(omega: npt.ArrayLike, hs: float, tp: float, variant: str = "1996", exact: bool = False) -> np.ndarray:
+    """Torsethaugen two-peak S(ω) (m²·s) from H_s (m) and the primary peak period T_p (s):
+    ``variant="1996"`` (MSS-compatible; ``exact=True`` makes m0 = H_s²/16) or ``"2004"``
+    (Torsethaugen & Haver's simplified form)."""
+    return _native.torsethaugen_spectrum(_omega(omega), float(hs), float(tp), variant, exact)
+
+
+def wave_number(omega: npt.ArrayLike, depth: Optional[float] = None) -> np.ndarray:
+    """Wave numbers k (rad/m) from the dispersion relation ω² = g k tanh(k h); deep water if
+    ``depth`` is None."""
+    return _native.wave_number(_omega(omega), depth)

@@ -196,6 +196,11 @@ def test_env_spectra_over_numpy_arrays():
     np.testing.assert_allclose(env.pierson_moskowitz([0.4, 0.8], 15.0), [0.384515715911049, 1.70936590510602], rtol=1e-10)
     np.testing.assert_allclose(env.modified_pierson_moskowitz([0.8], 3.0, tz=6.5), [0.968223515858548], rtol=1e-10)
     assert env.jonswap_moment(3.0, 9.0, 3.3, 0) == pytest.approx(0.5625, rel=1e-10)
+    np.testing.assert_allclose(env.torsethaugen([0.4, 0.8], 4.0, 8.0), [0.331092130773748, 2.28115969960219], rtol=1e-10)
+    np.testing.assert_allclose(env.torsethaugen([0.4], 4.0, 14.0, variant="2004"), [1.56630315590855], rtol=1e-10)
+    np.testing.assert_allclose(env.wave_number([0.8, 0.4], depth=20.0), [0.0727553226430102, 0.0302053901650181], rtol=1e-12)
+    with pytest.raises(ValueError, match="variant"):
+        env.torsethaugen(w, 4.0, 8.0, variant="1999")
     with pytest.raises(ValueError, match="exactly one of tp, t1, tz"):
         env.modified_pierson_moskowitz(w, 3.0, tp=9.0, tz=6.0)
     with pytest.raises(ValueError, match="normalisation"):

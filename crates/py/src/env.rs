@@ -91,3 +91,42 @@ pub fn jonswap_moment(hs: f64, tp: f64, gamma: f64, n: i32) -> PyResult<f64> {
         .map_err(param_error)?;
     Ok(spectral_moment(&|w| j.density(w), n, j.peak_frequency()))
 }
+
+/// Torsethaugen two-peak S(ω): the 1996 form (optionally with exact normalisation) or the
+/// simplified 2004 form.
+#[pyfunction]
+#[pyo3(signature = (omega, hs, tp, variant="1996", exact=false))]
+pub fn torsethaugen_spectrum<'py>(
+    py: Python<'py>,
+    omega: PyReadonlyArray1<'py, f64>,
+    hs: f64,
+    tp: f64,
+    variant: &str,
+    exact: bool,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    match variant {
+        "1996" => {
+            let t = vesselsim::env::spectra::Torsethaugen::new(hs, tp, exact).map_err(param_error)?;
+            map(py, omega, |w| t.density(w))
+        }
+        "2004" => {
+            let t = vesselsim::env::spectra::TorsethaugenHaver::new(hs, tp).map_err(param_error)?;
+            map(py, omega, |w| t.density(w))
+        }
+        other => Err(param_error(format!("variant '{other}': allowed '1996', '2004'"))),
+    }
+}
+
+/// Wave numbers k (rad/m) for circular frequencies ω (rad/s) in depth h (m; None: deep water).
+#[pyfunction]
+#[pyo3(signature = (omega, depth=None))]
+pub fn wave_number<'py>(
+    py: Python<'py>,
+    omega: PyReadonlyArray1<'py, f64>,
+    depth: Option<f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    if let Some(h) = depth {
+        positive("depth", h)?;
+    }
+    map(py, omega, |w| vesselsim::env::waves::wave_number(w, depth, vesselsim::env::spectra::G))
+}

@@ -179,5 +179,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(env::modified_pm_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(env::jonswap_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(env::jonswap_moment, m)?)?;
+    m.add_function(wrap_pyfunction!(env::torsethaugen_spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(env::wave_number, m)?)?;
     Ok(())
 }
