@@ -97,6 +97,20 @@ pub fn number_of(params: &ParamMap, spec: &ParamSpec) -> Result<f64, ParamError>
     }
 }
 
+/// A 0/1 (or boolean) option of `spec`; any other value is an error naming the key.
+pub fn flag(params: &ParamMap, spec: &ParamSpec) -> Result<bool, ParamError> {
+    match params.get(spec.name) {
+        Some(ParamValue::Bool(b)) => Ok(*b),
+        _ => {
+            let v = number_of(params, spec)?;
+            if v != 0.0 && v != 1.0 {
+                return Err(ParamError::new(spec.name, format!("value {v}: allowed 0, 1, true, false")));
+            }
+            Ok(v == 1.0)
+        }
+    }
+}
+
 /// The list of numbers under `key`.
 pub fn list(params: &ParamMap, key: &str) -> Result<Option<Vec<f64>>, ParamError> {
     match params.get(key) {

@@ -1,7 +1,7 @@
 //! The name registry: models, disturbances and controllers by name, with their parameters, so
 //! scenario files, the CLI and Python build them the same way.
 
-use crate::params::{check_keys, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
+use crate::params::{check_keys, flag, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use vesselsim_control::{ConstantCommand, HeadingPid, HeadingPidGains, ZigZag};
 use vesselsim_core::controller::Controller;
 use vesselsim_core::disturbance::Disturbance;
@@ -269,14 +269,7 @@ const REMUS_PARAMS: &[ParamSpec] = &[ParamSpec {
 
 fn remus_option(p: &ParamMap) -> Result<bool, ParamError> {
     check_keys(p, &["corrected_surge_fade"])?;
-    let v = match p.get("corrected_surge_fade") {
-        Some(crate::params::ParamValue::Bool(b)) => return Ok(*b),
-        _ => number_of(p, &REMUS_PARAMS[0])?,
-    };
-    if v != 0.0 && v != 1.0 {
-        return Err(ParamError::new("corrected_surge_fade", format!("value {v}: allowed 0, 1, true, false")));
-    }
-    Ok(v == 1.0)
+    flag(p, &REMUS_PARAMS[0])
 }
 
 fn build_remus100(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
@@ -285,20 +278,6 @@ fn build_remus100(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
 
 fn build_remus100_quat(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     Ok(Box::new(Factory(Remus100Quat::new(remus_option(p)?))))
-}
-
-/// A 0/1 (or bool) option.
-fn flag(p: &ParamMap, spec: &ParamSpec) -> Result<bool, ParamError> {
-    match p.get(spec.name) {
-        Some(crate::params::ParamValue::Bool(b)) => Ok(*b),
-        _ => {
-            let v = number_of(p, spec)?;
-            if v != 0.0 && v != 1.0 {
-                return Err(ParamError::new(spec.name, format!("value {v}: allowed 0, 1, true, false")));
-            }
-            Ok(v == 1.0)
-        }
-    }
 }
 
 const OSV_PARAMS: &[ParamSpec] = &[spec!(
@@ -329,10 +308,7 @@ const NPS_PARAMS: &[ParamSpec] = &[spec!(
 fn build_nps_auv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     check_keys(p, &["corrected_crossflow"])?;
     let mut m = NpsAuv::new();
-    m.corrected_crossflow = match p.get("corrected_crossflow") {
-        Some(crate::params::ParamValue::Bool(b)) => *b,
-        _ => number_of(p, &NPS_PARAMS[0])? != 0.0,
-    };
+    m.corrected_crossflow = flag(p, &NPS_PARAMS[0])?;
     Ok(Box::new(Factory(m)))
 }
 
@@ -540,10 +516,7 @@ fn build_rigid_body(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     check_keys(p, &names)?;
     let d = RigidBodyParams::default();
     let mass = number_of(p, &RIGID_BODY_PARAMS[0])?;
-    let coriolis = match p.get("coriolis") {
-        Some(crate::params::ParamValue::Bool(b)) => *b,
-        _ => number_of(p, &RIGID_BODY_PARAMS[10])? != 0.0,
-    };
+    let coriolis = flag(p, &RIGID_BODY_PARAMS[10])?;
     let restoring = if p.contains_key("restoring_matrix") {
         if p.contains_key("buoyancy") {
             return Err(ParamError::new(
@@ -1159,6 +1132,8 @@ mod tests {
         assert!(model("frigate", &speed).err().unwrap().message.contains("out of range"));
         let pm = [("payload_mass".to_string(), crate::params::ParamValue::Number(-5.0))].into();
         assert_eq!(model("otter", &pm).err().unwrap().key, "payload_mass");
+        let half = [("corrected_crossflow".to_string(), crate::params::ParamValue::Number(0.5))].into();
+        assert!(model("nps_auv", &half).err().unwrap().message.contains("allowed 0, 1, true, false"));
         let t = [("t".to_string(), crate::params::ParamValue::Number(0.0))].into();
         assert!(model("nomoto1", &t).err().unwrap().message.contains("must not be 0"));
     }
