@@ -96,6 +96,33 @@ pub fn signals_6dof(z_description: &'static str) -> Vec<Signal> {
     ]
 }
 
+/// η = `[x y z φ θ ψ]` (NED position, Euler angles) of a state whose first twelve elements are
+/// `[ν η]` in Fossen's 6-DOF order (see [`signals_6dof`]).
+#[inline(always)]
+pub fn eta_6dof(x: &[f64]) -> [f64; 6] {
+    [x[6], x[7], x[8], x[9], x[10], x[11]]
+}
+
+/// ν = `[u v w p q r]` (body velocities in {b}) of a state whose first twelve elements are `[ν η]`.
+#[inline(always)]
+pub fn nu_6dof(x: &[f64]) -> [f64; 6] {
+    [x[0], x[1], x[2], x[3], x[4], x[5]]
+}
+
+/// |cos θ| below which the Euler-angle kinematics J(η) (Fossen 1994 eq. 2.28, tan θ and 1/cos θ)
+/// is treated as singular.
+pub const PITCH_SINGULARITY_COS: f64 = 1e-6;
+
+/// The domain of the Euler-angle kinematics: `Err` naming θ when |cos θ| ≤ [`PITCH_SINGULARITY_COS`].
+pub fn check_pitch(theta: f64) -> Result<(), String> {
+    if theta.cos().abs() <= PITCH_SINGULARITY_COS {
+        return Err(format!(
+            "Euler-angle singularity: pitch theta = {theta} rad, |cos theta| <= {PITCH_SINGULARITY_COS}"
+        ));
+    }
+    Ok(())
+}
+
 /// A model parameter a user may set (scenario files, Python).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Parameter {
@@ -163,4 +190,40 @@ pub trait Vessel: Send + Sync + 'static {
     /// Projection after each step (e.g. quaternion renormalisation). Default: none.
     #[inline]
     fn normalize(&self, _x: &mut Self::State) {}
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vessels::{Remus100, Semisub};
+
+    #[test]
+    fn six_dof_state_splits_into_nu_then_eta() {
+        let x: Vec<f64> = (0..17).map(f64::from).collect();
+        assert_eq!(nu_6dof(&x), [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert_eq!(eta_6dof(&x), [6.0, 7.0, 8.0, 9.0, 10.0, 11.0]);
+    }
+
+    #[test]
+    fn pitch_domain_excludes_only_the_euler_singularity() {
+        assert!(check_pitch(0.0).is_ok());
+        assert!(check_pitch(1.57).is_ok());
+        assert!(check_pitch(-(std::f64::consts::FRAC_PI_2 - 1e-4)).is_ok());
+        let e = check_pitch(std::f64::consts::FRAC_PI_2).unwrap_err();
+        assert!(e.contains("singularity") && e.contains("1.5707963"), "{e}");
+        assert!(check_pitch(-std::f64::consts::FRAC_PI_2).is_err());
+        assert!(check_pitch(3.0 * std::f64::consts::FRAC_PI_2).is_err());
+    }
+
+    #[test]
+    fn euler_models_report_the_pitch_singularity() {
+        let semisub = Semisub::default();
+        let mut x = semisub.nominal_state();
+        x[10] = std::f64::consts::FRAC_PI_2;
+        assert!(semisub.check_domain(&x).unwrap_err().contains("singularity"));
+        let remus = Remus100::default();
+        let mut x = remus.nominal_state();
+        x[10] = std::f64::consts::FRAC_PI_2;
+        assert!(remus.check_domain(&x).unwrap_err().contains("use remus100_quat"));
+    }
 }

@@ -380,12 +380,12 @@ impl Vessel for NpsAuv {
 
     #[inline]
     fn eta(&self, x: &NpsAuvState) -> [f64; 6] {
-        [x[6], x[7], x[8], x[9], x[10], x[11]]
+        crate::vessel::eta_6dof(x.as_slice())
     }
 
     #[inline]
     fn nu(&self, x: &NpsAuvState) -> [f64; 6] {
-        [x[0], x[1], x[2], x[3], x[4], x[5]]
+        crate::vessel::nu_6dof(x.as_slice())
     }
 
     /// 0.4π m/s at 1000 rpm (the reference run's start).
@@ -411,10 +411,7 @@ impl Vessel for NpsAuv {
                 "thrust loading Ct = {ct} < -1: sqrt(Ct + 1) is complex (strong reversing at low speed)"
             ));
         }
-        if x[10].cos().abs() <= 1e-6 {
-            return Err(format!("Euler-angle singularity: pitch theta = {} rad", x[10]));
-        }
-        Ok(())
+        crate::vessel::check_pitch(x[10])
     }
 }
 

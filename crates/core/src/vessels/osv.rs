@@ -192,12 +192,12 @@ impl Vessel for Osv {
 
     #[inline]
     fn eta(&self, x: &OsvState) -> [f64; 6] {
-        [x[6], x[7], x[8], x[9], x[10], x[11]]
+        crate::vessel::eta_6dof(x.as_slice())
     }
 
     #[inline]
     fn nu(&self, x: &OsvState) -> [f64; 6] {
-        [x[0], x[1], x[2], x[3], x[4], x[5]]
+        crate::vessel::nu_6dof(x.as_slice())
     }
 
     fn nominal_state(&self) -> OsvState {
@@ -205,10 +205,7 @@ impl Vessel for Osv {
     }
 
     fn check_domain(&self, x: &OsvState) -> Result<(), String> {
-        if x[10].cos().abs() <= 1e-6 {
-            return Err(format!("Euler-angle singularity: pitch theta = {} rad", x[10]));
-        }
-        Ok(())
+        crate::vessel::check_pitch(x[10])
     }
 }
 

@@ -275,12 +275,12 @@ impl Vessel for Remus100 {
 
     #[inline]
     fn eta(&self, x: &Remus100State) -> [f64; 6] {
-        [x[6], x[7], x[8], x[9], x[10], x[11]]
+        crate::vessel::eta_6dof(x.as_slice())
     }
 
     #[inline]
     fn nu(&self, x: &Remus100State) -> [f64; 6] {
-        [x[0], x[1], x[2], x[3], x[4], x[5]]
+        crate::vessel::nu_6dof(x.as_slice())
     }
 
     /// 1.6642 m/s straight and level (the reference run's start).
@@ -291,9 +291,7 @@ impl Vessel for Remus100 {
     }
 
     fn check_domain(&self, x: &Remus100State) -> Result<(), String> {
-        if x[10].cos().abs() <= 1e-6 {
-            return Err(format!("Euler-angle singularity: pitch theta = {} rad (use remus100_quat)", x[10]));
-        }
+        crate::vessel::check_pitch(x[10]).map_err(|e| e + " (use remus100_quat)")?;
         self.dynamics.check(x[0], x[1])
     }
 }
@@ -357,7 +355,7 @@ impl Vessel for Remus100Quat {
 
     #[inline]
     fn nu(&self, x: &Remus100QuatState) -> [f64; 6] {
-        [x[0], x[1], x[2], x[3], x[4], x[5]]
+        crate::vessel::nu_6dof(x.as_slice())
     }
 
     fn nominal_state(&self) -> Remus100QuatState {

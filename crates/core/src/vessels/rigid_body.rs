@@ -199,11 +199,11 @@ impl Vessel for RigidBodyCraft {
     }
 
     fn eta(&self, x: &RigidBodyState) -> [f64; 6] {
-        [x[6], x[7], x[8], x[9], x[10], x[11]]
+        crate::vessel::eta_6dof(x.as_slice())
     }
 
     fn nu(&self, x: &RigidBodyState) -> [f64; 6] {
-        [x[0], x[1], x[2], x[3], x[4], x[5]]
+        crate::vessel::nu_6dof(x.as_slice())
     }
 
     fn nominal_state(&self) -> RigidBodyState {
@@ -211,10 +211,7 @@ impl Vessel for RigidBodyCraft {
     }
 
     fn check_domain(&self, x: &RigidBodyState) -> Result<(), String> {
-        if x[10].cos().abs() <= 1e-6 {
-            return Err(format!("Euler-angle singularity: pitch theta = {} rad", x[10]));
-        }
-        Ok(())
+        crate::vessel::check_pitch(x[10])
     }
 }
 

@@ -288,12 +288,12 @@ impl Vessel for Semisub {
 
     #[inline]
     fn eta(&self, x: &SemisubState) -> [f64; 6] {
-        [x[6], x[7], x[8], x[9], x[10], x[11]]
+        crate::vessel::eta_6dof(x.as_slice())
     }
 
     #[inline]
     fn nu(&self, x: &SemisubState) -> [f64; 6] {
-        [x[0], x[1], x[2], x[3], x[4], x[5]]
+        crate::vessel::nu_6dof(x.as_slice())
     }
 
     fn nominal_state(&self) -> SemisubState {
@@ -302,10 +302,7 @@ impl Vessel for Semisub {
 
     #[inline]
     fn check_domain(&self, x: &SemisubState) -> Result<(), String> {
-        if x[10].cos().abs() <= f64::EPSILON {
-            return Err(format!("Euler-angle singularity: cos(theta) = 0 at theta = {} rad", x[10]));
-        }
-        Ok(())
+        crate::vessel::check_pitch(x[10])
     }
 }
 
