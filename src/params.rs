@@ -73,6 +73,18 @@ pub fn check_keys(params: &ParamMap, allowed: &[&str]) -> Result<(), ParamError>
     Ok(())
 }
 
+/// Reject any key that is neither one of `specs` nor one of `extra` (non-numeric options such as
+/// a wind coefficient table), naming the key and every allowed one.
+pub fn check_keys_of(params: &ParamMap, specs: &[ParamSpec], extra: &[&str]) -> Result<(), ParamError> {
+    for k in params.keys() {
+        if !specs.iter().any(|s| s.name == k) && !extra.contains(&k.as_str()) {
+            let allowed: Vec<&str> = specs.iter().map(|s| s.name).chain(extra.iter().copied()).collect();
+            return Err(ParamError::new(k.clone(), format!("unknown key; allowed: {}", allowed.join(", "))));
+        }
+    }
+    Ok(())
+}
+
 /// The number under `key`, or None if absent; errors on a wrong type, non-finite value or one
 /// outside `range`.
 pub fn number(params: &ParamMap, key: &str, range: [f64; 2]) -> Result<Option<f64>, ParamError> {
@@ -128,3 +140,27 @@ pub fn list(params: &ParamMap, key: &str) -> Result<Option<Vec<f64>>, ParamError
 
 /// Degrees to radians.
 pub const DEG: f64 = std::f64::consts::PI / 180.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SPECS: &[ParamSpec] = &[
+        ParamSpec { name: "speed", unit: "m/s", default: Some(1.0), range: [0.0, 10.0], description: "" },
+        ParamSpec { name: "depth", unit: "m", default: Some(5.0), range: [0.0, 100.0], description: "" },
+    ];
+
+    fn map(keys: &[&str]) -> ParamMap {
+        keys.iter().map(|k| (k.to_string(), ParamValue::Number(1.0))).collect()
+    }
+
+    #[test]
+    fn keys_must_be_specs_or_named_extras() {
+        assert!(check_keys_of(&map(&["speed", "depth", "table"]), SPECS, &["table"]).is_ok());
+        assert!(check_keys_of(&map(&[]), &[], &[]).is_ok());
+        let e = check_keys_of(&map(&["speed", "sped"]), SPECS, &["table"]).unwrap_err();
+        assert_eq!(e.key, "sped");
+        assert!(e.message.contains("allowed: speed, depth, table"), "{}", e.message);
+        assert_eq!(check_keys_of(&map(&["u0"]), &[], &[]).unwrap_err().key, "u0");
+    }
+}

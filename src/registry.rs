@@ -1,7 +1,7 @@
 //! The name registry: models, disturbances and controllers by name, with their parameters, so
 //! scenario files, the CLI and Python build them the same way.
 
-use crate::params::{check_keys, flag, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
+use crate::params::{check_keys, check_keys_of, flag, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use vesselsim_control::{ConstantCommand, HeadingPid, HeadingPidGains, ZigZag};
 use vesselsim_core::controller::Controller;
 use vesselsim_core::disturbance::Disturbance;
@@ -63,14 +63,14 @@ const MARINER_PARAMS: &[ParamSpec] = &[ParamSpec {
 }];
 
 fn build_mariner(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &["u0"])?;
+    check_keys_of(p, MARINER_PARAMS, &[])?;
     Ok(Box::new(Factory(Mariner::new(number_of(p, &MARINER_PARAMS[0])?))))
 }
 
 const NO_PARAMS: &[ParamSpec] = &[];
 
 fn build_supply(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &[])?;
+    check_keys_of(p, NO_PARAMS, &[])?;
     Ok(Box::new(Factory(Supply::new())))
 }
 
@@ -78,12 +78,12 @@ const LCONTAINER_PARAMS: &[ParamSpec] =
     &[ParamSpec { name: "u0", unit: "m/s", default: Some(7.0), range: [0.1, 15.0], description: "service speed U0" }];
 
 fn build_lcontainer(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &["u0"])?;
+    check_keys_of(p, LCONTAINER_PARAMS, &[])?;
     Ok(Box::new(Factory(Lcontainer::new(number_of(p, &LCONTAINER_PARAMS[0])?))))
 }
 
 fn build_container(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &[])?;
+    check_keys_of(p, NO_PARAMS, &[])?;
     Ok(Box::new(Factory(Container)))
 }
 
@@ -96,7 +96,7 @@ const TANKER_PARAMS: &[ParamSpec] = &[ParamSpec {
 }];
 
 fn build_tanker(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &["depth"])?;
+    check_keys_of(p, TANKER_PARAMS, &[])?;
     let t = Tanker::new(number_of(p, &TANKER_PARAMS[0])?).map_err(|e| ParamError::new("depth", e))?;
     Ok(Box::new(Factory(t)))
 }
@@ -105,7 +105,7 @@ const DSRV_PARAMS: &[ParamSpec] =
     &[ParamSpec { name: "u0", unit: "m/s", default: Some(4.11), range: [0.1, 10.0], description: "cruise speed U0" }];
 
 fn build_dsrv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &["u0"])?;
+    check_keys_of(p, DSRV_PARAMS, &[])?;
     Ok(Box::new(Factory(Dsrv { u0: number_of(p, &DSRV_PARAMS[0])? })))
 }
 
@@ -118,7 +118,7 @@ const FRIGATE_PARAMS: &[ParamSpec] = &[ParamSpec {
 }];
 
 fn build_frigate(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &["speed"])?;
+    check_keys_of(p, FRIGATE_PARAMS, &[])?;
     let m = NorrbinShip::frigate(number_of(p, &FRIGATE_PARAMS[0])?).map_err(|e| ParamError::new("speed", e))?;
     Ok(Box::new(Factory(m)))
 }
@@ -132,7 +132,7 @@ const ZEEFAKKEL_PARAMS: &[ParamSpec] = &[ParamSpec {
 }];
 
 fn build_zeefakkel(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &["speed"])?;
+    check_keys_of(p, ZEEFAKKEL_PARAMS, &[])?;
     let m = NorrbinShip::zeefakkel(number_of(p, &ZEEFAKKEL_PARAMS[0])?).map_err(|e| ParamError::new("speed", e))?;
     Ok(Box::new(Factory(m)))
 }
@@ -179,8 +179,7 @@ const CLARKE83_PARAMS: &[ParamSpec] = &[
 ];
 
 fn build_clarke83(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    let names: Vec<&str> = CLARKE83_PARAMS.iter().map(|s| s.name).collect();
-    check_keys(p, &names)?;
+    check_keys_of(p, CLARKE83_PARAMS, &[])?;
     let get = |i: usize| number_of(p, &CLARKE83_PARAMS[i]);
     let length = get(0)?;
     let t_surge = number(p, "t_surge", CLARKE83_PARAMS[6].range)?.unwrap_or(length);
@@ -198,17 +197,17 @@ fn build_clarke83(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
 }
 
 fn build_naval_vessel_rudder(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &[])?;
+    check_keys_of(p, NO_PARAMS, &[])?;
     Ok(Box::new(Factory(NavalVesselRudder::default())))
 }
 
 fn build_naval_vessel(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &[])?;
+    check_keys_of(p, NO_PARAMS, &[])?;
     Ok(Box::new(Factory(NavalVessel::new())))
 }
 
 fn build_semisub(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &[])?;
+    check_keys_of(p, NO_PARAMS, &[])?;
     Ok(Box::new(Factory(Semisub::default())))
 }
 
@@ -252,7 +251,7 @@ const OTTER_PARAMS: &[ParamSpec] = &[
 ];
 
 fn build_otter(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &["payload_mass", "payload_x", "payload_y", "payload_z", "corrected_kinematics"])?;
+    check_keys_of(p, OTTER_PARAMS, &[])?;
     let g = |i: usize| number_of(p, &OTTER_PARAMS[i]);
     let mut o = Otter::new(g(0)?, [g(1)?, g(2)?, g(3)?]).map_err(|e| ParamError::new("payload_mass", e))?;
     o.corrected_kinematics = flag(p, &OTTER_PARAMS[4])?;
@@ -268,7 +267,7 @@ const REMUS_PARAMS: &[ParamSpec] = &[ParamSpec {
 }];
 
 fn remus_option(p: &ParamMap) -> Result<bool, ParamError> {
-    check_keys(p, &["corrected_surge_fade"])?;
+    check_keys_of(p, REMUS_PARAMS, &[])?;
     flag(p, &REMUS_PARAMS[0])
 }
 
@@ -290,7 +289,7 @@ const OSV_PARAMS: &[ParamSpec] = &[spec!(
 )];
 
 fn build_osv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &["corrected_added_mass_coriolis"])?;
+    check_keys_of(p, OSV_PARAMS, &[])?;
     let mut m = Osv::new();
     m.corrected_added_mass_coriolis = flag(p, &OSV_PARAMS[0])?;
     Ok(Box::new(Factory(m)))
@@ -306,7 +305,7 @@ const NPS_PARAMS: &[ParamSpec] = &[spec!(
 )];
 
 fn build_nps_auv(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
-    check_keys(p, &["corrected_crossflow"])?;
+    check_keys_of(p, NPS_PARAMS, &[])?;
     let mut m = NpsAuv::new();
     m.corrected_crossflow = flag(p, &NPS_PARAMS[0])?;
     Ok(Box::new(Factory(m)))
@@ -366,8 +365,7 @@ const BECH_PARAMS: &[ParamSpec] = &[
 
 /// Read every spec'd value in order, rejecting unknown keys.
 fn values(p: &ParamMap, specs: &[ParamSpec]) -> Result<Vec<f64>, ParamError> {
-    let names: Vec<&str> = specs.iter().map(|s| s.name).collect();
-    check_keys(p, &names)?;
+    check_keys_of(p, specs, &[])?;
     specs.iter().map(|s| number_of(p, s)).collect()
 }
 
@@ -512,8 +510,7 @@ fn vector3_param(p: &ParamMap, key: &str) -> Result<nalgebra::Vector3<f64>, Para
 
 fn build_rigid_body(p: &ParamMap) -> Result<Box<dyn ModelFactory>, ParamError> {
     use vesselsim_core::vessels::rigid_body::{Restoring, RigidBodyParams};
-    let names: Vec<&str> = RIGID_BODY_PARAMS.iter().map(|s| s.name).collect();
-    check_keys(p, &names)?;
+    check_keys_of(p, RIGID_BODY_PARAMS, &[])?;
     let d = RigidBodyParams::default();
     let mass = number_of(p, &RIGID_BODY_PARAMS[0])?;
     let coriolis = flag(p, &RIGID_BODY_PARAMS[10])?;
@@ -620,7 +617,7 @@ const CURRENT_PARAMS: &[ParamSpec] = &[
 ];
 
 fn build_current(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
-    check_keys(p, &["speed", "direction_deg", "vertical"])?;
+    check_keys_of(p, CURRENT_PARAMS, &[])?;
     let speed = number_of(p, &CURRENT_PARAMS[0])?;
     let dir = number_of(p, &CURRENT_PARAMS[1])? * DEG;
     let w = number_of(p, &CURRENT_PARAMS[2])?;
@@ -648,9 +645,7 @@ const GM_CURRENT_PARAMS: &[ParamSpec] = &[
 ];
 
 fn build_gm_current(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
-    let mut names: Vec<&str> = GM_CURRENT_PARAMS.iter().map(|s| s.name).collect();
-    names.push("limiter");
-    check_keys(p, &names)?;
+    check_keys_of(p, GM_CURRENT_PARAMS, &["limiter"])?;
     let limiter = match p.get("limiter") {
         None => Limiter::Reflect,
         Some(crate::params::ParamValue::Text(t)) if t == "reflect" => Limiter::Reflect,
@@ -697,8 +692,7 @@ const WAVES_PARAMS: &[ParamSpec] = &[
 ];
 
 fn build_waves(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
-    let names: Vec<&str> = WAVES_PARAMS.iter().map(|s| s.name).collect();
-    check_keys(p, &names)?;
+    check_keys_of(p, WAVES_PARAMS, &[])?;
     let v: Vec<f64> = WAVES_PARAMS[..7].iter().map(|s| number_of(p, s)).collect::<Result<_, _>>()?;
     let hull: Vec<Option<f64>> =
         WAVES_PARAMS[7..10].iter().map(|s| number(p, s.name, s.range)).collect::<Result<_, _>>()?;
@@ -738,10 +732,7 @@ const WIND_PARAMS: &[ParamSpec] = &[
 
 fn build_wind(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
     use vesselsim_env::wind::{BlendermannShip, GustSpectrum, IsherwoodShip, Wind, WindCoefficients};
-    let mut names: Vec<&str> = WIND_PARAMS.iter().map(|s| s.name).collect();
-    names.push("coefficients");
-    names.push("gust");
-    check_keys(p, &names)?;
+    check_keys_of(p, WIND_PARAMS, &["coefficients", "gust"])?;
     let v: Vec<f64> = WIND_PARAMS.iter().map(|s| number_of(p, s)).collect::<Result<_, _>>()?;
     let coefficients = match p.get("coefficients") {
         None => WindCoefficients::Isherwood(IsherwoodShip {
@@ -979,8 +970,7 @@ const HEADING_PID_PARAMS: &[ParamSpec] = &[
 ];
 
 fn build_heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
-    let names: Vec<&str> = HEADING_PID_PARAMS.iter().map(|s| s.name).collect();
-    check_keys(p, &names)?;
+    check_keys_of(p, HEADING_PID_PARAMS, &[])?;
     let spec = |n: &str| HEADING_PID_PARAMS.iter().find(|s| s.name == n).expect("known spec");
     let gains = match (
         number(p, "kp", spec("kp").range)?,
@@ -1043,7 +1033,7 @@ const ZIGZAG_PARAMS: &[ParamSpec] = &[
 ];
 
 fn build_zigzag(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
-    check_keys(p, &["rudder_deg", "switch_deg"])?;
+    check_keys_of(p, ZIGZAG_PARAMS, &[])?;
     if info.inputs.is_empty() {
         return Err(ParamError::new("type", "the model has no inputs"));
     }
