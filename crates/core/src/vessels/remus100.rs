@@ -349,7 +349,9 @@ impl Vessel for Remus100Quat {
     #[inline]
     fn eta(&self, x: &Remus100QuatState) -> [f64; 6] {
         let q = Vector4::new(x[9], x[10], x[11], x[12]);
-        let e = crate::kinematics::q2euler(&q).unwrap_or_else(|_| Vector3::zeros());
+        // A zero or non-finite quaternion has no attitude: report NaN angles, not a plausible
+        // level attitude (`check_domain` rejects such a state before any step uses it).
+        let e = crate::kinematics::q2euler(&q).unwrap_or_else(|_| Vector3::repeat(f64::NAN));
         [x[6], x[7], x[8], e[0], e[1], e[2]]
     }
 
@@ -500,5 +502,18 @@ mod tests {
         let dq = quirk.derivative(0.0, &x, &u, &Loads::ZERO);
         let df = fixed.derivative(0.0, &x, &u, &Loads::ZERO);
         assert!(dq[0] < df[0], "the source's fade leaves more linear surge damping at u = 1.5 m/s");
+    }
+
+    #[test]
+    fn degenerate_quaternion_has_no_attitude() {
+        let m = Remus100Quat::default();
+        let mut x = m.nominal_state();
+        let level = m.eta(&x);
+        assert_eq!(&level[3..], &[0.0, 0.0, 0.0]);
+        for i in 9..13 {
+            x[i] = 0.0;
+        }
+        assert!(m.eta(&x)[3..].iter().all(|a| a.is_nan()));
+        assert!(m.check_domain(&x).is_err());
     }
 }
