@@ -170,6 +170,85 @@ impl Jonswap {
     }
 }
 
+/// Fetch-limited JONSWAP (Hasselmann et al. 1973; environment.md §2.5, MSS type 6): from the
+/// wind speed U10 at 10 m (m/s) and the fetch F (m), with x̃ = g F/U10²,
+/// ω_p = 2π·3.5 (g/U10) x̃^−0.33, α = 0.076 x̃^−0.22 and γ = 3.3:
+/// S(ω) = α g² ω⁻⁵ exp(−1.25 (ω_p/ω)⁴) γ^{r(ω)} — not normalised; H_s is an output
+/// ([`FetchLimitedJonswap::significant_height`], m0 = α g² I(γ)/(5 ω_p⁴) exactly).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FetchLimitedJonswap {
+    /// Wind speed U10 (m/s).
+    pub u10: f64,
+    /// Fetch F (m).
+    pub fetch: f64,
+    /// Phillips constant α = 0.076 x̃^−0.22.
+    pub alpha: f64,
+    /// Peak frequency ω_p (rad/s).
+    pub peak_frequency: f64,
+}
+
+impl FetchLimitedJonswap {
+    /// Peak enhancement of the fetch-limited form.
+    pub const GAMMA: f64 = 3.3;
+
+    /// The spectrum for wind speed `u10` (m/s, > 0) over fetch `fetch` (m, > 0).
+    pub fn new(u10: f64, fetch: f64) -> Result<Self, String> {
+        if !(u10 > 0.0 && u10.is_finite()) {
+            return Err(format!("u10 = {u10}: must be > 0"));
+        }
+        if !(fetch > 0.0 && fetch.is_finite()) {
+            return Err(format!("fetch = {fetch}: must be > 0"));
+        }
+        let x = G * fetch / (u10 * u10);
+        Ok(FetchLimitedJonswap {
+            u10,
+            fetch,
+            alpha: 0.076 * x.powf(-0.22),
+            peak_frequency: 2.0 * std::f64::consts::PI * 3.5 * (G / u10) * x.powf(-0.33),
+        })
+    }
+
+    /// S(ω) (m²·s); 0 for ω ≤ 0.
+    pub fn density(&self, w: f64) -> f64 {
+        if w <= 0.0 {
+            return 0.0;
+        }
+        let x = w / self.peak_frequency;
+        self.alpha * G * G * w.powi(-5) * (-1.25 * x.powi(-4)).exp() * Self::GAMMA.powf(jonswap_r(x))
+    }
+
+    /// Peak period Tp = 2π/ω_p (s).
+    pub fn peak_period(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.peak_frequency
+    }
+
+    /// H_s = 4√m0 with m0 = α g² I(3.3)/(5 ω_p⁴) (m).
+    pub fn significant_height(&self) -> f64 {
+        4.0 * (self.alpha * G * G * jonswap_integral(Self::GAMMA) / (5.0 * self.peak_frequency.powi(4))).sqrt()
+    }
+
+    /// The same sea as a normalised [`Jonswap`] (H_s, Tp, γ = 3.3, exact A_γ): identical S(ω).
+    pub fn as_jonswap(&self) -> Jonswap {
+        Jonswap {
+            hs: self.significant_height(),
+            tp: self.peak_period(),
+            gamma: Self::GAMMA,
+            a_gamma: 1.0 / jonswap_integral(Self::GAMMA),
+        }
+    }
+}
+
+/// DNV's polynomial period ratios for JONSWAP, γ in 1…7 (environment.md §2.5; DNV-RP-C205):
+/// (Tz/Tp, T1/Tp) = (0.6673 + 0.05037γ − 0.006230γ² + 0.0003341γ³,
+/// 0.7303 + 0.04936γ − 0.006556γ² + 0.0003610γ³). Approximations of the exact moment ratios.
+pub fn dnv_period_ratios(gamma: f64) -> (f64, f64) {
+    let g = gamma;
+    (
+        0.6673 + g * (0.05037 + g * (-0.006230 + g * 0.0003341)),
+        0.7303 + g * (0.04936 + g * (-0.006556 + g * 0.0003610)),
+    )
+}
+
 /// Spectral moment m_n = ∫ ω^n S(ω) dω over (0, ∞) for a spectrum peaking at `w_peak`, by
 /// adaptive quadrature on [0.05 ω_p, 3 ω_p] and the tail (3 ω_p, ∞) mapped to t = 1/ω.
 /// `n` < 4 for the ω⁻⁵ tails (m4 diverges).
@@ -643,5 +722,91 @@ mod torsethaugen_haver_tests {
         {
             assert!(rel(s.density(w), e) < 1e-11, "S({w}) = {}", s.density(w));
         }
+    }
+}
+
+#[cfg(test)]
+mod period_and_fetch_tests {
+    use super::*;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        ((a - b) / b).abs()
+    }
+
+    /// (T1/Tp, Tz/Tp) of a spectrum from its numerical moments.
+    fn ratios(s: &dyn Fn(f64) -> f64, tp: f64) -> (f64, f64) {
+        let (_, t1, tz) = wave_statistics(s, 2.0 * std::f64::consts::PI / tp);
+        (t1 / tp, tz / tp)
+    }
+
+    #[test]
+    fn bretschneider_shape_has_the_universal_period_ratios() {
+        // §2.2: T1/Tp = (4/5)^{1/4}/Γ(3/4), Tz/Tp = (4/(5π))^{1/4}, T1/Tz = π^{1/4}/Γ(3/4) for any (A, B)
+        for (hs, tp) in [(0.5, 4.0), (3.0, 9.0), (12.0, 16.0)] {
+            let (a, b) = modified_pm(hs, SpectrumPeriod::Peak(tp), false);
+            let (r1, rz) = ratios(&|w| bretschneider(a, b, w), tp);
+            assert!(rel(r1, 0.771771436688126) < 1e-10 && rel(rz, 0.710370680985661) < 1e-10, "{hs} {tp}");
+            assert!(rel(r1 / rz, 1.08643481121331) < 1e-10);
+        }
+        // PM in the wind-speed form: the same shape, ω_p = 0.877163247330196 g/V
+        let (a, b) = pierson_moskowitz(15.0);
+        let tp = 2.0 * std::f64::consts::PI / (0.877163247330196 * G / 15.0);
+        let (r1, rz) = ratios(&|w| bretschneider(a, b, w), tp);
+        assert!(rel(r1, 0.771771436688126) < 1e-10 && rel(rz, 0.710370680985661) < 1e-10);
+    }
+
+    #[test]
+    fn jonswap_period_ratios_and_the_dnv_fits() {
+        // §8.1, γ = 3.3: exact T1/Tp = 0.834327963, Tz/Tp = 0.777399208 (quoted to 9 digits)
+        let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
+        let (r1, rz) = ratios(&|w| j.density(w), 9.0);
+        assert!(rel(r1, 0.834327963) < 1e-8 && rel(rz, 0.777399208) < 1e-8, "{r1} {rz}");
+        let (dz, d1) = dnv_period_ratios(3.3);
+        assert!(rel(d1, 0.834766417) < 1e-9 && rel(dz, 0.7776828517) < 1e-10, "{d1} {dz}");
+        // the ratios do not depend on H_s, Tp or the normalisation
+        let d = Jonswap::new(7.0, 14.0, 3.3, JonswapNormalisation::Dnv).unwrap();
+        let (q1, qz) = ratios(&|w| d.density(w), 14.0);
+        assert!(rel(q1, r1) < 1e-10 && rel(qz, rz) < 1e-10);
+        // γ = 1 is the Bretschneider shape; DNV's cubic fits follow the exact ratios over γ in 1..7
+        // to within 0.25 % (their fitting accuracy: 0.22 % at γ = 1, <= 0.11 % for γ in 1.5..7) — a sign
+        // or coefficient slip in either is far larger
+        let one = Jonswap::new(3.0, 9.0, 1.0, JonswapNormalisation::Exact).unwrap();
+        let (o1, oz) = ratios(&|w| one.density(w), 9.0);
+        assert!(rel(o1, 0.771771436688126) < 1e-10 && rel(oz, 0.710370680985661) < 1e-10);
+        for g in [7.0, 6.0, 5.0, 4.0, 3.3, 2.0, 1.5, 1.0] {
+            let j = Jonswap::new(3.0, 9.0, g, JonswapNormalisation::Exact).unwrap();
+            let (r1, rz) = ratios(&|w| j.density(w), 9.0);
+            let (dz, d1) = dnv_period_ratios(g);
+            assert!(rel(d1, r1) < 2.5e-3 && rel(dz, rz) < 2.5e-3, "γ {g}: T1/Tp {d1} vs {r1}, Tz/Tp {dz} vs {rz}");
+        }
+    }
+
+    #[test]
+    fn fetch_limited_jonswap() {
+        // U10 = 15 m/s over F = 100 km: x̃ = gF/U10² = 4360
+        let f = FetchLimitedJonswap::new(15.0, 1e5).unwrap();
+        let x: f64 = 9.81 * 1e5 / 225.0;
+        assert!(rel(f.alpha, 0.076 * x.powf(-0.22)) < 1e-15);
+        assert!(rel(f.peak_frequency, 2.0 * std::f64::consts::PI * 3.5 * 9.81 / 15.0 * x.powf(-0.33)) < 1e-15);
+        // S peaks at ω_p with S(ω_p) = α g² ω_p⁻⁵ e^{−5/4} γ
+        let wp = f.peak_frequency;
+        let peak = f.alpha * 9.81 * 9.81 * wp.powi(-5) * (-1.25f64).exp() * 3.3;
+        assert!(rel(f.density(wp), peak) < 1e-14);
+        assert!(f.density(0.99 * wp) < peak && f.density(1.01 * wp) < peak);
+        // H_s is an output: the numerical m0 equals α g² I(3.3)/(5 ω_p⁴), I(3.3) = 1.52494860967129 (§2.5)
+        let m0 = spectral_moment(&|w| f.density(w), 0, wp);
+        assert!(rel(m0, f.alpha * 9.81 * 9.81 * 1.52494860967129 / (5.0 * wp.powi(4))) < 1e-10);
+        assert!(rel(f.significant_height(), 4.0 * m0.sqrt()) < 1e-10);
+        assert!(f.significant_height() > 2.5 && f.significant_height() < 3.5, "{}", f.significant_height());
+        // the equivalent normalised JONSWAP is the same function
+        let j = f.as_jonswap();
+        for w in [0.4, 0.8, wp, 1.2, 2.0] {
+            assert!(rel(j.density(w), f.density(w)) < 1e-12, "{w}");
+        }
+        // a longer fetch grows a higher, longer sea
+        let far = FetchLimitedJonswap::new(15.0, 4e5).unwrap();
+        assert!(far.significant_height() > f.significant_height() && far.peak_period() > f.peak_period());
+        assert!(FetchLimitedJonswap::new(0.0, 1e5).unwrap_err().contains("u10"));
+        assert!(FetchLimitedJonswap::new(10.0, -1.0).unwrap_err().contains("fetch"));
     }
 }
