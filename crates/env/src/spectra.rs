@@ -243,10 +243,7 @@ impl FetchLimitedJonswap {
 /// 0.7303 + 0.04936γ − 0.006556γ² + 0.0003610γ³). Approximations of the exact moment ratios.
 pub fn dnv_period_ratios(gamma: f64) -> (f64, f64) {
     let g = gamma;
-    (
-        0.6673 + g * (0.05037 + g * (-0.006230 + g * 0.0003341)),
-        0.7303 + g * (0.04936 + g * (-0.006556 + g * 0.0003610)),
-    )
+    (0.6673 + g * (0.05037 + g * (-0.006230 + g * 0.0003341)), 0.7303 + g * (0.04936 + g * (-0.006556 + g * 0.0003610)))
 }
 
 /// Spectral moment m_n = ∫ ω^n S(ω) dω over (0, ∞) for a spectrum peaking at `w_peak`, by

@@ -460,4 +460,135 @@ mod tests {
         let mean_bound: f64 = c.iter().map(|ci| ci.amplitude * avg_bound(ci.frequency)).sum();
         assert!((s1 / n as f64).abs() <= mean_bound, "mean elevation {} (bound {mean_bound})", s1 / n as f64);
     }
+
+    /// Welch's estimate of the spectrum of one long record of a realisation against S(ω), band by
+    /// band. Setup: Hann segments of L = 1024 samples at dt = 1 s (ordinate spacing Δω = 2π/(L dt)),
+    /// 50 % overlap, K = 255 segments; the realisation's 200 frequency bins are exactly two ordinate
+    /// cells wide and the 25 bands are 8 bins wide, so a band's true energy ∫_band S dω equals
+    /// Σ_{i∈band} A_i²/2 (energy-exact amplitudes, asserted).
+    ///
+    /// Tolerance, derived for the random-phase model given the drawn frequencies: the windowed DFT
+    /// of segment s at ordinate ω_k is X_sk = Σ_i (a_isk e^{iφ_i} + b_isk e^{−iφ_i}) with
+    /// a_isk = (A_i/2) e^{iω_i t_s} W(ω_k − ω_i), b_isk = (A_i/2) e^{−iω_i t_s} W(ω_k + ω_i) and W the
+    /// Hann window's transform. The band estimate from the a-terms, B_a = c Σ_ij e^{i(φ_i−φ_j)} M_ij,
+    /// M_ij = Σ_sk a_isk conj(a_jsk), has mean E = c Σ_i M_ii (the band energy plus the window's
+    /// leakage across the band edges) and, for independent uniform phases, variance
+    /// c² Σ_{i≠j} |M_ij|². The image terms change |X|² by at most 2|X|β_k + β_k², β_k = Σ_i |b_ik|.
+    /// So |B̂ − ∫_band S| ≤ |E − Σ_band A²/2| + 5σ + image bound, and the test also asserts that this
+    /// tolerance is tight (below 10 % of the band energy) wherever a band holds ≥ 2 % of m0.
+    #[test]
+    fn welch_estimate_of_a_realisation_matches_the_spectrum() {
+        use rustfft::num_complex::Complex64;
+        use std::f64::consts::PI;
+        let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
+        let (dt, l, n_seg, bins, per_band) = (1.0f64, 1024usize, 255usize, 200usize, 8usize);
+        let hop = l / 2;
+        let dw = 2.0 * PI / (l as f64 * dt);
+        let k0 = (0.5 * j.peak_frequency() / dw).round() as usize;
+        let w_lo = (k0 as f64 - 0.5) * dw;
+        let w_hi = w_lo + (2 * bins) as f64 * dw;
+        assert!(w_hi < PI / dt, "no component above the Nyquist frequency");
+        let mut rng = vesselsim_core::fleet::vessel_rng(11, 0);
+        let f = WaveField::realise(&|w| j.density(w), w_lo, w_hi, bins, 0.0, &[1.0], None, &mut rng);
+        let c = &f.components;
+
+        // Welch estimate: the record, Hann segments, FFT, the ordinates k0 .. k0 + 2·bins
+        let n = hop * (n_seg + 1);
+        let z: Vec<f64> = (0..n).map(|i| f.elevation(0.0, 0.0, i as f64 * dt)).collect();
+        let hann: Vec<f64> = (0..l).map(|i| 0.5 - 0.5 * (2.0 * PI * i as f64 / l as f64).cos()).collect();
+        let fft = rustfft::FftPlanner::<f64>::new().plan_fft_forward(l);
+        let n_ord = 2 * bins;
+        let mut x = vec![Complex64::new(0.0, 0.0); n_seg * n_ord];
+        let mut buf = vec![Complex64::new(0.0, 0.0); l];
+        for s in 0..n_seg {
+            for i in 0..l {
+                buf[i] = Complex64::new(hann[i] * z[s * hop + i], 0.0);
+            }
+            fft.process(&mut buf);
+            x[s * n_ord..(s + 1) * n_ord].copy_from_slice(&buf[k0..k0 + n_ord]);
+        }
+        // one-sided density in ω, band-integrated and segment-averaged: c Σ_sk |X_sk|²
+        let cnorm = dt * dw / (PI * (3.0 * l as f64 / 8.0) * n_seg as f64);
+
+        // Hann transform W(ν) = Σ_n w_n e^{−iνn dt}, from the Dirichlet kernel D(x) = Σ_n e^{−ixn}
+        let dirichlet = |xx: f64| {
+            let sh = (xx / 2.0).sin();
+            if sh.abs() < 1e-12 {
+                Complex64::new(l as f64, 0.0)
+            } else {
+                Complex64::from_polar((l as f64 * xx / 2.0).sin() / sh, -xx * (l as f64 - 1.0) / 2.0)
+            }
+        };
+        let step = 2.0 * PI / l as f64;
+        let w_hann = |nu: f64| {
+            let xx = nu * dt;
+            dirichlet(xx) * 0.5 - (dirichlet(xx - step) + dirichlet(xx + step)) * 0.25
+        };
+        // Σ_s e^{iδ t_s}, t_s = s·hop·dt
+        let tau = hop as f64 * dt;
+        let geometric = |d: f64| {
+            let sh = (d * tau / 2.0).sin();
+            if sh.abs() < 1e-12 {
+                // δτ a multiple of 2π: every term equals 1 (δτ/2π even) or alternates with the sign
+                let m = (d * tau / (2.0 * PI)).round() as i64;
+                Complex64::new(if m % 2 == 0 { n_seg as f64 } else { 0.0 }, 0.0)
+            } else {
+                Complex64::from_polar((n_seg as f64 * d * tau / 2.0).sin() / sh, d * tau * (n_seg as f64 - 1.0) / 2.0)
+            }
+        };
+
+        let m0 = 0.5625;
+        let mut tight_bands = 0;
+        for b in 0..bins / per_band {
+            let ords: Vec<usize> = (2 * per_band * b..2 * per_band * (b + 1)).collect();
+            let (lo, hi) = (w_lo + ords[0] as f64 * dw, w_lo + (ords[ords.len() - 1] + 1) as f64 * dw);
+            let energy = crate::quadrature::integrate(&|w| j.density(w), lo, hi, 1e-15);
+            let in_band: f64 =
+                c[per_band * b..per_band * (b + 1)].iter().map(|ci| ci.amplitude * ci.amplitude / 2.0).sum();
+            assert!((in_band - energy).abs() <= 1e-9 * energy, "band {b}: Σ A²/2 = ∫ S dω");
+
+            let estimate: f64 = (0..n_seg)
+                .flat_map(|s| ords.iter().map(move |&r| (s, r)))
+                .map(|(s, r)| x[s * n_ord + r].norm_sqr())
+                .sum::<f64>()
+                * cnorm;
+
+            let wk = |r: usize| (k0 + r) as f64 * dw;
+            let wa: Vec<Vec<Complex64>> = c
+                .iter()
+                .map(|ci| ords.iter().map(|&r| w_hann(wk(r) - ci.frequency) * (ci.amplitude / 2.0)).collect())
+                .collect();
+            let mut mean = 0.0;
+            let mut var = 0.0;
+            for i in 0..c.len() {
+                mean += wa[i].iter().map(|v| v.norm_sqr()).sum::<f64>() * n_seg as f64;
+                for jj in 0..c.len() {
+                    if jj != i {
+                        let inner: Complex64 = wa[i].iter().zip(&wa[jj]).map(|(p, q)| p * q.conj()).sum();
+                        var += (geometric(c[i].frequency - c[jj].frequency) * inner).norm_sqr();
+                    }
+                }
+            }
+            let (mean, sigma) = (mean * cnorm, var.sqrt() * cnorm);
+            let image: f64 = ords
+                .iter()
+                .map(|&r| {
+                    let beta: f64 = c.iter().map(|ci| ci.amplitude / 2.0 * w_hann(wk(r) + ci.frequency).norm()).sum();
+                    (0..n_seg).map(|s| 2.0 * x[s * n_ord + r].norm() * beta + beta * beta).sum::<f64>()
+                })
+                .sum::<f64>()
+                * cnorm;
+            let tol = (mean - in_band).abs() + 5.0 * sigma + image;
+            assert!(
+                (estimate - energy).abs() <= tol,
+                "band {b} [{lo:.3}, {hi:.3}] rad/s: Welch {estimate:.6e} vs ∫S {energy:.6e} (tolerance {tol:.3e}: leakage {:.3e}, σ {sigma:.3e}, image {image:.1e})",
+                (mean - in_band).abs()
+            );
+            if energy >= 0.02 * m0 {
+                assert!(tol < 0.10 * energy, "band {b}: the test has teeth (tolerance {tol:.3e} vs {energy:.3e})");
+                tight_bands += 1;
+            }
+        }
+        assert!(tight_bands >= 5, "{tight_bands} bands hold >= 2 % of m0");
+    }
 }
