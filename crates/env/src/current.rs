@@ -1,5 +1,6 @@
 //! Ocean currents (environment.md §7; Fossen 1994 §3.4).
 
+use crate::wind::wrap;
 use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::error::{ensure_range, CoreResult};
 use vesselsim_core::vessel::Loads;
@@ -208,16 +209,6 @@ impl GaussMarkovCurrent {
     /// Current speed (m/s) and direction (rad).
     pub fn value(&self) -> (f64, f64) {
         (self.speed, self.direction)
-    }
-}
-
-fn wrap(a: f64) -> f64 {
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let r = a - two_pi * ((a + std::f64::consts::PI) / two_pi).floor();
-    if r <= -std::f64::consts::PI {
-        r + two_pi
-    } else {
-        r
     }
 }
 

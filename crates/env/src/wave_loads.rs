@@ -1,27 +1,99 @@
 //! First-order (Froude–Krylov) wave loads on a block-shaped ship (environment.md §5.1).
 
-/// E(a, c) = 2 sin(ac)/a (→ 2c as a → 0).
-fn e_fn(a: f64, c: f64) -> f64 {
-    if (a * c).abs() < 1e-8 {
-        2.0 * c
-    } else {
-        2.0 * (a * c).sin() / a
+/// A block-shaped hull in a fluid (environment.md §5.1): length, beam, draft (m), the water depth
+/// (m; `None` = deep), density ρ (kg/m³) and gravity g (m/s²).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoxHull {
+    /// Length L (m).
+    pub length: f64,
+    /// Beam B (m).
+    pub beam: f64,
+    /// Draft T (m).
+    pub draft: f64,
+    /// Water depth h (m); `None` = deep water.
+    pub depth: Option<f64>,
+    /// Water density ρ (kg/m³).
+    pub rho: f64,
+    /// Gravity g (m/s²).
+    pub g: f64,
+}
+
+/// The heading-independent factors of one wave number k on a [`BoxHull`]: the depth integrals
+/// Z₀ = ∫ Λ dz, Z₁ = ∫ z Λ dz over the draft and Λ(T), with Λ(z) = e^{−kz} (deep) or
+/// cosh k(h − z)/cosh kh (§5.1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DepthFactors {
+    z0: f64,
+    z1: f64,
+    zt: f64,
+}
+
+impl BoxHull {
+    /// The depth factors of wave number `k` (rad/m, > 0).
+    pub fn depth_factors(&self, k: f64) -> DepthFactors {
+        let t = self.draft;
+        match self.depth {
+            None => {
+                let e = (-k * t).exp();
+                DepthFactors { z0: (1.0 - e) / k, z1: (1.0 - (1.0 + k * t) * e) / (k * k), zt: e }
+            }
+            Some(h) => {
+                let ch = (k * h).cosh();
+                DepthFactors {
+                    z0: ((k * h).sinh() - (k * (h - t)).sinh()) / (k * ch),
+                    z1: ((k * h).cosh() - (k * (h - t)).cosh() - k * t * (k * (h - t)).sinh()) / (k * k * ch),
+                    zt: (k * (h - t)).cosh() / ch,
+                }
+            }
+        }
+    }
+
+    /// Froude–Krylov coefficients per unit amplitude for wave number `k` with its `factors`,
+    /// travelling at χ = μ − ψ relative to the bow, given as (cos χ, sin χ): each DOF [X Y Z K M N] is
+    /// c_s sin θ + c_c cos θ with θ the component's phase at the waterplane centre O (§5.1).
+    /// Returns (c_s, c_c), N and N·m per m. Two sin_cos evaluations; no other transcendental.
+    #[inline]
+    pub fn coefficients(&self, k: f64, factors: &DepthFactors, cos_chi: f64, sin_chi: f64) -> ([f64; 6], [f64; 6]) {
+        let (hl, hb) = (self.length / 2.0, self.beam / 2.0);
+        let (kx, ky) = (k * cos_chi, k * sin_chi);
+        let (sx, cx) = (kx * hl).sin_cos();
+        let (sy, cy) = (ky * hb).sin_cos();
+        let (ex, gx) = e_and_g(kx, hl, sx, cx);
+        let (ey, gy) = e_and_g(ky, hb, sy, cy);
+        let DepthFactors { z0, z1, zt } = *factors;
+        let rg = self.rho * self.g;
+        let cs = [
+            -2.0 * rg * z0 * ey * sx,
+            -2.0 * rg * z0 * ex * sy,
+            0.0,
+            rg * ex * (2.0 * z1 * sy - zt * gy),
+            rg * ey * (zt * gx - 2.0 * z1 * sx),
+            0.0,
+        ];
+        let cc = [0.0, 0.0, -rg * zt * ex * ey, 0.0, 0.0, 2.0 * rg * z0 * (sy * gx - sx * gy)];
+        (cs, cc)
     }
 }
 
-/// G(a, c) = 2[sin(ac)/a² − c cos(ac)/a] (series for |ac| < 1e-4).
-fn g_fn(a: f64, c: f64) -> f64 {
-    if (a * c).abs() < 1e-4 {
+/// E(a, c) = 2 sin(ac)/a (→ 2c as a → 0) and G(a, c) = 2[sin(ac)/a² − c cos(ac)/a] (series for
+/// |ac| < 1e-4), from s = sin(ac), co = cos(ac).
+#[inline]
+fn e_and_g(a: f64, c: f64, s: f64, co: f64) -> (f64, f64) {
+    let ac = (a * c).abs();
+    let e = if ac < 1e-8 { 2.0 * c } else { 2.0 * s / a };
+    let g = if ac < 1e-4 {
         2.0 * a * c * c * c / 3.0 - a * a * a * c.powi(5) / 15.0
     } else {
-        2.0 * ((a * c).sin() / (a * a) - c * (a * c).cos() / a)
-    }
+        2.0 * (s / (a * a) - c * co / a)
+    };
+    (e, g)
 }
 
 /// Froude–Krylov coefficients per unit amplitude of a box of length `l`, beam `b`, draft `t` (m)
 /// for a component of wave number `k` (rad/m) travelling at χ = μ − ψ relative to the bow, in
 /// water of depth `depth` (None: deep): each DOF [X Y Z K M N] is c_s sin θ + c_c cos θ with θ the
 /// component's phase at the waterplane centre O (§5.1). Returns (c_s, c_c), N and N·m per m.
+/// (One-off form of [`BoxHull::coefficients`].)
 #[allow(clippy::too_many_arguments)] // the box, the component and the fluid, as in the spec
 pub fn froude_krylov_box(
     l: f64,
@@ -33,36 +105,9 @@ pub fn froude_krylov_box(
     rho: f64,
     g: f64,
 ) -> ([f64; 6], [f64; 6]) {
-    let (hl, hb) = (l / 2.0, b / 2.0);
-    let (kx, ky) = (k * chi.cos(), k * chi.sin());
-    let (z0, z1, zt) = match depth {
-        None => {
-            let e = (-k * t).exp();
-            ((1.0 - e) / k, (1.0 - (1.0 + k * t) * e) / (k * k), e)
-        }
-        Some(h) => {
-            let ch = (k * h).cosh();
-            (
-                ((k * h).sinh() - (k * (h - t)).sinh()) / (k * ch),
-                ((k * h).cosh() - (k * (h - t)).cosh() - k * t * (k * (h - t)).sinh()) / (k * k * ch),
-                (k * (h - t)).cosh() / ch,
-            )
-        }
-    };
-    let rg = rho * g;
-    let (ex, ey) = (e_fn(kx, hl), e_fn(ky, hb));
-    let (gx, gy) = (g_fn(kx, hl), g_fn(ky, hb));
-    let (sx, sy) = ((kx * hl).sin(), (ky * hb).sin());
-    let cs = [
-        -2.0 * rg * z0 * ey * sx,
-        -2.0 * rg * z0 * ex * sy,
-        0.0,
-        rg * ex * (2.0 * z1 * sy - zt * gy),
-        rg * ey * (zt * gx - 2.0 * z1 * sx),
-        0.0,
-    ];
-    let cc = [0.0, 0.0, -rg * zt * ex * ey, 0.0, 0.0, 2.0 * rg * z0 * (sy * gx - sx * gy)];
-    (cs, cc)
+    let hull = BoxHull { length: l, beam: b, draft: t, depth, rho, g };
+    let (s, c) = chi.sin_cos();
+    hull.coefficients(k, &hull.depth_factors(k), c, s)
 }
 
 #[cfg(test)]
@@ -197,48 +242,18 @@ pub fn first_order_load_std(s: &dyn Fn(f64) -> f64, w_peak: f64, l: f64, b: f64,
     })
 }
 
-/// Second-order (drift) loads d = d̄ + d̃ on X, Y, N (§5.2): d̃ a Gauss–Markov process per DOF with
-/// time constant T_d and stationary std D_j = 0.01 H_s σ₁,j (the seed's rule of thumb), mean
-/// d̄ = [D_X sgn cos χ̄, D_Y sgn sin χ̄, 0] pushing along the propagation direction.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DriftLoads {
-    /// D_j (N, N, N·m).
-    pub scale: [f64; 3],
-    /// Mean d̄ (N, N, N·m).
-    pub mean: [f64; 3],
-    /// T_d (s).
-    pub time_constant: f64,
-    /// Slowly varying part d̃ now.
-    pub slow: [f64; 3],
+/// Second-order (drift) load scales (§5.2): the slowly varying part d̃_j is a Gauss–Markov process
+/// per DOF [X, Y, N] with stationary std D_j = 0.01 H_s σ₁,j (the seed's rule of thumb), from H_s (m)
+/// and σ₁ of [`first_order_load_std`].
+pub fn drift_scale(hs: f64, sigma1: [f64; 3]) -> [f64; 3] {
+    sigma1.map(|s| 0.01 * hs * s)
 }
 
-impl DriftLoads {
-    /// From significant height H_s (m), σ₁ of [`first_order_load_std`] and χ̄ (rad), T_d (s).
-    pub fn new(hs: f64, sigma1: [f64; 3], chi: f64, time_constant: f64) -> Self {
-        let scale = sigma1.map(|s| 0.01 * hs * s);
-        let sgn = |x: f64| {
-            if x > 0.0 {
-                1.0
-            } else if x < 0.0 {
-                -1.0
-            } else {
-                0.0
-            }
-        };
-        DriftLoads {
-            scale,
-            mean: [scale[0] * sgn(chi.cos()), scale[1] * sgn(chi.sin()), 0.0],
-            time_constant,
-            slow: [0.0; 3],
-        }
-    }
-
-    /// (a, b_j) of the exact step of length h: d̃⁺ = a d̃ + b_j n.
-    pub fn step_coefficients(&self, h: f64) -> (f64, [f64; 3]) {
-        let a = (-h / self.time_constant).exp();
-        let k = (1.0 - (-2.0 * h / self.time_constant).exp()).sqrt();
-        (a, self.scale.map(|d| d * k))
-    }
+/// The mean drift d̄ = [D_X sgn cos χ̄, D_Y sgn sin χ̄, 0] (N, N, N·m) for scales `scale` and the
+/// relative mean direction χ̄ = μ̄ − ψ (rad): it pushes along the propagation direction (§5.2).
+pub fn drift_mean(scale: [f64; 3], chi: f64) -> [f64; 3] {
+    let sgn = |x: f64| if x == 0.0 { 0.0 } else { x.signum() };
+    [scale[0] * sgn(chi.cos()), scale[1] * sgn(chi.sin()), 0.0]
 }
 
 #[cfg(test)]
@@ -255,14 +270,18 @@ mod drift_tests {
         for i in 0..3 {
             assert!((s1[i] / e[i] - 1.0).abs() < 1e-8, "sigma1[{i}] {} vs {}", s1[i], e[i]);
         }
-        let d = DriftLoads::new(3.0, s1, chi, 200.0);
+        let scale = drift_scale(3.0, s1);
         let e = [42630.0715251631, 24612.4832706259, 1349959.40554466];
         for i in 0..3 {
-            assert!((d.scale[i] / e[i] - 1.0).abs() < 1e-8);
+            assert!((scale[i] / e[i] - 1.0).abs() < 1e-8);
         }
-        assert_eq!(d.mean[2], 0.0);
-        assert!(d.mean[0] > 0.0 && d.mean[1] > 0.0, "drift pushes along the propagation direction");
-        let (a, b) = d.step_coefficients(1.0);
-        assert!((a / 0.995012479192682 - 1.0).abs() < 1e-12 && (b[0] / 4252.37180452903 - 1.0).abs() < 1e-8);
+        let mean = drift_mean(scale, chi);
+        assert_eq!(mean[2], 0.0);
+        assert!(mean[0] > 0.0 && mean[1] > 0.0, "drift pushes along the propagation direction");
+        let back = drift_mean(scale, chi + std::f64::consts::PI);
+        assert!(back[0] < 0.0 && back[1] < 0.0);
+        // the slow part's exact step with T_d = 200 s, h = 1 s (§8.5): a = e^{−h/T_d}, b = D √(1 − a²)
+        let (a, b) = crate::current::GaussMarkov { mu: 1.0 / 200.0, sigma: scale[0] }.coefficients(1.0);
+        assert!((a / 0.995012479192682 - 1.0).abs() < 1e-12 && (b / 4252.37180452903 - 1.0).abs() < 1e-8);
     }
 }

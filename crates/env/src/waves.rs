@@ -126,11 +126,27 @@ impl WaveField {
     }
 }
 
+/// One component's Froude–Krylov data, precomputed when the realisation is drawn: everything of
+/// §5.1 that does not depend on the vessel's heading or position.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct FkTerm {
+    amplitude: f64,
+    frequency: f64,
+    phase: f64,
+    /// k cos μ, k sin μ (rad/m): θ = ω t − (k cos μ · x + k sin μ · y) + φ.
+    k_north: f64,
+    k_east: f64,
+    cos_mu: f64,
+    sin_mu: f64,
+    wave_number: f64,
+    factors: crate::wave_loads::DepthFactors,
+}
+
 /// A sea state seen by one vessel: the wave elevation at its position is recorded and, when a box
 /// hull (L, B, T) is given, the first-order Froude–Krylov loads of every component act on it
 /// (environment.md §5.1, moments about the waterplane centre, taken as the body origin), evaluated
-/// at each integrator stage from the vessel's position and heading. Each vessel draws its own
-/// realisation from its RNG stream on the first step (recorded from then on).
+/// exactly at each integrator stage from the vessel's position and heading. Each vessel draws its
+/// own realisation from its RNG stream on the first step (recorded from then on).
 #[derive(Clone, Debug, PartialEq)]
 pub struct WaveElevation {
     spectrum: crate::spectra::Jonswap,
@@ -139,7 +155,9 @@ pub struct WaveElevation {
     direction: f64,
     weights: Vec<f64>,
     field: Option<WaveField>,
-    hull: Option<[f64; 3]>,
+    hull: Option<crate::wave_loads::BoxHull>,
+    /// The box-hull terms of the realisation (empty without a hull or before the first step).
+    fk: Vec<FkTerm>,
     /// Drift: D_j(χ̄) tabulated every 5° of χ̄ over [−180°, 180°], T_d, and the unit-variance
     /// Gauss–Markov states ξ_j (d̃_j = D_j ξ_j).
     drift: Option<(Vec<[f64; 3]>, f64, [f64; 3])>,
@@ -160,6 +178,7 @@ impl WaveElevation {
             weights,
             field: None,
             hull: None,
+            fk: Vec::new(),
             drift: None,
         }
     }
@@ -167,14 +186,20 @@ impl WaveElevation {
     /// Add second-order drift loads (§5.2) with time constant `t_d` (s) on the box hull: D_j(χ̄)
     /// is tabulated at construction; needs [`WaveElevation::with_box_hull`] first.
     pub fn with_drift(mut self, t_d: f64) -> Self {
-        if let Some([l, b, t]) = self.hull {
+        if let Some(h) = self.hull {
             let sp = self.spectrum;
             let table = (0..=72)
                 .map(|i| {
                     let chi = (-180.0 + 5.0 * i as f64).to_radians();
-                    let s1 =
-                        crate::wave_loads::first_order_load_std(&|w| sp.density(w), sp.peak_frequency(), l, b, t, chi);
-                    s1.map(|x| 0.01 * sp.hs * x)
+                    let s1 = crate::wave_loads::first_order_load_std(
+                        &|w| sp.density(w),
+                        sp.peak_frequency(),
+                        h.length,
+                        h.beam,
+                        h.draft,
+                        chi,
+                    );
+                    crate::wave_loads::drift_scale(sp.hs, s1)
                 })
                 .collect();
             self.drift = Some((table, t_d, [0.0; 3]));
@@ -190,44 +215,57 @@ impl WaveElevation {
         let k = (pos.floor() as usize).min(71);
         let f = pos - k as f64;
         let d = [0, 1, 2].map(|j| table[k][j] + f * (table[k + 1][j] - table[k][j]));
-        let sgn = |x: f64| {
-            if x > 0.0 {
-                1.0
-            } else if x < 0.0 {
-                -1.0
-            } else {
-                0.0
-            }
-        };
-        [d[0] * (sgn(chi.cos()) + xi[0]), d[1] * (sgn(chi.sin()) + xi[1]), d[2] * xi[2]]
+        let mean = crate::wave_loads::drift_mean(d, chi);
+        [mean[0] + d[0] * xi[0], mean[1] + d[1] * xi[1], d[2] * xi[2]]
     }
 
-    /// Apply Froude–Krylov loads on a box hull of length, beam and draft (m).
+    /// Apply Froude–Krylov loads on a box hull of length, beam and draft (m), deep water,
+    /// ρ = 1025 kg/m³.
     pub fn with_box_hull(mut self, length: f64, beam: f64, draft: f64) -> Self {
-        self.hull = Some([length, beam, draft]);
+        self.hull =
+            Some(crate::wave_loads::BoxHull { length, beam, draft, depth: None, rho: 1025.0, g: crate::spectra::G });
+        self.fk = self.fk_terms();
         self
     }
 
-    /// Wave loads [X Y Z K M N] (N, N·m) at time t for a vessel at NED (x, y) with heading ψ.
+    fn fk_terms(&self) -> Vec<FkTerm> {
+        let (Some(field), Some(hull)) = (self.field.as_ref(), self.hull) else { return Vec::new() };
+        field
+            .components
+            .iter()
+            .map(|c| {
+                let (sin_mu, cos_mu) = c.direction.sin_cos();
+                FkTerm {
+                    amplitude: c.amplitude,
+                    frequency: c.frequency,
+                    phase: c.phase,
+                    k_north: c.wave_number * cos_mu,
+                    k_east: c.wave_number * sin_mu,
+                    cos_mu,
+                    sin_mu,
+                    wave_number: c.wave_number,
+                    factors: hull.depth_factors(c.wave_number),
+                }
+            })
+            .collect()
+    }
+
+    /// Wave loads [X Y Z K M N] (N, N·m) at time t for a vessel at NED (x, y) with heading ψ:
+    /// Σ_i A_i (c_s sin θ_i + c_c cos θ_i) with χ_i = μ_i − ψ (§5.1).
     pub fn box_loads(&self, t: f64, x: f64, y: f64, psi: f64) -> [f64; 6] {
         let mut tau = [0.0; 6];
-        let (Some(field), Some([l, b, d])) = (self.field.as_ref(), self.hull) else { return tau };
-        for c in &field.components {
-            let (sm, cm) = c.direction.sin_cos();
-            let theta = c.frequency * t - c.wave_number * (x * cm + y * sm) + c.phase;
+        let Some(hull) = self.hull else { return tau };
+        let (sin_psi, cos_psi) = psi.sin_cos();
+        for c in &self.fk {
+            let theta = c.frequency * t - (c.k_north * x + c.k_east * y) + c.phase;
             let (st, ct) = theta.sin_cos();
-            let (cs, cc) = crate::wave_loads::froude_krylov_box(
-                l,
-                b,
-                d,
-                c.wave_number,
-                c.direction - psi,
-                None,
-                1025.0,
-                crate::spectra::G,
-            );
+            // χ = μ − ψ by the difference formulas
+            let cos_chi = c.cos_mu * cos_psi + c.sin_mu * sin_psi;
+            let sin_chi = c.sin_mu * cos_psi - c.cos_mu * sin_psi;
+            let (cs, cc) = hull.coefficients(c.wave_number, &c.factors, cos_chi, sin_chi);
+            let (a_s, a_c) = (c.amplitude * st, c.amplitude * ct);
             for i in 0..6 {
-                tau[i] += c.amplitude * (cs[i] * st + cc[i] * ct);
+                tau[i] += cs[i] * a_s + cc[i] * a_c;
             }
         }
         tau
@@ -259,11 +297,11 @@ impl Disturbance for WaveElevation {
                 None,
                 rng,
             ));
+            self.fk = self.fk_terms();
         }
         // drift: unit-variance Gauss-Markov states, exact step
         if let Some((_, t_d, xi)) = self.drift.as_mut() {
-            let a = (-dt / *t_d).exp();
-            let b = (1.0 - a * a).sqrt();
+            let (a, b) = crate::current::GaussMarkov { mu: 1.0 / *t_d, sigma: 1.0 }.coefficients(dt);
             for x in xi.iter_mut() {
                 *x = a * *x + b * standard_normal(rng);
             }
