@@ -614,14 +614,79 @@ const CURRENT_PARAMS: &[ParamSpec] = &[
         range: [-10.0, 10.0],
         description: "vertical speed w_c, positive down",
     },
+    ParamSpec {
+        name: "draft",
+        unit: "m",
+        default: None,
+        range: [0.01, 1000.0],
+        description: "with profile: the craft's draft T the profile is averaged over",
+    },
+    ParamSpec {
+        name: "water_depth",
+        unit: "m",
+        default: None,
+        range: [0.01, 11000.0],
+        description: "profile \"power_law\": water depth d (V_z = speed ((d - z)/d)^(1/7))",
+    },
+    ParamSpec {
+        name: "layer_depth",
+        unit: "m",
+        default: None,
+        range: [0.01, 1000.0],
+        description: "profile \"linear\": depth d0 of the wind-driven layer (V_z = speed (d0 - z)/d0)",
+    },
 ];
 
 fn build_current(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
-    check_keys_of(p, CURRENT_PARAMS, &[])?;
+    use vesselsim_env::current::{draft_average_linear, draft_average_power_law};
+    check_keys_of(p, CURRENT_PARAMS, &["profile"])?;
     let speed = number_of(p, &CURRENT_PARAMS[0])?;
     let dir = number_of(p, &CURRENT_PARAMS[1])? * DEG;
     let w = number_of(p, &CURRENT_PARAMS[2])?;
-    ConstantCurrent::new_3d(speed, dir, w)
+    let draft = number(p, "draft", CURRENT_PARAMS[3].range)?;
+    let depth = number(p, "water_depth", CURRENT_PARAMS[4].range)?;
+    let layer = number(p, "layer_depth", CURRENT_PARAMS[5].range)?;
+    let text = |k: &str| match p.get(k) {
+        None => Ok(None),
+        Some(crate::params::ParamValue::Text(t)) => Ok(Some(t.as_str())),
+        Some(other) => Err(ParamError::new(k, format!("expected a string, found a {}", other.type_name()))),
+    };
+    let need = |v: Option<f64>, key: &str, profile: &str| {
+        v.ok_or_else(|| ParamError::new(key, format!("required with profile = \"{profile}\"")))
+    };
+    // `speed` is the surface speed of the profile; the craft feels its average over the draft
+    // (environment.md §7.3)
+    let mean = match text("profile")? {
+        None | Some("uniform") => {
+            for (key, v) in [("draft", draft), ("water_depth", depth), ("layer_depth", layer)] {
+                if v.is_some() {
+                    return Err(ParamError::new(key, "only with profile = \"power_law\" or \"linear\""));
+                }
+            }
+            speed
+        }
+        Some("power_law") => {
+            let (t, d) = (need(draft, "draft", "power_law")?, need(depth, "water_depth", "power_law")?);
+            if t > d {
+                return Err(ParamError::new("draft", format!("value {t} exceeds water_depth {d}")));
+            }
+            draft_average_power_law(speed, d, t)
+        }
+        Some("linear") => {
+            let (t, d0) = (need(draft, "draft", "linear")?, need(layer, "layer_depth", "linear")?);
+            if t > d0 {
+                return Err(ParamError::new("draft", format!("value {t} exceeds layer_depth {d0}")));
+            }
+            draft_average_linear(speed, d0, t)
+        }
+        Some(other) => {
+            return Err(ParamError::new(
+                "profile",
+                format!("\"{other}\": allowed \"uniform\", \"power_law\", \"linear\""),
+            ))
+        }
+    };
+    ConstantCurrent::new_3d(mean, dir, w)
         .map(|c| Box::new(c) as Box<dyn Disturbance>)
         .map_err(|e| ParamError::new("speed", e.to_string()))
 }
@@ -667,12 +732,26 @@ fn build_gm_current(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
 
 const WAVES_PARAMS: &[ParamSpec] = &[
     spec!("hs", "m", 2.0, 0.01, 30.0, "significant wave height H_s"),
-    spec!("tp", "s", 8.0, 1.0, 30.0, "peak period T_p"),
+    spec!("tp", "s", 8.0, 1.0, 30.0, "peak period T_p (Torsethaugen: of the primary peak)"),
     spec!("gamma", "-", 3.3, 1.0, 20.0, "JONSWAP peak enhancement (1: modified Pierson-Moskowitz)"),
     spec!("direction_deg", "deg", 0.0, -360.0, 360.0, "mean direction the waves travel towards"),
     spec!("components", "-", 100.0, 1.0, 10000.0, "frequency components over [0.5, 4] omega_p"),
     spec!("spreading", "-", 1.0, 0.1, 50.0, "cos-2s spreading exponent s"),
     spec!("directions", "-", 1.0, 1.0, 101.0, "direction bins M (1: long-crested)"),
+    ParamSpec {
+        name: "u10",
+        unit: "m/s",
+        default: None,
+        range: [0.5, 60.0],
+        description: "fetch-limited JONSWAP (with fetch, instead of hs, tp, gamma): wind speed at 10 m",
+    },
+    ParamSpec {
+        name: "fetch",
+        unit: "m",
+        default: None,
+        range: [100.0, 5e6],
+        description: "fetch-limited JONSWAP: fetch F",
+    },
     ParamSpec {
         name: "length",
         unit: "m",
@@ -691,21 +770,87 @@ const WAVES_PARAMS: &[ParamSpec] = &[
     },
 ];
 
-fn build_waves(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
-    check_keys_of(p, WAVES_PARAMS, &[])?;
-    let v: Vec<f64> = WAVES_PARAMS[..7].iter().map(|s| number_of(p, s)).collect::<Result<_, _>>()?;
-    let hull: Vec<Option<f64>> =
-        WAVES_PARAMS[7..10].iter().map(|s| number(p, s.name, s.range)).collect::<Result<_, _>>()?;
-    let drift = number(p, "drift_time_constant", WAVES_PARAMS[10].range)?;
-    for (i, key) in [(4, "components"), (6, "directions")] {
-        if v[i].fract() != 0.0 {
-            return Err(ParamError::new(key, format!("value {}: must be a whole number", v[i])));
+fn waves_spec(name: &str) -> &'static ParamSpec {
+    WAVES_PARAMS.iter().find(|s| s.name == name).expect("a WAVES_PARAMS name")
+}
+
+/// The sea spectrum of `waves` parameters: JONSWAP (hs, tp, gamma), fetch-limited JONSWAP
+/// (u10, fetch) or Torsethaugen (hs, tp).
+fn sea_spectrum(p: &ParamMap) -> Result<vesselsim_env::waves::SeaSpectrum, ParamError> {
+    use vesselsim_env::spectra::{FetchLimitedJonswap, Torsethaugen};
+    use vesselsim_env::waves::SeaSpectrum;
+    let get = |name: &str| number_of(p, waves_spec(name));
+    let opt = |name: &str| number(p, name, waves_spec(name).range);
+    let reject = |keys: &[&str], why: &str| -> Result<(), ParamError> {
+        match keys.iter().find(|k| p.contains_key(**k)) {
+            Some(k) => Err(ParamError::new(*k, why.to_string())),
+            None => Ok(()),
         }
-    }
-    let j = Jonswap::new(v[0], v[1], v[2], JonswapNormalisation::Exact).map_err(|e| ParamError::new("hs", e))?;
-    let waves = WaveElevation::new(j, v[4] as usize, v[3] * DEG, v[5], v[6] as usize);
-    Ok(Box::new(match (hull[0], hull[1], hull[2]) {
-        (None, None, None) => waves,
+    };
+    let kind = match p.get("spectrum") {
+        None => "jonswap",
+        Some(crate::params::ParamValue::Text(t)) => t.as_str(),
+        Some(other) => {
+            return Err(ParamError::new("spectrum", format!("expected a string, found a {}", other.type_name())))
+        }
+    };
+    Ok(match kind {
+        "jonswap" => match (opt("u10")?, opt("fetch")?) {
+            (None, None) => Jonswap::new(get("hs")?, get("tp")?, get("gamma")?, JonswapNormalisation::Exact)
+                .map_err(|e| ParamError::new("hs", e))?
+                .into(),
+            (Some(u10), Some(fetch)) => {
+                reject(
+                    &["hs", "tp", "gamma"],
+                    "not with u10 and fetch: the fetch-limited sea sets H_s, T_p and gamma = 3.3",
+                )?;
+                FetchLimitedJonswap::new(u10, fetch).map_err(|e| ParamError::new("u10", e))?.as_jonswap().into()
+            }
+            (Some(_), None) => return Err(ParamError::new("fetch", "required with u10 (fetch-limited JONSWAP)")),
+            (None, Some(_)) => return Err(ParamError::new("u10", "required with fetch (fetch-limited JONSWAP)")),
+        },
+        "torsethaugen" => {
+            reject(&["gamma", "u10", "fetch"], "not with spectrum = \"torsethaugen\" (H_s and T_p set both peaks)")?;
+            let (hs, tp) = (get("hs")?, get("tp")?);
+            SeaSpectrum::Torsethaugen {
+                spectrum: Torsethaugen::new(hs, tp, true).map_err(|e| ParamError::new("hs", e))?,
+                hs,
+                tp,
+            }
+        }
+        other => {
+            return Err(ParamError::new("spectrum", format!("\"{other}\": allowed \"jonswap\", \"torsethaugen\"")))
+        }
+    })
+}
+
+fn build_waves(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
+    check_keys_of(p, WAVES_PARAMS, &["spectrum"])?;
+    let get = |name: &str| number_of(p, waves_spec(name));
+    let opt = |name: &str| number(p, name, waves_spec(name).range);
+    let whole = |name: &str| -> Result<usize, ParamError> {
+        let v = get(name)?;
+        if v.fract() != 0.0 {
+            return Err(ParamError::new(name, format!("value {v}: must be a whole number")));
+        }
+        Ok(v as usize)
+    };
+    let spectrum = sea_spectrum(p)?;
+    let waves = WaveElevation::new(
+        spectrum,
+        whole("components")?,
+        get("direction_deg")? * DEG,
+        get("spreading")?,
+        whole("directions")?,
+    );
+    let drift = opt("drift_time_constant")?;
+    Ok(Box::new(match (opt("length")?, opt("beam")?, opt("draft")?) {
+        (None, None, None) => {
+            if drift.is_some() {
+                return Err(ParamError::new("drift_time_constant", "needs the box hull: length, beam, draft"));
+            }
+            waves
+        }
         (Some(l), Some(b), Some(t)) => match drift {
             Some(t_d) => waves.with_box_hull(l, b, t).with_drift(t_d),
             None => waves.with_box_hull(l, b, t),
@@ -806,7 +951,7 @@ fn build_wf_motion(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
 pub static DISTURBANCES: &[DisturbanceEntry] = &[
     DisturbanceEntry {
         name: "current",
-        description: "constant ocean current in NED (relative-velocity hydrodynamics, Fossen 1994 eq. 3.11)",
+        description: "constant 2-D or 3-D ocean current in NED (relative-velocity hydrodynamics, Fossen 1994 eq. 3.11); profile = \"uniform\" | \"power_law\" | \"linear\" averages the profile over the draft",
         params: CURRENT_PARAMS,
         build: build_current,
     },
@@ -818,7 +963,7 @@ pub static DISTURBANCES: &[DisturbanceEntry] = &[
     },
     DisturbanceEntry {
         name: "waves",
-        description: "JONSWAP irregular sea (exact normalisation, random frequencies and phases per vessel); records the elevation at the vessel; with length, beam, draft also applies first-order Froude-Krylov box loads",
+        description: "irregular sea: spectrum = \"jonswap\" (exact normalisation; or fetch-limited from u10 and fetch) | \"torsethaugen\" (two-peak, exact); random frequencies and phases per vessel; records the elevation at the vessel; with length, beam, draft also applies first-order Froude-Krylov box loads",
         params: WAVES_PARAMS,
         build: build_waves,
     },
@@ -1126,5 +1271,95 @@ mod tests {
         assert!(model("nps_auv", &half).err().unwrap().message.contains("allowed 0, 1, true, false"));
         let t = [("t".to_string(), crate::params::ParamValue::Number(0.0))].into();
         assert!(model("nomoto1", &t).err().unwrap().message.contains("must not be 0"));
+    }
+
+    fn pm(kv: &[(&str, crate::params::ParamValue)]) -> ParamMap {
+        kv.iter().map(|(k, v)| (k.to_string(), v.clone())).collect()
+    }
+
+    /// The current the disturbance imposes (NED, m/s).
+    fn current_of(p: &ParamMap) -> [f64; 3] {
+        let d = disturbance("current", p).unwrap();
+        let mut loads = vesselsim_core::vessel::Loads::ZERO;
+        d.add_loads(0.0, &[0.0; 6], &[0.0; 6], &mut loads);
+        loads.current_ned
+    }
+
+    #[test]
+    fn current_profiles_are_averaged_over_the_draft() {
+        use crate::params::ParamValue::{Number as N, Text};
+        // environment.md §8.7: 1/7 law v0 = 1, d = 100, T = 10 -> 0.992643007151215;
+        // linear v0 = 0.3, d0 = 50, T = 10 -> 0.27
+        let c = current_of(&pm(&[
+            ("speed", N(1.0)),
+            ("profile", Text("power_law".into())),
+            ("water_depth", N(100.0)),
+            ("draft", N(10.0)),
+        ]));
+        assert!((c[0] - 0.992643007151215).abs() < 1e-14 && c[1].abs() < 1e-15, "{c:?}");
+        let c = current_of(&pm(&[
+            ("speed", N(0.3)),
+            ("direction_deg", N(90.0)),
+            ("profile", Text("linear".into())),
+            ("layer_depth", N(50.0)),
+            ("draft", N(10.0)),
+        ]));
+        assert!((c[1] - 0.27).abs() < 1e-15 && c[0].abs() < 1e-15, "{c:?}");
+        // 3-D: the vertical component passes through
+        let c = current_of(&pm(&[("speed", N(0.5)), ("vertical", N(0.1))]));
+        assert!((c[0] - 0.5).abs() < 1e-15 && (c[2] - 0.1).abs() < 1e-15);
+        let err = |kv: &[(&str, crate::params::ParamValue)]| disturbance("current", &pm(kv)).err().unwrap();
+        let e = err(&[("speed", N(1.0)), ("profile", Text("power_law".into())), ("draft", N(10.0))]);
+        assert!(e.key == "water_depth" && e.message.contains("required"), "{e}");
+        let e = err(&[("speed", N(1.0)), ("draft", N(10.0))]);
+        assert_eq!(e.key, "draft");
+        let e = err(&[
+            ("speed", N(1.0)),
+            ("profile", Text("power_law".into())),
+            ("water_depth", N(5.0)),
+            ("draft", N(10.0)),
+        ]);
+        assert!(e.key == "draft" && e.message.contains("exceeds"), "{e}");
+        assert_eq!(err(&[("speed", N(1.0)), ("profile", Text("log".into()))]).key, "profile");
+    }
+
+    #[test]
+    fn waves_take_jonswap_fetch_limited_or_torsethaugen_seas() {
+        use crate::params::ParamValue::{Number as N, Text};
+        use rand_core::SeedableRng;
+        let sea = |kv: &[(&str, crate::params::ParamValue)]| sea_spectrum(&pm(kv)).unwrap();
+        let ws = [0.3, 0.6, 0.8, 1.2, 2.0];
+        let j = sea(&[("hs", N(3.0)), ("tp", N(9.0)), ("gamma", N(2.0))]);
+        let e = Jonswap::new(3.0, 9.0, 2.0, JonswapNormalisation::Exact).unwrap();
+        assert!(ws.iter().all(|&w| j.density(w) == e.density(w)) && j.hs() == 3.0);
+        // fetch-limited: the same function as the Hasselmann form, H_s its output
+        let f = vesselsim_env::spectra::FetchLimitedJonswap::new(15.0, 1e5).unwrap();
+        let s = sea(&[("u10", N(15.0)), ("fetch", N(1e5))]);
+        assert!(ws.iter().all(|&w| (s.density(w) / f.density(w) - 1.0).abs() < 1e-12));
+        assert!((s.hs() - f.significant_height()).abs() < 1e-12);
+        let t = sea(&[("spectrum", Text("torsethaugen".into())), ("hs", N(4.0)), ("tp", N(8.0))]);
+        let e = vesselsim_env::spectra::Torsethaugen::new(4.0, 8.0, true).unwrap();
+        assert!(ws.iter().all(|&w| t.density(w) == e.density(w)));
+        // its realised band spans both peaks (wind sea 8 s, swell 12.48 s, §8.1)
+        let band = t.band();
+        assert!(band[0] < 2.0 * std::f64::consts::PI / 12.4768 && band[1] > 2.0 * std::f64::consts::PI / 8.0);
+        // each builds a disturbance that records the elevation once realised
+        for kv in [
+            vec![("u10", N(15.0)), ("fetch", N(1e5))],
+            vec![("spectrum", Text("torsethaugen".into())), ("hs", N(4.0)), ("tp", N(8.0))],
+        ] {
+            let mut d = disturbance("waves", &pm(&kv)).unwrap();
+            d.advance(0.0, 0.1, &mut rand_chacha::ChaCha8Rng::seed_from_u64(3));
+            let mut out = Vec::new();
+            d.recorded(5.0, &[0.0; 6], &mut out);
+            assert!(out[0].0 == "waves.elevation" && out[0].1 != 0.0 && out[0].1.abs() < 10.0, "{out:?}");
+        }
+        let err = |kv: &[(&str, crate::params::ParamValue)]| disturbance("waves", &pm(kv)).err().unwrap();
+        assert_eq!(err(&[("u10", N(15.0))]).key, "fetch");
+        assert_eq!(err(&[("u10", N(15.0)), ("fetch", N(1e5)), ("hs", N(2.0))]).key, "hs");
+        assert_eq!(err(&[("spectrum", Text("torsethaugen".into())), ("gamma", N(2.0))]).key, "gamma");
+        assert_eq!(err(&[("spectrum", Text("bretschneider".into()))]).key, "spectrum");
+        assert_eq!(err(&[("drift_time_constant", N(100.0))]).key, "drift_time_constant");
+        assert_eq!(err(&[("components", N(10.5))]).key, "components");
     }
 }

@@ -126,6 +126,62 @@ impl WaveField {
     }
 }
 
+/// The spectrum of a realised sea (environment.md §2): JONSWAP (γ = 1 is the modified
+/// Pierson–Moskowitz; the fetch-limited form converts exactly, [`crate::spectra::FetchLimitedJonswap::as_jonswap`])
+/// or the Torsethaugen two-peak spectrum.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SeaSpectrum {
+    /// JONSWAP(H_s, Tp, γ).
+    Jonswap(crate::spectra::Jonswap),
+    /// Torsethaugen (1996) from H_s (m) and the primary peak period Tp (s).
+    Torsethaugen { spectrum: crate::spectra::Torsethaugen, hs: f64, tp: f64 },
+}
+
+impl SeaSpectrum {
+    /// S(ω) (m²·s).
+    pub fn density(&self, w: f64) -> f64 {
+        match self {
+            SeaSpectrum::Jonswap(j) => j.density(w),
+            SeaSpectrum::Torsethaugen { spectrum, .. } => spectrum.density(w),
+        }
+    }
+
+    /// Significant wave height H_s (m).
+    pub fn hs(&self) -> f64 {
+        match self {
+            SeaSpectrum::Jonswap(j) => j.hs,
+            SeaSpectrum::Torsethaugen { hs, .. } => *hs,
+        }
+    }
+
+    /// The (primary) peak frequency 2π/Tp (rad/s).
+    pub fn peak_frequency(&self) -> f64 {
+        match self {
+            SeaSpectrum::Jonswap(j) => j.peak_frequency(),
+            SeaSpectrum::Torsethaugen { tp, .. } => 2.0 * std::f64::consts::PI / tp,
+        }
+    }
+
+    /// The realised band: [0.5 ω_p, 4 ω_p] (≥ 99.5 % of m0 for the JONSWAP shapes, §3.1), spanning
+    /// both peaks of a two-peak spectrum.
+    pub fn band(&self) -> [f64; 2] {
+        let two_pi = 2.0 * std::f64::consts::PI;
+        match self {
+            SeaSpectrum::Jonswap(j) => [0.5 * j.peak_frequency(), 4.0 * j.peak_frequency()],
+            SeaSpectrum::Torsethaugen { spectrum, .. } => {
+                let (a, b) = (two_pi / spectrum.wind.t, two_pi / spectrum.swell.t);
+                [0.5 * a.min(b), 4.0 * a.max(b)]
+            }
+        }
+    }
+}
+
+impl From<crate::spectra::Jonswap> for SeaSpectrum {
+    fn from(j: crate::spectra::Jonswap) -> Self {
+        SeaSpectrum::Jonswap(j)
+    }
+}
+
 /// One component's Froude–Krylov data, precomputed when the realisation is drawn: everything of
 /// §5.1 that does not depend on the vessel's heading or position.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -149,7 +205,7 @@ struct FkTerm {
 /// own realisation from its RNG stream on the first step (recorded from then on).
 #[derive(Clone, Debug, PartialEq)]
 pub struct WaveElevation {
-    spectrum: crate::spectra::Jonswap,
+    spectrum: SeaSpectrum,
     band: [f64; 2],
     n: usize,
     direction: f64,
@@ -164,15 +220,15 @@ pub struct WaveElevation {
 }
 
 impl WaveElevation {
-    /// JONSWAP sea towards `direction` (rad) with `n` frequency bins over the band
-    /// [0.5 ω_p, 4 ω_p] (≥ 99.5 % of m0, §3.1) and cos-2s spreading `spreading` over `m` bins
-    /// (m = 1: long-crested).
-    pub fn new(spectrum: crate::spectra::Jonswap, n: usize, direction: f64, spreading: f64, m: usize) -> Self {
-        let wp = spectrum.peak_frequency();
+    /// A sea of `spectrum` (a [`SeaSpectrum`] or a [`crate::spectra::Jonswap`]) towards
+    /// `direction` (rad) with `n` frequency bins over [`SeaSpectrum::band`] and cos-2s spreading
+    /// `spreading` over `m` bins (m = 1: long-crested).
+    pub fn new(spectrum: impl Into<SeaSpectrum>, n: usize, direction: f64, spreading: f64, m: usize) -> Self {
+        let spectrum = spectrum.into();
         let weights = if m <= 1 { vec![1.0] } else { crate::spectra::spreading_weights(spreading, m) };
         WaveElevation {
             spectrum,
-            band: [0.5 * wp, 4.0 * wp],
+            band: spectrum.band(),
             n,
             direction,
             weights,
@@ -199,7 +255,7 @@ impl WaveElevation {
                         h.draft,
                         chi,
                     );
-                    crate::wave_loads::drift_scale(sp.hs, s1)
+                    crate::wave_loads::drift_scale(sp.hs(), s1)
                 })
                 .collect();
             self.drift = Some((table, t_d, [0.0; 3]));
