@@ -6,7 +6,7 @@ from typing import Any, Optional, Sequence, Union
 
 import numpy as np
 
-from vesselsim import _native
+from vesselsim import _native, env
 
 ArrayLike = Union[np.ndarray, Sequence[float], Sequence[Sequence[float]], float]
 
@@ -189,17 +189,34 @@ class Fleet:
         """Remove the controller of vessel ``index`` (None: all); commands are then held."""
         self._inner.remove_controller(index)
 
-    def add_disturbance(self, kind: str, index: Optional[int] = None, **params: Any) -> None:
-        """Add a disturbance to vessel ``index`` (None: every vessel).
+    def add_disturbance(
+        self, kind: Union[str, "env.Disturbance"], index: Optional[int] = None, **params: Any
+    ) -> None:
+        """Add a disturbance to vessel ``index`` (None: every vessel); each vessel draws its own
+        realisation of a stochastic one from its RNG stream.
 
         Parameters
         ----------
-        kind : {"current"}
-            Disturbance name.
+        kind : str or vesselsim.env.Disturbance
+            ``"current"``, ``"gauss_markov_current"``, ``"waves"``, ``"wind"`` or
+            ``"wave_frequency_motion"`` with ``**params``, or a ready
+            :class:`vesselsim.env.Disturbance` (e.g. ``env.waves(hs=3.0, tp=9.0)``).
         **params
             E.g. ``speed=1.0, direction_deg=45.0`` (direction the water flows towards).
+
+        Examples
+        --------
+        >>> from vesselsim import env
+        >>> f = Fleet("mariner", n=2)
+        >>> f.add_disturbance("current", speed=0.5, direction_deg=90.0)
+        >>> f.add_disturbance(env.waves(hs=2.0, tp=8.0), index=1)
         """
-        self._inner.add_disturbance(kind, index, **params)
+        if isinstance(kind, env.Disturbance):
+            if params:
+                raise ValueError("give parameters in the Disturbance, not also as keywords")
+            self._inner.add_disturbance(kind.kind, index, **kind.params)
+        else:
+            self._inner.add_disturbance(kind, index, **params)
 
     def clear_disturbances(self, index: Optional[int] = None) -> None:
         """Remove the disturbances of vessel ``index`` (None: all)."""

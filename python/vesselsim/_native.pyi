@@ -12,10 +12,18 @@ __all__ = [
     "VesselsimError",
     "__version__",
     "bench",
+    "blendermann_coefficients",
     "catalogue_json",
+    "check_disturbance",
     "cli_main",
     "demo_scenario",
     "describe",
+    "dnv_period_ratios",
+    "fetch_limited_jonswap_spectrum",
+    "fetch_limited_sea_state",
+    "froude_krylov_box",
+    "gust_spectrum",
+    "isherwood_coefficients",
     "jonswap_moment",
     "jonswap_spectrum",
     "modified_pm_spectrum",
@@ -25,6 +33,8 @@ __all__ = [
     "scenario_json_to_toml",
     "torsethaugen_spectrum",
     "vessels",
+    "wave_filter",
+    "wave_filter_lambda",
     "wave_number",
 ]
 __version__: str
@@ -126,3 +136,48 @@ def torsethaugen_spectrum(
     omega: npt.NDArray[np.float64], hs: float, tp: float, variant: str = "1996", exact: bool = False
 ) -> npt.NDArray[np.float64]: ...
 def wave_number(omega: npt.NDArray[np.float64], depth: Optional[float] = None) -> npt.NDArray[np.float64]: ...
+def check_disturbance(kind: str, params: Optional[dict[str, Any]] = None) -> None: ...
+def fetch_limited_jonswap_spectrum(
+    omega: npt.NDArray[np.float64], u10: float, fetch: float
+) -> npt.NDArray[np.float64]: ...
+def fetch_limited_sea_state(u10: float, fetch: float) -> tuple[float, float]: ...
+def dnv_period_ratios(gamma: float) -> tuple[float, float]: ...
+def isherwood_coefficients(
+    gamma_rw: npt.NDArray[np.float64],
+    loa: float,
+    beam: float,
+    a_lateral: float,
+    a_transverse: float,
+    a_superstructure: float,
+    perimeter: float,
+    centroid: float,
+    masts: float,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def blendermann_coefficients(
+    gamma_rw: npt.NDArray[np.float64],
+    ship_type: str,
+    a_frontal: float,
+    a_lateral: float,
+    loa: float,
+    s_l: float,
+    s_h: float,
+) -> tuple[
+    npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]
+]: ...
+def gust_spectrum(
+    f: npt.NDArray[np.float64], u10: float, kind: str, kappa: float = 0.0026, z: float = 10.0
+) -> npt.NDArray[np.float64]: ...
+def froude_krylov_box(
+    k: npt.NDArray[np.float64],
+    chi: float,
+    length: float,
+    beam: float,
+    draft: float,
+    depth: Optional[float] = None,
+    rho: float = 1025.0,
+    g: float = 9.81,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def wave_filter(
+    omega0: float, s_max: float, lam: float, h: float, scaling: str = "fossen", m0: Optional[float] = None
+) -> dict[str, Any]: ...
+def wave_filter_lambda(hs: float, tp: float, gamma: float) -> float: ...

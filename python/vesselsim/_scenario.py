@@ -6,12 +6,19 @@ import json
 import os
 from typing import Optional, Union
 
-from vesselsim import _native
+from vesselsim import _native, env
 
 
 def demo_scenario() -> str:
     """The built-in demo scenario's TOML text (100 Mariners, heading autopilot, current)."""
     return _native.demo_scenario()
+
+
+def _encode(obj: object) -> object:
+    # an env.Disturbance inside a scenario dict is written in its scenario-file form
+    if isinstance(obj, env.Disturbance):
+        return obj.to_dict()
+    raise TypeError(f"{type(obj).__name__} is not a scenario value")
 
 
 def run_scenario(
@@ -27,7 +34,8 @@ def run_scenario(
     ----------
     scenario : path or dict
         A TOML scenario file, or the same structure as a dict (``{"simulation": {...},
-        "fleet": [{...}], "record": {...}}``).
+        "fleet": [{...}], "record": {...}}``); a fleet's ``disturbances`` list may hold
+        :class:`vesselsim.env.Disturbance` objects.
     out : path, optional
         MCAP output (overrides ``[record] path``). The file appears only when the run finishes.
     overwrite : bool, default False
@@ -57,6 +65,6 @@ def run_scenario(
     """
     out_s = None if out is None else os.fspath(out)
     if isinstance(scenario, dict):
-        text = _native.scenario_json_to_toml(json.dumps(scenario))
+        text = _native.scenario_json_to_toml(json.dumps(scenario, default=_encode))
         return _native.run_scenario_text(text, "<dict>", out_s, overwrite, threads, seed)
     return _native.run_scenario_file(os.fspath(scenario), out_s, overwrite, threads, seed)

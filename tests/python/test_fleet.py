@@ -219,3 +219,94 @@ def test_waves_record_the_elevation(tmp_path):
     z0 = d["/mariner/vessel_0/state"]["waves.elevation"][1:]
     z1 = d["/mariner/vessel_1/state"]["waves.elevation"][1:]
     assert 0.2 < z0.std() < 2.0 and not np.array_equal(z0, z1)
+
+
+def test_env_blocks_reproduce_the_spec_values():
+    from vesselsim import env
+
+    d = math.pi / 180.0
+    # Isherwood (environment.md §8.6): L 100, B 30, A_L 900, A_T 300, A_SS 100, S 100, C 50, M 2
+    g = np.array([30.0, 135.0, -60.0, 250.0]) * d
+    cx, cy, cn = env.isherwood_coefficients(g, 100.0, 30.0, 900.0, 300.0, 100.0, 100.0, 50.0, 2.0)
+    np.testing.assert_allclose(cx, [-0.829866666666667, 0.240866666666667, -0.309933333333334, -0.2392], rtol=1e-12)
+    np.testing.assert_allclose(cy, [0.405066666666667, 0.514055555555556, -0.786133333333333, -0.622666666666667],
+                               rtol=1e-12)
+    np.testing.assert_allclose(cn, [0.0799, -0.113383333333333, -0.0442333333333333, 0.0393], rtol=1e-12)
+    # Blendermann type 13 (research vessel), by number and by name
+    g = np.array([30.0, 90.0, 150.0, -30.0]) * d
+    for ship in (13, "research"):
+        bx, by, bk, bn = env.blendermann_coefficients(g, ship, 160.7, 434.8, 55.0, s_l=1.48, s_h=5.1)
+        np.testing.assert_allclose(by, [0.512784183075296, 0.85, 0.50680180607119, -0.512784183075296], rtol=1e-12)
+        np.testing.assert_allclose(bn[[0, 2]], [0.110456097544701, -0.0818923139742962], rtol=1e-12)
+        np.testing.assert_allclose(bk[1], 0.767697792088316, rtol=1e-12)
+    with pytest.raises(ValueError, match="ship_type"):
+        env.blendermann_coefficients(g, "submarine", 160.7, 434.8, 55.0)
+    # gust spectra at U10 = 10 m/s
+    f = np.array([0.001, 0.01, 0.1])
+    np.testing.assert_allclose(env.gust_spectrum(f, 10.0, "harris"), [103.66484974296, 47.0828892175354, 1.50646083148361],
+                               rtol=1e-12)
+    np.testing.assert_allclose(env.gust_spectrum(f, 10.0, "davenport")[1], 45.5906792700946, rtol=1e-12)
+    np.testing.assert_allclose(env.gust_spectrum([0.01], 20.0, "norsok", z=30.0), [89.6744482442804], rtol=1e-12)
+    # Froude-Krylov box (§8.5): L 100, B 20, T 8, omega 0.6 at chi 30 deg
+    cs, cc = env.froude_krylov_box([0.6**2 / 9.81, 1.0 / 9.81], 30.0 * d, 100.0, 20.0, 8.0)
+    assert cs.shape == (2, 6) and cc.shape == (2, 6)
+    np.testing.assert_allclose(cs[0, [0, 1, 3, 4]], [-2772297.26903342, -1600586.57455011, 338620.66105923, 293208121.6519],
+                               rtol=1e-10)
+    np.testing.assert_allclose(cc[0, [2, 5]], [-9381613.35900519, 50123973.5858014], rtol=1e-10)
+    with pytest.raises(ValueError, match="draft"):
+        env.froude_krylov_box([0.01], 0.0, 100.0, 20.0, 8.0, depth=5.0)
+    # the wave filter: the fitted lambda (§8.4) and P preserved by (Phi, Q) at any step
+    assert env.wave_filter_lambda(3.0, 9.0, 3.3) == pytest.approx(0.101683941022448, rel=1e-8)
+    for h in (0.05, 0.5, 5.0, 20.0):
+        w = env.wave_filter(0.698131700797732, 2.49773178992901, 0.1, h=h, scaling="variance", m0=0.5625)
+        np.testing.assert_allclose(w["Phi"] @ w["P"] @ w["Phi"].T + w["Q"], w["P"], rtol=1e-10, atol=1e-14)
+        np.testing.assert_allclose(w["L"] @ w["L"].T, w["Q"], rtol=1e-10, atol=1e-14)
+        assert w["P"][1, 1] == pytest.approx(0.5625, rel=1e-12)
+    w = env.wave_filter(0.698131700797732, 2.49773178992901, 0.1, h=0.5)
+    np.testing.assert_allclose(w["Phi"], [[0.941069068030281, 0.473198659223827],
+                                          [-0.230631287390867, 0.874998071074454]], rtol=1e-12)
+    np.testing.assert_allclose(w["Q"][1, 1], 0.0218393621426775, rtol=1e-10)
+    assert w["kw"] == pytest.approx(0.220668455477248, rel=1e-12)
+    with pytest.raises(ValueError, match="m0"):
+        env.wave_filter(0.7, 2.5, 0.1, h=0.5, scaling="variance")
+    # fetch-limited JONSWAP: H_s is 4 sqrt(m0) of the spectrum; the DNV period fits at gamma 3.3
+    hs, tp = env.fetch_limited_sea_state(15.0, 100e3)
+    # (geometric grid to 100 rad/s: the omega^-5 tail beyond holds 2e-9 of m0)
+    w = np.geomspace(0.05, 100.0, 400001)
+    s = env.fetch_limited_jonswap(w, 15.0, 100e3)
+    assert 4.0 * math.sqrt(np.trapezoid(s, w)) == pytest.approx(hs, rel=1e-6)
+    assert w[np.argmax(s)] == pytest.approx(2 * math.pi / tp, rel=1e-4)
+    assert env.dnv_period_ratios(3.3) == pytest.approx((0.7776828517, 0.834766417), rel=1e-9)
+
+
+def test_env_disturbances_for_fleets_and_scenarios(tmp_path):
+    from vesselsim import env
+
+    with pytest.raises(ValueError, match="hs"):
+        env.waves(hs=-1.0)
+    with pytest.raises(ValueError, match="fetch"):
+        env.waves(u10=15.0)
+    with pytest.raises(ValueError, match="water_depth"):
+        env.current(1.0, profile="power_law", draft=10.0)
+    sea = env.waves(hs=3.0, tp=9.0, components=40, length=160.0, beam=23.0, draft=8.0)
+    assert sea.to_dict()["type"] == "waves"
+    f = vesselsim.Fleet("mariner", n=2, dt=0.1, seed=4)
+    calm = vesselsim.Fleet("mariner", n=2, dt=0.1, seed=4)
+    f.add_disturbance(sea)
+    f.add_disturbance(env.current(0.5, direction_deg=90.0, profile="linear", layer_depth=50.0, draft=8.0), index=0)
+    f.step(u=[0.0], steps=300)
+    calm.step(u=[0.0], steps=300)
+    assert np.all(np.isfinite(f.state)) and not np.allclose(f.state, calm.state)
+    with pytest.raises(ValueError, match="not also as keywords"):
+        f.add_disturbance(sea, hs=2.0)
+    # the same objects inside a scenario dict
+    sc = {
+        "simulation": {"dt": 0.5, "duration": 50.0, "seed": 2},
+        "fleet": [{"vessel": "mariner", "count": 2,
+                   "disturbances": [env.waves(spectrum="torsethaugen", hs=4.0, tp=8.0, components=40),
+                                    env.wind(speed=15.0, gust="davenport")]}],
+        "record": {"every": 1},
+    }
+    vesselsim.run_scenario(sc, out=tmp_path / "t.mcap")
+    d = vesselsim.read_mcap(tmp_path / "t.mcap")["/mariner/vessel_0/state"]
+    assert d["waves.elevation"][1:].std() > 0.2 and d["wind.speed"].std() > 0.0

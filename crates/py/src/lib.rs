@@ -30,6 +30,15 @@ fn describe<'py>(py: Python<'py>, name: &str, params: Option<&Bound<'py, PyDict>
     info_dict(py, &f.info())
 }
 
+/// Build disturbance `kind` from `params` and drop it: a ValueError names a bad key or value.
+#[pyfunction]
+#[pyo3(signature = (kind, params=None))]
+fn check_disturbance(kind: &str, params: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+    let p = params_from_dict(params)?;
+    registry::disturbance(kind, &p).map_err(PyVsError::from)?;
+    Ok(())
+}
+
 /// The registry (models, controllers, disturbances with parameters) as JSON text.
 #[pyfunction]
 fn catalogue_json() -> String {
@@ -169,6 +178,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(vessels, m)?)?;
     m.add_function(wrap_pyfunction!(describe, m)?)?;
     m.add_function(wrap_pyfunction!(catalogue_json, m)?)?;
+    m.add_function(wrap_pyfunction!(check_disturbance, m)?)?;
     m.add_function(wrap_pyfunction!(run_scenario_file, m)?)?;
     m.add_function(wrap_pyfunction!(run_scenario_text, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_json_to_toml, m)?)?;
@@ -181,5 +191,14 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(env::jonswap_moment, m)?)?;
     m.add_function(wrap_pyfunction!(env::torsethaugen_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(env::wave_number, m)?)?;
+    m.add_function(wrap_pyfunction!(env::fetch_limited_jonswap_spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(env::fetch_limited_sea_state, m)?)?;
+    m.add_function(wrap_pyfunction!(env::dnv_period_ratios, m)?)?;
+    m.add_function(wrap_pyfunction!(env::isherwood_coefficients, m)?)?;
+    m.add_function(wrap_pyfunction!(env::blendermann_coefficients, m)?)?;
+    m.add_function(wrap_pyfunction!(env::gust_spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(env::froude_krylov_box, m)?)?;
+    m.add_function(wrap_pyfunction!(env::wave_filter, m)?)?;
+    m.add_function(wrap_pyfunction!(env::wave_filter_lambda, m)?)?;
     Ok(())
 }
