@@ -97,6 +97,20 @@ fn disturbance_cost(c: &mut Criterion) {
                 p(&[("components", num(100.0)), ("length", num(160.0)), ("beam", num(23.0)), ("draft", num(8.0))]),
             )),
         ),
+        (
+            "waves_100_box_loads_drift",
+            Some((
+                "waves",
+                p(&[
+                    ("components", num(100.0)),
+                    ("length", num(160.0)),
+                    ("beam", num(23.0)),
+                    ("draft", num(8.0)),
+                    ("drift_time_constant", num(200.0)),
+                ]),
+            )),
+        ),
+        ("wave_frequency_motion", Some(("wave_frequency_motion", p(&[("sigma_yaw_deg", num(1.0))])))),
     ];
     for (name, dist) in cases {
         let mut fleet = rudder_fleet(n, Some(1));
