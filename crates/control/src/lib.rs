@@ -2,6 +2,7 @@
 
 pub mod constant;
 pub mod heading_pid;
+pub mod manoeuvres;
 pub mod zigzag;
 
 pub use constant::ConstantCommand;

@@ -1,0 +1,442 @@
+//! Manoeuvring-trial analysis (control.md §12; Fossen 1994 §5.5, IMO MSC.137(76)): turning
+//! circle, zig-zag, the IMO criteria, Norrbin's P number and Nomoto K, T identification from
+//! sampled trajectories. Pure functions of the samples; running the manoeuvre is the caller's.
+//!
+//! Conventions (§12): the rudder is executed at the first sample; event times are interpolated
+//! linearly between samples; heading extremes are sample extremes; path length s(t) = ∫U dt by
+//! the trapezoidal rule. Angles are rad inside, degrees only in names that say so.
+
+/// One sample of a trial: time, pose in the horizontal plane, velocities and the rudder.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TrialSample {
+    /// Time (s).
+    pub t: f64,
+    /// North position x (m).
+    pub x: f64,
+    /// East position y (m).
+    pub y: f64,
+    /// Heading ψ (rad), continuous (not wrapped).
+    pub psi: f64,
+    /// Surge speed u (m/s).
+    pub u: f64,
+    /// Sway speed v (m/s).
+    pub v: f64,
+    /// Yaw rate r (rad/s).
+    pub r: f64,
+    /// Rudder command held over the step that starts here (rad, positive to starboard).
+    pub rudder_command: f64,
+    /// Actual rudder angle (rad, positive to starboard); the command if the model has no servo.
+    pub rudder: f64,
+}
+
+impl TrialSample {
+    /// Speed U = √(u² + v²) (m/s).
+    pub fn speed(&self) -> f64 {
+        self.u.hypot(self.v)
+    }
+}
+
+/// Linear interpolation of `f` between samples `a` and `b` at the fraction `s` ∈ [0, 1].
+fn lerp(a: f64, b: f64, s: f64) -> f64 {
+    a + s * (b - a)
+}
+
+/// The first crossing of `level` by g(sample) going up (g increasing through it), after index
+/// `from`: (index k with g_k < level ≤ g_{k+1}, fraction s). A sample exactly at the level counts.
+fn first_crossing(
+    samples: &[TrialSample],
+    from: usize,
+    level: f64,
+    g: impl Fn(&TrialSample) -> f64,
+) -> Option<(usize, f64)> {
+    if let Some(first) = samples.get(from) {
+        if g(first) >= level {
+            return Some((from, 0.0));
+        }
+    }
+    for k in from..samples.len().saturating_sub(1) {
+        let (a, b) = (g(&samples[k]), g(&samples[k + 1]));
+        if a < level && b >= level {
+            return Some((k, (level - a) / (b - a)));
+        }
+    }
+    None
+}
+
+/// Path length s_k = ∫₀^{t_k} U dt (trapezoidal), one value per sample (m).
+pub fn path_length(samples: &[TrialSample]) -> Vec<f64> {
+    let mut s = Vec::with_capacity(samples.len());
+    let mut acc = 0.0;
+    for (k, p) in samples.iter().enumerate() {
+        if k > 0 {
+            let q = &samples[k - 1];
+            acc += 0.5 * (p.t - q.t) * (p.speed() + q.speed());
+        }
+        s.push(acc);
+    }
+    s
+}
+
+/// Turning-circle metrics (§12.1). Lengths in m, times in s; `None` where the run did not get
+/// that far (e.g. the heading never changed by 180°).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct TurningCircle {
+    /// +1 for a starboard turn, −1 for port (the sign of the heading change).
+    pub direction: f64,
+    /// Time to a 90° heading change.
+    pub t90: Option<f64>,
+    /// Time to 180°.
+    pub t180: Option<f64>,
+    /// Advance: displacement along the original course at 90°.
+    pub advance: Option<f64>,
+    /// Transfer: |lateral displacement| at 90°.
+    pub transfer: Option<f64>,
+    /// Tactical diameter: |lateral displacement| at 180°.
+    pub tactical_diameter: Option<f64>,
+    /// Steady turning diameter 2 U_ss/|r_ss| at the last sample.
+    pub steady_diameter: f64,
+    /// Speed ratio U_ss/U₀.
+    pub speed_ratio: f64,
+    /// Steady yaw rate r_ss (deg/s) at the last sample.
+    pub r_ss_deg_s: f64,
+    /// Drift angle β = atan2(v, u) in the steady turn (deg).
+    pub drift_angle_deg: f64,
+}
+
+/// Analyse a turning circle from `samples` (execute at the first sample).
+pub fn turning_circle(samples: &[TrialSample]) -> Result<TurningCircle, String> {
+    let (Some(first), Some(last)) = (samples.first(), samples.last()) else {
+        return Err("a turning circle needs samples".into());
+    };
+    let psi0 = first.psi;
+    let direction = if last.psi >= psi0 { 1.0 } else { -1.0 };
+    let (c, s) = (psi0.cos(), psi0.sin());
+    let along = |p: &TrialSample| (p.x - first.x) * c + (p.y - first.y) * s;
+    let lateral = |p: &TrialSample| -(p.x - first.x) * s + (p.y - first.y) * c;
+    let at = |deg: f64| {
+        first_crossing(samples, 0, deg.to_radians(), |p| direction * (p.psi - psi0)).map(|(k, f)| {
+            let (a, b) = (&samples[k], &samples[(k + 1).min(samples.len() - 1)]);
+            (lerp(a.t, b.t, f), lerp(along(a), along(b), f), lerp(lateral(a), lateral(b), f).abs())
+        })
+    };
+    let (p90, p180) = (at(90.0), at(180.0));
+    if last.r == 0.0 {
+        return Err("the yaw rate at the end of the run is zero: no steady turn".into());
+    }
+    Ok(TurningCircle {
+        direction,
+        t90: p90.map(|p| p.0),
+        t180: p180.map(|p| p.0),
+        advance: p90.map(|p| p.1),
+        transfer: p90.map(|p| p.2),
+        tactical_diameter: p180.map(|p| p.2),
+        steady_diameter: 2.0 * last.speed() / last.r.abs(),
+        speed_ratio: last.speed() / first.speed(),
+        r_ss_deg_s: last.r.to_degrees(),
+        drift_angle_deg: last.v.atan2(last.u).to_degrees(),
+    })
+}
+
+/// Zig-zag metrics (§12.2). Overshoots in degrees; `None` where the run ended first.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ZigZagMetrics {
+    /// Times of the rudder executes (s): the first sample, then every sign change of the command.
+    pub executes: Vec<f64>,
+    /// First overshoot: max ψ between executes 2 and 3 minus ψ_sw (deg).
+    pub first_overshoot_deg: Option<f64>,
+    /// Second overshoot: −min ψ between executes 3 and 4 minus ψ_sw (deg).
+    pub second_overshoot_deg: Option<f64>,
+    /// Initial turning time: from execute 1 to ψ = ψ_sw (interpolated, s).
+    pub initial_turning_time: Option<f64>,
+    /// Path length travelled by then (m).
+    pub distance_to_switch: Option<f64>,
+    /// Time to check yaw after executes 2 and 3: to the following heading extreme (s).
+    pub time_to_check_yaw: Vec<f64>,
+    /// Period: time between executes 2 and 4 (s).
+    pub period: Option<f64>,
+}
+
+/// Analyse a δ/ψ_sw zig-zag with switching heading `psi_switch` (rad) relative to the first
+/// sample's heading.
+pub fn zigzag(samples: &[TrialSample], psi_switch: f64) -> Result<ZigZagMetrics, String> {
+    let Some(first) = samples.first() else { return Err("a zig-zag needs samples".into()) };
+    let psi0 = first.psi;
+    let mut executes = vec![0usize];
+    for k in 1..samples.len() {
+        if samples[k].rudder_command.signum() != samples[k - 1].rudder_command.signum() {
+            executes.push(k);
+        }
+    }
+    let rel = |k: usize| samples[k].psi - psi0;
+    let extreme = |from: usize, to: usize, sign: f64| {
+        (from..=to.min(samples.len() - 1)).max_by(|&a, &b| (sign * rel(a)).total_cmp(&(sign * rel(b))))
+    };
+    let sw_deg = psi_switch.to_degrees();
+    let (mut first_os, mut second_os, mut check) = (None, None, Vec::new());
+    if executes.len() >= 3 {
+        if let Some(k) = extreme(executes[1], executes[2], 1.0) {
+            first_os = Some(rel(k).to_degrees() - sw_deg);
+            check.push(samples[k].t - samples[executes[1]].t);
+        }
+    }
+    if executes.len() >= 4 {
+        if let Some(k) = extreme(executes[2], executes[3], -1.0) {
+            second_os = Some(-rel(k).to_degrees() - sw_deg);
+            check.push(samples[k].t - samples[executes[2]].t);
+        }
+    }
+    let s = path_length(samples);
+    let reach = first_crossing(samples, 0, psi_switch, |p| p.psi - psi0);
+    Ok(ZigZagMetrics {
+        executes: executes.iter().map(|&k| samples[k].t).collect(),
+        first_overshoot_deg: first_os,
+        second_overshoot_deg: second_os,
+        initial_turning_time: reach.map(|(k, f)| lerp(samples[k].t, samples[(k + 1).min(samples.len() - 1)].t, f)),
+        distance_to_switch: reach.map(|(k, f)| lerp(s[k], s[(k + 1).min(s.len() - 1)], f)),
+        time_to_check_yaw: check,
+        period: (executes.len() >= 4).then(|| samples[executes[3]].t - samples[executes[1]].t),
+    })
+}
+
+/// One IMO MSC.137(76) criterion: value, limit (same unit) and whether it passes.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Criterion {
+    /// What is measured.
+    pub name: &'static str,
+    /// The unit of value and limit.
+    pub unit: &'static str,
+    /// Achieved.
+    pub value: f64,
+    /// Allowed maximum.
+    pub limit: f64,
+    /// value ≤ limit.
+    pub pass: bool,
+}
+
+/// The trial results the IMO criteria are judged on; any may be missing (not run).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ImoTrials {
+    /// Advance in the 35° turning circle (m).
+    pub advance: Option<f64>,
+    /// Tactical diameter in the 35° turning circle (m).
+    pub tactical_diameter: Option<f64>,
+    /// Distance travelled by a 10° heading change with 10° rudder (m): the 10/10 zig-zag's
+    /// distance to the switch.
+    pub initial_turning_distance: Option<f64>,
+    /// 10/10 zig-zag first and second overshoots (deg).
+    pub zz10_overshoots_deg: (Option<f64>, Option<f64>),
+    /// 20/20 zig-zag first overshoot (deg).
+    pub zz20_first_overshoot_deg: Option<f64>,
+    /// Track reach of the full-astern stopping test (m).
+    pub track_reach: Option<f64>,
+}
+
+/// The IMO MSC.137(76) criteria (§12.3) for ship length `length` (m) at test speed `speed`
+/// (m/s), each with its value, limit and pass/fail; criteria whose trial is missing are left out.
+pub fn imo_criteria(length: f64, speed: f64, trials: &ImoTrials) -> Vec<Criterion> {
+    let lv = length / speed;
+    let (first10, second10) = if lv < 10.0 {
+        (10.0, 25.0)
+    } else if lv < 30.0 {
+        (5.0 + 0.5 * lv, 17.5 + 0.75 * lv)
+    } else {
+        (20.0, 40.0)
+    };
+    let rows = [
+        ("turning ability: advance", "m", trials.advance, 4.5 * length),
+        ("turning ability: tactical diameter", "m", trials.tactical_diameter, 5.0 * length),
+        (
+            "initial turning ability: distance to 10 deg heading change",
+            "m",
+            trials.initial_turning_distance,
+            2.5 * length,
+        ),
+        ("yaw checking: 10/10 first overshoot", "deg", trials.zz10_overshoots_deg.0, first10),
+        ("yaw checking: 10/10 second overshoot", "deg", trials.zz10_overshoots_deg.1, second10),
+        ("yaw checking: 20/20 first overshoot", "deg", trials.zz20_first_overshoot_deg, 25.0),
+        ("stopping ability: track reach", "m", trials.track_reach, 15.0 * length),
+    ];
+    rows.iter()
+        .filter_map(|&(name, unit, value, limit)| {
+            value.map(|v| Criterion { name, unit, value: v, limit, pass: v <= limit })
+        })
+        .collect()
+}
+
+/// Norrbin's measure of manoeuvrability P = K'(1 − T' + T' e^{−1/T'}) with K' = K L/U, T' = T U/L
+/// (§12.8): the heading change per unit rudder in one ship length. K in 1/s, T in s, L in m, U in m/s.
+pub fn norrbin_p(k: f64, t: f64, length: f64, speed: f64) -> f64 {
+    let (kp, tp) = (k * length / speed, t * speed / length);
+    kp * (1.0 - tp + tp * (-1.0 / tp).exp())
+}
+
+/// First-order Nomoto model T ṙ + r = K δ + δ₀ identified from a trajectory (§12.9).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct NomotoFit {
+    /// Gain K (1/s).
+    pub k: f64,
+    /// Time constant T (s).
+    pub t: f64,
+    /// Bias δ₀ (rad/s: the steady yaw rate at zero rudder), absorbing the hull's asymmetry.
+    pub delta0: f64,
+    /// The discrete coefficients r_{k+1} = a r_k + b δ_k + c (for the `Discrete` fit).
+    pub abc: Option<[f64; 3]>,
+}
+
+/// Nomoto K, T by linear least squares on the exact discretisation r_{k+1} = a r_k + b δ_k + c
+/// over equally spaced samples (§12.9): T = −h/ln a, K = b/(1 − a), δ₀ = c/(1 − a). δ is the
+/// actual rudder angle (positive to starboard). Solved by Householder QR.
+pub fn nomoto_discrete(samples: &[TrialSample]) -> Result<NomotoFit, String> {
+    if samples.len() < 4 {
+        return Err(format!("{} samples: need at least 4", samples.len()));
+    }
+    let h = samples[1].t - samples[0].t;
+    let rows: Vec<([f64; 3], f64)> = samples.windows(2).map(|w| ([w[0].r, w[0].rudder, 1.0], w[1].r)).collect();
+    let [a, b, c] = least_squares3(&rows)?;
+    if !(a > 0.0 && a < 1.0) {
+        return Err(format!("fitted a = {a}: not a stable first-order response (need 0 < a < 1)"));
+    }
+    Ok(NomotoFit { k: b / (1.0 - a), t: -h / a.ln(), delta0: c / (1.0 - a), abc: Some([a, b, c]) })
+}
+
+/// Nomoto K, T by linear least squares on ṙ = −r/T + (K/T) δ + c′ with ṙ from central
+/// differences (§12.9, the continuous alternative): T = −1/p, K = qT, δ₀ = c′T.
+pub fn nomoto_continuous(samples: &[TrialSample]) -> Result<NomotoFit, String> {
+    if samples.len() < 5 {
+        return Err(format!("{} samples: need at least 5", samples.len()));
+    }
+    let rows: Vec<([f64; 3], f64)> =
+        samples.windows(3).map(|w| ([w[1].r, w[1].rudder, 1.0], (w[2].r - w[0].r) / (w[2].t - w[0].t))).collect();
+    let [p, q, c] = least_squares3(&rows)?;
+    if p >= 0.0 {
+        return Err(format!("fitted −1/T = {p}: not a stable first-order response"));
+    }
+    let t = -1.0 / p;
+    Ok(NomotoFit { k: q * t, t, delta0: c * t, abc: None })
+}
+
+/// Least squares min ‖A x − y‖ for three unknowns by Householder QR (rows (a_i, y_i)).
+fn least_squares3(rows: &[([f64; 3], f64)]) -> Result<[f64; 3], String> {
+    use vesselsim_core::nalgebra::{DMatrix, DVector};
+    let a = DMatrix::from_fn(rows.len(), 3, |i, j| rows[i].0[j]);
+    let y = DVector::from_iterator(rows.len(), rows.iter().map(|r| r.1));
+    let qr = a.qr();
+    let qty = qr.q().transpose() * y;
+    let r = qr.r();
+    let scale = (0..3).map(|i| r[(i, i)].abs()).fold(0.0, f64::max);
+    if (0..3).any(|i| r[(i, i)].abs() <= 1e-12 * scale) {
+        return Err("the regressors are collinear (is the rudder ever moved?)".into());
+    }
+    let x = r
+        .solve_upper_triangular(&qty.rows(0, 3).into_owned())
+        .ok_or_else(|| "singular least-squares system".to_string())?;
+    Ok([x[0], x[1], x[2]])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A steady circle of radius R at speed U from the origin heading north, turning `dir`.
+    fn circle(radius: f64, speed: f64, dir: f64, dt: f64, n: usize) -> Vec<TrialSample> {
+        let r = dir * speed / radius;
+        (0..n)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let psi = r * t;
+                TrialSample {
+                    t,
+                    x: radius * psi.abs().sin(),
+                    y: dir * radius * (1.0 - psi.cos()),
+                    psi,
+                    u: speed,
+                    v: 0.0,
+                    r,
+                    rudder_command: dir * 0.6,
+                    rudder: dir * 0.6,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_perfect_circle_has_the_textbook_metrics() {
+        for dir in [1.0, -1.0] {
+            let c = turning_circle(&circle(500.0, 5.0, dir, 0.1, 10_000)).unwrap();
+            assert_eq!(c.direction, dir);
+            // advance = transfer = R at 90 deg, tactical = steady = 2R; t90 = (π/2) R/U. Linear
+            // interpolation between samples 0.001 rad apart errs by at most R (Δψ)²/8 = 6.25e-5 m.
+            assert!((c.advance.unwrap() - 500.0).abs() < 6.25e-5 && (c.transfer.unwrap() - 500.0).abs() < 6.25e-5, "{c:?}");
+            assert!((c.tactical_diameter.unwrap() - 1000.0).abs() < 6.25e-5);
+            assert!((c.steady_diameter - 1000.0).abs() < 1e-9 && (c.speed_ratio - 1.0).abs() < 1e-15);
+            assert!((c.t90.unwrap() - std::f64::consts::FRAC_PI_2 * 100.0).abs() < 1e-3);
+            assert!((c.t180.unwrap() - std::f64::consts::PI * 100.0).abs() < 1e-3);
+            assert_eq!(c.drift_angle_deg, 0.0);
+        }
+        // too short a run: no 180 deg, so no tactical diameter
+        let c = turning_circle(&circle(500.0, 5.0, 1.0, 0.1, 2000)).unwrap();
+        assert!(c.t90.is_some() && c.t180.is_none() && c.tactical_diameter.is_none());
+    }
+
+    #[test]
+    fn imo_limits_follow_the_length_over_speed_bands() {
+        // Mariner (§12.3): L = 160.93, V = 7.7175 -> L/V = 20.8526 s
+        let t = ImoTrials {
+            advance: Some(570.18),
+            tactical_diameter: Some(1029.2),
+            initial_turning_distance: Some(231.0),
+            zz10_overshoots_deg: (Some(4.979), Some(4.475)),
+            zz20_first_overshoot_deg: Some(7.785),
+            track_reach: None,
+        };
+        let c = imo_criteria(160.93, 7.7175, &t);
+        assert_eq!(c.len(), 6, "no stopping trial, no stopping criterion");
+        let limit = |i: usize| c[i].limit;
+        assert!(
+            (limit(0) - 724.185).abs() < 1e-9 && (limit(1) - 804.65).abs() < 1e-9 && (limit(2) - 402.325).abs() < 1e-9
+        );
+        assert!((limit(3) - 15.4263).abs() < 1e-4 && (limit(4) - 33.1395).abs() < 1e-4 && limit(5) == 25.0);
+        let pass: Vec<bool> = c.iter().map(|x| x.pass).collect();
+        assert_eq!(pass, [true, false, true, true, true, true], "only the tactical diameter fails");
+        // the bands' ends
+        let short = imo_criteria(50.0, 10.0, &t);
+        assert_eq!((short[3].limit, short[4].limit), (10.0, 25.0));
+        let long = imo_criteria(400.0, 5.0, &t);
+        assert_eq!((long[3].limit, long[4].limit), (20.0, 40.0));
+    }
+
+    #[test]
+    fn norrbin_p_of_the_mariner() {
+        // §12.8: K' = 3.85756, T' = 5.14138, P = 0.351964 (K = 0.184992, T = 107.211 s)
+        let (l, u) = (160.93, 7.7175);
+        let k = 3.85756 * u / l;
+        let t = 5.14138 * l / u;
+        assert!((norrbin_p(k, t, l, u) - 0.351964).abs() < 1e-5);
+        assert!((norrbin_p(0.184992, 107.21081, l, u) - 0.351964).abs() < 2e-5);
+    }
+
+    #[test]
+    fn nomoto_identification_recovers_a_first_order_model() {
+        // exact samples of T r' + r = K delta + d0 under a zig-zag-like rudder, with the exact
+        // discretisation: both fits return K, T, d0
+        let (k, t, d0, h): (f64, f64, f64, f64) = (0.05, 25.0, 0.002, 0.1);
+        let a = (-h / t).exp();
+        let mut r = 0.0;
+        let mut s = Vec::new();
+        for i in 0..6000 {
+            let delta = if (i / 900) % 2 == 0 { 0.3 } else { -0.3 };
+            s.push(TrialSample { t: i as f64 * h, r, rudder: delta, rudder_command: delta, ..Default::default() });
+            r = a * r + (1.0 - a) * (k * delta + d0);
+        }
+        let f = nomoto_discrete(&s).unwrap();
+        assert!(
+            (f.k / k - 1.0).abs() < 1e-9 && (f.t / t - 1.0).abs() < 1e-9 && (f.delta0 / d0 - 1.0).abs() < 1e-6,
+            "{f:?}"
+        );
+        let c = nomoto_continuous(&s).unwrap();
+        // central differences of a piecewise-exponential: close, not exact
+        assert!((c.k / k - 1.0).abs() < 1e-2 && (c.t / t - 1.0).abs() < 1e-2, "{c:?}");
+        let flat: Vec<TrialSample> = s.iter().map(|p| TrialSample { rudder: 0.1, ..*p }).collect();
+        assert!(nomoto_discrete(&flat).unwrap_err().contains("collinear"));
+    }
+}
