@@ -29,6 +29,7 @@ pub mod params;
 pub mod registry;
 pub mod run;
 pub mod scenario;
+pub mod trial;
 
 pub use error::{Error, Result};
 pub use scenario::Scenario;

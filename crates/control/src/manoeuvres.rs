@@ -366,7 +366,10 @@ mod tests {
             assert_eq!(c.direction, dir);
             // advance = transfer = R at 90 deg, tactical = steady = 2R; t90 = (π/2) R/U. Linear
             // interpolation between samples 0.001 rad apart errs by at most R (Δψ)²/8 = 6.25e-5 m.
-            assert!((c.advance.unwrap() - 500.0).abs() < 6.25e-5 && (c.transfer.unwrap() - 500.0).abs() < 6.25e-5, "{c:?}");
+            assert!(
+                (c.advance.unwrap() - 500.0).abs() < 6.25e-5 && (c.transfer.unwrap() - 500.0).abs() < 6.25e-5,
+                "{c:?}"
+            );
             assert!((c.tactical_diameter.unwrap() - 1000.0).abs() < 6.25e-5);
             assert!((c.steady_diameter - 1000.0).abs() < 1e-9 && (c.speed_ratio - 1.0).abs() < 1e-15);
             assert!((c.t90.unwrap() - std::f64::consts::FRAC_PI_2 * 100.0).abs() < 1e-3);

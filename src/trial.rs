@@ -1,0 +1,277 @@
+//! Manoeuvring trials (control.md §12; IMO MSC.137(76)): run a turning circle or a zig-zag on
+//! one vessel of a registry model and analyse it, or run the IMO set and judge it.
+//!
+//! Rules (§12): the run starts from the model's nominal straight-running state (overridable),
+//! the rudder is executed at t = 0, the model's own rudder limits and rates act, zig-zag
+//! reversals happen at the first sample where the switching condition holds. The rudder command
+//! is the model's input `delta_c` (or `delta_r`, positive to starboard); the other commands hold
+//! the nominal state's actuator (a shaft command `n_c_rpm` holds the state `n_rpm`) unless given.
+
+use crate::error::{Error, Result};
+use crate::params::{ParamError, ParamMap};
+use crate::registry;
+use vesselsim_control::manoeuvres::{self, ImoTrials, TrialSample, TurningCircle, ZigZagMetrics};
+use vesselsim_control::{ConstantCommand, ZigZag};
+use vesselsim_core::controller::Controller;
+use vesselsim_core::fleet::{StepConfig, VesselStatus};
+use vesselsim_core::vessel::VesselInfo;
+
+/// What the rudder does.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Manoeuvre {
+    /// Rudder `rudder` (rad, positive to starboard) held from t = 0 (§12.1).
+    Turn {
+        /// Rudder angle (rad).
+        rudder: f64,
+    },
+    /// δ/ψ_sw zig-zag, first to starboard for positive `rudder` (§12.2).
+    ZigZag {
+        /// Rudder amplitude δ (rad).
+        rudder: f64,
+        /// Switching heading ψ_sw (rad) relative to the initial heading.
+        switch: f64,
+    },
+}
+
+/// One trial of one vessel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrialSpec {
+    /// Registry model name.
+    pub vessel: String,
+    /// Model parameters.
+    pub params: ParamMap,
+    /// The manoeuvre.
+    pub manoeuvre: Manoeuvre,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Step and integrator (the §12 tables use RK4 at 0.1 s).
+    pub config: StepConfig,
+    /// Initial-state overrides by state name (model units).
+    pub initial: Vec<(String, f64)>,
+    /// Commands other than the rudder, by input name (model units).
+    pub inputs: Vec<(String, f64)>,
+}
+
+impl TrialSpec {
+    /// A trial of `vessel` with default parameters, RK4 at 0.1 s.
+    pub fn new(vessel: &str, manoeuvre: Manoeuvre, duration: f64) -> Self {
+        TrialSpec {
+            vessel: vessel.to_string(),
+            params: ParamMap::new(),
+            manoeuvre,
+            duration,
+            config: StepConfig { dt: 0.1, method: vesselsim_core::integrator::Method::Rk4 },
+            initial: Vec::new(),
+            inputs: Vec::new(),
+        }
+    }
+}
+
+/// A trial's samples (one per step, from t = 0) and the model it ran.
+#[derive(Clone, Debug)]
+pub struct TrialRun {
+    /// The model's description.
+    pub info: VesselInfo,
+    /// Every step's sample.
+    pub samples: Vec<TrialSample>,
+}
+
+/// Ship lengths L (m) of the library's ships, from their specs: for the IMO criteria and Norrbin's P.
+pub fn ship_length(vessel: &str) -> Option<f64> {
+    match vessel {
+        "mariner" | "nomoto1" | "nomoto2" | "norrbin" | "bech" => Some(160.93),
+        "tanker" => Some(304.8),
+        "container" | "container_linear" => Some(175.0),
+        "frigate" => Some(100.0),
+        "zeefakkel" => Some(45.0),
+        _ => None,
+    }
+}
+
+fn param(key: &str, message: impl Into<String>) -> Error {
+    Error::Param(ParamError::new(key, message))
+}
+
+/// The rudder-command input of a model: `delta_c`, else `delta_r`.
+pub fn rudder_channel(info: &VesselInfo) -> Result<usize> {
+    ["delta_c", "delta_r"].iter().find_map(|n| info.inputs.iter().position(|s| s.name == *n)).ok_or_else(|| {
+        let names: Vec<&str> = info.inputs.iter().map(|s| s.name).collect();
+        param(
+            "vessel",
+            format!("'{}' has no rudder command (delta_c or delta_r) among its inputs {}", info.name, names.join(", ")),
+        )
+    })
+}
+
+/// Run the manoeuvre of `spec` and collect one sample per step.
+pub fn run_manoeuvre(spec: &TrialSpec) -> Result<TrialRun> {
+    if !(spec.duration > 0.0 && spec.duration.is_finite()) {
+        return Err(param("duration", format!("value {}: must be > 0", spec.duration)));
+    }
+    let factory = registry::model(&spec.vessel, &spec.params)?;
+    let info = factory.info();
+    let channel = rudder_channel(&info)?;
+    let mut fleet = factory.fleet(1, spec.config, 0)?;
+    let nx = fleet.nx();
+    let mut x = vec![0.0; nx];
+    fleet.states_into(&mut x)?;
+    for (name, v) in &spec.initial {
+        let k = info.states.iter().position(|s| s.name == name).ok_or_else(|| {
+            param(&format!("initial.{name}"), format!("no such state; states: {}", names(&info.states)))
+        })?;
+        x[k] = *v;
+    }
+    fleet.set_states(&x)?;
+    // other commands: hold the nominal actuator state, then the user's values
+    let mut u = vec![0.0; info.inputs.len()];
+    for (j, s) in info.inputs.iter().enumerate() {
+        if let Some((stem, unit)) = s.name.split_once("_c") {
+            let state_name = format!("{stem}{unit}");
+            if let Some(k) = info.states.iter().position(|st| st.name == state_name) {
+                if j != channel {
+                    u[j] = x[k];
+                }
+            }
+        }
+    }
+    for (name, v) in &spec.inputs {
+        let j = info.inputs.iter().position(|s| s.name == name).ok_or_else(|| {
+            param(&format!("inputs.{name}"), format!("no such input; inputs: {}", names(&info.inputs)))
+        })?;
+        if j == channel {
+            return Err(param(&format!("inputs.{name}"), "the rudder is set by the manoeuvre"));
+        }
+        u[j] = *v;
+    }
+    fleet.set_inputs(&u)?;
+    let controller: Box<dyn Controller> = match spec.manoeuvre {
+        Manoeuvre::Turn { rudder } => {
+            let mut c = u.clone();
+            c[channel] = rudder;
+            Box::new(ConstantCommand { u: c })
+        }
+        Manoeuvre::ZigZag { rudder, switch } => {
+            if !(switch > 0.0) {
+                return Err(param("switch_deg", format!("value {}: must be > 0", switch.to_degrees())));
+            }
+            let mut z = ZigZag::new(rudder, switch);
+            z.channel = channel;
+            Box::new(z)
+        }
+    };
+    fleet.set_controller(0, Some(controller))?;
+
+    let rudder_state = info.states.iter().position(|s| s.name == "delta");
+    let n_steps = (spec.duration / spec.config.dt).round() as u64;
+    let (mut eta, mut nu) = ([0.0; 6], [0.0; 6]);
+    let mut samples = Vec::with_capacity(n_steps as usize + 1);
+    let mut sample = |fleet: &dyn vesselsim_core::fleet::AnyFleet, x: &mut Vec<f64>| -> Result<TrialSample> {
+        fleet.states_into(x)?;
+        fleet.eta_into(&mut eta)?;
+        fleet.nu_into(&mut nu)?;
+        Ok(TrialSample {
+            t: fleet.t(),
+            x: eta[0],
+            y: eta[1],
+            psi: eta[5],
+            u: nu[0],
+            v: nu[1],
+            r: nu[5],
+            rudder_command: 0.0,
+            rudder: rudder_state.map(|k| x[k]).unwrap_or(0.0),
+        })
+    };
+    samples.push(sample(fleet.as_ref(), &mut x)?);
+    for _ in 0..n_steps {
+        fleet.step(1);
+        if let VesselStatus::Diverged { t, reason } = &fleet.statuses()[0] {
+            return Err(param("vessel", format!("diverged at t = {t} s: {reason}")));
+        }
+        // the command held over the step just taken belongs to the sample at its start
+        fleet.inputs_into(&mut u)?;
+        if let Some(last) = samples.last_mut() {
+            last.rudder_command = u[channel];
+            if rudder_state.is_none() {
+                last.rudder = u[channel];
+            }
+        }
+        samples.push(sample(fleet.as_ref(), &mut x)?);
+    }
+    // the last sample holds the last command
+    let n = samples.len();
+    if n >= 2 {
+        samples[n - 1].rudder_command = samples[n - 2].rudder_command;
+        if rudder_state.is_none() {
+            samples[n - 1].rudder = samples[n - 2].rudder;
+        }
+    }
+    Ok(TrialRun { info, samples })
+}
+
+fn names(signals: &[vesselsim_core::vessel::Signal]) -> String {
+    signals.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
+}
+
+/// A turning circle with rudder `rudder` (rad) for `duration` (s), analysed (§12.1).
+pub fn turning_circle(spec: &TrialSpec) -> Result<(TrialRun, TurningCircle)> {
+    let run = run_manoeuvre(spec)?;
+    let m = manoeuvres::turning_circle(&run.samples).map_err(|e| param("manoeuvre", e))?;
+    Ok((run, m))
+}
+
+/// A zig-zag, analysed (§12.2).
+pub fn zigzag(spec: &TrialSpec) -> Result<(TrialRun, ZigZagMetrics)> {
+    let Manoeuvre::ZigZag { switch, .. } = spec.manoeuvre else {
+        return Err(param("manoeuvre", "a zig-zag trial needs Manoeuvre::ZigZag"));
+    };
+    let run = run_manoeuvre(spec)?;
+    let m = manoeuvres::zigzag(&run.samples, switch).map_err(|e| param("manoeuvre", e))?;
+    Ok((run, m))
+}
+
+/// The IMO MSC.137(76) set (§12.3) for one ship.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ImoReport {
+    /// Ship length L (m).
+    pub length: f64,
+    /// Test speed V (m/s): the initial speed.
+    pub speed: f64,
+    /// 35° starboard turning circle (or the model's maximum rudder).
+    pub turning_circle: TurningCircle,
+    /// 10°/10° zig-zag.
+    pub zigzag_10_10: ZigZagMetrics,
+    /// 20°/20° zig-zag.
+    pub zigzag_20_20: ZigZagMetrics,
+    /// Each criterion with value, limit and pass/fail (stopping is not part of this set).
+    pub criteria: Vec<manoeuvres::Criterion>,
+}
+
+/// Run the IMO set on `base` (vessel, parameters, step, initial state and inputs; its manoeuvre
+/// and duration are replaced): a 35° turn for `turn_duration` s and the 10/10 and 20/20 zig-zags
+/// for `zigzag_duration` s; `length` (m) defaults to [`ship_length`].
+pub fn imo(base: &TrialSpec, length: Option<f64>, turn_duration: f64, zigzag_duration: f64) -> Result<ImoReport> {
+    let length = match length.or_else(|| ship_length(&base.vessel)) {
+        Some(l) if l > 0.0 && l.is_finite() => l,
+        Some(l) => return Err(param("length", format!("value {l}: must be > 0"))),
+        None => return Err(param("length", format!("no default length for '{}': give it", base.vessel))),
+    };
+    let deg = std::f64::consts::PI / 180.0;
+    let with = |m: Manoeuvre, d: f64| TrialSpec { manoeuvre: m, duration: d, ..base.clone() };
+    let (run, turn) = turning_circle(&with(Manoeuvre::Turn { rudder: 35.0 * deg }, turn_duration))?;
+    let (_, zz10) = zigzag(&with(Manoeuvre::ZigZag { rudder: 10.0 * deg, switch: 10.0 * deg }, zigzag_duration))?;
+    let (_, zz20) = zigzag(&with(Manoeuvre::ZigZag { rudder: 20.0 * deg, switch: 20.0 * deg }, zigzag_duration))?;
+    let speed = run.samples[0].speed();
+    let criteria = manoeuvres::imo_criteria(
+        length,
+        speed,
+        &ImoTrials {
+            advance: turn.advance,
+            tactical_diameter: turn.tactical_diameter,
+            initial_turning_distance: zz10.distance_to_switch,
+            zz10_overshoots_deg: (zz10.first_overshoot_deg, zz10.second_overshoot_deg),
+            zz20_first_overshoot_deg: zz20.first_overshoot_deg,
+            track_reach: None,
+        },
+    );
+    Ok(ImoReport { length, speed, turning_circle: turn, zigzag_10_10: zz10, zigzag_20_20: zz20, criteria })
+}

@@ -1,0 +1,189 @@
+//! Manoeuvring trials against control.md §12: the Mariner's turning circles and zig-zags (RK4 and
+//! forward Euler at 0.1 s), the IMO MSC.137(76) verdict and Nomoto K, T from a zig-zag.
+//!
+//! The spec quotes each figure to a fixed number of digits; `quoted` accepts half a unit of the
+//! last quoted digit (the rounding of the quotation), nothing more.
+
+use vesselsim::core::fleet::StepConfig;
+use vesselsim::core::integrator::Method;
+use vesselsim::trial::{self, Manoeuvre, TrialSpec};
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+#[track_caller]
+fn quoted(value: f64, text: &str) {
+    let expected: f64 = text.parse().unwrap();
+    let decimals = text.split_once('.').map(|(_, d)| d.len()).unwrap_or(0) as i32;
+    let tol = 0.5 * 10f64.powi(-decimals) * (1.0 + 1e-9);
+    assert!((value - expected).abs() <= tol, "{value} vs quoted {text} (±{tol})");
+}
+
+fn spec(m: Manoeuvre, duration: f64, method: Method) -> TrialSpec {
+    TrialSpec { config: StepConfig { dt: 0.1, method }, ..TrialSpec::new("mariner", m, duration) }
+}
+
+#[test]
+fn mariner_turning_circles_match_the_spec_table() {
+    // §12.1, ±35 deg command, 1200 s: (advance, transfer, tactical, t90, t180, steady D, U ratio, r_ss, beta)
+    let rows = [
+        (
+            Method::Rk4,
+            35.0,
+            ["570.179", "420.231", "1029.22", "116.154", "258.26", "1111.44", "0.778634", "0.619549", "-6.968"],
+        ),
+        (
+            Method::Rk4,
+            -35.0,
+            ["596.743", "439.597", "1070.34", "121.588", "268.352", "1151.33", "0.782582", "-0.601116", "6.863"],
+        ),
+        (
+            Method::Euler,
+            35.0,
+            ["570.947", "419.883", "1029.17", "116.225", "258.344", "1111.44", "0.778634", "0.619549", "-6.968"],
+        ),
+        (
+            Method::Euler,
+            -35.0,
+            ["597.546", "439.249", "1070.29", "121.665", "268.441", "1151.33", "0.782582", "-0.601116", "6.863"],
+        ),
+    ];
+    for (method, rudder, e) in rows {
+        let (_, c) = trial::turning_circle(&spec(Manoeuvre::Turn { rudder: rudder * DEG }, 1200.0, method)).unwrap();
+        let got = [
+            c.advance.unwrap(),
+            c.transfer.unwrap(),
+            c.tactical_diameter.unwrap(),
+            c.t90.unwrap(),
+            c.t180.unwrap(),
+            c.steady_diameter,
+            c.speed_ratio,
+            c.r_ss_deg_s,
+            c.drift_angle_deg,
+        ];
+        for (g, q) in got.iter().zip(e) {
+            quoted(*g, q);
+        }
+        assert_eq!(c.direction, rudder.signum());
+    }
+}
+
+#[test]
+fn mariner_zigzags_match_the_spec_table() {
+    // §12.2: executes 2-6, overshoots, initial turning time, distance to psi_sw, time to check yaw, period
+    let rows = [
+        (
+            Method::Rk4,
+            10.0,
+            ["30.1", "120.4", "202.6", "306.4", "390.6"],
+            ["4.97859", "4.47494", "30.0224", "231.000"],
+            ["19.8", "18.3"],
+            "172.5",
+        ),
+        (
+            Method::Euler,
+            10.0,
+            ["30.1", "120.5", "202.8", "306.7", "391.1"],
+            ["4.99135", "4.51767", "30.0723", "231.385"],
+            ["19.8", "18.3"],
+            "172.7",
+        ),
+        (
+            Method::Rk4,
+            20.0,
+            ["34.2", "135.8", "237.9", "353.7", "458.8"],
+            ["7.78465", "6.35649", "34.1993", "260.623"],
+            ["18.1", "18.4"],
+            "203.7",
+        ),
+        (
+            Method::Euler,
+            20.0,
+            ["34.3", "136.1", "238.3", "354.2", "459.4"],
+            ["7.88367", "6.37015", "34.2524", "261.032"],
+            ["18.1", "18.4"],
+            "204.0",
+        ),
+    ];
+    for (method, a, executes, m, check, period) in rows {
+        let (_, z) =
+            trial::zigzag(&spec(Manoeuvre::ZigZag { rudder: a * DEG, switch: a * DEG }, 1000.0, method)).unwrap();
+        assert_eq!(z.executes[0], 0.0);
+        for (g, q) in z.executes[1..6].iter().zip(executes) {
+            quoted(*g, q);
+        }
+        quoted(z.first_overshoot_deg.unwrap(), m[0]);
+        quoted(z.second_overshoot_deg.unwrap(), m[1]);
+        quoted(z.initial_turning_time.unwrap(), m[2]);
+        quoted(z.distance_to_switch.unwrap(), m[3]);
+        quoted(z.time_to_check_yaw[0], check[0]);
+        quoted(z.time_to_check_yaw[1], check[1]);
+        quoted(z.period.unwrap(), period);
+    }
+}
+
+#[test]
+fn mariner_imo_verdict() {
+    // §12.3: limits 15.4263 / 33.1395 / 25 deg, advance 724.185 m, tactical 804.650 m, initial
+    // turning 402.325 m; everything passes but the tactical diameter (1029.2 m = 6.395 L)
+    let r = trial::imo(&spec(Manoeuvre::Turn { rudder: 0.0 }, 1.0, Method::Rk4), None, 1200.0, 1000.0).unwrap();
+    quoted(r.length / r.speed, "20.8526");
+    let by = |name: &str| r.criteria.iter().find(|c| c.name.contains(name)).unwrap().clone();
+    quoted(by("advance").limit, "724.185");
+    quoted(by("tactical").limit, "804.650");
+    quoted(by("initial turning").limit, "402.325");
+    quoted(by("10/10 first").limit, "15.4263");
+    quoted(by("10/10 second").limit, "33.1395");
+    quoted(by("tactical").value / r.length, "6.395");
+    quoted(by("initial turning").value / r.length, "1.435");
+    for c in &r.criteria {
+        assert_eq!(c.pass, !c.name.contains("tactical"), "{c:?}");
+    }
+    assert_eq!(r.criteria.len(), 6);
+}
+
+#[test]
+fn nomoto_k_and_t_from_the_20_20_zigzag() {
+    // §12.9: Mariner 20/20, RK4 0.1 s, 800 s: a = 0.995712, b = 1.54597e-4, c = 3.39641e-6,
+    // T = 23.2725 s, K = 0.0360561; continuous T = 23.3475, K = 0.0361111
+    let (run, _) =
+        trial::zigzag(&spec(Manoeuvre::ZigZag { rudder: 20.0 * DEG, switch: 20.0 * DEG }, 800.0, Method::Rk4)).unwrap();
+    let d = vesselsim::control::manoeuvres::nomoto_discrete(&run.samples).unwrap();
+    let [a, b, c] = d.abc.unwrap();
+    quoted(a, "0.995712");
+    quoted(b * 1e4, "1.54597");
+    quoted(c * 1e6, "3.39641");
+    quoted(d.t, "23.2725");
+    quoted(d.k, "0.0360561");
+    let k = vesselsim::control::manoeuvres::nomoto_continuous(&run.samples).unwrap();
+    quoted(k.t, "23.3475");
+    quoted(k.k, "0.0361111");
+}
+
+#[test]
+fn trial_errors_name_the_problem() {
+    let e = trial::run_manoeuvre(&TrialSpec::new("supply", Manoeuvre::Turn { rudder: 0.1 }, 10.0)).unwrap_err();
+    assert!(e.to_string().contains("no rudder command"), "{e}");
+    let mut s = TrialSpec::new("tanker", Manoeuvre::Turn { rudder: 0.1 }, 10.0);
+    s.inputs = vec![("n_rpm".into(), 70.0)];
+    assert!(trial::run_manoeuvre(&s).unwrap_err().to_string().contains("inputs.n_rpm"));
+    s.inputs = vec![("delta_c".into(), 0.1)];
+    assert!(trial::run_manoeuvre(&s).unwrap_err().to_string().contains("set by the manoeuvre"));
+    let e = trial::imo(&TrialSpec::new("naval_vessel_rudder", Manoeuvre::Turn { rudder: 0.0 }, 1.0), None, 10.0, 10.0)
+        .unwrap_err();
+    assert!(e.to_string().contains("length"), "{e}");
+}
+
+#[test]
+fn the_tanker_holds_its_shaft_speed_through_a_zigzag() {
+    // the shaft command holds the nominal 80 rpm (state n_rpm) unless given: with the engine
+    // stopped instead (n_c_rpm = 0) the same zig-zag ends much slower
+    let zz = Manoeuvre::ZigZag { rudder: 10.0 * DEG, switch: 10.0 * DEG };
+    let end_speed = |inputs: Vec<(String, f64)>| {
+        let (run, z) = trial::zigzag(&TrialSpec { inputs, ..TrialSpec::new("tanker", zz, 600.0) }).unwrap();
+        assert!(z.executes.len() >= 2, "{z:?}");
+        run.samples.last().unwrap().speed()
+    };
+    let (held, stopped) = (end_speed(vec![]), end_speed(vec![("n_c_rpm".into(), 0.0)]));
+    assert!(held > 6.0 && held > stopped + 1.0, "held {held} m/s, engine stopped {stopped} m/s");
+    assert_eq!(held, end_speed(vec![("n_c_rpm".into(), 80.0)]), "the default is the nominal 80 rpm");
+}
