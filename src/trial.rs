@@ -151,7 +151,7 @@ pub fn run_manoeuvre(spec: &TrialSpec) -> Result<TrialRun> {
             Box::new(ConstantCommand { u: c })
         }
         Manoeuvre::ZigZag { rudder, switch } => {
-            if !(switch > 0.0) {
+            if switch.is_nan() || switch <= 0.0 {
                 return Err(param("switch_deg", format!("value {}: must be > 0", switch.to_degrees())));
             }
             let mut z = ZigZag::new(rudder, switch);
