@@ -1,4 +1,4 @@
-//! The `vesselsim` command line: `list`, `run`, `bench`.
+//! The `vesselsim` command line: `list`, `run`, `trial`, `bench`.
 
 use crate::error::Error;
 use crate::params::ParamMap;
@@ -53,6 +53,51 @@ enum Command {
         /// No progress bar.
         #[arg(long, short)]
         quiet: bool,
+    },
+    /// Manoeuvring trial of one ship: turning circle, zig-zag, or the IMO MSC.137(76) set.
+    Trial {
+        /// turn | zigzag | imo
+        #[arg(value_parser = ["turn", "zigzag", "imo"])]
+        kind: String,
+        /// Model name (a ship with a rudder command delta_c or delta_r).
+        #[arg(long, default_value = "mariner")]
+        vessel: String,
+        /// Rudder angle (deg, positive to starboard); default 35 (turn) or 10 (zig-zag).
+        #[arg(long, allow_hyphen_values = true)]
+        rudder_deg: Option<f64>,
+        /// Zig-zag switching heading (deg); default the rudder angle.
+        #[arg(long)]
+        switch_deg: Option<f64>,
+        /// Simulated time (s); default 1200 (turn) or 1000 (zig-zag).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Step (s).
+        #[arg(long, default_value_t = 0.1)]
+        dt: f64,
+        /// Integrator: euler | ab2 | heun | rk4.
+        #[arg(long, default_value = "rk4")]
+        integrator: String,
+        /// Model parameter NAME=VALUE (repeatable).
+        #[arg(long = "param", value_name = "NAME=VALUE")]
+        params: Vec<String>,
+        /// Initial state NAME=VALUE in model units (repeatable).
+        #[arg(long = "initial", value_name = "NAME=VALUE")]
+        initial: Vec<String>,
+        /// Command other than the rudder NAME=VALUE (repeatable), e.g. n_c_rpm=70.
+        #[arg(long = "input", value_name = "NAME=VALUE")]
+        inputs: Vec<String>,
+        /// Ship length (m) for the IMO criteria and Norrbin's P (default: the model's).
+        #[arg(long)]
+        length: Option<f64>,
+        /// Write the trajectory (one row per step) to this CSV file (turn and zigzag).
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Overwrite an existing CSV file.
+        #[arg(long)]
+        force: bool,
+        /// Print the metrics as JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// Measure stepping throughput (vessel-steps per second).
     Bench {
@@ -120,8 +165,184 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             }
             Ok(())
         }
+        Command::Trial {
+            kind,
+            vessel,
+            rudder_deg,
+            switch_deg,
+            duration,
+            dt,
+            integrator,
+            params,
+            initial,
+            inputs,
+            length,
+            csv,
+            force,
+            json,
+        } => {
+            let method: Method = integrator
+                .parse()
+                .map_err(|m: String| Error::Param(crate::params::ParamError::new("integrator", m)))?;
+            if !(dt > 0.0 && dt.is_finite()) {
+                return Err(Error::Param(crate::params::ParamError::new("dt", format!("value {dt} must be > 0"))));
+            }
+            let mut base = crate::trial::TrialSpec::new(&vessel, crate::trial::Manoeuvre::Turn { rudder: 0.0 }, 1.0);
+            base.config = StepConfig { dt, method };
+            base.params = parse_params(&params)?;
+            base.initial = parse_numbers("initial", &initial)?;
+            base.inputs = parse_numbers("input", &inputs)?;
+            if csv.is_some() && kind == "imo" {
+                return Err(Error::Param(crate::params::ParamError::new("csv", "only for turn and zigzag")));
+            }
+            if let Some(path) = &csv {
+                if path.exists() && !force {
+                    return Err(Error::Param(crate::params::ParamError::new(
+                        "csv",
+                        format!("{} exists (use --force to replace it)", path.display()),
+                    )));
+                }
+            }
+            let req = crate::trial::TrialRequest { kind, base, rudder_deg, switch_deg, duration, length };
+            let outcome = crate::trial::run_request(&req)?;
+            if let (Some(path), Some(run)) = (&csv, &outcome.run) {
+                write_atomically(path, &crate::trial::samples_csv(&run.samples))?;
+            }
+            if json {
+                println!("{}", serde_json::to_string_pretty(&outcome.report).unwrap_or_default());
+            } else {
+                print_trial(&outcome.report);
+                if let Some(path) = &csv {
+                    println!("  trajectory   {}", path.display());
+                }
+            }
+            Ok(())
+        }
         Command::Bench { vessel, vessels, steps, threads, integrator, dt, json } => {
             bench(&vessel, vessels, steps, threads, &integrator, dt, json)
+        }
+    }
+}
+
+/// NAME=VALUE pairs as model parameters (numbers, true/false, or text).
+fn parse_params(pairs: &[String]) -> Result<ParamMap, Error> {
+    let mut out = ParamMap::new();
+    for p in pairs {
+        let (k, v) = split_pair("param", p)?;
+        let value = match (v.parse::<f64>(), v) {
+            (Ok(x), _) => crate::params::ParamValue::Number(x),
+            (_, "true") => crate::params::ParamValue::Bool(true),
+            (_, "false") => crate::params::ParamValue::Bool(false),
+            (_, t) => crate::params::ParamValue::Text(t.to_string()),
+        };
+        out.insert(k.to_string(), value);
+    }
+    Ok(out)
+}
+
+fn parse_numbers(flag: &str, pairs: &[String]) -> Result<Vec<(String, f64)>, Error> {
+    pairs
+        .iter()
+        .map(|p| {
+            let (k, v) = split_pair(flag, p)?;
+            let x: f64 = v.parse().map_err(|_| {
+                Error::Param(crate::params::ParamError::new(format!("{flag}.{k}"), format!("'{v}' is not a number")))
+            })?;
+            Ok((k.to_string(), x))
+        })
+        .collect()
+}
+
+fn split_pair<'a>(flag: &str, p: &'a str) -> Result<(&'a str, &'a str), Error> {
+    p.split_once('=')
+        .map(|(k, v)| (k.trim(), v.trim()))
+        .filter(|(k, _)| !k.is_empty())
+        .ok_or_else(|| Error::Param(crate::params::ParamError::new(flag, format!("'{p}': expected NAME=VALUE"))))
+}
+
+/// Write `text` to `path` through a temporary file renamed into place: an interrupted or failed
+/// write leaves no half-written file under the requested name.
+fn write_atomically(path: &std::path::Path, text: &str) -> Result<(), Error> {
+    let tmp = path.with_file_name(format!(
+        "{}.tmp-{}",
+        path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+        std::process::id()
+    ));
+    let io =
+        |e: std::io::Error| Error::Param(crate::params::ParamError::new("csv", format!("{}: {e}", path.display())));
+    std::fs::write(&tmp, text).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io(e)
+    })?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io(e)
+    })
+}
+
+fn print_trial(r: &serde_json::Value) {
+    let num = |key: &str| r.get(key).and_then(|v| v.as_f64());
+    let show = |label: &str, v: Option<f64>, unit: &str| match v {
+        Some(x) => println!("  {label:<26} {x:.6} {unit}"),
+        None => println!("  {label:<26} not reached"),
+    };
+    let kind = r["kind"].as_str().unwrap_or("");
+    println!(
+        "vesselsim trial {kind}: {} ({}, dt {} s)",
+        r["vessel"].as_str().unwrap_or(""),
+        r["integrator"].as_str().unwrap_or(""),
+        r["dt"]
+    );
+    match kind {
+        "turn" => {
+            show("rudder", num("rudder_deg"), "deg");
+            show("advance", num("advance"), "m");
+            show("transfer", num("transfer"), "m");
+            show("tactical diameter", num("tactical_diameter"), "m");
+            show("t90", num("t90"), "s");
+            show("t180", num("t180"), "s");
+            show("steady diameter", num("steady_diameter"), "m");
+            show("speed ratio U_ss/U0", num("speed_ratio"), "");
+            show("steady yaw rate", num("r_ss_deg_s"), "deg/s");
+            show("drift angle", num("drift_angle_deg"), "deg");
+        }
+        "zigzag" => {
+            println!("  {:<26} {}/{} deg", "zig-zag", r["rudder_deg"], r["switch_deg"]);
+            let ex: Vec<String> = r["executes"]
+                .as_array()
+                .map(|a| a.iter().filter_map(|v| v.as_f64()).map(|t| format!("{t:.1}")).collect())
+                .unwrap_or_default();
+            println!("  {:<26} {} s", "executes", ex.join(", "));
+            show("first overshoot", num("first_overshoot_deg"), "deg");
+            show("second overshoot", num("second_overshoot_deg"), "deg");
+            show("initial turning time", num("initial_turning_time"), "s");
+            show("distance to switch", num("distance_to_switch"), "m");
+            show("period", num("period"), "s");
+            if let Some(n) = r.get("nomoto") {
+                show("Nomoto K (fitted)", n["k"].as_f64(), "1/s");
+                show("Nomoto T (fitted)", n["t"].as_f64(), "s");
+            }
+            if let Some(p) = num("norrbin_p") {
+                show("Norrbin P", Some(p), "");
+            }
+        }
+        _ => {
+            println!(
+                "  {:<26} L = {:.2} m, V = {:.4} m/s",
+                "ship",
+                num("length").unwrap_or(0.0),
+                num("speed").unwrap_or(0.0)
+            );
+            for c in r["criteria"].as_array().into_iter().flatten() {
+                println!(
+                    "  {:<62} {:>10.3} <= {:>10.3} {:<3}  {}",
+                    c["name"].as_str().unwrap_or(""),
+                    c["value"].as_f64().unwrap_or(f64::NAN),
+                    c["limit"].as_f64().unwrap_or(f64::NAN),
+                    c["unit"].as_str().unwrap_or(""),
+                    if c["pass"].as_bool() == Some(true) { "pass" } else { "FAIL" }
+                );
+            }
         }
     }
 }

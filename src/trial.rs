@@ -275,3 +275,118 @@ pub fn imo(base: &TrialSpec, length: Option<f64>, turn_duration: f64, zigzag_dur
     );
     Ok(ImoReport { length, speed, turning_circle: turn, zigzag_10_10: zz10, zigzag_20_20: zz20, criteria })
 }
+
+/// A trial by name, as the CLI and Python ask for it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrialRequest {
+    /// `turn`, `zigzag` or `imo`.
+    pub kind: String,
+    /// The trial's vessel, parameters, step, initial state and inputs (its manoeuvre and
+    /// duration are set from the fields below).
+    pub base: TrialSpec,
+    /// Rudder angle (deg): turn 35, zig-zag 10 by default.
+    pub rudder_deg: Option<f64>,
+    /// Zig-zag switching heading (deg); default the rudder angle.
+    pub switch_deg: Option<f64>,
+    /// Simulated time (s): turn 1200, zig-zag 1000 by default (imo: both).
+    pub duration: Option<f64>,
+    /// Ship length (m) for the IMO criteria and Norrbin's P; default [`ship_length`].
+    pub length: Option<f64>,
+}
+
+/// A finished trial: the metrics as JSON and, for `turn` and `zigzag`, the samples.
+#[derive(Clone, Debug)]
+pub struct TrialOutcome {
+    /// The metrics (the serialised [`TurningCircle`], zig-zag metrics with the Nomoto fit, or
+    /// [`ImoReport`]), with `vessel`, `kind` and the run settings.
+    pub report: serde_json::Value,
+    /// The trajectory of a single-manoeuvre trial.
+    pub run: Option<TrialRun>,
+}
+
+/// Run a [`TrialRequest`].
+pub fn run_request(req: &TrialRequest) -> Result<TrialOutcome> {
+    let deg = std::f64::consts::PI / 180.0;
+    for (key, v) in [("rudder_deg", req.rudder_deg), ("switch_deg", req.switch_deg), ("length", req.length)] {
+        if let Some(v) = v {
+            if !v.is_finite() {
+                return Err(param(key, format!("value {v}: must be finite")));
+            }
+        }
+    }
+    let mut report = match req.kind.as_str() {
+        "turn" => {
+            let rudder = req.rudder_deg.unwrap_or(35.0);
+            let spec = TrialSpec {
+                manoeuvre: Manoeuvre::Turn { rudder: rudder * deg },
+                duration: req.duration.unwrap_or(1200.0),
+                ..req.base.clone()
+            };
+            let (run, m) = turning_circle(&spec)?;
+            let mut v = serde_json::to_value(m).unwrap_or_default();
+            v["rudder_deg"] = rudder.into();
+            return Ok(TrialOutcome { report: finish(v, req, &spec), run: Some(run) });
+        }
+        "zigzag" => {
+            let rudder = req.rudder_deg.unwrap_or(10.0);
+            let switch = req.switch_deg.unwrap_or(rudder.abs());
+            let spec = TrialSpec {
+                manoeuvre: Manoeuvre::ZigZag { rudder: rudder * deg, switch: switch * deg },
+                duration: req.duration.unwrap_or(1000.0),
+                ..req.base.clone()
+            };
+            let (run, m) = zigzag(&spec)?;
+            let mut v = serde_json::to_value(&m).unwrap_or_default();
+            v["rudder_deg"] = rudder.into();
+            v["switch_deg"] = switch.into();
+            // the first-order Nomoto model identified from the run, and Norrbin's P from it
+            if let Ok(fit) = manoeuvres::nomoto_discrete(&run.samples) {
+                v["nomoto"] = serde_json::json!({"k": fit.k, "t": fit.t, "delta0": fit.delta0});
+                if let Some(l) = req.length.or_else(|| ship_length(&req.base.vessel)) {
+                    v["norrbin_p"] = manoeuvres::norrbin_p(fit.k, fit.t, l, run.samples[0].speed()).into();
+                }
+            }
+            return Ok(TrialOutcome { report: finish(v, req, &spec), run: Some(run) });
+        }
+        "imo" => {
+            let d = req.duration;
+            let r = imo(&req.base, req.length, d.unwrap_or(1200.0), d.unwrap_or(1000.0))?;
+            serde_json::to_value(r).unwrap_or_default()
+        }
+        other => return Err(param("kind", format!("'{other}': allowed turn, zigzag, imo"))),
+    };
+    report["vessel"] = req.base.vessel.clone().into();
+    report["kind"] = req.kind.clone().into();
+    report["dt"] = req.base.config.dt.into();
+    report["integrator"] = req.base.config.method.to_string().into();
+    Ok(TrialOutcome { report, run: None })
+}
+
+fn finish(mut v: serde_json::Value, req: &TrialRequest, spec: &TrialSpec) -> serde_json::Value {
+    v["vessel"] = req.base.vessel.clone().into();
+    v["kind"] = req.kind.clone().into();
+    v["duration"] = spec.duration.into();
+    v["dt"] = spec.config.dt.into();
+    v["integrator"] = spec.config.method.to_string().into();
+    v
+}
+
+/// The samples as CSV text: t, x, y, psi_deg, u, v, r_deg_s, rudder_command_deg, rudder_deg.
+pub fn samples_csv(samples: &[TrialSample]) -> String {
+    let mut s = String::from("t,x,y,psi_deg,u,v,r_deg_s,rudder_command_deg,rudder_deg\n");
+    for p in samples {
+        s.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{}\n",
+            p.t,
+            p.x,
+            p.y,
+            p.psi.to_degrees(),
+            p.u,
+            p.v,
+            p.r.to_degrees(),
+            p.rudder_command.to_degrees(),
+            p.rudder.to_degrees()
+        ));
+    }
+    s
+}

@@ -187,3 +187,38 @@ fn the_tanker_holds_its_shaft_speed_through_a_zigzag() {
     assert!(held > 6.0 && held > stopped + 1.0, "held {held} m/s, engine stopped {stopped} m/s");
     assert_eq!(held, end_speed(vec![("n_c_rpm".into(), 80.0)]), "the default is the nominal 80 rpm");
 }
+
+#[test]
+fn the_cli_runs_trials_and_writes_the_trajectory_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("turn.csv");
+    let run = |args: &[&str]| {
+        let mut v = vec!["vesselsim".to_string(), "trial".into()];
+        v.extend(args.iter().map(|s| s.to_string()));
+        vesselsim::cli::main_with_args(v)
+    };
+    let path = csv.to_str().unwrap();
+    assert_eq!(run(&["turn", "--duration", "300", "--csv", path]), 0);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "t,x,y,psi_deg,u,v,r_deg_s,rudder_command_deg,rudder_deg");
+    assert_eq!(lines.len(), 1 + 3001, "one row per step from t = 0");
+    assert!(lines[1].starts_with("0,0,0,0,7.7175,0,0,35,0"), "{}", lines[1]);
+    // an existing file is kept unless --force; no temporary file is left behind
+    assert_eq!(run(&["turn", "--duration", "10", "--csv", path]), 1);
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), text);
+    assert_eq!(run(&["turn", "--duration", "10", "--csv", path, "--force"]), 0);
+    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 1 + 101);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    // bad input is an error, not a panic, and writes nothing
+    let bad = dir.path().join("bad.csv");
+    let b = bad.to_str().unwrap();
+    assert_eq!(run(&["turn", "--vessel", "supply", "--csv", b]), 1);
+    assert_eq!(run(&["zigzag", "--input", "n_c_rpm", "--csv", b]), 1);
+    assert_eq!(run(&["zigzag", "--vessel", "tanker", "--input", "n_c_rpm=x", "--csv", b]), 1);
+    assert_eq!(run(&["turn", "--dt", "0", "--csv", b]), 1);
+    assert_eq!(run(&["imo", "--csv", b]), 1);
+    assert_eq!(run(&["spiral"]), 2, "unknown trial kind: a usage error");
+    assert!(!bad.exists());
+    assert_eq!(run(&["zigzag", "--vessel", "tanker", "--input", "n_c_rpm=70", "--duration", "200", "--json"]), 0);
+}
