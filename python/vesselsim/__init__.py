@@ -20,6 +20,7 @@ from __future__ import annotations
 from vesselsim import _native, env
 from vesselsim._fleet import Fleet
 from vesselsim._scenario import demo_scenario, run_scenario
+from vesselsim._trial import trial
 from vesselsim.exceptions import ParameterError, ScenarioError, VesselsimError
 from vesselsim.mcap_io import read_mcap, read_mcap_metadata, to_dataframe
 
@@ -39,6 +40,7 @@ __all__ = [
     "read_mcap_metadata",
     "run_scenario",
     "to_dataframe",
+    "trial",
     "vessels",
 ]
 

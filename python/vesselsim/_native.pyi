@@ -31,6 +31,7 @@ __all__ = [
     "run_scenario_file",
     "run_scenario_text",
     "scenario_json_to_toml",
+    "run_trial",
     "torsethaugen_spectrum",
     "vessels",
     "wave_filter",
@@ -181,3 +182,16 @@ def wave_filter(
     omega0: float, s_max: float, lam: float, h: float, scaling: str = "fossen", m0: Optional[float] = None
 ) -> dict[str, Any]: ...
 def wave_filter_lambda(hs: float, tp: float, gamma: float) -> float: ...
+def run_trial(
+    kind: str,
+    vessel: str = "mariner",
+    rudder_deg: Optional[float] = None,
+    switch_deg: Optional[float] = None,
+    duration: Optional[float] = None,
+    dt: float = 0.1,
+    integrator: str = "rk4",
+    params: Optional[dict[str, Any]] = None,
+    initial: Optional[dict[str, float]] = None,
+    inputs: Optional[dict[str, float]] = None,
+    length: Optional[float] = None,
+) -> tuple[str, Optional[dict[str, npt.NDArray[np.float64]]]]: ...

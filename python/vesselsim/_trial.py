@@ -1,0 +1,78 @@
+"""Manoeuvring trials: turning circle, zig-zag and the IMO MSC.137(76) set (control.md §12)."""
+
+from __future__ import annotations
+
+import json
+from typing import Any, Optional
+
+from vesselsim import _native
+
+
+def trial(
+    kind: str,
+    vessel: str = "mariner",
+    *,
+    rudder_deg: Optional[float] = None,
+    switch_deg: Optional[float] = None,
+    duration: Optional[float] = None,
+    dt: float = 0.1,
+    integrator: str = "rk4",
+    params: Optional[dict[str, Any]] = None,
+    initial: Optional[dict[str, float]] = None,
+    inputs: Optional[dict[str, float]] = None,
+    length: Optional[float] = None,
+) -> dict[str, Any]:
+    """Run a manoeuvring trial of one ship and return its metrics.
+
+    The run starts from the model's nominal straight-running state; the rudder (input
+    ``delta_c`` or ``delta_r``, positive to starboard) is executed at t = 0 and the model's own
+    rudder limits act; other commands hold the nominal actuator (e.g. the tanker's 80 rpm)
+    unless given in ``inputs``.
+
+    Parameters
+    ----------
+    kind : {"turn", "zigzag", "imo"}
+        Turning circle (rudder default 35 deg, 1200 s), zig-zag (default 10/10, 1000 s), or the
+        IMO set (35 deg turn, 10/10 and 20/20 zig-zags) judged against MSC.137(76).
+    vessel : str
+        A ship of the library with a rudder command (``vesselsim list``).
+    rudder_deg, switch_deg : float, optional
+        Rudder angle and zig-zag switching heading (deg).
+    duration : float, optional
+        Simulated time (s).
+    dt, integrator
+        Step (s) and integrator (``"euler"``, ``"ab2"``, ``"heun"``, ``"rk4"``).
+    params, initial, inputs : dict, optional
+        Model parameters, initial-state overrides and other commands by name (model units).
+    length : float, optional
+        Ship length (m) for the IMO limits and Norrbin's P (default: the model's).
+
+    Returns
+    -------
+    dict
+        The metrics (turn: ``advance``, ``transfer``, ``tactical_diameter``, ``t90``, ``t180``,
+        ``steady_diameter``, ``speed_ratio``, ``r_ss_deg_s``, ``drift_angle_deg``; zig-zag:
+        ``executes``, ``first_overshoot_deg``, ``second_overshoot_deg``,
+        ``initial_turning_time``, ``distance_to_switch``, ``time_to_check_yaw``, ``period``,
+        ``nomoto`` {k, t, delta0}, ``norrbin_p``; imo: ``criteria`` [{name, unit, value, limit,
+        pass}] and the three trials), and for turn and zigzag ``trajectory``: numpy arrays ``t``,
+        ``x``, ``y``, ``psi``, ``u``, ``v``, ``r``, ``rudder_command``, ``rudder`` (SI, rad).
+
+    Examples
+    --------
+    >>> tc = trial("turn", "mariner", rudder_deg=35.0)
+    >>> round(tc["advance"], 2), round(tc["tactical_diameter"], 2)
+    (570.18, 1029.22)
+    >>> zz = trial("zigzag", rudder_deg=20.0)
+    >>> round(zz["first_overshoot_deg"], 3)
+    7.785
+    >>> [c["pass"] for c in trial("imo")["criteria"]]
+    [True, False, True, True, True, True]
+    """
+    text, trajectory = _native.run_trial(
+        kind, vessel, rudder_deg, switch_deg, duration, float(dt), integrator, params, initial, inputs, length
+    )
+    out: dict[str, Any] = json.loads(text)
+    if trajectory is not None:
+        out["trajectory"] = trajectory
+    return out

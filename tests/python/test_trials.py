@@ -1,0 +1,66 @@
+"""Manoeuvring trials from Python and the console script (control.md §12)."""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import vesselsim
+
+
+def test_turning_circle_metrics_and_trajectory():
+    tc = vesselsim.trial("turn", "mariner", rudder_deg=-35.0)
+    # §12.1 port RK4 column, quoted to 6 digits
+    assert tc["advance"] == pytest.approx(596.743, abs=5e-4)
+    assert tc["transfer"] == pytest.approx(439.597, abs=5e-4)
+    assert tc["tactical_diameter"] == pytest.approx(1070.34, abs=5e-3)
+    assert tc["direction"] == -1.0 and tc["kind"] == "turn" and tc["vessel"] == "mariner"
+    tr = tc["trajectory"]
+    assert set(tr) == {"t", "x", "y", "psi", "u", "v", "r", "rudder_command", "rudder"}
+    assert tr["t"].shape == (12001,) and tr["t"][-1] == pytest.approx(1200.0)
+    np.testing.assert_allclose(tr["rudder_command"], np.radians(-35.0), rtol=1e-15)
+    # the servo: 5 deg/s towards the command, never beyond the 35 deg asked for
+    assert tr["rudder"][0] == 0.0 and np.all(np.abs(tr["rudder"]) <= np.radians(35.0) * (1 + 1e-12))
+
+
+def test_zigzag_reports_the_fitted_nomoto_model():
+    zz = vesselsim.trial("zigzag", rudder_deg=10.0, duration=1000.0, integrator="euler")
+    assert zz["first_overshoot_deg"] == pytest.approx(4.99135, abs=5e-6)   # §12.2, Euler column
+    assert zz["executes"][:3] == pytest.approx([0.0, 30.1, 120.5], abs=1e-9)
+    assert 0.01 < zz["nomoto"]["k"] < 0.2 and 10.0 < zz["nomoto"]["t"] < 200.0
+    assert 0.0 < zz["norrbin_p"] < 1.0
+
+
+def test_imo_verdict_and_errors():
+    r = vesselsim.trial("imo")
+    verdict = {c["name"]: c["pass"] for c in r["criteria"]}
+    assert verdict["turning ability: tactical diameter"] is False
+    assert sum(verdict.values()) == 5 and "trajectory" not in r
+    assert r["length"] == pytest.approx(160.93) and r["speed"] == pytest.approx(7.7175)
+    with pytest.raises(ValueError, match="no rudder command"):
+        vesselsim.trial("turn", "supply")
+    with pytest.raises(ValueError, match="length"):
+        vesselsim.trial("imo", "naval_vessel_rudder")
+    with pytest.raises(ValueError, match="allowed turn, zigzag, imo"):
+        vesselsim.trial("spiral")
+    with pytest.raises(ValueError, match="inputs.n_rpm"):
+        vesselsim.trial("turn", "tanker", inputs={"n_rpm": 70.0})
+    # the tanker holds 80 rpm unless told otherwise; its rudder saturates at 10 deg
+    t = vesselsim.trial("turn", "tanker", rudder_deg=20.0, duration=600.0)
+    assert np.max(np.abs(t["trajectory"]["rudder"])) == pytest.approx(np.radians(10.0), rel=1e-12)
+
+
+def test_cli_trial(tmp_path):
+    exe = os.path.join(os.path.dirname(sys.executable), "vesselsim")
+    r = subprocess.run([exe, "trial", "imo", "--json"], check=True, capture_output=True, text=True)
+    report = json.loads(r.stdout)
+    assert [c["pass"] for c in report["criteria"]] == [True, False, True, True, True, True]
+    out = tmp_path / "zz.csv"
+    r = subprocess.run([exe, "trial", "zigzag", "--rudder-deg", "20", "--csv", str(out)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "first overshoot" in r.stdout and out.exists()
+    rows = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert rows.shape == (10001, 9) and np.max(rows[:, 3]) > 20.0
