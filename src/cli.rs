@@ -54,10 +54,10 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
-    /// Manoeuvring trial of one ship: turning circle, zig-zag, or the IMO MSC.137(76) set.
+    /// Manoeuvring trial of one ship: turning circle, zig-zag, stopping test, or the IMO MSC.137(76) set.
     Trial {
-        /// turn | zigzag | imo
-        #[arg(value_parser = ["turn", "zigzag", "imo"])]
+        /// turn | zigzag | stop | imo
+        #[arg(value_parser = ["turn", "zigzag", "stop", "imo"])]
         kind: String,
         /// Model name (a ship with a rudder command delta_c or delta_r).
         #[arg(long, default_value = "mariner")]
@@ -89,6 +89,12 @@ enum Command {
         /// Ship length (m) for the IMO criteria and Norrbin's P (default: the model's).
         #[arg(long)]
         length: Option<f64>,
+        /// Stopping test: shaft command (default full astern: the input's lower limit; 0: inertia stop).
+        #[arg(long, allow_hyphen_values = true)]
+        shaft: Option<f64>,
+        /// Stopping test: stop criterion u <= U_STOP (m/s).
+        #[arg(long)]
+        u_stop: Option<f64>,
         /// Write the trajectory (one row per step) to this CSV file (turn and zigzag).
         #[arg(long)]
         csv: Option<PathBuf>,
@@ -177,6 +183,8 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             initial,
             inputs,
             length,
+            shaft,
+            u_stop,
             csv,
             force,
             json,
@@ -203,7 +211,8 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
                     )));
                 }
             }
-            let req = crate::trial::TrialRequest { kind, base, rudder_deg, switch_deg, duration, length };
+            let req =
+                crate::trial::TrialRequest { kind, base, rudder_deg, switch_deg, duration, length, shaft, u_stop };
             let outcome = crate::trial::run_request(&req)?;
             if let (Some(path), Some(run)) = (&csv, &outcome.run) {
                 write_atomically(path, &crate::trial::samples_csv(&run.samples))?;
@@ -325,6 +334,16 @@ fn print_trial(r: &serde_json::Value) {
             if let Some(p) = num("norrbin_p") {
                 show("Norrbin P", Some(p), "");
             }
+        }
+        "stop" => {
+            show("stop criterion u <=", num("u_stop"), "m/s");
+            show("time to stop", num("time_to_stop"), "s");
+            show("track reach", num("track_reach"), "m");
+            if let Some(l) = num("track_reach_lengths") {
+                show("track reach / L", Some(l), "");
+            }
+            show("head reach", num("head_reach"), "m");
+            show("lateral deviation", num("lateral_deviation"), "m");
         }
         _ => {
             println!(

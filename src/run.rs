@@ -130,7 +130,7 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
     let mut diverged = Vec::new();
     for (spec, f) in scenario.fleets.iter().zip(&fleets) {
         for (i, s) in f.statuses().into_iter().enumerate() {
-            if let VesselStatus::Diverged { t, reason } = s {
+            if let VesselStatus::Diverged { t, reason, .. } = s {
                 diverged.push(DivergedVessel { fleet: spec.name.clone(), index: i, t, reason });
             }
         }

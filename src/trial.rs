@@ -31,6 +31,12 @@ pub enum Manoeuvre {
         /// Switching heading ψ_sw (rad) relative to the initial heading.
         switch: f64,
     },
+    /// Stopping test (§12.7): rudder midships, the shaft command (input `n_c_*`) set to `shaft`
+    /// at t = 0 — full astern (the input's lower limit) when `None`, 0 for an inertia stop.
+    Stop {
+        /// Shaft command (the input's unit, e.g. rpm).
+        shaft: Option<f64>,
+    },
 }
 
 /// One trial of one vessel.
@@ -72,8 +78,21 @@ impl TrialSpec {
 pub struct TrialRun {
     /// The model's description.
     pub info: VesselInfo,
-    /// Every step's sample.
+    /// Every step's sample. If the vessel left its model's domain, the last sample is the
+    /// rejected state of the failing step (see `diverged`).
     pub samples: Vec<TrialSample>,
+    /// (time, reason) if the vessel left its model's domain before the end.
+    pub diverged: Option<(f64, String)>,
+}
+
+impl TrialRun {
+    /// An error if the run diverged.
+    fn complete(self) -> Result<Self> {
+        match &self.diverged {
+            Some((t, reason)) => Err(param("vessel", format!("diverged at t = {t} s: {reason}"))),
+            None => Ok(self),
+        }
+    }
 }
 
 /// Ship lengths L (m) of the library's ships, from their specs: for the IMO criteria and Norrbin's P.
@@ -158,17 +177,26 @@ pub fn run_manoeuvre(spec: &TrialSpec) -> Result<TrialRun> {
             z.channel = channel;
             Box::new(z)
         }
+        Manoeuvre::Stop { shaft } => {
+            let (j, astern) = shaft_channel(&info)?;
+            let order = match shaft.or(astern) {
+                Some(v) if v.is_finite() => v,
+                Some(v) => return Err(param("shaft", format!("value {v}: must be finite"))),
+                None => return Err(param("shaft", format!("'{}' has no shaft limit: give the command", info.name))),
+            };
+            let mut c = u.clone();
+            c[channel] = 0.0;
+            c[j] = order;
+            Box::new(ConstantCommand { u: c })
+        }
     };
     fleet.set_controller(0, Some(controller))?;
 
     let rudder_state = info.states.iter().position(|s| s.name == "delta");
     let n_steps = (spec.duration / spec.config.dt).round() as u64;
-    let (mut eta, mut nu) = ([0.0; 6], [0.0; 6]);
     let mut samples = Vec::with_capacity(n_steps as usize + 1);
-    let mut sample = |fleet: &dyn vesselsim_core::fleet::AnyFleet, x: &mut Vec<f64>| -> Result<TrialSample> {
-        fleet.states_into(x)?;
-        fleet.eta_into(&mut eta)?;
-        fleet.nu_into(&mut nu)?;
+    let sample = |fleet: &dyn vesselsim_core::fleet::AnyFleet, x: &[f64]| -> Result<TrialSample> {
+        let (eta, nu) = fleet.pose_of(x)?;
         Ok(TrialSample {
             t: fleet.t(),
             x: eta[0],
@@ -181,12 +209,10 @@ pub fn run_manoeuvre(spec: &TrialSpec) -> Result<TrialRun> {
             rudder: rudder_state.map(|k| x[k]).unwrap_or(0.0),
         })
     };
-    samples.push(sample(fleet.as_ref(), &mut x)?);
+    samples.push(sample(fleet.as_ref(), &x)?);
+    let mut diverged = None;
     for _ in 0..n_steps {
         fleet.step(1);
-        if let VesselStatus::Diverged { t, reason } = &fleet.statuses()[0] {
-            return Err(param("vessel", format!("diverged at t = {t} s: {reason}")));
-        }
         // the command held over the step just taken belongs to the sample at its start
         fleet.inputs_into(&mut u)?;
         if let Some(last) = samples.last_mut() {
@@ -195,7 +221,15 @@ pub fn run_manoeuvre(spec: &TrialSpec) -> Result<TrialRun> {
                 last.rudder = u[channel];
             }
         }
-        samples.push(sample(fleet.as_ref(), &mut x)?);
+        if let VesselStatus::Diverged { t, reason, rejected } = &fleet.statuses()[0] {
+            let mut s = sample(fleet.as_ref(), rejected)?;
+            s.t = *t;
+            samples.push(s);
+            diverged = Some((*t, reason.clone()));
+            break;
+        }
+        fleet.states_into(&mut x)?;
+        samples.push(sample(fleet.as_ref(), &x)?);
     }
     // the last sample holds the last command
     let n = samples.len();
@@ -205,7 +239,21 @@ pub fn run_manoeuvre(spec: &TrialSpec) -> Result<TrialRun> {
             samples[n - 1].rudder = samples[n - 2].rudder;
         }
     }
-    Ok(TrialRun { info, samples })
+    Ok(TrialRun { info, samples, diverged })
+}
+
+/// The shaft-command input of a model (`n_c_*`), with its lower limit (full astern) if known.
+pub fn shaft_channel(info: &VesselInfo) -> Result<(usize, Option<f64>)> {
+    info.inputs
+        .iter()
+        .position(|s| s.name.starts_with("n_c"))
+        .map(|j| (j, info.inputs[j].limits.map(|l| l[0])))
+        .ok_or_else(|| {
+            param(
+                "vessel",
+                format!("'{}' has no shaft command (n_c_*) among its inputs {}", info.name, names(&info.inputs)),
+            )
+        })
 }
 
 fn names(signals: &[vesselsim_core::vessel::Signal]) -> String {
@@ -214,7 +262,7 @@ fn names(signals: &[vesselsim_core::vessel::Signal]) -> String {
 
 /// A turning circle with rudder `rudder` (rad) for `duration` (s), analysed (§12.1).
 pub fn turning_circle(spec: &TrialSpec) -> Result<(TrialRun, TurningCircle)> {
-    let run = run_manoeuvre(spec)?;
+    let run = run_manoeuvre(spec)?.complete()?;
     let m = manoeuvres::turning_circle(&run.samples).map_err(|e| param("manoeuvre", e))?;
     Ok((run, m))
 }
@@ -224,8 +272,23 @@ pub fn zigzag(spec: &TrialSpec) -> Result<(TrialRun, ZigZagMetrics)> {
     let Manoeuvre::ZigZag { switch, .. } = spec.manoeuvre else {
         return Err(param("manoeuvre", "a zig-zag trial needs Manoeuvre::ZigZag"));
     };
-    let run = run_manoeuvre(spec)?;
+    let run = run_manoeuvre(spec)?.complete()?;
     let m = manoeuvres::zigzag(&run.samples, switch).map_err(|e| param("manoeuvre", e))?;
+    Ok((run, m))
+}
+
+/// A stopping test, analysed with the stop criterion u ≤ `u_stop` (m/s) (§12.7). A model whose
+/// domain ends at u = 0 (the tanker) leaves it in the step where the ship stops; the rejected
+/// state of that step locates the crossing of `u_stop`, and any other divergence is an error.
+pub fn stopping(spec: &TrialSpec, u_stop: f64) -> Result<(TrialRun, manoeuvres::Stopping)> {
+    let run = run_manoeuvre(spec)?;
+    let m = manoeuvres::stopping(&run.samples, u_stop).map_err(|e| param("u_stop", e))?;
+    if let Some((t, reason)) = &run.diverged {
+        let stopped_first = m.time_to_stop.is_some_and(|ts| ts <= *t);
+        if !stopped_first {
+            return Err(param("vessel", format!("diverged at t = {t} s before stopping: {reason}")));
+        }
+    }
     Ok((run, m))
 }
 
@@ -242,13 +305,16 @@ pub struct ImoReport {
     pub zigzag_10_10: ZigZagMetrics,
     /// 20°/20° zig-zag.
     pub zigzag_20_20: ZigZagMetrics,
-    /// Each criterion with value, limit and pass/fail (stopping is not part of this set).
+    /// Full-astern stopping test, for a model with a shaft command.
+    pub stopping: Option<manoeuvres::Stopping>,
+    /// Each criterion with value, limit and pass/fail.
     pub criteria: Vec<manoeuvres::Criterion>,
 }
 
 /// Run the IMO set on `base` (vessel, parameters, step, initial state and inputs; its manoeuvre
-/// and duration are replaced): a 35° turn for `turn_duration` s and the 10/10 and 20/20 zig-zags
-/// for `zigzag_duration` s; `length` (m) defaults to [`ship_length`].
+/// and duration are replaced): a 35° turn for `turn_duration` s, the 10/10 and 20/20 zig-zags
+/// for `zigzag_duration` s and, for a model with a shaft command, a full-astern stopping test
+/// (u ≤ 0.05 m/s, at most 3600 s); `length` (m) defaults to [`ship_length`].
 pub fn imo(base: &TrialSpec, length: Option<f64>, turn_duration: f64, zigzag_duration: f64) -> Result<ImoReport> {
     let length = match length.or_else(|| ship_length(&base.vessel)) {
         Some(l) if l > 0.0 && l.is_finite() => l,
@@ -261,6 +327,11 @@ pub fn imo(base: &TrialSpec, length: Option<f64>, turn_duration: f64, zigzag_dur
     let (_, zz10) = zigzag(&with(Manoeuvre::ZigZag { rudder: 10.0 * deg, switch: 10.0 * deg }, zigzag_duration))?;
     let (_, zz20) = zigzag(&with(Manoeuvre::ZigZag { rudder: 20.0 * deg, switch: 20.0 * deg }, zigzag_duration))?;
     let speed = run.samples[0].speed();
+    let info = registry::model(&base.vessel, &base.params)?.info();
+    let stop = match shaft_channel(&info) {
+        Ok(_) => Some(stopping(&with(Manoeuvre::Stop { shaft: None }, 3600.0), 0.05)?.1),
+        Err(_) => None,
+    };
     let criteria = manoeuvres::imo_criteria(
         length,
         speed,
@@ -270,16 +341,24 @@ pub fn imo(base: &TrialSpec, length: Option<f64>, turn_duration: f64, zigzag_dur
             initial_turning_distance: zz10.distance_to_switch,
             zz10_overshoots_deg: (zz10.first_overshoot_deg, zz10.second_overshoot_deg),
             zz20_first_overshoot_deg: zz20.first_overshoot_deg,
-            track_reach: None,
+            track_reach: stop.and_then(|m| m.track_reach),
         },
     );
-    Ok(ImoReport { length, speed, turning_circle: turn, zigzag_10_10: zz10, zigzag_20_20: zz20, criteria })
+    Ok(ImoReport {
+        length,
+        speed,
+        turning_circle: turn,
+        zigzag_10_10: zz10,
+        zigzag_20_20: zz20,
+        stopping: stop,
+        criteria,
+    })
 }
 
 /// A trial by name, as the CLI and Python ask for it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrialRequest {
-    /// `turn`, `zigzag` or `imo`.
+    /// `turn`, `zigzag`, `stop` or `imo`.
     pub kind: String,
     /// The trial's vessel, parameters, step, initial state and inputs (its manoeuvre and
     /// duration are set from the fields below).
@@ -292,6 +371,10 @@ pub struct TrialRequest {
     pub duration: Option<f64>,
     /// Ship length (m) for the IMO criteria and Norrbin's P; default [`ship_length`].
     pub length: Option<f64>,
+    /// Stopping test: the shaft command (default full astern, the input's lower limit).
+    pub shaft: Option<f64>,
+    /// Stopping test: the stop criterion u ≤ u_stop (m/s), default 0.05.
+    pub u_stop: Option<f64>,
 }
 
 /// A finished trial: the metrics as JSON and, for `turn` and `zigzag`, the samples.
@@ -307,7 +390,13 @@ pub struct TrialOutcome {
 /// Run a [`TrialRequest`].
 pub fn run_request(req: &TrialRequest) -> Result<TrialOutcome> {
     let deg = std::f64::consts::PI / 180.0;
-    for (key, v) in [("rudder_deg", req.rudder_deg), ("switch_deg", req.switch_deg), ("length", req.length)] {
+    for (key, v) in [
+        ("rudder_deg", req.rudder_deg),
+        ("switch_deg", req.switch_deg),
+        ("length", req.length),
+        ("shaft", req.shaft),
+        ("u_stop", req.u_stop),
+    ] {
         if let Some(v) = v {
             if !v.is_finite() {
                 return Err(param(key, format!("value {v}: must be finite")));
@@ -348,12 +437,25 @@ pub fn run_request(req: &TrialRequest) -> Result<TrialOutcome> {
             }
             return Ok(TrialOutcome { report: finish(v, req, &spec), run: Some(run) });
         }
+        "stop" => {
+            let spec = TrialSpec {
+                manoeuvre: Manoeuvre::Stop { shaft: req.shaft },
+                duration: req.duration.unwrap_or(3000.0),
+                ..req.base.clone()
+            };
+            let (run, m) = stopping(&spec, req.u_stop.unwrap_or(0.05))?;
+            let mut v = serde_json::to_value(m).unwrap_or_default();
+            if let Some(l) = req.length.or_else(|| ship_length(&req.base.vessel)) {
+                v["track_reach_lengths"] = m.track_reach.map(|r| r / l).into();
+            }
+            return Ok(TrialOutcome { report: finish(v, req, &spec), run: Some(run) });
+        }
         "imo" => {
             let d = req.duration;
             let r = imo(&req.base, req.length, d.unwrap_or(1200.0), d.unwrap_or(1000.0))?;
             serde_json::to_value(r).unwrap_or_default()
         }
-        other => return Err(param("kind", format!("'{other}': allowed turn, zigzag, imo"))),
+        other => return Err(param("kind", format!("'{other}': allowed turn, zigzag, stop, imo"))),
     };
     report["vessel"] = req.base.vessel.clone().into();
     report["kind"] = req.kind.clone().into();

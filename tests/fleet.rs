@@ -96,7 +96,7 @@ fn a_diverged_vessel_is_frozen_and_the_rest_go_on() {
     assert_eq!(fleet.status(0).unwrap(), &VesselStatus::Active);
     assert_eq!(fleet.status(2).unwrap(), &VesselStatus::Active);
     match fleet.status(1).unwrap() {
-        VesselStatus::Diverged { t, reason } => {
+        VesselStatus::Diverged { t, reason, .. } => {
             assert!((t - 5.1).abs() < 1e-12, "diverged at {t}");
             assert!(reason.contains("non-finite state"), "{reason}");
         }

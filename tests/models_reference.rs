@@ -361,15 +361,16 @@ fn tanker_every_reference_row() {
 }
 
 #[test]
-fn tanker_reversing_the_shaft_is_reported_not_computed() {
-    // crash stop: n_c = -80 rpm drives n through the band where the source's c is complex
+fn tanker_reversing_the_shaft_is_reported_with_rudder_and_runs_midships() {
+    // crash stop with 5 deg of rudder: n_c = -80 rpm drives n through the band where the
+    // source's c is complex and, with the rudder off midships, enters the derivative
     use vesselsim::core::prelude::*;
     use vesselsim::core::vessels::{tanker::TankerInput, Tanker};
     let mut f = Fleet::new(Tanker::default(), 1, StepConfig::default(), 0).unwrap();
-    f.set_input(0, TankerInput::from([0.0, -80.0])).unwrap();
+    f.set_input(0, TankerInput::from([5f64.to_radians(), -80.0])).unwrap();
     f.step(2000);
     match f.status(0).unwrap() {
-        VesselStatus::Diverged { t, reason } => {
+        VesselStatus::Diverged { t, reason, .. } => {
             assert!(reason.contains("complex"), "{reason}");
             // n(t) = -80 + 160 exp(-t/50) rpm crosses 0 at t = 50 ln 2 = 34.66 s; the band below 0
             // is entered at the next step
@@ -379,6 +380,13 @@ fn tanker_reversing_the_shaft_is_reported_not_computed() {
     }
     let x = f.state(0).unwrap();
     assert!(x.iter().all(|v| v.is_finite()) && x[7] >= 0.0);
+    // rudder midships: c never enters the derivative and the crash stop runs through the band
+    let mut g = Fleet::new(Tanker::default(), 1, StepConfig::default(), 0).unwrap();
+    g.set_input(0, TankerInput::from([0.0, -80.0])).unwrap();
+    g.step(2000);
+    assert!(!g.status(0).unwrap().is_diverged(), "{:?}", g.status(0).unwrap());
+    let y = g.state(0).unwrap();
+    assert!(y[7] < -70.0 && y[0] > 0.0 && y[0] < 8.0, "{y:?}");
 }
 
 // ------------------------------------------------------------------------------------------ dsrv

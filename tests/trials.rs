@@ -222,3 +222,37 @@ fn the_cli_runs_trials_and_writes_the_trajectory_once() {
     assert!(!bad.exists());
     assert_eq!(run(&["zigzag", "--vessel", "tanker", "--input", "n_c_rpm=70", "--duration", "200", "--json"]), 0);
 }
+
+#[test]
+fn tanker_crash_stop_matches_the_spec() {
+    // §12.7: n_c = -80 rpm at t = 0, rudder midships, RK4 h = 0.5, stop at u <= 0.05 m/s; from the
+    // design speed 8.23 m/s in 200 m of water: time 617.0 s (first sample), track reach 2728.86 m
+    // = 8.953 L, head reach 2720.59 m, lateral 114.44 m, "±1 %"
+    let mut s = TrialSpec::new("tanker", Manoeuvre::Stop { shaft: None }, 1500.0);
+    s.config = StepConfig { dt: 0.5, method: Method::Rk4 };
+    s.params = [("depth".to_string(), vesselsim::params::ParamValue::Number(200.0))].into();
+    s.initial = vec![("u".into(), 8.23)];
+    let (run, m) = trial::stopping(&s, 0.05).unwrap();
+    let within = |v: f64, e: f64| (v / e - 1.0).abs() <= 0.01;
+    assert!(within(m.track_reach.unwrap(), 2728.86), "{m:?}");
+    assert!(within(m.head_reach.unwrap(), 2720.59) && within(m.lateral_deviation.unwrap(), 114.44), "{m:?}");
+    quoted(m.track_reach.unwrap() / 304.8, "8.953");
+    let t = m.time_to_stop.unwrap();
+    let first = run.samples.iter().find(|p| p.u <= 0.05).unwrap().t;
+    assert!(first == 617.0 && t > 616.5 && t <= 617.0, "first sample {first}, interpolated {t}");
+    // the full-astern order is the shaft input's lower limit; the model's domain ends at u = 0,
+    // which the ship reaches after the stop criterion, and the trial reports it
+    assert!(run.diverged.as_ref().is_some_and(|(td, r)| *td > t && r.contains("u > 0")), "{:?}", run.diverged);
+    // a ship with no shaft command has no stopping test
+    let e = trial::stopping(&TrialSpec::new("mariner", Manoeuvre::Stop { shaft: None }, 10.0), 0.05).unwrap_err();
+    assert!(e.to_string().contains("no shaft command"), "{e}");
+}
+
+#[test]
+fn imo_for_a_ship_with_a_shaft_includes_the_stopping_test() {
+    let r = trial::imo(&TrialSpec::new("tanker", Manoeuvre::Turn { rudder: 0.0 }, 1.0), None, 1200.0, 600.0).unwrap();
+    let stop = r.criteria.iter().find(|c| c.name.contains("track reach")).unwrap();
+    assert_eq!(stop.limit, 15.0 * 304.8);
+    assert!(stop.pass && r.stopping.unwrap().track_reach == Some(stop.value));
+    assert_eq!(r.criteria.len(), 7);
+}

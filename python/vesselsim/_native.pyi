@@ -194,4 +194,6 @@ def run_trial(
     initial: Optional[dict[str, float]] = None,
     inputs: Optional[dict[str, float]] = None,
     length: Optional[float] = None,
+    shaft: Optional[float] = None,
+    u_stop: Optional[float] = None,
 ) -> tuple[str, Optional[dict[str, npt.NDArray[np.float64]]]]: ...

@@ -21,6 +21,8 @@ def trial(
     initial: Optional[dict[str, float]] = None,
     inputs: Optional[dict[str, float]] = None,
     length: Optional[float] = None,
+    shaft: Optional[float] = None,
+    u_stop: Optional[float] = None,
 ) -> dict[str, Any]:
     """Run a manoeuvring trial of one ship and return its metrics.
 
@@ -31,9 +33,11 @@ def trial(
 
     Parameters
     ----------
-    kind : {"turn", "zigzag", "imo"}
-        Turning circle (rudder default 35 deg, 1200 s), zig-zag (default 10/10, 1000 s), or the
-        IMO set (35 deg turn, 10/10 and 20/20 zig-zags) judged against MSC.137(76).
+    kind : {"turn", "zigzag", "stop", "imo"}
+        Turning circle (rudder default 35 deg, 1200 s), zig-zag (default 10/10, 1000 s),
+        stopping test (rudder midships, shaft command ``shaft``, default full astern; 3000 s), or
+        the IMO set (35 deg turn, 10/10 and 20/20 zig-zags, and a full-astern stop for a model
+        with a shaft command) judged against MSC.137(76).
     vessel : str
         A ship of the library with a rudder command (``vesselsim list``).
     rudder_deg, switch_deg : float, optional
@@ -46,6 +50,9 @@ def trial(
         Model parameters, initial-state overrides and other commands by name (model units).
     length : float, optional
         Ship length (m) for the IMO limits and Norrbin's P (default: the model's).
+    shaft, u_stop : float, optional
+        Stopping test: the shaft command (the input's unit; 0 is an inertia stop) and the stop
+        criterion u <= ``u_stop`` (m/s, default 0.05).
 
     Returns
     -------
@@ -54,8 +61,9 @@ def trial(
         ``steady_diameter``, ``speed_ratio``, ``r_ss_deg_s``, ``drift_angle_deg``; zig-zag:
         ``executes``, ``first_overshoot_deg``, ``second_overshoot_deg``,
         ``initial_turning_time``, ``distance_to_switch``, ``time_to_check_yaw``, ``period``,
-        ``nomoto`` {k, t, delta0}, ``norrbin_p``; imo: ``criteria`` [{name, unit, value, limit,
-        pass}] and the three trials), and for turn and zigzag ``trajectory``: numpy arrays ``t``,
+        ``nomoto`` {k, t, delta0}, ``norrbin_p``; stop: ``time_to_stop``, ``track_reach``,
+        ``head_reach``, ``lateral_deviation``; imo: ``criteria`` [{name, unit, value, limit,
+        pass}] and the trials), and for turn, zigzag and stop ``trajectory``: numpy arrays ``t``,
         ``x``, ``y``, ``psi``, ``u``, ``v``, ``r``, ``rudder_command``, ``rudder`` (SI, rad).
 
     Examples
@@ -70,7 +78,8 @@ def trial(
     [True, False, True, True, True, True]
     """
     text, trajectory = _native.run_trial(
-        kind, vessel, rudder_deg, switch_deg, duration, float(dt), integrator, params, initial, inputs, length
+        kind, vessel, rudder_deg, switch_deg, duration, float(dt), integrator, params, initial, inputs, length,
+        shaft, u_stop,
     )
     out: dict[str, Any] = json.loads(text)
     if trajectory is not None:

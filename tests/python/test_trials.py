@@ -44,13 +44,28 @@ def test_imo_verdict_and_errors():
         vesselsim.trial("turn", "supply")
     with pytest.raises(ValueError, match="length"):
         vesselsim.trial("imo", "naval_vessel_rudder")
-    with pytest.raises(ValueError, match="allowed turn, zigzag, imo"):
+    with pytest.raises(ValueError, match="allowed turn, zigzag, stop, imo"):
         vesselsim.trial("spiral")
     with pytest.raises(ValueError, match="inputs.n_rpm"):
         vesselsim.trial("turn", "tanker", inputs={"n_rpm": 70.0})
     # the tanker holds 80 rpm unless told otherwise; its rudder saturates at 10 deg
     t = vesselsim.trial("turn", "tanker", rudder_deg=20.0, duration=600.0)
     assert np.max(np.abs(t["trajectory"]["rudder"])) == pytest.approx(np.radians(10.0), rel=1e-12)
+
+
+def test_stopping_tests():
+    # control.md §12.7: tanker crash stop from 8.23 m/s in 200 m of water, RK4 0.5 s
+    s = vesselsim.trial("stop", "tanker", dt=0.5, params={"depth": 200.0}, initial={"u": 8.23})
+    assert s["track_reach"] == pytest.approx(2728.86, rel=0.01)
+    assert s["lateral_deviation"] == pytest.approx(114.44, rel=0.01)
+    assert s["track_reach_lengths"] == pytest.approx(8.953, abs=5e-4)
+    assert s["trajectory"]["u"][-1] < 0.05
+    # an inertia stop (engine stopped) takes longer and goes further
+    inertia = vesselsim.trial("stop", "tanker", dt=0.5, shaft=0.0, u_stop=2.0, duration=3000.0)
+    crash = vesselsim.trial("stop", "tanker", dt=0.5, u_stop=2.0)
+    assert inertia["track_reach"] > crash["track_reach"]
+    with pytest.raises(ValueError, match="no shaft command"):
+        vesselsim.trial("stop", "mariner")
 
 
 def test_cli_trial(tmp_path):

@@ -198,6 +198,46 @@ pub fn zigzag(samples: &[TrialSample], psi_switch: f64) -> Result<ZigZagMetrics,
     })
 }
 
+/// Stopping-test metrics (§12.7): from the order (first sample) until the ahead speed u first
+/// falls to `u_stop` (interpolated).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Stopping {
+    /// The stop criterion u ≤ u_stop (m/s).
+    pub u_stop: f64,
+    /// Time to stop (s); `None` if the run ended first.
+    pub time_to_stop: Option<f64>,
+    /// Track reach: path length travelled (m).
+    pub track_reach: Option<f64>,
+    /// Head reach: displacement along the original course (m).
+    pub head_reach: Option<f64>,
+    /// Lateral deviation at the stop (m, positive to starboard of the original course).
+    pub lateral_deviation: Option<f64>,
+}
+
+/// Analyse a crash or inertia stop from `samples` with the stop criterion u ≤ `u_stop` (m/s).
+pub fn stopping(samples: &[TrialSample], u_stop: f64) -> Result<Stopping, String> {
+    let Some(first) = samples.first() else { return Err("a stopping test needs samples".into()) };
+    if !(u_stop.is_finite() && u_stop < first.u) {
+        return Err(format!("u_stop = {u_stop} m/s: must be below the initial speed {} m/s", first.u));
+    }
+    let (c, s) = (first.psi.cos(), first.psi.sin());
+    let path = path_length(samples);
+    let at = first_crossing(samples, 0, -u_stop, |p| -p.u);
+    let pick = |f: &dyn Fn(usize) -> f64| {
+        at.map(|(k, fr)| {
+            let k1 = (k + 1).min(samples.len() - 1);
+            lerp(f(k), f(k1), fr)
+        })
+    };
+    Ok(Stopping {
+        u_stop,
+        time_to_stop: pick(&|k| samples[k].t - first.t),
+        track_reach: pick(&|k| path[k]),
+        head_reach: pick(&|k| (samples[k].x - first.x) * c + (samples[k].y - first.y) * s),
+        lateral_deviation: pick(&|k| -(samples[k].x - first.x) * s + (samples[k].y - first.y) * c),
+    })
+}
+
 /// One IMO MSC.137(76) criterion: value, limit (same unit) and whether it passes.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Criterion {
@@ -379,6 +419,31 @@ mod tests {
         // too short a run: no 180 deg, so no tactical diameter
         let c = turning_circle(&circle(500.0, 5.0, 1.0, 0.1, 2000)).unwrap();
         assert!(c.t90.is_some() && c.t180.is_none() && c.tactical_diameter.is_none());
+    }
+
+    #[test]
+    fn a_uniform_deceleration_stops_where_kinematics_says() {
+        // u = u0 - a t along a course of 30 deg: stops (u = 0.05) at t = (u0 - 0.05)/a after
+        // travelling u0 t - a t²/2, all of it head reach
+        let (u0, a, psi) = (8.0, 0.01, 30f64.to_radians());
+        let s: Vec<TrialSample> = (0..12_000)
+            .map(|k| {
+                let t = k as f64 * 0.1;
+                let d = u0 * t - a * t * t / 2.0;
+                TrialSample { t, x: d * psi.cos(), y: d * psi.sin(), psi, u: u0 - a * t, ..Default::default() }
+            })
+            .collect();
+        let m = stopping(&s, 0.05).unwrap();
+        let t = (u0 - 0.05) / a;
+        let reach = u0 * t - a * t * t / 2.0;
+        assert!((m.time_to_stop.unwrap() - t).abs() < 1e-9, "{m:?}");
+        // the trapezoidal path of a linear speed is exact; the positions are interpolated linearly
+        // between samples 0.1 s apart: error <= a (0.1)²/8
+        assert!((m.track_reach.unwrap() - reach).abs() < 1e-9);
+        assert!((m.head_reach.unwrap() - reach).abs() < a * 0.01 / 8.0 + 1e-9);
+        assert!(m.lateral_deviation.unwrap().abs() < 1e-9);
+        assert!(stopping(&s[..100], 0.05).unwrap().time_to_stop.is_none());
+        assert!(stopping(&s, 9.0).is_err());
     }
 
     #[test]

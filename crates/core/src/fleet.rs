@@ -44,6 +44,9 @@ pub enum VesselStatus {
         t: f64,
         /// What went wrong (non-finite state element, or the model's domain limit).
         reason: String,
+        /// The rejected state the failing step produced (model order), for diagnostics and for
+        /// locating an event inside that step (e.g. a stopping ship's speed crossing a limit).
+        rejected: Vec<f64>,
     },
 }
 
@@ -323,7 +326,7 @@ impl<V: Vessel> Fleet<V> {
             .iter()
             .enumerate()
             .filter_map(|(i, s)| match &s.status {
-                VesselStatus::Diverged { t, reason } => Some((i, *t, reason.clone())),
+                VesselStatus::Diverged { t, reason, .. } => Some((i, *t, reason.clone())),
                 VesselStatus::Active => None,
             })
             .collect();
@@ -478,7 +481,14 @@ fn check_stage<V: Vessel>(model: &V, next: &V::State, t_next: f64) -> Result<(),
     if !next.all_finite() {
         return Err(non_finite_status(model, next, t_next));
     }
-    model.check_domain(next).map_err(|reason| VesselStatus::Diverged { t: t_next, reason })
+    model.check_domain(next).map_err(|reason| domain_status(next, t_next, reason))
+}
+
+/// The status of a vessel that left its model's domain (kept out of the hot loop).
+#[cold]
+#[inline(never)]
+fn domain_status<S: StateVector>(x: &S, t: f64, reason: String) -> VesselStatus {
+    VesselStatus::Diverged { t, reason, rejected: x.as_slice().to_vec() }
 }
 
 /// The status of a vessel whose state turned non-finite (kept out of the hot loop).
@@ -487,7 +497,7 @@ fn check_stage<V: Vessel>(model: &V, next: &V::State, t_next: f64) -> Result<(),
 fn non_finite_status<V: Vessel>(model: &V, x: &V::State, t: f64) -> VesselStatus {
     let idx = x.as_slice().iter().position(|v| !v.is_finite()).unwrap_or(0);
     let name = model.info().states.get(idx).map(|s| s.name).unwrap_or("?");
-    VesselStatus::Diverged { t, reason: format!("non-finite state '{name}'") }
+    VesselStatus::Diverged { t, reason: format!("non-finite state '{name}'"), rejected: x.as_slice().to_vec() }
 }
 
 /// A fleet with its model type erased, for the CLI, scenario runner and Python. Calls are
@@ -521,6 +531,8 @@ pub trait AnyFleet: Send + Sync {
     fn eta_into(&self, out: &mut [f64]) -> CoreResult<()>;
     /// ν of every vessel into `out` (n × 6).
     fn nu_into(&self, out: &mut [f64]) -> CoreResult<()>;
+    /// (η, ν) of any state `x` of this fleet's model (model order), e.g. a rejected one.
+    fn pose_of(&self, x: &[f64]) -> CoreResult<([f64; 6], [f64; 6])>;
     /// Status of every vessel.
     fn statuses(&self) -> Vec<VesselStatus>;
     /// Give vessel `i` a controller.
@@ -637,6 +649,11 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
             o.copy_from_slice(&self.model.nu(&s.x));
         }
         Ok(())
+    }
+    fn pose_of(&self, x: &[f64]) -> CoreResult<([f64; 6], [f64; 6])> {
+        check_len("state", V::State::DIM, x.len())?;
+        let x = V::State::from_slice(x);
+        Ok((self.model.eta(&x), self.model.nu(&x)))
     }
     fn statuses(&self) -> Vec<VesselStatus> {
         self.slots.iter().map(|s| s.status.clone()).collect()

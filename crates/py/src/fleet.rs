@@ -190,7 +190,7 @@ impl PyFleet {
             .into_iter()
             .map(|s| match s {
                 VesselStatus::Active => None,
-                VesselStatus::Diverged { t, reason } => Some((t, reason)),
+                VesselStatus::Diverged { t, reason, .. } => Some((t, reason)),
             })
             .collect()
     }

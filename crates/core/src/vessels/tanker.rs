@@ -74,8 +74,11 @@ const NCCBBDZ: f64 = 0.344;
 /// currents act on this model for now).
 ///
 /// Domain (spec §8): u_r > 0; and c² = cun u n + cnn n² ≥ 0 — the source returns a complex
-/// derivative for −cun u/cnn < n < 0. Inside a step c² is clamped at 0 so no NaN appears; a
-/// state in that band is outside the domain and the vessel is marked diverged with that reason.
+/// derivative for −cun u/cnn < n < 0. Every c term is multiplied by the actual rudder angle
+/// (|c|c δ², |c|c β δ, |c|c δ, |c|c|β|β|δ|), so with the rudder exactly midships the source's
+/// derivative is real and the state is inside the domain (a crash stop with the rudder amidships
+/// runs, §12.7 of control.md); with δ ≠ 0 a state in that band is outside the domain and the
+/// vessel is marked diverged with that reason. Inside a step c² is clamped at 0 so no NaN appears.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tanker {
     depth: f64,
@@ -261,7 +264,7 @@ impl Vessel for Tanker {
             return Err(format!("surge speed u = {} m/s <= 0: the model requires u > 0", x[0]));
         }
         let n = x[7] / 60.0;
-        if c_squared(x[0], n) < 0.0 {
+        if c_squared(x[0], n) < 0.0 && x[6] != 0.0 {
             return Err(format!(
                 "shaft speed n = {} rpm in (-cun u/cnn, 0) = ({:.3}, 0) rpm: propeller term c = sqrt(cun u n + cnn n^2) is complex",
                 x[7],
@@ -365,7 +368,10 @@ mod tests {
         assert!(t.check_domain(&x).unwrap_err().contains("u > 0"));
         let mut x = t.nominal_state();
         x[7] = -5.0; // band at u = 8.125: (-7.72, 0) rpm
+        assert!(t.check_domain(&x).is_ok(), "rudder midships: c does not enter the derivative");
+        x[6] = 0.01;
         assert!(t.check_domain(&x).unwrap_err().contains("complex"));
+        x[6] = 0.0;
         x[7] = -20.0;
         assert!(t.check_domain(&x).is_ok());
         // inside a step the radicand is clamped, so the derivative stays finite in the band
