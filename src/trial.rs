@@ -11,13 +11,13 @@ use crate::error::{Error, Result};
 use crate::params::{ParamError, ParamMap};
 use crate::registry;
 use vesselsim_control::manoeuvres::{self, ImoTrials, TrialSample, TurningCircle, ZigZagMetrics};
-use vesselsim_control::{ConstantCommand, ZigZag};
+use vesselsim_control::{ConstantCommand, RudderSchedule, ZigZag};
 use vesselsim_core::controller::Controller;
 use vesselsim_core::fleet::{StepConfig, VesselStatus};
 use vesselsim_core::vessel::VesselInfo;
 
 /// What the rudder does.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Manoeuvre {
     /// Rudder `rudder` (rad, positive to starboard) held from t = 0 (§12.1).
     Turn {
@@ -37,6 +37,9 @@ pub enum Manoeuvre {
         /// Shaft command (the input's unit, e.g. rpm).
         shaft: Option<f64>,
     },
+    /// A rudder schedule: (start time s, rudder rad) entries, the first at t = 0 (pull-out tests
+    /// and direct spirals, §12.4, §12.6).
+    Schedule(Vec<(f64, f64)>),
 }
 
 /// One trial of one vessel.
@@ -163,7 +166,13 @@ pub fn run_manoeuvre(spec: &TrialSpec) -> Result<TrialRun> {
         u[j] = *v;
     }
     fleet.set_inputs(&u)?;
-    let controller: Box<dyn Controller> = match spec.manoeuvre {
+    let controller: Box<dyn Controller> = match spec.manoeuvre.clone() {
+        Manoeuvre::Schedule(entries) => {
+            if entries.first().map(|e| e.0) != Some(0.0) {
+                return Err(param("schedule", "the first entry must start at t = 0"));
+            }
+            Box::new(RudderSchedule::new(entries, channel).map_err(|e| param("schedule", e))?)
+        }
         Manoeuvre::Turn { rudder } => {
             let mut c = u.clone();
             c[channel] = rudder;
@@ -269,12 +278,118 @@ pub fn turning_circle(spec: &TrialSpec) -> Result<(TrialRun, TurningCircle)> {
 
 /// A zig-zag, analysed (§12.2).
 pub fn zigzag(spec: &TrialSpec) -> Result<(TrialRun, ZigZagMetrics)> {
-    let Manoeuvre::ZigZag { switch, .. } = spec.manoeuvre else {
+    let Manoeuvre::ZigZag { switch, .. } = spec.manoeuvre.clone() else {
         return Err(param("manoeuvre", "a zig-zag trial needs Manoeuvre::ZigZag"));
     };
     let run = run_manoeuvre(spec)?.complete()?;
     let m = manoeuvres::zigzag(&run.samples, switch).map_err(|e| param("manoeuvre", e))?;
     Ok((run, m))
+}
+
+/// One direction of a pull-out test.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PullOutRun {
+    /// Rudder held in the turn (deg).
+    pub rudder_deg: f64,
+    /// Yaw rate when the rudder is returned (deg/s).
+    pub r_release_deg_s: f64,
+    /// Yaw rate at the end of the run (deg/s): the residual rate.
+    pub r_end_deg_s: f64,
+}
+
+/// A pull-out test (Burcher, §12.6): both directions.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PullOut {
+    /// Time the rudder is returned (s).
+    pub release_time: f64,
+    /// The rudder it is returned to (deg).
+    pub release_rudder_deg: f64,
+    /// The turn to starboard (rudder +δ).
+    pub starboard: PullOutRun,
+    /// The turn to port (rudder −δ).
+    pub port: PullOutRun,
+    /// r_end(starboard) − r_end(port) (deg/s): 0 for a stable ship, the loop height for an
+    /// unstable one.
+    pub residual_difference_deg_s: f64,
+}
+
+/// Pull-out test on `base`: rudder ±`rudder` (rad) until `release_time` (s), then
+/// `release_rudder` (rad) until `duration` (s), in both directions (§12.6).
+pub fn pullout(
+    base: &TrialSpec,
+    rudder: f64,
+    release_time: f64,
+    release_rudder: f64,
+    duration: f64,
+) -> Result<PullOut> {
+    if !(release_time > 0.0 && release_time < duration) {
+        return Err(param("release_time", format!("value {release_time}: must be in (0, duration = {duration})")));
+    }
+    let one = |sign: f64| -> Result<PullOutRun> {
+        let spec = TrialSpec {
+            manoeuvre: Manoeuvre::Schedule(vec![(0.0, sign * rudder), (release_time, release_rudder)]),
+            duration,
+            ..base.clone()
+        };
+        let run = run_manoeuvre(&spec)?.complete()?;
+        let tol = 1e-9 * release_time;
+        let at = run.samples.iter().find(|p| p.t >= release_time - tol).unwrap_or(&run.samples[0]);
+        let end = run.samples.last().unwrap_or(&run.samples[0]);
+        Ok(PullOutRun {
+            rudder_deg: (sign * rudder).to_degrees(),
+            r_release_deg_s: at.r.to_degrees(),
+            r_end_deg_s: end.r.to_degrees(),
+        })
+    };
+    let (starboard, port) = (one(1.0)?, one(-1.0)?);
+    Ok(PullOut {
+        release_time,
+        release_rudder_deg: release_rudder.to_degrees(),
+        starboard,
+        port,
+        residual_difference_deg_s: starboard.r_end_deg_s - port.r_end_deg_s,
+    })
+}
+
+/// One point of a direct spiral.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct SpiralPoint {
+    /// Rudder (deg).
+    pub rudder_deg: f64,
+    /// Yaw rate at the end of the hold (deg/s).
+    pub r_deg_s: f64,
+    /// ṙ over the hold's last step (deg/s²): how steady it was.
+    pub r_dot_deg_s2: f64,
+}
+
+/// Dieudonné's direct spiral (§12.4): each rudder angle (rad) of `angles` held for `hold` s in
+/// turn, in one run; the yaw rate at the end of each hold.
+pub fn spiral(base: &TrialSpec, angles: &[f64], hold: f64) -> Result<Vec<SpiralPoint>> {
+    if angles.is_empty() {
+        return Err(param("angles", "give at least one rudder angle"));
+    }
+    if !(hold > 0.0 && hold.is_finite()) {
+        return Err(param("hold", format!("value {hold}: must be > 0")));
+    }
+    let entries: Vec<(f64, f64)> = angles.iter().enumerate().map(|(i, &d)| (i as f64 * hold, d)).collect();
+    let spec =
+        TrialSpec { manoeuvre: Manoeuvre::Schedule(entries), duration: angles.len() as f64 * hold, ..base.clone() };
+    let run = run_manoeuvre(&spec)?.complete()?;
+    let dt = spec.config.dt;
+    let per = (hold / dt).round() as usize;
+    Ok(angles
+        .iter()
+        .enumerate()
+        .map(|(i, &d)| {
+            let k = ((i + 1) * per).min(run.samples.len() - 1);
+            let (a, b) = (&run.samples[k - 1], &run.samples[k]);
+            SpiralPoint {
+                rudder_deg: d.to_degrees(),
+                r_deg_s: b.r.to_degrees(),
+                r_dot_deg_s2: (b.r - a.r).to_degrees() / (b.t - a.t),
+            }
+        })
+        .collect())
 }
 
 /// A stopping test, analysed with the stop criterion u ≤ `u_stop` (m/s) (§12.7). A model whose

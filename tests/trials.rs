@@ -179,7 +179,7 @@ fn the_tanker_holds_its_shaft_speed_through_a_zigzag() {
     // stopped instead (n_c_rpm = 0) the same zig-zag ends much slower
     let zz = Manoeuvre::ZigZag { rudder: 10.0 * DEG, switch: 10.0 * DEG };
     let end_speed = |inputs: Vec<(String, f64)>| {
-        let (run, z) = trial::zigzag(&TrialSpec { inputs, ..TrialSpec::new("tanker", zz, 600.0) }).unwrap();
+        let (run, z) = trial::zigzag(&TrialSpec { inputs, ..TrialSpec::new("tanker", zz.clone(), 600.0) }).unwrap();
         assert!(z.executes.len() >= 2, "{z:?}");
         run.samples.last().unwrap().speed()
     };
@@ -255,4 +255,72 @@ fn imo_for_a_ship_with_a_shaft_includes_the_stopping_test() {
     assert_eq!(stop.limit, 15.0 * 304.8);
     assert!(stop.pass && r.stopping.unwrap().track_reach == Some(stop.value));
     assert_eq!(r.criteria.len(), 7);
+}
+
+/// The tanker as the spec's trials run it: 200 m of water, from the design speed 8.23 m/s.
+fn tanker(dt: f64) -> TrialSpec {
+    let mut t = TrialSpec::new("tanker", Manoeuvre::Turn { rudder: 0.0 }, 1.0);
+    t.config = StepConfig { dt, method: Method::Rk4 };
+    t.params = [("depth".to_string(), vesselsim::params::ParamValue::Number(200.0))].into();
+    t.initial = vec![("u".into(), 8.23)];
+    t
+}
+
+#[test]
+fn pullout_tests_match_the_spec() {
+    // §12.6 Mariner ±20 deg, h = 0.2, rudder 0 at 600 s: r(600) = 0.594166 / -0.569831 deg/s,
+    // r(1200) = 0.169468 / 0.169325 (one residual: stable)
+    let mut m = TrialSpec::new("mariner", Manoeuvre::Turn { rudder: 0.0 }, 1.0);
+    m.config = StepConfig { dt: 0.2, method: Method::Rk4 };
+    let p = trial::pullout(&m, 20.0 * DEG, 600.0, 0.0, 1200.0).unwrap();
+    quoted(p.starboard.r_release_deg_s, "0.594166");
+    quoted(p.port.r_release_deg_s, "-0.569831");
+    quoted(p.starboard.r_end_deg_s, "0.169468");
+    quoted(p.port.r_end_deg_s, "0.169325");
+    // tanker ±20 deg command (saturating at 10), h = 0.5, rudder 0 at 600 s: r(2400) = -0.203722
+    // and +0.0412825 (the second still drifting); pulled out to the loop centre (-0.51 deg in the
+    // source's port-positive sense, +0.51 deg here): r(3000) = -0.163648 and +0.155158, two
+    // residual rates: unstable
+    let p = trial::pullout(&tanker(0.5), 20.0 * DEG, 600.0, 0.0, 2400.0).unwrap();
+    quoted(p.port.r_end_deg_s, "-0.203722");
+    quoted(p.starboard.r_end_deg_s, "0.0412825");
+    let p = trial::pullout(&tanker(0.5), 20.0 * DEG, 600.0, 0.51 * DEG, 3000.0).unwrap();
+    quoted(p.port.r_end_deg_s, "-0.163648");
+    quoted(p.starboard.r_end_deg_s, "0.155158");
+    assert!(p.residual_difference_deg_s > 0.3);
+    assert!(trial::pullout(&m, 0.3, 700.0, 0.0, 600.0).is_err(), "release after the end");
+}
+
+#[test]
+fn tanker_direct_spiral_shows_the_hysteresis_loop() {
+    // §12.4: depth 200 m, RK4 h = 1 s, 2500 s per angle; the spec's angles are in the source's
+    // port-positive sense (native = -public): down 10 .. -10, then back up
+    let down = [10.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.0, 0.5, 0.0, -0.5, -1.0, -2.0, -3.0, -4.0, -6.0, -8.0, -10.0];
+    let native: Vec<f64> = down.iter().copied().chain(down.iter().rev().skip(1).copied()).collect();
+    let public: Vec<f64> = native.iter().map(|d| -d * DEG).collect();
+    let pts = trial::spiral(&tanker(1.0), &public, 2500.0).unwrap();
+    let r = |i: usize| pts[i].r_deg_s;
+    assert!(pts.iter().zip(&native).all(|(p, d)| (p.rudder_deg + d).abs() < 1e-12));
+    // down branch: 10, 2, 0, -0.5, -1 (not yet steady), -2, -10 deg
+    for (i, q) in [
+        (0, "-0.37973"),
+        (5, "-0.28335"),
+        (8, "-0.20468"),
+        (9, "-0.16501"),
+        (10, "-0.0662"),
+        (11, "0.23696"),
+        (16, "0.36311"),
+    ] {
+        quoted(r(i), q);
+    }
+    // up branch: -2, -1, -0.5, 0 (not yet steady), 0.5, 10 deg
+    for (i, q) in
+        [(21, "0.23691"), (22, "0.19083"), (23, "0.15455"), (24, "0.0295"), (25, "-0.23090"), (32, "-0.37973")]
+    {
+        quoted(r(i), q);
+    }
+    // the loop: at 0 deg the two branches differ (down -0.205, up +0.03 deg/s)
+    assert!(r(24) - r(8) > 0.2);
+    // steadiness is reported: far from the loop the yaw rate has settled
+    assert!(pts[0].r_dot_deg_s2.abs() < 1e-6 && pts[10].r_dot_deg_s2.abs() > pts[0].r_dot_deg_s2.abs());
 }

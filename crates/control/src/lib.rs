@@ -3,8 +3,10 @@
 pub mod constant;
 pub mod heading_pid;
 pub mod manoeuvres;
+pub mod rudder_schedule;
 pub mod zigzag;
 
 pub use constant::ConstantCommand;
 pub use heading_pid::{HeadingPid, HeadingPidGains};
+pub use rudder_schedule::RudderSchedule;
 pub use zigzag::ZigZag;
