@@ -54,10 +54,10 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
-    /// Manoeuvring trial of one ship: turning circle, zig-zag, stopping test, or the IMO MSC.137(76) set.
+    /// Manoeuvring trial of one ship: turning circle, zig-zag, stopping, pull-out, direct spiral, or the IMO MSC.137(76) set.
     Trial {
-        /// turn | zigzag | stop | imo
-        #[arg(value_parser = ["turn", "zigzag", "stop", "imo"])]
+        /// turn | zigzag | stop | pullout | spiral | imo
+        #[arg(value_parser = ["turn", "zigzag", "stop", "pullout", "spiral", "imo"])]
         kind: String,
         /// Model name (a ship with a rudder command delta_c or delta_r).
         #[arg(long, default_value = "mariner")]
@@ -95,6 +95,18 @@ enum Command {
         /// Stopping test: stop criterion u <= U_STOP (m/s).
         #[arg(long)]
         u_stop: Option<f64>,
+        /// Pull-out: time the rudder is returned (s), default 600.
+        #[arg(long)]
+        release_time: Option<f64>,
+        /// Pull-out: rudder it is returned to (deg), default 0.
+        #[arg(long, allow_hyphen_values = true)]
+        release_rudder_deg: Option<f64>,
+        /// Spiral: rudder angles in order (deg), comma-separated; default from --rudder-deg.
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        angles_deg: Option<Vec<f64>>,
+        /// Spiral: hold time per angle (s), default 2500.
+        #[arg(long)]
+        hold: Option<f64>,
         /// Write the trajectory (one row per step) to this CSV file (turn and zigzag).
         #[arg(long)]
         csv: Option<PathBuf>,
@@ -185,6 +197,10 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             length,
             shaft,
             u_stop,
+            release_time,
+            release_rudder_deg,
+            angles_deg,
+            hold,
             csv,
             force,
             json,
@@ -200,8 +216,8 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             base.params = parse_params(&params)?;
             base.initial = parse_numbers("initial", &initial)?;
             base.inputs = parse_numbers("input", &inputs)?;
-            if csv.is_some() && kind == "imo" {
-                return Err(Error::Param(crate::params::ParamError::new("csv", "only for turn and zigzag")));
+            if csv.is_some() && !["turn", "zigzag", "stop"].contains(&kind.as_str()) {
+                return Err(Error::Param(crate::params::ParamError::new("csv", "only for turn, zigzag and stop")));
             }
             if let Some(path) = &csv {
                 if path.exists() && !force {
@@ -211,8 +227,20 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
                     )));
                 }
             }
-            let req =
-                crate::trial::TrialRequest { kind, base, rudder_deg, switch_deg, duration, length, shaft, u_stop };
+            let req = crate::trial::TrialRequest {
+                kind,
+                base,
+                rudder_deg,
+                switch_deg,
+                duration,
+                length,
+                shaft,
+                u_stop,
+                release_time,
+                release_rudder_deg,
+                angles_deg,
+                hold,
+            };
             let outcome = crate::trial::run_request(&req)?;
             if let (Some(path), Some(run)) = (&csv, &outcome.run) {
                 write_atomically(path, &crate::trial::samples_csv(&run.samples))?;
@@ -333,6 +361,32 @@ fn print_trial(r: &serde_json::Value) {
             }
             if let Some(p) = num("norrbin_p") {
                 show("Norrbin P", Some(p), "");
+            }
+        }
+        "pullout" => {
+            show("rudder returned at", num("release_time"), "s");
+            show("returned to", num("release_rudder_deg"), "deg");
+            for side in ["starboard", "port"] {
+                let v = &r[side];
+                println!(
+                    "  {side:<26} rudder {:>6.2} deg: r at release {:.6}, at end {:.6} deg/s",
+                    v["rudder_deg"].as_f64().unwrap_or(f64::NAN),
+                    v["r_release_deg_s"].as_f64().unwrap_or(f64::NAN),
+                    v["r_end_deg_s"].as_f64().unwrap_or(f64::NAN)
+                );
+            }
+            show("residual difference", num("residual_difference_deg_s"), "deg/s");
+        }
+        "spiral" => {
+            show("hold per angle", num("hold"), "s");
+            println!("  {:>10}  {:>12}  {:>12}", "rudder deg", "r deg/s", "r_dot deg/s2");
+            for p in r["points"].as_array().into_iter().flatten() {
+                println!(
+                    "  {:>10.3}  {:>12.6}  {:>12.2e}",
+                    p["rudder_deg"].as_f64().unwrap_or(f64::NAN),
+                    p["r_deg_s"].as_f64().unwrap_or(f64::NAN),
+                    p["r_dot_deg_s2"].as_f64().unwrap_or(f64::NAN)
+                );
             }
         }
         "stop" => {

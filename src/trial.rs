@@ -473,7 +473,7 @@ pub fn imo(base: &TrialSpec, length: Option<f64>, turn_duration: f64, zigzag_dur
 /// A trial by name, as the CLI and Python ask for it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrialRequest {
-    /// `turn`, `zigzag`, `stop` or `imo`.
+    /// `turn`, `zigzag`, `stop`, `pullout`, `spiral` or `imo`.
     pub kind: String,
     /// The trial's vessel, parameters, step, initial state and inputs (its manoeuvre and
     /// duration are set from the fields below).
@@ -490,6 +490,15 @@ pub struct TrialRequest {
     pub shaft: Option<f64>,
     /// Stopping test: the stop criterion u ≤ u_stop (m/s), default 0.05.
     pub u_stop: Option<f64>,
+    /// Pull-out: when the rudder is returned (s), default 600.
+    pub release_time: Option<f64>,
+    /// Pull-out: the rudder it is returned to (deg), default 0.
+    pub release_rudder_deg: Option<f64>,
+    /// Spiral: the rudder angles (deg) in order; default from `rudder_deg` = a (default 20):
+    /// a·(1, .8, .6, .4, .3, .2, .1, .05, 0, −.05, …, −1) and back.
+    pub angles_deg: Option<Vec<f64>>,
+    /// Spiral: hold time per angle (s), default 2500.
+    pub hold: Option<f64>,
 }
 
 /// A finished trial: the metrics as JSON and, for `turn` and `zigzag`, the samples.
@@ -511,6 +520,9 @@ pub fn run_request(req: &TrialRequest) -> Result<TrialOutcome> {
         ("length", req.length),
         ("shaft", req.shaft),
         ("u_stop", req.u_stop),
+        ("release_time", req.release_time),
+        ("release_rudder_deg", req.release_rudder_deg),
+        ("hold", req.hold),
     ] {
         if let Some(v) = v {
             if !v.is_finite() {
@@ -565,12 +577,44 @@ pub fn run_request(req: &TrialRequest) -> Result<TrialOutcome> {
             }
             return Ok(TrialOutcome { report: finish(v, req, &spec), run: Some(run) });
         }
+        "pullout" => {
+            let rudder = req.rudder_deg.unwrap_or(20.0);
+            let release = req.release_rudder_deg.unwrap_or(0.0);
+            let p = pullout(
+                &req.base,
+                rudder * deg,
+                req.release_time.unwrap_or(600.0),
+                release * deg,
+                req.duration.unwrap_or(1200.0),
+            )?;
+            serde_json::to_value(p).unwrap_or_default()
+        }
+        "spiral" => {
+            let angles = match &req.angles_deg {
+                Some(a) => a.clone(),
+                None => {
+                    let a = req.rudder_deg.unwrap_or(20.0);
+                    let f = [1.0, 0.8, 0.6, 0.4, 0.3, 0.2, 0.1, 0.05];
+                    let mut down: Vec<f64> = f.iter().map(|x| a * x).collect();
+                    down.push(0.0);
+                    down.extend(f.iter().rev().map(|x| -a * x));
+                    down.iter().copied().chain(down.iter().rev().skip(1).copied()).collect()
+                }
+            };
+            if let Some(bad) = angles.iter().find(|a| !a.is_finite()) {
+                return Err(param("angles_deg", format!("value {bad}: must be finite")));
+            }
+            let rad: Vec<f64> = angles.iter().map(|a| a * deg).collect();
+            let hold = req.hold.unwrap_or(2500.0);
+            let pts = spiral(&req.base, &rad, hold)?;
+            serde_json::json!({"hold": hold, "points": pts})
+        }
         "imo" => {
             let d = req.duration;
             let r = imo(&req.base, req.length, d.unwrap_or(1200.0), d.unwrap_or(1000.0))?;
             serde_json::to_value(r).unwrap_or_default()
         }
-        other => return Err(param("kind", format!("'{other}': allowed turn, zigzag, stop, imo"))),
+        other => return Err(param("kind", format!("'{other}': allowed turn, zigzag, stop, pullout, spiral, imo"))),
     };
     report["vessel"] = req.base.vessel.clone().into();
     report["kind"] = req.kind.clone().into();

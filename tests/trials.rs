@@ -218,7 +218,9 @@ fn the_cli_runs_trials_and_writes_the_trajectory_once() {
     assert_eq!(run(&["zigzag", "--vessel", "tanker", "--input", "n_c_rpm=x", "--csv", b]), 1);
     assert_eq!(run(&["turn", "--dt", "0", "--csv", b]), 1);
     assert_eq!(run(&["imo", "--csv", b]), 1);
-    assert_eq!(run(&["spiral"]), 2, "unknown trial kind: a usage error");
+    assert_eq!(run(&["crash"]), 2, "unknown trial kind: a usage error");
+    assert_eq!(run(&["spiral", "--angles-deg", "5,x"]), 2, "a bad angle list: a usage error");
+    assert_eq!(run(&["pullout", "--release-time", "900", "--duration", "600"]), 1);
     assert!(!bad.exists());
     assert_eq!(run(&["zigzag", "--vessel", "tanker", "--input", "n_c_rpm=70", "--duration", "200", "--json"]), 0);
 }

@@ -196,4 +196,8 @@ def run_trial(
     length: Optional[float] = None,
     shaft: Optional[float] = None,
     u_stop: Optional[float] = None,
+    release_time: Optional[float] = None,
+    release_rudder_deg: Optional[float] = None,
+    angles_deg: Optional[list[float]] = None,
+    hold: Optional[float] = None,
 ) -> tuple[str, Optional[dict[str, npt.NDArray[np.float64]]]]: ...

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from typing import Any, Optional
+from typing import Any, Optional, Sequence
 
 from vesselsim import _native
 
@@ -23,6 +23,10 @@ def trial(
     length: Optional[float] = None,
     shaft: Optional[float] = None,
     u_stop: Optional[float] = None,
+    release_time: Optional[float] = None,
+    release_rudder_deg: Optional[float] = None,
+    angles_deg: Optional[Sequence[float]] = None,
+    hold: Optional[float] = None,
 ) -> dict[str, Any]:
     """Run a manoeuvring trial of one ship and return its metrics.
 
@@ -33,11 +37,14 @@ def trial(
 
     Parameters
     ----------
-    kind : {"turn", "zigzag", "stop", "imo"}
+    kind : {"turn", "zigzag", "stop", "pullout", "spiral", "imo"}
         Turning circle (rudder default 35 deg, 1200 s), zig-zag (default 10/10, 1000 s),
-        stopping test (rudder midships, shaft command ``shaft``, default full astern; 3000 s), or
-        the IMO set (35 deg turn, 10/10 and 20/20 zig-zags, and a full-astern stop for a model
-        with a shaft command) judged against MSC.137(76).
+        stopping test (rudder midships, shaft command ``shaft``, default full astern; 3000 s),
+        pull-out (±``rudder_deg``, default 20, returned to ``release_rudder_deg`` at
+        ``release_time``, both directions), Dieudonné direct spiral (``angles_deg`` held
+        ``hold`` s each; default a·(1, .8, .6, .4, .3, .2, .1, .05, 0, …, −1) and back with a =
+        ``rudder_deg``), or the IMO set (35 deg turn, 10/10 and 20/20 zig-zags, and a full-astern
+        stop for a model with a shaft command) judged against MSC.137(76).
     vessel : str
         A ship of the library with a rudder command (``vesselsim list``).
     rudder_deg, switch_deg : float, optional
@@ -62,7 +69,9 @@ def trial(
         ``executes``, ``first_overshoot_deg``, ``second_overshoot_deg``,
         ``initial_turning_time``, ``distance_to_switch``, ``time_to_check_yaw``, ``period``,
         ``nomoto`` {k, t, delta0}, ``norrbin_p``; stop: ``time_to_stop``, ``track_reach``,
-        ``head_reach``, ``lateral_deviation``; imo: ``criteria`` [{name, unit, value, limit,
+        ``head_reach``, ``lateral_deviation``; pullout: ``starboard`` and ``port`` {rudder_deg,
+        r_release_deg_s, r_end_deg_s}, ``residual_difference_deg_s``; spiral: ``points``
+        [{rudder_deg, r_deg_s, r_dot_deg_s2}]; imo: ``criteria`` [{name, unit, value, limit,
         pass}] and the trials), and for turn, zigzag and stop ``trajectory``: numpy arrays ``t``,
         ``x``, ``y``, ``psi``, ``u``, ``v``, ``r``, ``rudder_command``, ``rudder`` (SI, rad).
 
@@ -79,7 +88,8 @@ def trial(
     """
     text, trajectory = _native.run_trial(
         kind, vessel, rudder_deg, switch_deg, duration, float(dt), integrator, params, initial, inputs, length,
-        shaft, u_stop,
+        shaft, u_stop, release_time, release_rudder_deg,
+        None if angles_deg is None else [float(a) for a in angles_deg], hold,
     )
     out: dict[str, Any] = json.loads(text)
     if trajectory is not None:

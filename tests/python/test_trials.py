@@ -44,8 +44,8 @@ def test_imo_verdict_and_errors():
         vesselsim.trial("turn", "supply")
     with pytest.raises(ValueError, match="length"):
         vesselsim.trial("imo", "naval_vessel_rudder")
-    with pytest.raises(ValueError, match="allowed turn, zigzag, stop, imo"):
-        vesselsim.trial("spiral")
+    with pytest.raises(ValueError, match="allowed turn, zigzag, stop, pullout, spiral, imo"):
+        vesselsim.trial("crash")
     with pytest.raises(ValueError, match="inputs.n_rpm"):
         vesselsim.trial("turn", "tanker", inputs={"n_rpm": 70.0})
     # the tanker holds 80 rpm unless told otherwise; its rudder saturates at 10 deg
@@ -68,6 +68,23 @@ def test_stopping_tests():
         vesselsim.trial("stop", "mariner")
 
 
+def test_pullout_and_spiral():
+    p = vesselsim.trial("pullout", rudder_deg=20.0, dt=0.2)   # §12.6, Mariner
+    assert p["starboard"]["r_end_deg_s"] == pytest.approx(0.169468, abs=5e-7)
+    assert p["port"]["r_end_deg_s"] == pytest.approx(0.169325, abs=5e-7)
+    assert abs(p["residual_difference_deg_s"]) < 1e-3      # one residual rate: stable
+    # a stable ship's spiral is single-valued: the same rate on the way down and back up
+    s = vesselsim.trial("spiral", rudder_deg=20.0, hold=1500.0)
+    pts = s["points"]
+    assert len(pts) == 33 and pts[0]["rudder_deg"] == 20.0 and pts[16]["rudder_deg"] == -20.0
+    for a, b in zip(pts[:16], pts[::-1][:16]):
+        assert a["rudder_deg"] == b["rudder_deg"] and a["r_deg_s"] == pytest.approx(b["r_deg_s"], abs=1e-6)
+    r = [p["r_deg_s"] for p in pts[:17]]
+    assert all(x > y for x, y in zip(r, r[1:])), "monotone: more starboard rudder, more starboard yaw"
+    custom = vesselsim.trial("spiral", angles_deg=[5, -5], hold=800.0)
+    assert [p["rudder_deg"] for p in custom["points"]] == [5.0, -5.0]
+
+
 def test_cli_trial(tmp_path):
     exe = os.path.join(os.path.dirname(sys.executable), "vesselsim")
     r = subprocess.run([exe, "trial", "imo", "--json"], check=True, capture_output=True, text=True)
@@ -79,3 +96,7 @@ def test_cli_trial(tmp_path):
     assert "first overshoot" in r.stdout and out.exists()
     rows = np.loadtxt(out, delimiter=",", skiprows=1)
     assert rows.shape == (10001, 9) and np.max(rows[:, 3]) > 20.0
+    r = subprocess.run([exe, "trial", "spiral", "--angles-deg", "10,-10", "--hold", "600", "--json"],
+                       check=True, capture_output=True, text=True)
+    pts = json.loads(r.stdout)["points"]
+    assert [p["rudder_deg"] for p in pts] == [10.0, -10.0] and pts[0]["r_deg_s"] > 0 > pts[1]["r_deg_s"]

@@ -21,12 +21,12 @@ fn numbers(d: Option<&Bound<'_, PyDict>>, what: &str) -> PyResult<Vec<(String, f
     Ok(out)
 }
 
-/// Run trial `kind` ("turn", "zigzag", "stop", "imo"); returns (metrics as JSON text, the trajectory as a
+/// Run trial `kind` ("turn", "zigzag", "stop", "pullout", "spiral", "imo"); returns (metrics as JSON text, the trajectory as a
 /// dict of arrays or None for "imo").
 #[pyfunction]
 #[pyo3(signature = (kind, vessel="mariner", rudder_deg=None, switch_deg=None, duration=None, dt=0.1,
                     integrator="rk4", params=None, initial=None, inputs=None, length=None, shaft=None,
-                    u_stop=None))]
+                    u_stop=None, release_time=None, release_rudder_deg=None, angles_deg=None, hold=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run_trial<'py>(
     py: Python<'py>,
@@ -43,6 +43,10 @@ pub fn run_trial<'py>(
     length: Option<f64>,
     shaft: Option<f64>,
     u_stop: Option<f64>,
+    release_time: Option<f64>,
+    release_rudder_deg: Option<f64>,
+    angles_deg: Option<Vec<f64>>,
+    hold: Option<f64>,
 ) -> PyResult<(String, Option<Bound<'py, PyDict>>)> {
     let method: Method = integrator.parse().map_err(|m: String| param_error(format!("integrator: {m}")))?;
     if !(dt > 0.0 && dt.is_finite()) {
@@ -53,7 +57,20 @@ pub fn run_trial<'py>(
     base.params = params_from_dict(params)?;
     base.initial = numbers(initial, "initial")?;
     base.inputs = numbers(inputs, "inputs")?;
-    let req = TrialRequest { kind: kind.to_string(), base, rudder_deg, switch_deg, duration, length, shaft, u_stop };
+    let req = TrialRequest {
+        kind: kind.to_string(),
+        base,
+        rudder_deg,
+        switch_deg,
+        duration,
+        length,
+        shaft,
+        u_stop,
+        release_time,
+        release_rudder_deg,
+        angles_deg,
+        hold,
+    };
     let outcome = py.detach(|| run_request(&req)).map_err(PyVsError::from)?;
     let json = serde_json::to_string(&outcome.report).map_err(|e| param_error(format!("internal: {e}")))?;
     let Some(run) = outcome.run else { return Ok((json, None)) };
