@@ -23,6 +23,71 @@ struct Cli {
     command: Command,
 }
 
+/// `vesselsim trial` options.
+#[derive(clap::Args, Debug)]
+struct TrialArgs {
+    /// turn | zigzag | stop | pullout | spiral | imo
+    #[arg(value_parser = ["turn", "zigzag", "stop", "pullout", "spiral", "imo"])]
+    kind: String,
+    /// Model name (a ship with a rudder command delta_c or delta_r).
+    #[arg(long, default_value = "mariner")]
+    vessel: String,
+    /// Rudder angle (deg, positive to starboard); default 35 (turn) or 10 (zig-zag).
+    #[arg(long, allow_hyphen_values = true)]
+    rudder_deg: Option<f64>,
+    /// Zig-zag switching heading (deg); default the rudder angle.
+    #[arg(long)]
+    switch_deg: Option<f64>,
+    /// Simulated time (s); default 1200 (turn) or 1000 (zig-zag).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Step (s).
+    #[arg(long, default_value_t = 0.1)]
+    dt: f64,
+    /// Integrator: euler | ab2 | heun | rk4.
+    #[arg(long, default_value = "rk4")]
+    integrator: String,
+    /// Model parameter NAME=VALUE (repeatable).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    params: Vec<String>,
+    /// Initial state NAME=VALUE in model units (repeatable).
+    #[arg(long = "initial", value_name = "NAME=VALUE")]
+    initial: Vec<String>,
+    /// Command other than the rudder NAME=VALUE (repeatable), e.g. n_c_rpm=70.
+    #[arg(long = "input", value_name = "NAME=VALUE")]
+    inputs: Vec<String>,
+    /// Ship length (m) for the IMO criteria and Norrbin's P (default: the model's).
+    #[arg(long)]
+    length: Option<f64>,
+    /// Stopping test: shaft command (default full astern: the input's lower limit; 0: inertia stop).
+    #[arg(long, allow_hyphen_values = true)]
+    shaft: Option<f64>,
+    /// Stopping test: stop criterion u <= U_STOP (m/s).
+    #[arg(long)]
+    u_stop: Option<f64>,
+    /// Pull-out: time the rudder is returned (s), default 600.
+    #[arg(long)]
+    release_time: Option<f64>,
+    /// Pull-out: rudder it is returned to (deg), default 0.
+    #[arg(long, allow_hyphen_values = true)]
+    release_rudder_deg: Option<f64>,
+    /// Spiral: rudder angles in order (deg), comma-separated; default from --rudder-deg.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    angles_deg: Option<Vec<f64>>,
+    /// Spiral: hold time per angle (s), default 2500.
+    #[arg(long)]
+    hold: Option<f64>,
+    /// Write the trajectory (one row per step) to this CSV file (turn and zigzag).
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Overwrite an existing CSV file.
+    #[arg(long)]
+    force: bool,
+    /// Print the metrics as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
 #[derive(Subcommand, Debug)]
 enum Command {
     /// List models, controllers and disturbances with their parameters and units.
@@ -55,68 +120,7 @@ enum Command {
         quiet: bool,
     },
     /// Manoeuvring trial of one ship: turning circle, zig-zag, stopping, pull-out, direct spiral, or the IMO MSC.137(76) set.
-    Trial {
-        /// turn | zigzag | stop | pullout | spiral | imo
-        #[arg(value_parser = ["turn", "zigzag", "stop", "pullout", "spiral", "imo"])]
-        kind: String,
-        /// Model name (a ship with a rudder command delta_c or delta_r).
-        #[arg(long, default_value = "mariner")]
-        vessel: String,
-        /// Rudder angle (deg, positive to starboard); default 35 (turn) or 10 (zig-zag).
-        #[arg(long, allow_hyphen_values = true)]
-        rudder_deg: Option<f64>,
-        /// Zig-zag switching heading (deg); default the rudder angle.
-        #[arg(long)]
-        switch_deg: Option<f64>,
-        /// Simulated time (s); default 1200 (turn) or 1000 (zig-zag).
-        #[arg(long)]
-        duration: Option<f64>,
-        /// Step (s).
-        #[arg(long, default_value_t = 0.1)]
-        dt: f64,
-        /// Integrator: euler | ab2 | heun | rk4.
-        #[arg(long, default_value = "rk4")]
-        integrator: String,
-        /// Model parameter NAME=VALUE (repeatable).
-        #[arg(long = "param", value_name = "NAME=VALUE")]
-        params: Vec<String>,
-        /// Initial state NAME=VALUE in model units (repeatable).
-        #[arg(long = "initial", value_name = "NAME=VALUE")]
-        initial: Vec<String>,
-        /// Command other than the rudder NAME=VALUE (repeatable), e.g. n_c_rpm=70.
-        #[arg(long = "input", value_name = "NAME=VALUE")]
-        inputs: Vec<String>,
-        /// Ship length (m) for the IMO criteria and Norrbin's P (default: the model's).
-        #[arg(long)]
-        length: Option<f64>,
-        /// Stopping test: shaft command (default full astern: the input's lower limit; 0: inertia stop).
-        #[arg(long, allow_hyphen_values = true)]
-        shaft: Option<f64>,
-        /// Stopping test: stop criterion u <= U_STOP (m/s).
-        #[arg(long)]
-        u_stop: Option<f64>,
-        /// Pull-out: time the rudder is returned (s), default 600.
-        #[arg(long)]
-        release_time: Option<f64>,
-        /// Pull-out: rudder it is returned to (deg), default 0.
-        #[arg(long, allow_hyphen_values = true)]
-        release_rudder_deg: Option<f64>,
-        /// Spiral: rudder angles in order (deg), comma-separated; default from --rudder-deg.
-        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-        angles_deg: Option<Vec<f64>>,
-        /// Spiral: hold time per angle (s), default 2500.
-        #[arg(long)]
-        hold: Option<f64>,
-        /// Write the trajectory (one row per step) to this CSV file (turn and zigzag).
-        #[arg(long)]
-        csv: Option<PathBuf>,
-        /// Overwrite an existing CSV file.
-        #[arg(long)]
-        force: bool,
-        /// Print the metrics as JSON.
-        #[arg(long)]
-        json: bool,
-    },
+    Trial(Box<TrialArgs>),
     /// Measure stepping throughput (vessel-steps per second).
     Bench {
         /// Model name.
@@ -183,28 +187,29 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             }
             Ok(())
         }
-        Command::Trial {
-            kind,
-            vessel,
-            rudder_deg,
-            switch_deg,
-            duration,
-            dt,
-            integrator,
-            params,
-            initial,
-            inputs,
-            length,
-            shaft,
-            u_stop,
-            release_time,
-            release_rudder_deg,
-            angles_deg,
-            hold,
-            csv,
-            force,
-            json,
-        } => {
+        Command::Trial(args) => {
+            let TrialArgs {
+                kind,
+                vessel,
+                rudder_deg,
+                switch_deg,
+                duration,
+                dt,
+                integrator,
+                params,
+                initial,
+                inputs,
+                length,
+                shaft,
+                u_stop,
+                release_time,
+                release_rudder_deg,
+                angles_deg,
+                hold,
+                csv,
+                force,
+                json,
+            } = *args;
             let method: Method = integrator
                 .parse()
                 .map_err(|m: String| Error::Param(crate::params::ParamError::new("integrator", m)))?;
