@@ -13,6 +13,19 @@ use std::time::Instant;
 use vesselsim_core::fleet::StepConfig;
 use vesselsim_core::integrator::Method;
 
+/// `println!` that treats a closed stdout (e.g. `vesselsim list | head`) as the end of the
+/// output: the process exits quietly with 0, as with the default SIGPIPE, instead of panicking.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($arg)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+        }
+    }};
+}
+
 /// Default output of the built-in demo.
 pub const DEMO_OUTPUT: &str = "vesselsim-demo.mcap";
 
@@ -26,8 +39,8 @@ struct Cli {
 /// `vesselsim trial` options.
 #[derive(clap::Args, Debug)]
 struct TrialArgs {
-    /// turn | zigzag | stop | pullout | spiral | imo
-    #[arg(value_parser = ["turn", "zigzag", "stop", "pullout", "spiral", "imo"])]
+    /// turn | zigzag | stop | pullout | spiral | stability | imo
+    #[arg(value_parser = ["turn", "zigzag", "stop", "pullout", "spiral", "stability", "imo"])]
     kind: String,
     /// Model name (a ship with a rudder command delta_c or delta_r).
     #[arg(long, default_value = "mariner")]
@@ -181,7 +194,7 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             };
             let summary = run_cli(&sc, out, threads, seed, force, quiet || json)?;
             if json {
-                println!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
+                out!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
             } else {
                 print_summary(&sc, &summary);
             }
@@ -251,11 +264,11 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
                 write_atomically(path, &crate::trial::samples_csv(&run.samples))?;
             }
             if json {
-                println!("{}", serde_json::to_string_pretty(&outcome.report).unwrap_or_default());
+                out!("{}", serde_json::to_string_pretty(&outcome.report).unwrap_or_default());
             } else {
                 print_trial(&outcome.report);
                 if let Some(path) = &csv {
-                    println!("  trajectory   {}", path.display());
+                    out!("  trajectory   {}", path.display());
                 }
             }
             Ok(())
@@ -325,11 +338,11 @@ fn write_atomically(path: &std::path::Path, text: &str) -> Result<(), Error> {
 fn print_trial(r: &serde_json::Value) {
     let num = |key: &str| r.get(key).and_then(|v| v.as_f64());
     let show = |label: &str, v: Option<f64>, unit: &str| match v {
-        Some(x) => println!("  {label:<26} {x:.6} {unit}"),
-        None => println!("  {label:<26} not reached"),
+        Some(x) => out!("  {label:<26} {x:.6} {unit}"),
+        None => out!("  {label:<26} not reached"),
     };
     let kind = r["kind"].as_str().unwrap_or("");
-    println!(
+    out!(
         "vesselsim trial {kind}: {} ({}, dt {} s)",
         r["vessel"].as_str().unwrap_or(""),
         r["integrator"].as_str().unwrap_or(""),
@@ -349,12 +362,12 @@ fn print_trial(r: &serde_json::Value) {
             show("drift angle", num("drift_angle_deg"), "deg");
         }
         "zigzag" => {
-            println!("  {:<26} {}/{} deg", "zig-zag", r["rudder_deg"], r["switch_deg"]);
+            out!("  {:<26} {}/{} deg", "zig-zag", r["rudder_deg"], r["switch_deg"]);
             let ex: Vec<String> = r["executes"]
                 .as_array()
                 .map(|a| a.iter().filter_map(|v| v.as_f64()).map(|t| format!("{t:.1}")).collect())
                 .unwrap_or_default();
-            println!("  {:<26} {} s", "executes", ex.join(", "));
+            out!("  {:<26} {} s", "executes", ex.join(", "));
             show("first overshoot", num("first_overshoot_deg"), "deg");
             show("second overshoot", num("second_overshoot_deg"), "deg");
             show("initial turning time", num("initial_turning_time"), "s");
@@ -373,7 +386,7 @@ fn print_trial(r: &serde_json::Value) {
             show("returned to", num("release_rudder_deg"), "deg");
             for side in ["starboard", "port"] {
                 let v = &r[side];
-                println!(
+                out!(
                     "  {side:<26} rudder {:>6.2} deg: r at release {:.6}, at end {:.6} deg/s",
                     v["rudder_deg"].as_f64().unwrap_or(f64::NAN),
                     v["r_release_deg_s"].as_f64().unwrap_or(f64::NAN),
@@ -384,15 +397,37 @@ fn print_trial(r: &serde_json::Value) {
         }
         "spiral" => {
             show("hold per angle", num("hold"), "s");
-            println!("  {:>10}  {:>12}  {:>12}", "rudder deg", "r deg/s", "r_dot deg/s2");
+            out!("  {:>10}  {:>12}  {:>12}", "rudder deg", "r deg/s", "r_dot deg/s2");
             for p in r["points"].as_array().into_iter().flatten() {
-                println!(
+                out!(
                     "  {:>10.3}  {:>12.6}  {:>12.2e}",
                     p["rudder_deg"].as_f64().unwrap_or(f64::NAN),
                     p["r_deg_s"].as_f64().unwrap_or(f64::NAN),
                     p["r_dot_deg_s2"].as_f64().unwrap_or(f64::NAN)
                 );
             }
+        }
+        "stability" => {
+            show("surge speed u0", num("u0"), "m/s");
+            let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+            let a = &r["a"];
+            out!(
+                "  {:<26} [[{:.6e}, {:.6e}], [{:.6e}, {:.6e}]]",
+                "A (sway-yaw)",
+                f(&a[0][0]),
+                f(&a[0][1]),
+                f(&a[1][0]),
+                f(&a[1][1])
+            );
+            out!("  {:<26} [{:.6e}, {:.6e}] per rad", "b", f(&r["b"][0]), f(&r["b"][1]));
+            for (i, e) in r["eigenvalues"].as_array().into_iter().flatten().enumerate() {
+                out!("  {:<26} {:.6e} {:+.6e}i 1/s", format!("eigenvalue {}", i + 1), f(&e[0]), f(&e[1]));
+            }
+            out!("  {:<26} {}", "straight-line stable", r["stable"].as_bool() == Some(true));
+            show("Nomoto K", num("k"), "1/s");
+            show("Nomoto T1", num("t1"), "s");
+            show("Nomoto T2", num("t2"), "s");
+            show("Nomoto T3", num("t3"), "s");
         }
         "stop" => {
             show("stop criterion u <=", num("u_stop"), "m/s");
@@ -405,14 +440,14 @@ fn print_trial(r: &serde_json::Value) {
             show("lateral deviation", num("lateral_deviation"), "m");
         }
         _ => {
-            println!(
+            out!(
                 "  {:<26} L = {:.2} m, V = {:.4} m/s",
                 "ship",
                 num("length").unwrap_or(0.0),
                 num("speed").unwrap_or(0.0)
             );
             for c in r["criteria"].as_array().into_iter().flatten() {
-                println!(
+                out!(
                     "  {:<62} {:>10.3} <= {:>10.3} {:<3}  {}",
                     c["name"].as_str().unwrap_or(""),
                     c["value"].as_f64().unwrap_or(f64::NAN),
@@ -461,63 +496,63 @@ fn run_cli(
 }
 
 fn print_summary(sc: &Scenario, s: &RunSummary) {
-    println!("vesselsim run: {}", sc.origin);
-    println!("  vessels      {}", s.vessels);
-    println!("  steps        {} ({} s at dt {} s, {})", s.steps, s.t_end, sc.dt, sc.method);
-    println!("  wall time    {:.3} s", s.wall_s);
-    println!("  throughput   {:.3e} vessel-steps/s", s.vessel_steps_per_s);
-    println!("  diverged     {}", s.diverged.len());
+    out!("vesselsim run: {}", sc.origin);
+    out!("  vessels      {}", s.vessels);
+    out!("  steps        {} ({} s at dt {} s, {})", s.steps, s.t_end, sc.dt, sc.method);
+    out!("  wall time    {:.3} s", s.wall_s);
+    out!("  throughput   {:.3e} vessel-steps/s", s.vessel_steps_per_s);
+    out!("  diverged     {}", s.diverged.len());
     for d in s.diverged.iter().take(10) {
-        println!("    {}[{}] at t = {} s: {}", d.fleet, d.index, d.t, d.reason);
+        out!("    {}[{}] at t = {} s: {}", d.fleet, d.index, d.t, d.reason);
     }
     match &s.output {
-        Some(o) => println!("  output       {} ({} messages)", o, s.messages),
-        None => println!("  output       none (give -o OUT.mcap or [record] path to record)"),
+        Some(o) => out!("  output       {} ({} messages)", o, s.messages),
+        None => out!("  output       none (give -o OUT.mcap or [record] path to record)"),
     }
 }
 
 fn list(json: bool) {
     let cat = registry::catalogue();
     if json {
-        println!("{}", serde_json::to_string_pretty(&cat).unwrap_or_default());
+        out!("{}", serde_json::to_string_pretty(&cat).unwrap_or_default());
         return;
     }
-    println!("Models:");
+    out!("Models:");
     for m in registry::MODELS {
         let Ok(f) = registry::model(m.name, &ParamMap::new()) else {
             continue;
         };
         let info = f.info();
-        println!("  {} — {}", info.name, info.description);
-        println!("    states:");
+        out!("  {} — {}", info.name, info.description);
+        out!("    states:");
         for s in &info.states {
-            println!("      {:<8} [{}] {}", s.name, s.unit, s.description);
+            out!("      {:<8} [{}] {}", s.name, s.unit, s.description);
         }
-        println!("    inputs:");
+        out!("    inputs:");
         for s in &info.inputs {
             let lim = s.limits.map(|[a, b]| format!(", limits [{a:.6}, {b:.6}]")).unwrap_or_default();
-            println!("      {:<8} [{}] {}{}", s.name, s.unit, s.description, lim);
+            out!("      {:<8} [{}] {}{}", s.name, s.unit, s.description, lim);
         }
-        println!("    params:");
+        out!("    params:");
         for p in m.params {
             let d = p.default.map(|d| format!("default {d}, ")).unwrap_or_default();
-            println!("      {:<8} [{}] {} ({d}range {:?})", p.name, p.unit, p.description, p.range);
+            out!("      {:<8} [{}] {} ({d}range {:?})", p.name, p.unit, p.description, p.range);
         }
     }
-    println!("Controllers:");
+    out!("Controllers:");
     for c in registry::CONTROLLERS {
-        println!("  {} — {}", c.name, c.description);
+        out!("  {} — {}", c.name, c.description);
         for p in c.params {
             let d = p.default.map(|d| format!("default {d}")).unwrap_or_else(|| "no default".into());
-            println!("      {:<17} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
+            out!("      {:<17} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
         }
     }
-    println!("Disturbances:");
+    out!("Disturbances:");
     for c in registry::DISTURBANCES {
-        println!("  {} — {}", c.name, c.description);
+        out!("  {} — {}", c.name, c.description);
         for p in c.params {
             let d = p.default.map(|d| format!("default {d}")).unwrap_or_else(|| "required".into());
-            println!("      {:<17} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
+            out!("      {:<17} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
         }
     }
 }
@@ -599,9 +634,9 @@ fn bench(
     }
     let r = measure(vessel, vessels, steps, threads, method, dt)?;
     if json {
-        println!("{}", serde_json::to_string(&r).unwrap_or_default());
+        out!("{}", serde_json::to_string(&r).unwrap_or_default());
     } else {
-        println!(
+        out!(
             "{} x {} steps of {} ({}, dt {} s) on {} thread(s): {:.3} s, {:.4e} vessel-steps/s, {:.1} ns per vessel-step",
             r.vessels, r.steps, r.vessel, r.integrator, dt, r.threads, r.wall_s, r.vessel_steps_per_s, r.ns_per_vessel_step
         );

@@ -473,7 +473,8 @@ pub fn imo(base: &TrialSpec, length: Option<f64>, turn_duration: f64, zigzag_dur
 /// A trial by name, as the CLI and Python ask for it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrialRequest {
-    /// `turn`, `zigzag`, `stop`, `pullout`, `spiral` or `imo`.
+    /// `turn`, `zigzag`, `stop`, `pullout`, `spiral`, `stability` (linear sway–yaw model about
+    /// straight running: eigenvalues, Nomoto constants; `initial` u sets the speed) or `imo`.
     pub kind: String,
     /// The trial's vessel, parameters, step, initial state and inputs (its manoeuvre and
     /// duration are set from the fields below).
@@ -609,12 +610,22 @@ pub fn run_request(req: &TrialRequest) -> Result<TrialOutcome> {
             let pts = spiral(&req.base, &rad, hold)?;
             serde_json::json!({"hold": hold, "points": pts})
         }
+        "stability" => {
+            let u0 = req.base.initial.iter().find(|(k, _)| k == "u").map(|e| e.1);
+            serde_json::to_value(crate::linearise::sway_yaw(&req.base.vessel, &req.base.params, u0)?)
+                .unwrap_or_default()
+        }
         "imo" => {
             let d = req.duration;
             let r = imo(&req.base, req.length, d.unwrap_or(1200.0), d.unwrap_or(1000.0))?;
             serde_json::to_value(r).unwrap_or_default()
         }
-        other => return Err(param("kind", format!("'{other}': allowed turn, zigzag, stop, pullout, spiral, imo"))),
+        other => {
+            return Err(param(
+                "kind",
+                format!("'{other}': allowed turn, zigzag, stop, pullout, spiral, stability, imo"),
+            ))
+        }
     };
     report["vessel"] = req.base.vessel.clone().into();
     report["kind"] = req.kind.clone().into();

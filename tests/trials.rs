@@ -326,3 +326,47 @@ fn tanker_direct_spiral_shows_the_hysteresis_loop() {
     // steadiness is reported: far from the loop the yaw rate has settled
     assert!(pts[0].r_dot_deg_s2.abs() < 1e-6 && pts[10].r_dot_deg_s2.abs() > pts[0].r_dot_deg_s2.abs());
 }
+
+#[test]
+fn straight_line_stability_and_nomoto_constants() {
+    use vesselsim::linearise::sway_yaw;
+    use vesselsim::params::{ParamMap, ParamValue};
+    // §12.10 / A.1 Mariner at U0: A = [[-0.0369298, -2.58499], [-0.00101142, -0.100362]],
+    // b = [-0.0630441, 0.00374282] per rad of command; eigenvalues -0.00847613, -0.128816;
+    // T1 117.978, T2 7.76301, T3 18.5302 s, K 0.184992 1/s
+    let m = sway_yaw("mariner", &ParamMap::new(), None).unwrap();
+    quoted(m.a[0][0], "-0.0369298");
+    quoted(m.a[0][1], "-2.58499");
+    quoted(m.a[1][0] * 1e3, "-1.01142");
+    quoted(m.a[1][1], "-0.100362");
+    quoted(m.b[0], "-0.0630441");
+    quoted(m.b[1] * 1e3, "3.74282");
+    quoted(m.eigenvalues[0].0 * 1e3, "-8.47613");
+    quoted(m.eigenvalues[1].0, "-0.128816");
+    assert!(m.stable && m.eigenvalues[0].1 == 0.0);
+    quoted(m.t1.unwrap(), "117.978");
+    quoted(m.t2.unwrap(), "7.76301");
+    quoted(m.t3, "18.5302");
+    quoted(m.k, "0.184992");
+    // the tanker at its 80 rpm surge equilibrium in 200 m: u_eq = 8.18, A = [[-0.0157034,
+    // -2.91353], [-0.000338578, -0.0511709]], eigenvalues +0.00263139, -0.0695058 (unstable),
+    // T1 = -380.03, T2 = 14.387, T3 = 34.655 s; K = 0.10028 per rad of the source's rudder, which
+    // turns it to port: -0.10028 per rad of starboard rudder here
+    let depth: ParamMap = [("depth".to_string(), ParamValue::Number(200.0))].into();
+    let t = sway_yaw("tanker", &depth, None).unwrap();
+    quoted(t.u0, "8.18");
+    quoted(t.a[0][0], "-0.0157034");
+    quoted(t.a[0][1], "-2.91353");
+    quoted(t.a[1][0] * 1e3, "-0.338578");
+    quoted(t.a[1][1], "-0.0511709");
+    quoted(t.eigenvalues[0].0 * 1e3, "2.63139");
+    quoted(t.eigenvalues[1].0, "-0.0695058");
+    assert!(!t.stable);
+    quoted(t.t1.unwrap(), "-380.03");
+    quoted(t.t2.unwrap(), "14.387");
+    quoted(t.t3, "34.655");
+    quoted(t.k, "-0.10028");
+    // the high-frequency gain K T3/(T1 T2) is positive: starboard rudder starts a starboard turn
+    assert!(t.k * t.t3 / (t.t1.unwrap() * t.t2.unwrap()) > 0.0);
+    assert!(sway_yaw("supply", &ParamMap::new(), None).is_err());
+}

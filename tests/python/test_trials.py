@@ -44,7 +44,7 @@ def test_imo_verdict_and_errors():
         vesselsim.trial("turn", "supply")
     with pytest.raises(ValueError, match="length"):
         vesselsim.trial("imo", "naval_vessel_rudder")
-    with pytest.raises(ValueError, match="allowed turn, zigzag, stop, pullout, spiral, imo"):
+    with pytest.raises(ValueError, match="allowed turn, zigzag, stop, pullout, spiral, stability, imo"):
         vesselsim.trial("crash")
     with pytest.raises(ValueError, match="inputs.n_rpm"):
         vesselsim.trial("turn", "tanker", inputs={"n_rpm": 70.0})
@@ -87,6 +87,14 @@ def test_pullout_and_spiral():
 
 def test_cli_trial(tmp_path):
     exe = os.path.join(os.path.dirname(sys.executable), "vesselsim")
+    # a reader that stops early (`vesselsim list --json | head -1`) ends the output quietly, no
+    # panic: the listing (~100 kB) is larger than a pipe's buffer (64 kB), so the writer meets
+    # the closed pipe
+    p = subprocess.Popen([exe, "list", "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "{"
+    p.stdout.close()
+    err = p.stderr.read()
+    assert p.wait(timeout=30) == 0 and "panicked" not in err, err
     r = subprocess.run([exe, "trial", "imo", "--json"], check=True, capture_output=True, text=True)
     report = json.loads(r.stdout)
     assert [c["pass"] for c in report["criteria"]] == [True, False, True, True, True, True]
@@ -100,3 +108,12 @@ def test_cli_trial(tmp_path):
                        check=True, capture_output=True, text=True)
     pts = json.loads(r.stdout)["points"]
     assert [p["rudder_deg"] for p in pts] == [10.0, -10.0] and pts[0]["r_deg_s"] > 0 > pts[1]["r_deg_s"]
+
+
+def test_straight_line_stability():
+    m = vesselsim.trial("stability", "mariner")   # §12.10: stable, Nomoto 0.184992 / 117.978 s
+    assert m["stable"] is True and m["k"] == pytest.approx(0.184992, abs=5e-7)
+    assert m["t1"] == pytest.approx(117.978, abs=5e-4)
+    t = vesselsim.trial("stability", "tanker", params={"depth": 200.0})
+    assert t["stable"] is False and t["u0"] == pytest.approx(8.18, abs=5e-3)
+    assert t["t1"] == pytest.approx(-380.03, abs=5e-3)

@@ -533,6 +533,9 @@ pub trait AnyFleet: Send + Sync {
     fn nu_into(&self, out: &mut [f64]) -> CoreResult<()>;
     /// (η, ν) of any state `x` of this fleet's model (model order), e.g. a rejected one.
     fn pose_of(&self, x: &[f64]) -> CoreResult<([f64; 6], [f64; 6])>;
+    /// The model's ẋ = f(t, x, u) with no environmental loads, into `out` (for equilibria and
+    /// linearisation; actuator limits act as in a step).
+    fn derivative_of(&self, t: f64, x: &[f64], u: &[f64], out: &mut [f64]) -> CoreResult<()>;
     /// Status of every vessel.
     fn statuses(&self) -> Vec<VesselStatus>;
     /// Give vessel `i` a controller.
@@ -654,6 +657,14 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
         check_len("state", V::State::DIM, x.len())?;
         let x = V::State::from_slice(x);
         Ok((self.model.eta(&x), self.model.nu(&x)))
+    }
+    fn derivative_of(&self, t: f64, x: &[f64], u: &[f64], out: &mut [f64]) -> CoreResult<()> {
+        check_len("state", V::State::DIM, x.len())?;
+        check_len("input", V::Input::DIM, u.len())?;
+        check_len("derivative buffer", V::State::DIM, out.len())?;
+        let d = self.model.derivative(t, &V::State::from_slice(x), &V::Input::from_slice(u), &Loads::ZERO);
+        out.copy_from_slice(d.as_slice());
+        Ok(())
     }
     fn statuses(&self) -> Vec<VesselStatus> {
         self.slots.iter().map(|s| s.status.clone()).collect()

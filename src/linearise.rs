@@ -1,0 +1,176 @@
+//! Numerical linearisation and straight-line stability of a registry model (control.md §12.10):
+//! Jacobians by central differences, the surge equilibrium, the sway–yaw block, its eigenvalues
+//! and the Nomoto constants of r/δ.
+
+use crate::error::{Error, Result};
+use crate::params::{ParamError, ParamMap};
+use crate::registry;
+use vesselsim_core::fleet::{AnyFleet, StepConfig};
+use vesselsim_core::nalgebra::DMatrix;
+
+fn param(key: &str, message: impl Into<String>) -> Error {
+    Error::Param(ParamError::new(key, message))
+}
+
+/// Jacobians A = ∂f/∂x and B = ∂f/∂u at (x0, u0) by central differences with steps
+/// h_j = ε max(1, |z_j|), ε = 1e-6 (§12.10).
+pub fn jacobians(fleet: &dyn AnyFleet, x0: &[f64], u0: &[f64]) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+    let (nx, nu) = (x0.len(), u0.len());
+    let eps = 1e-6;
+    let mut fp = vec![0.0; nx];
+    let mut fm = vec![0.0; nx];
+    let mut a = DMatrix::zeros(nx, nx);
+    let mut b = DMatrix::zeros(nx, nu);
+    let mut x = x0.to_vec();
+    for j in 0..nx {
+        let h = eps * x0[j].abs().max(1.0);
+        x[j] = x0[j] + h;
+        fleet.derivative_of(0.0, &x, u0, &mut fp)?;
+        x[j] = x0[j] - h;
+        fleet.derivative_of(0.0, &x, u0, &mut fm)?;
+        x[j] = x0[j];
+        for i in 0..nx {
+            a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    let mut u = u0.to_vec();
+    for j in 0..nu {
+        let h = eps * u0[j].abs().max(1.0);
+        u[j] = u0[j] + h;
+        fleet.derivative_of(0.0, x0, &u, &mut fp)?;
+        u[j] = u0[j] - h;
+        fleet.derivative_of(0.0, x0, &u, &mut fm)?;
+        u[j] = u0[j];
+        for i in 0..nx {
+            b[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    if a.iter().chain(b.iter()).any(|v| !v.is_finite()) {
+        return Err(param("x0", "the derivative is not finite near this point"));
+    }
+    Ok((a, b))
+}
+
+/// The linear sway–yaw model about straight running, and what it says (§12.10).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct SwayYaw {
+    /// Surge speed of the linearisation point (m/s).
+    pub u0: f64,
+    /// A = ∂(v̇, ṙ)/∂(v, r), row-major [[a11, a12], [a21, a22]].
+    pub a: [[f64; 2]; 2],
+    /// b = ∂(v̇, ṙ)/∂δ per rad of (actual) rudder, positive to starboard.
+    pub b: [f64; 2],
+    /// Eigenvalues of A as (re, im) (1/s).
+    pub eigenvalues: [(f64, f64); 2],
+    /// Straight-line (dynamically) stable: both eigenvalues in the open left half plane.
+    pub stable: bool,
+    /// Nomoto gain K = b0/a0 of r/δ = (b1 s + b0)/(s² + a1 s + a0) (1/s).
+    pub k: f64,
+    /// T1 = −1/λ1 (s), for real eigenvalues (negative for an unstable ship).
+    pub t1: Option<f64>,
+    /// T2 = −1/λ2 (s).
+    pub t2: Option<f64>,
+    /// T3 = b1/b0 (s).
+    pub t3: f64,
+}
+
+/// Linearise registry model `vessel` about straight running with the rudder midships: from
+/// its nominal state with v = r = 0 and the other commands holding the nominal actuators, the
+/// surge speed solved to equilibrium (u̇ = 0) unless `u0` (m/s) is given (a model without
+/// propulsion, like the Mariner, is linearised at its nominal speed).
+pub fn sway_yaw(vessel: &str, params: &ParamMap, u0: Option<f64>) -> Result<SwayYaw> {
+    let factory = registry::model(vessel, params)?;
+    let info = factory.info();
+    let fleet = factory.fleet(1, StepConfig::default(), 0)?;
+    let idx = |name: &str| info.states.iter().position(|s| s.name == name);
+    let (Some(iu), Some(iv), Some(ir)) = (idx("u"), idx("v"), idx("r")) else {
+        return Err(param("vessel", format!("'{vessel}' has no surge, sway and yaw states (u, v, r)")));
+    };
+    let rudder_in = crate::trial::rudder_channel(&info)?;
+    let rudder_state = idx("delta");
+    let mut x = vec![0.0; fleet.nx()];
+    fleet.states_into(&mut x)?;
+    x[iv] = 0.0;
+    x[ir] = 0.0;
+    if let Some(k) = rudder_state {
+        x[k] = 0.0;
+    }
+    let mut u = vec![0.0; info.inputs.len()];
+    for (j, s) in info.inputs.iter().enumerate() {
+        if let Some((stem, unit)) = s.name.split_once("_c") {
+            if let (true, Some(k)) = (j != rudder_in, idx(&format!("{stem}{unit}"))) {
+                u[j] = x[k];
+            }
+        }
+    }
+    let has_propulsion = info.inputs.iter().any(|s| s.name.starts_with("n_c"));
+    x[iu] = match u0 {
+        Some(v) if v > 0.0 && v.is_finite() => v,
+        Some(v) => return Err(param("u0", format!("value {v}: must be > 0"))),
+        None if has_propulsion => surge_equilibrium(fleet.as_ref(), &x, &u, iu)?,
+        None => x[iu],
+    };
+    let (a_full, b_full) = jacobians(fleet.as_ref(), &x, &u)?;
+    let a = [[a_full[(iv, iv)], a_full[(iv, ir)]], [a_full[(ir, iv)], a_full[(ir, ir)]]];
+    let b = match rudder_state {
+        Some(k) => [a_full[(iv, k)], a_full[(ir, k)]],
+        None => [b_full[(iv, rudder_in)], b_full[(ir, rudder_in)]],
+    };
+    let tr = a[0][0] + a[1][1];
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    let disc = tr * tr / 4.0 - det;
+    let eigenvalues = if disc >= 0.0 {
+        let s = disc.sqrt();
+        [(tr / 2.0 + s, 0.0), (tr / 2.0 - s, 0.0)]
+    } else {
+        let s = (-disc).sqrt();
+        [(tr / 2.0, s), (tr / 2.0, -s)]
+    };
+    // r/δ = [0 1](sI − A)⁻¹ b = (b_r s + a21 b_v − a11 b_r)/(s² − tr s + det)
+    let (b1, b0, a0) = (b[1], a[1][0] * b[0] - a[0][0] * b[1], det);
+    let real = disc >= 0.0;
+    // T1 belongs to the slow eigenvalue (nearest zero), T2 to the fast one
+    let (slow, fast) = if eigenvalues[0].0.abs() < eigenvalues[1].0.abs() {
+        (eigenvalues[0].0, eigenvalues[1].0)
+    } else {
+        (eigenvalues[1].0, eigenvalues[0].0)
+    };
+    Ok(SwayYaw {
+        u0: x[iu],
+        a,
+        b,
+        eigenvalues,
+        stable: eigenvalues.iter().all(|e| e.0 < 0.0),
+        k: b0 / a0,
+        t1: real.then(|| -1.0 / slow),
+        t2: real.then(|| -1.0 / fast),
+        t3: b1 / b0,
+    })
+}
+
+/// The surge speed with u̇ = 0 at the other states of `x` and commands `u` (m/s): the secant
+/// method from the nominal speed.
+fn surge_equilibrium(fleet: &dyn AnyFleet, x: &[f64], u: &[f64], iu: usize) -> Result<f64> {
+    let mut d = vec![0.0; x.len()];
+    let mut z = x.to_vec();
+    let mut f = |s: f64, z: &mut Vec<f64>| -> Result<f64> {
+        z[iu] = s;
+        fleet.derivative_of(0.0, z, u, &mut d)?;
+        Ok(d[iu])
+    };
+    let (mut s0, mut s1) = (x[iu], x[iu] * 1.01 + 0.01);
+    let (mut f0, mut f1) = (f(s0, &mut z)?, f(s1, &mut z)?);
+    for _ in 0..100 {
+        if f1 == f0 {
+            break;
+        }
+        let s2 = s1 - f1 * (s1 - s0) / (f1 - f0);
+        (s0, f0) = (s1, f1);
+        s1 = s2;
+        f1 = f(s1, &mut z)?;
+        if (s1 - s0).abs() <= 1e-13 * s1.abs().max(1.0) {
+            return Ok(s1);
+        }
+    }
+    Err(param("u0", "no surge equilibrium found from the nominal speed; give u0"))
+}
