@@ -39,8 +39,8 @@ struct Cli {
 /// `vesselsim trial` options.
 #[derive(clap::Args, Debug)]
 struct TrialArgs {
-    /// turn | zigzag | stop | pullout | spiral | stability | imo
-    #[arg(value_parser = ["turn", "zigzag", "stop", "pullout", "spiral", "stability", "imo"])]
+    /// turn | zigzag | stop | pullout | spiral | bech | stability | imo
+    #[arg(value_parser = ["turn", "zigzag", "stop", "pullout", "spiral", "bech", "stability", "imo"])]
     kind: String,
     /// Model name (a ship with a rudder command delta_c or delta_r).
     #[arg(long, default_value = "mariner")]
@@ -84,7 +84,8 @@ struct TrialArgs {
     /// Pull-out: rudder it is returned to (deg), default 0.
     #[arg(long, allow_hyphen_values = true)]
     release_rudder_deg: Option<f64>,
-    /// Spiral: rudder angles in order (deg), comma-separated; default from --rudder-deg.
+    /// Spiral: rudder angles in order (deg), comma-separated; default from --rudder-deg. Bech: the yaw
+    /// rates (deg/s); default -0.25..0.25 by 0.001.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     angles_deg: Option<Vec<f64>>,
     /// Spiral: hold time per angle (s), default 2500.
@@ -406,6 +407,33 @@ fn print_trial(r: &serde_json::Value) {
                     p["r_dot_deg_s2"].as_f64().unwrap_or(f64::NAN)
                 );
             }
+        }
+        "bech" => {
+            let pts = r["points"].as_array().cloned().unwrap_or_default();
+            let stride = (pts.len() / 25).max(1);
+            out!("  {:>10}  {:>12}  {:>10}", "r deg/s", "rudder deg", "u m/s");
+            for p in pts.iter().step_by(stride) {
+                out!(
+                    "  {:>10.4}  {:>12.6}  {:>10.4}",
+                    p["r_deg_s"].as_f64().unwrap_or(f64::NAN),
+                    p["rudder_deg"].as_f64().unwrap_or(f64::NAN),
+                    p["u"].as_f64().unwrap_or(f64::NAN)
+                );
+            }
+            let folds = r["folds"].as_array().cloned().unwrap_or_default();
+            if folds.is_empty() {
+                out!("  {:<26} none: the rudder needed grows monotonically with r (stable)", "folds");
+            }
+            for f in &folds {
+                out!(
+                    "  {:<26} r = {:.4} deg/s at {:.6} deg",
+                    "fold",
+                    f["r_deg_s"].as_f64().unwrap_or(f64::NAN),
+                    f["rudder_deg"].as_f64().unwrap_or(f64::NAN)
+                );
+            }
+            show("loop width", num("loop_width_deg"), "deg");
+            show("loop centre", num("loop_centre_deg"), "deg");
         }
         "stability" => {
             show("surge speed u0", num("u0"), "m/s");

@@ -174,3 +174,149 @@ fn surge_equilibrium(fleet: &dyn AnyFleet, x: &[f64], u: &[f64], iu: usize) -> R
     }
     Err(param("u0", "no surge equilibrium found from the nominal speed; give u0"))
 }
+
+/// One steady turn of Bech's reverse spiral: the rudder (and speeds) that hold yaw rate r.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct SteadyTurn {
+    /// Yaw rate r (deg/s).
+    pub r_deg_s: f64,
+    /// Rudder angle δ (deg, positive to starboard) that holds it.
+    pub rudder_deg: f64,
+    /// Surge speed u (m/s).
+    pub u: f64,
+    /// Sway speed v (m/s).
+    pub v: f64,
+}
+
+/// Bech's reverse spiral (§12.5) computed as steady states: for every yaw rate (deg/s) of
+/// `rates_deg_s`, in order, solve u̇ = v̇ = ṙ = 0 for (u, v, δ) by Newton's method with
+/// central-difference Jacobians, continuing from the previous solution. The rudder state (if
+/// any) equals its command, the other commands hold the nominal actuators.
+pub fn reverse_spiral(vessel: &str, params: &ParamMap, rates_deg_s: &[f64]) -> Result<Vec<SteadyTurn>> {
+    let factory = registry::model(vessel, params)?;
+    let info = factory.info();
+    let fleet = factory.fleet(1, StepConfig::default(), 0)?;
+    let idx = |name: &str| info.states.iter().position(|s| s.name == name);
+    let (Some(iu), Some(iv), Some(ir)) = (idx("u"), idx("v"), idx("r")) else {
+        return Err(param("vessel", format!("'{vessel}' has no surge, sway and yaw states (u, v, r)")));
+    };
+    let rudder_in = crate::trial::rudder_channel(&info)?;
+    let rudder_state = idx("delta");
+    let mut x = vec![0.0; fleet.nx()];
+    fleet.states_into(&mut x)?;
+    let mut u = vec![0.0; info.inputs.len()];
+    for (j, s) in info.inputs.iter().enumerate() {
+        if let Some((stem, unit)) = s.name.split_once("_c") {
+            if let (true, Some(k)) = (j != rudder_in, idx(&format!("{stem}{unit}"))) {
+                u[j] = x[k];
+            }
+        }
+    }
+    let limit = info.inputs[rudder_in].limits.map(|l| l[1]).unwrap_or(f64::INFINITY);
+    let deg = std::f64::consts::PI / 180.0;
+    let mut d = vec![0.0; x.len()];
+    // residual (u̇, v̇, ṙ) at unknowns z = (u, v, δ) and yaw rate r
+    let mut residual = |z: [f64; 3], r: f64, x: &mut Vec<f64>, u: &mut Vec<f64>| -> Result<[f64; 3]> {
+        x[iu] = z[0];
+        x[iv] = z[1];
+        x[ir] = r;
+        if let Some(k) = rudder_state {
+            x[k] = z[2];
+        }
+        u[rudder_in] = z[2];
+        fleet.derivative_of(0.0, x, u, &mut d)?;
+        Ok([d[iu], d[iv], d[ir]])
+    };
+    let u_nominal = x[iu];
+    // Newton from z at yaw rate rd (deg/s)
+    let mut newton = |z: &mut [f64; 3], rd: f64| -> Result<()> {
+        let r = rd * deg;
+        for _ in 0..50 {
+            let g = residual(*z, r, &mut x, &mut u)?;
+            let mut jac = [[0.0; 3]; 3];
+            for j in 0..3 {
+                let h = 1e-6 * z[j].abs().max(if j == 0 { 1.0 } else { 1e-3 });
+                let (mut zp, mut zm) = (*z, *z);
+                zp[j] += h;
+                zm[j] -= h;
+                let (gp, gm) = (residual(zp, r, &mut x, &mut u)?, residual(zm, r, &mut x, &mut u)?);
+                for i in 0..3 {
+                    jac[i][j] = (gp[i] - gm[i]) / (2.0 * h);
+                }
+            }
+            let step =
+                solve3(jac, g).ok_or_else(|| param("rates_deg_s", format!("singular Jacobian at r = {rd} deg/s")))?;
+            for k in 0..3 {
+                z[k] -= step[k];
+            }
+            if z.iter().any(|v| !v.is_finite()) {
+                break;
+            }
+            if step.iter().zip(z.iter()).all(|(s, v)| s.abs() <= 1e-12 * v.abs().max(1e-6)) {
+                return Ok(());
+            }
+        }
+        Err(param("rates_deg_s", format!("no steady turn found at r = {rd} deg/s")))
+    };
+    // natural-parameter continuation in r, in substeps of at most 0.005 deg/s, from straight
+    // running (r = 0) to the first rate and from each rate to the next
+    let mut z = [u_nominal, 0.0, 0.0];
+    let mut at = 0.0;
+    newton(&mut z, at)?;
+    let mut out = Vec::with_capacity(rates_deg_s.len());
+    for &rd in rates_deg_s {
+        if !rd.is_finite() {
+            return Err(param("rates_deg_s", format!("value {rd}: must be finite")));
+        }
+        let n = ((rd - at).abs() / 0.005).ceil().max(1.0) as usize;
+        for k in 1..=n {
+            newton(&mut z, at + (rd - at) * k as f64 / n as f64)?;
+        }
+        at = rd;
+        if z[2].abs() > limit * (1.0 + 1e-9) {
+            return Err(param(
+                "rates_deg_s",
+                format!("r = {rd} deg/s needs {:.3} deg of rudder, beyond the limit {:.3}", z[2] / deg, limit / deg),
+            ));
+        }
+        out.push(SteadyTurn { r_deg_s: rd, rudder_deg: z[2] / deg, u: z[0], v: z[1] });
+    }
+    Ok(out)
+}
+
+/// The fold points of a reverse spiral: the local extremes of δ(r) along the sequence (an
+/// unstable ship has two; their rudder band is the direct spiral's hysteresis loop).
+pub fn folds(turns: &[SteadyTurn]) -> Vec<SteadyTurn> {
+    turns
+        .windows(3)
+        .filter(|w| {
+            let (a, b, c) = (w[0].rudder_deg, w[1].rudder_deg, w[2].rudder_deg);
+            (b > a && b > c) || (b < a && b < c)
+        })
+        .map(|w| w[1])
+        .collect()
+}
+
+/// Solve the 3×3 system J s = g by Gaussian elimination with partial pivoting.
+fn solve3(mut j: [[f64; 3]; 3], mut g: [f64; 3]) -> Option<[f64; 3]> {
+    for c in 0..3 {
+        let p = (c..3).max_by(|&a, &b| j[a][c].abs().total_cmp(&j[b][c].abs()))?;
+        if j[p][c] == 0.0 || !j[p][c].is_finite() {
+            return None;
+        }
+        j.swap(c, p);
+        g.swap(c, p);
+        for rr in c + 1..3 {
+            let f = j[rr][c] / j[c][c];
+            for k in c..3 {
+                j[rr][k] -= f * j[c][k];
+            }
+            g[rr] -= f * g[c];
+        }
+    }
+    let mut s = [0.0; 3];
+    for c in (0..3).rev() {
+        s[c] = (g[c] - (c + 1..3).map(|k| j[c][k] * s[k]).sum::<f64>()) / j[c][c];
+    }
+    Some(s)
+}

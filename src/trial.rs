@@ -473,7 +473,8 @@ pub fn imo(base: &TrialSpec, length: Option<f64>, turn_duration: f64, zigzag_dur
 /// A trial by name, as the CLI and Python ask for it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrialRequest {
-    /// `turn`, `zigzag`, `stop`, `pullout`, `spiral`, `stability` (linear sway–yaw model about
+    /// `turn`, `zigzag`, `stop`, `pullout`, `spiral`, `bech` (reverse spiral as steady turns:
+    /// rudder per yaw rate, fold points, loop), `stability` (linear sway–yaw model about
     /// straight running: eigenvalues, Nomoto constants; `initial` u sets the speed) or `imo`.
     pub kind: String,
     /// The trial's vessel, parameters, step, initial state and inputs (its manoeuvre and
@@ -496,7 +497,8 @@ pub struct TrialRequest {
     /// Pull-out: the rudder it is returned to (deg), default 0.
     pub release_rudder_deg: Option<f64>,
     /// Spiral: the rudder angles (deg) in order; default from `rudder_deg` = a (default 20):
-    /// a·(1, .8, .6, .4, .3, .2, .1, .05, 0, −.05, …, −1) and back.
+    /// a·(1, .8, .6, .4, .3, .2, .1, .05, 0, −.05, …, −1) and back. Bech: the yaw rates (deg/s),
+    /// default −0.25 … 0.25 in steps of 0.001.
     pub angles_deg: Option<Vec<f64>>,
     /// Spiral: hold time per angle (s), default 2500.
     pub hold: Option<f64>,
@@ -610,6 +612,20 @@ pub fn run_request(req: &TrialRequest) -> Result<TrialOutcome> {
             let pts = spiral(&req.base, &rad, hold)?;
             serde_json::json!({"hold": hold, "points": pts})
         }
+        "bech" => {
+            let rates: Vec<f64> = match &req.angles_deg {
+                Some(r) => r.clone(),
+                None => (-250..=250).map(|k| k as f64 * 0.001).collect(),
+            };
+            let turns = crate::linearise::reverse_spiral(&req.base.vessel, &req.base.params, &rates)?;
+            let folds = crate::linearise::folds(&turns);
+            let mut v = serde_json::json!({"points": turns, "folds": folds});
+            if let [a, b] = folds.as_slice() {
+                v["loop_width_deg"] = (a.rudder_deg - b.rudder_deg).abs().into();
+                v["loop_centre_deg"] = ((a.rudder_deg + b.rudder_deg) / 2.0).into();
+            }
+            v
+        }
         "stability" => {
             let u0 = req.base.initial.iter().find(|(k, _)| k == "u").map(|e| e.1);
             serde_json::to_value(crate::linearise::sway_yaw(&req.base.vessel, &req.base.params, u0)?)
@@ -623,7 +639,7 @@ pub fn run_request(req: &TrialRequest) -> Result<TrialOutcome> {
         other => {
             return Err(param(
                 "kind",
-                format!("'{other}': allowed turn, zigzag, stop, pullout, spiral, stability, imo"),
+                format!("'{other}': allowed turn, zigzag, stop, pullout, spiral, bech, stability, imo"),
             ))
         }
     };

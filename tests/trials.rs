@@ -370,3 +370,35 @@ fn straight_line_stability_and_nomoto_constants() {
     assert!(t.k * t.t3 / (t.t1.unwrap() * t.t2.unwrap()) > 0.0);
     assert!(sway_yaw("supply", &ParamMap::new(), None).is_err());
 }
+
+#[test]
+fn bech_reverse_spiral_finds_the_loop() {
+    use vesselsim::linearise::{folds, reverse_spiral};
+    use vesselsim::params::{ParamMap, ParamValue};
+    // §12.5 Mariner (stable, monotone): rudder for r = -0.6, -0.3, -0.1, 0, 0.1, 0.3, 0.6 deg/s
+    let rates = [-0.6, -0.3, -0.1, 0.0, 0.1, 0.3, 0.6];
+    let m = reverse_spiral("mariner", &ParamMap::new(), &rates).unwrap();
+    for (p, q) in m.iter().zip(["-29.607", "-3.991", "-1.693", "-1.108", "-0.531", "1.676", "21.357"]) {
+        quoted(p.rudder_deg, q);
+    }
+    assert!(folds(&m).is_empty());
+    // tanker in 200 m on a 0.001 deg/s grid: folds at (-0.083 deg/s, -0.922487 deg) and
+    // (+0.079, -0.104281) in the source's port-positive rudder, i.e. +0.922487 and +0.104281 deg
+    // here; loop width 0.818206 deg, centre 0.513384 deg; samples r = -0.25, -0.1, 0, 0.1, 0.25 ->
+    // -0.962, 0.904, 0.502, 0.134, 2.377 deg here
+    let depth: ParamMap = [("depth".to_string(), ParamValue::Number(200.0))].into();
+    let grid: Vec<f64> = (-250..=250).map(|k| k as f64 * 0.001).collect();
+    let t = reverse_spiral("tanker", &depth, &grid).unwrap();
+    let f = folds(&t);
+    assert_eq!(f.len(), 2, "{f:?}");
+    quoted(f[0].r_deg_s, "-0.083");
+    quoted(f[0].rudder_deg, "0.922487");
+    quoted(f[1].r_deg_s, "0.079");
+    quoted(f[1].rudder_deg, "0.104281");
+    quoted(f[0].rudder_deg - f[1].rudder_deg, "0.818206");
+    quoted((f[0].rudder_deg + f[1].rudder_deg) / 2.0, "0.513384");
+    let at = |r: f64| t.iter().find(|p| (p.r_deg_s - r).abs() < 1e-9).unwrap().rudder_deg;
+    for (r, q) in [(-0.25, "-0.962"), (-0.1, "0.904"), (0.0, "0.502"), (0.1, "0.134"), (0.25, "2.377")] {
+        quoted(at(r), q);
+    }
+}

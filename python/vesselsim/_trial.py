@@ -37,13 +37,15 @@ def trial(
 
     Parameters
     ----------
-    kind : {"turn", "zigzag", "stop", "pullout", "spiral", "stability", "imo"}
+    kind : {"turn", "zigzag", "stop", "pullout", "spiral", "bech", "stability", "imo"}
         Turning circle (rudder default 35 deg, 1200 s), zig-zag (default 10/10, 1000 s),
         stopping test (rudder midships, shaft command ``shaft``, default full astern; 3000 s),
         pull-out (±``rudder_deg``, default 20, returned to ``release_rudder_deg`` at
         ``release_time``, both directions), Dieudonné direct spiral (``angles_deg`` held
         ``hold`` s each; default a·(1, .8, .6, .4, .3, .2, .1, .05, 0, …, −1) and back with a =
-        ``rudder_deg``), the linear sway–yaw model about straight running (``stability``:
+        ``rudder_deg``), Bech's reverse spiral as steady turns (``bech``: the rudder for each yaw
+        rate in ``angles_deg``, read as deg/s, default −0.25…0.25 by 0.001; ``points``,
+        ``folds``, ``loop_width_deg``, ``loop_centre_deg``), the linear sway–yaw model about straight running (``stability``:
         ``a``, ``b``, ``eigenvalues``, ``stable``, Nomoto ``k``, ``t1``, ``t2``, ``t3``; at the
         surge equilibrium of the nominal shaft speed, or ``initial={"u": ...}``), or the IMO set (35 deg turn, 10/10 and 20/20 zig-zags, and a full-astern
         stop for a model with a shaft command) judged against MSC.137(76).

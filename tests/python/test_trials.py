@@ -44,7 +44,7 @@ def test_imo_verdict_and_errors():
         vesselsim.trial("turn", "supply")
     with pytest.raises(ValueError, match="length"):
         vesselsim.trial("imo", "naval_vessel_rudder")
-    with pytest.raises(ValueError, match="allowed turn, zigzag, stop, pullout, spiral, stability, imo"):
+    with pytest.raises(ValueError, match="allowed turn, zigzag, stop, pullout, spiral, bech, stability, imo"):
         vesselsim.trial("crash")
     with pytest.raises(ValueError, match="inputs.n_rpm"):
         vesselsim.trial("turn", "tanker", inputs={"n_rpm": 70.0})
@@ -117,3 +117,12 @@ def test_straight_line_stability():
     t = vesselsim.trial("stability", "tanker", params={"depth": 200.0})
     assert t["stable"] is False and t["u0"] == pytest.approx(8.18, abs=5e-3)
     assert t["t1"] == pytest.approx(-380.03, abs=5e-3)
+
+
+def test_bech_reverse_spiral():
+    t = vesselsim.trial("bech", "tanker", params={"depth": 200.0})   # §12.5 (starboard-positive)
+    assert len(t["folds"]) == 2
+    assert t["loop_width_deg"] == pytest.approx(0.818206, abs=5e-7)
+    assert t["loop_centre_deg"] == pytest.approx(0.513384, abs=5e-7)
+    m = vesselsim.trial("bech", "mariner", angles_deg=[-0.1, 0.0, 0.1])
+    assert [round(p["rudder_deg"], 3) for p in m["points"]] == [-1.693, -1.108, -0.531] and m["folds"] == []
