@@ -308,8 +308,9 @@ fn solve3(mut j: [[f64; 3]; 3], mut g: [f64; 3]) -> Option<[f64; 3]> {
         g.swap(c, p);
         for rr in c + 1..3 {
             let f = j[rr][c] / j[c][c];
-            for k in c..3 {
-                j[rr][k] -= f * j[c][k];
+            let pivot = j[c];
+            for (a, p) in j[rr].iter_mut().zip(pivot).skip(c) {
+                *a -= f * p;
             }
             g[rr] -= f * g[c];
         }
