@@ -402,3 +402,19 @@ fn bech_reverse_spiral_finds_the_loop() {
         quoted(at(r), q);
     }
 }
+
+#[test]
+fn nomoto_from_a_rudder_step_by_levenberg_marquardt() {
+    // §12.9 (MSS exKT): Mariner, 5 deg command, Euler h = 0.1, 2000 samples (t <= 199.9 s), r in
+    // deg/s, start (1/T, K) = (0.1, 1): K = 0.0906973, T = 22.6364 s
+    let mut s = TrialSpec::new("mariner", Manoeuvre::Turn { rudder: 5.0 * DEG }, 199.9);
+    s.config = StepConfig { dt: 0.1, method: Method::Euler };
+    let run = trial::run_manoeuvre(&s).unwrap();
+    assert_eq!(run.samples.len(), 2000);
+    let t: Vec<f64> = run.samples.iter().map(|p| p.t).collect();
+    let r: Vec<f64> = run.samples.iter().map(|p| p.r.to_degrees()).collect();
+    let f = vesselsim::control::manoeuvres::nomoto_step(&t, &r, 5.0, 0.1, 1.0).unwrap();
+    quoted(f.k, "0.0906973");
+    quoted(f.t, "22.6364");
+    assert!(vesselsim::control::manoeuvres::nomoto_step(&t, &r[..10], 5.0, 0.1, 1.0).is_err());
+}

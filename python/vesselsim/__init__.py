@@ -20,7 +20,7 @@ from __future__ import annotations
 from vesselsim import _native, env
 from vesselsim._fleet import Fleet
 from vesselsim._scenario import demo_scenario, run_scenario
-from vesselsim._trial import trial
+from vesselsim._trial import identify_nomoto, trial
 from vesselsim.exceptions import ParameterError, ScenarioError, VesselsimError
 from vesselsim.mcap_io import read_mcap, read_mcap_metadata, to_dataframe
 
@@ -36,6 +36,7 @@ __all__ = [
     "demo_scenario",
     "describe",
     "env",
+    "identify_nomoto",
     "read_mcap",
     "read_mcap_metadata",
     "run_scenario",

@@ -31,6 +31,7 @@ __all__ = [
     "run_scenario_file",
     "run_scenario_text",
     "scenario_json_to_toml",
+    "identify_nomoto",
     "run_trial",
     "torsethaugen_spectrum",
     "vessels",
@@ -201,3 +202,10 @@ def run_trial(
     angles_deg: Optional[list[float]] = None,
     hold: Optional[float] = None,
 ) -> tuple[str, Optional[dict[str, npt.NDArray[np.float64]]]]: ...
+def identify_nomoto(
+    t: npt.NDArray[np.float64],
+    r: npt.NDArray[np.float64],
+    delta: npt.NDArray[np.float64],
+    method: str = "discrete",
+    start: tuple[float, float] = ...,
+) -> tuple[float, float, float, Optional[list[float]]]: ...

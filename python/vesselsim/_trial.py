@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import json
-from typing import Any, Optional, Sequence
+from typing import Any, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
 
 from vesselsim import _native
 
@@ -98,4 +101,60 @@ def trial(
     out: dict[str, Any] = json.loads(text)
     if trajectory is not None:
         out["trajectory"] = trajectory
+    return out
+
+
+def identify_nomoto(
+    t: npt.ArrayLike,
+    r: npt.ArrayLike,
+    delta: Union[float, npt.ArrayLike],
+    method: str = "discrete",
+    start: tuple[float, float] = (0.1, 1.0),
+) -> dict[str, Any]:
+    """Identify the first-order Nomoto model T ṙ + r = K δ + δ₀ from data (control.md §12.9).
+
+    Parameters
+    ----------
+    t, r : array_like
+        Sample times (s) and yaw rates.
+    delta : float or array_like
+        The rudder angle at each sample (``"discrete"``, ``"continuous"``: the actual rudder,
+        positive to starboard), or the one rudder step δ_R (``"step"``). Units are yours: rad
+        and rad/s, or deg and deg/s, give K in 1/s.
+    method : {"discrete", "continuous", "step"}
+        Least squares on the exact discretisation r_{k+1} = a r_k + b δ_k + c (equally spaced
+        samples; T = −h/ln a, K = b/(1 − a), δ₀ = c/(1 − a)); least squares on
+        ṙ = −r/T + (K/T) δ + c′ with ṙ by central differences; or Levenberg–Marquardt on the
+        step response r = K δ_R (1 − e^{−t/T}) from ``start`` = (1/T, K).
+
+    Returns
+    -------
+    dict
+        ``k``, ``t``, ``delta0`` (the steady yaw rate at zero rudder) and, for ``"discrete"``,
+        ``abc`` = [a, b, c].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> tt = np.arange(0.0, 600.0, 0.1)
+    >>> d = np.where((tt // 100) % 2 == 0, 0.2, -0.2)          # a square-wave rudder
+    >>> r = np.zeros_like(tt)
+    >>> a = np.exp(-0.1 / 25.0)
+    >>> for k in range(len(tt) - 1):                             # T = 25 s, K = 0.05 1/s
+    ...     r[k + 1] = a * r[k] + (1 - a) * 0.05 * d[k]
+    >>> fit = identify_nomoto(tt, r, d)
+    >>> round(fit["k"], 6), round(fit["t"], 6)
+    (0.05, 25.0)
+    """
+    d = np.atleast_1d(np.asarray(delta, dtype=np.float64))
+    k, tc, d0, abc = _native.identify_nomoto(
+        np.ascontiguousarray(np.asarray(t, dtype=np.float64)),
+        np.ascontiguousarray(np.asarray(r, dtype=np.float64)),
+        np.ascontiguousarray(d),
+        method,
+        (float(start[0]), float(start[1])),
+    )
+    out: dict[str, Any] = {"k": k, "t": tc, "delta0": d0}
+    if abc is not None:
+        out["abc"] = list(abc)
     return out

@@ -126,3 +126,23 @@ def test_bech_reverse_spiral():
     assert t["loop_centre_deg"] == pytest.approx(0.513384, abs=5e-7)
     m = vesselsim.trial("bech", "mariner", angles_deg=[-0.1, 0.0, 0.1])
     assert [round(p["rudder_deg"], 3) for p in m["points"]] == [-1.693, -1.108, -0.531] and m["folds"] == []
+
+
+def test_identify_nomoto_from_trial_data():
+    # §12.9: the Mariner's 5 deg step (Euler 0.1 s, t <= 199.9 s, r in deg/s): K 0.0906973, T 22.6364
+    run = vesselsim.trial("turn", rudder_deg=5.0, duration=199.9, integrator="euler")["trajectory"]
+    f = vesselsim.identify_nomoto(run["t"], np.degrees(run["r"]), 5.0, method="step")
+    assert f["k"] == pytest.approx(0.0906973, abs=5e-8) and f["t"] == pytest.approx(22.6364, abs=5e-5)
+    # 20/20 zig-zag, RK4, 800 s, actual rudder: T 23.2725, K 0.0360561 (discrete), 23.3475 (continuous)
+    zz = vesselsim.trial("zigzag", rudder_deg=20.0, duration=800.0)["trajectory"]
+    d = vesselsim.identify_nomoto(zz["t"], zz["r"], zz["rudder"])
+    assert d["t"] == pytest.approx(23.2725, abs=5e-5) and d["k"] == pytest.approx(0.0360561, abs=5e-8)
+    assert d["abc"][0] == pytest.approx(0.995712, abs=5e-7)
+    c = vesselsim.identify_nomoto(zz["t"], zz["r"], zz["rudder"], method="continuous")
+    assert c["t"] == pytest.approx(23.3475, abs=5e-5)
+    with pytest.raises(ValueError, match="lengths"):
+        vesselsim.identify_nomoto(zz["t"], zz["r"][:-1], zz["rudder"])
+    with pytest.raises(ValueError, match="one rudder step"):
+        vesselsim.identify_nomoto(run["t"], run["r"], [1.0, 2.0], method="step")
+    with pytest.raises(ValueError, match="equally spaced"):
+        vesselsim.identify_nomoto(np.r_[0.0, 0.1, 0.3, 0.4], np.zeros(4), np.ones(4))

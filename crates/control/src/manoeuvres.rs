@@ -355,6 +355,79 @@ pub fn nomoto_continuous(samples: &[TrialSample]) -> Result<NomotoFit, String> {
     Ok(NomotoFit { k: q * t, t, delta0: c * t, abc: None })
 }
 
+/// Nomoto K, T from a rudder-step response by nonlinear least squares (§12.9): fit
+/// r(t) = K δ_R (1 − e^{−t/T}) to samples (t_i, r_i) for the step δ_R, by Levenberg–Marquardt on
+/// (1/T, K) from the start (`inv_t0`, `k0`). Units are the caller's (e.g. r in deg/s and δ_R in
+/// deg give K in 1/s).
+pub fn nomoto_step(t: &[f64], r: &[f64], delta_r: f64, inv_t0: f64, k0: f64) -> Result<NomotoFit, String> {
+    if t.len() != r.len() || t.len() < 3 {
+        return Err(format!("t and r: need equal lengths >= 3, got {} and {}", t.len(), r.len()));
+    }
+    if !(delta_r.is_finite() && delta_r != 0.0) {
+        return Err(format!("delta_r = {delta_r}: must be finite and nonzero"));
+    }
+    if t.iter().chain(r).any(|v| !v.is_finite()) {
+        return Err("t and r must be finite".into());
+    }
+    let cost = |p: [f64; 2]| -> f64 {
+        t.iter().zip(r).map(|(&ti, &ri)| (ri - p[1] * delta_r * (1.0 - (-p[0] * ti).exp())).powi(2)).sum()
+    };
+    let mut p = [inv_t0, k0];
+    let mut c = cost(p);
+    let mut lambda = 1e-3;
+    for _ in 0..500 {
+        // normal equations of the Gauss–Newton step, J_i = ∂r̂_i/∂(1/T, K)
+        let (mut jtj, mut jtr) = ([[0.0; 2]; 2], [0.0; 2]);
+        for (&ti, &ri) in t.iter().zip(r) {
+            let e = (-p[0] * ti).exp();
+            let j = [p[1] * delta_r * ti * e, delta_r * (1.0 - e)];
+            let res = ri - p[1] * delta_r * (1.0 - e);
+            for a in 0..2 {
+                jtr[a] += j[a] * res;
+                for b in 0..2 {
+                    jtj[a][b] += j[a] * j[b];
+                }
+            }
+        }
+        let mut improved = false;
+        while lambda < 1e12 {
+            let m = [[jtj[0][0] * (1.0 + lambda), jtj[0][1]], [jtj[1][0], jtj[1][1] * (1.0 + lambda)]];
+            let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+            if det == 0.0 || !det.is_finite() {
+                lambda *= 10.0;
+                continue;
+            }
+            let step = [(m[1][1] * jtr[0] - m[0][1] * jtr[1]) / det, (m[0][0] * jtr[1] - m[1][0] * jtr[0]) / det];
+            let q = [p[0] + step[0], p[1] + step[1]];
+            let cq = cost(q);
+            if cq.is_finite() && cq < c {
+                let done = step.iter().zip(q).all(|(s, v)| s.abs() <= 1e-14 * v.abs().max(1e-12));
+                p = q;
+                c = cq;
+                lambda = (lambda / 10.0).max(1e-15);
+                improved = true;
+                if done {
+                    return finish_step(p);
+                }
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            // no step lowers the cost: at the minimum to round-off
+            return finish_step(p);
+        }
+    }
+    finish_step(p)
+}
+
+fn finish_step(p: [f64; 2]) -> Result<NomotoFit, String> {
+    if !(p[0] > 0.0) || !p[1].is_finite() {
+        return Err(format!("fitted 1/T = {}: not a stable first-order step response", p[0]));
+    }
+    Ok(NomotoFit { k: p[1], t: 1.0 / p[0], delta0: 0.0, abc: None })
+}
+
 /// Least squares min ‖A x − y‖ for three unknowns by Householder QR (rows (a_i, y_i)).
 fn least_squares3(rows: &[([f64; 3], f64)]) -> Result<[f64; 3], String> {
     use vesselsim_core::nalgebra::{DMatrix, DVector};

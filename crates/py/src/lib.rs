@@ -181,6 +181,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(catalogue_json, m)?)?;
     m.add_function(wrap_pyfunction!(check_disturbance, m)?)?;
     m.add_function(wrap_pyfunction!(trial::run_trial, m)?)?;
+    m.add_function(wrap_pyfunction!(trial::identify_nomoto, m)?)?;
     m.add_function(wrap_pyfunction!(run_scenario_file, m)?)?;
     m.add_function(wrap_pyfunction!(run_scenario_text, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_json_to_toml, m)?)?;

@@ -88,3 +88,56 @@ pub fn run_trial<'py>(
     d.set_item("rudder", col(|p| p.rudder))?;
     Ok((json, Some(d)))
 }
+
+fn slice<'a>(a: &'a numpy::PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<&'a [f64]> {
+    a.as_slice().map_err(|_| param_error(format!("{name}: array must be contiguous")))
+}
+
+/// Nomoto K, T (and the bias) identified from data (control.md §12.9): "discrete" (least squares
+/// on r_{k+1} = a r_k + b δ_k + c, equally spaced samples), "continuous" (ṙ by central
+/// differences) or "step" (Levenberg–Marquardt on r = K δ_R (1 − e^{−t/T}), `delta` holding the
+/// one step δ_R). Returns (k, t, delta0, abc or None).
+#[pyfunction]
+#[pyo3(signature = (t, r, delta, method="discrete", start=(0.1, 1.0)))]
+#[allow(clippy::type_complexity)]
+pub fn identify_nomoto(
+    t: numpy::PyReadonlyArray1<'_, f64>,
+    r: numpy::PyReadonlyArray1<'_, f64>,
+    delta: numpy::PyReadonlyArray1<'_, f64>,
+    method: &str,
+    start: (f64, f64),
+) -> PyResult<(f64, f64, f64, Option<[f64; 3]>)> {
+    use vesselsim::control::manoeuvres::{nomoto_continuous, nomoto_discrete, nomoto_step, TrialSample};
+    let (t, r, d) = (slice(&t, "t")?, slice(&r, "r")?, slice(&delta, "delta")?);
+    let fit = match method {
+        "step" => {
+            let [dr] = d else { return Err(param_error("delta: give the one rudder step for method 'step'")) };
+            nomoto_step(t, r, *dr, start.0, start.1)
+        }
+        "discrete" | "continuous" => {
+            if t.len() != r.len() || t.len() != d.len() {
+                return Err(param_error(format!("t, r, delta: lengths {}, {}, {} differ", t.len(), r.len(), d.len())));
+            }
+            if t.iter().chain(r).chain(d).any(|v| !v.is_finite()) {
+                return Err(param_error("t, r, delta must be finite"));
+            }
+            if method == "discrete" && t.len() > 2 {
+                let h = t[1] - t[0];
+                if !(h > 0.0) || t.windows(2).any(|w| ((w[1] - w[0]) - h).abs() > 1e-9 * h.max(1.0)) {
+                    return Err(param_error("t: method 'discrete' needs equally spaced, increasing times"));
+                }
+            }
+            let s: Vec<TrialSample> = (0..t.len())
+                .map(|i| TrialSample { t: t[i], r: r[i], rudder: d[i], rudder_command: d[i], ..Default::default() })
+                .collect();
+            if method == "discrete" {
+                nomoto_discrete(&s)
+            } else {
+                nomoto_continuous(&s)
+            }
+        }
+        other => return Err(param_error(format!("method '{other}': allowed 'discrete', 'continuous', 'step'"))),
+    }
+    .map_err(param_error)?;
+    Ok((fit.k, fit.t, fit.delta0, fit.abc))
+}
