@@ -422,7 +422,7 @@ pub fn nomoto_step(t: &[f64], r: &[f64], delta_r: f64, inv_t0: f64, k0: f64) -> 
 }
 
 fn finish_step(p: [f64; 2]) -> Result<NomotoFit, String> {
-    if !(p[0] > 0.0) || !p[1].is_finite() {
+    if p[0].is_nan() || p[0] <= 0.0 || !p[1].is_finite() {
         return Err(format!("fitted 1/T = {}: not a stable first-order step response", p[0]));
     }
     Ok(NomotoFit { k: p[1], t: 1.0 / p[0], delta0: 0.0, abc: None })

@@ -123,7 +123,7 @@ pub fn identify_nomoto(
             }
             if method == "discrete" && t.len() > 2 {
                 let h = t[1] - t[0];
-                if !(h > 0.0) || t.windows(2).any(|w| ((w[1] - w[0]) - h).abs() > 1e-9 * h.max(1.0)) {
+                if h.is_nan() || h <= 0.0 || t.windows(2).any(|w| ((w[1] - w[0]) - h).abs() > 1e-9 * h.max(1.0)) {
                     return Err(param_error("t: method 'discrete' needs equally spaced, increasing times"));
                 }
             }
