@@ -17,7 +17,7 @@ True
 
 from __future__ import annotations
 
-from vesselsim import _native, env
+from vesselsim import _native, env, plot
 from vesselsim._fleet import Fleet
 from vesselsim._scenario import demo_scenario, run_scenario
 from vesselsim._trial import identify_nomoto, trial
@@ -37,6 +37,7 @@ __all__ = [
     "describe",
     "env",
     "identify_nomoto",
+    "plot",
     "read_mcap",
     "read_mcap_metadata",
     "run_scenario",
