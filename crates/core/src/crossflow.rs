@@ -119,13 +119,20 @@ pub enum CrossFlowModel {
 /// symmetric about midships, substituting x → −x shows this equals the physically correct strip
 /// velocity w_r − x q with M = −Σ x Z (tested), so no corrected variant is needed here.
 pub fn cross_flow_drag(l: f64, b: f64, t: f64, nu_r: &Vector6<f64>, model: CrossFlowModel) -> Vector6<f64> {
-    let rho = 1025.0;
-    let n = 20;
-    let dx = l / n as f64;
     let cd = match model {
         CrossFlowModel::Hoerner => hoerner(b, t),
         CrossFlowModel::Cylinder => cylinder_drag(l, b, nu_r),
     };
+    cross_flow_drag_cd(l, t, cd, nu_r)
+}
+
+/// [`cross_flow_drag`] with the 2-D drag coefficient `cd` given (e.g. a Hoerner value computed
+/// once for a hull of constant B/T).
+#[inline]
+pub fn cross_flow_drag_cd(l: f64, t: f64, cd: f64, nu_r: &Vector6<f64>) -> Vector6<f64> {
+    let rho = 1025.0;
+    let n = 20;
+    let dx = l / n as f64;
     let (vr, wr, q, r) = (nu_r[1], nu_r[2], nu_r[4], nu_r[5]);
     let k = 0.5 * rho * t * cd * dx;
     let (mut yh, mut zh, mut mh, mut nh) = (0.0, 0.0, 0.0, 0.0);

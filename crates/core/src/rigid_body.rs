@@ -25,6 +25,34 @@ pub fn rigid_body_matrices(
     (h.transpose() * mrb_cg * h, h.transpose() * crb_cg * h)
 }
 
+/// C_RB(ν₂) v without forming the matrix (the hot-loop form of [`rigid_body_matrices`]): with
+/// H(r_g) v = [v₁ + v₂ × r_g; v₂], C_RB^CG (H v) = [m ν₂ × (v₁ + v₂ × r_g); −(I_g ν₂) × v₂] and
+/// Hᵀ w = [w₁; r_g × w₁ + w₂].
+#[inline]
+pub fn coriolis_rb_times(m: f64, ig: &Matrix3<f64>, r_g: &Vector3<f64>, nu2: &Vector3<f64>, v: &Vector6<f64>) -> Vector6<f64> {
+    let v1 = Vector3::new(v[0], v[1], v[2]);
+    let v2 = Vector3::new(v[3], v[4], v[5]);
+    let w1 = nu2.cross(&(v1 + v2.cross(r_g))) * m;
+    let w2 = -(ig * nu2).cross(&v2);
+    let top = w1;
+    let bottom = r_g.cross(&w1) + w2;
+    Vector6::new(top[0], top[1], top[2], bottom[0], bottom[1], bottom[2])
+}
+
+/// C(ν) v for C = [`m2c`](M, ν), without forming the matrix: with a₁, a₂ of the symmetrised M,
+/// C(ν) v = [−a₁ × v₂; −a₁ × v₁ − a₂ × v₂].
+#[inline]
+pub fn m2c_times(m: &Matrix6<f64>, nu: &Vector6<f64>, v: &Vector6<f64>) -> Vector6<f64> {
+    let a = (m * nu + m.transpose() * nu) * 0.5;
+    let a1 = Vector3::new(a[0], a[1], a[2]);
+    let a2 = Vector3::new(a[3], a[4], a[5]);
+    let v1 = Vector3::new(v[0], v[1], v[2]);
+    let v2 = Vector3::new(v[3], v[4], v[5]);
+    let top = -a1.cross(&v2);
+    let bottom = -a1.cross(&v1) - a2.cross(&v2);
+    Vector6::new(top[0], top[1], top[2], bottom[0], bottom[1], bottom[2])
+}
+
 /// `rbody(m, R44, R55, R66, ν₂, r_g)`: I_g = m diag(R44², R55², R66²) (radii of gyration, m).
 pub fn rbody(
     m: f64,
@@ -72,6 +100,29 @@ mod tests {
                 let e = rows[i][j];
                 let ok = if e == 0.0 { a[(i, j)].abs() < 1e-15 } else { ((a[(i, j)] - e) / e).abs() < 1e-12 };
                 assert!(ok, "[{i},{j}] {:e} vs {e:e}", a[(i, j)]);
+            }
+        }
+    }
+
+    #[test]
+    fn matrix_free_coriolis_equals_the_matrix_forms() {
+        let ig = Matrix3::new(3.0, 0.2, -0.1, 0.2, 5.0, 0.3, -0.1, 0.3, 7.0);
+        let rg = Vector3::new(0.2, -0.05, 0.3);
+        let nu2 = Vector3::new(0.1, -0.2, 0.3);
+        let ma = Matrix6::from_fn(|i, j| if i == j { 10.0 + i as f64 } else { 0.3 * (i as f64 - j as f64).sin() });
+        for v in [
+            Vector6::new(1.0, 0.2, -0.3, 0.05, -0.07, 0.2),
+            Vector6::new(-2.0, 0.5, 0.1, -0.3, 0.2, -0.1),
+        ] {
+            let (_, crb) = rigid_body_matrices(80.0, &ig, &rg, &nu2);
+            let e = crb * v;
+            let g = coriolis_rb_times(80.0, &ig, &rg, &nu2, &v);
+            let nu = Vector6::new(0.5, -0.1, 0.2, nu2[0], nu2[1], nu2[2]);
+            let ea = m2c(&ma, &nu) * v;
+            let ga = m2c_times(&ma, &nu, &v);
+            for i in 0..6 {
+                assert!((g[i] - e[i]).abs() <= 1e-13 * e.norm(), "C_RB v [{i}]: {} vs {}", g[i], e[i]);
+                assert!((ga[i] - ea[i]).abs() <= 1e-13 * ea.norm(), "C_A v [{i}]: {} vs {}", ga[i], ea[i]);
             }
         }
     }

@@ -2,9 +2,9 @@
 //! propellers (MSS `otter.m`; spec `otter.md`; Fossen 2021). L = 2.0 m, hull 55 kg.
 
 use crate::added_mass::surge_added_mass_soding;
-use crate::crossflow::{cross_flow_drag, CrossFlowModel};
+use crate::crossflow::{cross_flow_drag_cd, hoerner};
 use crate::kinematics::{euler_rates, hmtrx, rzyx, skew};
-use crate::rigid_body::{m2c, rigid_body_matrices};
+use crate::rigid_body::{coriolis_rb_times, m2c_times, rigid_body_matrices};
 use crate::vessel::{signals_6dof, Loads, Parameter, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
@@ -43,6 +43,8 @@ pub struct Otter {
     payload_mass: f64,
     payload_position: Vector3<f64>,
     draft: f64,
+    /// Hoerner's 2-D cross-flow drag coefficient of a pontoon (B/T is constant).
+    cd_crossflow: f64,
     ig: Matrix3<f64>,
     rg: Vector3<f64>,
     m: Matrix6<f64>,
@@ -143,6 +145,7 @@ impl Otter {
             payload_mass: mp,
             payload_position: rp,
             draft: t,
+            cd_crossflow: hoerner(B_PONT, t),
             ig,
             rg,
             m,
@@ -174,8 +177,8 @@ impl Otter {
         let nu_r = nu - nu_c;
         let nu_c_dot = Vector6::new(vc * r, -uc * r, uc * q - vc * p, 0.0, 0.0, 0.0);
         // Coriolis
-        let (_, crb) = rigid_body_matrices(M_HULL + self.payload_mass, &self.ig, &self.rg, &nu2);
-        let c = crb + m2c(&self.ma, &nu_r);
+        let c_nu = coriolis_rb_times(M_HULL + self.payload_mass, &self.ig, &self.rg, &nu2, &nu_r)
+            + m2c_times(&self.ma, &nu_r, &nu_r);
         // damping
         let d = &self.damping;
         let tau_damp = Vector6::new(
@@ -205,7 +208,7 @@ impl Otter {
             tau_env[4],
             -l1 * t1 - l2 * t2 + tau_env[5],
         );
-        let tau_cf = cross_flow_drag(L, B_PONT, self.draft, &nu_r, CrossFlowModel::Hoerner);
+        let tau_cf = cross_flow_drag_cd(L, self.draft, self.cd_crossflow, &nu_r);
         // payload trim
         let rot = rzyx(eta[3], eta[4], eta[5]);
         let f_pay = rot.transpose() * Vector3::new(0.0, 0.0, self.payload_mass * G);
@@ -213,7 +216,7 @@ impl Otter {
         let g0 = Vector3::new(f_pay[2], m_pay[0], m_pay[1]);
         let e0 = self.g345_inv * g0;
         let eta_s = Vector6::new(eta[0], eta[1], eta[2] - e0[0], eta[3] - e0[1], eta[4] - e0[2], eta[5]);
-        let nu_dot = nu_c_dot + self.minv * (tau + tau_damp + tau_cf - c * nu_r - self.g * eta_s);
+        let nu_dot = nu_c_dot + self.minv * (tau + tau_damp + tau_cf - c_nu - self.g * eta_s);
         // kinematics with the shifted angles (source quirk) or, corrected, the state's angles
         let ang = if self.corrected_kinematics { [eta[3], eta[4], eta[5]] } else { [eta_s[3], eta_s[4], eta_s[5]] };
         let rs = rzyx(ang[0], ang[1], ang[2]);
