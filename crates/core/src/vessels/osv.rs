@@ -6,9 +6,9 @@ use crate::crossflow::{cross_flow_drag, CrossFlowModel};
 use crate::damping::damping_surface;
 use crate::kinematics::{euler_rates, rzyx};
 use crate::restoring::gmtrx;
-use crate::rigid_body::{m2c, rbody};
+use crate::rigid_body::{coriolis_rb_times, m2c_times, rbody};
 use crate::vessel::{signals_6dof, Loads, Parameter, Signal, Vessel, VesselInfo};
-use nalgebra::{Matrix6, SVector, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
 /// State `[u v w p q r x y z phi theta psi]` (m/s, rad/s, m, rad).
 pub type OsvState = SVector<f64, 12>;
@@ -128,9 +128,11 @@ impl Osv {
         let (p, q, r) = (x[3], x[4], x[5]);
         let nu_c_dot = Vector6::new(vc[1] * r, -vc[0] * r, vc[0] * q - vc[1] * p, 0.0, 0.0, 0.0);
         let nu_r = nu - Vector6::new(vc[0], vc[1], 0.0, 0.0, 0.0, 0.0);
-        let (_, crb) =
-            rbody(self.mass, self.gyration[0], self.gyration[1], self.gyration[2], &Vector3::new(p, q, r), &self.r_bg);
-        let ca = m2c(&self.ma, if self.corrected_added_mass_coriolis { &nu_r } else { &nu });
+        // C_RB(ν₂) ν_r and C_A(ν or ν_r) ν_r without forming the matrices (rbody's I_g = m diag(R²))
+        let [r44, r55, r66] = self.gyration;
+        let ig = Matrix3::from_diagonal(&Vector3::new(r44 * r44, r55 * r55, r66 * r66)) * self.mass;
+        let crb_nu = coriolis_rb_times(self.mass, &ig, &self.r_bg, &Vector3::new(p, q, r), &nu_r);
+        let ca_nu = m2c_times(&self.ma, if self.corrected_added_mass_coriolis { &nu_r } else { &nu }, &nu_r);
         let ur = nu_r[0];
         let sigma = 1.0 - (ur / 2.0).tanh();
         let x_s = sigma * self.xu * ur + (1.0 - sigma) * self.xuu * ur.abs() * ur;
@@ -139,7 +141,7 @@ impl Osv {
         let [tx, ty, tn] = self.thruster_forces(u);
         let tau_thr = Vector6::new(tx, ty, 0.0, 0.0, 0.0, tn) + Vector6::from_column_slice(tau_env);
         let eta = Vector6::from_fn(|i, _| x[6 + i]);
-        let nu_dot = nu_c_dot + self.minv * (tau_thr + tau_drag + tau_cf - (crb + ca + self.d) * nu_r - self.g * eta);
+        let nu_dot = nu_c_dot + self.minv * (tau_thr + tau_drag + tau_cf - crb_nu - ca_nu - self.d * nu_r - self.g * eta);
         let (phi, theta, psi) = (x[9], x[10], x[11]);
         let pos = rzyx(phi, theta, psi) * Vector3::new(x[0], x[1], x[2]);
         let er = euler_rates(phi, theta, x[3], x[4], x[5]);

@@ -7,7 +7,7 @@ use crate::damping::damping_submerged;
 use crate::kinematics::{euler_rates, quat_yaw, rzyx, skew};
 use crate::lift_drag::force_lift_drag;
 use crate::restoring::{g_rvect, gravity_wgs84};
-use crate::rigid_body::{m2c, rigid_body_matrices, spheroid};
+use crate::rigid_body::{coriolis_rb_times, m2c, spheroid};
 use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector4, Vector6};
 
@@ -123,12 +123,12 @@ impl Remus100Dynamics {
         };
         // Coriolis: C_RB(ν₂) of the spheroid, C_A(ν_r) with the source's zeroed entries
         let nu2 = Vector3::new(nu[3], nu[4], nu[5]);
-        let (_, crb) = rigid_body_matrices(self.m, &self.ig, &Vector3::new(0.0, 0.0, ZG), &nu2);
+        let crb_nu = coriolis_rb_times(self.m, &self.ig, &Vector3::new(0.0, 0.0, ZG), &nu2, &nu_r);
         let mut ca = m2c(&self.ma, &nu_r);
         for (i, j) in [(4, 2), (2, 4), (4, 0), (0, 4), (5, 0), (0, 5), (5, 1), (1, 5)] {
             ca[(i, j)] = 0.0;
         }
-        let c = crb + ca;
+        let c_nu = crb_nu + ca * nu_r;
         // damping with the surge fade
         let ug2 = if self.corrected_surge_fade { nu[0] * nu[0] + nu[1] * nu[1] } else { nu[0] + nu[1] * nu[1] };
         let u_g = ug2.max(0.0).sqrt();
@@ -155,7 +155,7 @@ impl Remus100Dynamics {
             -x_s * zs + tau_env[4],
             x_r * yr + tau_env[5],
         );
-        dnu_c + self.minv * (tau + tau_ld + tau_cf - c * nu_r - d * nu_r - g)
+        dnu_c + self.minv * (tau + tau_ld + tau_cf - c_nu - d * nu_r - g)
     }
 
     /// Domain: the source's surge fade √(u + v²) is complex for u < −v².
