@@ -2,7 +2,7 @@
 //! scenario files, the CLI and Python build them the same way.
 
 use crate::params::{check_keys, check_keys_of, flag, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
-use vesselsim_control::{ConstantCommand, HeadingPid, HeadingPidGains, ZigZag};
+use vesselsim_control::{ConstantCommand, HeadingPid, HeadingPidGains, LosAutopilot, LosLaw, ZigZag};
 use vesselsim_core::controller::Controller;
 use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::error::CoreResult;
@@ -1116,6 +1116,11 @@ const HEADING_PID_PARAMS: &[ParamSpec] = &[
 
 fn build_heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
     check_keys_of(p, HEADING_PID_PARAMS, &[])?;
+    Ok(Box::new(heading_pid(p, info)?))
+}
+
+/// The heading PID of `p` (keys already checked by the caller).
+fn heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<HeadingPid, ParamError> {
     let spec = |n: &str| HEADING_PID_PARAMS.iter().find(|s| s.name == n).expect("known spec");
     let gains = match (
         number(p, "kp", spec("kp").range)?,
@@ -1157,7 +1162,61 @@ fn build_heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controll
     let psi_d = number_of(p, spec("heading_deg"))? * DEG;
     let mut c = HeadingPid::new(gains, psi_d, limit).map_err(|e| ParamError::new("kp", e.to_string()))?;
     c.channel = channel;
-    Ok(Box::new(c))
+    Ok(c)
+}
+
+const LOS_PARAMS: &[ParamSpec] = &[
+    ParamSpec {
+        name: "waypoints",
+        unit: "m",
+        default: None,
+        range: [-BIG, BIG],
+        description: "waypoints as a flat list [x1, y1, x2, y2, ...] (north, east), at least two",
+    },
+    ParamSpec {
+        name: "lookahead",
+        unit: "m",
+        default: None,
+        range: [0.1, 1e6],
+        description: "LOS lookahead distance Delta",
+    },
+    ParamSpec {
+        name: "acceptance_radius",
+        unit: "m",
+        default: None,
+        range: [0.1, 1e6],
+        description: "circle of acceptance R around each waypoint",
+    },
+    ParamSpec {
+        name: "kappa",
+        unit: "-",
+        default: Some(0.0),
+        range: [0.0, 100.0],
+        description: "integral LOS gain (0: plain lookahead LOS)",
+    },
+];
+
+fn build_los(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    let pid_keys: Vec<&str> = HEADING_PID_PARAMS.iter().map(|s| s.name).filter(|n| *n != "heading_deg").collect();
+    check_keys_of(p, LOS_PARAMS, &pid_keys)?;
+    let flat = list(p, "waypoints")?.ok_or_else(|| ParamError::new("waypoints", "required key is missing"))?;
+    if flat.len() % 2 != 0 || flat.len() < 4 {
+        return Err(ParamError::new(
+            "waypoints",
+            format!("{} numbers: give x, y pairs of at least two waypoints", flat.len()),
+        ));
+    }
+    let waypoints: Vec<[f64; 2]> = flat.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+    let kappa = number_of(p, &LOS_PARAMS[3])?;
+    let law = if kappa > 0.0 { LosLaw::Integral { kappa } } else { LosLaw::Lookahead };
+    let mut pid_params = p.clone();
+    for k in ["waypoints", "lookahead", "acceptance_radius", "kappa"] {
+        pid_params.remove(k);
+    }
+    let pid = heading_pid(&pid_params, info)?;
+    LosAutopilot::new(waypoints, number_of(p, &LOS_PARAMS[1])?, number_of(p, &LOS_PARAMS[2])?, law, pid)
+        .map(|c| Box::new(c) as Box<dyn Controller>)
+        .map_err(|e| ParamError::new("waypoints", e))
 }
 
 const ZIGZAG_PARAMS: &[ParamSpec] = &[
@@ -1195,6 +1254,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         build: build_heading_pid,
     },
     ControllerEntry { name: "zigzag", description: "zig-zag manoeuvre delta/psi_sw (Kempf)", params: ZIGZAG_PARAMS, build: build_zigzag },
+    ControllerEntry {
+        name: "los",
+        description: "waypoint following: lookahead or integral LOS guidance with circle-of-acceptance switching, and the heading_pid as a course autopilot (its gain keys apply)",
+        params: LOS_PARAMS,
+        build: build_los,
+    },
 ];
 
 /// The controller `kind` for a model described by `info`, with parameters `params`.
@@ -1361,5 +1426,32 @@ mod tests {
         assert_eq!(err(&[("spectrum", Text("bretschneider".into()))]).key, "spectrum");
         assert_eq!(err(&[("drift_time_constant", N(100.0))]).key, "drift_time_constant");
         assert_eq!(err(&[("components", N(10.5))]).key, "components");
+    }
+
+    #[test]
+    fn los_controller_from_parameters() {
+        use crate::params::ParamValue::{List, Number as N};
+        let info = model("mariner", &ParamMap::new()).unwrap().info();
+        let ok = pm(&[
+            ("waypoints", List(vec![0.0, 0.0, 2000.0, 0.0, 4000.0, 2000.0])),
+            ("lookahead", N(600.0)),
+            ("acceptance_radius", N(300.0)),
+            ("kappa", N(0.2)),
+        ]);
+        assert_eq!(controller("los", &ok, &info).unwrap().name(), "los");
+        let err = |kv: &[(&str, crate::params::ParamValue)]| controller("los", &pm(kv), &info).err().unwrap();
+        let mut odd = ok.clone();
+        odd.insert("waypoints".into(), List(vec![0.0, 0.0, 1.0]));
+        assert!(controller("los", &odd, &info).err().unwrap().message.contains("x, y pairs"));
+        let mut same = ok.clone();
+        same.insert("waypoints".into(), List(vec![5.0, 5.0, 5.0, 5.0]));
+        assert!(controller("los", &same, &info).err().unwrap().message.contains("coincide"));
+        assert_eq!(err(&[("lookahead", N(600.0)), ("acceptance_radius", N(300.0))]).key, "waypoints");
+        let mut bad = ok.clone();
+        bad.insert("heading_deg".into(), N(10.0));
+        assert_eq!(controller("los", &bad, &info).err().unwrap().key, "heading_deg", "the set-point comes from LOS");
+        let mut gains = ok.clone();
+        gains.insert("omega_n".into(), N(0.08));
+        assert!(controller("los", &gains, &info).is_ok(), "the heading_pid's gain keys apply");
     }
 }

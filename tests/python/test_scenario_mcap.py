@@ -224,3 +224,23 @@ def test_sea_wind_and_current_are_recorded_next_to_the_state(tmp_path):
         assert key in st and len(st[key]) == 121
     assert st["wind.speed"][1:].std() > 0.0, "gusting"
     assert st["waves.elevation"][1:].std() > 0.0
+
+
+def test_los_waypoint_following_scenario(tmp_path):
+    wp = [0, 0, 2000, 0, 4000, 2000, 4000, 5000]
+    sc = {
+        "simulation": {"dt": 0.1, "duration": 1500.0},
+        "fleet": [{"vessel": "mariner", "count": 2, "initial": {"y": 300.0},
+                   "controller": {"type": "los", "waypoints": wp, "lookahead": 643.72,
+                                  "acceptance_radius": 321.86, "kappa": 0.2, "kp": 1.44887, "kd": 52.549,
+                                  "ki": 0.0, "rudder_limit_deg": 20.0}}],
+        "record": {"every": 50},
+    }
+    vesselsim.run_scenario(sc, out=tmp_path / "los.mcap")
+    st = vesselsim.read_mcap(tmp_path / "los.mcap")["/mariner/vessel_0/state"]
+    assert list(np.unique(st["los.leg"])) == [0.0, 1.0, 2.0]
+    # on the last leg (north-east to due east at x = 4000) the cross-track error has shrunk
+    assert abs(st["los.cross_track"][-1]) < 20.0 and abs(st["x"][-1] - 4000.0) < 20.0
+    f = vesselsim.Fleet("mariner", n=1)
+    with pytest.raises(ValueError, match="waypoints"):
+        f.set_controller("los", waypoints=[0, 0, 1], lookahead=600.0, acceptance_radius=300.0)

@@ -1,12 +1,14 @@
 //! vesselsim-control: controllers implementing core's `Controller` trait, and manoeuvres.
 
 pub mod constant;
+pub mod guidance;
 pub mod heading_pid;
 pub mod manoeuvres;
 pub mod rudder_schedule;
 pub mod zigzag;
 
 pub use constant::ConstantCommand;
+pub use guidance::{LosAutopilot, LosLaw};
 pub use heading_pid::{HeadingPid, HeadingPidGains};
 pub use rudder_schedule::RudderSchedule;
 pub use zigzag::ZigZag;

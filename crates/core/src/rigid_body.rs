@@ -29,7 +29,13 @@ pub fn rigid_body_matrices(
 /// H(r_g) v = [v₁ + v₂ × r_g; v₂], C_RB^CG (H v) = [m ν₂ × (v₁ + v₂ × r_g); −(I_g ν₂) × v₂] and
 /// Hᵀ w = [w₁; r_g × w₁ + w₂].
 #[inline]
-pub fn coriolis_rb_times(m: f64, ig: &Matrix3<f64>, r_g: &Vector3<f64>, nu2: &Vector3<f64>, v: &Vector6<f64>) -> Vector6<f64> {
+pub fn coriolis_rb_times(
+    m: f64,
+    ig: &Matrix3<f64>,
+    r_g: &Vector3<f64>,
+    nu2: &Vector3<f64>,
+    v: &Vector6<f64>,
+) -> Vector6<f64> {
     let v1 = Vector3::new(v[0], v[1], v[2]);
     let v2 = Vector3::new(v[3], v[4], v[5]);
     let w1 = nu2.cross(&(v1 + v2.cross(r_g))) * m;
@@ -110,10 +116,7 @@ mod tests {
         let rg = Vector3::new(0.2, -0.05, 0.3);
         let nu2 = Vector3::new(0.1, -0.2, 0.3);
         let ma = Matrix6::from_fn(|i, j| if i == j { 10.0 + i as f64 } else { 0.3 * (i as f64 - j as f64).sin() });
-        for v in [
-            Vector6::new(1.0, 0.2, -0.3, 0.05, -0.07, 0.2),
-            Vector6::new(-2.0, 0.5, 0.1, -0.3, 0.2, -0.1),
-        ] {
+        for v in [Vector6::new(1.0, 0.2, -0.3, 0.05, -0.07, 0.2), Vector6::new(-2.0, 0.5, 0.1, -0.3, 0.2, -0.1)] {
             let (_, crb) = rigid_body_matrices(80.0, &ig, &rg, &nu2);
             let e = crb * v;
             let g = coriolis_rb_times(80.0, &ig, &rg, &nu2, &v);

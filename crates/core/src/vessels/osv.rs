@@ -141,7 +141,8 @@ impl Osv {
         let [tx, ty, tn] = self.thruster_forces(u);
         let tau_thr = Vector6::new(tx, ty, 0.0, 0.0, 0.0, tn) + Vector6::from_column_slice(tau_env);
         let eta = Vector6::from_fn(|i, _| x[6 + i]);
-        let nu_dot = nu_c_dot + self.minv * (tau_thr + tau_drag + tau_cf - crb_nu - ca_nu - self.d * nu_r - self.g * eta);
+        let nu_dot =
+            nu_c_dot + self.minv * (tau_thr + tau_drag + tau_cf - crb_nu - ca_nu - self.d * nu_r - self.g * eta);
         let (phi, theta, psi) = (x[9], x[10], x[11]);
         let pos = rzyx(phi, theta, psi) * Vector3::new(x[0], x[1], x[2]);
         let er = euler_rates(phi, theta, x[3], x[4], x[5]);
