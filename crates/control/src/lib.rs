@@ -1,5 +1,6 @@
 //! vesselsim-control: controllers implementing core's `Controller` trait, and manoeuvres.
 
+pub mod allocation;
 pub mod constant;
 pub mod guidance;
 pub mod heading_pid;
