@@ -12,6 +12,36 @@ fn param(key: &str, message: impl Into<String>) -> Error {
     Error::Param(ParamError::new(key, message))
 }
 
+/// A surface ship of the registry set up for steady-state analysis: its surge, sway, yaw and
+/// rudder indices and its nominal state.
+struct Ship {
+    info: vesselsim_core::vessel::VesselInfo,
+    fleet: Box<dyn AnyFleet>,
+    iu: usize,
+    iv: usize,
+    ir: usize,
+    rudder_in: usize,
+    rudder_state: Option<usize>,
+    x: Vec<f64>,
+}
+
+impl Ship {
+    fn new(vessel: &str, params: &ParamMap) -> Result<Self> {
+        let factory = registry::model(vessel, params)?;
+        let info = factory.info();
+        let fleet = factory.fleet(1, StepConfig::default(), 0)?;
+        let idx = |name: &str| info.states.iter().position(|s| s.name == name);
+        let (Some(iu), Some(iv), Some(ir)) = (idx("u"), idx("v"), idx("r")) else {
+            return Err(param("vessel", format!("'{vessel}' has no surge, sway and yaw states (u, v, r)")));
+        };
+        let rudder_in = crate::trial::rudder_channel(&info)?;
+        let rudder_state = idx("delta");
+        let mut x = vec![0.0; fleet.nx()];
+        fleet.states_into(&mut x)?;
+        Ok(Ship { info, fleet, iu, iv, ir, rudder_in, rudder_state, x })
+    }
+}
+
 /// Jacobians A = ∂f/∂x and B = ∂f/∂u at (x0, u0) by central differences with steps
 /// h_j = ε max(1, |z_j|), ε = 1e-6 (§12.10).
 pub fn jacobians(fleet: &dyn AnyFleet, x0: &[f64], u0: &[f64]) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
@@ -79,30 +109,13 @@ pub struct SwayYaw {
 /// surge speed solved to equilibrium (u̇ = 0) unless `u0` (m/s) is given (a model without
 /// propulsion, like the Mariner, is linearised at its nominal speed).
 pub fn sway_yaw(vessel: &str, params: &ParamMap, u0: Option<f64>) -> Result<SwayYaw> {
-    let factory = registry::model(vessel, params)?;
-    let info = factory.info();
-    let fleet = factory.fleet(1, StepConfig::default(), 0)?;
-    let idx = |name: &str| info.states.iter().position(|s| s.name == name);
-    let (Some(iu), Some(iv), Some(ir)) = (idx("u"), idx("v"), idx("r")) else {
-        return Err(param("vessel", format!("'{vessel}' has no surge, sway and yaw states (u, v, r)")));
-    };
-    let rudder_in = crate::trial::rudder_channel(&info)?;
-    let rudder_state = idx("delta");
-    let mut x = vec![0.0; fleet.nx()];
-    fleet.states_into(&mut x)?;
+    let Ship { info, fleet, iu, iv, ir, rudder_in, rudder_state, mut x } = Ship::new(vessel, params)?;
     x[iv] = 0.0;
     x[ir] = 0.0;
     if let Some(k) = rudder_state {
         x[k] = 0.0;
     }
-    let mut u = vec![0.0; info.inputs.len()];
-    for (j, s) in info.inputs.iter().enumerate() {
-        if let Some((stem, unit)) = s.name.split_once("_c") {
-            if let (true, Some(k)) = (j != rudder_in, idx(&format!("{stem}{unit}"))) {
-                u[j] = x[k];
-            }
-        }
-    }
+    let u = crate::trial::held_commands(&info, &x, rudder_in);
     let has_propulsion = info.inputs.iter().any(|s| s.name.starts_with("n_c"));
     x[iu] = match u0 {
         Some(v) if v > 0.0 && v.is_finite() => v,
@@ -193,25 +206,8 @@ pub struct SteadyTurn {
 /// central-difference Jacobians, continuing from the previous solution. The rudder state (if
 /// any) equals its command, the other commands hold the nominal actuators.
 pub fn reverse_spiral(vessel: &str, params: &ParamMap, rates_deg_s: &[f64]) -> Result<Vec<SteadyTurn>> {
-    let factory = registry::model(vessel, params)?;
-    let info = factory.info();
-    let fleet = factory.fleet(1, StepConfig::default(), 0)?;
-    let idx = |name: &str| info.states.iter().position(|s| s.name == name);
-    let (Some(iu), Some(iv), Some(ir)) = (idx("u"), idx("v"), idx("r")) else {
-        return Err(param("vessel", format!("'{vessel}' has no surge, sway and yaw states (u, v, r)")));
-    };
-    let rudder_in = crate::trial::rudder_channel(&info)?;
-    let rudder_state = idx("delta");
-    let mut x = vec![0.0; fleet.nx()];
-    fleet.states_into(&mut x)?;
-    let mut u = vec![0.0; info.inputs.len()];
-    for (j, s) in info.inputs.iter().enumerate() {
-        if let Some((stem, unit)) = s.name.split_once("_c") {
-            if let (true, Some(k)) = (j != rudder_in, idx(&format!("{stem}{unit}"))) {
-                u[j] = x[k];
-            }
-        }
-    }
+    let Ship { info, fleet, iu, iv, ir, rudder_in, rudder_state, mut x } = Ship::new(vessel, params)?;
+    let mut u = crate::trial::held_commands(&info, &x, rudder_in);
     let limit = info.inputs[rudder_in].limits.map(|l| l[1]).unwrap_or(f64::INFINITY);
     let deg = std::f64::consts::PI / 180.0;
     let mut d = vec![0.0; x.len()];

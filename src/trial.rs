@@ -125,6 +125,22 @@ pub fn rudder_channel(info: &VesselInfo) -> Result<usize> {
     })
 }
 
+/// Commands that hold the actuators of state `x`: a command `<s>_c<unit>` (e.g. `n_c_rpm`) takes
+/// the value of the state `<s><unit>` (`n_rpm`); the rudder `channel` and commands without such a
+/// state are 0.
+pub fn held_commands(info: &VesselInfo, x: &[f64], channel: usize) -> Vec<f64> {
+    let mut u = vec![0.0; info.inputs.len()];
+    for (j, s) in info.inputs.iter().enumerate() {
+        if let Some((stem, unit)) = s.name.split_once("_c") {
+            let state_name = format!("{stem}{unit}");
+            if let (true, Some(k)) = (j != channel, info.states.iter().position(|st| st.name == state_name)) {
+                u[j] = x[k];
+            }
+        }
+    }
+    u
+}
+
 /// Run the manoeuvre of `spec` and collect one sample per step.
 pub fn run_manoeuvre(spec: &TrialSpec) -> Result<TrialRun> {
     if !(spec.duration > 0.0 && spec.duration.is_finite()) {
@@ -145,17 +161,7 @@ pub fn run_manoeuvre(spec: &TrialSpec) -> Result<TrialRun> {
     }
     fleet.set_states(&x)?;
     // other commands: hold the nominal actuator state, then the user's values
-    let mut u = vec![0.0; info.inputs.len()];
-    for (j, s) in info.inputs.iter().enumerate() {
-        if let Some((stem, unit)) = s.name.split_once("_c") {
-            let state_name = format!("{stem}{unit}");
-            if let Some(k) = info.states.iter().position(|st| st.name == state_name) {
-                if j != channel {
-                    u[j] = x[k];
-                }
-            }
-        }
-    }
+    let mut u = held_commands(&info, &x, channel);
     for (name, v) in &spec.inputs {
         let j = info.inputs.iter().position(|s| s.name == name).ok_or_else(|| {
             param(&format!("inputs.{name}"), format!("no such input; inputs: {}", names(&info.inputs)))
