@@ -2,6 +2,7 @@
 
 pub mod allocation;
 pub mod constant;
+pub mod dp;
 pub mod guidance;
 pub mod heading_pid;
 pub mod manoeuvres;

@@ -1,0 +1,221 @@
+//! Dynamic positioning (control.md §2.2, §10): the nonlinear MIMO PID of MSS / Python Vehicle
+//! Simulator with a set-point filter, allocation to thrusters by the generalised inverse, and
+//! the thrusters' first-order shaft dynamics with saturation, for a 3-DOF craft whose input is
+//! τ = [X, Y, N].
+
+use crate::allocation::{shaft_speed, Allocator};
+use vesselsim_core::angle::ssa;
+use vesselsim_core::controller::{Controller, Observation};
+use vesselsim_core::nalgebra::{DMatrix, DVector, Vector3};
+
+/// PID gains (diagonals, surge/sway/yaw).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DpGains {
+    /// K_p.
+    pub kp: Vector3<f64>,
+    /// K_d.
+    pub kd: Vector3<f64>,
+    /// K_i.
+    pub ki: Vector3<f64>,
+}
+
+impl DpGains {
+    /// Pole placement (§2.2): K_p = M_diag Ω², K_d = 2 M_diag Z Ω − D_diag (the PVS variant; pass
+    /// zero damping for the MSS form), K_i = K_p Ω/10, from the diagonals of M and D, the natural
+    /// frequencies Ω (rad/s) and the relative damping Z.
+    pub fn pole_placement(m_diag: Vector3<f64>, d_diag: Vector3<f64>, omega: Vector3<f64>, zeta: Vector3<f64>) -> Self {
+        let kp = m_diag.component_mul(&omega).component_mul(&omega);
+        let kd = (m_diag.component_mul(&zeta).component_mul(&omega) * 2.0) - d_diag;
+        DpGains { kp, kd, ki: kp.component_mul(&omega) / 10.0 }
+    }
+}
+
+/// The DP controller (§10): η̃ = η − η_d (yaw by ssa), τ = −Rᵀ(ψ)(K_p η̃ + K_i z) − K_d ν,
+/// allocated as u = B†τ in the |n|n domain, n_c = sgn(u)√|u|; the thrusters follow
+/// ṅ = (n_c − n)/T_n with |n| ≤ n_max and deliver τ = B(|n|n) to the craft. Each step (Euler, h):
+/// the output comes from (η_k, ν_k, z_k, η_d,k, n_k), then z, η_d (η̇_d = (η_ref − η_d)/T_f) and n
+/// are propagated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DpController {
+    /// Gains.
+    pub gains: DpGains,
+    /// Set-point η_ref = [x, y, ψ] (m, m, rad).
+    pub eta_ref: Vector3<f64>,
+    /// Set-point filter time constants T_f (s).
+    pub t_f: Vector3<f64>,
+    /// Shaft time constant T_n (s).
+    pub t_n: f64,
+    /// Shaft limits n_max (the allocation's unit, e.g. rpm).
+    pub n_max: DVector<f64>,
+    allocator: Allocator,
+    eta_d: Option<Vector3<f64>>,
+    z: Vector3<f64>,
+    n: DVector<f64>,
+    last_tau: Vector3<f64>,
+}
+
+impl DpController {
+    /// The controller for thrusters B (3 × r, τ = B |n|n) with limits `n_max`, shaft time
+    /// constant `t_n` (s), set-point filter `t_f` (s) and set-point `eta_ref`. The set-point
+    /// filter starts from the craft's pose at the first step.
+    pub fn new(
+        gains: DpGains,
+        b: DMatrix<f64>,
+        n_max: DVector<f64>,
+        t_n: f64,
+        t_f: Vector3<f64>,
+        eta_ref: Vector3<f64>,
+    ) -> Result<Self, String> {
+        if b.nrows() != 3 || n_max.len() != b.ncols() {
+            return Err(format!(
+                "B is {}x{} with {} limits: need 3 x r and r limits",
+                b.nrows(),
+                b.ncols(),
+                n_max.len()
+            ));
+        }
+        if !(t_n > 0.0 && t_n.is_finite()) || t_f.iter().any(|t| !(*t > 0.0 && t.is_finite())) {
+            return Err(format!("t_n = {t_n}, t_f = {t_f:?}: must be > 0"));
+        }
+        if n_max.iter().any(|m| !(*m > 0.0 && m.is_finite())) {
+            return Err("n_max: every limit must be > 0".into());
+        }
+        let r = b.ncols();
+        Ok(DpController {
+            gains,
+            eta_ref,
+            t_f,
+            t_n,
+            n_max,
+            allocator: Allocator::new(b, None)?,
+            eta_d: None,
+            z: Vector3::zeros(),
+            n: DVector::zeros(r),
+            last_tau: Vector3::zeros(),
+        })
+    }
+
+    /// Actual shaft speeds n.
+    pub fn shaft_speeds(&self) -> &DVector<f64> {
+        &self.n
+    }
+}
+
+impl Controller for DpController {
+    fn name(&self) -> &'static str {
+        "dp"
+    }
+
+    fn control(&mut self, _t: f64, dt: f64, obs: &Observation, u: &mut [f64]) {
+        let eta = Vector3::new(obs.eta[0], obs.eta[1], obs.eta[5]);
+        let nu = Vector3::new(obs.nu[0], obs.nu[1], obs.nu[5]);
+        let eta_d = *self.eta_d.get_or_insert(eta);
+        let e = Vector3::new(eta[0] - eta_d[0], eta[1] - eta_d[1], ssa(eta[2] - eta_d[2]));
+        let (s, c) = eta[2].sin_cos();
+        // Rᵀ(ψ) w for the horizontal components
+        let rt = |w: Vector3<f64>| Vector3::new(c * w[0] + s * w[1], -s * w[0] + c * w[1], w[2]);
+        let g = self.gains;
+        let tau_c = -rt(g.kp.component_mul(&e) + g.ki.component_mul(&self.z)) - g.kd.component_mul(&nu);
+        let cmd = self.allocator.allocate(&DVector::from_column_slice(tau_c.as_slice()));
+        // the thrusters deliver B |n|n from their present speeds
+        let nn = self.n.map(|n| n.abs() * n);
+        let tau = &self.allocator.b * nn;
+        for (o, v) in u.iter_mut().zip(tau.iter()) {
+            *o = *v;
+        }
+        self.last_tau = Vector3::new(tau[0], tau[1], tau[2]);
+        // propagate: shafts (Euler, then the limit), integrator, set-point filter
+        for i in 0..self.n.len() {
+            let nc = shaft_speed(cmd[i]);
+            self.n[i] = (self.n[i] + dt * (nc - self.n[i]) / self.t_n).clamp(-self.n_max[i], self.n_max[i]);
+        }
+        self.z += e * dt;
+        let mut next = eta_d;
+        for i in 0..3 {
+            let err = if i == 2 { ssa(self.eta_ref[2] - eta_d[2]) } else { self.eta_ref[i] - eta_d[i] };
+            next[i] += dt * err / self.t_f[i];
+        }
+        self.eta_d = Some(next);
+    }
+
+    fn recorded(&self, out: &mut Vec<(String, f64)>) {
+        for (i, n) in self.n.iter().enumerate() {
+            out.push((format!("dp.n{}", i + 1), *n));
+        }
+        if let Some(d) = self.eta_d {
+            out.push(("dp.x_d".into(), d[0]));
+            out.push(("dp.y_d".into(), d[1]));
+            out.push(("dp.psi_d".into(), d[2]));
+        }
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn qs(v: f64, e: f64, sig: i32) {
+        let unit = 10f64.powi(e.abs().log10().floor() as i32 - (sig - 1));
+        assert!((v - e).abs() <= 0.5 * unit * (1.0 + 1e-9), "{v} vs {e}");
+    }
+
+    #[test]
+    fn supply_vessel_gains() {
+        // §2.2 (MSS form, ω_n = 0.1, ζ = 1) and §10 (PVS form, Ω = (0.3, 0.3, 0.1), Z = I)
+        let m = Vector3::new(6.7644e6, 1.13412e7, 4.45238e9);
+        let g = DpGains::pole_placement(m, Vector3::zeros(), Vector3::repeat(0.1), Vector3::repeat(1.0));
+        for (v, e) in g.kp.iter().zip([67644.0, 113412.0, 4.45238e7]) {
+            qs(*v, e, 6);
+        }
+        for (v, e) in g.kd.iter().zip([1.35288e6, 2.26824e6, 8.90476e8]) {
+            qs(*v, e, 6);
+        }
+        for (v, e) in g.ki.iter().zip([676.44, 1134.12, 445238.0]) {
+            qs(*v, e, 6);
+        }
+        // the exact A.3 matrices: M = m T⁻¹M''T⁻¹, D = m √(g/L) T⁻¹D''T⁻¹, m = 6e6 kg, L = 76.2 m
+        let (mass, l) = (6e6, 76.2);
+        let m = Vector3::new(mass * 1.1274, mass * 1.8902, mass * l * l * 0.1278);
+        let sg = (9.81f64 / l).sqrt();
+        let d = Vector3::new(mass * sg * 0.0358, mass * sg * 0.1183, mass * sg * l * l * 0.0308);
+        let p = DpGains::pole_placement(m, d, Vector3::new(0.3, 0.3, 0.1), Vector3::repeat(1.0));
+        for (v, e) in p.kp.iter().zip([608796.0, 1.02071e6, 4.45238e7]) {
+            qs(*v, e, 6);
+        }
+        for (v, e) in p.kd.iter().zip([3.98157e6, 6.55004e6, 5.05468e8]) {
+            qs(*v, e, 6);
+        }
+        for (v, e) in p.ki.iter().zip([18263.9, 30621.2, 445238.0]) {
+            qs(*v, e, 6);
+        }
+    }
+
+    #[test]
+    fn the_kinematic_transform_points_back_to_the_set_point() {
+        // §2.2: heading east, 10 m north of the set-point, K_p = I: τ = [0, 10, 0] (a starboard force)
+        let gains = DpGains { kp: Vector3::repeat(1.0), kd: Vector3::zeros(), ki: Vector3::zeros() };
+        let b = DMatrix::identity(3, 3);
+        let mut c = DpController::new(
+            gains,
+            b,
+            DVector::from_element(3, 1e9),
+            1.0,
+            Vector3::repeat(1.0),
+            Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2),
+        )
+        .unwrap();
+        // η̃ = η − η_d = [10, 0, 0]: same heading as the set-point
+        c.eta_d = Some(Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2));
+        let eta = [10.0, 0.0, 0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2];
+        let obs = Observation { t: 0.0, eta: &eta, nu: &[0.0; 6], state: &[0.0; 6] };
+        let mut u = [0.0; 3];
+        // with h = T_n the Euler shaft reaches its command in one step: the second step delivers it
+        c.control(0.0, 1.0, &obs, &mut u);
+        c.control(1.0, 1.0, &obs, &mut u);
+        assert!(u[0].abs() < 1e-9 && (u[1] - 10.0).abs() < 1e-9 && u[2].abs() < 1e-9, "{u:?}");
+    }
+}
