@@ -1196,6 +1196,115 @@ const LOS_PARAMS: &[ParamSpec] = &[
     },
 ];
 
+const DP_PARAMS: &[ParamSpec] = &[
+    spec!("x", "m", 0.0, -1e9, 1e9, "set-point north"),
+    spec!("y", "m", 0.0, -1e9, 1e9, "set-point east"),
+    spec!("heading_deg", "deg", 0.0, -360.0, 360.0, "set-point heading"),
+    ParamSpec {
+        name: "omega",
+        unit: "rad/s",
+        default: None,
+        range: [1e-4, 10.0],
+        description: "closed-loop natural frequencies [surge, sway, yaw] (default [0.3, 0.3, 0.1])",
+    },
+    spec!("zeta", "-", 1.0, 0.05, 10.0, "relative damping (all DOFs)"),
+    spec!("t_n", "s", 1.0, 0.01, 100.0, "thruster shaft time constant"),
+    ParamSpec {
+        name: "b",
+        unit: "N/rpm^2",
+        default: None,
+        range: [-1e12, 1e12],
+        description: "thrust matrix B (3 x r, row-major), tau = B |n|n (default: the supply vessel's 4 thrusters)",
+    },
+    ParamSpec {
+        name: "n_max",
+        unit: "rpm",
+        default: None,
+        range: [1e-6, 1e6],
+        description: "shaft limits, one per thruster (default [250, 250, 160, 160])",
+    },
+    ParamSpec {
+        name: "mass_diag",
+        unit: "kg, kg, kg m^2",
+        default: None,
+        range: [1e-9, 1e15],
+        description: "diag(M) for the gains (default: the supply vessel's)",
+    },
+    ParamSpec {
+        name: "damping_diag",
+        unit: "N s/m, N s/m, N m s",
+        default: None,
+        range: [0.0, 1e15],
+        description: "diag(D) for the gains (default: the supply vessel's)",
+    },
+];
+
+fn build_dp(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    use vesselsim_control::dp::{DpController, DpGains};
+    use vesselsim_core::nalgebra::{DMatrix, DVector, Vector3};
+    check_keys_of(p, DP_PARAMS, &[])?;
+    let names: Vec<&str> = info.inputs.iter().map(|s| s.name).collect();
+    if names != ["tau_x", "tau_y", "tau_n"] {
+        return Err(ParamError::new(
+            "type",
+            format!("dp needs a model whose inputs are tau_x, tau_y, tau_n; '{}' has {}", info.name, names.join(", ")),
+        ));
+    }
+    let vec3 = |key: &str, default: Option<[f64; 3]>| -> Result<Vector3<f64>, ParamError> {
+        match list(p, key)? {
+            Some(v) if v.len() == 3 => {
+                let spec = DP_PARAMS.iter().find(|s| s.name == key).expect("a DP_PARAMS name");
+                if let Some(bad) = v.iter().find(|x| !(x.is_finite() && **x >= spec.range[0] && **x <= spec.range[1])) {
+                    return Err(ParamError::new(
+                        key,
+                        format!("value {bad} out of range [{}, {}]", spec.range[0], spec.range[1]),
+                    ));
+                }
+                Ok(Vector3::new(v[0], v[1], v[2]))
+            }
+            Some(v) => Err(ParamError::new(key, format!("{} numbers: give 3 (surge, sway, yaw)", v.len()))),
+            None => default
+                .map(Vector3::from)
+                .ok_or_else(|| ParamError::new(key, format!("required for the model '{}'", info.name))),
+        }
+    };
+    let supply = vesselsim_core::vessels::Supply::new();
+    let is_supply = info.name == "supply";
+    let m_default = is_supply.then(|| supply.mass_matrix().diagonal().into());
+    let d_default = is_supply.then(|| supply.damping_matrix().diagonal().into());
+    let omega = vec3("omega", Some([0.3, 0.3, 0.1]))?;
+    let zeta = number_of(p, DP_PARAMS.iter().find(|s| s.name == "zeta").expect("zeta"))?;
+    let gains = DpGains::pole_placement(
+        vec3("mass_diag", m_default)?,
+        vec3("damping_diag", d_default)?,
+        omega,
+        Vector3::repeat(zeta),
+    );
+    let (b, n_max) = match (list(p, "b")?, list(p, "n_max")?) {
+        (None, None) => {
+            let t = [0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 30.0, 22.0, -38.1, 38.1];
+            let k = [2.4, 2.4, 17.6, 17.6];
+            (DMatrix::from_fn(3, 4, |i, j| t[4 * i + j] * k[j]), DVector::from_vec(vec![250.0, 250.0, 160.0, 160.0]))
+        }
+        (Some(b), Some(n)) => {
+            if b.len() != 3 * n.len() || n.is_empty() {
+                return Err(ParamError::new(
+                    "b",
+                    format!("{} numbers for {} thrusters: give 3 x r row-major", b.len(), n.len()),
+                ));
+            }
+            (DMatrix::from_row_slice(3, n.len(), &b), DVector::from_vec(n))
+        }
+        _ => return Err(ParamError::new("b", "give both b and n_max, or neither (the supply vessel's thrusters)")),
+    };
+    let eta_ref =
+        Vector3::new(number_of(p, &DP_PARAMS[0])?, number_of(p, &DP_PARAMS[1])?, number_of(p, &DP_PARAMS[2])? * DEG);
+    let t_n = number_of(p, DP_PARAMS.iter().find(|s| s.name == "t_n").expect("t_n"))?;
+    DpController::new(gains, b, n_max, t_n, omega.map(|w| 5.0 / w), eta_ref)
+        .map(|c| Box::new(c) as Box<dyn Controller>)
+        .map_err(|e| ParamError::new("b", e))
+}
+
 fn build_los(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
     let pid_keys: Vec<&str> = HEADING_PID_PARAMS.iter().map(|s| s.name).filter(|n| *n != "heading_deg").collect();
     check_keys_of(p, LOS_PARAMS, &pid_keys)?;
@@ -1254,6 +1363,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         build: build_heading_pid,
     },
     ControllerEntry { name: "zigzag", description: "zig-zag manoeuvre delta/psi_sw (Kempf)", params: ZIGZAG_PARAMS, build: build_zigzag },
+    ControllerEntry {
+        name: "dp",
+        description: "dynamic positioning of a tau_x/tau_y/tau_n model: MIMO PID (R^T form, pole placement, set-point filter 5/omega), generalised-inverse allocation to thrusters with first-order saturated shafts (default: the supply vessel's 4)",
+        params: DP_PARAMS,
+        build: build_dp,
+    },
     ControllerEntry {
         name: "los",
         description: "waypoint following: lookahead or integral LOS guidance with circle-of-acceptance switching, and the heading_pid as a course autopilot (its gain keys apply)",

@@ -13,10 +13,9 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 
 #[test]
 fn supply_vessel_dp_reaches_the_set_point() {
-    let (mass, l) = (6e6, 76.2);
-    let sg = (9.81f64 / l).sqrt();
-    let m_diag = Vector3::new(mass * 1.1274, mass * 1.8902, mass * l * l * 0.1278);
-    let d_diag = Vector3::new(mass * sg * 0.0358, mass * sg * 0.1183, mass * sg * l * l * 0.0308);
+    let supply = Supply::new();
+    let m_diag = supply.mass_matrix().diagonal();
+    let d_diag = supply.damping_matrix().diagonal();
     let omega = Vector3::new(0.3, 0.3, 0.1);
     let gains = DpGains::pole_placement(m_diag, d_diag, omega, Vector3::repeat(1.0));
     // §3.4 configuration: bow tunnels at l_x = 30, 22 m; mains with yaw arms -L/2, +L/2
@@ -26,7 +25,7 @@ fn supply_vessel_dp_reaches_the_set_point() {
     let n_max = DVector::from_vec(vec![250.0, 250.0, 160.0, 160.0]);
     let t_f = omega.map(|w| 5.0 / w);
     let dp = DpController::new(gains, b, n_max, 1.0, t_f, Vector3::new(5.0, 5.0, 20.0 * DEG)).unwrap();
-    let mut f = Fleet::new(Supply::new(), 1, StepConfig { dt: 0.02, method: Method::Euler }, 0).unwrap();
+    let mut f = Fleet::new(supply, 1, StepConfig { dt: 0.02, method: Method::Euler }, 0).unwrap();
     f.set_controller(0, Some(Box::new(dp))).unwrap();
     f.add_disturbance(0, Box::new(ConstantCurrent::new(0.5, -20.0 * DEG).unwrap())).unwrap();
     let mut snap = Snapshot::default();

@@ -244,3 +244,27 @@ def test_los_waypoint_following_scenario(tmp_path):
     f = vesselsim.Fleet("mariner", n=1)
     with pytest.raises(ValueError, match="waypoints"):
         f.set_controller("los", waypoints=[0, 0, 1], lookahead=600.0, acceptance_radius=300.0)
+
+
+def test_dp_scenario_holds_the_supply_vessel(tmp_path):
+    sc = {
+        "simulation": {"dt": 0.02, "duration": 400.0, "integrator": "euler"},
+        "fleet": [{"vessel": "supply", "count": 1,
+                   "controller": {"type": "dp", "x": 5.0, "y": 5.0, "heading_deg": 20.0},
+                   "disturbances": [{"type": "current", "speed": 0.5, "direction_deg": -20.0}]}],
+        "record": {"every": 500},
+    }
+    vesselsim.run_scenario(sc, out=tmp_path / "dp.mcap")
+    st = vesselsim.read_mcap(tmp_path / "dp.mcap")["/supply/vessel_0/state"]
+    # control.md §10: eta(400) = (4.99976, 5.00011, 20.1625 deg) within 2 %
+    assert st["x"][-1] == pytest.approx(4.99976, rel=0.02) and st["y"][-1] == pytest.approx(5.00011, rel=0.02)
+    assert np.degrees(st["psi"][-1]) == pytest.approx(20.1625, rel=0.02)
+    assert st["dp.n1"][-1] == pytest.approx(130.76, rel=0.02)
+    f = vesselsim.Fleet("mariner", n=1)
+    with pytest.raises(ValueError, match="tau_x, tau_y, tau_n"):
+        f.set_controller("dp", x=1.0)
+    g = vesselsim.Fleet("supply", n=1)
+    with pytest.raises(ValueError, match="give 3"):
+        g.set_controller("dp", omega=[0.1, 0.2])
+    with pytest.raises(ValueError, match="both b and n_max"):
+        g.set_controller("dp", n_max=[100.0, 100.0])
