@@ -6,6 +6,7 @@ pub mod dp;
 pub mod guidance;
 pub mod heading_pid;
 pub mod manoeuvres;
+pub mod observers;
 pub mod rudder_schedule;
 pub mod zigzag;
 
