@@ -352,3 +352,234 @@ mod tests {
         assert_eq!(calm.frequency(), 0.4, "floored at ω_min");
     }
 }
+
+/// The passive nonlinear DP observer (Fossen & Strand 1999; control.md §9.5) for a 3-DOF craft
+/// M ν̇ + D ν = τ + Rᵀb: wave states ξ (6), pose η̂, bias b̂ and velocity ν̂ from measured
+/// y = [x, y, ψ] (wave-frequency motion included) and the applied τ:
+/// ξ̇ = A_w ξ + K₁ỹ, η̂̇ = R(y₃)ν̂ + K₂ỹ, b̂̇ = −T_b⁻¹b̂ + K₃ỹ, Mν̂̇ = −Dν̂ + Rᵀ(y₃)b̂ + τ + Rᵀ(y₃)K₄ỹ,
+/// ỹ = y − η̂ − C_wξ (yaw by ssa). RK4 with y and τ held over the step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PassiveDpObserver {
+    m_inv: DMatrix<f64>,
+    d: DMatrix<f64>,
+    omega0: [f64; 3],
+    lambda: [f64; 3],
+    /// K₁ (6 × 3 as two diagonal blocks).
+    pub k1: [[f64; 3]; 2],
+    /// K₂ = diag(ω_c).
+    pub k2: [f64; 3],
+    /// K₃ (diagonal).
+    pub k3: [f64; 3],
+    /// K₄ (diagonal).
+    pub k4: [f64; 3],
+    /// T_b (s).
+    pub t_b: f64,
+    /// [ξ (6), η̂ (3), b̂ (3), ν̂ (3)].
+    pub state: [f64; 15],
+}
+
+impl PassiveDpObserver {
+    /// The gain blocks of §9.5 per DOF: K₁ = [diag(−2(ζ_n − λ)ω_c/ω₀); diag(2ω₀(ζ_n − λ))],
+    /// K₂ = diag(ω_c).
+    pub fn gains(lambda: f64, zeta_n: f64, omega0: f64, omega_c: f64) -> ([f64; 2], f64) {
+        ([-2.0 * (zeta_n - lambda) * omega_c / omega0, 2.0 * omega0 * (zeta_n - lambda)], omega_c)
+    }
+
+    /// The observer for inertia `m` and damping `d` (3 × 3), wave model ω₀, λ per DOF, notch
+    /// ζ_n, cut-off ω_c = `omega_c_ratio`·ω₀, bias time constant T_b and K₄ (diagonal), K₃ = 0.1 K₄.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        m: &DMatrix<f64>,
+        d: &DMatrix<f64>,
+        omega0: [f64; 3],
+        lambda: [f64; 3],
+        zeta_n: f64,
+        omega_c_ratio: f64,
+        t_b: f64,
+        k4: [f64; 3],
+    ) -> Result<Self, String> {
+        if m.shape() != (3, 3) || d.shape() != (3, 3) {
+            return Err("M and D must be 3 x 3".into());
+        }
+        let m_inv = m.clone().try_inverse().ok_or("M is singular")?;
+        if !(t_b > 0.0 && omega_c_ratio > 1.0) || omega0.iter().any(|w| !(*w > 0.0)) {
+            return Err(format!("T_b = {t_b}, omega_c/omega0 = {omega_c_ratio}, omega0 = {omega0:?}: need T_b > 0, ratio > 1, omega0 > 0"));
+        }
+        let mut k1 = [[0.0; 3]; 2];
+        let mut k2 = [0.0; 3];
+        for i in 0..3 {
+            let (b, c) = Self::gains(lambda[i], zeta_n, omega0[i], omega_c_ratio * omega0[i]);
+            k1[0][i] = b[0];
+            k1[1][i] = b[1];
+            k2[i] = c;
+        }
+        Ok(PassiveDpObserver {
+            m_inv,
+            d: d.clone(),
+            omega0,
+            lambda,
+            k1,
+            k2,
+            k3: k4.map(|k| 0.1 * k),
+            k4,
+            t_b,
+            state: [0.0; 15],
+        })
+    }
+
+    fn f(&self, s: &[f64; 15], y: [f64; 3], tau: [f64; 3]) -> [f64; 15] {
+        let (c, sn) = (y[2].cos(), y[2].sin());
+        let mut yt = [0.0; 3];
+        for i in 0..3 {
+            let e = y[i] - s[6 + i] - s[3 + i];
+            yt[i] = if i == 2 { ssa(e) } else { e };
+        }
+        let mut out = [0.0; 15];
+        for i in 0..3 {
+            let (w, l) = (self.omega0[i], self.lambda[i]);
+            out[i] = s[3 + i] + self.k1[0][i] * yt[i];
+            out[3 + i] = -w * w * s[i] - 2.0 * l * w * s[3 + i] + self.k1[1][i] * yt[i];
+        }
+        let nu = [s[12], s[13], s[14]];
+        out[6] = c * nu[0] - sn * nu[1] + self.k2[0] * yt[0];
+        out[7] = sn * nu[0] + c * nu[1] + self.k2[1] * yt[1];
+        out[8] = nu[2] + self.k2[2] * yt[2];
+        for i in 0..3 {
+            out[9 + i] = -s[9 + i] / self.t_b + self.k3[i] * yt[i];
+        }
+        // Rᵀ(b̂ + K₄ỹ)
+        let v = [s[9] + self.k4[0] * yt[0], s[10] + self.k4[1] * yt[1], s[11] + self.k4[2] * yt[2]];
+        let rtv = [c * v[0] + sn * v[1], -sn * v[0] + c * v[1], v[2]];
+        for i in 0..3 {
+            let dn: f64 = (0..3).map(|j| self.d[(i, j)] * nu[j]).sum();
+            out[12 + i] = tau[i] + rtv[i] - dn;
+        }
+        let acc: Vec<f64> = (0..3).map(|i| (0..3).map(|j| self.m_inv[(i, j)] * out[12 + j]).sum()).collect();
+        out[12..15].copy_from_slice(&acc);
+        out
+    }
+
+    /// One RK4 step of length h (s) with the measurement y = [x, y, ψ] and the applied τ held.
+    pub fn step(&mut self, h: f64, y: [f64; 3], tau: [f64; 3]) {
+        let s = self.state;
+        let add = |a: &[f64; 15], b: &[f64; 15], c: f64| {
+            let mut o = *a;
+            for i in 0..15 {
+                o[i] += c * b[i];
+            }
+            o
+        };
+        let k1 = self.f(&s, y, tau);
+        let k2 = self.f(&add(&s, &k1, h / 2.0), y, tau);
+        let k3 = self.f(&add(&s, &k2, h / 2.0), y, tau);
+        let k4 = self.f(&add(&s, &k3, h), y, tau);
+        for i in 0..15 {
+            self.state[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+
+    /// Estimated low-frequency pose η̂ and velocity ν̂.
+    pub fn estimate(&self) -> ([f64; 3], [f64; 3]) {
+        ([self.state[6], self.state[7], self.state[8]], [self.state[12], self.state[13], self.state[14]])
+    }
+
+    /// The 15-state linear error dynamics at ψ = 0 (§9.5): x̃ = [ξ̃, η̃, b̃, ν̃].
+    pub fn error_system(&self) -> DMatrix<f64> {
+        let mut a = DMatrix::zeros(15, 15);
+        for i in 0..3 {
+            let (w, l) = (self.omega0[i], self.lambda[i]);
+            // ỹ_i = η̃_i + ξ̃_{3+i}
+            a[(i, 3 + i)] = 1.0;
+            a[(i, 6 + i)] -= self.k1[0][i];
+            a[(i, 3 + i)] -= self.k1[0][i];
+            a[(3 + i, i)] = -w * w;
+            a[(3 + i, 3 + i)] = -2.0 * l * w - self.k1[1][i];
+            a[(3 + i, 6 + i)] = -self.k1[1][i];
+            a[(6 + i, 12 + i)] = 1.0;
+            a[(6 + i, 6 + i)] = -self.k2[i];
+            a[(6 + i, 3 + i)] = -self.k2[i];
+            a[(9 + i, 9 + i)] = -1.0 / self.t_b;
+            a[(9 + i, 6 + i)] = -self.k3[i];
+            a[(9 + i, 3 + i)] = -self.k3[i];
+        }
+        // ν̃̇ = M⁻¹(−Dν̃ + b̃ − K₄ỹ)
+        for i in 0..3 {
+            for j in 0..3 {
+                let mi = self.m_inv[(i, j)];
+                a[(12 + i, 9 + j)] += mi;
+                a[(12 + i, 6 + j)] -= mi * self.k4[j];
+                a[(12 + i, 3 + j)] -= mi * self.k4[j];
+                let md: f64 = (0..3).map(|k| self.m_inv[(i, k)] * self.d[(k, j)]).sum();
+                a[(12 + i, 12 + j)] -= md;
+            }
+        }
+        a
+    }
+}
+
+#[cfg(test)]
+mod passive_observer_tests {
+    use super::*;
+
+    fn supply() -> (DMatrix<f64>, DMatrix<f64>) {
+        // control.md App. A.3: M = m T⁻¹M''T⁻¹, D = m √(g/L) T⁻¹D''T⁻¹, m = 6e6 kg, L = 76.2 m
+        let (mass, l) = (6e6, 76.2);
+        let sg = (9.81f64 / l).sqrt();
+        let m2 = [[1.1274, 0.0, 0.0], [0.0, 1.8902, -0.0744], [0.0, -0.0744, 0.1278]];
+        let d2 = [[0.0358, 0.0, 0.0], [0.0, 0.1183, -0.0124], [0.0, -0.0041, 0.0308]];
+        let ti = [1.0, 1.0, l];
+        let m = DMatrix::from_fn(3, 3, |i, j| mass * ti[i] * m2[i][j] * ti[j]);
+        let d = DMatrix::from_fn(3, 3, |i, j| mass * sg * ti[i] * d2[i][j] * ti[j]);
+        (m, d)
+    }
+
+    fn observer() -> PassiveDpObserver {
+        let (m, d) = supply();
+        let md = [m[(0, 0)], m[(1, 1)], m[(2, 2)]];
+        let k4 = [md[0] * 0.1, md[1] * 0.1, md[2] * 0.01];
+        PassiveDpObserver::new(&m, &d, [0.8976; 3], [0.1; 3], 1.0, 1.1, 1000.0, k4).unwrap()
+    }
+
+    #[test]
+    fn gains_and_a_stable_error_system() {
+        // §9.5: λ 0.1, ζ_n 1, ω₀ 0.8976, ω_c = 1.1 ω₀, T_b 1000 s, K₄ = M_diag diag(0.1, 0.1, 0.01),
+        // K₃ = 0.1 K₄: K₁ blocks −1.98 I and 1.61568 I, K₂ = 0.98736 I; the error system's
+        // eigenvalues have real parts in [−1.16923, −0.013666]
+        let o = observer();
+        for i in 0..3 {
+            assert!(
+                (o.k1[0][i] + 1.98).abs() < 1e-12
+                    && (o.k1[1][i] - 1.61568).abs() < 1e-12
+                    && (o.k2[i] - 0.98736).abs() < 1e-12
+            );
+        }
+        let re: Vec<f64> = o.error_system().complex_eigenvalues().iter().map(|c| c.re).collect();
+        let (lo, hi) = re.iter().fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+        assert!((lo - -1.16923).abs() <= 5e-6 && (hi - -0.013666).abs() <= 5e-7, "[{lo}, {hi}]");
+    }
+
+    #[test]
+    fn the_observer_removes_the_wave_motion_and_finds_the_velocity() {
+        // the craft drifts at a constant 0.5 m/s north at heading 0 under a constant force that
+        // balances its damping; the measurement adds 1 m of wave motion at ω₀ in x. After 300 s
+        // the estimated LF north position tracks the true one within 0.2 m and the velocity
+        // within 0.05 m/s.
+        let (_, d) = supply();
+        let mut o = observer();
+        let (h, u) = (0.1, 0.5);
+        let tau = [d[(0, 0)] * u, d[(1, 0)] * u, d[(2, 0)] * u];
+        let mut worst: (f64, f64) = (0.0, 0.0);
+        for k in 0..6000 {
+            let t = k as f64 * h;
+            let x_true = u * t;
+            let y = [x_true + (0.8976 * t).sin(), 0.0, 0.0];
+            o.step(h, y, tau);
+            if t > 300.0 {
+                let (eta, nu) = o.estimate();
+                worst.0 = worst.0.max((eta[0] - u * (t + h)).abs());
+                worst.1 = worst.1.max((nu[0] - u).abs());
+            }
+        }
+        assert!(worst.0 < 0.2 && worst.1 < 0.05, "{worst:?}");
+    }
+}
