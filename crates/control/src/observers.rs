@@ -402,7 +402,7 @@ impl PassiveDpObserver {
             return Err("M and D must be 3 x 3".into());
         }
         let m_inv = m.clone().try_inverse().ok_or("M is singular")?;
-        if !(t_b > 0.0 && omega_c_ratio > 1.0) || omega0.iter().any(|w| !(*w > 0.0)) {
+        if !(t_b > 0.0 && omega_c_ratio > 1.0) || omega0.iter().any(|w| w.is_nan() || *w <= 0.0) {
             return Err(format!("T_b = {t_b}, omega_c/omega0 = {omega_c_ratio}, omega0 = {omega0:?}: need T_b > 0, ratio > 1, omega0 > 0"));
         }
         let mut k1 = [[0.0; 3]; 2];
