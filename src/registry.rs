@@ -1165,6 +1165,36 @@ fn heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<HeadingPid, ParamError
     Ok(c)
 }
 
+const HEADING_LQ_PARAMS: &[ParamSpec] = &[
+    spec!("lambda", "-", 10.0, 1e-6, 1e6, "rudder weight lambda in J = int(psi_err^2 + q22 r^2 + lambda delta^2)"),
+    spec!("q22", "s^2", 0.0, 0.0, 1e6, "yaw-rate weight q22"),
+];
+
+fn build_heading_lq(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    let pid_keys: Vec<&str> = HEADING_PID_PARAMS
+        .iter()
+        .map(|s| s.name)
+        .filter(|n| !["kp", "kd", "ki", "omega_n", "zeta"].contains(n))
+        .collect();
+    check_keys_of(p, HEADING_LQ_PARAMS, &pid_keys)?;
+    let spec = |n: &str| HEADING_PID_PARAMS.iter().find(|s| s.name == n).expect("known spec");
+    let (k, t) = (number_of(p, spec("nomoto_k"))?, number_of(p, spec("nomoto_t"))?);
+    let (kp, kd) = vesselsim_control::lq::nomoto_lq_gains(
+        k,
+        t,
+        number_of(p, &HEADING_LQ_PARAMS[0])?,
+        number_of(p, &HEADING_LQ_PARAMS[1])?,
+    );
+    let mut pid = p.clone();
+    for key in ["lambda", "q22", "nomoto_k", "nomoto_t"] {
+        pid.remove(key);
+    }
+    for (key, v) in [("kp", kp), ("kd", kd), ("ki", 0.0)] {
+        pid.insert(key.into(), crate::params::ParamValue::Number(v));
+    }
+    Ok(Box::new(heading_pid(&pid, info)?))
+}
+
 const LOS_PARAMS: &[ParamSpec] = &[
     ParamSpec {
         name: "waypoints",
@@ -1363,6 +1393,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         build: build_heading_pid,
     },
     ControllerEntry { name: "zigzag", description: "zig-zag manoeuvre delta/psi_sw (Kempf)", params: ZIGZAG_PARAMS, build: build_zigzag },
+    ControllerEntry {
+        name: "heading_lq",
+        description: "LQ heading autopilot on the Nomoto model (Fossen 1994 §6.3.3): delta = -Kp e - Kd r from the CARE's closed form for lambda, q22 (default: the Mariner's K, T)",
+        params: HEADING_LQ_PARAMS,
+        build: build_heading_lq,
+    },
     ControllerEntry {
         name: "dp",
         description: "dynamic positioning of a tau_x/tau_y/tau_n model: MIMO PID (R^T form, pole placement, set-point filter 5/omega), generalised-inverse allocation to thrusters with first-order saturated shafts (default: the supply vessel's 4)",
@@ -1568,5 +1604,17 @@ mod tests {
         let mut gains = ok.clone();
         gains.insert("omega_n".into(), N(0.08));
         assert!(controller("los", &gains, &info).is_ok(), "the heading_pid's gain keys apply");
+    }
+
+    #[test]
+    fn heading_lq_controller() {
+        use crate::params::ParamValue::Number as N;
+        let info = model("mariner", &ParamMap::new()).unwrap().info();
+        let c = controller("heading_lq", &pm(&[("heading_deg", N(30.0)), ("lambda", N(10.0))]), &info).unwrap();
+        assert_eq!(c.name(), "heading_pid", "an LQ-tuned PD autopilot");
+        let e = controller("heading_lq", &pm(&[("kp", N(1.0))]), &info).err().unwrap();
+        assert_eq!(e.key, "kp", "the gains come from the LQ design");
+        let e = controller("heading_lq", &pm(&[("lambda", N(-1.0))]), &info).err().unwrap();
+        assert_eq!(e.key, "lambda");
     }
 }

@@ -418,3 +418,57 @@ fn nomoto_from_a_rudder_step_by_levenberg_marquardt() {
     quoted(f.t, "22.6364");
     assert!(vesselsim::control::manoeuvres::nomoto_step(&t, &r[..10], 5.0, 0.1, 1.0).is_err());
 }
+
+#[test]
+fn lq_heading_controller_of_the_mariner_sway_yaw_model() {
+    // control.md §4.2 Test 3 on the Mariner's [v, r, psi] model (A, b from the linearisation at
+    // full precision; the spec prints them to six digits): Q = diag(0, 100, 1), R = 10:
+    // K = [-0.0966952, 5.23842, 0.316228]; P11 3.97561, P22 10772.3, P33 57.8849, P12 -191.383,
+    // P13 -10.1686, P23 673.612; eig(A - BK) = -0.128996, -0.0169995 ± 0.0143588j
+    use vesselsim::core::nalgebra::{DMatrix, DVector};
+    let s = vesselsim::linearise::sway_yaw("mariner", &vesselsim::params::ParamMap::new(), None).unwrap();
+    let a = DMatrix::from_row_slice(3, 3, &[s.a[0][0], s.a[0][1], 0.0, s.a[1][0], s.a[1][1], 0.0, 0.0, 1.0, 0.0]);
+    let b = DMatrix::from_row_slice(3, 1, &[s.b[0], s.b[1], 0.0]);
+    let qx = DMatrix::from_diagonal(&DVector::from_vec(vec![0.0, 100.0, 1.0]));
+    let l = vesselsim::control::lq::care(&a, &b, &qx, &DMatrix::from_element(1, 1, 10.0)).unwrap();
+    for (j, e) in ["-0.0966952", "5.23842", "0.316228"].iter().enumerate() {
+        quoted(l.k[(0, j)], e);
+    }
+    for ((i, j), e) in [
+        ((0, 0), "3.97561"),
+        ((1, 1), "10772.3"),
+        ((2, 2), "57.8849"),
+        ((0, 1), "-191.383"),
+        ((0, 2), "-10.1686"),
+        ((1, 2), "673.612"),
+    ] {
+        quoted(l.p[(i, j)], e);
+    }
+    assert!(l.residual <= 1e-9 * l.p.norm(), "{}", l.residual);
+    let mut re: Vec<f64> = (&a - &b * &l.k).complex_eigenvalues().iter().map(|e| e.re).collect();
+    re.sort_by(f64::total_cmp);
+    quoted(re[0], "-0.128996");
+    quoted(re[1], "-0.0169995");
+}
+
+#[test]
+fn lq_autopilot_settles_where_the_straight_running_rudder_says() {
+    // a PD (LQ) autopilot holds the heading with δ = −K_p e in steady state, so it settles at
+    // e = −δ₀/K_p with δ₀ the rudder for straight running (Bech at r = 0: −1.108 deg, §12.5) and
+    // K_p = 1/√λ = 0.316228: e = 3.504 deg for ψ_d = 30 deg
+    use vesselsim::params::{ParamMap, ParamValue};
+    let d0 = vesselsim::linearise::reverse_spiral("mariner", &ParamMap::new(), &[0.0]).unwrap()[0].rudder_deg;
+    let factory = vesselsim::registry::model("mariner", &ParamMap::new()).unwrap();
+    let info = factory.info();
+    let mut f = factory.fleet(1, StepConfig::default(), 0).unwrap();
+    let p: ParamMap =
+        [("heading_deg".to_string(), ParamValue::Number(30.0)), ("lambda".to_string(), ParamValue::Number(10.0))]
+            .into();
+    f.set_controller(0, Some(vesselsim::registry::controller("heading_lq", &p, &info).unwrap())).unwrap();
+    f.step(30_000);
+    let mut x = vec![0.0; f.nx()];
+    f.states_into(&mut x).unwrap();
+    let e = x[5].to_degrees() - 30.0;
+    let expected = -d0 / (1.0 / 10f64.sqrt());
+    assert!((e - expected).abs() < 0.01, "steady error {e} deg vs {expected} deg");
+}

@@ -5,6 +5,7 @@ pub mod constant;
 pub mod dp;
 pub mod guidance;
 pub mod heading_pid;
+pub mod lq;
 pub mod manoeuvres;
 pub mod observers;
 pub mod rudder_schedule;
