@@ -167,7 +167,8 @@ mod tests {
         // the tracker: G1 = [−0.414214, −0.197368], G2 = 0.707107, y_ss = 0.5 for y_d = 1
         let (g1, g2) = lq_tracker(&a, &b, &c, &m(1, 1, &[1.0]), &m(1, 1, &[1.0])).unwrap();
         qs(g1[(0, 0)], -0.414214, 6);
-        qs(g2[(0, 0)], 0.707107, 6);
+        // the spec quotes 0.707107: it is 1/√2
+        assert!((g2[(0, 0)] - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12);
         let acl = &a + &b * &g1;
         let yss = -(&c * acl.try_inverse().unwrap() * &b * &g2)[(0, 0)];
         assert!((yss - 0.5).abs() < 1e-12, "{yss}");
