@@ -182,9 +182,9 @@ mod tests {
         let b = m(3, 1, &[0.0, 0.0, 1.0]);
         let l = care(&a, &b, &DMatrix::identity(3, 3), &m(1, 1, &[1.0])).unwrap();
         let e = [[9.34437, 4.39398, 4.23607], [4.39398, 4.18701, 2.28450], [4.23607, 2.28450, 2.91226]];
-        for i in 0..3 {
-            for j in 0..3 {
-                qs(l.p[(i, j)], e[i][j], 6);
+        for (i, row) in e.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                qs(l.p[(i, j)], *v, 6);
             }
         }
         assert!((l.k[(0, 0)] - (2.0 + 5f64.sqrt())).abs() < 1e-10);
