@@ -1165,6 +1165,32 @@ fn heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<HeadingPid, ParamError
     Ok(c)
 }
 
+const HEADING_KF_PARAMS: &[ParamSpec] = &[
+    spec!("wave_omega0", "rad/s", 0.8, 0.01, 10.0, "Kalman wave filter: wave (encounter) peak frequency"),
+    spec!("wave_lambda", "-", 0.1, 0.01, 2.0, "Kalman wave filter: relative damping of the wave model"),
+    spec!("wave_gain", "-", 0.02, 1e-9, 100.0, "Kalman wave filter: K_w of the wave model"),
+    spec!("sigma_deg", "deg", 0.5, 1e-6, 90.0, "Kalman wave filter: heading measurement noise std"),
+    spec!("q_wave", "-", 1.0, 0.0, 1e9, "Kalman wave filter: wave process-noise intensity"),
+    spec!("q_r", "rad^2/s^3", 1e-8, 0.0, 1e9, "Kalman wave filter: yaw-rate process-noise intensity"),
+    spec!("q_bias", "rad^2/s", 1e-10, 0.0, 1e9, "Kalman wave filter: rudder-bias process-noise intensity"),
+];
+
+fn build_heading_kf(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    let pid_keys: Vec<&str> = HEADING_PID_PARAMS.iter().map(|s| s.name).collect();
+    check_keys_of(p, HEADING_KF_PARAMS, &pid_keys)?;
+    let v: Vec<f64> = HEADING_KF_PARAMS.iter().map(|s| number_of(p, s)).collect::<Result<_, _>>()?;
+    let spec = |n: &str| HEADING_PID_PARAMS.iter().find(|s| s.name == n).expect("known spec");
+    let (k, t) = (number_of(p, spec("nomoto_k"))?, number_of(p, spec("nomoto_t"))?);
+    let mut pid = p.clone();
+    for s in HEADING_KF_PARAMS {
+        pid.remove(s.name);
+    }
+    let design = (k, t, v[0], v[1], v[2], [v[4], v[5], v[6]], (v[3] * DEG).powi(2));
+    vesselsim_control::observers::FilteredHeadingAutopilot::new(heading_pid(&pid, info)?, design)
+        .map(|c| Box::new(c) as Box<dyn Controller>)
+        .map_err(|e| ParamError::new("wave_omega0", e))
+}
+
 const HEADING_LQ_PARAMS: &[ParamSpec] = &[
     spec!("lambda", "-", 10.0, 1e-6, 1e6, "rudder weight lambda in J = int(psi_err^2 + q22 r^2 + lambda delta^2)"),
     spec!("q22", "s^2", 0.0, 0.0, 1e6, "yaw-rate weight q22"),
@@ -1393,6 +1419,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         build: build_heading_pid,
     },
     ControllerEntry { name: "zigzag", description: "zig-zag manoeuvre delta/psi_sw (Kempf)", params: ZIGZAG_PARAMS, build: build_zigzag },
+    ControllerEntry {
+        name: "heading_kf",
+        description: "heading_pid acting on the low-frequency heading and yaw rate of a Kalman wave filter (Fossen 1994 §6.1.4): the rudder does not chase first-order wave motion",
+        params: HEADING_KF_PARAMS,
+        build: build_heading_kf,
+    },
     ControllerEntry {
         name: "heading_lq",
         description: "LQ heading autopilot on the Nomoto model (Fossen 1994 §6.3.3): delta = -Kp e - Kd r from the CARE's closed form for lambda, q22 (default: the Mariner's K, T)",

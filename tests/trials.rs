@@ -472,3 +472,40 @@ fn lq_autopilot_settles_where_the_straight_running_rudder_says() {
     let expected = -d0 / (1.0 / 10f64.sqrt());
     assert!((e - expected).abs() < 0.01, "steady error {e} deg vs {expected} deg");
 }
+
+#[test]
+fn the_kalman_wave_filter_keeps_the_rudder_off_the_waves() {
+    // the Mariner holds 0 deg while its measured heading carries 2 deg RMS of wave-frequency
+    // motion at 0.8 rad/s: the plain PID moves the rudder with the waves, the same PID behind the
+    // Kalman wave filter (§9.3) does not (measured: rudder std 3.06 against 0.59 deg), and both hold
+    // the true heading (RMS 0.07 and 0.27 deg)
+    use vesselsim::params::{ParamMap, ParamValue};
+    let run = |kind: &str| {
+        let factory = vesselsim::registry::model("mariner", &ParamMap::new()).unwrap();
+        let info = factory.info();
+        let mut f = factory.fleet(1, StepConfig::default(), 3).unwrap();
+        f.set_controller(0, Some(vesselsim::registry::controller(kind, &ParamMap::new(), &info).unwrap())).unwrap();
+        let wf: ParamMap =
+            [("sigma_yaw_deg".to_string(), ParamValue::Number(2.0)), ("omega0".to_string(), ParamValue::Number(0.8))]
+                .into();
+        f.add_disturbance(0, vesselsim::registry::disturbance("wave_frequency_motion", &wf).unwrap()).unwrap();
+        f.step(3000); // settle
+        let (mut sum_d, mut sum_d2, mut sum_e2, n) = (0.0, 0.0, 0.0, 6000);
+        let (mut x, mut u) = (vec![0.0; f.nx()], vec![0.0; f.n_inputs()]);
+        for _ in 0..n {
+            f.step(1);
+            f.states_into(&mut x).unwrap();
+            f.inputs_into(&mut u).unwrap();
+            sum_d += u[0];
+            sum_d2 += u[0] * u[0];
+            sum_e2 += x[5] * x[5];
+        }
+        // the rudder's fluctuation about its mean (the mean holds the hull's asymmetry)
+        let mean = sum_d / n as f64;
+        ((sum_d2 / n as f64 - mean * mean).sqrt().to_degrees(), (sum_e2 / n as f64).sqrt().to_degrees())
+    };
+    let (pid_rudder, pid_err) = run("heading_pid");
+    let (kf_rudder, kf_err) = run("heading_kf");
+    assert!(pid_rudder > 3.0 * kf_rudder, "rudder std: PID {pid_rudder} deg, filtered {kf_rudder} deg");
+    assert!(kf_err < 1.0 && pid_err < 1.0, "true heading RMS: PID {pid_err}, filtered {kf_err} deg");
+}

@@ -583,3 +583,72 @@ mod passive_observer_tests {
         assert!(worst.0 < 0.2 && worst.1 < 0.05, "{worst:?}");
     }
 }
+
+/// A heading autopilot fed by the Kalman wave filter (§9.3): the filter separates the measured
+/// heading into wave-frequency and low-frequency parts and the PID acts on the low-frequency
+/// estimates ψ̂, r̂ only, so the rudder does not chase the waves. The filter is discretised at
+/// the fleet's step on the first call; its predictor takes the commanded rudder.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FilteredHeadingAutopilot {
+    /// The inner autopilot.
+    pub pid: crate::heading_pid::HeadingPid,
+    /// (K, T, ω₀, λ, K_w, Q_c, R_d) of [`KalmanWaveFilter::new`].
+    pub design: (f64, f64, f64, f64, f64, [f64; 3], f64),
+    filter: Option<KalmanWaveFilter>,
+}
+
+impl FilteredHeadingAutopilot {
+    /// The autopilot `pid` behind a Kalman wave filter with `design`; errors if the design is
+    /// invalid (checked at step 0.1 s; the filter is rebuilt at the fleet's step).
+    pub fn new(
+        pid: crate::heading_pid::HeadingPid,
+        design: (f64, f64, f64, f64, f64, [f64; 3], f64),
+    ) -> Result<Self, String> {
+        let (k, t, w0, l, kw, qc, rd) = design;
+        KalmanWaveFilter::new(k, t, w0, l, kw, qc, rd, 0.1)?;
+        Ok(FilteredHeadingAutopilot { pid, design, filter: None })
+    }
+}
+
+impl vesselsim_core::controller::Controller for FilteredHeadingAutopilot {
+    fn name(&self) -> &'static str {
+        "heading_kf"
+    }
+
+    fn control(&mut self, t: f64, dt: f64, obs: &vesselsim_core::controller::Observation, u: &mut [f64]) {
+        let (k, tt, w0, l, kw, qc, rd) = self.design;
+        let kf = self.filter.get_or_insert_with(|| {
+            let mut f = KalmanWaveFilter::new(k, tt, w0, l, kw, qc, rd, dt).expect("design checked in new");
+            f.x[2] = obs.eta[5];
+            // start from the stationary covariance, not an arbitrary guess
+            if let Some((_, p)) = f.steady_state() {
+                f.p = p;
+            }
+            f
+        });
+        kf.correct(obs.eta[5]);
+        let (psi, r) = kf.low_frequency();
+        let mut eta = *obs.eta;
+        let mut nu = *obs.nu;
+        eta[5] = psi;
+        nu[5] = r;
+        let filtered = vesselsim_core::controller::Observation { t: obs.t, eta: &eta, nu: &nu, state: obs.state };
+        self.pid.control(t, dt, &filtered, u);
+        let delta = u.get(self.pid.channel).copied().unwrap_or(0.0);
+        kf.predict(delta);
+    }
+
+    fn recorded(&self, out: &mut Vec<(String, f64)>) {
+        if let Some(f) = &self.filter {
+            out.push(("heading_kf.psi_hat".into(), f.x[2]));
+            out.push(("heading_kf.r_hat".into(), f.x[3]));
+            out.push(("heading_kf.psi_wave".into(), f.x[1]));
+            out.push(("heading_kf.bias".into(), f.x[4]));
+        }
+        self.pid.recorded(out);
+    }
+
+    fn boxed_clone(&self) -> Box<dyn vesselsim_core::controller::Controller> {
+        Box::new(self.clone())
+    }
+}
