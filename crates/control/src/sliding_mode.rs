@@ -1,0 +1,325 @@
+//! Sliding-mode control (control.md §5; Fossen 1994 §4.4): the SISO sliding controller for
+//! m ẍ + d|ẋ|ẋ = τ with boundary-layer variants, and the SIMS design of Healey & Lienard
+//! (pole placement with a zero pole, the sliding surface from the left null vector).
+
+use vesselsim_core::nalgebra::{Matrix3, Vector3};
+
+/// How the discontinuous term K sgn(s) is smoothed (§5.1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Switching {
+    /// K sgn(s).
+    Sign,
+    /// K sat(s/φ): a boundary layer of width φ.
+    Saturation(f64),
+    /// K tanh(s/φ).
+    Tanh(f64),
+}
+
+impl Switching {
+    /// The switching function of s.
+    pub fn apply(&self, s: f64) -> f64 {
+        match *self {
+            Switching::Sign => {
+                if s == 0.0 {
+                    0.0
+                } else {
+                    s.signum()
+                }
+            }
+            Switching::Saturation(phi) => (s / phi).clamp(-1.0, 1.0),
+            Switching::Tanh(phi) => (s / phi).tanh(),
+        }
+    }
+}
+
+/// SISO sliding control of m ẍ + d|ẋ|ẋ = τ (Fossen 1994 eqs. 4.159–4.171):
+/// s = ẋ − ẋ_r, ẋ_r = ẋ_d − λx̃, τ = m̂ẍ_r + d̂|ẋ|ẋ_r − K_d s − K·switch(s) with
+/// K = |m̃ẍ_r + d̃|ẋ|ẋ_r| + η (m̃, d̃ the bounds on the parameter errors).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SisoSlidingMode {
+    /// Estimates m̂, d̂.
+    pub m_hat: f64,
+    /// d̂.
+    pub d_hat: f64,
+    /// Error bounds m̃, d̃.
+    pub m_bound: f64,
+    /// d̃.
+    pub d_bound: f64,
+    /// Surface bandwidth λ (1/s).
+    pub lambda: f64,
+    /// Linear gain K_d.
+    pub kd: f64,
+    /// Robustness margin η ≥ 0 (η = 0 and zero bounds: no switching term).
+    pub eta: f64,
+    /// The switching function.
+    pub switching: Switching,
+}
+
+impl SisoSlidingMode {
+    /// (τ, s) for the state (x, ẋ) and the desired (x_d, ẋ_d, ẍ_d).
+    pub fn control(&self, x: f64, xdot: f64, xd: f64, xd_dot: f64, xd_ddot: f64) -> (f64, f64) {
+        let e = x - xd;
+        let edot = xdot - xd_dot;
+        let xr_dot = xd_dot - self.lambda * e;
+        let xr_ddot = xd_ddot - self.lambda * edot;
+        let s = xdot - xr_dot;
+        let k = (self.m_bound * xr_ddot + self.d_bound * xdot.abs() * xr_dot).abs() + self.eta;
+        let switch = if self.m_bound == 0.0 && self.d_bound == 0.0 && self.eta == 0.0 {
+            0.0
+        } else {
+            k * self.switching.apply(s)
+        };
+        (self.m_hat * xr_ddot + self.d_hat * xdot.abs() * xr_dot - self.kd * s - switch, s)
+    }
+}
+
+/// The SIMS design (§5.2, Healey & Lienard): for ẋ = Ax + bu (n = 3), the gain k with
+/// eig(A − bkᵀ) = {0, p₂, p₃} by Ackermann's formula, and the unit surface vector h with
+/// hᵀ(A − bkᵀ) = 0 (sign: last component positive, or the largest if that is zero).
+/// Returns (k, h, hᵀb); errors if (A, b) is not controllable or hᵀb = 0.
+pub fn sims_design(
+    a: &Matrix3<f64>,
+    b: &Vector3<f64>,
+    p2: f64,
+    p3: f64,
+) -> Result<(Vector3<f64>, Vector3<f64>, f64), String> {
+    // desired polynomial s (s − p₂)(s − p₃) = s³ + c₂s² + c₁s
+    let (c2, c1) = (-(p2 + p3), p2 * p3);
+    let phi = a * a * a + a * a * c2 + a * c1;
+    let ctrb = Matrix3::from_columns(&[*b, a * b, a * a * b]);
+    let ci = ctrb.try_inverse().ok_or("(A, b) is not controllable")?;
+    let k = (Vector3::new(0.0, 0.0, 1.0).transpose() * ci * phi).transpose();
+    let ac = a - b * k.transpose();
+    // left null vector of A_c: the right singular vector of A_cᵀ for the smallest singular value
+    let svd = ac.transpose().svd(false, true);
+    let v_t = svd.v_t.ok_or("SVD failed")?;
+    let (idx, _) = svd
+        .singular_values
+        .iter()
+        .enumerate()
+        .fold((0, f64::MAX), |(bi, bv), (i, &v)| if v < bv { (i, v) } else { (bi, bv) });
+    let mut h = v_t.row(idx).transpose().normalize();
+    let pivot = if h[2].abs() > 1e-12 {
+        h[2]
+    } else {
+        h.iter().copied().fold(0.0, |m: f64, v| if v.abs() > m.abs() { v } else { m })
+    };
+    if pivot < 0.0 {
+        h = -h;
+    }
+    let hb = h.dot(b);
+    if hb.abs() < 1e-12 {
+        return Err("h^T b = 0: the surface cannot be reached".into());
+    }
+    Ok((k, h, hb))
+}
+
+/// The SIMS control u = −kᵀx + (hᵀb)⁻¹[hᵀẋ_d − hᵀf̂(x) − η·switch(σ)], σ = hᵀ(x − x_d).
+#[allow(clippy::too_many_arguments)]
+pub fn sims_control(
+    k: &Vector3<f64>,
+    h: &Vector3<f64>,
+    hb: f64,
+    x: &Vector3<f64>,
+    xd: &Vector3<f64>,
+    xd_dot: &Vector3<f64>,
+    f_hat: &Vector3<f64>,
+    eta: f64,
+    switching: Switching,
+) -> (f64, f64) {
+    let sigma = h.dot(&(x - xd));
+    (-k.dot(x) + (h.dot(xd_dot) - h.dot(f_hat) - eta * switching.apply(sigma)) / hb, sigma)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn qs(v: f64, e: f64, sig: i32) {
+        let unit = 10f64.powi(e.abs().log10().floor() as i32 - (sig - 1));
+        assert!((v - e).abs() <= 0.5 * unit * (1.0 + 1e-9), "{v} vs {e}");
+    }
+
+    /// Example 4.5 (§5.1): m = 200, d = 50, λ = 1, x_d = sin t from rest; RK4 h = 0.01, control
+    /// held per step, 40 s. Returns (max|x̃|, max|x̃| t≥10, max|s| t≥10, |τ(0)|, max|τ| t≥10).
+    fn example_4_5(c: &SisoSlidingMode) -> [f64; 5] {
+        let (m, d, h) = (200.0, 50.0, 0.01);
+        let f = |v: f64, tau: f64| (tau - d * v.abs() * v) / m;
+        let (mut x, mut v) = (0.0f64, 0.0f64);
+        let mut out = [0.0f64; 5];
+        for k in 0..4000 {
+            let t = k as f64 * h;
+            let (tau, s) = c.control(x, v, t.sin(), t.cos(), -t.sin());
+            let e = (x - t.sin()).abs();
+            out[0] = out[0].max(e);
+            if k == 0 {
+                out[3] = tau.abs();
+            }
+            if t >= 10.0 {
+                out[1] = out[1].max(e);
+                out[2] = out[2].max(s.abs());
+                out[4] = out[4].max(tau.abs());
+            }
+            // RK4 of (x, v) with τ held
+            let (k1x, k1v) = (v, f(v, tau));
+            let (k2x, k2v) = (v + h / 2.0 * k1v, f(v + h / 2.0 * k1v, tau));
+            let (k3x, k3v) = (v + h / 2.0 * k2v, f(v + h / 2.0 * k2v, tau));
+            let (k4x, k4v) = (v + h * k3v, f(v + h * k3v, tau));
+            x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+            v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        }
+        out
+    }
+
+    #[test]
+    fn example_4_5_pd_against_sliding_mode() {
+        let (m, d) = (200.0, 50.0);
+        // (1) PD: m̂ = d̂ = 0, K = 0, K_d = 500 → τ = −500 x̃̇ − 500 x̃
+        let pd = SisoSlidingMode {
+            m_hat: 0.0,
+            d_hat: 0.0,
+            m_bound: 0.0,
+            d_bound: 0.0,
+            lambda: 1.0,
+            kd: 500.0,
+            eta: 0.0,
+            switching: Switching::Sign,
+        };
+        // (2) SMC: m̂ = 0.6m, m̃ = 0.5m, d̂ = 1.5d, d̃ = 0.5d, η = 0.1, K_d = 200, φ = 0.1
+        let smc = |sw| SisoSlidingMode {
+            m_hat: 0.6 * m,
+            d_hat: 1.5 * d,
+            m_bound: 0.5 * m,
+            d_bound: 0.5 * d,
+            lambda: 1.0,
+            kd: 200.0,
+            eta: 0.1,
+            switching: sw,
+        };
+        let rows = [
+            (example_4_5(&pd), [0.32638, 0.32638, 0.474899, 500.0, 237.449]),
+            (example_4_5(&smc(Switching::Saturation(0.1))), [0.310031, 0.0572884, 0.0938244, 420.1, 205.313]),
+            (example_4_5(&smc(Switching::Tanh(0.1))), [0.310033, 0.0671326, 0.105448, 420.1, 208.816]),
+        ];
+        // the spec's results: ±1 %
+        for (got, e) in rows {
+            for i in 0..5 {
+                assert!((got[i] / e[i] - 1.0).abs() <= 0.01, "[{i}] {} vs {}", got[i], e[i]);
+            }
+        }
+    }
+
+    /// The NPS AUV II linear steering and diving models of App. A.4 at U0 = 1.83 m/s, at full
+    /// precision (the spec prints A and b to six digits).
+    type Linear = (Matrix3<f64>, Vector3<f64>);
+
+    fn nps_models() -> (Linear, Linear) {
+        let (rho, l, u0, w): (f64, f64, f64, f64) = (1025.0, 5.3, 1.83, 53400.0);
+        let (m, iz, iy, zg) = (w / 9.81, 13587.0, 13587.0, 0.061);
+        let r = |k: i32| 0.5 * rho * l.powi(k);
+        let ms = vesselsim_core::nalgebra::Matrix2::new(
+            m - r(3) * -0.055,
+            -r(4) * 0.0012,
+            -r(4) * 0.0012,
+            iz - r(5) * -0.0034,
+        );
+        let ns = vesselsim_core::nalgebra::Matrix2::new(
+            r(2) * -0.1 * u0,
+            r(3) * 0.03 * u0 - m * u0,
+            r(3) * -0.0074 * u0,
+            r(4) * -0.016 * u0,
+        );
+        let bs = vesselsim_core::nalgebra::Vector2::new(r(2) * 0.027, r(3) * -0.013) * (u0 * u0);
+        let msi = ms.try_inverse().unwrap();
+        let (an, bn) = (msi * ns, msi * bs);
+        let steer = (
+            Matrix3::new(an[(0, 0)], an[(0, 1)], 0.0, an[(1, 0)], an[(1, 1)], 0.0, 0.0, 1.0, 0.0),
+            Vector3::new(bn[0], bn[1], 0.0),
+        );
+        let mqd = iy - r(5) * -0.017;
+        let (mq, md) = (r(4) * -0.068 * u0, r(3) * -0.041 * u0 * u0);
+        let dive = (
+            Matrix3::new(mq / mqd, -zg * w / mqd, 0.0, 1.0, 0.0, 0.0, 0.0, -u0, 0.0),
+            Vector3::new(md / mqd, 0.0, 0.0),
+        );
+        (steer, dive)
+    }
+
+    #[test]
+    fn sims_designs_of_the_nps_auv() {
+        // steering [v, r, ψ] at U0 = 1.83 m/s (A = [[−0.276105, −0.628116, 0], [−0.0559178,
+        // −0.581835, 0], [0, 1, 0]], b = [0.127171, −0.156177, 0]), poles {0, −0.4, −0.5}:
+        // k = [0.464584, 0.108992, 0], h = [0.0425912, 0.857968, 0.511934], hᵀb = −0.128578
+        let ((a, b), (ad, bd)) = nps_models();
+        qs(a[(0, 0)], -0.276105, 6);
+        qs(a[(1, 1)], -0.581835, 6);
+        qs(b[1], -0.156177, 6);
+        qs(ad[(0, 0)], -1.00599, 6);
+        qs(bd[0], -0.209432, 6);
+        let (k, h, hb) = sims_design(&a, &b, -0.4, -0.5).unwrap();
+        qs(k[0], 0.464584, 6);
+        qs(k[1], 0.108992, 6);
+        assert!(k[2].abs() < 1e-12);
+        for (v, e) in h.iter().zip([0.0425912, 0.857968, 0.511934]) {
+            qs(*v, e, 6);
+        }
+        qs(hb, -0.128578, 6);
+        assert!((h.transpose() * (a - b * k.transpose())).norm() < 1e-14);
+        // pitch/depth [q, θ, z], poles {0, −0.5, −0.6}: k = [−0.448878, −1.12151, 0],
+        // h = [−0.66862, −0.735482, 0.10961], hᵀb = 0.140031
+        let (k, h, hb) = sims_design(&ad, &bd, -0.5, -0.6).unwrap();
+        qs(k[0], -0.448878, 6);
+        qs(k[1], -1.12151, 6);
+        for (v, e) in h.iter().zip([-0.66862, -0.735482, 0.10961]) {
+            qs(*v, e, if e == 0.10961 { 5 } else { 6 });
+        }
+        qs(hb, 0.140031, 6);
+        let a = Matrix3::new(0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
+        assert!(sims_design(&a, &Vector3::new(1.0, 0.0, 0.0), -1.0, -2.0).is_err(), "not controllable");
+    }
+
+    #[test]
+    fn sims_heading_control_of_the_nps_auv() {
+        // §5.2 simulation: reference ψ̈_d + 2ζω_nψ̇_d + ω_n²ψ_d = ω_n²ψ_c (ζ 0.8, ω_n 0.1, ψ_c 20°),
+        // x_d = [0, r_d, ψ_d], ẋ_d = [0, ṙ_d, r_d]; h = 0.1 (RK4, control held), φ = 0.1, η = 0.1,
+        // tanh, rudder limit 20°, disturbance ṙ += 0.002 sin(0.1t):
+        // ψ(50, 100, 200) = 20.136°, 19.936°, 20.135°; max|ψ − ψ_d| 0.394°; max|δ| 2.21° (±5 %)
+        let ((a, b), _) = nps_models();
+        let (k, h, hb) = sims_design(&a, &b, -0.4, -0.5).unwrap();
+        let d = std::f64::consts::PI / 180.0;
+        let (zeta, wn, psi_c, dt) = (0.8, 0.1, 20.0 * d, 0.1);
+        let mut x = Vector3::zeros();
+        let (mut psi_d, mut r_d) = (0.0, 0.0);
+        let (mut max_err, mut max_delta) = (0.0f64, 0.0f64);
+        let mut at = Vec::new();
+        for n in 0..2000 {
+            let t = n as f64 * dt;
+            let rd_dot = wn * wn * (psi_c - psi_d) - 2.0 * zeta * wn * r_d;
+            let xd = Vector3::new(0.0, r_d, psi_d);
+            let xd_dot = Vector3::new(0.0, rd_dot, r_d);
+            let (u, _) = sims_control(&k, &h, hb, &x, &xd, &xd_dot, &Vector3::zeros(), 0.1, Switching::Tanh(0.1));
+            let delta = u.clamp(-20.0 * d, 20.0 * d);
+            max_err = max_err.max((x[2] - psi_d).abs());
+            max_delta = max_delta.max(delta.abs());
+            let f = |s: f64, x: Vector3<f64>| a * x + b * delta + Vector3::new(0.0, 0.002 * (0.1 * s).sin(), 0.0);
+            let k1 = f(t, x);
+            let k2 = f(t + dt / 2.0, x + k1 * (dt / 2.0));
+            let k3 = f(t + dt / 2.0, x + k2 * (dt / 2.0));
+            let k4 = f(t + dt, x + k3 * dt);
+            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
+            // the reference model, RK4 with ψ_c constant
+            let g = |p: f64, r: f64| (r, wn * wn * (psi_c - p) - 2.0 * zeta * wn * r);
+            let (a1, b1) = g(psi_d, r_d);
+            let (a2, b2) = g(psi_d + dt / 2.0 * a1, r_d + dt / 2.0 * b1);
+            let (a3, b3) = g(psi_d + dt / 2.0 * a2, r_d + dt / 2.0 * b2);
+            let (a4, b4) = g(psi_d + dt * a3, r_d + dt * b3);
+            psi_d += dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+            r_d += dt / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4);
+            at.push(((n + 1) as f64 * dt, x[2]));
+        }
+        let psi_at = |t: f64| at.iter().find(|(tt, _)| (*tt - t).abs() < 1e-9).unwrap().1 / d;
+        let within = |v: f64, e: f64| (v / e - 1.0).abs() <= 0.05;
+        assert!(within(psi_at(50.0), 20.136) && within(psi_at(100.0), 19.936) && within(psi_at(200.0), 20.135));
+        assert!(within(max_err / d, 0.394) && within(max_delta / d, 2.21), "{} {}", max_err / d, max_delta / d);
+    }
+}
