@@ -323,3 +323,120 @@ mod tests {
         assert!(within(max_err / d, 0.394) && within(max_delta / d, 2.21), "{} {}", max_err / d, max_delta / d);
     }
 }
+
+/// The integral sliding-mode heading autopilot (control.md §5.3; MSS `integralSMCheading`,
+/// Fossen 2021 eq. 16.479) on the Norrbin model T ṙ + n₃r³ + n₁r = Kδ + d_r:
+/// σ = r̃ + 2λψ̃ + λ²z, r_r = r_d − 2λψ̃ − λ²z, ṙ_r = ṙ_d − 2λr̃ − λ²ψ̃,
+/// δ = (T̂ṙ_r + (n̂₃r² + n̂₁)r_r − K_dσ − K_σ sat(σ/φ_b))/K̂, then z ← z + hψ̃ (Euler).
+/// K_σ = 0 is a PID; K_σ > 0 adds the sliding term.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IntegralSmcHeading {
+    /// Model estimates K̂ (1/s), T̂ (s), n̂₃, n̂₁.
+    pub k_hat: f64,
+    /// T̂.
+    pub t_hat: f64,
+    /// n̂₃ (s²).
+    pub n3_hat: f64,
+    /// n̂₁.
+    pub n1_hat: f64,
+    /// λ (rad/s).
+    pub lambda: f64,
+    /// K_d.
+    pub kd: f64,
+    /// K_σ.
+    pub k_sigma: f64,
+    /// Boundary layer φ_b.
+    pub phi_b: f64,
+    /// ∫ψ̃ (rad·s).
+    pub z: f64,
+}
+
+impl IntegralSmcHeading {
+    /// δ (rad) and σ for heading ψ, yaw rate r and the reference (ψ_d, r_d, ṙ_d), with the step h
+    /// (s) for the integral.
+    pub fn control(&mut self, psi: f64, r: f64, psi_d: f64, r_d: f64, r_d_dot: f64, h: f64) -> (f64, f64) {
+        let e = vesselsim_core::angle::ssa(psi - psi_d);
+        let er = r - r_d;
+        let l = self.lambda;
+        let sigma = er + 2.0 * l * e + l * l * self.z;
+        let r_r = r_d - 2.0 * l * e - l * l * self.z;
+        let r_r_dot = r_d_dot - 2.0 * l * er - l * l * e;
+        let delta = (self.t_hat * r_r_dot + (self.n3_hat * r * r + self.n1_hat) * r_r
+            - self.kd * sigma
+            - self.k_sigma * (sigma / self.phi_b).clamp(-1.0, 1.0))
+            / self.k_hat;
+        self.z += h * e;
+        (delta, sigma)
+    }
+}
+
+#[cfg(test)]
+mod integral_smc_tests {
+    use super::*;
+
+    #[test]
+    fn zeefakkel_exsmc() {
+        // §5.3 (MSS exSMC): Norrbin Zeefakkel at U = 4 (K 0.37, T 33, n3 0.4, n1 1), rudder
+        // |δ| ≤ 30°, δ̇ = sat(δ_c − δ) ≤ 10°/s, unknown bias d_r = 0.37·1°; T̂ 30, K̂ 0.3, K_σ 0.1,
+        // φ_b 0.001, λ 0.1; reference (s + 0.1)³ to ψ_ref = 10°, −10° after 100 s, 20° after 200 s;
+        // h = 0.05, 6000 steps, Euler throughout. Spec: ψ(100, 200, 300) = 9.97277°, −9.9453°,
+        // 19.9179° (ψ_d to 1e-4°), max|ψ − ψ_d| = 0.0149°, final rudder −1.030°, max|δ| = 6.20°
+        let d = std::f64::consts::PI / 180.0;
+        let (k, t, n3, n1, dr) = (0.37, 33.0, 0.4, 1.0, 0.37 * d);
+        let mut c = IntegralSmcHeading {
+            k_hat: 0.3,
+            t_hat: 30.0,
+            n3_hat: n3,
+            n1_hat: n1,
+            lambda: 0.1,
+            kd: 0.0,
+            k_sigma: 0.1,
+            phi_b: 0.001,
+            z: 0.0,
+        };
+        let (h, w) = (0.05, 0.1);
+        let (mut psi, mut r, mut delta): (f64, f64, f64) = (0.0, 0.0, 0.0);
+        let (mut psi_d, mut r_d, mut a_d): (f64, f64, f64) = (0.0, 0.0, 0.0);
+        let (mut max_err, mut max_delta) = (0.0f64, 0.0f64);
+        let mut at = Vec::new();
+        for kk in 0..6000 {
+            let t_now = kk as f64 * h;
+            let psi_ref = if t_now > 200.0 {
+                20.0 * d
+            } else if t_now > 100.0 {
+                -10.0 * d
+            } else {
+                10.0 * d
+            };
+            let (delta_c, _) = c.control(psi, r, psi_d, r_d, a_d, h);
+            let delta_c = delta_c.clamp(-30.0 * d, 30.0 * d);
+            max_err = max_err.max((psi - psi_d).abs());
+            max_delta = max_delta.max(delta.abs());
+            // plant (Euler)
+            let r_dot = (k * delta + dr - n3 * r * r * r - n1 * r) / t;
+            let delta_dot = (delta_c - delta).clamp(-10.0 * d, 10.0 * d);
+            psi += h * r;
+            r += h * r_dot;
+            delta += h * delta_dot;
+            // reference (s + ω)³ (Euler)
+            let j_d = w * w * w * (psi_ref - psi_d) - 3.0 * w * w * r_d - 3.0 * w * a_d;
+            psi_d += h * r_d;
+            r_d += h * a_d;
+            a_d += h * j_d;
+            at.push(((kk + 1) as f64 * h, psi, psi_d));
+        }
+        let quoted = |v: f64, text: &str| {
+            let e: f64 = text.parse().unwrap();
+            let dec = text.split_once('.').map(|(_, f)| f.len()).unwrap_or(0) as i32;
+            assert!((v - e).abs() <= 0.5 * 10f64.powi(-dec) * (1.0 + 1e-9), "{v} vs {text}");
+        };
+        for (tt, e) in [(100.0, "9.97277"), (200.0, "-9.9453"), (300.0, "19.9179")] {
+            let (_, p, pd) = *at.iter().find(|(x, _, _)| (*x - tt).abs() < 1e-9).unwrap();
+            quoted(p / d, e);
+            assert!((p - pd).abs() / d < 1e-4, "t {tt}: ψ − ψ_d = {} deg", (p - pd) / d);
+        }
+        quoted(max_err / d, "0.0149");
+        quoted(delta / d, "-1.030");
+        quoted(max_delta / d, "6.20");
+    }
+}
