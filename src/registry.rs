@@ -1191,6 +1191,41 @@ fn build_heading_kf(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controlle
         .map_err(|e| ParamError::new("wave_omega0", e))
 }
 
+const HEADING_SMC_PARAMS: &[ParamSpec] = &[
+    spec!("heading_deg", "deg", 0.0, -360.0, 360.0, "set-point psi_ref"),
+    spec!("k_hat", "1/s", 0.184992, 1e-6, 100.0, "Nomoto gain estimate (default: the Mariner's)"),
+    spec!("t_hat", "s", 107.21081, 1e-3, 1e5, "Nomoto time-constant estimate"),
+    spec!("n3_hat", "s^2", 0.0, 0.0, 1e6, "Norrbin cubic term estimate (0: linear Nomoto)"),
+    spec!("n1_hat", "-", 1.0, 0.0, 1e3, "Norrbin linear term estimate"),
+    spec!("lambda", "rad/s", 0.05, 1e-4, 10.0, "sliding-surface bandwidth"),
+    spec!("kd", "-", 0.0, 0.0, 1e6, "linear gain K_d (with k_sigma = 0: a PID)"),
+    spec!("k_sigma", "-", 0.1, 0.0, 1e6, "switching gain K_sigma"),
+    spec!("phi_b", "rad/s", 0.01, 1e-9, 10.0, "boundary layer"),
+    spec!("omega_ref", "rad/s", 0.05, 1e-4, 10.0, "bandwidth of the reference model (s + omega)^3"),
+    spec!("rudder_limit_deg", "deg", 35.0, 0.1, 90.0, "rudder command limit"),
+];
+
+fn build_heading_smc(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    use vesselsim_control::sliding_mode::{IntegralSmcHeading, SmcHeadingAutopilot};
+    let v = values(p, HEADING_SMC_PARAMS)?;
+    let smc = IntegralSmcHeading {
+        k_hat: v[1],
+        t_hat: v[2],
+        n3_hat: v[3],
+        n1_hat: v[4],
+        lambda: v[5],
+        kd: v[6],
+        k_sigma: v[7],
+        phi_b: v[8],
+        z: 0.0,
+    };
+    let mut c =
+        SmcHeadingAutopilot::new(smc, v[0] * DEG, v[9], v[10] * DEG).map_err(|e| ParamError::new("k_hat", e))?;
+    c.channel =
+        crate::trial::rudder_channel(info).map_err(|_| ParamError::new("type", "the model has no rudder command"))?;
+    Ok(Box::new(c))
+}
+
 const HEADING_LQ_PARAMS: &[ParamSpec] = &[
     spec!("lambda", "-", 10.0, 1e-6, 1e6, "rudder weight lambda in J = int(psi_err^2 + q22 r^2 + lambda delta^2)"),
     spec!("q22", "s^2", 0.0, 0.0, 1e6, "yaw-rate weight q22"),
@@ -1424,6 +1459,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         description: "heading_pid acting on the low-frequency heading and yaw rate of a Kalman wave filter (Fossen 1994 §6.1.4): the rudder does not chase first-order wave motion",
         params: HEADING_KF_PARAMS,
         build: build_heading_kf,
+    },
+    ControllerEntry {
+        name: "heading_smc",
+        description: "integral sliding-mode heading autopilot (MSS integralSMCheading, Fossen 2021 eq. 16.479) with a third-order reference model (default estimates: the Mariner's)",
+        params: HEADING_SMC_PARAMS,
+        build: build_heading_smc,
     },
     ControllerEntry {
         name: "heading_lq",

@@ -509,3 +509,25 @@ fn the_kalman_wave_filter_keeps_the_rudder_off_the_waves() {
     assert!(pid_rudder > 3.0 * kf_rudder, "rudder std: PID {pid_rudder} deg, filtered {kf_rudder} deg");
     assert!(kf_err < 1.0 && pid_err < 1.0, "true heading RMS: PID {pid_err}, filtered {kf_err} deg");
 }
+
+#[test]
+fn integral_smc_autopilot_turns_the_mariner_without_steady_error() {
+    // the Mariner's hull asymmetry needs −1.108 deg of rudder to run straight (Bech, §12.5); the
+    // integral term absorbs it, so the heading settles on the set-point, and the sliding
+    // variable stays near its boundary layer
+    use vesselsim::params::{ParamMap, ParamValue};
+    let factory = vesselsim::registry::model("mariner", &ParamMap::new()).unwrap();
+    let info = factory.info();
+    let mut f = factory.fleet(1, StepConfig::default(), 0).unwrap();
+    let p: ParamMap = [("heading_deg".to_string(), ParamValue::Number(30.0))].into();
+    f.set_controller(0, Some(vesselsim::registry::controller("heading_smc", &p, &info).unwrap())).unwrap();
+    f.step(20_000);
+    let (mut x, mut u) = (vec![0.0; f.nx()], vec![0.0; 1]);
+    f.states_into(&mut x).unwrap();
+    f.inputs_into(&mut u).unwrap();
+    assert!((x[5].to_degrees() - 30.0).abs() < 0.01, "heading {} deg", x[5].to_degrees());
+    let d0 = vesselsim::linearise::reverse_spiral("mariner", &ParamMap::new(), &[0.0]).unwrap()[0].rudder_deg;
+    assert!((u[0].to_degrees() - d0).abs() < 0.01, "rudder {} deg vs straight-running {d0} deg", u[0].to_degrees());
+    let bad: ParamMap = [("lambda".to_string(), ParamValue::Number(-1.0))].into();
+    assert!(vesselsim::registry::controller("heading_smc", &bad, &info).is_err());
+}

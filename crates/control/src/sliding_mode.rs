@@ -440,3 +440,84 @@ mod integral_smc_tests {
         quoted(max_delta / d, "6.20");
     }
 }
+
+/// [`IntegralSmcHeading`] as a controller: a third-order reference model (s + ω)³ from the
+/// present heading to the set-point `psi_ref`, the law, and the rudder limit; the reference and
+/// the integral advance by Euler once per step (the MSS order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SmcHeadingAutopilot {
+    /// The law and its integral state.
+    pub smc: IntegralSmcHeading,
+    /// Set-point ψ_ref (rad).
+    pub psi_ref: f64,
+    /// Reference-model bandwidth ω (rad/s).
+    pub omega_ref: f64,
+    /// Rudder limit (rad).
+    pub delta_max: f64,
+    /// Input index of the rudder command.
+    pub channel: usize,
+    reference: Option<[f64; 3]>,
+    last_sigma: f64,
+}
+
+impl SmcHeadingAutopilot {
+    /// The autopilot; errors unless K̂, T̂, λ, φ_b, ω and the rudder limit are positive and the
+    /// gains are finite and ≥ 0.
+    pub fn new(smc: IntegralSmcHeading, psi_ref: f64, omega_ref: f64, delta_max: f64) -> Result<Self, String> {
+        for (name, v) in [
+            ("k_hat", smc.k_hat),
+            ("t_hat", smc.t_hat),
+            ("lambda", smc.lambda),
+            ("phi_b", smc.phi_b),
+            ("omega_ref", omega_ref),
+            ("delta_max", delta_max),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(format!("{name} = {v}: must be > 0"));
+            }
+        }
+        for (name, v) in [("kd", smc.kd), ("k_sigma", smc.k_sigma), ("n3_hat", smc.n3_hat), ("n1_hat", smc.n1_hat)] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(format!("{name} = {v}: must be >= 0"));
+            }
+        }
+        if !psi_ref.is_finite() {
+            return Err(format!("psi_ref = {psi_ref}: must be finite"));
+        }
+        Ok(SmcHeadingAutopilot { smc, psi_ref, omega_ref, delta_max, channel: 0, reference: None, last_sigma: 0.0 })
+    }
+}
+
+impl vesselsim_core::controller::Controller for SmcHeadingAutopilot {
+    fn name(&self) -> &'static str {
+        "heading_smc"
+    }
+
+    fn control(&mut self, _t: f64, dt: f64, obs: &vesselsim_core::controller::Observation, u: &mut [f64]) {
+        let (psi, r) = (obs.eta[5], obs.nu[5]);
+        let [psi_d, r_d, a_d] = *self.reference.get_or_insert([psi, 0.0, 0.0]);
+        let (delta, sigma) = self.smc.control(psi, r, psi_d, r_d, a_d, dt);
+        if let Some(o) = u.get_mut(self.channel) {
+            *o = delta.clamp(-self.delta_max, self.delta_max);
+        }
+        self.last_sigma = sigma;
+        // the reference (s + ω)³, Euler, towards the set-point by the shortest turn
+        let w = self.omega_ref;
+        let target = psi_d + vesselsim_core::angle::ssa(self.psi_ref - psi_d);
+        let jerk = w * w * w * (target - psi_d) - 3.0 * w * w * r_d - 3.0 * w * a_d;
+        self.reference = Some([psi_d + dt * r_d, r_d + dt * a_d, a_d + dt * jerk]);
+    }
+
+    fn recorded(&self, out: &mut Vec<(String, f64)>) {
+        if let Some([p, r, _]) = self.reference {
+            out.push(("heading_smc.psi_d".into(), p));
+            out.push(("heading_smc.r_d".into(), r));
+        }
+        out.push(("heading_smc.sigma".into(), self.last_sigma));
+        out.push(("heading_smc.integral".into(), self.smc.z));
+    }
+
+    fn boxed_clone(&self) -> Box<dyn vesselsim_core::controller::Controller> {
+        Box::new(self.clone())
+    }
+}
