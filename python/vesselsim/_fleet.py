@@ -171,8 +171,10 @@ class Fleet:
 
         Parameters
         ----------
-        kind : {"heading_pid", "constant", "zigzag"}
-            Controller name (``vesselsim list`` shows each one's parameters).
+        kind : str
+            ``"constant"``, ``"heading_pid"``, ``"heading_kf"``, ``"heading_lq"``,
+            ``"heading_smc"``, ``"zigzag"``, ``"los"`` or ``"dp"`` (``vesselsim list`` shows each
+            one's parameters).
         index : int, optional
             Vessel index; None for all.
         **params
