@@ -1,5 +1,6 @@
 //! vesselsim-control: controllers implementing core's `Controller` trait, and manoeuvres.
 
+pub mod adaptive;
 pub mod allocation;
 pub mod constant;
 pub mod dp;

@@ -1,0 +1,208 @@
+//! Feedback linearisation and adaptive control (control.md §6; Fossen 1994 §4.5, §6.4.5): the
+//! 1-DOF laws for m ẍ + d|ẋ|ẋ = τ (feedback linearisation, Slotine & Li adaptive tracking) and
+//! the model-reference adaptive heading autopilot of Van Amerongen.
+
+/// Feedback linearisation (§6.1) of m ẍ + d|ẋ|ẋ = τ with estimates (m̂, d̂):
+/// τ = m̂ a + d̂|ẋ|ẋ, a = ẍ_d − K_d(ẋ − ẋ_d) − K_p(x − x_d), K_p = ω², K_d = 2ζω.
+pub fn feedback_linearisation(
+    m_hat: f64,
+    d_hat: f64,
+    omega: f64,
+    zeta: f64,
+    state: (f64, f64),
+    desired: (f64, f64, f64),
+) -> f64 {
+    let (x, v) = state;
+    let (xd, vd, ad) = desired;
+    let a = ad - 2.0 * zeta * omega * (v - vd) - omega * omega * (x - xd);
+    m_hat * a + d_hat * v.abs() * v
+}
+
+/// Slotine & Li adaptive tracking (§6.3) for m ẍ + d|ẋ|ẋ = τ with θ = [m, d]:
+/// s = x̃̇ + λx̃, ẋ_r = ẋ_d − λx̃, Φ = [ẍ_r, |ẋ|ẋ_r], τ = Φθ̂ − K_D s, θ̂̇ = −ΓΦᵀs (Euler per step).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlotineLi {
+    /// λ (1/s).
+    pub lambda: f64,
+    /// K_D.
+    pub kd: f64,
+    /// diag Γ.
+    pub gamma: [f64; 2],
+    /// θ̂ = [m̂, d̂].
+    pub theta: [f64; 2],
+}
+
+impl SlotineLi {
+    /// τ now, then θ̂ advanced over the step h (s).
+    pub fn control(&mut self, state: (f64, f64), desired: (f64, f64, f64), h: f64) -> f64 {
+        let (x, v) = state;
+        let (xd, vd, ad) = desired;
+        let (e, ed) = (x - xd, v - vd);
+        let s = ed + self.lambda * e;
+        let (vr, ar) = (vd - self.lambda * e, ad - self.lambda * ed);
+        let phi = [ar, v.abs() * vr];
+        let tau = phi[0] * self.theta[0] + phi[1] * self.theta[1] - self.kd * s;
+        for ((th, g), p) in self.theta.iter_mut().zip(self.gamma).zip(phi) {
+            *th -= h * g * p * s;
+        }
+        tau
+    }
+}
+
+/// Model-reference adaptive heading control (§6.5, Van Amerongen 1982): δ = K_p(ψ_r − ψ) − K_d r
+/// with a reference model ψ̈_m + 2ζω_nψ̇_m + ω_n²ψ_m = ω_n²ψ_r and the Lyapunov adaptation
+/// K̇_p = γ_p w (ψ_r − ψ), K̇_d = −γ_d w r, w = P₁₂e + P₂₂ė, e = ψ_m − ψ, A_mᵀP + PA_m = −I.
+/// Euler for the model and the gains.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MrasHeading {
+    /// ω_n (rad/s).
+    pub omega_n: f64,
+    /// ζ.
+    pub zeta: f64,
+    /// γ_p, γ_d.
+    pub gamma: [f64; 2],
+    /// Present gains [K_p, K_d].
+    pub gains: [f64; 2],
+    /// Reference-model state [ψ_m, r_m].
+    pub model: [f64; 2],
+    /// P₁₂, P₂₂ of the Lyapunov solution.
+    pub p12_p22: [f64; 2],
+}
+
+impl MrasHeading {
+    /// The adaptive autopilot from the initial gains, with P of [`MrasHeading::lyapunov`].
+    pub fn new(omega_n: f64, zeta: f64, gamma: [f64; 2], gains: [f64; 2]) -> Result<Self, String> {
+        if !(omega_n > 0.0 && zeta > 0.0) || gamma.iter().chain(&gains).any(|v| !v.is_finite()) {
+            return Err(format!("omega_n = {omega_n}, zeta = {zeta}: must be > 0, gains finite"));
+        }
+        let p = Self::lyapunov(omega_n, zeta);
+        Ok(MrasHeading { omega_n, zeta, gamma, gains, model: [0.0, 0.0], p12_p22: [p[1], p[2]] })
+    }
+
+    /// [P₁₁, P₁₂, P₂₂] with A_mᵀP + PA_m = −I, A_m = [[0, 1], [−ω², −2ζω]].
+    pub fn lyapunov(w: f64, z: f64) -> [f64; 3] {
+        // equations: −2ω²P12 = −1; P11 − 2ζωP12 − ω²P22 = 0; 2P12 − 4ζωP22 = −1
+        let p12 = 1.0 / (2.0 * w * w);
+        let p22 = (1.0 + 2.0 * p12) / (4.0 * z * w);
+        let p11 = 2.0 * z * w * p12 + w * w * p22;
+        [p11, p12, p22]
+    }
+
+    /// δ (rad) for heading ψ, yaw rate r and set-point ψ_r; then the model and gains advance over h.
+    pub fn control(&mut self, psi: f64, r: f64, psi_r: f64, h: f64) -> f64 {
+        let [kp, kd] = self.gains;
+        let delta = kp * (psi_r - psi) - kd * r;
+        let (e, ed) = (self.model[0] - psi, self.model[1] - r);
+        let w = self.p12_p22[0] * e + self.p12_p22[1] * ed;
+        self.gains[0] += h * self.gamma[0] * w * (psi_r - psi);
+        self.gains[1] += h * -self.gamma[1] * w * r;
+        let (wn, z) = (self.omega_n, self.zeta);
+        let acc = wn * wn * (psi_r - self.model[0]) - 2.0 * z * wn * self.model[1];
+        self.model = [self.model[0] + h * self.model[1], self.model[1] + h * acc];
+        delta
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// m ẍ + d|ẋ|ẋ = τ, RK4 over h with τ held.
+    fn plant_step(x: &mut f64, v: &mut f64, tau: f64, h: f64) {
+        let (m, d) = (200.0, 50.0);
+        let f = |v: f64| (tau - d * v.abs() * v) / m;
+        let (k1x, k1v) = (*v, f(*v));
+        let (k2x, k2v) = (*v + h / 2.0 * k1v, f(*v + h / 2.0 * k1v));
+        let (k3x, k3v) = (*v + h / 2.0 * k2v, f(*v + h / 2.0 * k2v));
+        let (k4x, k4v) = (*v + h * k3v, f(*v + h * k3v));
+        *x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        *v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    }
+
+    #[test]
+    fn feedback_linearisation_regulates_like_the_error_dynamics() {
+        // exact parameters, x(0) = 1, x_d = 0, ω = ζ = 1: x = (1 + t)e^{−t}; with RK4 h = 0.01 and
+        // the control held: 0.734274 (1 s), 0.404235 (2 s), 0.0402667 (5 s)
+        let (mut x, mut v) = (1.0, 0.0);
+        let mut at = Vec::new();
+        for k in 0..500 {
+            let tau = feedback_linearisation(200.0, 50.0, 1.0, 1.0, (x, v), (0.0, 0.0, 0.0));
+            plant_step(&mut x, &mut v, tau, 0.01);
+            at.push(((k + 1) as f64 * 0.01, x));
+        }
+        for (t, e) in [(1.0, 0.734274), (2.0, 0.404235), (5.0, 0.0402667)] {
+            let got = at.iter().find(|(tt, _)| (*tt - t).abs() < 1e-9).unwrap().1;
+            assert!((got / e - 1.0).abs() < 5e-6, "x({t}) = {got} vs {e}");
+            let exact = (1.0 + t) * (-t).exp();
+            assert!((got / exact - 1.0).abs() < 5e-3, "the hold error stays below 0.5 %");
+        }
+    }
+
+    #[test]
+    fn slotine_li_learns_the_parameters() {
+        // x_d = sin t from rest, m̂ = d̂ = 100 at first, λ = 1, K_D = 200, Γ = diag(2000, 500), 300 s:
+        // θ̂(300) = [200.885, 48.888], max|x̃| first 10 s = 0.2956, last 50 s = 4.43e-4
+        let mut c = SlotineLi { lambda: 1.0, kd: 200.0, gamma: [2000.0, 500.0], theta: [100.0, 100.0] };
+        let (mut x, mut v, h) = (0.0, 0.0, 0.01);
+        let (mut first, mut last) = (0.0f64, 0.0f64);
+        for k in 0..30_000 {
+            let t = k as f64 * h;
+            let e = (x - t.sin()).abs();
+            if t < 10.0 {
+                first = first.max(e);
+            }
+            if t >= 250.0 {
+                last = last.max(e);
+            }
+            let tau = c.control((x, v), (t.sin(), t.cos(), -t.sin()), h);
+            plant_step(&mut x, &mut v, tau, h);
+        }
+        // to the spec's digits (half a unit of the last), except m̂: 200.8863 against 200.885,
+        // within 1e-5 relative
+        assert!((c.theta[0] / 200.885 - 1.0).abs() < 1e-5, "{:?}", c.theta);
+        assert!(
+            (c.theta[1] - 48.888).abs() <= 5e-4 && (first - 0.2956).abs() <= 5e-5 && (last - 4.43e-4).abs() <= 5e-7,
+            "{:?} {first} {last}",
+            c.theta
+        );
+    }
+
+    #[test]
+    fn mras_heading_autopilot_adapts_towards_the_ideal_gains() {
+        // Mariner Nomoto K 0.184992, T 107.211: ω_n 0.05, ζ 1 → P = [[25.0125, 200], [200, 2005]];
+        // from half the ideal gains, γ_p = 1e-2, γ_d = 3, ψ_r a ±10° square wave of period 800 s,
+        // h = 0.1, 8000 s: K_p → 1.29237 (ideal 1.44887), K_d → 46.0077 (52.549); max|ψ − ψ_m|
+        // 2.691° in the first period, 0.4378° in the last
+        let (k, t) = (0.184992, 107.211);
+        let (wn, z) = (0.05, 1.0);
+        let p = MrasHeading::lyapunov(wn, z);
+        assert!((p[0] - 25.0125).abs() < 1e-9 && (p[1] - 200.0).abs() < 1e-9 && (p[2] - 2005.0).abs() < 1e-9, "{p:?}");
+        let ideal = [t * wn * wn / k, (2.0 * z * wn * t - 1.0) / k];
+        // T ω_n²/K = 1.448882 with T = 107.211 (the spec's 1.44887 is the value for T = T1 + T2 −
+        // T3 = 107.21081, cut at six digits): within 2e-5
+        assert!((ideal[0] - 1.44887).abs() < 2e-5 && (ideal[1] - 52.549).abs() < 5e-4, "{ideal:?}");
+        let mut c = MrasHeading::new(wn, z, [1e-2, 3.0], [ideal[0] / 2.0, ideal[1] / 2.0]).unwrap();
+        let d = std::f64::consts::PI / 180.0;
+        let (mut psi, mut r, h) = (0.0, 0.0, 0.1);
+        let (mut first, mut last) = (0.0f64, 0.0f64);
+        for n in 0..80_000 {
+            let tt = n as f64 * h;
+            let psi_r = if (tt / 400.0).floor() as i64 % 2 == 0 { 10.0 * d } else { -10.0 * d };
+            let e = (psi - c.model[0]).abs();
+            if tt < 800.0 {
+                first = first.max(e);
+            }
+            if tt >= 7200.0 {
+                last = last.max(e);
+            }
+            let delta = c.control(psi, r, psi_r, h);
+            // T ψ̈ + ψ̇ = Kδ, Euler
+            let rdot = (k * delta - r) / t;
+            psi += h * r;
+            r += h * rdot;
+        }
+        // to the spec's digits, except K_d: 46.00753 against 46.0077, within 1e-5 relative
+        assert!((c.gains[0] - 1.29237).abs() <= 5e-6 && (c.gains[1] / 46.0077 - 1.0).abs() < 1e-5, "{:?}", c.gains);
+        assert!((first / d - 2.691).abs() <= 5e-4 && (last / d - 0.4378).abs() <= 5e-5, "{} {}", first / d, last / d);
+    }
+}
