@@ -234,3 +234,68 @@ mod tests {
         assert!((l2.k[(0, 0)] - kp2).abs() < 1e-10 && (l2.k[(0, 1)] - kd2).abs() < 1e-8 * kd2);
     }
 }
+
+#[cfg(test)]
+mod rudder_roll_tests {
+    use super::*;
+    use vesselsim_core::nalgebra::{Matrix3, Vector3};
+
+    /// The Son & Nomoto container ship's linear sway–roll–yaw model (control.md §11, App. A.6) at
+    /// U₀ (m/s), states [v, p, r, φ, ψ]: T M' T⁻¹ ν̇ + (U/L) T N' T⁻¹ ν + (U/L)² T G' T⁻¹ η = (U²/L) T b' δ
+    /// with T = diag(1, 1/L, 1/L), L = 175 m.
+    fn container(u: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+        let l = 175.0;
+        let m1 = Matrix3::new(0.01497, 0.0003525, -0.0002205, -0.0002205, 0.0000210, 0.0, 0.0003525, 0.0, 0.000875);
+        let n1 = Matrix3::new(0.012035, 0.00522, 0.0, -0.000314, 0.0000075, 0.0000692, 0.0038436, -0.000213, 0.00243);
+        let g1 = Matrix3::new(0.0, 0.0000704, 0.0, 0.0, 0.0004966, 0.0, 0.0, 0.0001468, 0.0);
+        let b1 = Vector3::new(-0.002578, 0.0000855, 0.00126);
+        let t = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0 / l, 1.0 / l));
+        let ti = Matrix3::from_diagonal(&Vector3::new(1.0, l, l));
+        let m = t * m1 * ti;
+        let n = t * n1 * ti * (u / l);
+        let g = t * g1 * ti * (u / l).powi(2);
+        let b = t * b1 * (u * u / l);
+        let mi = m.try_inverse().unwrap();
+        let (an, ag, bn) = (-(mi * n), -(mi * g), mi * b);
+        let mut a = DMatrix::zeros(5, 5);
+        for i in 0..3 {
+            for j in 0..3 {
+                a[(i, j)] = an[(i, j)];
+            }
+            a[(i, 3)] = ag[(i, 1)]; // the roll-angle column of G' (y has none, ψ none)
+        }
+        a[(3, 1)] = 1.0;
+        a[(4, 2)] = 1.0;
+        (a, DMatrix::from_column_slice(5, 1, &[bn[0], bn[1], bn[2], 0.0, 0.0]))
+    }
+
+    /// ω and ζ of the complex pair with the larger frequency.
+    fn roll_mode(a: &DMatrix<f64>) -> (f64, f64) {
+        let e = a.complex_eigenvalues();
+        let c = e.iter().filter(|c| c.im.abs() > 1e-9).max_by(|x, y| x.norm().total_cmp(&y.norm())).unwrap();
+        (c.norm(), -c.re / c.norm())
+    }
+
+    #[test]
+    fn rudder_roll_stabilisation_design() {
+        // §11 at U0 = 7.3 m/s: A[0][0] = −0.0406341, A[1][1] = −0.132579, b = [−0.0599881,
+        // 0.00348533, 0.00264381, 0, 0]; LQ tracker with C = [p, r, φ, ψ], Q = diag(1e4, 1e3, 10, 1),
+        // R = 5: G1 = [0.163149, −16.1193, −6.7655, −1.16444, −0.447214], G2 = [0, 0, 0, 0.447214];
+        // roll mode ω 0.196668, ζ 0.359795 open loop → ω 0.193014, ζ 0.518841 closed loop
+        let (a, b) = container(7.3);
+        let rel = |v: f64, e: f64| (v / e - 1.0).abs() <= 5e-6;
+        assert!(rel(a[(0, 0)], -0.0406341) && rel(a[(1, 1)], -0.132579) && rel(a[(2, 1)], 0.0146696), "{a}");
+        assert!(rel(b[0], -0.0599881) && rel(b[1], 0.00348533) && rel(b[2], 0.00264381), "{b}");
+        let c = DMatrix::from_fn(4, 5, |i, j| if j == i + 1 { 1.0 } else { 0.0 });
+        let q = DMatrix::from_diagonal(&vesselsim_core::nalgebra::DVector::from_vec(vec![1e4, 1e3, 10.0, 1.0]));
+        let (g1, g2) = lq_tracker(&a, &b, &c, &q, &DMatrix::from_element(1, 1, 5.0)).unwrap();
+        for (j, e) in [0.163149, -16.1193, -6.7655, -1.16444, -0.447214].iter().enumerate() {
+            assert!((g1[(0, j)] / e - 1.0).abs() <= 1e-5, "G1[{j}] {} vs {e}", g1[(0, j)]);
+        }
+        assert!(g2.iter().take(3).all(|v| v.abs() < 1e-9) && (g2[(0, 3)] / 0.447214 - 1.0).abs() <= 1e-5, "{g2}");
+        let (w0, z0) = roll_mode(&a);
+        assert!(rel(w0, 0.196668) && rel(z0, 0.359795), "open loop {w0} {z0}");
+        let (w1, z1) = roll_mode(&(&a + &b * &g1));
+        assert!(rel(w1, 0.193014) && rel(z1, 0.518841), "closed loop {w1} {z1}");
+    }
+}
