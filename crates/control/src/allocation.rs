@@ -11,6 +11,36 @@ pub fn propeller(rho: f64, d: f64, kt: f64, kq: f64, n: f64) -> (f64, f64) {
     (rho * d.powi(4) * kt * nn, rho * d.powi(5) * kq * nn)
 }
 
+/// Feed-forward shaft speed for a desired speed U_d (§7.2): the positive root n (rps) of
+/// (1 − t_d) ρ D⁴ (a₀n² + a₁V_a n/D) = −X_|u|u U_d², with V_a = (1 − w)U_d and K_T(J) = a₀ + a₁J;
+/// returns (n, J, K_T, T). `None` if there is no positive root.
+#[allow(clippy::too_many_arguments)]
+pub fn feedforward_shaft_speed(
+    rho: f64,
+    d: f64,
+    w: f64,
+    t_d: f64,
+    a0: f64,
+    a1: f64,
+    x_uu: f64,
+    u_d: f64,
+) -> Option<(f64, f64, f64, f64)> {
+    let va = (1.0 - w) * u_d;
+    let c = -x_uu * u_d * u_d / ((1.0 - t_d) * rho * d.powi(4));
+    let b = a1 * va / d;
+    let disc = b * b + 4.0 * a0 * c;
+    if a0 <= 0.0 || disc < 0.0 {
+        return None;
+    }
+    let n = (-b + disc.sqrt()) / (2.0 * a0);
+    if !(n > 0.0) {
+        return None;
+    }
+    let j = va / (n * d);
+    let kt = a0 + a1 * j;
+    Some((n, j, kt, rho * d.powi(4) * kt * n * n))
+}
+
 /// The DC motor driving a shaft (§3.1, Fossen 1994 eqs. 4.15–4.16): from armature resistance
 /// R_a (Ω), inductance L_a (H), motor constant K_m and shaft inertia J_m, the constants
 /// (K₁, K₂, T₃, T₁, T₂) of ω = K₁/((1+T₁s)(1+T₂s)) u_a − K₂(1+T₃s)/((1+T₁s)(1+T₂s)) Q, with
@@ -229,6 +259,18 @@ mod tests {
         q(t1, "1.23992");
         q(t2 * 1e3, "10.0813");
         assert!(dc_motor(0.01, 1.0, 2.0, 1.0).is_none(), "an underdamped motor has complex time constants");
+    }
+
+    #[test]
+    fn feedforward_shaft_speed_for_7_m_per_s() {
+        // §7.2: ρ 1025, D 6 m, w 0.25, t_d 0.2, a0 0.45, a1 −0.40, X_|u|u −2.5e4, U_d 7 m/s:
+        // n = 2.03595 rps, J = 0.429776, K_T = 0.278090, T = 1.53125e6 N = −X U²/(1 − t_d)
+        let (n, j, kt, t) = feedforward_shaft_speed(1025.0, 6.0, 0.25, 0.2, 0.45, -0.40, -2.5e4, 7.0).unwrap();
+        qs(n, 2.03595, 6);
+        qs(j, 0.429776, 6);
+        q(kt, "0.278090");
+        assert!((t - 2.5e4 * 49.0 / 0.8).abs() < 1e-6 * t, "{t}");
+        qs(t, 1.53125e6, 6);
     }
 
     #[test]

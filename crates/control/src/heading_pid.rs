@@ -128,6 +128,21 @@ impl Controller for HeadingPid {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn speed_scheduled_gains_follow_the_nomoto_scaling() {
+        // §7.3 (Mariner): U/U0 = 1, 0.75, 0.5 → K = K0 U/U0, T = T0 U0/U: (0.184992, 107.211),
+        // (0.138744, 142.948), (0.0924958, 214.422); K_p = 1.44887, 2.57576, 5.79546 (the
+        // (U0/U)² rule); K_d = 52.549, 95.8229, 221.007
+        let (k0, t0) = (0.184992, 107.211);
+        let kp0 = HeadingPidGains::from_nomoto(k0, t0, 0.05, 1.0).unwrap().kp;
+        for (ratio, kp, kd) in [(1.0, 1.44887, 52.549), (0.75, 2.57576, 95.8229), (0.5, 5.79546, 221.007)] {
+            let g = HeadingPidGains::from_nomoto(k0 * ratio, t0 / ratio, 0.05, 1.0).unwrap();
+            assert!((g.kp / kp - 1.0).abs() < 1e-5 && (g.kd / kd - 1.0).abs() < 1e-5, "{ratio}: {g:?}");
+            assert!((g.kp / (kp0 / (ratio * ratio)) - 1.0).abs() < 1e-12, "K_p(U) = K_p(U0)(U0/U)²");
+        }
+    }
+
     use super::*;
 
     #[test]

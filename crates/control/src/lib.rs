@@ -9,6 +9,7 @@ pub mod heading_pid;
 pub mod lq;
 pub mod manoeuvres;
 pub mod observers;
+pub mod reference;
 pub mod rudder_schedule;
 pub mod sliding_mode;
 pub mod zigzag;
