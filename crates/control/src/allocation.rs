@@ -33,7 +33,7 @@ pub fn feedforward_shaft_speed(
         return None;
     }
     let n = (-b + disc.sqrt()) / (2.0 * a0);
-    if !(n > 0.0) {
+    if n.is_nan() || n <= 0.0 {
         return None;
     }
     let j = va / (n * d);
