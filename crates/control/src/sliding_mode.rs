@@ -521,3 +521,53 @@ impl vesselsim_core::controller::Controller for SmcHeadingAutopilot {
         Box::new(self.clone())
     }
 }
+
+/// Forward-speed sliding-mode control (§7.1, Fossen 1994 Example 4.6, eqs. 4.191–4.193) of
+/// (m − X_u̇)u̇ + ½ρC_DA|u|u = X_|n|n |n|n: with ũ = u − u_d,
+/// |n|n = [(m − X_u̇)u̇_d + d̂|u|u − (m − X_u̇)η tanh(ũ/φ)]/X_|n|n and n = sgn(|n|n)√||n|n||.
+/// `mass` is m − X_u̇ (kg), `drag_hat` the estimate of ½ρC_DA (kg/m), `x_nn` X_|n|n (N s²).
+#[allow(clippy::too_many_arguments)]
+pub fn speed_smc_shaft(mass: f64, drag_hat: f64, x_nn: f64, eta: f64, phi: f64, u: f64, u_d: f64, u_d_dot: f64) -> f64 {
+    let nn = (mass * u_d_dot + drag_hat * u.abs() * u - mass * eta * ((u - u_d) / phi).tanh()) / x_nn;
+    nn.signum() * nn.abs().sqrt()
+}
+
+#[cfg(test)]
+mod speed_tests {
+    use super::*;
+
+    #[test]
+    fn example_4_6_speed_control() {
+        // §7.1: m − X_u̇ = 6000 kg, ½ρC_DA estimated 120 kg/m (true 156), X_|n|n = 0.05 N s²,
+        // η = φ = 0.1, u_d from a first-order reference (ω = 0.2) from 1 to 2 m/s, RK4 h = 0.1,
+        // control held, 200 s: u = 1.97613, ũ = −0.02387 (prediction −0.02448), n = 110.38 rad/s
+        let (m, d_true, d_hat, x_nn, eta, phi, h) = (6000.0, 156.0, 120.0, 0.05, 0.1, 0.1, 0.1);
+        let (mut u, mut u_d): (f64, f64) = (1.0, 1.0);
+        let mut n = 0.0;
+        for _ in 0..2000 {
+            let u_d_dot = 0.2 * (2.0 - u_d);
+            n = speed_smc_shaft(m, d_hat, x_nn, eta, phi, u, u_d, u_d_dot);
+            let thrust = x_nn * n.abs() * n;
+            let f = |v: f64| (thrust - d_true * v.abs() * v) / m;
+            let k1 = f(u);
+            let k2 = f(u + h / 2.0 * k1);
+            let k3 = f(u + h / 2.0 * k2);
+            let k4 = f(u + h * k3);
+            u += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            u_d += h * u_d_dot;
+        }
+        let quoted = |v: f64, text: &str| {
+            let e: f64 = text.parse().unwrap();
+            let dec = text.split_once('.').map(|(_, f)| f.len()).unwrap_or(0) as i32;
+            assert!((v - e).abs() <= 0.5 * 10f64.powi(-dec) * (1.0 + 1e-9), "{v} vs {text}");
+        };
+        quoted(u, "1.97613");
+        quoted(u - u_d, "-0.02387");
+        quoted(n, "110.38");
+        // the steady error of ũ̇ = −η tanh(ũ/φ) + (d̂ − d)u²/(m − X_u̇) at the final speed
+        // (the spec's −0.02448 is this at u = 2)
+        let predicted = phi * ((d_hat - d_true) * u * u / (eta * m)).atanh();
+        assert!((u - u_d - predicted).abs() < 1e-6, "{} vs {predicted}", u - u_d);
+        quoted(phi * ((d_hat - d_true) * 4.0 / (eta * m)).atanh(), "-0.02448");
+    }
+}
