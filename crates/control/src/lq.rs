@@ -136,6 +136,12 @@ pub fn nomoto_lq_gains(k: f64, t: f64, lambda: f64, q22: f64) -> (f64, f64) {
     (1.0 / sl, kd)
 }
 
+/// Feed-forward rudder for a turn (§7.4): δ_FF = (T ṙ_d + r_d)/K on the first-order Nomoto model
+/// (add δ_LQ = −K_p ψ̃ − K_d r̃ for the combined optimal + feed-forward controller).
+pub fn nomoto_feedforward(k: f64, t: f64, r_d: f64, r_d_dot: f64) -> f64 {
+    (t * r_d_dot + r_d) / k
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -197,6 +203,30 @@ mod tests {
             k = b.transpose() * &p;
         }
         assert!((&p - &l.p).norm() < 1e-10 * l.p.norm());
+    }
+
+    #[test]
+    fn feedforward_turn_of_the_nomoto_mariner() {
+        // §7.4: pure feed-forward with r_d = 0.3(1 − e^{−t/30}) deg/s: max|r − r_d| = 2.2e-4 deg/s
+        // (RK4 h = 0.1, rudder held per step), steady rudder 0.3/K = 1.6217 deg
+        let (k, t, h) = (0.184992, 107.211, 0.1);
+        let d = std::f64::consts::PI / 180.0;
+        let rd = |s: f64| 0.3 * d * (1.0 - (-s / 30.0).exp());
+        let rd_dot = |s: f64| 0.3 * d / 30.0 * (-s / 30.0).exp();
+        let (mut r, mut worst, mut delta) = (0.0f64, 0.0f64, 0.0);
+        for n in 0..6000 {
+            let s = n as f64 * h;
+            delta = nomoto_feedforward(k, t, rd(s), rd_dot(s));
+            let f = |r: f64| (k * delta - r) / t;
+            let k1 = f(r);
+            let k2 = f(r + h / 2.0 * k1);
+            let k3 = f(r + h / 2.0 * k2);
+            let k4 = f(r + h * k3);
+            r += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            worst = worst.max((r - rd(s + h)).abs());
+        }
+        assert!((worst / d - 2.2e-4).abs() <= 0.05e-4, "max |r − r_d| = {} deg/s", worst / d);
+        assert!((delta / d - 1.6217).abs() <= 5e-5, "steady rudder {} deg", delta / d);
     }
 
     #[test]
