@@ -49,6 +49,47 @@ impl SlotineLi {
     }
 }
 
+/// Adaptive feedback linearisation (§6.2, reconstructed from Fossen & Sagatun 1991) for
+/// m ẍ + d|ẋ|ẋ = τ: τ = m̂a + d̂|ẋ|ẋ with a = ẍ_d − K_d x̃̇ − K_p x̃ (K_p = ω², K_d = 2ζω), and
+/// θ̂̇ = −Γ Φ(ẍ, ẋ)ᵀ m̂⁻¹ B_eᵀP e, Φ = [ẍ, |ẋ|ẋ], e = [x̃, x̃̇], A_eᵀP + PA_e = −I; m̂ ≥ m_min.
+/// Needs the measured acceleration ẍ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AdaptiveFl {
+    /// ω (rad/s).
+    pub omega: f64,
+    /// ζ.
+    pub zeta: f64,
+    /// diag Γ.
+    pub gamma: [f64; 2],
+    /// Lower bound of m̂ (projection).
+    pub m_min: f64,
+    /// θ̂ = [m̂, d̂].
+    pub theta: [f64; 2],
+}
+
+impl AdaptiveFl {
+    /// τ for the state and the desired trajectory.
+    pub fn control(&self, state: (f64, f64), desired: (f64, f64, f64)) -> f64 {
+        feedback_linearisation(self.theta[0], self.theta[1], self.omega, self.zeta, state, desired)
+    }
+
+    /// Advance θ̂ over h with the measured acceleration `accel` (the regressor needs it).
+    pub fn update(&mut self, state: (f64, f64), desired: (f64, f64, f64), accel: f64, h: f64) {
+        let (w, z) = (self.omega, self.zeta);
+        // P of A_e = [[0, 1], [−ω², −2ζω]] with A_eᵀP + PA_e = −I
+        let p12 = 1.0 / (2.0 * w * w);
+        let p22 = (1.0 + 2.0 * p12) / (4.0 * z * w);
+        let (e, ed) = (state.0 - desired.0, state.1 - desired.1);
+        let bpe = p12 * e + p22 * ed;
+        let phi = [accel, state.1.abs() * state.1];
+        let m_hat = self.theta[0].max(self.m_min);
+        for ((th, g), p) in self.theta.iter_mut().zip(self.gamma).zip(phi) {
+            *th -= h * g * p * bpe / m_hat;
+        }
+        self.theta[0] = self.theta[0].max(self.m_min);
+    }
+}
+
 /// Sadegh & Horowitz desired-compensation adaptation (§6.4) for m ẍ + d|ẋ|ẋ = τ: the regressor
 /// on the desired trajectory Φ_d = [ẍ_d, |ẋ_d|ẋ_d], s = x̃̇ + λx̃,
 /// τ = Φ_dθ̂ − K_P x̃ − K_D s − k_a x̃² s, θ̂̇ = −ΓΦ_dᵀs (Euler per step).
@@ -200,6 +241,30 @@ mod tests {
             "{:?} {first} {last}",
             c.theta
         );
+    }
+
+    #[test]
+    fn adaptive_feedback_linearisation_learns_the_parameters() {
+        // §6.2: ω = ζ = 1, Q = I → P = [[1.5, 0.5], [0.5, 0.5]], Γ = diag(2e4, 5e3), m̂ ≥ 10, from
+        // m̂ = d̂ = 100: θ̂(300) = [200.229, 48.836] (±2 %, ±5 %), max|x̃| last 50 s = 1.95e-4
+        let mut c = AdaptiveFl { omega: 1.0, zeta: 1.0, gamma: [2e4, 5e3], m_min: 10.0, theta: [100.0, 100.0] };
+        let (mut x, mut v, h) = (0.0, 0.0, 0.01);
+        let mut last = 0.0f64;
+        for k in 0..30_000 {
+            let t = k as f64 * h;
+            if t >= 250.0 {
+                last = last.max((x - t.sin()).abs());
+            }
+            let des = (t.sin(), t.cos(), -t.sin());
+            let tau = c.control((x, v), des);
+            let accel = (tau - 50.0 * v.abs() * v) / 200.0;
+            c.update((x, v), des, accel, h);
+            plant_step(&mut x, &mut v, tau, h);
+        }
+        // to the spec's digits
+        assert!((c.theta[0] - 200.229).abs() <= 5e-4 && (c.theta[1] - 48.836).abs() <= 5e-4, "{:?}", c.theta);
+        assert!((last - 1.95e-4).abs() <= 5e-7, "{last}");
+        assert_eq!(MrasHeading::lyapunov(1.0, 1.0), [1.5, 0.5, 0.5], "the same P");
     }
 
     #[test]
