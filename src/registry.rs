@@ -1226,6 +1226,34 @@ fn build_heading_smc(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controll
     Ok(Box::new(c))
 }
 
+const HEADING_MRAS_PARAMS: &[ParamSpec] = &[
+    spec!("heading_deg", "deg", 0.0, -360.0, 360.0, "set-point psi_r"),
+    spec!("omega_n", "rad/s", 0.05, 1e-4, 10.0, "reference-model natural frequency"),
+    spec!("zeta", "-", 1.0, 0.05, 10.0, "reference-model relative damping"),
+    spec!("gamma_p", "-", 1e-2, 0.0, 1e6, "adaptation gain of K_p"),
+    spec!("gamma_d", "-", 3.0, 0.0, 1e6, "adaptation gain of K_d"),
+    spec!("nomoto_k", "1/s", 0.184992, 1e-6, 100.0, "Nomoto K for the initial gains (default: the Mariner's)"),
+    spec!("nomoto_t", "s", 107.21081, 1e-3, 1e5, "Nomoto T for the initial gains"),
+    spec!("initial_fraction", "-", 1.0, 1e-3, 10.0, "initial gains as a fraction of the ideal K_p*, K_d*"),
+    spec!("rudder_limit_deg", "deg", 35.0, 0.1, 90.0, "rudder command limit"),
+];
+
+fn build_heading_mras(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    use vesselsim_control::adaptive::{MrasAutopilot, MrasHeading};
+    let v = values(p, HEADING_MRAS_PARAMS)?;
+    let (wn, z, k, t, f) = (v[1], v[2], v[5], v[6], v[7]);
+    let ideal = [t * wn * wn / k, (2.0 * z * wn * t - 1.0) / k];
+    if ideal[1] < 0.0 {
+        return Err(ParamError::new("omega_n", format!("value {wn}: K_d* < 0, need 2 zeta omega_n T >= 1")));
+    }
+    let mras = MrasHeading::new(wn, z, [v[3], v[4]], [f * ideal[0], f * ideal[1]])
+        .map_err(|e| ParamError::new("omega_n", e))?;
+    let mut c = MrasAutopilot::new(mras, v[0] * DEG, v[8] * DEG).map_err(|e| ParamError::new("heading_deg", e))?;
+    c.channel =
+        crate::trial::rudder_channel(info).map_err(|_| ParamError::new("type", "the model has no rudder command"))?;
+    Ok(Box::new(c))
+}
+
 const HEADING_LQ_PARAMS: &[ParamSpec] = &[
     spec!("lambda", "-", 10.0, 1e-6, 1e6, "rudder weight lambda in J = int(psi_err^2 + q22 r^2 + lambda delta^2)"),
     spec!("q22", "s^2", 0.0, 0.0, 1e6, "yaw-rate weight q22"),
@@ -1465,6 +1493,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         description: "integral sliding-mode heading autopilot (MSS integralSMCheading, Fossen 2021 eq. 16.479) with a third-order reference model (default estimates: the Mariner's)",
         params: HEADING_SMC_PARAMS,
         build: build_heading_smc,
+    },
+    ControllerEntry {
+        name: "heading_mras",
+        description: "model-reference adaptive heading autopilot (Van Amerongen 1982): PD gains adapted by Lyapunov laws to follow a second-order reference model",
+        params: HEADING_MRAS_PARAMS,
+        build: build_heading_mras,
     },
     ControllerEntry {
         name: "heading_lq",

@@ -531,3 +531,34 @@ fn integral_smc_autopilot_turns_the_mariner_without_steady_error() {
     let bad: ParamMap = [("lambda".to_string(), ParamValue::Number(-1.0))].into();
     assert!(vesselsim::registry::controller("heading_smc", &bad, &info).is_err());
 }
+
+#[test]
+fn mras_autopilot_follows_its_reference_model_on_the_mariner() {
+    // started at half the ideal gains, the adaptive autopilot steers the (nonlinear) Mariner to
+    // 30 deg and its K_p grows towards the ideal one
+    use vesselsim::params::{ParamMap, ParamValue};
+    let factory = vesselsim::registry::model("mariner", &ParamMap::new()).unwrap();
+    let info = factory.info();
+    let mut f = factory.fleet(1, StepConfig::default(), 0).unwrap();
+    let p: ParamMap = [
+        ("heading_deg".to_string(), ParamValue::Number(30.0)),
+        ("initial_fraction".to_string(), ParamValue::Number(0.5)),
+    ]
+    .into();
+    f.set_controller(0, Some(vesselsim::registry::controller("heading_mras", &p, &info).unwrap())).unwrap();
+    let mut snap = vesselsim::core::recorder::Snapshot::default();
+    f.snapshot(&mut snap);
+    let gain = |s: &vesselsim::core::recorder::Snapshot, k: &str| s.extras[0].iter().find(|(n, _)| n == k).map(|e| e.1);
+    f.step(1);
+    f.snapshot(&mut snap);
+    let kp0 = gain(&snap, "heading_mras.kp").unwrap();
+    f.step(20_000);
+    f.snapshot(&mut snap);
+    let kp = gain(&snap, "heading_mras.kp").unwrap();
+    let psi = snap.eta[0][5].to_degrees();
+    assert!(kp > kp0, "K_p adapts upwards from half the ideal: {kp0} -> {kp}");
+    // a PD in steady state: the straight-running rudder δ₀ (Bech, −1.108 deg) = K_p(ψ_r − ψ), so
+    // the heading settles δ₀/K_p off the set-point with the adapted K_p
+    let d0 = vesselsim::linearise::reverse_spiral("mariner", &ParamMap::new(), &[0.0]).unwrap()[0].rudder_deg;
+    assert!((psi - 30.0 - (-d0 / kp)).abs() < 0.01, "heading {psi} deg, expected {}", 30.0 - d0 / kp);
+}

@@ -334,3 +334,60 @@ mod tests {
         assert!((first / d - 2.691).abs() <= 5e-4 && (last / d - 0.4378).abs() <= 5e-5, "{} {}", first / d, last / d);
     }
 }
+
+/// [`MrasHeading`] as a controller: the set-point approached by the shortest turn, the rudder
+/// limited (the adaptation sees the limited rudder only through the response), the reference
+/// model started at the present heading.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MrasAutopilot {
+    /// The adaptive law.
+    pub mras: MrasHeading,
+    /// Set-point ψ_r (rad).
+    pub psi_ref: f64,
+    /// Rudder limit (rad).
+    pub delta_max: f64,
+    /// Input index of the rudder command.
+    pub channel: usize,
+    started: bool,
+}
+
+impl MrasAutopilot {
+    /// The autopilot; errors unless the rudder limit is positive and ψ_r finite.
+    pub fn new(mras: MrasHeading, psi_ref: f64, delta_max: f64) -> Result<Self, String> {
+        if !(delta_max > 0.0 && delta_max.is_finite() && psi_ref.is_finite()) {
+            return Err(format!(
+                "delta_max = {delta_max}, psi_ref = {psi_ref}: need delta_max > 0 and a finite set-point"
+            ));
+        }
+        Ok(MrasAutopilot { mras, psi_ref, delta_max, channel: 0, started: false })
+    }
+}
+
+impl vesselsim_core::controller::Controller for MrasAutopilot {
+    fn name(&self) -> &'static str {
+        "heading_mras"
+    }
+
+    fn control(&mut self, _t: f64, dt: f64, obs: &vesselsim_core::controller::Observation, u: &mut [f64]) {
+        let (psi, r) = (obs.eta[5], obs.nu[5]);
+        if !self.started {
+            self.mras.model = [psi, r];
+            self.started = true;
+        }
+        let target = psi + vesselsim_core::angle::ssa(self.psi_ref - psi);
+        let delta = self.mras.control(psi, r, target, dt);
+        if let Some(o) = u.get_mut(self.channel) {
+            *o = delta.clamp(-self.delta_max, self.delta_max);
+        }
+    }
+
+    fn recorded(&self, out: &mut Vec<(String, f64)>) {
+        out.push(("heading_mras.kp".into(), self.mras.gains[0]));
+        out.push(("heading_mras.kd".into(), self.mras.gains[1]));
+        out.push(("heading_mras.psi_m".into(), self.mras.model[0]));
+    }
+
+    fn boxed_clone(&self) -> Box<dyn vesselsim_core::controller::Controller> {
+        Box::new(self.clone())
+    }
+}
