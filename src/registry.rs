@@ -770,8 +770,14 @@ const WAVES_PARAMS: &[ParamSpec] = &[
     },
 ];
 
+/// The spec called `name` in the table `specs`. Every caller passes a name written next to its
+/// table in this file (the registry tests build every entry), so the lookup cannot miss.
+fn spec_named(specs: &'static [ParamSpec], name: &str) -> &'static ParamSpec {
+    specs.iter().find(|s| s.name == name).expect("a parameter name of its own table")
+}
+
 fn waves_spec(name: &str) -> &'static ParamSpec {
-    WAVES_PARAMS.iter().find(|s| s.name == name).expect("a WAVES_PARAMS name")
+    spec_named(WAVES_PARAMS, name)
 }
 
 /// The sea spectrum of `waves` parameters: JONSWAP (hs, tp, gamma), fetch-limited JONSWAP
@@ -1121,7 +1127,7 @@ fn build_heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controll
 
 /// The heading PID of `p` (keys already checked by the caller).
 fn heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<HeadingPid, ParamError> {
-    let spec = |n: &str| HEADING_PID_PARAMS.iter().find(|s| s.name == n).expect("known spec");
+    let spec = |n: &str| spec_named(HEADING_PID_PARAMS, n);
     let gains = match (
         number(p, "kp", spec("kp").range)?,
         number(p, "kd", spec("kd").range)?,
@@ -1179,7 +1185,7 @@ fn build_heading_kf(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controlle
     let pid_keys: Vec<&str> = HEADING_PID_PARAMS.iter().map(|s| s.name).collect();
     check_keys_of(p, HEADING_KF_PARAMS, &pid_keys)?;
     let v: Vec<f64> = HEADING_KF_PARAMS.iter().map(|s| number_of(p, s)).collect::<Result<_, _>>()?;
-    let spec = |n: &str| HEADING_PID_PARAMS.iter().find(|s| s.name == n).expect("known spec");
+    let spec = |n: &str| spec_named(HEADING_PID_PARAMS, n);
     let (k, t) = (number_of(p, spec("nomoto_k"))?, number_of(p, spec("nomoto_t"))?);
     let mut pid = p.clone();
     for s in HEADING_KF_PARAMS {
@@ -1266,7 +1272,7 @@ fn build_heading_lq(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controlle
         .filter(|n| !["kp", "kd", "ki", "omega_n", "zeta"].contains(n))
         .collect();
     check_keys_of(p, HEADING_LQ_PARAMS, &pid_keys)?;
-    let spec = |n: &str| HEADING_PID_PARAMS.iter().find(|s| s.name == n).expect("known spec");
+    let spec = |n: &str| spec_named(HEADING_PID_PARAMS, n);
     let (k, t) = (number_of(p, spec("nomoto_k"))?, number_of(p, spec("nomoto_t"))?);
     let (kp, kd) = vesselsim_control::lq::nomoto_lq_gains(
         k,
@@ -1372,7 +1378,7 @@ fn build_dp(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, Para
     let vec3 = |key: &str, default: Option<[f64; 3]>| -> Result<Vector3<f64>, ParamError> {
         match list(p, key)? {
             Some(v) if v.len() == 3 => {
-                let spec = DP_PARAMS.iter().find(|s| s.name == key).expect("a DP_PARAMS name");
+                let spec = spec_named(DP_PARAMS, key);
                 if let Some(bad) = v.iter().find(|x| !(x.is_finite() && **x >= spec.range[0] && **x <= spec.range[1])) {
                     return Err(ParamError::new(
                         key,
@@ -1392,7 +1398,7 @@ fn build_dp(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, Para
     let m_default = is_supply.then(|| supply.mass_matrix().diagonal().into());
     let d_default = is_supply.then(|| supply.damping_matrix().diagonal().into());
     let omega = vec3("omega", Some([0.3, 0.3, 0.1]))?;
-    let zeta = number_of(p, DP_PARAMS.iter().find(|s| s.name == "zeta").expect("zeta"))?;
+    let zeta = number_of(p, spec_named(DP_PARAMS, "zeta"))?;
     let gains = DpGains::pole_placement(
         vec3("mass_diag", m_default)?,
         vec3("damping_diag", d_default)?,
@@ -1418,7 +1424,7 @@ fn build_dp(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, Para
     };
     let eta_ref =
         Vector3::new(number_of(p, &DP_PARAMS[0])?, number_of(p, &DP_PARAMS[1])?, number_of(p, &DP_PARAMS[2])? * DEG);
-    let t_n = number_of(p, DP_PARAMS.iter().find(|s| s.name == "t_n").expect("t_n"))?;
+    let t_n = number_of(p, spec_named(DP_PARAMS, "t_n"))?;
     DpController::new(gains, b, n_max, t_n, omega.map(|w| 5.0 / w), eta_ref)
         .map(|c| Box::new(c) as Box<dyn Controller>)
         .map_err(|e| ParamError::new("b", e))

@@ -177,11 +177,9 @@ mod tests {
         for (v, e) in g.ki.iter().zip([676.44, 1134.12, 445238.0]) {
             qs(*v, e, 6);
         }
-        // the exact A.3 matrices: M = m T⁻¹M''T⁻¹, D = m √(g/L) T⁻¹D''T⁻¹, m = 6e6 kg, L = 76.2 m
-        let (mass, l) = (6e6, 76.2);
-        let m = Vector3::new(mass * 1.1274, mass * 1.8902, mass * l * l * 0.1278);
-        let sg = (9.81f64 / l).sqrt();
-        let d = Vector3::new(mass * sg * 0.0358, mass * sg * 0.1183, mass * sg * l * l * 0.0308);
+        // the exact A.3 matrices, from the library's supply vessel
+        let supply = vesselsim_core::vessels::Supply::new();
+        let (m, d) = (supply.mass_matrix().diagonal(), supply.damping_matrix().diagonal());
         let p = DpGains::pole_placement(m, d, Vector3::new(0.3, 0.3, 0.1), Vector3::repeat(1.0));
         for (v, e) in p.kp.iter().zip([608796.0, 1.02071e6, 4.45238e7]) {
             qs(*v, e, 6);

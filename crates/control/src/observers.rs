@@ -521,16 +521,11 @@ impl PassiveDpObserver {
 mod passive_observer_tests {
     use super::*;
 
+    /// The supply vessel's M and D (control.md App. A.3) from the library model.
     fn supply() -> (DMatrix<f64>, DMatrix<f64>) {
-        // control.md App. A.3: M = m T⁻¹M''T⁻¹, D = m √(g/L) T⁻¹D''T⁻¹, m = 6e6 kg, L = 76.2 m
-        let (mass, l) = (6e6, 76.2);
-        let sg = (9.81f64 / l).sqrt();
-        let m2 = [[1.1274, 0.0, 0.0], [0.0, 1.8902, -0.0744], [0.0, -0.0744, 0.1278]];
-        let d2 = [[0.0358, 0.0, 0.0], [0.0, 0.1183, -0.0124], [0.0, -0.0041, 0.0308]];
-        let ti = [1.0, 1.0, l];
-        let m = DMatrix::from_fn(3, 3, |i, j| mass * ti[i] * m2[i][j] * ti[j]);
-        let d = DMatrix::from_fn(3, 3, |i, j| mass * sg * ti[i] * d2[i][j] * ti[j]);
-        (m, d)
+        let v = vesselsim_core::vessels::Supply::new();
+        let to = |m: &vesselsim_core::nalgebra::Matrix3<f64>| DMatrix::from_fn(3, 3, |i, j| m[(i, j)]);
+        (to(v.mass_matrix()), to(v.damping_matrix()))
     }
 
     fn observer() -> PassiveDpObserver {
@@ -616,16 +611,23 @@ impl vesselsim_core::controller::Controller for FilteredHeadingAutopilot {
     }
 
     fn control(&mut self, t: f64, dt: f64, obs: &vesselsim_core::controller::Observation, u: &mut [f64]) {
-        let (k, tt, w0, l, kw, qc, rd) = self.design;
-        let kf = self.filter.get_or_insert_with(|| {
-            let mut f = KalmanWaveFilter::new(k, tt, w0, l, kw, qc, rd, dt).expect("design checked in new");
-            f.x[2] = obs.eta[5];
-            // start from the stationary covariance, not an arbitrary guess
-            if let Some((_, p)) = f.steady_state() {
-                f.p = p;
+        if self.filter.is_none() {
+            let (k, tt, w0, l, kw, qc, rd) = self.design;
+            // the design was checked in `new`; only the step is new here, and a fleet's step is > 0
+            if let Ok(mut f) = KalmanWaveFilter::new(k, tt, w0, l, kw, qc, rd, dt) {
+                f.x[2] = obs.eta[5];
+                // start from the stationary covariance, not an arbitrary guess
+                if let Some((_, p)) = f.steady_state() {
+                    f.p = p;
+                }
+                self.filter = Some(f);
             }
-            f
-        });
+        }
+        let Some(kf) = self.filter.as_mut() else {
+            // no filter (a non-positive step): steer on the measurement itself
+            self.pid.control(t, dt, obs, u);
+            return;
+        };
         kf.correct(obs.eta[5]);
         let (psi, r) = kf.low_frequency();
         let mut eta = *obs.eta;
