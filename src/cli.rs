@@ -562,9 +562,15 @@ fn list(json: bool) {
             out!("      {:<8} [{}] {}{}", s.name, s.unit, s.description, lim);
         }
         out!("    params:");
-        for p in m.params {
-            let d = p.default.map(|d| format!("default {d}, ")).unwrap_or_default();
-            out!("      {:<8} [{}] {} ({d}range {:?})", p.name, p.unit, p.description, p.range);
+        for p in (m.defaults)() {
+            out!(
+                "      {:<8} [{}] {} ({}, {})",
+                p.decl.name,
+                p.decl.unit,
+                p.decl.description,
+                param_default(&p),
+                vesselsim_core::params::format_range(p.decl.range)
+            );
         }
     }
     out!("Controllers:");
@@ -581,6 +587,31 @@ fn list(json: bool) {
         for p in c.params {
             let d = p.default.map(|d| format!("default {d}")).unwrap_or_else(|| "required".into());
             out!("      {:<17} [{}] {} ({d}, range {:?})", p.name, p.unit, p.description, p.range);
+        }
+    }
+}
+
+/// "default v", "default 6x6 [...]" or "unset" for a parameter's default.
+fn param_default(p: &vesselsim_core::params::ParamEntry) -> String {
+    use vesselsim_core::params::{ParamKind, ParamShape};
+    if p.value.iter().all(|v| v.is_nan()) {
+        return "unset by default".into();
+    }
+    let num = |v: f64| match p.decl.kind {
+        ParamKind::Flag => {
+            if v != 0.0 {
+                "1".to_string()
+            } else {
+                "0".to_string()
+            }
+        }
+        _ => format!("{v}"),
+    };
+    match p.decl.shape {
+        ParamShape::Scalar => format!("default {}", num(p.value[0])),
+        shape => {
+            let v: Vec<String> = p.value.iter().map(|v| num(*v)).collect();
+            format!("{} default [{}]", shape.describe(), v.join(", "))
         }
     }
 }
@@ -622,10 +653,11 @@ pub fn measure(
     let factory = registry::model(vessel, &ParamMap::new())?;
     let mut fleet = factory.fleet(vessels, StepConfig { dt, method }, 0)?;
     fleet.set_threads(threads)?;
-    let nu = fleet.n_inputs();
-    let mut u = vec![0.0; nu];
-    if nu > 0 {
-        u[0] = 10.0 * crate::params::DEG;
+    // the nominal commands (a tanker keeps its shaft speed) with 10 deg of rudder
+    let info = fleet.info();
+    let mut u = info.nominal_input.clone();
+    if let Some(r) = info.rudder {
+        u[r.command] = 10.0 * crate::params::DEG;
     }
     fleet.set_inputs(&u)?;
     fleet.step(1); // warm-up: thread pool, page faults

@@ -55,9 +55,9 @@ pub fn jacobians(fleet: &dyn AnyFleet, x0: &[f64], u0: &[f64]) -> Result<(DMatri
     for j in 0..nx {
         let h = eps * x0[j].abs().max(1.0);
         x[j] = x0[j] + h;
-        fleet.derivative_of(0.0, &x, u0, &mut fp)?;
+        fleet.derivative_of(0, 0.0, &x, u0, &mut fp)?;
         x[j] = x0[j] - h;
-        fleet.derivative_of(0.0, &x, u0, &mut fm)?;
+        fleet.derivative_of(0, 0.0, &x, u0, &mut fm)?;
         x[j] = x0[j];
         for i in 0..nx {
             a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
@@ -67,9 +67,9 @@ pub fn jacobians(fleet: &dyn AnyFleet, x0: &[f64], u0: &[f64]) -> Result<(DMatri
     for j in 0..nu {
         let h = eps * u0[j].abs().max(1.0);
         u[j] = u0[j] + h;
-        fleet.derivative_of(0.0, x0, &u, &mut fp)?;
+        fleet.derivative_of(0, 0.0, x0, &u, &mut fp)?;
         u[j] = u0[j] - h;
-        fleet.derivative_of(0.0, x0, &u, &mut fm)?;
+        fleet.derivative_of(0, 0.0, x0, &u, &mut fm)?;
         u[j] = u0[j];
         for i in 0..nx {
             b[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
@@ -168,7 +168,7 @@ fn surge_equilibrium(fleet: &dyn AnyFleet, x: &[f64], u: &[f64], iu: usize) -> R
     let mut z = x.to_vec();
     let mut f = |s: f64, z: &mut Vec<f64>| -> Result<f64> {
         z[iu] = s;
-        fleet.derivative_of(0.0, z, u, &mut d)?;
+        fleet.derivative_of(0, 0.0, z, u, &mut d)?;
         Ok(d[iu])
     };
     let (mut s0, mut s1) = (x[iu], x[iu] * 1.01 + 0.01);
@@ -220,7 +220,7 @@ pub fn reverse_spiral(vessel: &str, params: &ParamMap, rates_deg_s: &[f64]) -> R
             x[k] = z[2];
         }
         u[rudder_in] = z[2];
-        fleet.derivative_of(0.0, x, u, &mut d)?;
+        fleet.derivative_of(0, 0.0, x, u, &mut d)?;
         Ok([d[iu], d[iv], d[ir]])
     };
     let u_nominal = x[iu];

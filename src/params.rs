@@ -31,22 +31,7 @@ impl ParamValue {
 /// Parameters by name.
 pub type ParamMap = BTreeMap<String, ParamValue>;
 
-/// A parameter problem: which key, and what is wrong.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{key}: {message}")]
-pub struct ParamError {
-    /// The offending key (relative to the entry, e.g. `omega_n`).
-    pub key: String,
-    /// What is wrong, including the allowed values.
-    pub message: String,
-}
-
-impl ParamError {
-    /// A new error for `key`.
-    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
-        ParamError { key: key.into(), message: message.into() }
-    }
-}
+pub use vesselsim_core::params::ParamError;
 
 /// Description of one parameter, for `vesselsim list` and validation.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]

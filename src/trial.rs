@@ -211,7 +211,7 @@ pub fn run_manoeuvre(spec: &TrialSpec) -> Result<TrialRun> {
     let n_steps = (spec.duration / spec.config.dt).round() as u64;
     let mut samples = Vec::with_capacity(n_steps as usize + 1);
     let sample = |fleet: &dyn vesselsim_core::fleet::AnyFleet, x: &[f64]| -> Result<TrialSample> {
-        let (eta, nu) = fleet.pose_of(x)?;
+        let (eta, nu) = fleet.pose_of(0, x)?;
         Ok(TrialSample {
             t: fleet.t(),
             x: eta[0],

@@ -244,7 +244,7 @@ fn tanker_crash_stop_matches_the_spec() {
     assert!(first == 617.0 && t > 616.5 && t <= 617.0, "first sample {first}, interpolated {t}");
     // the full-astern order is the shaft input's lower limit; the model's domain ends at u = 0,
     // which the ship reaches after the stop criterion, and the trial reports it
-    assert!(run.diverged.as_ref().is_some_and(|(td, r)| *td > t && r.contains("u > 0")), "{:?}", run.diverged);
+    assert!(run.diverged.as_ref().is_some_and(|(td, r)| *td > t && r.contains("u_r > 0")), "{:?}", run.diverged);
     // a ship with no shaft command has no stopping test
     let e = trial::stopping(&TrialSpec::new("mariner", Manoeuvre::Stop { shaft: None }, 10.0), 0.05).unwrap_err();
     assert!(e.to_string().contains("no shaft command"), "{e}");

@@ -14,9 +14,12 @@ ArrayLike = Union[np.ndarray, Sequence[float], Sequence[Sequence[float]], float]
 class Fleet:
     """N vessels of one model, stepped in parallel by the Rust engine.
 
-    All vessels share one immutable model; each has its own state, held commands, optional
-    controller, disturbances and a random stream derived from ``(seed, index)``, so results are
-    bit-identical whatever the thread count (``threads`` or ``RAYON_NUM_THREADS``).
+    The vessels share one model, or each has its own when ``params`` gives a parameter per
+    vessel; each has its own state, held commands (the model's nominal actuators, e.g. the
+    tanker's 80 rpm), optional controller, disturbances and a random stream derived from
+    ``(seed, index)``, so results are bit-identical whatever the thread count (``threads`` or
+    ``RAYON_NUM_THREADS``). Vessel i of a fleet with per-vessel parameters is bit-identical to a
+    one-vessel fleet built with vessel i's values.
 
     Parameters
     ----------
@@ -31,7 +34,10 @@ class Fleet:
     seed : int, default 0
         Seed of the per-vessel random streams.
     params : dict, optional
-        Model parameters, e.g. ``{"u0": 8.0}``.
+        Model parameters by name (see ``describe(vessel)["parameters"]``), e.g. ``{"u0": 8.0}``.
+        A scalar is shared by every vessel; an array of length n gives a scalar parameter per
+        vessel (shape ``(n, k)`` or ``(n, r, c)`` for a vector or matrix parameter). Angles in
+        rad, or with a ``_deg`` key (``delta_max_deg``); ``"M_A[1,1]"`` names one element.
     threads : int, optional
         Dedicated worker threads; default: rayon's pool (``RAYON_NUM_THREADS`` or all cores).
 
@@ -44,6 +50,9 @@ class Fleet:
     >>> f.step(u=np.radians([[10.0], [-10.0]]), steps=600)
     >>> bool(f.eta[0, 5] > 0 > f.eta[1, 5])   # positive rudder turns to starboard
     True
+    >>> g = vesselsim.Fleet("mariner", n=3, params={"Nr": [-166e-5, -150e-5, -180e-5]})
+    >>> g.params["Nr"].tolist()
+    [-0.00166, -0.0015, -0.0018]
     """
 
     def __init__(
@@ -122,6 +131,12 @@ class Fleet:
     def inputs(self) -> np.ndarray:
         """Held commands, shape (n, nu)."""
         return self._inner.inputs
+
+    @property
+    def params(self) -> dict:
+        """Every model parameter of every vessel: ``{name: array}`` of shape (n,) for a scalar,
+        (n, k) or (n, r, c) for a vector or matrix (NaN: an optional parameter left unset)."""
+        return self._inner.params
 
     @property
     def eta(self) -> np.ndarray:

@@ -50,7 +50,7 @@ pub fn parse_name(name: &str) -> Option<(Manoeuvre, Method, f64)> {
 /// and return, per time, the native state [u₁ v r x y ψ δᵢ] and the command of the step.
 pub fn run_mariner(man: Manoeuvre, method: Method, dt: f64, times: &[f64]) -> Vec<([f64; 7], f64)> {
     let model = Mariner::default();
-    let mut fleet = Fleet::new(model, 1, StepConfig { dt, method }, 0).unwrap();
+    let mut fleet = Fleet::new(model.clone(), 1, StepConfig { dt, method }, 0).unwrap();
     let controller: Box<dyn Controller> = match man {
         Manoeuvre::Turn(d) => Box::new(ConstantCommand { u: vec![d] }),
         Manoeuvre::ZigZag(d, s) => Box::new(ZigZag::new(d, s)),

@@ -17,6 +17,12 @@ pub enum CoreError {
     /// A parameter outside its allowed range.
     #[error("{name} = {value} is out of range: {allowed}")]
     OutOfRange { name: String, value: f64, allowed: String },
+    /// A model parameter (or parameter combination) that the model cannot use.
+    #[error("{key}: {message}")]
+    Parameter { key: String, message: String },
+    /// An allocation the size of which the user asked for failed.
+    #[error("out of memory: cannot allocate {what}")]
+    OutOfMemory { what: String },
     /// An index past the end of the fleet.
     #[error("vessel index {index} out of range for a fleet of {n}")]
     VesselIndex { index: usize, n: usize },

@@ -1,17 +1,18 @@
-//! `Fleet`: N vessels of one model type — one shared immutable model and a batch of states —
-//! stepped data-parallel with rayon.
+//! `Fleet`: N vessels of one model type — the model (one shared, or one per vessel when a study
+//! varies its parameters) and a batch of states — stepped data-parallel with rayon.
 //!
 //! Each vessel owns its state, input, integrator memory, optional controller, disturbances and an
-//! RNG stream derived from (seed, vessel index), so results do not depend on the thread count.
+//! RNG stream derived from (seed, group, vessel index) (see [`crate::rng`]), so results do not
+//! depend on the thread count or on how vessels are grouped.
 
 use crate::controller::{Controller, Observation};
 use crate::disturbance::Disturbance;
 use crate::error::{CoreError, CoreResult};
 use crate::integrator::{AdamsBashforth2, ClassicRk4, ForwardEuler, HeunRk2, Integrator, IntegratorState, Method};
+use crate::params::{element_of, ParamDecl, ParamSet};
 use crate::recorder::{Recorder, Snapshot};
 use crate::vessel::{Loads, StateVector, Vessel, VesselInfo};
 use rand_chacha::ChaCha8Rng;
-use rand_core::SeedableRng;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -68,55 +69,144 @@ struct VesselSlot<V: Vessel> {
     status: VesselStatus,
 }
 
-/// Derive the RNG stream of vessel `index` from the fleet seed.
-pub fn vessel_rng(seed: u64, index: usize) -> ChaCha8Rng {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    rng.set_stream(index as u64);
-    rng
-}
+pub use crate::rng::vessel_rng;
 
 /// N vessels of one model. States have shape (n_vessels × nx), inputs (n_vessels × nu).
+///
+/// The model is shared (one `V` for every vessel) or per vessel (`n` of them, after
+/// [`Fleet::from_models`] or [`Fleet::set_model`]); vessel i of a per-vessel fleet steps exactly
+/// as a one-vessel fleet of its model does.
 pub struct Fleet<V: Vessel> {
-    model: Arc<V>,
+    models: Vec<V>,
+    per_vessel: bool,
     config: StepConfig,
     slots: Vec<VesselSlot<V>>,
     steps_done: u64,
     seed: u64,
+    group: u64,
+    first_index: u64,
     pool: Option<Arc<rayon::ThreadPool>>,
 }
 
 /// Smallest number of vessels one rayon task steps.
 const MIN_VESSELS_PER_TASK: usize = 16;
 
+/// Largest fleet (vessels) one `Fleet` holds.
+pub const MAX_FLEET: usize = 1 << 32;
+
 impl<V: Vessel> Fleet<V> {
-    /// `n` vessels of `model` at its nominal state with zero inputs.
+    /// `n` vessels sharing `model`, at its nominal state holding its nominal commands.
     pub fn new(model: V, n: usize, config: StepConfig, seed: u64) -> CoreResult<Self> {
-        Self::with_model(Arc::new(model), n, config, seed)
+        let slots = Self::slots(n, config, seed, |_| &model)?;
+        Ok(Fleet {
+            models: vec![model],
+            per_vessel: false,
+            config,
+            slots,
+            steps_done: 0,
+            seed,
+            group: 0,
+            first_index: 0,
+            pool: None,
+        })
     }
 
-    /// As [`Fleet::new`] with a shared model.
-    pub fn with_model(model: Arc<V>, n: usize, config: StepConfig, seed: u64) -> CoreResult<Self> {
+    /// One vessel per model of `models` (their parameters may differ), each at its own nominal
+    /// state holding its own nominal commands.
+    pub fn from_models(models: Vec<V>, config: StepConfig, seed: u64) -> CoreResult<Self> {
+        let slots = Self::slots(models.len(), config, seed, |i| &models[i])?;
+        Ok(Fleet { models, per_vessel: true, config, slots, steps_done: 0, seed, group: 0, first_index: 0, pool: None })
+    }
+
+    fn slots<'a>(
+        n: usize,
+        config: StepConfig,
+        seed: u64,
+        model: impl Fn(usize) -> &'a V,
+    ) -> CoreResult<Vec<VesselSlot<V>>>
+    where
+        V: 'a,
+    {
         if !(config.dt > 0.0 && config.dt.is_finite()) {
             return Err(CoreError::OutOfRange { name: "dt".into(), value: config.dt, allowed: "> 0 s".into() });
         }
-        let x0 = model.nominal_state();
-        let slots = (0..n)
-            .map(|i| VesselSlot {
-                x: x0,
-                u: V::Input::zeros(),
+        if n > MAX_FLEET {
+            return Err(CoreError::OutOfRange {
+                name: "n".into(),
+                value: n as f64,
+                allowed: format!("<= {MAX_FLEET} vessels"),
+            });
+        }
+        let mut slots = Vec::new();
+        slots.try_reserve_exact(n).map_err(|_| CoreError::OutOfMemory {
+            what: format!(
+                "a fleet of {n} vessels ({} bytes of state)",
+                n.saturating_mul(std::mem::size_of::<VesselSlot<V>>())
+            ),
+        })?;
+        slots.extend((0..n).map(|i| {
+            let m = model(i);
+            VesselSlot {
+                x: m.nominal_state(),
+                u: m.nominal_input(),
                 memory: IntegratorState::default(),
                 controller: None,
                 disturbances: Vec::new(),
-                rng: vessel_rng(seed, i),
+                rng: vessel_rng(seed, 0, i as u64),
                 status: VesselStatus::Active,
-            })
-            .collect();
-        Ok(Fleet { model, config, slots, steps_done: 0, seed, pool: None })
+            }
+        }));
+        Ok(slots)
     }
 
-    /// The shared model.
-    pub fn model(&self) -> &Arc<V> {
-        &self.model
+    /// The model of vessel 0 (the shared model of a fleet that has one).
+    pub fn model(&self) -> &V {
+        &self.models[0]
+    }
+
+    /// The model of vessel `i`.
+    pub fn model_of(&self, i: usize) -> CoreResult<&V> {
+        self.check_index(i)?;
+        Ok(&self.models[if self.per_vessel { i } else { 0 }])
+    }
+
+    /// True once vessels have models of their own.
+    pub fn is_per_vessel(&self) -> bool {
+        self.per_vessel
+    }
+
+    /// Give vessel `i` its own model (the fleet becomes per vessel); its state, commands and
+    /// integrator memory are kept.
+    pub fn set_model(&mut self, i: usize, model: V) -> CoreResult<()> {
+        self.check_index(i)?;
+        self.make_per_vessel()?;
+        self.models[i] = model;
+        Ok(())
+    }
+
+    fn make_per_vessel(&mut self) -> CoreResult<()> {
+        if !self.per_vessel {
+            let n = self.slots.len();
+            let mut models = Vec::new();
+            models
+                .try_reserve_exact(n)
+                .map_err(|_| CoreError::OutOfMemory { what: format!("{n} per-vessel models") })?;
+            models.resize(n, self.models[0].clone());
+            self.models = models;
+            self.per_vessel = true;
+        }
+        Ok(())
+    }
+
+    /// Re-derive every vessel's RNG stream from (`seed`, `group`, `first_index` + i): a fleet
+    /// that is group `group` of a run, or a shard starting at global index `first_index`.
+    pub fn set_rng_streams(&mut self, seed: u64, group: u64, first_index: u64) {
+        self.seed = seed;
+        self.group = group;
+        self.first_index = first_index;
+        for (i, s) in self.slots.iter_mut().enumerate() {
+            s.rng = vessel_rng(seed, group, first_index + i as u64);
+        }
     }
 
     /// Number of vessels.
@@ -137,6 +227,11 @@ impl<V: Vessel> Fleet<V> {
     /// Seed of the per-vessel RNG streams.
     pub fn seed(&self) -> u64 {
         self.seed
+    }
+
+    /// (group, global index of vessel 0) of the RNG streams.
+    pub fn streams(&self) -> (u64, u64) {
+        (self.group, self.first_index)
     }
 
     /// Simulation time t = k·dt (s), computed from the step count, not accumulated.
@@ -165,6 +260,24 @@ impl<V: Vessel> Fleet<V> {
         Ok(())
     }
 
+    /// `x` must be finite and, with the current the vessel's disturbances impose at t, inside
+    /// its model's domain.
+    fn check_state(&self, i: usize, x: &V::State) -> CoreResult<()> {
+        let model = self.model_of(i)?;
+        if let Some(k) = x.as_slice().iter().position(|v| !v.is_finite()) {
+            return Err(CoreError::OutOfRange {
+                name: format!("state[{i}].{}", model.info().states[k].name),
+                value: x.as_slice()[k],
+                allowed: "finite".into(),
+            });
+        }
+        let current = environment_loads(model, &self.slots[i].disturbances, self.t(), x).current_ned;
+        if let Err(reason) = model.check_domain(x, &current) {
+            return Err(CoreError::OutOfRange { name: format!("state[{i}]"), value: f64::NAN, allowed: reason });
+        }
+        Ok(())
+    }
+
     fn check_index(&self, i: usize) -> CoreResult<()> {
         if i < self.slots.len() {
             Ok(())
@@ -182,18 +295,7 @@ impl<V: Vessel> Fleet<V> {
     /// Set the state of vessel `i`; it must be finite and inside the model's domain. Resets the
     /// integrator memory and a diverged status.
     pub fn set_state(&mut self, i: usize, x: V::State) -> CoreResult<()> {
-        self.check_index(i)?;
-        let info_names = || self.model.info();
-        if let Some(k) = x.as_slice().iter().position(|v| !v.is_finite()) {
-            return Err(CoreError::OutOfRange {
-                name: format!("state[{i}].{}", info_names().states[k].name),
-                value: x.as_slice()[k],
-                allowed: "finite".into(),
-            });
-        }
-        if let Err(reason) = self.model.check_domain(&x) {
-            return Err(CoreError::OutOfRange { name: format!("state[{i}]"), value: f64::NAN, allowed: reason });
-        }
+        self.check_state(i, &x)?;
         let slot = &mut self.slots[i];
         slot.x = x;
         slot.memory.reset();
@@ -212,7 +314,7 @@ impl<V: Vessel> Fleet<V> {
         self.check_index(i)?;
         if let Some(k) = u.as_slice().iter().position(|v| !v.is_finite()) {
             return Err(CoreError::OutOfRange {
-                name: format!("input[{i}].{}", self.model.info().inputs[k].name),
+                name: format!("input[{i}].{}", self.model().info().inputs[k].name),
                 value: u.as_slice()[k],
                 allowed: "finite".into(),
             });
@@ -254,16 +356,20 @@ impl<V: Vessel> Fleet<V> {
         if n_steps == 0 {
             return;
         }
-        let model: &V = &self.model;
+        let models: &[V] = &self.models;
+        let stride = usize::from(self.per_vessel);
         let config = self.config;
         let k0 = self.steps_done;
         let slots = &mut self.slots;
         let mut work = move || {
-            slots.par_iter_mut().with_min_len(MIN_VESSELS_PER_TASK).for_each(|slot| match config.method {
-                Method::Euler => advance_vessel(model, &ForwardEuler, config.dt, k0, n_steps, slot),
-                Method::AdamsBashforth2 => advance_vessel(model, &AdamsBashforth2, config.dt, k0, n_steps, slot),
-                Method::Heun => advance_vessel(model, &HeunRk2, config.dt, k0, n_steps, slot),
-                Method::Rk4 => advance_vessel(model, &ClassicRk4, config.dt, k0, n_steps, slot),
+            slots.par_iter_mut().enumerate().with_min_len(MIN_VESSELS_PER_TASK).for_each(|(i, slot)| {
+                let model = &models[i * stride];
+                match config.method {
+                    Method::Euler => advance_vessel(model, &ForwardEuler, config.dt, k0, n_steps, slot),
+                    Method::AdamsBashforth2 => advance_vessel(model, &AdamsBashforth2, config.dt, k0, n_steps, slot),
+                    Method::Heun => advance_vessel(model, &HeunRk2, config.dt, k0, n_steps, slot),
+                    Method::Rk4 => advance_vessel(model, &ClassicRk4, config.dt, k0, n_steps, slot),
+                }
             });
         };
         match &self.pool {
@@ -287,12 +393,14 @@ impl<V: Vessel> Fleet<V> {
         snap.diverged.resize(n, false);
         snap.extras.resize_with(n, Vec::new);
         let t = self.t();
+        let stride = usize::from(self.per_vessel);
         for (i, s) in self.slots.iter().enumerate() {
+            let model = &self.models[i * stride];
             snap.states[i * nx..(i + 1) * nx].copy_from_slice(s.x.as_slice());
             snap.inputs[i * nu..(i + 1) * nu].copy_from_slice(s.u.as_slice());
-            let eta = self.model.eta(&s.x);
+            let eta = model.eta(&s.x);
             snap.eta[i] = eta;
-            snap.nu[i] = self.model.nu(&s.x);
+            snap.nu[i] = model.nu(&s.x);
             snap.diverged[i] = s.status.is_diverged();
             let extras = &mut snap.extras[i];
             extras.clear();
@@ -398,9 +506,9 @@ fn advance_vessel<V: Vessel, I: Integrator>(model: &V, method: &I, dt: f64, k0: 
         for d in slot.disturbances.iter_mut() {
             d.advance(t, dt, &mut slot.rng);
         }
-        let mut next = integrate_stage(model, method, &slot.disturbances, &mut slot.memory, t, dt, &x, &u);
+        let (mut next, current) = integrate_stage(model, method, &slot.disturbances, &mut slot.memory, t, dt, &x, &u);
         model.normalize(&mut next);
-        if let Err(status) = check_stage(model, &next, (k + 1) as f64 * dt) {
+        if let Err(status) = check_stage(model, &next, &current, (k + 1) as f64 * dt) {
             slot.status = status;
             break;
         }
@@ -437,7 +545,9 @@ fn control_stage<V: Vessel>(
     c.control(t, dt, &obs, u.as_mut_slice());
 }
 
-/// Integrate one step; the undisturbed case skips the loads entirely.
+/// Integrate one step; the undisturbed case skips the loads entirely. Returns the next state
+/// and the ocean current of the step's last stage (for the domain check; currents do not depend
+/// on the state and are constant or held over a step).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn integrate_stage<V: Vessel, I: Integrator>(
@@ -449,18 +559,20 @@ fn integrate_stage<V: Vessel, I: Integrator>(
     dt: f64,
     x: &V::State,
     u: &V::Input,
-) -> V::State {
+) -> (V::State, [f64; 3]) {
     if disturbances.is_empty() {
-        method.step(
+        let next = method.step(
             memory,
             t,
             x,
             dt,
             #[inline(always)]
             |ts, xs| model.derivative(ts, xs, u, &Loads::ZERO),
-        )
+        );
+        (next, [0.0; 3])
     } else {
-        method.step(
+        let mut current = [0.0; 3];
+        let next = method.step(
             memory,
             t,
             x,
@@ -468,20 +580,22 @@ fn integrate_stage<V: Vessel, I: Integrator>(
             #[inline(always)]
             |ts, xs| {
                 let loads = environment_loads(model, disturbances, ts, xs);
+                current = loads.current_ned;
                 model.derivative(ts, xs, u, &loads)
             },
-        )
+        );
+        (next, current)
     }
 }
 
-/// Check: a non-finite state or one outside the model's domain freezes the vessel at its last
-/// valid state from time `t_next`.
+/// Check: a non-finite state or one outside the model's domain (with the water's velocity
+/// `current_ned`) freezes the vessel at its last valid state from time `t_next`.
 #[inline(always)]
-fn check_stage<V: Vessel>(model: &V, next: &V::State, t_next: f64) -> Result<(), VesselStatus> {
+fn check_stage<V: Vessel>(model: &V, next: &V::State, current_ned: &[f64; 3], t_next: f64) -> Result<(), VesselStatus> {
     if !next.all_finite() {
         return Err(non_finite_status(model, next, t_next));
     }
-    model.check_domain(next).map_err(|reason| domain_status(next, t_next, reason))
+    model.check_domain(next, current_ned).map_err(|reason| domain_status(next, t_next, reason))
 }
 
 /// The status of a vessel that left its model's domain (kept out of the hot loop).
@@ -531,11 +645,23 @@ pub trait AnyFleet: Send + Sync {
     fn eta_into(&self, out: &mut [f64]) -> CoreResult<()>;
     /// ν of every vessel into `out` (n × 6).
     fn nu_into(&self, out: &mut [f64]) -> CoreResult<()>;
-    /// (η, ν) of any state `x` of this fleet's model (model order), e.g. a rejected one.
-    fn pose_of(&self, x: &[f64]) -> CoreResult<([f64; 6], [f64; 6])>;
-    /// The model's ẋ = f(t, x, u) with no environmental loads, into `out` (for equilibria and
-    /// linearisation; actuator limits act as in a step).
-    fn derivative_of(&self, t: f64, x: &[f64], u: &[f64], out: &mut [f64]) -> CoreResult<()>;
+    /// (η, ν) of any state `x` of vessel `i`'s model (model order), e.g. a rejected one.
+    fn pose_of(&self, i: usize, x: &[f64]) -> CoreResult<([f64; 6], [f64; 6])>;
+    /// Vessel `i`'s model ẋ = f(t, x, u) with no environmental loads, into `out` (for equilibria
+    /// and linearisation; actuator limits act as in a step).
+    fn derivative_of(&self, i: usize, t: f64, x: &[f64], u: &[f64], out: &mut [f64]) -> CoreResult<()>;
+    /// The model's parameter declarations.
+    fn param_decls(&self) -> &'static [ParamDecl];
+    /// Values of parameter `k` (declaration order) of every vessel: n × len(k), vessel-major.
+    fn param_values(&self, k: usize) -> Vec<f64>;
+    /// Set parameter element `element` (`Nr`, `M_A[1,1]`) to `values`: one value for every
+    /// vessel, or n values, one per vessel (the fleet becomes per vessel). States, commands and
+    /// integrator memory are kept; every value is checked and nothing changes on error.
+    fn set_param_element(&mut self, element: &str, values: &[f64]) -> CoreResult<()>;
+    /// True once vessels have models of their own.
+    fn is_per_vessel(&self) -> bool;
+    /// Re-derive the vessels' RNG streams (see [`Fleet::set_rng_streams`]).
+    fn set_rng_streams(&mut self, seed: u64, group: u64, first_index: u64);
     /// Status of every vessel.
     fn statuses(&self) -> Vec<VesselStatus>;
     /// Give vessel `i` a controller.
@@ -564,7 +690,7 @@ fn check_len(what: &str, expected: usize, found: usize) -> CoreResult<()> {
 
 impl<V: Vessel> AnyFleet for Fleet<V> {
     fn info(&self) -> VesselInfo {
-        self.model.info()
+        self.model().info()
     }
     fn len(&self) -> usize {
         self.slots.len()
@@ -592,18 +718,8 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
     fn set_states(&mut self, x: &[f64]) -> CoreResult<()> {
         let nx = V::State::DIM;
         check_len("states (n × nx)", self.slots.len() * nx, x.len())?;
-        let info = self.model.info();
         for (i, row) in x.chunks_exact(nx).enumerate() {
-            if let Some(k) = row.iter().position(|v| !v.is_finite()) {
-                return Err(CoreError::OutOfRange {
-                    name: format!("state[{i}].{}", info.states[k].name),
-                    value: row[k],
-                    allowed: "finite".into(),
-                });
-            }
-            if let Err(reason) = self.model.check_domain(&V::State::from_slice(row)) {
-                return Err(CoreError::OutOfRange { name: format!("state[{i}]"), value: f64::NAN, allowed: reason });
-            }
+            self.check_state(i, &V::State::from_slice(row))?;
         }
         for (i, row) in x.chunks_exact(nx).enumerate() {
             self.set_state(i, V::State::from_slice(row))?;
@@ -625,7 +741,7 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
         if !broadcast {
             check_len("inputs (n × nu, or nu to broadcast)", n * nu, u.len())?;
         }
-        let info = self.model.info();
+        let info = self.model().info();
         if let Some(k) = u.iter().position(|v| !v.is_finite()) {
             return Err(CoreError::OutOfRange {
                 name: format!("input.{}", info.inputs[k % nu].name),
@@ -641,30 +757,86 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
     }
     fn eta_into(&self, out: &mut [f64]) -> CoreResult<()> {
         check_len("eta buffer (n × 6)", self.slots.len() * 6, out.len())?;
-        for (o, s) in out.chunks_exact_mut(6).zip(&self.slots) {
-            o.copy_from_slice(&self.model.eta(&s.x));
+        let stride = usize::from(self.per_vessel);
+        for (i, (o, s)) in out.chunks_exact_mut(6).zip(&self.slots).enumerate() {
+            o.copy_from_slice(&self.models[i * stride].eta(&s.x));
         }
         Ok(())
     }
     fn nu_into(&self, out: &mut [f64]) -> CoreResult<()> {
         check_len("nu buffer (n × 6)", self.slots.len() * 6, out.len())?;
-        for (o, s) in out.chunks_exact_mut(6).zip(&self.slots) {
-            o.copy_from_slice(&self.model.nu(&s.x));
+        let stride = usize::from(self.per_vessel);
+        for (i, (o, s)) in out.chunks_exact_mut(6).zip(&self.slots).enumerate() {
+            o.copy_from_slice(&self.models[i * stride].nu(&s.x));
         }
         Ok(())
     }
-    fn pose_of(&self, x: &[f64]) -> CoreResult<([f64; 6], [f64; 6])> {
+    fn pose_of(&self, i: usize, x: &[f64]) -> CoreResult<([f64; 6], [f64; 6])> {
         check_len("state", V::State::DIM, x.len())?;
+        let model = self.model_of(i)?;
         let x = V::State::from_slice(x);
-        Ok((self.model.eta(&x), self.model.nu(&x)))
+        Ok((model.eta(&x), model.nu(&x)))
     }
-    fn derivative_of(&self, t: f64, x: &[f64], u: &[f64], out: &mut [f64]) -> CoreResult<()> {
+    fn derivative_of(&self, i: usize, t: f64, x: &[f64], u: &[f64], out: &mut [f64]) -> CoreResult<()> {
         check_len("state", V::State::DIM, x.len())?;
         check_len("input", V::Input::DIM, u.len())?;
         check_len("derivative buffer", V::State::DIM, out.len())?;
-        let d = self.model.derivative(t, &V::State::from_slice(x), &V::Input::from_slice(u), &Loads::ZERO);
+        let d = self.model_of(i)?.derivative(t, &V::State::from_slice(x), &V::Input::from_slice(u), &Loads::ZERO);
         out.copy_from_slice(d.as_slice());
         Ok(())
+    }
+    fn param_decls(&self) -> &'static [ParamDecl] {
+        V::Params::decls()
+    }
+    fn param_values(&self, k: usize) -> Vec<f64> {
+        let mut out = Vec::new();
+        let stride = usize::from(self.per_vessel);
+        for i in 0..self.slots.len() {
+            self.models[i * stride].params().write_param(k, &mut out);
+        }
+        out
+    }
+    fn set_param_element(&mut self, element: &str, values: &[f64]) -> CoreResult<()> {
+        let n = self.slots.len();
+        element_of::<V::Params>(element)?;
+        if values.len() != 1 && values.len() != n {
+            return Err(CoreError::ShapeMismatch {
+                what: format!("values of parameter {element} (1, or one per vessel)"),
+                expected: n,
+                found: values.len(),
+            });
+        }
+        if values.len() == 1 && !self.per_vessel {
+            let mut p = self.models[0].params().clone();
+            p.set_element(element, values[0])?;
+            self.models[0] = V::from_params(&p)?;
+            return Ok(());
+        }
+        // build every new model first, so an error leaves the fleet as it was
+        let stride = usize::from(self.per_vessel);
+        let mut models = Vec::new();
+        models.try_reserve_exact(n).map_err(|_| CoreError::OutOfMemory { what: format!("{n} per-vessel models") })?;
+        for i in 0..n {
+            let mut p = self.models[i * stride].params().clone();
+            let v = values[if values.len() == 1 { 0 } else { i }];
+            p.set_element(element, v)
+                .map_err(|e| CoreError::Parameter { key: format!("{}[vessel {i}]", e.key), message: e.message })?;
+            models.push(V::from_params(&p).map_err(|e| match e {
+                CoreError::Parameter { key, message } => {
+                    CoreError::Parameter { key: format!("{key}[vessel {i}]"), message }
+                }
+                other => other,
+            })?);
+        }
+        self.models = models;
+        self.per_vessel = true;
+        Ok(())
+    }
+    fn is_per_vessel(&self) -> bool {
+        self.per_vessel
+    }
+    fn set_rng_streams(&mut self, seed: u64, group: u64, first_index: u64) {
+        Fleet::set_rng_streams(self, seed, group, first_index)
     }
     fn statuses(&self) -> Vec<VesselStatus> {
         self.slots.iter().map(|s| s.status.clone()).collect()

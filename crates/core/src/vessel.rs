@@ -1,6 +1,8 @@
 //! The `Vessel` trait: continuous-time dynamics ẋ = f(t, x, u, loads) of one craft, and what a
 //! model tells about itself (state and input names, units, limits, parameters).
 
+use crate::error::CoreResult;
+use crate::params::{param_table, ParamEntry, ParamSet};
 use nalgebra::SVector;
 use std::fmt::Debug;
 use std::ops::{Add, Mul};
@@ -123,22 +125,18 @@ pub fn check_pitch(theta: f64) -> Result<(), String> {
     Ok(())
 }
 
-/// A model parameter a user may set (scenario files, Python).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Parameter {
-    /// Identifier.
-    pub name: &'static str,
-    /// Current value.
-    pub value: f64,
-    /// SI unit.
-    pub unit: &'static str,
-    /// What it is.
-    pub description: &'static str,
-    /// Allowed range.
-    pub range: [f64; 2],
+/// An actuator's typed role: which input commands it and which state (if any) is its actual
+/// position or speed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Actuator {
+    /// Index of the command among the inputs.
+    pub command: usize,
+    /// Index of the actual value among the states, if the model has actuator dynamics.
+    pub state: Option<usize>,
 }
 
-/// Everything a model says about itself (for `vesselsim list`, `describe`, recorders).
+/// Everything a model says about itself (for `vesselsim list`, `describe`, recorders, and the
+/// tools that need typed roles: trials, linearisation, autopilots, gym environments).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct VesselInfo {
     /// Registry name, e.g. `mariner`.
@@ -151,8 +149,64 @@ pub struct VesselInfo {
     pub inputs: Vec<Signal>,
     /// Nominal initial state (same order as `states`).
     pub nominal_state: Vec<f64>,
-    /// Parameters with their current values.
-    pub parameters: Vec<Parameter>,
+    /// Nominal commands (same order as `inputs`): what a new fleet holds, e.g. the tanker's
+    /// 80 rpm shaft command, so an autopilot that only steers keeps the ship at speed.
+    pub nominal_input: Vec<f64>,
+    /// The rudder (command in rad, positive turning to starboard), if the model has one.
+    pub rudder: Option<Actuator>,
+    /// The propeller shaft (command in the unit its name says), if the model has one.
+    pub shaft: Option<Actuator>,
+    /// Length between perpendiculars L (m), for the IMO criteria and non-dimensional figures.
+    pub length: Option<f64>,
+    /// Nominal (service) speed (m/s).
+    pub nominal_speed: Option<f64>,
+    /// Every parameter with its declaration and current value.
+    pub parameters: Vec<ParamEntry>,
+}
+
+impl VesselInfo {
+    /// A description of `model` with no actuator roles, length or nominal speed: states,
+    /// inputs and the nominal state and commands from the model, parameters from its table.
+    pub fn of<V: Vessel>(
+        model: &V,
+        name: &'static str,
+        description: &'static str,
+        states: Vec<Signal>,
+        inputs: Vec<Signal>,
+    ) -> Self {
+        VesselInfo {
+            name,
+            description,
+            states,
+            inputs,
+            nominal_state: model.nominal_state().as_slice().to_vec(),
+            nominal_input: model.nominal_input().as_slice().to_vec(),
+            rudder: None,
+            shaft: None,
+            length: None,
+            nominal_speed: None,
+            parameters: param_table(model.params()),
+        }
+    }
+
+    /// With the rudder commanded by input `command`, its angle in state `state`.
+    pub fn with_rudder(mut self, command: usize, state: Option<usize>) -> Self {
+        self.rudder = Some(Actuator { command, state });
+        self
+    }
+
+    /// With the shaft commanded by input `command`, its speed in state `state`.
+    pub fn with_shaft(mut self, command: usize, state: Option<usize>) -> Self {
+        self.shaft = Some(Actuator { command, state });
+        self
+    }
+
+    /// With length L (m) and nominal speed (m/s).
+    pub fn with_ship(mut self, length: Option<f64>, nominal_speed: Option<f64>) -> Self {
+        self.length = length;
+        self.nominal_speed = nominal_speed;
+        self
+    }
 }
 
 /// Continuous-time dynamics of one craft: ẋ = f(t, x, u, loads).
@@ -160,11 +214,20 @@ pub struct VesselInfo {
 /// The model is immutable (parameters only); the state lives outside it, so one model serves many
 /// states, threads and finite differences. Every model exposes pose η and velocity ν as full
 /// 6-vectors (unused DOFs zero).
-pub trait Vessel: Send + Sync + 'static {
+pub trait Vessel: Clone + Send + Sync + 'static {
     /// State vector, e.g. `SVector<f64, 7>`.
     type State: StateVector;
     /// Actuator command vector.
     type Input: StateVector;
+    /// The parameter struct: every coefficient, mass, dimension, limit and time constant.
+    type Params: ParamSet;
+
+    /// The model with parameters `p`: checks what the per-parameter ranges cannot (a singular
+    /// mass matrix, say) and precomputes everything that does not depend on the state.
+    fn from_params(p: &Self::Params) -> CoreResult<Self>;
+
+    /// The parameters the model was built from.
+    fn params(&self) -> &Self::Params;
 
     /// Names, units, limits and parameters.
     fn info(&self) -> VesselInfo;
@@ -181,9 +244,16 @@ pub trait Vessel: Send + Sync + 'static {
     /// Nominal initial state.
     fn nominal_state(&self) -> Self::State;
 
+    /// Nominal commands that hold the nominal state's actuators (default: zeros).
+    fn nominal_input(&self) -> Self::Input {
+        Self::Input::zeros()
+    }
+
     /// `Err(reason)` if the state has left the model's domain (beyond non-finiteness, which the
-    /// stepper checks itself); the vessel is then marked diverged.
-    fn check_domain(&self, _x: &Self::State) -> Result<(), String> {
+    /// stepper checks itself); the vessel is then marked diverged. `current_ned` is the ocean
+    /// current (m/s, NED) acting on the vessel, so a model whose hydrodynamics divide by the
+    /// speed through the water checks that speed, not the speed over ground.
+    fn check_domain(&self, _x: &Self::State, _current_ned: &[f64; 3]) -> Result<(), String> {
         Ok(())
     }
 
@@ -220,10 +290,10 @@ mod tests {
         let semisub = Semisub::default();
         let mut x = semisub.nominal_state();
         x[10] = std::f64::consts::FRAC_PI_2;
-        assert!(semisub.check_domain(&x).unwrap_err().contains("singularity"));
+        assert!(semisub.check_domain(&x, &[0.0; 3]).unwrap_err().contains("singularity"));
         let remus = Remus100::default();
         let mut x = remus.nominal_state();
         x[10] = std::f64::consts::FRAC_PI_2;
-        assert!(remus.check_domain(&x).unwrap_err().contains("use remus100_quat"));
+        assert!(remus.check_domain(&x, &[0.0; 3]).unwrap_err().contains("use remus100_quat"));
     }
 }

@@ -11,7 +11,7 @@ use vesselsim_env::waves::WaveElevation;
 fn box_loads(c: &mut Criterion) {
     let j = Jonswap::new(2.0, 8.0, 3.3, JonswapNormalisation::Exact).unwrap();
     let mut w = WaveElevation::new(j, 100, 0.0, 1.0, 1).with_box_hull(160.0, 23.0, 8.0);
-    w.advance(0.0, 0.1, &mut vesselsim_core::fleet::vessel_rng(1, 0));
+    w.advance(0.0, 0.1, &mut vesselsim_core::rng::vessel_rng(1, 0, 0));
     // late in a run, far from the origin: the phases' arguments are large, as in a long simulation
     c.bench_function("froude_krylov_box_loads_100_components", |b| {
         b.iter(|| w.box_loads(black_box(3600.0), black_box(25_000.0), black_box(1_000.0), black_box(0.3)))

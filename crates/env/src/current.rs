@@ -247,7 +247,7 @@ impl Disturbance for GaussMarkovCurrent {
 #[cfg(test)]
 mod gauss_markov_tests {
     use super::*;
-    use vesselsim_core::fleet::vessel_rng;
+    use vesselsim_core::rng::vessel_rng;
 
     #[test]
     fn discretisation_spot_values() {
@@ -281,7 +281,7 @@ mod gauss_markov_tests {
             let var = sigma * sigma * (1.0 - a.powi(2 * k as i32));
             let (mut s1, mut s2) = (0.0, 0.0);
             for i in 0..m {
-                let mut rng = vessel_rng(7, i);
+                let mut rng = vessel_rng(7, 0, i as u64);
                 let mut x = 0.0;
                 for _ in 0..k {
                     x = a * x + b * standard_normal(&mut rng);
@@ -308,7 +308,7 @@ mod gauss_markov_tests {
         )
         .unwrap();
         let (mut a, mut b) = (c, c);
-        let (mut ra, mut rb) = (vessel_rng(1, 0), vessel_rng(1, 1));
+        let (mut ra, mut rb) = (vessel_rng(1, 0, 0), vessel_rng(1, 0, 1));
         let mut differ = false;
         for k in 0..20000 {
             a.advance(k as f64, 1.0, &mut ra);

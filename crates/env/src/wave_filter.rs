@@ -313,7 +313,7 @@ mod wf_tests {
         let mut acc = [0.0f64; 3];
         for i in 0..m {
             let mut w = WaveFrequencyMotion::new(0.7, 0.1, sigma).unwrap();
-            let mut rng = vesselsim_core::fleet::vessel_rng(11, i);
+            let mut rng = vesselsim_core::rng::vessel_rng(11, 0, i as u64);
             for k in 0..40 {
                 w.advance(k as f64 * 0.5, 0.5, &mut rng);
             }
@@ -330,7 +330,7 @@ mod wf_tests {
         }
         let mut off = [0.0; 6];
         let mut w = WaveFrequencyMotion::new(0.7, 0.1, sigma).unwrap();
-        w.advance(0.0, 0.5, &mut vesselsim_core::fleet::vessel_rng(1, 0));
+        w.advance(0.0, 0.5, &mut vesselsim_core::rng::vessel_rng(1, 0, 0));
         w.add_measurement_offset(0.0, &mut off);
         assert!(off[0] != 0.0 && off[1] != 0.0 && off[5] != 0.0 && off[2] == 0.0 && off[3] == 0.0 && off[4] == 0.0);
     }

@@ -469,7 +469,7 @@ mod tests {
     fn box_loads_sum_the_froude_krylov_components() {
         let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
         let mut w = WaveElevation::new(j, 20, 0.4, 1.0, 1).with_box_hull(100.0, 20.0, 8.0);
-        let mut rng = vesselsim_core::fleet::vessel_rng(1, 0);
+        let mut rng = vesselsim_core::rng::vessel_rng(1, 0, 0);
         w.advance(0.0, 0.1, &mut rng);
         let (t, x, y, psi) = (12.5, 30.0, -10.0, 0.1);
         let got = w.box_loads(t, x, y, psi);
@@ -496,7 +496,7 @@ mod tests {
         assert!(got.iter().any(|v| v.abs() > 1e3), "a 3 m sea loads a 100 m box: {got:?}");
         // without a hull, no loads
         let mut plain = WaveElevation::new(j, 20, 0.4, 1.0, 1);
-        plain.advance(0.0, 0.1, &mut vesselsim_core::fleet::vessel_rng(1, 0));
+        plain.advance(0.0, 0.1, &mut vesselsim_core::rng::vessel_rng(1, 0, 0));
         let mut loads = Loads::ZERO;
         plain.add_loads(t, &[x, y, 0.0, 0.0, 0.0, psi], &[0.0; 6], &mut loads);
         assert_eq!(loads, Loads::ZERO);
@@ -522,7 +522,7 @@ mod tests {
         // each bounded by 1/(N |sin(Ω dt/2)|): the test's tolerance is that bound, summed.
         let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
         let wp = j.peak_frequency();
-        let mut rng = vesselsim_core::fleet::vessel_rng(5, 0);
+        let mut rng = vesselsim_core::rng::vessel_rng(5, 0, 0);
         let f = WaveField::realise(&|w| j.density(w), 0.5 * wp, 4.0 * wp, 200, 0.0, &[1.0], None, &mut rng);
         let band = crate::quadrature::integrate(&|w| j.density(w), 0.5 * wp, 4.0 * wp, 1e-14);
         assert!(rel(f.variance(), band) < 1e-9);
@@ -582,7 +582,7 @@ mod tests {
         let w_lo = (k0 as f64 - 0.5) * dw;
         let w_hi = w_lo + (2 * bins) as f64 * dw;
         assert!(w_hi < PI / dt, "no component above the Nyquist frequency");
-        let mut rng = vesselsim_core::fleet::vessel_rng(11, 0);
+        let mut rng = vesselsim_core::rng::vessel_rng(11, 0, 0);
         let f = WaveField::realise(&|w| j.density(w), w_lo, w_hi, bins, 0.0, &[1.0], None, &mut rng);
         let c = &f.components;
 

@@ -466,7 +466,7 @@ mod tests {
 
     #[test]
     fn gust_realisation_carries_the_band_energy() {
-        let mut rng = vesselsim_core::fleet::vessel_rng(3, 0);
+        let mut rng = vesselsim_core::rng::vessel_rng(3, 0, 0);
         let g = Gust::realise(GustSpectrum::Harris, 10.0, 200, &mut rng);
         let band = crate::quadrature::integrate(&|f| harris(f, 10.0, 0.0026), 1.0 / 3600.0, 0.5, 1e-12);
         assert!(((g.variance() - band) / band).abs() < 1e-6, "{} vs {band}", g.variance());

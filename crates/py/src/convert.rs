@@ -1,8 +1,10 @@
 //! Conversions between Python values and vesselsim's parameter maps.
 
 use crate::errors::param_error;
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};
+use vesselsim::core::params::{ParamKind, ParamShape};
 use vesselsim::core::vessel::{Signal, VesselInfo};
 use vesselsim::params::{ParamMap, ParamValue};
 
@@ -18,6 +20,9 @@ pub fn params_from_dict(d: Option<&Bound<'_, PyDict>>) -> PyResult<ParamMap> {
             ParamValue::Number(x)
         } else if let Ok(s) = v.extract::<String>() {
             ParamValue::Text(s)
+        } else if let Ok(a) = v.extract::<numpy::PyReadonlyArrayDyn<'_, f64>>() {
+            // any shape, flattened row-major (a per-vessel matrix parameter is (n, r, c))
+            ParamValue::List(a.as_array().iter().copied().collect())
         } else if let Ok(l) = v.extract::<Vec<f64>>() {
             ParamValue::List(l)
         } else {
@@ -58,15 +63,49 @@ pub fn info_dict<'py>(py: Python<'py>, info: &VesselInfo) -> PyResult<Bound<'py,
     d.set_item("state_names", info.states.iter().map(|s| s.name).collect::<Vec<_>>())?;
     d.set_item("input_names", info.inputs.iter().map(|s| s.name).collect::<Vec<_>>())?;
     d.set_item("nominal_state", info.nominal_state.clone())?;
+    d.set_item("nominal_input", info.nominal_input.clone())?;
+    let actuator = |a: Option<vesselsim::core::vessel::Actuator>| -> PyResult<Option<Bound<'py, PyDict>>> {
+        a.map(|a| {
+            let ad = PyDict::new(py);
+            ad.set_item("command", info.inputs[a.command].name)?;
+            ad.set_item("state", a.state.map(|k| info.states[k].name))?;
+            Ok(ad)
+        })
+        .transpose()
+    };
+    d.set_item("rudder", actuator(info.rudder)?)?;
+    d.set_item("shaft", actuator(info.shaft)?)?;
+    d.set_item("length", info.length)?;
+    d.set_item("nominal_speed", info.nominal_speed)?;
     let params = PyDict::new(py);
     for p in &info.parameters {
         let pd = PyDict::new(py);
-        pd.set_item("value", p.value)?;
-        pd.set_item("unit", p.unit)?;
-        pd.set_item("description", p.description)?;
-        pd.set_item("range", (p.range[0], p.range[1]))?;
-        params.set_item(p.name, pd)?;
+        let unset = p.value.iter().all(|v| v.is_nan());
+        match p.decl.shape {
+            _ if unset => pd.set_item("value", py.None())?,
+            ParamShape::Scalar if p.decl.kind == ParamKind::Flag => pd.set_item("value", p.value[0] != 0.0)?,
+            ParamShape::Scalar => pd.set_item("value", p.value[0])?,
+            ParamShape::Vector(_) => pd.set_item("value", PyArray1::from_vec(py, p.value.clone()))?,
+            ParamShape::Matrix(r, c) => {
+                pd.set_item("value", PyArray1::from_vec(py, p.value.clone()).reshape([r, c])?)?
+            }
+        }
+        pd.set_item("unit", p.decl.unit)?;
+        pd.set_item("description", p.decl.description)?;
+        pd.set_item("range", (p.decl.range[0], p.decl.range[1]))?;
+        pd.set_item("shape", shape_tuple(p.decl.shape))?;
+        pd.set_item("optional", p.decl.optional)?;
+        params.set_item(p.decl.name, pd)?;
     }
     d.set_item("parameters", params)?;
     Ok(d)
+}
+
+/// A parameter's shape as a numpy shape: () scalar, (n,) vector, (r, c) matrix.
+pub fn shape_tuple(shape: ParamShape) -> Vec<usize> {
+    match shape {
+        ParamShape::Scalar => vec![],
+        ParamShape::Vector(n) => vec![n],
+        ParamShape::Matrix(r, c) => vec![r, c],
+    }
 }

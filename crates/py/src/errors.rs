@@ -1,7 +1,7 @@
 //! Python exceptions: one tree under `VesselsimError`, and the mapping from Rust errors.
 
 use pyo3::create_exception;
-use pyo3::exceptions::{PyException, PyFileExistsError, PyKeyboardInterrupt, PyOSError, PyValueError};
+use pyo3::exceptions::{PyException, PyFileExistsError, PyKeyboardInterrupt, PyMemoryError, PyOSError, PyValueError};
 use pyo3::PyErr;
 use vesselsim::core::error::CoreError;
 use vesselsim::Error;
@@ -47,7 +47,9 @@ impl From<PyVsError> for PyErr {
                 | CoreError::QuaternionNotUnit { .. }
                 | CoreError::ShapeMismatch { .. }
                 | CoreError::OutOfRange { .. }
+                | CoreError::Parameter { .. }
                 | CoreError::VesselIndex { .. } => ParameterError::new_err(msg),
+                CoreError::OutOfMemory { .. } => PyMemoryError::new_err(msg),
                 CoreError::Io { .. } => PyOSError::new_err(msg),
                 CoreError::OutputExists { .. } => PyFileExistsError::new_err(msg),
                 CoreError::Interrupted => PyKeyboardInterrupt::new_err(msg),

@@ -1,6 +1,6 @@
 //! `vesselsim._native.Fleet`: a fleet of one model, stepped from numpy with the GIL released.
 
-use crate::convert::{info_dict, params_from_dict};
+use crate::convert::{info_dict, params_from_dict, shape_tuple};
 use crate::errors::{param_error, PyVsError};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -63,10 +63,10 @@ impl PyFleet {
         }
         let method: Method = integrator.parse().map_err(|m: String| param_error(format!("integrator: {m}")))?;
         let params = params_from_dict(params)?;
-        let factory = registry::model(vessel, &params).map_err(PyVsError::from)?;
-        let mut inner = factory.fleet(n, StepConfig { dt, method }, seed).map_err(PyVsError::from)?;
+        let (mut inner, info) =
+            registry::fleet(vessel, &params, n, StepConfig { dt, method }, seed).map_err(PyVsError::from)?;
         inner.set_threads(threads).map_err(PyVsError::from)?;
-        Ok(PyFleet { info: factory.info(), inner, vessel: vessel.to_string() })
+        Ok(PyFleet { info, inner, vessel: vessel.to_string() })
     }
 
     /// Registry name of the model.
@@ -149,6 +149,21 @@ impl PyFleet {
         let data = x.as_slice().map_err(|_| param_error("state: array must be C-contiguous"))?;
         self.inner.set_states(data).map_err(PyVsError::from)?;
         Ok(())
+    }
+
+    /// Every model parameter of every vessel: {name: array}, shape (n,) for a scalar, (n, k) for
+    /// a vector, (n, r, c) for a matrix (NaN: an optional parameter left unset).
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let n = self.inner.len();
+        for (k, decl) in self.inner.param_decls().iter().enumerate() {
+            let mut shape = vec![n];
+            shape.extend(shape_tuple(decl.shape));
+            let a = PyArray1::from_vec(py, self.inner.param_values(k)).reshape(shape)?;
+            d.set_item(decl.name, a)?;
+        }
+        Ok(d)
     }
 
     /// Held commands, (n, nu) copy.

@@ -3,7 +3,9 @@
 
 use crate::added_mass::surge_added_mass_soding;
 use crate::current::{surface_current_body, surface_current_rate};
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::error::{CoreError, CoreResult};
+use crate::params::{check_all, POSITIVE};
+use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, SVector, Vector3};
 
 /// State `[u v r x y psi]` (m/s, m/s, rad/s, m, m, rad); u total surge speed over ground.
@@ -11,6 +13,37 @@ pub type Clarke83State = SVector<f64, 6>;
 /// Input τ = `[X Y N]` (N, N, N·m) in body axes.
 pub type Clarke83Input = SVector<f64, 3>;
 
+crate::model_params! {
+    /// Clarke (1983) hull parameters: main dimensions, CG, surge time constant, design speed.
+    pub struct Clarke83Params {
+        length: f64 = 100.0, "m", [1.0, 500.0], "length L";
+        beam: f64 = 20.0, "m", [0.1, 100.0], "beam B";
+        draft: f64 = 10.0, "m", [0.1, 50.0], "draft T";
+        block_coefficient: f64 = 0.8, "-", [0.1, 1.0], "block coefficient C_b";
+        r66: f64 = 27.0, "m", [0.1, 200.0], "yaw radius of gyration about the CG";
+        xg: f64 = -3.0, "m", [-100.0, 100.0], "CG x from the body origin, positive forward";
+        t_surge: Option<f64> = None, "s", [0.1, 1e5], "surge time constant (unset: L in seconds, the source's choice)";
+        speed: f64 = 5.0, "m/s", [0.0, 30.0], "design speed U at which N(U) is evaluated";
+        rho: f64 = 1025.0, "kg/m^3", POSITIVE, "water density";
+    }
+}
+
+impl Clarke83Params {
+    /// The hull dimensions (with T_surge = L when `t_surge` is unset).
+    pub fn hull(&self) -> HullDimensions {
+        HullDimensions {
+            length: self.length,
+            beam: self.beam,
+            draft: self.draft,
+            block_coefficient: self.block_coefficient,
+            r66: self.r66,
+            xg: self.xg,
+            t_surge: self.t_surge.unwrap_or(self.length),
+        }
+    }
+}
+
+/// Water density of the default hull (kg/m³).
 const RHO: f64 = 1025.0;
 
 /// Main dimensions and speed of a Clarke (1983) hull.
@@ -49,15 +82,20 @@ impl HullDimensions {
 /// (spec §4; Fossen 2021 app. D): M ν̇ + N ν = τ. The speed guard Ũ = U + 0.001 is always
 /// added, as in the source; the prime-to-dimensional products are evaluated in the source's order.
 pub fn clarke83_matrices(u: f64, hull: &HullDimensions) -> (Matrix3<f64>, Matrix3<f64>) {
+    clarke83_matrices_rho(u, hull, RHO)
+}
+
+/// [`clarke83_matrices`] in water of density `rho` (kg/m³).
+pub fn clarke83_matrices_rho(u: f64, hull: &HullDimensions, rho: f64) -> (Matrix3<f64>, Matrix3<f64>) {
     let HullDimensions { length: l, beam: b, draft: t, block_coefficient: cb, r66, xg, t_surge } = *hull;
     let v = cb * l * b * t;
-    let m = RHO * v;
+    let m = rho * v;
     let iz = m * r66 * r66 + m * xg * xg;
     let mrb = Matrix3::new(m, 0.0, 0.0, 0.0, m, m * xg, 0.0, m * xg, iz);
-    let xudot = -surge_added_mass_soding(m, l, RHO);
+    let xudot = -surge_added_mass_soding(m, l, rho);
     let ut = u + 0.001;
-    let xu_p = -((m - xudot) / t_surge) / (0.5 * RHO * l * l * ut);
-    let xudot_p = xudot / (0.5 * RHO * l * l * l);
+    let xu_p = -((m - xudot) / t_surge) / (0.5 * rho * l * l * ut);
+    let xudot_p = xudot / (0.5 * rho * l * l * l);
     let s = std::f64::consts::PI * (t / l) * (t / l);
     let yvdot = -s * (1.0 + 0.16 * cb * b / t - 5.1 * (b / l) * (b / l));
     let yrdot = -s * (0.67 * b / l - 0.0033 * (b / t) * (b / t));
@@ -71,7 +109,7 @@ pub fn clarke83_matrices(u: f64, hull: &HullDimensions) -> (Matrix3<f64>, Matrix
     let n_p = Matrix3::new(-xu_p, 0.0, 0.0, 0.0, -yv, -yr, 0.0, -nv, -nr);
     let tt = [1.0, 1.0, 1.0 / l];
     let tinv = [1.0, 1.0, l];
-    let (sm, sn) = (0.5 * RHO * l * l * l, 0.5 * RHO * l * l * ut);
+    let (sm, sn) = (0.5 * rho * l * l * l, 0.5 * rho * l * l * ut);
     let mut ma = Matrix3::zeros();
     let mut n = Matrix3::zeros();
     for i in 0..3 {
@@ -88,8 +126,7 @@ pub fn clarke83_matrices(u: f64, hull: &HullDimensions) -> (Matrix3<f64>, Matrix
 /// current. No Coriolis terms (the 2021 source revision removed them).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Clarke83 {
-    hull: HullDimensions,
-    speed: f64,
+    p: Clarke83Params,
     m: Matrix3<f64>,
     n: Matrix3<f64>,
     minv: Matrix3<f64>,
@@ -97,31 +134,25 @@ pub struct Clarke83 {
 
 impl Default for Clarke83 {
     fn default() -> Self {
-        Self::new(HullDimensions::EXAMPLE, 5.0).expect("example hull is valid")
+        Self::new(HullDimensions::EXAMPLE, 5.0).unwrap_or_else(|e| unreachable!("the example hull is valid: {e}"))
     }
 }
 
 impl Clarke83 {
-    /// The hull at design speed `speed` (m/s); errors for non-positive dimensions or a singular M.
+    /// The hull at design speed `speed` (m/s); errors for dimensions out of range or a singular M.
     pub fn new(hull: HullDimensions, speed: f64) -> Result<Self, String> {
-        for (name, v) in [
-            ("length", hull.length),
-            ("beam", hull.beam),
-            ("draft", hull.draft),
-            ("block_coefficient", hull.block_coefficient),
-            ("r66", hull.r66),
-            ("t_surge", hull.t_surge),
-        ] {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(format!("{name} = {v}: must be > 0"));
-            }
-        }
-        if !(speed >= 0.0 && speed.is_finite()) {
-            return Err(format!("speed = {speed}: must be >= 0"));
-        }
-        let (m, n) = clarke83_matrices(speed, &hull);
-        let minv = m.try_inverse().ok_or_else(|| "mass matrix M is singular for these dimensions".to_string())?;
-        Ok(Clarke83 { hull, speed, m, n, minv })
+        let p = Clarke83Params {
+            length: hull.length,
+            beam: hull.beam,
+            draft: hull.draft,
+            block_coefficient: hull.block_coefficient,
+            r66: hull.r66,
+            xg: hull.xg,
+            t_surge: Some(hull.t_surge),
+            speed,
+            rho: RHO,
+        };
+        Clarke83::from_params(&p).map_err(|e| e.to_string())
     }
 
     /// (M, N).
@@ -134,15 +165,29 @@ impl Vessel for Clarke83 {
     type State = Clarke83State;
     type Input = Clarke83Input;
 
+    type Params = Clarke83Params;
+
+    fn from_params(p: &Clarke83Params) -> CoreResult<Self> {
+        check_all(p)?;
+        let (m, n) = clarke83_matrices_rho(p.speed, &p.hull(), p.rho);
+        let minv = m.try_inverse().ok_or_else(|| CoreError::Parameter {
+            key: "length".into(),
+            message: "mass matrix M is singular for these dimensions".into(),
+        })?;
+        Ok(Clarke83 { p: p.clone(), m, n, minv })
+    }
+
+    fn params(&self) -> &Clarke83Params {
+        &self.p
+    }
+
     fn info(&self) -> VesselInfo {
         let s = |name, unit, description| Signal { name, unit, description, limits: None };
-        let h = &self.hull;
-        let p = |name, value, unit, description, range| Parameter { name, value, unit, description, range };
-        VesselInfo {
-            name: "clarke83",
-            description:
-                "Linear 3-DOF manoeuvring model from main dimensions by Clarke, Gedling & Hine (1983) regressions",
-            states: vec![
+        VesselInfo::of(
+            self,
+            "clarke83",
+            "Linear 3-DOF manoeuvring model from main dimensions by Clarke, Gedling & Hine (1983) regressions",
+            vec![
                 s("u", "m/s", "surge speed over ground"),
                 s("v", "m/s", "sway speed over ground"),
                 s("r", "rad/s", "yaw rate"),
@@ -150,23 +195,9 @@ impl Vessel for Clarke83 {
                 s("y", "m", "east position"),
                 s("psi", "rad", "yaw angle"),
             ],
-            inputs: vec![
-                s("tau_x", "N", "surge force X"),
-                s("tau_y", "N", "sway force Y"),
-                s("tau_n", "N*m", "yaw moment N"),
-            ],
-            nominal_state: self.nominal_state().as_slice().to_vec(),
-            parameters: vec![
-                p("length", h.length, "m", "length L", [1.0, 500.0]),
-                p("beam", h.beam, "m", "beam B", [0.1, 100.0]),
-                p("draft", h.draft, "m", "draft T", [0.1, 50.0]),
-                p("block_coefficient", h.block_coefficient, "-", "block coefficient Cb", [0.1, 1.0]),
-                p("r66", h.r66, "m", "yaw radius of gyration about the CG", [0.1, 200.0]),
-                p("xg", h.xg, "m", "CG x from the body origin, positive forward", [-100.0, 100.0]),
-                p("t_surge", h.t_surge, "s", "surge time constant (default: L in seconds)", [0.1, 1e5]),
-                p("speed", self.speed, "m/s", "design speed at which N(U) is evaluated", [0.0, 30.0]),
-            ],
-        }
+            vec![s("tau_x", "N", "surge force X"), s("tau_y", "N", "sway force Y"), s("tau_n", "N*m", "yaw moment N")],
+        )
+        .with_ship(Some(self.p.length), Some(self.p.speed))
     }
 
     #[inline(always)]
@@ -199,7 +230,7 @@ impl Vessel for Clarke83 {
 
     /// Straight ahead at the design speed.
     fn nominal_state(&self) -> Clarke83State {
-        Clarke83State::from([self.speed, 0.0, 0.0, 0.0, 0.0, 0.0])
+        Clarke83State::from([self.p.speed, 0.0, 0.0, 0.0, 0.0, 0.0])
     }
 }
 
@@ -279,7 +310,7 @@ mod tests {
     fn bad_dimensions_are_errors() {
         let mut h = HullDimensions::EXAMPLE;
         h.draft = 0.0;
-        assert!(Clarke83::new(h, 5.0).unwrap_err().contains("draft"));
+        assert!(Clarke83::new(h, 5.0).unwrap_err().contains("draft: value 0 out of range"));
         assert!(Clarke83::new(HullDimensions::EXAMPLE, -1.0).is_err());
     }
 }

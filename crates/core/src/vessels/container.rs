@@ -3,7 +3,9 @@
 
 use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::error::CoreResult;
+use crate::params::{check_all, ANY, NON_NEGATIVE, POSITIVE};
+use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
 use nalgebra::SVector;
 use std::f64::consts::PI;
 
@@ -13,87 +15,102 @@ pub type ContainerState = SVector<f64, 10>;
 /// Input `[delta_c, n_c_rpm]`: commanded rudder (rad, positive to starboard) and shaft speed (rpm).
 pub type ContainerInput = SVector<f64, 2>;
 
-/// Length (m).
-pub const CONTAINER_LENGTH: f64 = 175.0;
 const DEG: f64 = PI / 180.0;
 
-// spec §5, exactly as in the source
-const M: f64 = 0.00792;
-const MX: f64 = 0.000238;
-const MY: f64 = 0.007049;
-const IX: f64 = 0.0000176;
-const ALPHAY: f64 = 0.05;
-const LX: f64 = 0.0313;
-const LY: f64 = 0.0313;
-const IZ: f64 = 0.000456;
-const JX: f64 = 0.0000034;
-const JZ: f64 = 0.000419;
-const G: f64 = 9.81;
-const NABLA: f64 = 21222.0;
-const AR: f64 = 33.0376;
-const DELTA_AR: f64 = 1.8219;
-const D_PROP: f64 = 6.533;
-const RHO: f64 = 1025.0;
-const T_DED: f64 = 0.175;
-const XUU: f64 = -0.0004226;
-const XVR: f64 = -0.00311;
-const XRR: f64 = 0.00020;
-const XPHIPHI: f64 = -0.00020;
-const XVV: f64 = -0.00386;
-const KV: f64 = 0.0003026;
-const KR: f64 = -0.000063;
-const KP: f64 = -0.0000075;
-const KPHI: f64 = -0.000021;
-const KVVV: f64 = 0.002843;
-const KRRR: f64 = -0.0000462;
-const KVVR: f64 = -0.000588;
-const KVRR: f64 = 0.0010565;
-const KVVPHI: f64 = -0.0012012;
-const KVPHIPHI: f64 = -0.0000793;
-const KRRPHI: f64 = -0.000243;
-const KRPHIPHI: f64 = 0.00003569;
-const YV: f64 = -0.0116;
-const YR: f64 = 0.00242;
-const YP: f64 = 0.0;
-const YPHI: f64 = -0.000063;
-const YVVV: f64 = -0.109;
-const YRRR: f64 = 0.00177;
-const YVVR: f64 = 0.0214;
-const YVRR: f64 = -0.0405;
-const YVVPHI: f64 = 0.04605;
-const YVPHIPHI: f64 = 0.00304;
-const YRRPHI: f64 = 0.009325;
-const YRPHIPHI: f64 = -0.001368;
-const NV: f64 = -0.0038545;
-const NR: f64 = -0.00222;
-const NP: f64 = 0.000213;
-const NPHI: f64 = -0.0001424;
-const NVVV: f64 = 0.001492;
-const NRRR: f64 = -0.00229;
-const NVVR: f64 = -0.0424;
-const NVRR: f64 = 0.00156;
-const NVVPHI: f64 = -0.019058;
-const NVPHIPHI: f64 = -0.0053766;
-const NRRPHI: f64 = -0.0038592;
-const NRPHIPHI: f64 = 0.0024195;
-const KK: f64 = 0.631;
-const EPSILON: f64 = 0.921;
-const XR: f64 = -0.5;
-const WP: f64 = 0.184;
-const TAU_P: f64 = 1.09;
-const XP: f64 = -0.526;
-const CPV: f64 = 0.0;
-const CPR: f64 = 0.0;
-const GA: f64 = 0.088;
-const CRR: f64 = -0.156;
-const CRRRR: f64 = -0.275;
-const CRRRV: f64 = 1.96;
-const CRX: f64 = 0.71;
-const AH: f64 = 0.237;
-const ZR: f64 = 0.033;
-const XH: f64 = -0.48;
+crate::model_params! {
+    /// Container-ship parameters (spec §5, §6): prime masses and inertias, main data, the
+    /// hydrodynamic derivatives, the rudder and propeller coefficients exactly as in the source,
+    /// and the actuator limits.
+    pub struct ContainerParams {
+        L: f64 = 175.0, "m", POSITIVE, "length L";
+        m: f64 = 0.00792, "-", POSITIVE, "mass m' (prime)";
+        mx: f64 = 0.000238, "-", ANY, "surge added mass m'_x";
+        my: f64 = 0.007049, "-", ANY, "sway added mass m'_y";
+        Ix: f64 = 0.0000176, "-", POSITIVE, "roll inertia I'_x";
+        alphay: f64 = 0.05, "-", ANY, "alpha_y: sway added-mass coupling into yaw";
+        lx: f64 = 0.0313, "-", ANY, "roll arm l'_x of the surge added mass";
+        ly: f64 = 0.0313, "-", ANY, "roll arm l'_y of the sway added mass";
+        Iz: f64 = 0.000456, "-", POSITIVE, "yaw inertia I'_z";
+        Jx: f64 = 0.0000034, "-", ANY, "roll added inertia J'_x";
+        Jz: f64 = 0.000419, "-", ANY, "yaw added inertia J'_z";
+        g: f64 = 9.81, "m/s^2", POSITIVE, "acceleration of gravity";
+        nabla: f64 = 21222.0, "m^3", POSITIVE, "displacement volume";
+        AR: f64 = 33.0376, "m^2", POSITIVE, "rudder area";
+        Delta: f64 = 1.8219, "-", POSITIVE, "rudder aspect ratio";
+        D: f64 = 6.533, "m", POSITIVE, "propeller diameter";
+        rho: f64 = 1025.0, "kg/m^3", POSITIVE, "water density";
+        t: f64 = 0.175, "-", ANY, "thrust deduction";
+        Xuu: f64 = -0.0004226, "-", ANY, "hydrodynamic derivative Xuu (prime)";
+        Xvr: f64 = -0.00311, "-", ANY, "hydrodynamic derivative Xvr (prime)";
+        Xrr: f64 = 0.00020, "-", ANY, "hydrodynamic derivative Xrr (prime)";
+        Xphiphi: f64 = -0.00020, "-", ANY, "hydrodynamic derivative Xphiphi (prime)";
+        Xvv: f64 = -0.00386, "-", ANY, "hydrodynamic derivative Xvv (prime)";
+        Kv: f64 = 0.0003026, "-", ANY, "hydrodynamic derivative Kv (prime)";
+        Kr: f64 = -0.000063, "-", ANY, "hydrodynamic derivative Kr (prime)";
+        Kp: f64 = -0.0000075, "-", ANY, "hydrodynamic derivative Kp (prime)";
+        Kphi: f64 = -0.000021, "-", ANY, "hydrodynamic derivative Kphi (prime)";
+        Kvvv: f64 = 0.002843, "-", ANY, "hydrodynamic derivative Kvvv (prime)";
+        Krrr: f64 = -0.0000462, "-", ANY, "hydrodynamic derivative Krrr (prime)";
+        Kvvr: f64 = -0.000588, "-", ANY, "hydrodynamic derivative Kvvr (prime)";
+        Kvrr: f64 = 0.0010565, "-", ANY, "hydrodynamic derivative Kvrr (prime)";
+        Kvvphi: f64 = -0.0012012, "-", ANY, "hydrodynamic derivative Kvvphi (prime)";
+        Kvphiphi: f64 = -0.0000793, "-", ANY, "hydrodynamic derivative Kvphiphi (prime)";
+        Krrphi: f64 = -0.000243, "-", ANY, "hydrodynamic derivative Krrphi (prime)";
+        Krphiphi: f64 = 0.00003569, "-", ANY, "hydrodynamic derivative Krphiphi (prime)";
+        Yv: f64 = -0.0116, "-", ANY, "hydrodynamic derivative Yv (prime)";
+        Yr: f64 = 0.00242, "-", ANY, "hydrodynamic derivative Yr (prime)";
+        Yp: f64 = 0.0, "-", ANY, "hydrodynamic derivative Yp (prime)";
+        Yphi: f64 = -0.000063, "-", ANY, "hydrodynamic derivative Yphi (prime)";
+        Yvvv: f64 = -0.109, "-", ANY, "hydrodynamic derivative Yvvv (prime)";
+        Yrrr: f64 = 0.00177, "-", ANY, "hydrodynamic derivative Yrrr (prime)";
+        Yvvr: f64 = 0.0214, "-", ANY, "hydrodynamic derivative Yvvr (prime)";
+        Yvrr: f64 = -0.0405, "-", ANY, "hydrodynamic derivative Yvrr (prime)";
+        Yvvphi: f64 = 0.04605, "-", ANY, "hydrodynamic derivative Yvvphi (prime)";
+        Yvphiphi: f64 = 0.00304, "-", ANY, "hydrodynamic derivative Yvphiphi (prime)";
+        Yrrphi: f64 = 0.009325, "-", ANY, "hydrodynamic derivative Yrrphi (prime)";
+        Yrphiphi: f64 = -0.001368, "-", ANY, "hydrodynamic derivative Yrphiphi (prime)";
+        Nv: f64 = -0.0038545, "-", ANY, "hydrodynamic derivative Nv (prime)";
+        Nr: f64 = -0.00222, "-", ANY, "hydrodynamic derivative Nr (prime)";
+        Np: f64 = 0.000213, "-", ANY, "hydrodynamic derivative Np (prime)";
+        Nphi: f64 = -0.0001424, "-", ANY, "hydrodynamic derivative Nphi (prime)";
+        Nvvv: f64 = 0.001492, "-", ANY, "hydrodynamic derivative Nvvv (prime)";
+        Nrrr: f64 = -0.00229, "-", ANY, "hydrodynamic derivative Nrrr (prime)";
+        Nvvr: f64 = -0.0424, "-", ANY, "hydrodynamic derivative Nvvr (prime)";
+        Nvrr: f64 = 0.00156, "-", ANY, "hydrodynamic derivative Nvrr (prime)";
+        Nvvphi: f64 = -0.019058, "-", ANY, "hydrodynamic derivative Nvvphi (prime)";
+        Nvphiphi: f64 = -0.0053766, "-", ANY, "hydrodynamic derivative Nvphiphi (prime)";
+        Nrrphi: f64 = -0.0038592, "-", ANY, "hydrodynamic derivative Nrrphi (prime)";
+        Nrphiphi: f64 = 0.0024195, "-", ANY, "hydrodynamic derivative Nrphiphi (prime)";
+        kk: f64 = 0.631, "-", ANY, "propeller-race coefficient k";
+        epsilon: f64 = 0.921, "-", ANY, "rudder inflow ratio epsilon";
+        xR: f64 = -0.5, "-", ANY, "rudder position x'_R";
+        wp: f64 = 0.184, "-", ANY, "wake fraction w_p";
+        tau: f64 = 1.09, "-", ANY, "propeller inflow coefficient tau";
+        xp: f64 = -0.526, "-", ANY, "propeller position x'_p";
+        cpv: f64 = 0.0, "-", ANY, "propeller inflow coefficient c_pv";
+        cpr: f64 = 0.0, "-", ANY, "propeller inflow coefficient c_pr";
+        ga: f64 = 0.088, "-", ANY, "rudder flow-straightening coefficient gamma";
+        cRr: f64 = -0.156, "-", ANY, "rudder inflow coefficient c_Rr";
+        cRrrr: f64 = -0.275, "-", ANY, "rudder inflow coefficient c_Rrrr";
+        cRrrv: f64 = 1.96, "-", ANY, "rudder inflow coefficient c_Rrrv";
+        cRX: f64 = 0.71, "-", ANY, "rudder drag coefficient c_RX";
+        aH: f64 = 0.237, "-", ANY, "rudder-hull interaction a_H";
+        zR: f64 = 0.033, "-", ANY, "rudder height z'_R";
+        xH: f64 = -0.48, "-", ANY, "hull interaction position x'_H";
+        GM: f64 = 0.3, "m", ANY, "metacentric height GM (GM' = GM/L)";
+        KT0: f64 = 0.527, "-", ANY, "propeller thrust coefficient K_T = KT0 - KT1 J";
+        KT1: f64 = 0.455, "-", ANY, "propeller thrust slope KT1";
+        delta_max: f64 = 10.0 * DEG, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "rudder angle limit (10 deg)";
+        ddelta_max: f64 = 5.0 * DEG, "rad/s", POSITIVE, "rudder rate limit (5 deg/s)";
+        n_max: f64 = 160.0, "rpm", POSITIVE, "shaft speed command limit";
+        Tm_n: f64 = 5.65, "-", POSITIVE, "shaft time constant T_m = Tm_n/n (n in rps) above n_Tm";
+        Tm_slow: f64 = 18.83, "s", POSITIVE, "shaft time constant at or below n_Tm";
+        n_Tm: f64 = 0.3, "rps", NON_NEGATIVE, "shaft speed above which T_m = Tm_n/n";
+        n_nominal: f64 = 70.0, "rpm", POSITIVE, "nominal shaft speed: the nominal state and the command a new fleet holds";
+    }
+}
 
-/// The container ship (no parameters).
+/// The container ship.
 ///
 /// Prime system with the speed U = √(u_r² + v_r²) from the state (relative to the current);
 /// rudder 10°, 5°/s; shaft 160 rpm with time constant T_m = 5.65/n s (n > 0.3 rps) else 18.83 s;
@@ -103,8 +120,10 @@ const XH: f64 = -0.48;
 ///
 /// Domain (spec §8): U > 0 and n > 0 (the source errors otherwise); a vessel leaving it is
 /// marked diverged. Environmental loads `tau` enter as prime forces with ρ = 1025 kg/m³.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Container;
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Container {
+    c: ContainerParams,
+}
 
 impl Container {
     /// The source function in native conventions (identical to the public ones for this model)
@@ -121,12 +140,25 @@ impl Vessel for Container {
     type State = ContainerState;
     type Input = ContainerInput;
 
+    type Params = ContainerParams;
+
+    fn from_params(c: &ContainerParams) -> CoreResult<Self> {
+        check_all(c)?;
+        Ok(Container { c: c.clone() })
+    }
+
+    fn params(&self) -> &ContainerParams {
+        &self.c
+    }
+
     fn info(&self) -> VesselInfo {
         let s = |name, unit, description| Signal { name, unit, description, limits: None };
-        VesselInfo {
-            name: "container",
-            description: "High-speed container ship, 4-DOF surge-sway-roll-yaw with propeller, rudder and shaft dynamics (Son & Nomoto 1982), L = 175 m",
-            states: vec![
+        let (dmax, nmax) = (self.c.delta_max, self.c.n_max);
+        VesselInfo::of(
+            self,
+            "container",
+            "High-speed container ship, 4-DOF surge-sway-roll-yaw with propeller, rudder and shaft dynamics (Son & Nomoto 1982), L = 175 m",
+            vec![
                 s("u", "m/s", "surge speed over ground"),
                 s("v", "m/s", "sway speed over ground"),
                 s("r", "rad/s", "yaw rate"),
@@ -138,28 +170,30 @@ impl Vessel for Container {
                 s("delta", "rad", "actual rudder angle, positive to starboard"),
                 s("n_rpm", "rpm", "actual shaft speed (> 0)"),
             ],
-            inputs: vec![
+            vec![
                 Signal {
                     name: "delta_c",
                     unit: "rad",
-                    description: "commanded rudder angle, positive to starboard (limited to 10 deg, rate 5 deg/s)",
-                    limits: Some([-10.0 * DEG, 10.0 * DEG]),
+                    description: "commanded rudder angle, positive to starboard (limited to delta_max, rate ddelta_max)",
+                    limits: Some([-dmax, dmax]),
                 },
                 Signal {
                     name: "n_c_rpm",
                     unit: "rpm",
-                    description: "commanded shaft speed (limited to 160 rpm)",
-                    limits: Some([-160.0, 160.0]),
+                    description: "commanded shaft speed (limited to n_max)",
+                    limits: Some([-nmax, nmax]),
                 },
             ],
-            nominal_state: self.nominal_state().as_slice().to_vec(),
-            parameters: Vec::<Parameter>::new(),
-        }
+        )
+        .with_rudder(0, Some(8))
+        .with_shaft(1, Some(9))
+        .with_ship(Some(self.c.L), Some(7.3296))
     }
 
     #[inline(always)]
     fn derivative(&self, _t: f64, x: &ContainerState, ui: &ContainerInput, loads: &Loads) -> ContainerState {
-        let l = CONTAINER_LENGTH;
+        let c = &self.c;
+        let l = c.L;
         let (spsi, cpsi) = x[5].sin_cos();
         let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
         let [duc, dvc] = surface_current_rate(x[2], [uc, vc]);
@@ -177,85 +211,85 @@ impl Vessel for Container {
         let mut n_c = (ui[1] / 60.0) * l / big_u * big_u / l;
 
         // rudder servo
-        let delta_c = ship_limit(ui[0], 10.0 * DEG);
-        let delta_dot = ship_limit(delta_c - delta, 5.0 * DEG);
+        let delta_c = ship_limit(ui[0], c.delta_max);
+        let delta_dot = ship_limit(delta_c - delta, c.ddelta_max);
         // shaft
-        n_c = ship_limit(n_c, 160.0 / 60.0);
-        let tm = if n > 0.3 { 5.65 / n } else { 18.83 };
+        n_c = ship_limit(n_c, c.n_max / 60.0);
+        let tm = if n > c.n_Tm { c.Tm_n / n } else { c.Tm_slow };
         let n_dot = (n_c - n) / tm * 60.0;
 
-        let w = RHO * G * NABLA / (RHO * l * l * big_u * big_u / 2.0);
-        let gm = 0.3 / l;
+        let w = c.rho * c.g * c.nabla / (c.rho * l * l * big_u * big_u / 2.0);
+        let gm = c.GM / l;
 
-        let m11 = M + MX;
-        let m22 = M + MY;
-        let m32 = -MY * LY;
-        let m42 = MY * ALPHAY;
-        let m33 = IX + JX;
-        let m44 = IZ + JZ;
+        let m11 = c.m + c.mx;
+        let m22 = c.m + c.my;
+        let m32 = -c.my * c.ly;
+        let m42 = c.my * c.alphay;
+        let m33 = c.Ix + c.Jx;
+        let m44 = c.Iz + c.Jz;
 
-        let v_r = GA * v + CRR * r + CRRRR * r * r * r + CRRRV * r * r * v;
-        let u_p = u * ((1.0 - WP) + TAU_P * ((v + XP * r) * (v + XP * r) + CPV * v + CPR * r));
-        let j = u_p * big_u / (n * D_PROP);
-        let kt = 0.527 - 0.455 * j;
-        let u_r = u_p * EPSILON * (1.0 + 8.0 * KK * kt / (PI * j * j)).sqrt();
+        let v_r = c.ga * v + c.cRr * r + c.cRrrr * r * r * r + c.cRrrv * r * r * v;
+        let u_p = u * ((1.0 - c.wp) + c.tau * ((v + c.xp * r) * (v + c.xp * r) + c.cpv * v + c.cpr * r));
+        let j = u_p * big_u / (n * c.D);
+        let kt = c.KT0 - c.KT1 * j;
+        let u_r = u_p * c.epsilon * (1.0 + 8.0 * c.kk * kt / (PI * j * j)).sqrt();
         let alpha_r = delta + (v_r / u_r).atan();
-        let f_n = -((6.13 * DELTA_AR) / (DELTA_AR + 2.25)) * (AR / (l * l)) * (u_r * u_r + v_r * v_r) * alpha_r.sin();
-        let thrust = 2.0 * RHO * D_PROP.powi(4) / (big_u * big_u * l * l * RHO) * kt * n * n.abs();
+        let f_n = -((6.13 * c.Delta) / (c.Delta + 2.25)) * (c.AR / (l * l)) * (u_r * u_r + v_r * v_r) * alpha_r.sin();
+        let thrust = 2.0 * c.rho * c.D.powi(4) / (big_u * big_u * l * l * c.rho) * kt * n * n.abs();
 
         let (sd, cd) = delta.sin_cos();
-        let mut xp = XUU * u * u
-            + (1.0 - T_DED) * thrust
-            + XVR * v * r
-            + XVV * v * v
-            + XRR * r * r
-            + XPHIPHI * phi * phi
-            + CRX * f_n * sd
-            + (M + MY) * v * r;
-        let mut yp = YV * v
-            + YR * r
-            + YP * p
-            + YPHI * phi
-            + YVVV * v * v * v
-            + YRRR * r * r * r
-            + YVVR * v * v * r
-            + YVRR * v * r * r
-            + YVVPHI * v * v * phi
-            + YVPHIPHI * v * phi * phi
-            + YRRPHI * r * r * phi
-            + YRPHIPHI * r * phi * phi
-            + (1.0 + AH) * f_n * cd
-            - (M + MX) * u * r;
-        let mut kp = KV * v
-            + KR * r
-            + KP * p
-            + KPHI * phi
-            + KVVV * v * v * v
-            + KRRR * r * r * r
-            + KVVR * v * v * r
-            + KVRR * v * r * r
-            + KVVPHI * v * v * phi
-            + KVPHIPHI * v * phi * phi
-            + KRRPHI * r * r * phi
-            + KRPHIPHI * r * phi * phi
-            - (1.0 + AH) * ZR * f_n * cd
-            + MX * LX * u * r
+        let mut xp = c.Xuu * u * u
+            + (1.0 - c.t) * thrust
+            + c.Xvr * v * r
+            + c.Xvv * v * v
+            + c.Xrr * r * r
+            + c.Xphiphi * phi * phi
+            + c.cRX * f_n * sd
+            + (c.m + c.my) * v * r;
+        let mut yp = c.Yv * v
+            + c.Yr * r
+            + c.Yp * p
+            + c.Yphi * phi
+            + c.Yvvv * v * v * v
+            + c.Yrrr * r * r * r
+            + c.Yvvr * v * v * r
+            + c.Yvrr * v * r * r
+            + c.Yvvphi * v * v * phi
+            + c.Yvphiphi * v * phi * phi
+            + c.Yrrphi * r * r * phi
+            + c.Yrphiphi * r * phi * phi
+            + (1.0 + c.aH) * f_n * cd
+            - (c.m + c.mx) * u * r;
+        let mut kp = c.Kv * v
+            + c.Kr * r
+            + c.Kp * p
+            + c.Kphi * phi
+            + c.Kvvv * v * v * v
+            + c.Krrr * r * r * r
+            + c.Kvvr * v * v * r
+            + c.Kvrr * v * r * r
+            + c.Kvvphi * v * v * phi
+            + c.Kvphiphi * v * phi * phi
+            + c.Krrphi * r * r * phi
+            + c.Krphiphi * r * phi * phi
+            - (1.0 + c.aH) * c.zR * f_n * cd
+            + c.mx * c.lx * u * r
             - w * gm * phi;
-        let mut np = NV * v
-            + NR * r
-            + NP * p
-            + NPHI * phi
-            + NVVV * v * v * v
-            + NRRR * r * r * r
-            + NVVR * v * v * r
-            + NVRR * v * r * r
-            + NVVPHI * v * v * phi
-            + NVPHIPHI * v * phi * phi
-            + NRRPHI * r * r * phi
-            + NRPHIPHI * r * phi * phi
-            + (XR + AH * XH) * f_n * cd;
+        let mut np = c.Nv * v
+            + c.Nr * r
+            + c.Np * p
+            + c.Nphi * phi
+            + c.Nvvv * v * v * v
+            + c.Nrrr * r * r * r
+            + c.Nvvr * v * v * r
+            + c.Nvrr * v * r * r
+            + c.Nvvphi * v * v * phi
+            + c.Nvphiphi * v * phi * phi
+            + c.Nrrphi * r * r * phi
+            + c.Nrphiphi * r * phi * phi
+            + (c.xR + c.aH * c.xH) * f_n * cd;
         if loads.tau != [0.0; 6] {
-            let q = 0.5 * RHO * l * l * big_u * big_u;
+            let q = 0.5 * c.rho * l * l * big_u * big_u;
             xp += loads.tau[0] / q;
             yp += loads.tau[1] / q;
             kp += loads.tau[3] / (q * l);
@@ -292,18 +326,25 @@ impl Vessel for Container {
         [x[0], x[1], 0.0, x[6], 0.0, x[2]]
     }
 
-    /// 7.3296 m/s at 70 rpm (the reference runs' start), straight and level.
+    /// 7.3296 m/s at `n_nominal` = 70 rpm (the reference runs' start), straight and level.
     fn nominal_state(&self) -> ContainerState {
-        ContainerState::from([7.3296, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 70.0])
+        ContainerState::from([7.3296, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, self.c.n_nominal])
+    }
+
+    /// Rudder midships, shaft at `n_nominal`.
+    fn nominal_input(&self) -> ContainerInput {
+        ContainerInput::from([0.0, self.c.n_nominal])
     }
 
     #[inline]
-    fn check_domain(&self, x: &ContainerState) -> Result<(), String> {
+    fn check_domain(&self, x: &ContainerState, current_ned: &[f64; 3]) -> Result<(), String> {
         if x[9] <= 0.0 {
             return Err(format!("shaft speed n = {} rpm <= 0: the model allows only n > 0 (no astern)", x[9]));
         }
-        if x[0] == 0.0 && x[1] == 0.0 {
-            return Err("speed U = 0: the prime-system model divides by U".into());
+        let (spsi, cpsi) = x[5].sin_cos();
+        let [uc, vc] = surface_current_body(spsi, cpsi, current_ned);
+        if x[0] - uc == 0.0 && x[1] - vc == 0.0 {
+            return Err("speed through the water U = 0: the prime-system model divides by U".into());
         }
         Ok(())
     }
@@ -314,7 +355,7 @@ mod tests {
     use super::*;
 
     fn check(x: [f64; 10], ui: [f64; 2], e: [f64; 10], u: f64) {
-        let (d, big_u) = Container.native_derivative(&x, ui);
+        let (d, big_u) = Container::default().native_derivative(&x, ui);
         for i in 0..10 {
             let err = if e[i] == 0.0 { d[i].abs() } else { ((d[i] - e[i]) / e[i]).abs() };
             assert!(err < 1e-12, "[{i}] {:e} vs {:e} (rel {err:e})", d[i], e[i]);
@@ -368,11 +409,11 @@ mod tests {
 
     #[test]
     fn out_of_domain_states_are_named() {
-        let mut x = Container.nominal_state();
+        let mut x = Container::default().nominal_state();
         x[9] = 0.0;
-        assert!(Container.check_domain(&x).unwrap_err().contains("shaft speed"));
-        let mut x = Container.nominal_state();
+        assert!(Container::default().check_domain(&x, &[0.0; 3]).unwrap_err().contains("shaft speed"));
+        let mut x = Container::default().nominal_state();
         x[0] = 0.0;
-        assert!(Container.check_domain(&x).unwrap_err().contains("U = 0"));
+        assert!(Container::default().check_domain(&x, &[0.0; 3]).unwrap_err().contains("U = 0"));
     }
 }

@@ -1,7 +1,9 @@
 //! Deep Submergence Rescue Vehicle: linear heave–pitch (vertical-plane) model (Healey 1992;
 //! MSS `DSRV.m`; spec `dsrv.md`). L = 5 m, cruise speed 4.11 m/s (8 knots).
 
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::error::{CoreError, CoreResult};
+use crate::params::{check_all, ANY, POSITIVE};
+use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
 use nalgebra::SVector;
 
 /// State `[w q x z theta]` (m/s, rad/s, m, m, rad): heave speed over ground, pitch rate, forward
@@ -11,40 +13,53 @@ pub type DsrvState = SVector<f64, 5>;
 /// nose-down moment.
 pub type DsrvInput = SVector<f64, 1>;
 
-const IY: f64 = 0.001925;
-const M: f64 = 0.036391;
-const MQDOT: f64 = -0.001573;
-const ZQDOT: f64 = -0.000130;
-const MWDOT: f64 = -0.000146;
-const ZWDOT: f64 = -0.031545;
-const MQ: f64 = -0.01131;
-const ZQ: f64 = -0.017455;
-const MW: f64 = 0.011175;
-const ZW: f64 = -0.043938;
-const MDELTA: f64 = -0.012797;
-const ZDELTA: f64 = 0.027695;
-const DELTA_MAX: f64 = std::f64::consts::PI / 6.0;
+crate::model_params! {
+    /// DSRV parameters (spec §3, §5): the cruise speed, prime mass, inertia and derivatives
+    /// exactly as in the source, and the stern-plane limit.
+    pub struct DsrvParams {
+        u0: f64 = 4.11, "m/s", [0.1, 10.0], "cruise speed U0 through the water";
+        Iy: f64 = 0.001925, "-", POSITIVE, "pitch inertia I_y (prime)";
+        m: f64 = 0.036391, "-", POSITIVE, "mass m (prime)";
+        Mqdot: f64 = -0.001573, "-", ANY, "hydrodynamic derivative M_qdot (prime, on dimensional states as in the source)";
+        Zqdot: f64 = -0.000130, "-", ANY, "hydrodynamic derivative Z_qdot (prime, on dimensional states as in the source)";
+        Mwdot: f64 = -0.000146, "-", ANY, "hydrodynamic derivative M_wdot (prime, on dimensional states as in the source)";
+        Zwdot: f64 = -0.031545, "-", ANY, "hydrodynamic derivative Z_wdot (prime, on dimensional states as in the source)";
+        Mq: f64 = -0.01131, "-", ANY, "hydrodynamic derivative M_q (prime, on dimensional states as in the source)";
+        Zq: f64 = -0.017455, "-", ANY, "hydrodynamic derivative Z_q (prime, on dimensional states as in the source)";
+        Mw: f64 = 0.011175, "-", ANY, "hydrodynamic derivative M_w (prime, on dimensional states as in the source)";
+        Zw: f64 = -0.043938, "-", ANY, "hydrodynamic derivative Z_w (prime, on dimensional states as in the source)";
+        Mdelta: f64 = -0.012797, "-", ANY, "hydrodynamic derivative M_delta (prime, on dimensional states as in the source)";
+        Zdelta: f64 = 0.027695, "-", ANY, "hydrodynamic derivative Z_delta (prime, on dimensional states as in the source)";
+        Mtheta0: f64 = -0.156276, "-", ANY, "pitch restoring numerator: M_theta = Mtheta0 / U^2";
+        delta_max: f64 = std::f64::consts::PI / 6.0, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "stern-plane angle limit (30 deg)";
+    }
+}
 
 /// The DSRV at cruise speed U0 through the water.
 ///
 /// $$\begin{bmatrix}m-Z_{\dot w}&-Z_{\dot q}\\-M_{\dot w}&I_y-M_{\dot q}\end{bmatrix}
 ///   \begin{bmatrix}\dot w\\\dot q\end{bmatrix} =
 ///   \begin{bmatrix}Z_q q + Z_w w + Z_\delta\delta_s\\ M_q q + M_w w + M_\theta\theta + M_\delta\delta_s\end{bmatrix}$$
-/// with M_θ = −0.156276/U², U = √(U0² + w²); the prime coefficients act on the dimensional states
+/// with M_θ = `Mtheta0`/U² (−0.156276/U²), U = √(U0² + w²); the prime coefficients act on the dimensional states
 /// as in the source (spec §3). Kinematics ẋ = cos θ U0 + sin θ w, ż = −sin θ U0 + cos θ w, θ̇ = q.
 /// With a current, w_r = w − w_c in the hydrodynamics and U0 + u_c in the kinematics, where
 /// [u_c, w_c] are the current's body components in the vertical plane, and ẇ gains q u_c.
 /// Environmental forces `loads.tau` are not applied (prime coefficients on dimensional states
 /// leave no scaling for them).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Dsrv {
-    /// Cruise speed U0 (m/s).
-    pub u0: f64,
+    p: DsrvParams,
 }
 
-impl Default for Dsrv {
-    fn default() -> Self {
-        Dsrv { u0: 4.11 }
+impl Dsrv {
+    /// The default DSRV at cruise speed `u0` (m/s); the caller validates the range.
+    pub fn new(u0: f64) -> Self {
+        Dsrv { p: DsrvParams { u0, ..DsrvParams::default() } }
+    }
+
+    /// Cruise speed U0 (m/s).
+    pub fn u0(&self) -> f64 {
+        self.p.u0
     }
 }
 
@@ -52,54 +67,69 @@ impl Vessel for Dsrv {
     type State = DsrvState;
     type Input = DsrvInput;
 
+    type Params = DsrvParams;
+
+    fn from_params(p: &DsrvParams) -> CoreResult<Self> {
+        check_all(p)?;
+        let (m11, m22) = (p.m - p.Zwdot, p.Iy - p.Mqdot);
+        if m11 * m22 - p.Zqdot * p.Mwdot <= 0.0 || m11 <= 0.0 {
+            return Err(CoreError::Parameter {
+                key: "m".into(),
+                message: format!(
+                    "the heave-pitch inertia must be positive definite: m - Zwdot = {m11}, Iy - Mqdot = {m22}"
+                ),
+            });
+        }
+        Ok(Dsrv { p: p.clone() })
+    }
+
+    fn params(&self) -> &DsrvParams {
+        &self.p
+    }
+
     fn info(&self) -> VesselInfo {
         let s = |name, unit, description| Signal { name, unit, description, limits: None };
-        VesselInfo {
-            name: "dsrv",
-            description:
-                "Deep Submergence Rescue Vehicle, linear heave-pitch model (Healey 1992), L = 5 m, stern plane 30 deg",
-            states: vec![
+        let dmax = self.p.delta_max;
+        VesselInfo::of(
+            self,
+            "dsrv",
+            "Deep Submergence Rescue Vehicle, linear heave-pitch model (Healey 1992), L = 5 m, stern plane 30 deg",
+            vec![
                 s("w", "m/s", "heave speed over ground"),
                 s("q", "rad/s", "pitch rate"),
                 s("x", "m", "forward (north) position"),
                 s("z", "m", "depth, positive down"),
                 s("theta", "rad", "pitch angle"),
             ],
-            inputs: vec![Signal {
+            vec![Signal {
                 name: "delta_s",
                 unit: "rad",
-                description: "stern-plane angle (limited to 30 deg); positive: heave down, nose down",
-                limits: Some([-DELTA_MAX, DELTA_MAX]),
+                description: "stern-plane angle (limited to delta_max); positive: heave down, nose down",
+                limits: Some([-dmax, dmax]),
             }],
-            nominal_state: vec![0.0; 5],
-            parameters: vec![Parameter {
-                name: "u0",
-                value: self.u0,
-                unit: "m/s",
-                description: "cruise speed U0 through the water",
-                range: [0.1, 10.0],
-            }],
-        }
+        )
+        .with_ship(Some(5.0), Some(self.p.u0))
     }
 
     #[inline(always)]
     fn derivative(&self, _t: f64, x: &DsrvState, u: &DsrvInput, loads: &Loads) -> DsrvState {
-        let delta_s = u[0].clamp(-DELTA_MAX, DELTA_MAX);
+        let p = &self.p;
+        let delta_s = u[0].clamp(-p.delta_max, p.delta_max);
         let (sth, cth) = x[4].sin_cos();
         let [cn, _, cd] = loads.current_ned;
         let (uc, wc) = (cth * cn - sth * cd, sth * cn + cth * cd);
         let w = x[0] - wc;
         let q = x[1];
-        let big_u = (self.u0 * self.u0 + w * w).sqrt();
-        let m_theta = -0.156276 / (big_u * big_u);
-        let m11 = M - ZWDOT;
-        let m12 = -ZQDOT;
-        let m21 = -MWDOT;
-        let m22 = IY - MQDOT;
+        let big_u = (p.u0 * p.u0 + w * w).sqrt();
+        let m_theta = p.Mtheta0 / (big_u * big_u);
+        let m11 = p.m - p.Zwdot;
+        let m12 = -p.Zqdot;
+        let m21 = -p.Mwdot;
+        let m22 = p.Iy - p.Mqdot;
         let det = m11 * m22 - m12 * m21;
-        let z = ZQ * q + ZW * w + ZDELTA * delta_s;
-        let m = MQ * q + MW * w + m_theta * x[4] + MDELTA * delta_s;
-        let ug = self.u0 + uc;
+        let z = p.Zq * q + p.Zw * w + p.Zdelta * delta_s;
+        let m = p.Mq * q + p.Mw * w + m_theta * x[4] + p.Mdelta * delta_s;
+        let ug = p.u0 + uc;
         DsrvState::from([
             (m22 * z - m12 * m) / det + q * uc,
             (-m21 * z + m11 * m) / det,
@@ -116,7 +146,7 @@ impl Vessel for Dsrv {
 
     #[inline]
     fn nu(&self, x: &DsrvState) -> [f64; 6] {
-        [self.u0, 0.0, x[0], 0.0, x[1], 0.0]
+        [self.p.u0, 0.0, x[0], 0.0, x[1], 0.0]
     }
 
     fn nominal_state(&self) -> DsrvState {

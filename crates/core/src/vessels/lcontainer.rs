@@ -3,7 +3,9 @@
 
 use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::error::{CoreError, CoreResult};
+use crate::params::{check_all, ANY, POSITIVE};
+use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, SVector, Vector3};
 
 /// State `[u v r x y psi p phi delta]` (m/s, m/s, rad/s, m, m, rad, rad/s, rad, rad); δ positive
@@ -12,9 +14,23 @@ pub type LcontainerState = SVector<f64, 9>;
 /// Input `[delta_c]` (rad), positive to starboard.
 pub type LcontainerInput = SVector<f64, 1>;
 
-/// Length (m).
-pub const LCONTAINER_LENGTH: f64 = 175.0;
 const DEG: f64 = std::f64::consts::PI / 180.0;
+
+crate::model_params! {
+    /// Linearised container-ship parameters (spec §3–5): the non-dimensional matrices of the
+    /// sway–yaw–roll model, the length, service speed and rudder limits.
+    pub struct LcontainerParams {
+        L: f64 = 175.0, "m", POSITIVE, "length L";
+        u0: f64 = 7.0, "m/s", [0.1, 15.0], "service speed U0 (nominal surge speed)";
+        M: Matrix3<f64> = Matrix3::new(0.01497, 0.0003525, -0.0002205, 0.0003525, 0.000875, 0.0, -0.0002205, 0.0, 0.0000210), "-", ANY, "non-dimensional inertia M' of [v r p] (prime)";
+        N: Matrix3<f64> = Matrix3::new(0.012035, 0.00522, 0.0, 0.0038436, 0.00243, -0.000213, -0.000314, 0.0000692, 0.0000075), "-", ANY, "non-dimensional damping N' (prime)";
+        G: Matrix3<f64> = Matrix3::new(0.0, 0.0, 0.0000704, 0.0, 0.0, 0.0001468, 0.0, 0.0, 0.0004966), "-", ANY, "non-dimensional restoring G' of [y psi phi] (prime)";
+        b: Vector3<f64> = Vector3::new(-0.002578, 0.00126, 0.0000855), "-", ANY, "non-dimensional rudder input b' (prime)";
+        delta_max: f64 = 10.0 * DEG, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "rudder angle limit (10 deg)";
+        ddelta_max: f64 = 5.0 * DEG, "rad/s", POSITIVE, "rudder rate limit (5 deg/s)";
+        rho: f64 = 1025.0, "kg/m^3", POSITIVE, "water density converting environmental loads to prime forces (not in the source model)";
+    }
+}
 
 /// The linearised container ship.
 ///
@@ -28,8 +44,7 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 /// current, hydrodynamics use ν_r and u over ground follows u̇ = r v_c.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Lcontainer {
-    /// Service speed U0 (m/s): the nominal surge speed.
-    pub u0: f64,
+    p: LcontainerParams,
     minv: Matrix3<f64>,
     n: Matrix3<f64>,
     g: Matrix3<f64>,
@@ -43,23 +58,22 @@ impl Default for Lcontainer {
 }
 
 impl Lcontainer {
-    /// The model at service speed `u0` (m/s, > 0; the caller validates).
+    /// The model at service speed `u0` (m/s, > 0); panics only if the default M' were singular.
     pub fn new(u0: f64) -> Self {
-        let l = LCONTAINER_LENGTH;
-        let m = Matrix3::new(0.01497, 0.0003525, -0.0002205, 0.0003525, 0.000875, 0.0, -0.0002205, 0.0, 0.0000210);
-        let n = Matrix3::new(0.012035, 0.00522, 0.0, 0.0038436, 0.00243, -0.000213, -0.000314, 0.0000692, 0.0000075);
-        let g = Matrix3::new(0.0, 0.0, 0.0000704, 0.0, 0.0, 0.0001468, 0.0, 0.0, 0.0004966);
-        let b = Vector3::new(-0.002578, 0.00126, 0.0000855);
+        Lcontainer::build(LcontainerParams { u0, ..LcontainerParams::default() }).unwrap_or_else(|| unreachable!())
+    }
+
+    fn build(p: LcontainerParams) -> Option<Self> {
+        let l = p.L;
         let t = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0 / l, 1.0 / l));
         let tinv = Matrix3::from_diagonal(&Vector3::new(1.0, l, l));
-        let mt = t * m * tinv;
-        Lcontainer {
-            u0,
-            minv: mt.try_inverse().expect("M' is positive definite"),
-            n: t * n * tinv,
-            g: t * g * tinv,
-            b: t * b,
-        }
+        let mt = t * p.M * tinv;
+        Some(Lcontainer { minv: mt.try_inverse()?, n: t * p.N * tinv, g: t * p.G * tinv, b: t * p.b, p })
+    }
+
+    /// Service speed U0 (m/s).
+    pub fn u0(&self) -> f64 {
+        self.p.u0
     }
 }
 
@@ -67,43 +81,54 @@ impl Vessel for Lcontainer {
     type State = LcontainerState;
     type Input = LcontainerInput;
 
+    type Params = LcontainerParams;
+
+    fn from_params(p: &LcontainerParams) -> CoreResult<Self> {
+        check_all(p)?;
+        Lcontainer::build(p.clone()).ok_or_else(|| CoreError::Parameter {
+            key: "M".into(),
+            message: "the inertia matrix M' is singular".into(),
+        })
+    }
+
+    fn params(&self) -> &LcontainerParams {
+        &self.p
+    }
+
     fn info(&self) -> VesselInfo {
-        VesselInfo {
-            name: "container_linear",
-            description: "Linearised container ship, sway-yaw-roll at constant speed (Son & Nomoto 1982), L = 175 m, rudder 10 deg / 5 deg/s",
-            states: vec![
-                Signal { name: "u", unit: "m/s", description: "surge speed over ground (constant through the water)", limits: None },
-                Signal { name: "v", unit: "m/s", description: "sway speed over ground", limits: None },
-                Signal { name: "r", unit: "rad/s", description: "yaw rate", limits: None },
-                Signal { name: "x", unit: "m", description: "north position", limits: None },
-                Signal { name: "y", unit: "m", description: "east position", limits: None },
-                Signal { name: "psi", unit: "rad", description: "yaw angle", limits: None },
-                Signal { name: "p", unit: "rad/s", description: "roll rate", limits: None },
-                Signal { name: "phi", unit: "rad", description: "roll angle", limits: None },
-                Signal { name: "delta", unit: "rad", description: "actual rudder angle, positive to starboard", limits: None },
+        let s = |name, unit, description| Signal { name, unit, description, limits: None };
+        let dmax = self.p.delta_max;
+        VesselInfo::of(
+            self,
+            "container_linear",
+            "Linearised container ship, sway-yaw-roll at constant speed (Son & Nomoto 1982), L = 175 m, rudder 10 deg / 5 deg/s",
+            vec![
+                s("u", "m/s", "surge speed over ground (constant through the water)"),
+                s("v", "m/s", "sway speed over ground"),
+                s("r", "rad/s", "yaw rate"),
+                s("x", "m", "north position"),
+                s("y", "m", "east position"),
+                s("psi", "rad", "yaw angle"),
+                s("p", "rad/s", "roll rate"),
+                s("phi", "rad", "roll angle"),
+                s("delta", "rad", "actual rudder angle, positive to starboard"),
             ],
-            inputs: vec![Signal {
+            vec![Signal {
                 name: "delta_c",
                 unit: "rad",
-                description: "commanded rudder angle, positive to starboard (limited to 10 deg, rate 5 deg/s)",
-                limits: Some([-10.0 * DEG, 10.0 * DEG]),
+                description: "commanded rudder angle, positive to starboard (limited to delta_max, rate ddelta_max)",
+                limits: Some([-dmax, dmax]),
             }],
-            nominal_state: self.nominal_state().as_slice().to_vec(),
-            parameters: vec![Parameter {
-                name: "u0",
-                value: self.u0,
-                unit: "m/s",
-                description: "service speed U0 (nominal surge speed)",
-                range: [0.1, 15.0],
-            }],
-        }
+        )
+        .with_rudder(0, Some(8))
+        .with_ship(Some(self.p.L), Some(self.p.u0))
     }
 
     #[inline(always)]
     fn derivative(&self, _t: f64, x: &LcontainerState, u: &LcontainerInput, loads: &Loads) -> LcontainerState {
-        let l = LCONTAINER_LENGTH;
-        let delta_c = ship_limit(u[0], 10.0 * DEG);
-        let delta_dot = ship_limit(delta_c - x[8], 5.0 * DEG);
+        let l = self.p.L;
+        let delta_c = ship_limit(u[0], self.p.delta_max);
+        let delta_dot = ship_limit(delta_c - x[8], self.p.ddelta_max);
         let (spsi, cpsi) = x[5].sin_cos();
         let cphi = x[7].cos();
         let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
@@ -116,9 +141,9 @@ impl Vessel for Lcontainer {
         let mut rhs = self.b * (big_u * big_u / l * x[8]) - self.n * nu * ul - self.g * eta * (ul * ul);
         if loads.tau != [0.0; 6] {
             // environmental Y, N, K as prime forces Y/(½ρL²U²), N/(½ρL³U²), K/(½ρL³U²) in the rows
-            // (U²/L) T of the equation: Y/(½ρL³), N/(½ρL⁵), K/(½ρL⁵), with ρ = 1025 kg/m³ (a
+            // (U²/L) T of the equation: Y/(½ρL³), N/(½ρL⁵), K/(½ρL⁵), with ρ = `rho` (a
             // choice: the source takes no external forces)
-            let q3 = 0.5 * 1025.0 * l * l * l;
+            let q3 = 0.5 * self.p.rho * l * l * l;
             rhs += Vector3::new(loads.tau[1] / q3, loads.tau[5] / (q3 * l * l), loads.tau[3] / (q3 * l * l));
         }
         let nu_dot = self.minv * rhs;
@@ -147,7 +172,7 @@ impl Vessel for Lcontainer {
 
     fn nominal_state(&self) -> LcontainerState {
         let mut x = LcontainerState::zeros();
-        x[0] = self.u0;
+        x[0] = self.p.u0;
         x
     }
 }

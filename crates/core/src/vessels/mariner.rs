@@ -3,7 +3,9 @@
 
 use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::error::{CoreError, CoreResult};
+use crate::params::{check_all, ANY, POSITIVE};
+use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
 use nalgebra::SVector;
 
 /// Mariner state in vesselsim's public conventions: `[u v r x y psi delta]` —
@@ -14,69 +16,74 @@ pub type MarinerState = SVector<f64, 7>;
 /// Mariner input `[delta_c]`: commanded rudder angle (rad), positive to starboard.
 pub type MarinerInput = SVector<f64, 1>;
 
-/// Length between perpendiculars (m).
+use std::f64::consts::PI;
+
+crate::model_params! {
+    /// Mariner parameters: the prime-system coefficients exactly as in the source (spec §5),
+    /// the length, nominal speed, rudder limits (§6) and the water density.
+    pub struct MarinerParams {
+        L: f64 = 160.93, "m", POSITIVE, "length between perpendiculars";
+        u0: f64 = 7.7175, "m/s", [0.1, 20.0], "nominal speed U0 of the prime-system surge perturbation (default 15 knots)";
+        delta_max: f64 = 40.0 * PI / 180.0, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "rudder angle limit (40 deg, raised from 30 deg in 2003 for IMO 35 deg manoeuvres)";
+        ddelta_max: f64 = 5.0 * PI / 180.0, "rad/s", POSITIVE, "rudder rate limit (5 deg/s)";
+        rho: f64 = 1025.0, "kg/m^3", POSITIVE, "water density converting environmental loads to prime forces (not in the source model)";
+        m: f64 = 798e-5, "-", POSITIVE, "mass m' (prime)";
+        Iz: f64 = 39.2e-5, "-", POSITIVE, "yaw moment of inertia I_z' (prime)";
+        xG: f64 = -0.023, "-", ANY, "CG x-coordinate x_G' (prime, positive forward)";
+        Xudot: f64 = -42e-5, "-", ANY, "added-mass derivative X'_udot (prime)";
+        Yvdot: f64 = -748e-5, "-", ANY, "added-mass derivative Y'_vdot (prime)";
+        Nvdot: f64 = 4.646e-5, "-", ANY, "added-mass derivative N'_vdot (prime)";
+        Xu: f64 = -184e-5, "-", ANY, "hydrodynamic derivative X'_u (prime; d = rudder)";
+        Yrdot: f64 = -9.354e-5, "-", ANY, "added-mass derivative Y'_rdot (prime)";
+        Nrdot: f64 = -43.8e-5, "-", ANY, "added-mass derivative N'_rdot (prime)";
+        Xuu: f64 = -110e-5, "-", ANY, "hydrodynamic derivative X'_uu (prime; d = rudder)";
+        Yv: f64 = -1160e-5, "-", ANY, "hydrodynamic derivative Y'_v (prime; d = rudder)";
+        Nv: f64 = -264e-5, "-", ANY, "hydrodynamic derivative N'_v (prime; d = rudder)";
+        Xuuu: f64 = -215e-5, "-", ANY, "hydrodynamic derivative X'_uuu (prime; d = rudder)";
+        Yr: f64 = -499e-5, "-", ANY, "hydrodynamic derivative Y'_r (prime; d = rudder)";
+        Nr: f64 = -166e-5, "-", ANY, "hydrodynamic derivative N'_r (prime; d = rudder)";
+        Xvv: f64 = -899e-5, "-", ANY, "hydrodynamic derivative X'_vv (prime; d = rudder)";
+        Yvvv: f64 = -8078e-5, "-", ANY, "hydrodynamic derivative Y'_vvv (prime; d = rudder)";
+        Nvvv: f64 = 1636e-5, "-", ANY, "hydrodynamic derivative N'_vvv (prime; d = rudder)";
+        Xrr: f64 = 18e-5, "-", ANY, "hydrodynamic derivative X'_rr (prime; d = rudder)";
+        Yvvr: f64 = 15356e-5, "-", ANY, "hydrodynamic derivative Y'_vvr (prime; d = rudder)";
+        Nvvr: f64 = -5483e-5, "-", ANY, "hydrodynamic derivative N'_vvr (prime; d = rudder)";
+        Xdd: f64 = -95e-5, "-", ANY, "hydrodynamic derivative X'_dd (prime; d = rudder)";
+        Yvu: f64 = -1160e-5, "-", ANY, "hydrodynamic derivative Y'_vu (prime; d = rudder)";
+        Nvu: f64 = -264e-5, "-", ANY, "hydrodynamic derivative N'_vu (prime; d = rudder)";
+        Xudd: f64 = -190e-5, "-", ANY, "hydrodynamic derivative X'_udd (prime; d = rudder)";
+        Yru: f64 = -499e-5, "-", ANY, "hydrodynamic derivative Y'_ru (prime; d = rudder)";
+        Nru: f64 = -166e-5, "-", ANY, "hydrodynamic derivative N'_ru (prime; d = rudder)";
+        Xrv: f64 = 798e-5, "-", ANY, "hydrodynamic derivative X'_rv (prime; d = rudder)";
+        Yd: f64 = 278e-5, "-", ANY, "hydrodynamic derivative Y'_d (prime; d = rudder)";
+        Nd: f64 = -139e-5, "-", ANY, "hydrodynamic derivative N'_d (prime; d = rudder)";
+        Xvd: f64 = 93e-5, "-", ANY, "hydrodynamic derivative X'_vd (prime; d = rudder)";
+        Yddd: f64 = -90e-5, "-", ANY, "hydrodynamic derivative Y'_ddd (prime; d = rudder)";
+        Nddd: f64 = 45e-5, "-", ANY, "hydrodynamic derivative N'_ddd (prime; d = rudder)";
+        Xuvd: f64 = 93e-5, "-", ANY, "hydrodynamic derivative X'_uvd (prime; d = rudder)";
+        Yud: f64 = 556e-5, "-", ANY, "hydrodynamic derivative Y'_ud (prime; d = rudder)";
+        Nud: f64 = -278e-5, "-", ANY, "hydrodynamic derivative N'_ud (prime; d = rudder)";
+        Yuud: f64 = 278e-5, "-", ANY, "hydrodynamic derivative Y'_uud (prime; d = rudder)";
+        Nuud: f64 = -139e-5, "-", ANY, "hydrodynamic derivative N'_uud (prime; d = rudder)";
+        Yvdd: f64 = -4e-5, "-", ANY, "hydrodynamic derivative Y'_vdd (prime; d = rudder)";
+        Nvdd: f64 = 13e-5, "-", ANY, "hydrodynamic derivative N'_vdd (prime; d = rudder)";
+        Yvvd: f64 = 1190e-5, "-", ANY, "hydrodynamic derivative Y'_vvd (prime; d = rudder)";
+        Nvvd: f64 = -489e-5, "-", ANY, "hydrodynamic derivative N'_vvd (prime; d = rudder)";
+        Y0: f64 = -4e-5, "-", ANY, "hydrodynamic derivative Y'_0 (prime; d = rudder)";
+        N0: f64 = 3e-5, "-", ANY, "hydrodynamic derivative N'_0 (prime; d = rudder)";
+        Y0u: f64 = -8e-5, "-", ANY, "hydrodynamic derivative Y'_0u (prime; d = rudder)";
+        N0u: f64 = 6e-5, "-", ANY, "hydrodynamic derivative N'_0u (prime; d = rudder)";
+        Y0uu: f64 = -4e-5, "-", ANY, "hydrodynamic derivative Y'_0uu (prime; d = rudder)";
+        N0uu: f64 = 3e-5, "-", ANY, "hydrodynamic derivative N'_0uu (prime; d = rudder)";
+    }
+}
+
+/// Length between perpendiculars (m) of the default Mariner.
 pub const MARINER_LENGTH: f64 = 160.93;
 /// Default nominal speed U0 = 15 knots (m/s).
 pub const MARINER_U0_DEFAULT: f64 = 7.7175;
-/// Rudder angle limit (rad): 40 deg (raised from 30 deg in 2003 for IMO 35 deg manoeuvres).
-pub const MARINER_DELTA_MAX: f64 = 40.0 * std::f64::consts::PI / 180.0;
-/// Rudder rate limit (rad/s): 5 deg/s.
-pub const MARINER_DDELTA_MAX: f64 = 5.0 * std::f64::consts::PI / 180.0;
-/// Water density used to convert dimensional environmental loads to prime forces (kg/m³).
-/// Not part of the source model (which takes no external forces); a documented choice.
-pub const MARINER_RHO: f64 = 1025.0;
 
-// Prime-system coefficients, written exactly as in the source (spec §5).
-const M: f64 = 798e-5;
-const IZ: f64 = 39.2e-5;
-const XG: f64 = -0.023;
-const XUDOT: f64 = -42e-5;
-const YVDOT: f64 = -748e-5;
-const NVDOT: f64 = 4.646e-5;
-const XU: f64 = -184e-5;
-const YRDOT: f64 = -9.354e-5;
-const NRDOT: f64 = -43.8e-5;
-const XUU: f64 = -110e-5;
-const YV: f64 = -1160e-5;
-const NV: f64 = -264e-5;
-const XUUU: f64 = -215e-5;
-const YR: f64 = -499e-5;
-const NR: f64 = -166e-5;
-const XVV: f64 = -899e-5;
-const YVVV: f64 = -8078e-5;
-const NVVV: f64 = 1636e-5;
-const XRR: f64 = 18e-5;
-const YVVR: f64 = 15356e-5;
-const NVVR: f64 = -5483e-5;
-const XDD: f64 = -95e-5;
-const YVU: f64 = -1160e-5;
-const NVU: f64 = -264e-5;
-const XUDD: f64 = -190e-5;
-const YRU: f64 = -499e-5;
-const NRU: f64 = -166e-5;
-const XRV: f64 = 798e-5;
-const YD: f64 = 278e-5;
-const ND: f64 = -139e-5;
-const XVD: f64 = 93e-5;
-const YDDD: f64 = -90e-5;
-const NDDD: f64 = 45e-5;
-const XUVD: f64 = 93e-5;
-const YUD: f64 = 556e-5;
-const NUD: f64 = -278e-5;
-const YUUD: f64 = 278e-5;
-const NUUD: f64 = -139e-5;
-const YVDD: f64 = -4e-5;
-const NVDD: f64 = 13e-5;
-const YVVD: f64 = 1190e-5;
-const NVVD: f64 = -489e-5;
-const Y0: f64 = -4e-5;
-const N0: f64 = 3e-5;
-const Y0U: f64 = -8e-5;
-const N0U: f64 = 6e-5;
-const Y0UU: f64 = -4e-5;
-const N0UU: f64 = 3e-5;
-
-/// The Mariner model (immutable parameters).
+/// The Mariner model: its parameters and the prime-system inertia entries derived from them.
 ///
 /// Dynamics (spec §4), with the source's internal rudder sign δᵢ = −δ and surge perturbation
 /// u₁ = u_r − U0, relative velocities u_r = u − u_c, v_r = v − v_c (Fossen 1994 eq. 3.11):
@@ -86,42 +93,47 @@ const N0UU: f64 = 3e-5;
 ///   \begin{bmatrix}\dot v_r\\ \dot r\,L/U^2\end{bmatrix}\tfrac{L}{U^2}
 ///   = \begin{bmatrix}m_{22}&m_{23}\\m_{32}&m_{33}\end{bmatrix}^{-1}\begin{bmatrix}Y'\\N'\end{bmatrix}$$
 ///
-/// and for a current constant in NED, u̇ = u̇_r + r v_c, v̇ = v̇_r − r u_c (environment.md §7.1).
-/// Kinematics use the velocity over ground: ẋ = u cos ψ − v sin ψ, ẏ = u sin ψ + v cos ψ, ψ̇ = r.
-/// Rudder servo: δ̇ = δ_c − δ (T = 1 s) with |δ_c| ≤ 40° and |δ̇| ≤ 5°/s, limits by the source's
-/// rule |x| ≥ max → sign(x) max.
+/// with m11 = m − X'_u̇, m22 = m − Y'_v̇, m23 = m x_G − Y'_ṙ, m32 = m x_G − N'_v̇, m33 = I_z − N'_ṙ
+/// (spec §4.4), and for a current constant in NED, u̇ = u̇_r + r v_c, v̇ = v̇_r − r u_c
+/// (environment.md §7.1). Kinematics use the velocity over ground: ẋ = u cos ψ − v sin ψ,
+/// ẏ = u sin ψ + v cos ψ, ψ̇ = r. Rudder servo: δ̇ = δ_c − δ (T = 1 s) with |δ_c| ≤ `delta_max` and
+/// |δ̇| ≤ `ddelta_max`, limits by the source's rule |x| ≥ max → sign(x) max.
 ///
-/// Environmental forces `loads.tau` (X, Y, N) enter as prime forces X/(½ρL²U²), N/(½ρL³U²) with
-/// ρ = [`MARINER_RHO`] (not in the source model).
+/// Environmental forces `loads.tau` (X, Y, N) enter as prime forces X/(½ρL²U²), N/(½ρL³U²)
+/// (`rho`, not in the source model).
 ///
-/// Domain: the prime system divides by U; a state with U = 0 is out of the domain.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Domain: the prime system divides by the speed through water U; U = 0 is out of the domain.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Mariner {
-    /// Nominal speed U0 (m/s) about which the prime-system surge perturbation is taken.
-    pub u0: f64,
+    p: MarinerParams,
+    /// m11, m22, m23, m32, m33 and det = m22 m33 − m23 m32.
+    inertia: [f64; 6],
 }
 
 impl Default for Mariner {
     fn default() -> Self {
-        Mariner { u0: MARINER_U0_DEFAULT }
+        Mariner::build(MarinerParams::default())
     }
 }
 
-/// Prime-system inertia entries m11, m22, m23, m32, m33 and det = m22 m33 − m23 m32 (spec §4.4).
-#[inline]
-fn inertia() -> (f64, f64, f64, f64, f64, f64) {
-    let m11 = M - XUDOT;
-    let m22 = M - YVDOT;
-    let m23 = M * XG - YRDOT;
-    let m32 = M * XG - NVDOT;
-    let m33 = IZ - NRDOT;
-    (m11, m22, m23, m32, m33, m22 * m33 - m23 * m32)
-}
-
 impl Mariner {
-    /// A Mariner with nominal speed `u0` (m/s); the caller validates the range.
+    /// The default Mariner with nominal speed `u0` (m/s); the caller validates the range.
     pub fn new(u0: f64) -> Self {
-        Mariner { u0 }
+        Mariner::build(MarinerParams { u0, ..MarinerParams::default() })
+    }
+
+    fn build(p: MarinerParams) -> Self {
+        let m11 = p.m - p.Xudot;
+        let m22 = p.m - p.Yvdot;
+        let m23 = p.m * p.xG - p.Yrdot;
+        let m32 = p.m * p.xG - p.Nvdot;
+        let m33 = p.Iz - p.Nrdot;
+        Mariner { inertia: [m11, m22, m23, m32, m33, m22 * m33 - m23 * m32], p }
+    }
+
+    /// Nominal speed U0 (m/s).
+    pub fn u0(&self) -> f64 {
+        self.p.u0
     }
 
     /// The source function in its native conventions: `x` = [u₁ v r x y ψ δᵢ] with u₁ the surge
@@ -130,7 +142,7 @@ impl Mariner {
     pub fn native_derivative(&self, x: &[f64; 7], ui: f64) -> ([f64; 7], f64) {
         let (xd, u) = self.relative_derivative(x[0], x[1], x[2], x[6], ui, [0.0; 3]);
         let (spsi, cpsi) = x[5].sin_cos();
-        let ug = self.u0 + x[0];
+        let ug = self.p.u0 + x[0];
         ([xd[0], xd[1], xd[2], cpsi * ug - spsi * x[1], spsi * ug + cpsi * x[1], x[2], xd[3]], u)
     }
 
@@ -139,14 +151,15 @@ impl Mariner {
     /// Returns ([u̇_r, v̇_r, ṙ, δ̇ᵢ], U).
     #[inline(always)]
     fn relative_derivative(&self, u1: f64, vr: f64, r: f64, di: f64, ui: f64, tau: [f64; 3]) -> ([f64; 4], f64) {
-        let l = MARINER_LENGTH;
-        let big_u = ((self.u0 + u1) * (self.u0 + u1) + vr * vr).sqrt();
+        let p = &self.p;
+        let l = p.L;
+        let big_u = ((p.u0 + u1) * (p.u0 + u1) + vr * vr).sqrt();
 
         // rudder command in the internal sign, amplitude limit, servo with rate limit
-        let delta_c = ship_limit(-ui, MARINER_DELTA_MAX);
-        let delta_dot = ship_limit(delta_c - di, MARINER_DDELTA_MAX);
+        let delta_c = ship_limit(-ui, p.delta_max);
+        let delta_dot = ship_limit(delta_c - di, p.ddelta_max);
 
-        let (m11, m22, m23, m32, m33, det) = inertia();
+        let [m11, m22, m23, m32, m33, det] = self.inertia;
 
         let inv_u = 1.0 / big_u;
         let u = u1 * inv_u;
@@ -156,21 +169,21 @@ impl Mariner {
         let (uu, vv, dd) = (u * u, v * v, d * d);
 
         // X', Y', N' of spec §4.5, terms grouped by common factors
-        let mut xp = u * (XU + u * (XUU + XUUU * u))
-            + XVV * vv
-            + rr * (XRR * rr + XRV * v)
-            + dd * (XDD + XUDD * u)
-            + v * d * (XVD + XUVD * u);
-        let mut yp = v * (YV + YVU * u + YVVV * vv + YVVR * v * rr)
-            + rr * (YR + YRU * u)
-            + d * (YD + YUD * u + YUUD * uu + YDDD * dd + YVDD * v * d + YVVD * vv)
-            + (Y0 + Y0U * u + Y0UU * uu);
-        let mut np = v * (NV + NVU * u + NVVV * vv + NVVR * v * rr)
-            + rr * (NR + NRU * u)
-            + d * (ND + NUD * u + NUUD * uu + NDDD * dd + NVDD * v * d + NVVD * vv)
-            + (N0 + N0U * u + N0UU * uu);
+        let mut xp = u * (p.Xu + u * (p.Xuu + p.Xuuu * u))
+            + p.Xvv * vv
+            + rr * (p.Xrr * rr + p.Xrv * v)
+            + dd * (p.Xdd + p.Xudd * u)
+            + v * d * (p.Xvd + p.Xuvd * u);
+        let mut yp = v * (p.Yv + p.Yvu * u + p.Yvvv * vv + p.Yvvr * v * rr)
+            + rr * (p.Yr + p.Yru * u)
+            + d * (p.Yd + p.Yud * u + p.Yuud * uu + p.Yddd * dd + p.Yvdd * v * d + p.Yvvd * vv)
+            + (p.Y0 + p.Y0u * u + p.Y0uu * uu);
+        let mut np = v * (p.Nv + p.Nvu * u + p.Nvvv * vv + p.Nvvr * v * rr)
+            + rr * (p.Nr + p.Nru * u)
+            + d * (p.Nd + p.Nud * u + p.Nuud * uu + p.Nddd * dd + p.Nvdd * v * d + p.Nvvd * vv)
+            + (p.N0 + p.N0u * u + p.N0uu * uu);
         if tau != [0.0; 3] {
-            let q = 0.5 * MARINER_RHO * l * l * big_u * big_u;
+            let q = 0.5 * p.rho * l * l * big_u * big_u;
             xp += tau[0] / q;
             yp += tau[1] / q;
             np += tau[2] / (q * l);
@@ -187,35 +200,52 @@ impl Vessel for Mariner {
     type State = MarinerState;
     type Input = MarinerInput;
 
+    type Params = MarinerParams;
+
+    fn from_params(p: &MarinerParams) -> CoreResult<Self> {
+        check_all(p)?;
+        let m = Mariner::build(p.clone());
+        let [m11, .., det] = m.inertia;
+        if m11 <= 0.0 || det <= 0.0 {
+            return Err(CoreError::Parameter {
+                key: "m".into(),
+                message: format!(
+                    "the prime inertia must be positive definite: m - Xudot = {m11}, det of the sway-yaw block = {det}"
+                ),
+            });
+        }
+        Ok(m)
+    }
+
+    fn params(&self) -> &MarinerParams {
+        &self.p
+    }
+
     fn info(&self) -> VesselInfo {
-        let deg = std::f64::consts::PI / 180.0;
-        VesselInfo {
-            name: "mariner",
-            description: "Mariner class cargo ship, 3-DOF nonlinear manoeuvring model (Chislett & Strøm-Tejsen 1965), L = 160.93 m, rudder servo 40 deg / 5 deg/s",
-            states: vec![
-                Signal { name: "u", unit: "m/s", description: "total surge speed over ground", limits: None },
-                Signal { name: "v", unit: "m/s", description: "sway speed over ground", limits: None },
-                Signal { name: "r", unit: "rad/s", description: "yaw rate", limits: None },
-                Signal { name: "x", unit: "m", description: "north position", limits: None },
-                Signal { name: "y", unit: "m", description: "east position", limits: None },
-                Signal { name: "psi", unit: "rad", description: "yaw angle (not wrapped)", limits: None },
-                Signal { name: "delta", unit: "rad", description: "actual rudder angle, positive to starboard", limits: None },
+        let s = |name, unit, description| Signal { name, unit, description, limits: None };
+        let dmax = self.p.delta_max;
+        VesselInfo::of(
+            self,
+            "mariner",
+            "Mariner class cargo ship, 3-DOF nonlinear manoeuvring model (Chislett & Strøm-Tejsen 1965), L = 160.93 m, rudder servo 40 deg / 5 deg/s",
+            vec![
+                s("u", "m/s", "total surge speed over ground"),
+                s("v", "m/s", "sway speed over ground"),
+                s("r", "rad/s", "yaw rate"),
+                s("x", "m", "north position"),
+                s("y", "m", "east position"),
+                s("psi", "rad", "yaw angle (not wrapped)"),
+                s("delta", "rad", "actual rudder angle, positive to starboard"),
             ],
-            inputs: vec![Signal {
+            vec![Signal {
                 name: "delta_c",
                 unit: "rad",
-                description: "commanded rudder angle, positive to starboard (limited to 40 deg, rate 5 deg/s)",
-                limits: Some([-40.0 * deg, 40.0 * deg]),
+                description: "commanded rudder angle, positive to starboard (limited to delta_max, rate ddelta_max)",
+                limits: Some([-dmax, dmax]),
             }],
-            nominal_state: self.nominal_state().as_slice().to_vec(),
-            parameters: vec![Parameter {
-                name: "u0",
-                value: self.u0,
-                unit: "m/s",
-                description: "nominal speed U0 of the prime-system surge perturbation (default 15 knots)",
-                range: [0.1, 20.0],
-            }],
-        }
+        )
+        .with_rudder(0, Some(6))
+        .with_ship(Some(self.p.L), Some(self.p.u0))
     }
 
     #[inline(always)]
@@ -227,7 +257,7 @@ impl Vessel for Mariner {
         let ur = x[0] - uc;
         let vr = x[1] - vc;
         let tau = [loads.tau[0], loads.tau[1], loads.tau[5]];
-        let (d, _) = self.relative_derivative(ur - self.u0, vr, x[2], -x[6], u[0], tau);
+        let (d, _) = self.relative_derivative(ur - self.p.u0, vr, x[2], -x[6], u[0], tau);
         MarinerState::from([
             d[0] + duc,
             d[1] + dvc,
@@ -250,14 +280,16 @@ impl Vessel for Mariner {
     }
 
     fn nominal_state(&self) -> MarinerState {
-        MarinerState::from([self.u0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        MarinerState::from([self.p.u0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     }
 
     #[inline]
-    fn check_domain(&self, x: &MarinerState) -> Result<(), String> {
+    fn check_domain(&self, x: &MarinerState, current_ned: &[f64; 3]) -> Result<(), String> {
         // the prime system divides by the speed through water U (MSS has no guard, spec §8)
-        if x[0] == 0.0 && x[1] == 0.0 {
-            return Err("speed U = 0: the prime-system model divides by U".to_string());
+        let (spsi, cpsi) = x[5].sin_cos();
+        let [uc, vc] = surface_current_body(spsi, cpsi, current_ned);
+        if x[0] - uc == 0.0 && x[1] - vc == 0.0 {
+            return Err("speed through the water U = 0: the prime-system model divides by U".to_string());
         }
         Ok(())
     }
@@ -266,12 +298,12 @@ impl Vessel for Mariner {
 impl Mariner {
     /// Public state from the native one: u = U0 + u₁, δ = −δᵢ.
     pub fn from_native(&self, x: &[f64; 7]) -> MarinerState {
-        MarinerState::from([self.u0 + x[0], x[1], x[2], x[3], x[4], x[5], -x[6]])
+        MarinerState::from([self.p.u0 + x[0], x[1], x[2], x[3], x[4], x[5], -x[6]])
     }
 
     /// Native state from the public one: u₁ = u − U0, δᵢ = −δ.
     pub fn to_native(&self, x: &MarinerState) -> [f64; 7] {
-        [x[0] - self.u0, x[1], x[2], x[3], x[4], x[5], -x[6]]
+        [x[0] - self.p.u0, x[1], x[2], x[3], x[4], x[5], -x[6]]
     }
 }
 
@@ -383,7 +415,7 @@ mod tests {
     fn zero_speed_is_out_of_domain() {
         let m = Mariner::default();
         let x = MarinerState::from([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
-        assert!(m.check_domain(&x).unwrap_err().contains("U = 0"));
-        assert!(m.check_domain(&m.nominal_state()).is_ok());
+        assert!(m.check_domain(&x, &[0.0; 3]).unwrap_err().contains("U = 0"));
+        assert!(m.check_domain(&m.nominal_state(), &[0.0; 3]).is_ok());
     }
 }

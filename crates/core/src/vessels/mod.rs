@@ -20,7 +20,7 @@ pub mod dsrv;
 pub use dsrv::Dsrv;
 pub mod norrbin_ship;
 
-pub use norrbin_ship::NorrbinShip;
+pub use norrbin_ship::{Frigate, NorrbinShip, Zeefakkel};
 pub mod clarke83;
 
 pub use clarke83::Clarke83;
@@ -44,7 +44,7 @@ pub mod npsauv;
 pub use npsauv::NpsAuv;
 pub mod nomoto_ship;
 
-pub use nomoto_ship::{Nomoto1, Nomoto2};
+pub use nomoto_ship::{Bech, LinearNomoto1, LinearNomoto2, Nomoto1, Nomoto2, Norrbin};
 pub mod rigid_body;
 
 pub use rigid_body::RigidBodyCraft;

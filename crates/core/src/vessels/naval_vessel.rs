@@ -3,7 +3,9 @@
 //! `navalvessel.md`). Lpp = 51.5 m, 357 m³.
 
 use crate::current::{surface_current_body, surface_current_rate};
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::error::{CoreError, CoreResult};
+use crate::params::{check_all, ANY, NON_NEGATIVE, POSITIVE};
+use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, SVector, Vector3};
 
 /// State `[u v p r phi psi x y]` (m/s, m/s, rad/s, rad/s, rad, rad, m, m): the source's six states
@@ -13,61 +15,100 @@ pub type NavalVesselState = SVector<f64, 8>;
 /// Input τ = `[X Y K N]` (N, N, N·m, N·m) in body axes; positive N turns to starboard.
 pub type NavalVesselInput = SVector<f64, 4>;
 
-const RHO: f64 = 1014.0;
-const G: f64 = 9.81;
-const DISP: f64 = 357.0;
-const M: f64 = DISP * RHO;
-const IZZ: f64 = 47.934e6;
-const IXX: f64 = 2.3763e6;
-const GM: f64 = 1.1;
-const XG: f64 = -3.38;
-const VCG: f64 = 3.36;
-const DRAUGHT: f64 = 2.3;
-const XUDOT: f64 = -17400.0;
-const XUAU: f64 = -1.96e+003;
-const YVDOT: f64 = -393000.0;
-const YPDOT: f64 = -296000.0;
-const YRDOT: f64 = -1400000.0;
-const YAUV: f64 = -11800.0;
-const YUR: f64 = 131000.0;
-const YVAV: f64 = -3700.0;
-const YVAR: f64 = -794000.0;
-const YRAV: f64 = -182000.0;
-const YBAUV: f64 = 10800.0;
-const YBAUR: f64 = 251000.0;
-const YBUU: f64 = -74.0;
-const KVDOT: f64 = 296000.0;
-const KPDOT: f64 = -774000.0;
-const KRDOT: f64 = 0.0;
-const KAUV: f64 = 9260.0;
-const KUR: f64 = -102000.0;
-const KVAV: f64 = 29300.0;
-const KVAR: f64 = 621000.0;
-const KRAV: f64 = 142000.0;
-const KBAUV: f64 = -8400.0;
-const KBAUR: f64 = -196000.0;
-const KBUU: f64 = -1180.0;
-const KAUP: f64 = -15500.0;
-const KPAP: f64 = -416000.0;
-const KP: f64 = -500000.0;
-const NVDOT: f64 = 538000.0;
-const NPDOT: f64 = 0.0;
-const NRDOT: f64 = -38.7e6;
-const NAUV: f64 = -92000.0;
-const NAUR: f64 = -4710000.0;
-const NRAR: f64 = -202000000.0;
-const NRAV: f64 = -15600000.0;
-const NBAUV: f64 = -214000.0;
-const NBUAR: f64 = -4980000.0;
-const NBUAU: f64 = -8000.0;
+crate::model_params! {
+    /// Naval-vessel parameters (spec §5): constants, mass and geometry and the hydrodynamic
+    /// derivatives exactly as in the source.
+    pub struct NavalVesselParams {
+        rho: f64 = 1014.0, "kg/m^3", POSITIVE, "water density (the source uses 1014, not 1025)";
+        g: f64 = 9.81, "m/s^2", POSITIVE, "acceleration of gravity";
+        disp: f64 = 357.0, "m^3", POSITIVE, "displacement volume";
+        Izz: f64 = 47.934e6, "kg m^2", POSITIVE, "yaw moment of inertia";
+        Ixx: f64 = 2.3763e6, "kg m^2", POSITIVE, "roll moment of inertia";
+        GM: f64 = 1.1, "m", ANY, "transverse metacentric height gm";
+        xG: f64 = -3.38, "m", ANY, "CG x from the origin, positive forward";
+        VCG: f64 = 3.36, "m", ANY, "vertical CG above the keel";
+        D: f64 = 2.3, "m", ANY, "draught (zG = -(VCG - D))";
+        Xudot: f64 = -17400.0, "SI", ANY, "hydrodynamic derivative Xudot (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Xuau: f64 = -1.96e+003, "SI", ANY, "hydrodynamic derivative Xuau (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Xvr_m: f64 = 0.33, "-", ANY, "Xvr = Xvr_m m (surge force from v r)";
+        Yvdot: f64 = -393000.0, "SI", ANY, "hydrodynamic derivative Yvdot (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Ypdot: f64 = -296000.0, "SI", ANY, "hydrodynamic derivative Ypdot (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Yrdot: f64 = -1400000.0, "SI", ANY, "hydrodynamic derivative Yrdot (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Yauv: f64 = -11800.0, "SI", ANY, "hydrodynamic derivative Yauv (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Yur: f64 = 131000.0, "SI", ANY, "hydrodynamic derivative Yur (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Yvav: f64 = -3700.0, "SI", ANY, "hydrodynamic derivative Yvav (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Yvar: f64 = -794000.0, "SI", ANY, "hydrodynamic derivative Yvar (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Yrav: f64 = -182000.0, "SI", ANY, "hydrodynamic derivative Yrav (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Ybauv: f64 = 10800.0, "SI", ANY, "hydrodynamic derivative Ybauv (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Ybaur: f64 = 251000.0, "SI", ANY, "hydrodynamic derivative Ybaur (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Ybuu: f64 = -74.0, "SI", ANY, "hydrodynamic derivative Ybuu (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kvdot: f64 = 296000.0, "SI", ANY, "hydrodynamic derivative Kvdot (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kpdot: f64 = -774000.0, "SI", ANY, "hydrodynamic derivative Kpdot (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Krdot: f64 = 0.0, "SI", ANY, "hydrodynamic derivative Krdot (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kauv: f64 = 9260.0, "SI", ANY, "hydrodynamic derivative Kauv (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kur: f64 = -102000.0, "SI", ANY, "hydrodynamic derivative Kur (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kvav: f64 = 29300.0, "SI", ANY, "hydrodynamic derivative Kvav (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kvar: f64 = 621000.0, "SI", ANY, "hydrodynamic derivative Kvar (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Krav: f64 = 142000.0, "SI", ANY, "hydrodynamic derivative Krav (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kbauv: f64 = -8400.0, "SI", ANY, "hydrodynamic derivative Kbauv (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kbaur: f64 = -196000.0, "SI", ANY, "hydrodynamic derivative Kbaur (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kbuu: f64 = -1180.0, "SI", ANY, "hydrodynamic derivative Kbuu (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kaup: f64 = -15500.0, "SI", ANY, "hydrodynamic derivative Kaup (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kpap: f64 = -416000.0, "SI", ANY, "hydrodynamic derivative Kpap (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kp: f64 = -500000.0, "SI", ANY, "hydrodynamic derivative Kp (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Kbbb_mg: f64 = -0.325, "-", ANY, "cubic roll restoring Kbbb = Kbbb_mg m g";
+        Nvdot: f64 = 538000.0, "SI", ANY, "hydrodynamic derivative Nvdot (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Npdot: f64 = 0.0, "SI", ANY, "hydrodynamic derivative Npdot (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Nrdot: f64 = -38.7e6, "SI", ANY, "hydrodynamic derivative Nrdot (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Nauv: f64 = -92000.0, "SI", ANY, "hydrodynamic derivative Nauv (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Naur: f64 = -4710000.0, "SI", ANY, "hydrodynamic derivative Naur (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Nrar: f64 = -202000000.0, "SI", ANY, "hydrodynamic derivative Nrar (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Nrav: f64 = -15600000.0, "SI", ANY, "hydrodynamic derivative Nrav (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Nbauv: f64 = -214000.0, "SI", ANY, "hydrodynamic derivative Nbauv (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Nbuar: f64 = -4980000.0, "SI", ANY, "hydrodynamic derivative Nbuar (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        Nbuau: f64 = -8000.0, "SI", ANY, "hydrodynamic derivative Nbuau (a: absolute value, b: phi; e.g. Yauv = Y_|u|v)";
+        u_nominal: f64 = 8.0, "m/s", ANY, "nominal speed U_nom (the nominal state; unused by the equations)";
+    }
+}
 
-/// The naval vessel (no parameters): forces Xh, Yh, Kh, Nh of spec §4.2, rigid-body centripetal
-/// terms, roll restoring −ρ g GM ∇ φ + K_φφφ φ³ (ρ = 1014), and the non-symmetric mass matrix
-/// solved for (u̇; v̇, ṗ, ṙ); φ̇ = p, ψ̇ = r (no Euler coupling, as the source). Quirk kept: the
-/// N_{φ|uv|} term multiplies φ|u φ| as the source writes it. Hydrodynamic terms use the velocity
-/// relative to the current; the rigid-body terms use the absolute velocity.
+crate::model_params! {
+    /// The optional rudder and steering machine of the MSS Simulink demo (spec §6).
+    pub struct NavalRudderParams {
+        delta_max: f64 = 45.0 * DEG, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "steering machine angle limit (45 deg)";
+        ddelta_max: f64 = 20.0 * DEG, "rad/s", POSITIVE, "steering machine rate limit (20 deg/s)";
+        T_delta: f64 = 0.2, "s", POSITIVE, "steering machine time constant t_c";
+        rho_rudder: f64 = 1025.0, "kg/m^3", POSITIVE, "water density of the rudder block (its default, not the hull's)";
+        A_rudder: f64 = 3.0, "m^2", POSITIVE, "rudder area A";
+        AR_rudder: f64 = 3.0, "-", POSITIVE, "rudder aspect ratio";
+        CD0_rudder: f64 = 0.0065, "-", NON_NEGATIVE, "rudder zero-lift drag coefficient";
+        stall: f64 = 23.0 * std::f64::consts::PI / 180.0, "rad", POSITIVE, "rudder stall angle";
+        CL_stall: f64 = 1.25, "-", ANY, "lift coefficient at stall (dC_L = CL_stall / stall)";
+        s_p: f64 = 1.5, "m", ANY, "rudder span (the lift acts s_p/2 below the CG height VCG)";
+        LCG_rudder: f64 = 19.82, "m", ANY, "rudder lever arm aft of the CG";
+        u_nominal_rudder: f64 = 7.0, "m/s", ANY, "nominal speed with the rudder (the demo's start)";
+    }
+}
+
+crate::joined_params! {
+    /// The naval vessel with the rudder and steering machine: the hull's parameters, then the
+    /// rudder's.
+    pub struct NavalVesselRudderParams { hull: NavalVesselParams, rudder: NavalRudderParams }
+}
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// The naval vessel: forces Xh, Yh, Kh, Nh of spec §4.2, rigid-body centripetal terms, roll
+/// restoring −ρ g GM ∇ φ + K_φφφ φ³ (ρ = 1014), and the non-symmetric mass matrix solved for
+/// (u̇; v̇, ṗ, ṙ); φ̇ = p, ψ̇ = r (no Euler coupling, as the source). Quirk kept: the N_{φ|uv|} term
+/// multiplies φ|u φ| as the source writes it. Hydrodynamic terms use the velocity relative to
+/// the current; the rigid-body terms use the absolute velocity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NavalVessel {
+    c: NavalVesselParams,
+    /// m = ∇ ρ (kg).
+    m: f64,
+    /// zG = −(VCG − D) (m), CG above the origin at the waterline.
+    zg: f64,
     m11: f64,
     m3_inv: Matrix3<f64>,
 }
@@ -79,24 +120,31 @@ impl Default for NavalVessel {
 }
 
 impl NavalVessel {
-    /// zG = −(VCG − D) (m), CG above the origin at the waterline.
-    pub const ZG: f64 = -(VCG - DRAUGHT);
-
     /// The model with the source's coefficients.
     pub fn new() -> Self {
-        let zg = Self::ZG;
+        NavalVessel::build(NavalVesselParams::default()).unwrap_or_else(|| unreachable!("the source's M is invertible"))
+    }
+
+    fn build(c: NavalVesselParams) -> Option<Self> {
+        let m = c.disp * c.rho;
+        let zg = -(c.VCG - c.D);
         let m3 = Matrix3::new(
-            M - YVDOT,
-            -(M * zg + YPDOT),
-            M * XG - YRDOT,
-            -(M * zg + KVDOT),
-            IXX - KPDOT,
-            -KRDOT,
-            M * XG - NVDOT,
-            -NPDOT,
-            IZZ - NRDOT,
+            m - c.Yvdot,
+            -(m * zg + c.Ypdot),
+            m * c.xG - c.Yrdot,
+            -(m * zg + c.Kvdot),
+            c.Ixx - c.Kpdot,
+            -c.Krdot,
+            m * c.xG - c.Nvdot,
+            -c.Npdot,
+            c.Izz - c.Nrdot,
         );
-        NavalVessel { m11: M - XUDOT, m3_inv: m3.try_inverse().expect("mass matrix is invertible") }
+        Some(NavalVessel { m11: m - c.Xudot, m3_inv: m3.try_inverse()?, m, zg, c })
+    }
+
+    /// zG = −(VCG − D) (m).
+    pub fn zg(&self) -> f64 {
+        self.zg
     }
 
     /// The source function: ẋ of [u v p r φ ψ] for τ = [X Y K N].
@@ -110,13 +158,34 @@ impl NavalVessel {
 impl Vessel for NavalVessel {
     type State = NavalVesselState;
     type Input = NavalVesselInput;
+    type Params = NavalVesselParams;
+
+    fn from_params(c: &NavalVesselParams) -> CoreResult<Self> {
+        check_all(c)?;
+        let m = NavalVessel::build(c.clone()).ok_or_else(|| CoreError::Parameter {
+            key: "Yvdot".into(),
+            message: "the sway-roll-yaw mass matrix is singular".into(),
+        })?;
+        if m.m11 <= 0.0 {
+            return Err(CoreError::Parameter {
+                key: "Xudot".into(),
+                message: format!("m - Xudot = {} must be > 0", m.m11),
+            });
+        }
+        Ok(m)
+    }
+
+    fn params(&self) -> &NavalVesselParams {
+        &self.c
+    }
 
     fn info(&self) -> VesselInfo {
         let s = |name, unit, description| Signal { name, unit, description, limits: None };
-        VesselInfo {
-            name: "naval_vessel",
-            description: "Multipurpose naval vessel, 4-DOF surge-sway-roll-yaw (Blanke & Christensen 1993), Lpp = 51.5 m, 357 m^3; forces in",
-            states: vec![
+        VesselInfo::of(
+            self,
+            "naval_vessel",
+            "Multipurpose naval vessel, 4-DOF surge-sway-roll-yaw (Blanke & Christensen 1993), Lpp = 51.5 m, 357 m^3; forces in",
+            vec![
                 s("u", "m/s", "surge speed over ground"),
                 s("v", "m/s", "sway speed over ground"),
                 s("p", "rad/s", "roll rate"),
@@ -126,15 +195,14 @@ impl Vessel for NavalVessel {
                 s("x", "m", "north position"),
                 s("y", "m", "east position"),
             ],
-            inputs: vec![
+            vec![
                 s("tau_x", "N", "surge force X"),
                 s("tau_y", "N", "sway force Y"),
                 s("tau_k", "N*m", "roll moment K"),
                 s("tau_n", "N*m", "yaw moment N (positive turns to starboard)"),
             ],
-            nominal_state: self.nominal_state().as_slice().to_vec(),
-            parameters: Vec::<Parameter>::new(),
-        }
+        )
+        .with_ship(Some(51.5), Some(self.c.u_nominal))
     }
 
     #[inline(always)]
@@ -144,42 +212,43 @@ impl Vessel for NavalVessel {
         let [duc, dvc] = surface_current_rate(x[3], [uc, vc]);
         let (u, v, p, r, phi) = (x[0] - uc, x[1] - vc, x[2], x[3], x[4]);
         let (ua, va) = (x[0], x[1]);
-        let zg = Self::ZG;
+        let c = &self.c;
+        let (m, zg) = (self.m, self.zg);
 
-        let xh = XUAU * u * u.abs() + (0.33 * M) * v * r;
-        let yh = YAUV * u.abs() * v
-            + YUR * u * r
-            + YVAV * v * v.abs()
-            + YVAR * v * r.abs()
-            + YRAV * r * v.abs()
-            + YBAUV * phi * (u * v).abs()
-            + YBAUR * phi * (u * r).abs()
-            + YBUU * phi * u * u;
-        let kbbb = -0.325 * M * G;
-        let kh = KAUV * u.abs() * v
-            + KUR * u * r
-            + KVAV * v * v.abs()
-            + KVAR * v * r.abs()
-            + KRAV * r * v.abs()
-            + KBAUV * phi * (u * v).abs()
-            + KBAUR * phi * (u * r).abs()
-            + KBUU * phi * u * u
-            + KAUP * u.abs() * p
-            + KPAP * p * p.abs()
-            + KP * p
+        let xh = c.Xuau * u * u.abs() + (c.Xvr_m * m) * v * r;
+        let yh = c.Yauv * u.abs() * v
+            + c.Yur * u * r
+            + c.Yvav * v * v.abs()
+            + c.Yvar * v * r.abs()
+            + c.Yrav * r * v.abs()
+            + c.Ybauv * phi * (u * v).abs()
+            + c.Ybaur * phi * (u * r).abs()
+            + c.Ybuu * phi * u * u;
+        let kbbb = c.Kbbb_mg * m * c.g;
+        let kh = c.Kauv * u.abs() * v
+            + c.Kur * u * r
+            + c.Kvav * v * v.abs()
+            + c.Kvar * v * r.abs()
+            + c.Krav * r * v.abs()
+            + c.Kbauv * phi * (u * v).abs()
+            + c.Kbaur * phi * (u * r).abs()
+            + c.Kbuu * phi * u * u
+            + c.Kaup * u.abs() * p
+            + c.Kpap * p * p.abs()
+            + c.Kp * p
             + kbbb * phi * phi * phi
-            - (RHO * G * GM * DISP) * phi;
-        let nh = NAUV * u.abs() * v
-            + NAUR * u.abs() * r
-            + NRAR * r * r.abs()
-            + NRAV * r * v.abs()
-            + NBAUV * phi * (u * phi).abs()
-            + NBUAR * phi * u * r.abs()
-            + NBUAU * phi * u * u.abs();
-        let xc = M * (r * va + XG * r * r - zg * p * r);
-        let yc = -M * ua * r;
-        let kc = M * zg * ua * r;
-        let nc = -M * XG * ua * r;
+            - (c.rho * c.g * c.GM * c.disp) * phi;
+        let nh = c.Nauv * u.abs() * v
+            + c.Naur * u.abs() * r
+            + c.Nrar * r * r.abs()
+            + c.Nrav * r * v.abs()
+            + c.Nbauv * phi * (u * phi).abs()
+            + c.Nbuar * phi * u * r.abs()
+            + c.Nbuau * phi * u * u.abs();
+        let xc = m * (r * va + c.xG * r * r - zg * p * r);
+        let yc = -m * ua * r;
+        let kc = m * zg * ua * r;
+        let nc = -m * c.xG * ua * r;
         let f1 = xh + xc + tau[0] + loads.tau[0];
         let f = Vector3::new(
             yh + yc + tau[1] + loads.tau[1],
@@ -211,7 +280,7 @@ impl Vessel for NavalVessel {
 
     /// 8 m/s straight ahead (the nominal speed).
     fn nominal_state(&self) -> NavalVesselState {
-        NavalVesselState::from([8.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        NavalVesselState::from([self.c.u_nominal, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     }
 }
 
@@ -260,26 +329,34 @@ pub type NavalVesselRudderState = SVector<f64, 9>;
 pub type NavalVesselRudderInput = SVector<f64, 2>;
 
 /// Rudder force of the MSS Simulink "Rudder" block (spec §6) at effective angle α (rad, the
-/// source's sign: positive gives +Y at the stern, a turn to port) and relative speed V (m/s):
-/// q = ½ρAV², C_L = dC_L sat(α, 23°), τ = [−D, L, −(VCG − ½s_p)L, −LCG L] with ρ = 1025, A = 3 m²,
-/// AR = 3, dC_L = 1.25/stall, C_D = C_L²/(0.9πAR) + 0.0065.
+/// source's sign: positive gives +Y at the stern, a turn to port) and relative speed V (m/s), with
+/// the default rudder and the hull's VCG: see [`naval_rudder_forces_of`].
 pub fn naval_rudder_forces(alpha: f64, v: f64) -> [f64; 4] {
-    let stall = 23.0 * std::f64::consts::PI / 180.0;
-    let (rho, a, ar, cd0, sp, lcg) = (1025.0, 3.0, 3.0, 0.0065, 1.5, 19.82);
+    naval_rudder_forces_of(&NavalRudderParams::default(), NavalVesselParams::default().VCG, alpha, v)
+}
+
+/// Rudder force of the MSS Simulink "Rudder" block for rudder `r` on a hull with CG height `vcg`
+/// (m): q = ½ρAV², C_L = dC_L sat(α, stall), τ = [−D, L, −(VCG − ½s_p)L, −LCG L] with
+/// dC_L = CL_stall/stall, C_D = C_L²/(0.9πAR) + C_D0.
+pub fn naval_rudder_forces_of(r: &NavalRudderParams, vcg: f64, alpha: f64, v: f64) -> [f64; 4] {
+    let stall = r.stall;
+    let (rho, a, ar, cd0, sp, lcg) = (r.rho_rudder, r.A_rudder, r.AR_rudder, r.CD0_rudder, r.s_p, r.LCG_rudder);
     let q = 0.5 * rho * a * v * v;
-    let cl = 1.25 / stall * alpha.clamp(-stall, stall);
+    let cl = r.CL_stall / stall * alpha.clamp(-stall, stall);
     let lift = cl * q;
     let drag = (cl * cl / (0.9 * std::f64::consts::PI * ar) + cd0) * q;
-    [-drag, lift, -(VCG - 0.5 * sp) * lift, -lcg * lift]
+    [-drag, lift, -(vcg - 0.5 * sp) * lift, -lcg * lift]
 }
 
 /// The naval vessel with its optional rudder and steering machine (MSS Simulink demo
-/// `demoNavalVesselMano`, spec §6): δ̇ = sat((sat(δ_c, 45°) − δ)/0.2 s, 20°/s), rudder forces of
-/// [`naval_rudder_forces`] at the speed through the water (the demo feeds a constant 7 m/s; the
-/// actual speed is used here, identical at 7 m/s), plus the commanded surge thrust. vesselsim's
-/// δ is positive to starboard (the block's rudder turns to port for a positive angle).
+/// `demoNavalVesselMano`, spec §6): δ̇ = sat((sat(δ_c, δ_max) − δ)/T_δ, δ̇_max) (45°, 20°/s,
+/// 0.2 s), rudder forces of [`naval_rudder_forces_of`] at the speed through the water (the demo
+/// feeds a constant 7 m/s; the actual speed is used here, identical at 7 m/s), plus the commanded
+/// surge thrust. vesselsim's δ is positive to starboard (the block's rudder turns to port for a
+/// positive angle).
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct NavalVesselRudder {
+    p: NavalVesselRudderParams,
     hull: NavalVessel,
 }
 
@@ -287,33 +364,39 @@ impl Vessel for NavalVesselRudder {
     type State = NavalVesselRudderState;
     type Input = NavalVesselRudderInput;
 
+    type Params = NavalVesselRudderParams;
+
+    fn from_params(p: &NavalVesselRudderParams) -> CoreResult<Self> {
+        check_all(&p.rudder)?;
+        Ok(NavalVesselRudder { hull: NavalVessel::from_params(&p.hull)?, p: p.clone() })
+    }
+
+    fn params(&self) -> &NavalVesselRudderParams {
+        &self.p
+    }
+
     fn info(&self) -> VesselInfo {
-        let mut info = self.hull.info();
-        info.name = "naval_vessel_rudder";
-        info.description = "Naval vessel (Blanke & Christensen 1993) with the MSS rudder and steering machine (45 deg, 20 deg/s, 0.2 s)";
-        info.states.push(Signal {
-            name: "delta",
-            unit: "rad",
-            description: "actual rudder angle, positive to starboard",
-            limits: None,
-        });
-        let d = std::f64::consts::PI / 180.0;
-        info.inputs = vec![
-            Signal {
-                name: "delta_c",
-                unit: "rad",
-                description: "rudder command, positive to starboard (45 deg, 20 deg/s)",
-                limits: Some([-45.0 * d, 45.0 * d]),
-            },
-            Signal {
-                name: "tau_x",
-                unit: "N",
-                description: "surge thrust (1960 U^2 balances the drag at U)",
-                limits: None,
-            },
-        ];
-        info.nominal_state = self.nominal_state().as_slice().to_vec();
-        info
+        let s = |name, unit, description| Signal { name, unit, description, limits: None };
+        let mut states = self.hull.info().states;
+        states.push(s("delta", "rad", "actual rudder angle, positive to starboard"));
+        let dmax = self.p.rudder.delta_max;
+        VesselInfo::of(
+            self,
+            "naval_vessel_rudder",
+            "Naval vessel (Blanke & Christensen 1993) with the MSS rudder and steering machine (45 deg, 20 deg/s, 0.2 s)",
+            states,
+            vec![
+                Signal {
+                    name: "delta_c",
+                    unit: "rad",
+                    description: "rudder command, positive to starboard (limited to delta_max, rate ddelta_max)",
+                    limits: Some([-dmax, dmax]),
+                },
+                s("tau_x", "N", "surge thrust (1960 U^2 balances the drag at U)"),
+            ],
+        )
+        .with_rudder(0, Some(8))
+        .with_ship(Some(51.5), Some(self.p.rudder.u_nominal_rudder))
     }
 
     #[inline]
@@ -324,14 +407,15 @@ impl Vessel for NavalVesselRudder {
         u: &NavalVesselRudderInput,
         loads: &Loads,
     ) -> NavalVesselRudderState {
-        let d = std::f64::consts::PI / 180.0;
+        let rd = &self.p.rudder;
         let delta_src = -x[8];
         let delta_c_src = -u[0];
-        let delta_dot_src = ((delta_c_src.clamp(-45.0 * d, 45.0 * d) - delta_src) / 0.2).clamp(-20.0 * d, 20.0 * d);
+        let delta_dot_src = ((delta_c_src.clamp(-rd.delta_max, rd.delta_max) - delta_src) / rd.T_delta)
+            .clamp(-rd.ddelta_max, rd.ddelta_max);
         let (spsi, cpsi) = x[5].sin_cos();
         let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
         let speed = ((x[0] - uc) * (x[0] - uc) + (x[1] - vc) * (x[1] - vc)).sqrt();
-        let f = naval_rudder_forces(delta_src, speed);
+        let f = naval_rudder_forces_of(rd, self.p.hull.VCG, delta_src, speed);
         let hull_x = NavalVesselState::from_fn(|i, _| x[i]);
         let tau = NavalVesselInput::new(f[0] + u[1], f[1], f[2], f[3]);
         let dh = self.hull.derivative(t, &hull_x, &tau, loads);
@@ -351,7 +435,7 @@ impl Vessel for NavalVesselRudder {
     /// 7 m/s straight ahead (the demo's start).
     fn nominal_state(&self) -> NavalVesselRudderState {
         let mut x = NavalVesselRudderState::zeros();
-        x[0] = 7.0;
+        x[0] = self.p.rudder.u_nominal_rudder;
         x
     }
 }

@@ -1,7 +1,9 @@
 //! Nomoto steering models as vessels: first order (linear, and Norrbin's nonlinear H_N) and second
 //! order (linear, and Bech's nonlinear H_B) (spec `nomoto.md` §4.3–4.6, §6).
 
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::error::{CoreError, CoreResult};
+use crate::params::{check_all, ParamSet, ANY, POSITIVE};
+use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
 use nalgebra::SVector;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -49,30 +51,129 @@ fn cubic(h: &[f64; 4], r: f64) -> f64 {
     ((h[0] * r + h[1]) * r + h[2]) * r + h[3]
 }
 
-fn common_params(speed: f64, servo: &RudderServo) -> Vec<Parameter> {
-    vec![
-        Parameter {
-            name: "speed",
-            value: speed,
-            unit: "m/s",
-            description: "forward speed U (position kinematics only)",
-            range: [0.0, 30.0],
-        },
-        Parameter {
-            name: "rudder_limit_deg",
-            value: servo.max_angle / DEG,
-            unit: "deg",
-            description: "rudder angle limit",
-            range: [0.1, 90.0],
-        },
-        Parameter {
-            name: "rudder_rate_deg",
-            value: servo.max_rate / DEG,
-            unit: "deg/s",
-            description: "rudder rate limit",
-            range: [0.1, 90.0],
-        },
-    ]
+crate::model_params! {
+    /// Linear first-order Nomoto model parameters (default: the Mariner's K, T = T1 + T2 − T3).
+    pub struct Nomoto1Params {
+        k: f64 = MARINER_K, "1/s", ANY, "Nomoto gain K (default: the Mariner)";
+        t: f64 = MARINER_T1 + MARINER_T2 - MARINER_T3, "s", ANY, "time constant T = T1 + T2 - T3 (negative: course unstable; not 0)";
+        speed: f64 = 7.7175, "m/s", [0.0, 30.0], "forward speed U (position kinematics only)";
+        delta_max: f64 = 20.0 * DEG, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "rudder angle limit (20 deg)";
+        ddelta_max: f64 = 5.0 * DEG, "rad/s", POSITIVE, "rudder rate limit (5 deg/s)";
+    }
+}
+
+crate::model_params! {
+    /// Norrbin model parameters: K, T and H_N(r) = n3 r^3 + n2 r^2 + n1 r + n0 (default: fitted to
+    /// the Mariner's steady turns, n_i = K b_i).
+    pub struct NorrbinParams {
+        k: f64 = MARINER_K, "1/s", ANY, "Nomoto gain K (default: the Mariner)";
+        t: f64 = MARINER_T1 + MARINER_T2 - MARINER_T3, "s", ANY, "time constant T = T1 + T2 - T3 (not 0)";
+        n3: f64 = MARINER_NORRBIN[0], "s^2", ANY, "H_N cubic coefficient (default: Mariner fit)";
+        n2: f64 = MARINER_NORRBIN[1], "s", ANY, "H_N quadratic coefficient";
+        n1: f64 = MARINER_NORRBIN[2], "-", ANY, "H_N linear coefficient (1 stable, -1 unstable)";
+        n0: f64 = MARINER_NORRBIN[3], "rad/s", ANY, "H_N bias";
+        speed: f64 = 7.7175, "m/s", [0.0, 30.0], "forward speed U (position kinematics only)";
+        delta_max: f64 = 20.0 * DEG, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "rudder angle limit (20 deg)";
+        ddelta_max: f64 = 5.0 * DEG, "rad/s", POSITIVE, "rudder rate limit (5 deg/s)";
+    }
+}
+
+crate::model_params! {
+    /// Linear second-order Nomoto model parameters (default: the Mariner).
+    pub struct Nomoto2Params {
+        k: f64 = MARINER_K, "1/s", ANY, "Nomoto gain K (default: the Mariner; not 0)";
+        t1: f64 = MARINER_T1, "s", ANY, "time constant T1 (default: the Mariner; not 0)";
+        t2: f64 = MARINER_T2, "s", ANY, "time constant T2 (not 0)";
+        t3: f64 = MARINER_T3, "s", ANY, "zero time constant T3";
+        speed: f64 = 7.7175, "m/s", [0.0, 30.0], "forward speed U (position kinematics only)";
+        delta_max: f64 = 20.0 * DEG, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "rudder angle limit (20 deg)";
+        ddelta_max: f64 = 5.0 * DEG, "rad/s", POSITIVE, "rudder rate limit (5 deg/s)";
+    }
+}
+
+crate::model_params! {
+    /// Bech model parameters: K, T1, T2, T3 and H_B(r) = b3 r^3 + b2 r^2 + b1 r + b0 (default:
+    /// fitted to the Mariner's steady turns).
+    pub struct BechParams {
+        k: f64 = MARINER_K, "1/s", ANY, "Nomoto gain K (default: the Mariner; not 0)";
+        t1: f64 = MARINER_T1, "s", ANY, "time constant T1 (default: the Mariner; not 0)";
+        t2: f64 = MARINER_T2, "s", ANY, "time constant T2 (not 0)";
+        t3: f64 = MARINER_T3, "s", ANY, "zero time constant T3";
+        b3: f64 = MARINER_BECH[0], "s^3", ANY, "H_B cubic coefficient (default: Mariner fit)";
+        b2: f64 = MARINER_BECH[1], "s^2", ANY, "H_B quadratic coefficient";
+        b1: f64 = MARINER_BECH[2], "s", ANY, "H_B linear coefficient";
+        b0: f64 = MARINER_BECH[3], "rad", ANY, "H_B bias (rudder for a straight course)";
+        speed: f64 = 7.7175, "m/s", [0.0, 30.0], "forward speed U (position kinematics only)";
+        delta_max: f64 = 20.0 * DEG, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "rudder angle limit (20 deg)";
+        ddelta_max: f64 = 5.0 * DEG, "rad/s", POSITIVE, "rudder rate limit (5 deg/s)";
+    }
+}
+
+/// The data a first-order model takes from its parameter set.
+pub trait FirstOrderSet: ParamSet {
+    /// Registry name.
+    const NAME: &'static str;
+    /// One line.
+    const DESCRIPTION: &'static str;
+    /// (K, T, H_N coefficients [n3, n2, n1, n0], speed, servo).
+    fn model(&self) -> (f64, f64, [f64; 4], f64, RudderServo);
+}
+
+impl FirstOrderSet for Nomoto1Params {
+    const NAME: &'static str = "nomoto1";
+    const DESCRIPTION: &'static str =
+        "First-order Nomoto steering model T r' + r = K delta (default: the Mariner's K, T)";
+    fn model(&self) -> (f64, f64, [f64; 4], f64, RudderServo) {
+        let servo = RudderServo { max_angle: self.delta_max, max_rate: self.ddelta_max };
+        (self.k, self.t, [0.0, 0.0, 1.0, 0.0], self.speed, servo)
+    }
+}
+
+impl FirstOrderSet for NorrbinParams {
+    const NAME: &'static str = "norrbin";
+    const DESCRIPTION: &'static str =
+        "Norrbin nonlinear first-order steering model T r' + H_N(r) = K delta (default: fitted to the Mariner)";
+    fn model(&self) -> (f64, f64, [f64; 4], f64, RudderServo) {
+        let servo = RudderServo { max_angle: self.delta_max, max_rate: self.ddelta_max };
+        (self.k, self.t, [self.n3, self.n2, self.n1, self.n0], self.speed, servo)
+    }
+}
+
+/// The data a second-order model takes from its parameter set.
+pub trait SecondOrderSet: ParamSet {
+    /// Registry name.
+    const NAME: &'static str;
+    /// One line.
+    const DESCRIPTION: &'static str;
+    /// (K, T1, T2, T3, H_B coefficients [b3, b2, b1, b0] or None for the linear model, speed, servo).
+    fn model(&self) -> (f64, f64, f64, f64, Option<[f64; 4]>, f64, RudderServo);
+}
+
+impl SecondOrderSet for Nomoto2Params {
+    const NAME: &'static str = "nomoto2";
+    const DESCRIPTION: &'static str =
+        "Second-order Nomoto steering model K(1 + T3 s)/((1 + T1 s)(1 + T2 s)) (default: the Mariner)";
+    fn model(&self) -> (f64, f64, f64, f64, Option<[f64; 4]>, f64, RudderServo) {
+        let servo = RudderServo { max_angle: self.delta_max, max_rate: self.ddelta_max };
+        (self.k, self.t1, self.t2, self.t3, None, self.speed, servo)
+    }
+}
+
+impl SecondOrderSet for BechParams {
+    const NAME: &'static str = "bech";
+    const DESCRIPTION: &'static str =
+        "Bech nonlinear second-order steering model (default: fitted to the Mariner's steady turns)";
+    fn model(&self) -> (f64, f64, f64, f64, Option<[f64; 4]>, f64, RudderServo) {
+        let servo = RudderServo { max_angle: self.delta_max, max_rate: self.ddelta_max };
+        (self.k, self.t1, self.t2, self.t3, Some([self.b3, self.b2, self.b1, self.b0]), self.speed, servo)
+    }
+}
+
+fn nonzero(key: &str, v: f64) -> CoreResult<()> {
+    if v == 0.0 {
+        return Err(CoreError::Parameter { key: key.into(), message: "must not be 0".into() });
+    }
+    Ok(())
 }
 
 /// State `[psi r delta x y]` of a first-order model (rad, rad/s, rad, m, m).
@@ -84,9 +185,9 @@ pub type NomotoInput = SVector<f64, 1>;
 
 /// First-order Nomoto / Norrbin model: T ṙ + H_N(r) = K δ, ψ̇ = r, with H_N(r) = n₃r³ + n₂r² + n₁r + n₀
 /// (linear Nomoto: H_N = r). Position at constant speed U: ẋ = U cos ψ + v_c,n, ẏ = U sin ψ + v_c,e.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Nomoto1 {
-    name: &'static str,
+#[derive(Clone, Debug, PartialEq)]
+pub struct Nomoto1<P: FirstOrderSet> {
+    p: P,
     /// Gain K (1/s).
     pub k: f64,
     /// Time constant T (s), ≠ 0.
@@ -99,15 +200,15 @@ pub struct Nomoto1 {
     pub servo: RudderServo,
 }
 
-impl Nomoto1 {
-    /// Linear first-order Nomoto model (H_N = r); default: the Mariner (K, T = T1 + T2 − T3).
-    pub fn linear(k: f64, t: f64, speed: f64) -> Self {
-        Nomoto1 { name: "nomoto1", k, t, h: [0.0, 0.0, 1.0, 0.0], speed, servo: RudderServo::default() }
-    }
+/// The linear first-order Nomoto model.
+pub type LinearNomoto1 = Nomoto1<Nomoto1Params>;
+/// Norrbin's nonlinear first-order model.
+pub type Norrbin = Nomoto1<NorrbinParams>;
 
-    /// Norrbin's model with H_N coefficients `h` = [n3, n2, n1, n0].
-    pub fn norrbin(k: f64, t: f64, h: [f64; 4], speed: f64) -> Self {
-        Nomoto1 { name: "norrbin", k, t, h, speed, servo: RudderServo::default() }
+impl<P: FirstOrderSet> Nomoto1<P> {
+    fn build(p: P) -> Self {
+        let (k, t, h, speed, servo) = p.model();
+        Nomoto1 { p, k, t, h, speed, servo }
     }
 
     /// ṙ = (K δ − H_N(r))/T.
@@ -116,57 +217,65 @@ impl Nomoto1 {
     }
 }
 
-impl Vessel for Nomoto1 {
+impl<P: FirstOrderSet> Default for Nomoto1<P> {
+    fn default() -> Self {
+        Nomoto1::build(P::default())
+    }
+}
+
+impl Nomoto1<Nomoto1Params> {
+    /// Linear first-order Nomoto model (H_N = r) with gain `k`, time constant `t`, speed `speed`.
+    pub fn linear(k: f64, t: f64, speed: f64) -> Self {
+        Nomoto1::build(Nomoto1Params { k, t, speed, ..Nomoto1Params::default() })
+    }
+}
+
+impl Nomoto1<NorrbinParams> {
+    /// Norrbin's model with H_N coefficients `h` = [n3, n2, n1, n0].
+    pub fn norrbin(k: f64, t: f64, h: [f64; 4], speed: f64) -> Self {
+        let [n3, n2, n1, n0] = h;
+        Nomoto1::build(NorrbinParams { k, t, n3, n2, n1, n0, speed, ..NorrbinParams::default() })
+    }
+}
+
+impl<P: FirstOrderSet> Vessel for Nomoto1<P> {
     type State = Nomoto1State;
     type Input = NomotoInput;
+    type Params = P;
+
+    fn from_params(p: &P) -> CoreResult<Self> {
+        check_all(p)?;
+        let m = Nomoto1::build(p.clone());
+        nonzero("t", m.t)?;
+        Ok(m)
+    }
+
+    fn params(&self) -> &P {
+        &self.p
+    }
 
     fn info(&self) -> VesselInfo {
         let s = |name, unit, description| Signal { name, unit, description, limits: None };
-        let mut parameters = vec![
-            Parameter { name: "k", value: self.k, unit: "1/s", description: "Nomoto gain K", range: [-10.0, 10.0] },
-            Parameter {
-                name: "t",
-                value: self.t,
-                unit: "s",
-                description: "time constant T (negative: course unstable)",
-                range: [-1e4, 1e4],
-            },
-        ];
-        if self.name == "norrbin" {
-            for (i, n) in ["n3", "n2", "n1", "n0"].iter().enumerate() {
-                parameters.push(Parameter {
-                    name: n,
-                    value: self.h[i],
-                    unit: "-",
-                    description: "H_N(r) coefficient",
-                    range: [-1e9, 1e9],
-                });
-            }
-        }
-        parameters.extend(common_params(self.speed, &self.servo));
-        VesselInfo {
-            name: self.name,
-            description: if self.name == "norrbin" {
-                "Norrbin nonlinear first-order steering model T r' + H_N(r) = K delta (default: fitted to the Mariner)"
-            } else {
-                "First-order Nomoto steering model T r' + r = K delta (default: the Mariner's K, T)"
-            },
-            states: vec![
+        VesselInfo::of(
+            self,
+            P::NAME,
+            P::DESCRIPTION,
+            vec![
                 s("psi", "rad", "yaw angle"),
                 s("r", "rad/s", "yaw rate"),
                 s("delta", "rad", "actual rudder angle"),
                 s("x", "m", "north position"),
                 s("y", "m", "east position"),
             ],
-            inputs: vec![Signal {
+            vec![Signal {
                 name: "delta_c",
                 unit: "rad",
-                description: "commanded rudder angle (servo 1 s, angle and rate limited)",
+                description: "commanded rudder angle (servo 1 s, limited to delta_max, rate ddelta_max)",
                 limits: Some([-self.servo.max_angle, self.servo.max_angle]),
             }],
-            nominal_state: vec![0.0; 5],
-            parameters,
-        }
+        )
+        .with_rudder(0, Some(2))
+        .with_ship(None, Some(self.speed))
     }
 
     #[inline(always)]
@@ -196,11 +305,10 @@ impl Vessel for Nomoto1 {
 
 /// Second-order Nomoto / Bech model: T1T2 r̈ + (T1 + T2) ṙ + K H_B(r) = K(δ + T3 δ̇) in the
 /// realisation without δ̇ (spec §4.3): ṙ = (ξ + K T3 δ)/(T1T2), ξ̇ = K δ − K H_B(r) − (T1 + T2) ṙ,
-/// with H_B(r) = b₃r³ + b₂r² + b₁r + b₀ (linear: H_B = r/K). T1T2 and T1 + T2 are the parameters,
-/// so complex pole pairs (clarke83 hulls) are allowed.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Nomoto2 {
-    name: &'static str,
+/// with H_B(r) = b₃r³ + b₂r² + b₁r + b₀ (linear: H_B = r/K).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Nomoto2<P: SecondOrderSet> {
+    p: P,
     /// Gain K (1/s), ≠ 0.
     pub k: f64,
     /// T1·T2 (s²), ≠ 0.
@@ -217,33 +325,19 @@ pub struct Nomoto2 {
     pub servo: RudderServo,
 }
 
-impl Nomoto2 {
-    /// Linear second-order model from K, T1, T2, T3; default: the Mariner.
-    pub fn linear(k: f64, t1: f64, t2: f64, t3: f64, speed: f64) -> Self {
-        Nomoto2 {
-            name: "nomoto2",
-            k,
-            t1_t2: t1 * t2,
-            t1_plus_t2: t1 + t2,
-            t3,
-            kh: [0.0, 0.0, 1.0, 0.0],
-            speed,
-            servo: RudderServo::default(),
-        }
-    }
+/// The linear second-order Nomoto model.
+pub type LinearNomoto2 = Nomoto2<Nomoto2Params>;
+/// Bech's nonlinear second-order model.
+pub type Bech = Nomoto2<BechParams>;
 
-    /// Bech's model with H_B coefficients `b` = [b3, b2, b1, b0].
-    pub fn bech(k: f64, t1: f64, t2: f64, t3: f64, b: [f64; 4], speed: f64) -> Self {
-        Nomoto2 {
-            name: "bech",
-            k,
-            t1_t2: t1 * t2,
-            t1_plus_t2: t1 + t2,
-            t3,
-            kh: [k * b[0], k * b[1], k * b[2], k * b[3]],
-            speed,
-            servo: RudderServo::default(),
-        }
+impl<P: SecondOrderSet> Nomoto2<P> {
+    fn build(p: P) -> Self {
+        let (k, t1, t2, t3, b, speed, servo) = p.model();
+        let kh = match b {
+            None => [0.0, 0.0, 1.0, 0.0],
+            Some(b) => [k * b[0], k * b[1], k * b[2], k * b[3]],
+        };
+        Nomoto2 { p, k, t1_t2: t1 * t2, t1_plus_t2: t1 + t2, t3, kh, speed, servo }
     }
 
     /// (ṙ, ξ̇) at (r, ξ, δ).
@@ -253,50 +347,52 @@ impl Nomoto2 {
     }
 }
 
-impl Vessel for Nomoto2 {
+impl<P: SecondOrderSet> Default for Nomoto2<P> {
+    fn default() -> Self {
+        Nomoto2::build(P::default())
+    }
+}
+
+impl Nomoto2<Nomoto2Params> {
+    /// Linear second-order model from K, T1, T2, T3.
+    pub fn linear(k: f64, t1: f64, t2: f64, t3: f64, speed: f64) -> Self {
+        Nomoto2::build(Nomoto2Params { k, t1, t2, t3, speed, ..Nomoto2Params::default() })
+    }
+}
+
+impl Nomoto2<BechParams> {
+    /// Bech's model with H_B coefficients `b` = [b3, b2, b1, b0].
+    pub fn bech(k: f64, t1: f64, t2: f64, t3: f64, b: [f64; 4], speed: f64) -> Self {
+        let [b3, b2, b1, b0] = b;
+        Nomoto2::build(BechParams { k, t1, t2, t3, b3, b2, b1, b0, speed, ..BechParams::default() })
+    }
+}
+
+impl<P: SecondOrderSet> Vessel for Nomoto2<P> {
     type State = Nomoto2State;
     type Input = NomotoInput;
+    type Params = P;
+
+    fn from_params(p: &P) -> CoreResult<Self> {
+        check_all(p)?;
+        let (k, t1, t2, ..) = p.model();
+        nonzero("k", k)?;
+        nonzero("t1", t1)?;
+        nonzero("t2", t2)?;
+        Ok(Nomoto2::build(p.clone()))
+    }
+
+    fn params(&self) -> &P {
+        &self.p
+    }
 
     fn info(&self) -> VesselInfo {
         let s = |name, unit, description| Signal { name, unit, description, limits: None };
-        let mut parameters = vec![
-            Parameter { name: "k", value: self.k, unit: "1/s", description: "Nomoto gain K", range: [-10.0, 10.0] },
-            Parameter { name: "t1_t2", value: self.t1_t2, unit: "s^2", description: "T1 T2", range: [-1e8, 1e8] },
-            Parameter {
-                name: "t1_plus_t2",
-                value: self.t1_plus_t2,
-                unit: "s",
-                description: "T1 + T2",
-                range: [-1e4, 1e4],
-            },
-            Parameter {
-                name: "t3",
-                value: self.t3,
-                unit: "s",
-                description: "zero time constant T3",
-                range: [-1e4, 1e4],
-            },
-        ];
-        if self.name == "bech" {
-            for (i, n) in ["b3", "b2", "b1", "b0"].iter().enumerate() {
-                parameters.push(Parameter {
-                    name: n,
-                    value: self.kh[i] / self.k,
-                    unit: "-",
-                    description: "H_B(r) coefficient",
-                    range: [-1e9, 1e9],
-                });
-            }
-        }
-        parameters.extend(common_params(self.speed, &self.servo));
-        VesselInfo {
-            name: self.name,
-            description: if self.name == "bech" {
-                "Bech nonlinear second-order steering model (default: fitted to the Mariner's steady turns)"
-            } else {
-                "Second-order Nomoto steering model K(1 + T3 s)/((1 + T1 s)(1 + T2 s)) (default: the Mariner)"
-            },
-            states: vec![
+        VesselInfo::of(
+            self,
+            P::NAME,
+            P::DESCRIPTION,
+            vec![
                 s("psi", "rad", "yaw angle"),
                 s("r", "rad/s", "yaw rate"),
                 s("xi", "rad", "realisation state xi = T1 T2 r' - K T3 delta"),
@@ -304,15 +400,15 @@ impl Vessel for Nomoto2 {
                 s("x", "m", "north position"),
                 s("y", "m", "east position"),
             ],
-            inputs: vec![Signal {
+            vec![Signal {
                 name: "delta_c",
                 unit: "rad",
-                description: "commanded rudder angle (servo 1 s, angle and rate limited)",
+                description: "commanded rudder angle (servo 1 s, limited to delta_max, rate ddelta_max)",
                 limits: Some([-self.servo.max_angle, self.servo.max_angle]),
             }],
-            nominal_state: vec![0.0; 6],
-            parameters,
-        }
+        )
+        .with_rudder(0, Some(3))
+        .with_ship(None, Some(self.speed))
     }
 
     #[inline(always)]
@@ -354,13 +450,13 @@ mod tests {
     #[test]
     fn model_evaluations() {
         let t = MARINER_T1 + MARINER_T2 - MARINER_T3;
-        let n = Nomoto1::norrbin(MARINER_K, t, MARINER_NORRBIN, 7.7175);
+        let n = Norrbin::norrbin(MARINER_K, t, MARINER_NORRBIN, 7.7175);
         assert!(rel(n.r_dot(0.003, 0.02), 3.4047048791534785e-05) < 1e-12);
-        assert!(rel(Nomoto1::linear(MARINER_K, t, 7.7175).r_dot(0.003, 0.02), 6.5275947799965129e-06) < 1e-12);
-        let b = Nomoto2::bech(MARINER_K, MARINER_T1, MARINER_T2, MARINER_T3, MARINER_BECH, 7.7175);
+        assert!(rel(LinearNomoto1::linear(MARINER_K, t, 7.7175).r_dot(0.003, 0.02), 6.5275947799965129e-06) < 1e-12);
+        let b = Bech::bech(MARINER_K, MARINER_T1, MARINER_T2, MARINER_T3, MARINER_BECH, 7.7175);
         let (rd, xd) = b.rates(0.003, 0.1, 0.02);
         assert!(rel(rd, 0.00018404260615233377) < 1e-12 && rel(xd, -0.019491536740807797) < 1e-12, "{rd} {xd}");
-        let z = Nomoto1::norrbin(0.37, 33.0, [0.4, 0.0, 1.0, 0.0], 4.0);
+        let z = Norrbin::norrbin(0.37, 33.0, [0.4, 0.0, 1.0, 0.0], 4.0);
         assert!(rel(z.r_dot(0.05, 0.1), -0.00039545454545454562) < 1e-12);
         // Norrbin coefficients are K times Bech's
         for i in 0..4 {
@@ -371,7 +467,7 @@ mod tests {
     #[test]
     fn second_order_step_response() {
         // delta = 0.1 rad held (rudder state at the command), RK4 h = 0.01 to t = 50 s (spec §9.3)
-        let m = Nomoto2::linear(MARINER_K, MARINER_T1, MARINER_T2, MARINER_T3, 7.7175);
+        let m = LinearNomoto2::linear(MARINER_K, MARINER_T1, MARINER_T2, MARINER_T3, 7.7175);
         let mut x = Nomoto2State::zeros();
         x[3] = 0.1;
         let u = NomotoInput::from([0.1]);
@@ -390,7 +486,7 @@ mod tests {
     #[test]
     fn first_order_step_response() {
         let t = MARINER_T1 + MARINER_T2 - MARINER_T3;
-        let m = Nomoto1::linear(MARINER_K, t, 7.7175);
+        let m = LinearNomoto1::linear(MARINER_K, t, 7.7175);
         let mut x = Nomoto1State::zeros();
         x[2] = 0.1;
         let u = NomotoInput::from([0.1]);

@@ -2,8 +2,7 @@
 //! the frigate and the Zeefakkel (MSS `frigate.m`, `zeefakkel.m`; specs `frigate.md`,
 //! `zeefakkel.md`).
 
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
-use nalgebra::SVector;
+use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
 
 /// State `[psi r delta x y]` (rad, rad/s, rad, m, m): the source's implied state [ψ r δ], plus the
 /// position from ẋ = U cos ψ, ẏ = U sin ψ so the craft can be tracked and logged.
@@ -11,91 +10,140 @@ pub type NorrbinState = SVector<f64, 5>;
 /// Input `[delta_c]` (rad), positive to starboard.
 pub type NorrbinInput = SVector<f64, 1>;
 
+use crate::error::{CoreError, CoreResult};
+use crate::params::{check_all, ParamSet, ANY, POSITIVE};
+use nalgebra::{SVector, Vector3, Vector6};
+
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
-/// One craft's data: the (U, K, T, n3) table and the speed range.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct NorrbinCraft {
-    /// Registry name.
-    pub name: &'static str,
-    /// One line.
-    pub description: &'static str,
-    /// Rows (U m/s, K 1/s, T s, n3 s²/rad²), U increasing.
-    pub table: &'static [[f64; 4]],
-    /// Allowed speed range [U_min, U_max] (m/s).
-    pub speed_range: [f64; 2],
-    /// Default speed (m/s).
-    pub default_speed: f64,
+crate::model_params! {
+    /// Frigate parameters (spec `frigate.md`): the speed and the (U, K, T, n3) schedule of Van
+    /// Amerongen (1982), the rudder limits.
+    pub struct FrigateParams {
+        speed: f64 = 8.5, "m/s", [5.0, 12.0], "constant forward speed U (schedules K, T, n3; the source's range 5-12 m/s)";
+        U: Vector3<f64> = Vector3::new(6.0, 9.0, 12.0), "m/s", POSITIVE, "schedule speeds (increasing)";
+        K: Vector3<f64> = Vector3::new(0.08, 0.18, 0.23), "1/s", ANY, "Nomoto gain K at each schedule speed";
+        T: Vector3<f64> = Vector3::new(20.0, 27.0, 21.0), "s", ANY, "Nomoto time constant T at each schedule speed";
+        n3: Vector3<f64> = Vector3::new(0.4, 0.6, 0.3), "s^2/rad^2", ANY, "Norrbin cubic coefficient n3 at each schedule speed";
+        delta_max: f64 = 30.0 * DEG, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "rudder angle limit (30 deg)";
+        ddelta_max: f64 = 10.0 * DEG, "rad/s", POSITIVE, "rudder rate limit (10 deg/s)";
+        T_delta: f64 = 1.0, "s", POSITIVE, "rudder servo time constant";
+    }
 }
 
-/// The frigate (100 m, Van Amerongen 1982): U ∈ [5, 12] m/s, n3 speed dependent.
-pub const FRIGATE: NorrbinCraft = NorrbinCraft {
-    name: "frigate",
-    description: "Frigate, 100 m, nonlinear Nomoto (Norrbin) steering model with speed-scheduled K, T, n3 (Van Amerongen 1982), 5-12 m/s",
-    table: &[[6.0, 0.08, 20.0, 0.4], [9.0, 0.18, 27.0, 0.6], [12.0, 0.23, 21.0, 0.3]],
-    speed_range: [5.0, 12.0],
-    default_speed: 8.5,
-};
+crate::model_params! {
+    /// Zeefakkel parameters (spec `zeefakkel.md`): the speed and the (U, K, T, n3) schedule of
+    /// Van Amerongen (1982), the rudder limits.
+    pub struct ZeefakkelParams {
+        speed: f64 = 4.0, "m/s", [1.0, 7.0], "constant forward speed U (schedules K, T; the source's range 1-7 m/s)";
+        U: Vector6<f64> = Vector6::new(2.0, 2.6, 3.6, 4.0, 5.0, 6.2), "m/s", POSITIVE, "schedule speeds (increasing)";
+        K: Vector6<f64> = Vector6::new(0.15, 0.19, 0.29, 0.37, 0.50, 0.83), "1/s", ANY, "Nomoto gain K at each schedule speed";
+        T: Vector6<f64> = Vector6::new(33.0, 33.0, 33.0, 33.0, 31.0, 43.0), "s", ANY, "Nomoto time constant T at each schedule speed";
+        n3: Vector6<f64> = Vector6::new(0.4, 0.4, 0.4, 0.4, 0.4, 0.4), "s^2/rad^2", ANY, "Norrbin cubic coefficient n3 at each schedule speed";
+        delta_max: f64 = 30.0 * DEG, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "rudder angle limit (30 deg)";
+        ddelta_max: f64 = 10.0 * DEG, "rad/s", POSITIVE, "rudder rate limit (10 deg/s)";
+        T_delta: f64 = 1.0, "s", POSITIVE, "rudder servo time constant";
+    }
+}
 
-/// The Zeefakkel (45 m recreational craft, Van Amerongen 1982): U ∈ [1, 7] m/s, n3 = 0.4.
-pub const ZEEFAKKEL: NorrbinCraft = NorrbinCraft {
-    name: "zeefakkel",
-    description: "Zeefakkel, 45 m recreational craft, nonlinear Nomoto (Norrbin) steering model with speed-scheduled K, T (Van Amerongen 1982), 1-7 m/s",
-    table: &[
-        [2.0, 0.15, 33.0, 0.4],
-        [2.6, 0.19, 33.0, 0.4],
-        [3.6, 0.29, 33.0, 0.4],
-        [4.0, 0.37, 33.0, 0.4],
-        [5.0, 0.50, 31.0, 0.4],
-        [6.2, 0.83, 43.0, 0.4],
-    ],
-    speed_range: [1.0, 7.0],
-    default_speed: 4.0,
-};
+/// A craft's parameter set: its speed, its (U, K, T, n3) schedule and its rudder servo.
+pub trait NorrbinCraft: ParamSet {
+    /// Registry name.
+    const NAME: &'static str;
+    /// Length L (m).
+    const LENGTH: f64;
+    /// One line.
+    const DESCRIPTION: &'static str;
+    /// Forward speed U (m/s).
+    fn speed(&self) -> f64;
+    /// The schedule columns U (increasing), K, T, n3.
+    fn schedule(&self) -> [&[f64]; 4];
+    /// Rudder angle limit (rad), rate limit (rad/s), servo time constant (s).
+    fn servo(&self) -> [f64; 3];
+}
 
-/// Piecewise-linear interpolation of column `col` at `u`, extending the end segments.
-fn interp(table: &[[f64; 4]], col: usize, u: f64) -> f64 {
-    let k = table.windows(2).position(|w| u <= w[1][0]).unwrap_or(table.len() - 2);
-    let (a, b) = (table[k], table[k + 1]);
-    a[col] + (b[col] - a[col]) / (b[0] - a[0]) * (u - a[0])
+macro_rules! norrbin_craft {
+    ($p:ty, $name:expr, $length:expr, $desc:expr) => {
+        impl NorrbinCraft for $p {
+            const NAME: &'static str = $name;
+            const LENGTH: f64 = $length;
+            const DESCRIPTION: &'static str = $desc;
+            fn speed(&self) -> f64 {
+                self.speed
+            }
+            fn schedule(&self) -> [&[f64]; 4] {
+                [self.U.as_slice(), self.K.as_slice(), self.T.as_slice(), self.n3.as_slice()]
+            }
+            fn servo(&self) -> [f64; 3] {
+                [self.delta_max, self.ddelta_max, self.T_delta]
+            }
+        }
+    };
+}
+
+norrbin_craft!(
+    FrigateParams,
+    "frigate",
+    100.0,
+    "Frigate, 100 m, nonlinear Nomoto (Norrbin) steering model with speed-scheduled K, T, n3 (Van Amerongen 1982), 5-12 m/s"
+);
+norrbin_craft!(
+    ZeefakkelParams,
+    "zeefakkel",
+    45.0,
+    "Zeefakkel, 45 m recreational craft, nonlinear Nomoto (Norrbin) steering model with speed-scheduled K, T (Van Amerongen 1982), 1-7 m/s"
+);
+
+/// Piecewise-linear interpolation of `y` over increasing `x` at `u`, extending the end segments.
+fn interp(x: &[f64], y: &[f64], u: f64) -> f64 {
+    let k = x.windows(2).position(|w| u <= w[1]).unwrap_or(x.len() - 2);
+    y[k] + (y[k + 1] - y[k]) / (x[k + 1] - x[k]) * (u - x[k])
 }
 
 /// A Norrbin steering model at constant speed U (a model parameter):
 ///
 /// $$\dot\psi = r,\qquad T\dot r + n_3 r^3 + n_1 r = K\delta,\quad n_1 = 1$$
-/// with K(U), T(U), n3(U) interpolated from the craft's table (linear extrapolation), rudder
-/// command clipped to ±30°, δ̇ = (δ_c − δ)/1 s clipped to ±10°/s. Positive δ turns to starboard.
-/// The source's yaw disturbance d_r (in units of K δ) is not an input here; environmental forces
-/// `loads.tau` are not applied (the model has no inertia to scale a moment by). A current drifts
-/// the position: ẋ = U cos ψ + v_c,north, ẏ = U sin ψ + v_c,east.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct NorrbinShip {
-    craft: NorrbinCraft,
+/// with K(U), T(U), n3(U) interpolated from the craft's schedule (linear extrapolation), rudder
+/// command clipped to ±`delta_max` (30°), δ̇ = (δ_c − δ)/`T_delta` clipped to ±`ddelta_max`
+/// (10°/s). Positive δ turns to starboard. The source's yaw disturbance d_r (in units of K δ) is
+/// not an input here; environmental forces `loads.tau` are not applied (the model has no inertia
+/// to scale a moment by). A current drifts the position: ẋ = U cos ψ + v_c,north,
+/// ẏ = U sin ψ + v_c,east.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NorrbinShip<P: NorrbinCraft> {
+    p: P,
     speed: f64,
     k: f64,
     t: f64,
     n3: f64,
+    servo: [f64; 3],
 }
 
-impl NorrbinShip {
-    /// The craft at speed `speed` m/s; errors outside its speed range (as the source does).
-    pub fn new(craft: NorrbinCraft, speed: f64) -> Result<Self, String> {
-        let [lo, hi] = craft.speed_range;
-        if !(speed >= lo && speed <= hi) {
-            return Err(format!("speed U = {speed} m/s outside the {} model's range [{lo}, {hi}] m/s", craft.name));
-        }
-        let (k, t, n3) = (interp(craft.table, 1, speed), interp(craft.table, 2, speed), interp(craft.table, 3, speed));
-        Ok(NorrbinShip { craft, speed, k, t, n3 })
+/// The frigate.
+pub type Frigate = NorrbinShip<FrigateParams>;
+/// The Zeefakkel.
+pub type Zeefakkel = NorrbinShip<ZeefakkelParams>;
+
+impl<P: NorrbinCraft> Default for NorrbinShip<P> {
+    fn default() -> Self {
+        NorrbinShip::build(P::default())
+    }
+}
+
+impl<P: NorrbinCraft> NorrbinShip<P> {
+    fn build(p: P) -> Self {
+        let speed = p.speed();
+        let [u, k, t, n3] = p.schedule();
+        let (k, t, n3) = (interp(u, k, speed), interp(u, t, speed), interp(u, n3, speed));
+        NorrbinShip { servo: p.servo(), p, speed, k, t, n3 }
     }
 
-    /// The frigate at `speed`.
-    pub fn frigate(speed: f64) -> Result<Self, String> {
-        Self::new(FRIGATE, speed)
-    }
-
-    /// The Zeefakkel at `speed`.
-    pub fn zeefakkel(speed: f64) -> Result<Self, String> {
-        Self::new(ZEEFAKKEL, speed)
+    /// The craft's default parameters at speed `speed` m/s; errors outside its speed range (as
+    /// the source does).
+    pub fn new(speed: f64) -> Result<Self, String> {
+        let mut p = P::default();
+        p.set("speed", &[speed]).map_err(|e| e.to_string())?;
+        Ok(Self::build(p))
     }
 
     /// (K, T, n3) at the model's speed.
@@ -105,43 +153,79 @@ impl NorrbinShip {
 
     /// The source function: (ψ̇, ṙ, δ̇) from r, δ, δ_c and the yaw disturbance d_r.
     pub fn native_derivative(&self, r: f64, delta: f64, delta_c: f64, d_r: f64) -> [f64; 3] {
-        let dc = delta_c.clamp(-30.0 * DEG, 30.0 * DEG);
-        let delta_dot = ((dc - delta) / 1.0).clamp(-10.0 * DEG, 10.0 * DEG);
+        let [dmax, ddmax, t_delta] = self.servo;
+        let dc = delta_c.clamp(-dmax, dmax);
+        let delta_dot = ((dc - delta) / t_delta).clamp(-ddmax, ddmax);
         [r, (1.0 / self.t) * (self.k * delta + d_r - self.n3 * r * r * r - r), delta_dot]
     }
 }
 
-impl Vessel for NorrbinShip {
+impl NorrbinShip<FrigateParams> {
+    /// The frigate at `speed`.
+    pub fn frigate(speed: f64) -> Result<Self, String> {
+        Self::new(speed)
+    }
+}
+
+impl NorrbinShip<ZeefakkelParams> {
+    /// The Zeefakkel at `speed`.
+    pub fn zeefakkel(speed: f64) -> Result<Self, String> {
+        Self::new(speed)
+    }
+}
+
+impl<P: NorrbinCraft> Vessel for NorrbinShip<P> {
     type State = NorrbinState;
     type Input = NorrbinInput;
 
+    type Params = P;
+
+    fn from_params(p: &P) -> CoreResult<Self> {
+        check_all(p)?;
+        let [u, _, t, _] = p.schedule();
+        if u.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(CoreError::Parameter {
+                key: "U".into(),
+                message: format!("schedule speeds {u:?} must increase"),
+            });
+        }
+        let m = NorrbinShip::build(p.clone());
+        if m.t == 0.0 {
+            return Err(CoreError::Parameter {
+                key: "T".into(),
+                message: format!("the interpolated time constant T({}) is 0 (schedule {t:?})", m.speed),
+            });
+        }
+        Ok(m)
+    }
+
+    fn params(&self) -> &P {
+        &self.p
+    }
+
     fn info(&self) -> VesselInfo {
         let s = |name, unit, description| Signal { name, unit, description, limits: None };
-        VesselInfo {
-            name: self.craft.name,
-            description: self.craft.description,
-            states: vec![
+        let dmax = self.servo[0];
+        VesselInfo::of(
+            self,
+            P::NAME,
+            P::DESCRIPTION,
+            vec![
                 s("psi", "rad", "yaw angle"),
                 s("r", "rad/s", "yaw rate"),
                 s("delta", "rad", "actual rudder angle, positive to starboard"),
                 s("x", "m", "north position"),
                 s("y", "m", "east position"),
             ],
-            inputs: vec![Signal {
+            vec![Signal {
                 name: "delta_c",
                 unit: "rad",
-                description: "commanded rudder angle, positive to starboard (limited to 30 deg, rate 10 deg/s)",
-                limits: Some([-30.0 * DEG, 30.0 * DEG]),
+                description: "commanded rudder angle, positive to starboard (limited to delta_max, rate ddelta_max)",
+                limits: Some([-dmax, dmax]),
             }],
-            nominal_state: vec![0.0; 5],
-            parameters: vec![Parameter {
-                name: "speed",
-                value: self.speed,
-                unit: "m/s",
-                description: "constant forward speed U (schedules K, T, n3)",
-                range: self.craft.speed_range,
-            }],
-        }
+        )
+        .with_rudder(0, Some(2))
+        .with_ship(Some(P::LENGTH), Some(self.speed))
     }
 
     #[inline(always)]
@@ -211,6 +295,8 @@ mod tests {
     #[test]
     fn speed_outside_the_range_is_an_error() {
         assert!(NorrbinShip::frigate(4.9).unwrap_err().contains("[5, 12]"));
+        let e = Frigate::from_params(&FrigateParams { U: Vector3::new(6.0, 6.0, 12.0), ..FrigateParams::default() });
+        assert!(e.unwrap_err().to_string().contains("must increase"));
         assert!(NorrbinShip::zeefakkel(7.5).is_err());
     }
 }

@@ -1,9 +1,11 @@
 //! NPS AUV II: 6-DOF nonlinear model with rudder, stern plane, two bow planes and propeller
 //! states (Healey & Lienard 1993; MSS `npsauv.m`; spec `npsauv.md`). L = 5.3 m, 5443 kg.
 
+use crate::error::{CoreError, CoreResult};
 use crate::kinematics::{euler_rates, rzyx};
+use crate::params::{check_all, ANY, FLAG, NON_NEGATIVE, POSITIVE};
 use crate::restoring::gvect;
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
 /// State `[u v w p q r x y z phi theta psi delta_r delta_s delta_bp delta_bs n_rpm]`; δ_r
@@ -14,119 +16,133 @@ pub type NpsAuvState = SVector<f64, 17>;
 pub type NpsAuvInput = SVector<f64, 5>;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
-const L: f64 = 5.3;
-const G: f64 = 9.81;
-const RHO: f64 = 1025.0;
-const W: f64 = 53400.0;
-const BUOY: f64 = 53400.0;
-const XG: f64 = 0.0;
-const YG: f64 = 0.0;
-const ZG: f64 = 0.061;
-const IX: f64 = 2038.0;
-const IY: f64 = 13587.0;
-const IZ: f64 = 13587.0;
-const IXY: f64 = -13.58;
-const IYZ: f64 = -13.58;
-const IXZ: f64 = -13.58;
-const CDY: f64 = 0.5;
-const CDZ: f64 = 0.6;
-const T_ACT: f64 = 0.1;
-const CD0: f64 = 0.00385;
-const MAX_U: [f64; 5] = [20.0 * DEG, 20.0 * DEG, 20.0 * DEG, 20.0 * DEG, 1500.0];
 
-const XPP: f64 = 7.0e-3;
-const XQQ: f64 = -1.5e-2;
-const XRR: f64 = 4.0e-3;
-const XPR: f64 = 7.5e-4;
-const XUDOT: f64 = -7.6e-3;
-const XWQ: f64 = -2.0e-1;
-const XVP: f64 = -3.0e-3;
-const XVR: f64 = 2.0e-2;
-const XQDS: f64 = 2.5e-2;
-const XQDB2: f64 = -1.3e-3;
-const XRDR: f64 = -1.0e-3;
-const XVV: f64 = 5.3e-2;
-const XWW: f64 = 1.7e-1;
-const XVDR: f64 = 1.7e-3;
-const XWDS: f64 = 4.6e-2;
-const XWDB2: f64 = 0.5e-2;
-const XDSDS: f64 = -1.0e-2;
-const XDRDR: f64 = -1.0e-2;
-const XQDSN: f64 = 2.0e-3;
-const XWDSN: f64 = 3.5e-3;
-const XDSDSN: f64 = -1.6e-3;
-const YPDOT: f64 = 1.2e-4;
-const YRDOT: f64 = 1.2e-3;
-const YPQ: f64 = 4.0e-3;
-const YQR: f64 = -6.5e-3;
-const YVDOT: f64 = -5.5e-2;
-const YP: f64 = 3.0e-3;
-const YR: f64 = 3.0e-2;
-const YVQ: f64 = 2.4e-2;
-const YWP: f64 = 2.3e-1;
-const YWR: f64 = -1.9e-2;
-const YV: f64 = -1.0e-1;
-const YVW: f64 = 6.8e-2;
-const YDR: f64 = 2.7e-2;
-const ZQDOT: f64 = -6.8e-3;
-const ZPP: f64 = 1.3e-4;
-const ZPR: f64 = 6.7e-3;
-const ZRR: f64 = -7.4e-3;
-const ZWDOT: f64 = -2.4e-1;
-const ZQ: f64 = -1.4e-1;
-const ZVP: f64 = -4.8e-2;
-const ZVR: f64 = 4.5e-2;
-const ZW: f64 = -3.0e-1;
-const ZVV: f64 = -6.8e-2;
-const ZDS: f64 = -7.3e-2;
-const ZDB2: f64 = -1.3e-2;
-const ZQN: f64 = -2.9e-3;
-const ZWN: f64 = -5.1e-3;
-const ZDSN: f64 = -1.0e-2;
-const KPDOT: f64 = -1.0e-3;
-const KRDOT: f64 = -3.4e-5;
-const KPQ: f64 = -6.9e-5;
-const KQR: f64 = 1.7e-2;
-const KVDOT: f64 = 1.2e-4;
-const KP: f64 = -1.1e-2;
-const KR: f64 = -8.4e-4;
-const KVQ: f64 = -5.1e-3;
-const KWP: f64 = -1.3e-4;
-const KWR: f64 = 1.4e-2;
-const KV: f64 = 3.1e-3;
-const KVW: f64 = -1.9e-1;
-const KDB2: f64 = 0.0;
-const KPN: f64 = -5.7e-4;
-const KPROP: f64 = 0.0;
-const MQDOT: f64 = -1.7e-2;
-const MPP: f64 = 5.3e-5;
-const MPR: f64 = 5.0e-3;
-const MRR: f64 = 2.9e-3;
-const MWDOT: f64 = -6.8e-3;
-const MUQ: f64 = -6.8e-2;
-const MVP: f64 = 1.2e-3;
-const MVR: f64 = 1.7e-2;
-const MUW: f64 = 1.0e-1;
-const MVV: f64 = -2.6e-2;
-const MDS: f64 = -4.1e-2;
-const MDB2: f64 = 3.5e-3;
-const MQN: f64 = -1.6e-3;
-const MWN: f64 = -2.9e-3;
-const MDSN: f64 = -5.2e-3;
-const NPDOT: f64 = -3.4e-5;
-const NRDOT: f64 = -3.4e-3;
-const NPQ: f64 = -2.1e-2;
-const NQR: f64 = 2.7e-3;
-const NVDOT: f64 = 1.2e-3;
-const NP: f64 = -8.4e-4;
-const NR: f64 = -1.6e-2;
-const NVQ: f64 = -1.0e-2;
-const NWP: f64 = -1.7e-2;
-const NWR: f64 = 7.4e-3;
-const NV: f64 = -7.4e-3;
-const NVW: f64 = -2.7e-2;
-const NDR: f64 = -1.3e-2;
-const NPROP: f64 = 0.0;
+crate::model_params! {
+    /// NPS AUV II parameters (spec §5, §6): vehicle data and the prime-scaled derivatives exactly
+    /// as in the source, actuator limits, the option of spec §8 and the nominal state.
+    pub struct NpsAuvParams {
+        L: f64 = 5.3, "m", POSITIVE, "length L";
+        g: f64 = 9.81, "m/s^2", POSITIVE, "acceleration of gravity";
+        rho: f64 = 1025.0, "kg/m^3", POSITIVE, "water density";
+        W: f64 = 53400.0, "N", POSITIVE, "weight W";
+        B: f64 = 53400.0, "N", NON_NEGATIVE, "buoyancy B";
+        xG: f64 = 0.0, "m", ANY, "CG x from the origin (CB)";
+        yG: f64 = 0.0, "m", ANY, "CG y";
+        zG: f64 = 0.061, "m", ANY, "CG z (below the CB)";
+        Ix: f64 = 2038.0, "kg m^2", POSITIVE, "roll inertia";
+        Iy: f64 = 13587.0, "kg m^2", POSITIVE, "pitch inertia";
+        Iz: f64 = 13587.0, "kg m^2", POSITIVE, "yaw inertia";
+        Ixy: f64 = -13.58, "kg m^2", ANY, "product of inertia I_xy";
+        Iyz: f64 = -13.58, "kg m^2", ANY, "product of inertia I_yz";
+        Ixz: f64 = -13.58, "kg m^2", ANY, "product of inertia I_xz";
+        Cdy: f64 = 0.5, "-", NON_NEGATIVE, "cross-flow drag coefficient, sway";
+        Cdz: f64 = 0.6, "-", NON_NEGATIVE, "cross-flow drag coefficient, heave";
+        Hx: f64 = 0.53, "m", NON_NEGATIVE, "cross-flow strip height (sway)";
+        Bx: f64 = 0.53, "m", NON_NEGATIVE, "cross-flow strip breadth (heave)";
+        T_act: f64 = 0.1, "s", POSITIVE, "actuator time constant (fins and propeller)";
+        Cd0: f64 = 0.00385, "-", ANY, "surge drag coefficient of the propulsion term X_prop = Cd0 (|prop| prop - 1)";
+        K_prop_n: f64 = 0.012, "-", ANY, "propeller ratio prop = K_prop_n n_p / u (n_p in rad/s)";
+        Ct_k: f64 = 0.008, "-", ANY, "thrust loading C_t = Ct_k L^2 |prop| prop / 2";
+        Xpp: f64 = 7.0e-3, "-", ANY, "hydrodynamic derivative Xpp (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xqq: f64 = -1.5e-2, "-", ANY, "hydrodynamic derivative Xqq (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xrr: f64 = 4.0e-3, "-", ANY, "hydrodynamic derivative Xrr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xpr: f64 = 7.5e-4, "-", ANY, "hydrodynamic derivative Xpr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xudot: f64 = -7.6e-3, "-", ANY, "hydrodynamic derivative Xudot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xwq: f64 = -2.0e-1, "-", ANY, "hydrodynamic derivative Xwq (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xvp: f64 = -3.0e-3, "-", ANY, "hydrodynamic derivative Xvp (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xvr: f64 = 2.0e-2, "-", ANY, "hydrodynamic derivative Xvr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xqds: f64 = 2.5e-2, "-", ANY, "hydrodynamic derivative Xqds (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xqdb2: f64 = -1.3e-3, "-", ANY, "hydrodynamic derivative Xqdb2 (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xrdr: f64 = -1.0e-3, "-", ANY, "hydrodynamic derivative Xrdr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xvv: f64 = 5.3e-2, "-", ANY, "hydrodynamic derivative Xvv (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xww: f64 = 1.7e-1, "-", ANY, "hydrodynamic derivative Xww (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xvdr: f64 = 1.7e-3, "-", ANY, "hydrodynamic derivative Xvdr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xwds: f64 = 4.6e-2, "-", ANY, "hydrodynamic derivative Xwds (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xwdb2: f64 = 0.5e-2, "-", ANY, "hydrodynamic derivative Xwdb2 (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xdsds: f64 = -1.0e-2, "-", ANY, "hydrodynamic derivative Xdsds (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xdrdr: f64 = -1.0e-2, "-", ANY, "hydrodynamic derivative Xdrdr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xqdsn: f64 = 2.0e-3, "-", ANY, "hydrodynamic derivative Xqdsn (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xwdsn: f64 = 3.5e-3, "-", ANY, "hydrodynamic derivative Xwdsn (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Xdsdsn: f64 = -1.6e-3, "-", ANY, "hydrodynamic derivative Xdsdsn (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Ypdot: f64 = 1.2e-4, "-", ANY, "hydrodynamic derivative Ypdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Yrdot: f64 = 1.2e-3, "-", ANY, "hydrodynamic derivative Yrdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Ypq: f64 = 4.0e-3, "-", ANY, "hydrodynamic derivative Ypq (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Yqr: f64 = -6.5e-3, "-", ANY, "hydrodynamic derivative Yqr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Yvdot: f64 = -5.5e-2, "-", ANY, "hydrodynamic derivative Yvdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Yp: f64 = 3.0e-3, "-", ANY, "hydrodynamic derivative Yp (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Yr: f64 = 3.0e-2, "-", ANY, "hydrodynamic derivative Yr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Yvq: f64 = 2.4e-2, "-", ANY, "hydrodynamic derivative Yvq (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Ywp: f64 = 2.3e-1, "-", ANY, "hydrodynamic derivative Ywp (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Ywr: f64 = -1.9e-2, "-", ANY, "hydrodynamic derivative Ywr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Yv: f64 = -1.0e-1, "-", ANY, "hydrodynamic derivative Yv (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Yvw: f64 = 6.8e-2, "-", ANY, "hydrodynamic derivative Yvw (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Ydr: f64 = 2.7e-2, "-", ANY, "hydrodynamic derivative Ydr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zqdot: f64 = -6.8e-3, "-", ANY, "hydrodynamic derivative Zqdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zpp: f64 = 1.3e-4, "-", ANY, "hydrodynamic derivative Zpp (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zpr: f64 = 6.7e-3, "-", ANY, "hydrodynamic derivative Zpr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zrr: f64 = -7.4e-3, "-", ANY, "hydrodynamic derivative Zrr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zwdot: f64 = -2.4e-1, "-", ANY, "hydrodynamic derivative Zwdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zq: f64 = -1.4e-1, "-", ANY, "hydrodynamic derivative Zq (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zvp: f64 = -4.8e-2, "-", ANY, "hydrodynamic derivative Zvp (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zvr: f64 = 4.5e-2, "-", ANY, "hydrodynamic derivative Zvr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zw: f64 = -3.0e-1, "-", ANY, "hydrodynamic derivative Zw (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zvv: f64 = -6.8e-2, "-", ANY, "hydrodynamic derivative Zvv (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zds: f64 = -7.3e-2, "-", ANY, "hydrodynamic derivative Zds (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zdb2: f64 = -1.3e-2, "-", ANY, "hydrodynamic derivative Zdb2 (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zqn: f64 = -2.9e-3, "-", ANY, "hydrodynamic derivative Zqn (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zwn: f64 = -5.1e-3, "-", ANY, "hydrodynamic derivative Zwn (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Zdsn: f64 = -1.0e-2, "-", ANY, "hydrodynamic derivative Zdsn (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kpdot: f64 = -1.0e-3, "-", ANY, "hydrodynamic derivative Kpdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Krdot: f64 = -3.4e-5, "-", ANY, "hydrodynamic derivative Krdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kpq: f64 = -6.9e-5, "-", ANY, "hydrodynamic derivative Kpq (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kqr: f64 = 1.7e-2, "-", ANY, "hydrodynamic derivative Kqr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kvdot: f64 = 1.2e-4, "-", ANY, "hydrodynamic derivative Kvdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kp: f64 = -1.1e-2, "-", ANY, "hydrodynamic derivative Kp (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kr: f64 = -8.4e-4, "-", ANY, "hydrodynamic derivative Kr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kvq: f64 = -5.1e-3, "-", ANY, "hydrodynamic derivative Kvq (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kwp: f64 = -1.3e-4, "-", ANY, "hydrodynamic derivative Kwp (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kwr: f64 = 1.4e-2, "-", ANY, "hydrodynamic derivative Kwr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kv: f64 = 3.1e-3, "-", ANY, "hydrodynamic derivative Kv (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kvw: f64 = -1.9e-1, "-", ANY, "hydrodynamic derivative Kvw (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kdb2: f64 = 0.0, "-", ANY, "hydrodynamic derivative Kdb2 (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kpn: f64 = -5.7e-4, "-", ANY, "hydrodynamic derivative Kpn (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Kprop: f64 = 0.0, "-", ANY, "hydrodynamic derivative Kprop (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mqdot: f64 = -1.7e-2, "-", ANY, "hydrodynamic derivative Mqdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mpp: f64 = 5.3e-5, "-", ANY, "hydrodynamic derivative Mpp (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mpr: f64 = 5.0e-3, "-", ANY, "hydrodynamic derivative Mpr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mrr: f64 = 2.9e-3, "-", ANY, "hydrodynamic derivative Mrr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mwdot: f64 = -6.8e-3, "-", ANY, "hydrodynamic derivative Mwdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Muq: f64 = -6.8e-2, "-", ANY, "hydrodynamic derivative Muq (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mvp: f64 = 1.2e-3, "-", ANY, "hydrodynamic derivative Mvp (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mvr: f64 = 1.7e-2, "-", ANY, "hydrodynamic derivative Mvr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Muw: f64 = 1.0e-1, "-", ANY, "hydrodynamic derivative Muw (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mvv: f64 = -2.6e-2, "-", ANY, "hydrodynamic derivative Mvv (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mds: f64 = -4.1e-2, "-", ANY, "hydrodynamic derivative Mds (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mdb2: f64 = 3.5e-3, "-", ANY, "hydrodynamic derivative Mdb2 (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mqn: f64 = -1.6e-3, "-", ANY, "hydrodynamic derivative Mqn (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mwn: f64 = -2.9e-3, "-", ANY, "hydrodynamic derivative Mwn (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Mdsn: f64 = -5.2e-3, "-", ANY, "hydrodynamic derivative Mdsn (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Npdot: f64 = -3.4e-5, "-", ANY, "hydrodynamic derivative Npdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Nrdot: f64 = -3.4e-3, "-", ANY, "hydrodynamic derivative Nrdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Npq: f64 = -2.1e-2, "-", ANY, "hydrodynamic derivative Npq (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Nqr: f64 = 2.7e-3, "-", ANY, "hydrodynamic derivative Nqr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Nvdot: f64 = 1.2e-3, "-", ANY, "hydrodynamic derivative Nvdot (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Np: f64 = -8.4e-4, "-", ANY, "hydrodynamic derivative Np (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Nr: f64 = -1.6e-2, "-", ANY, "hydrodynamic derivative Nr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Nvq: f64 = -1.0e-2, "-", ANY, "hydrodynamic derivative Nvq (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Nwp: f64 = -1.7e-2, "-", ANY, "hydrodynamic derivative Nwp (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Nwr: f64 = 7.4e-3, "-", ANY, "hydrodynamic derivative Nwr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Nv: f64 = -7.4e-3, "-", ANY, "hydrodynamic derivative Nv (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Nvw: f64 = -2.7e-2, "-", ANY, "hydrodynamic derivative Nvw (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Ndr: f64 = -1.3e-2, "-", ANY, "hydrodynamic derivative Ndr (prime; d: fin deflection, n: thrust-loading eps terms)";
+        Nprop: f64 = 0.0, "-", ANY, "hydrodynamic derivative Nprop (prime; d: fin deflection, n: thrust-loading eps terms)";
+        delta_max: f64 = 20.0 * DEG, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "limit of the actual rudder, stern and bow planes (20 deg)";
+        n_max: f64 = 1500.0, "rpm", POSITIVE, "limit of the actual propeller speed";
+        corrected_crossflow: bool = false, "0/1", FLAG, "1: pitch cross-flow moment from the strip heave velocity w - x q; 0 (default): the source's w + x q";
+        u_nominal: f64 = 0.4 * std::f64::consts::PI, "m/s", POSITIVE, "nominal surge speed (the reference run's start)";
+        n_nominal: f64 = 1000.0, "rpm", ANY, "nominal propeller speed: the nominal state and the command a new fleet holds";
+    }
+}
 
 /// The NPS AUV II (spec §4): prime-scaled derivatives, first-order actuators (T = 0.1 s, states
 /// clipped to ±20°, ±1500 rpm), propulsion with thrust-loading factor ε, a model-specific strip
@@ -138,11 +154,12 @@ const NPROP: f64 = 0.0;
 /// the radicand is clamped at 0, and a state outside is marked diverged with that reason.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NpsAuv {
+    c: NpsAuvParams,
     minv: Matrix6<f64>,
     m: Matrix6<f64>,
     /// Use the strip heave velocity w_r − x q also in the pitch-moment sum (the source writes
     /// w_r + x q there, inconsistent with its heave sum); off by default to match the source.
-    pub corrected_crossflow: bool,
+    corrected_crossflow: bool,
 }
 
 impl Default for NpsAuv {
@@ -151,40 +168,45 @@ impl Default for NpsAuv {
     }
 }
 
-fn r_n(n: i32) -> f64 {
-    RHO * L.powi(n) / 2.0
+/// ρ Lⁿ / 2.
+fn r_n(c: &NpsAuvParams, n: i32) -> f64 {
+    c.rho * c.L.powi(n) / 2.0
 }
 
 impl NpsAuv {
-    /// The model.
+    /// The model with the source's coefficients.
     pub fn new() -> Self {
-        let mass = W / G;
-        let ig = Matrix3::new(IX, -IXY, -IXZ, -IXY, IY, -IYZ, -IXZ, -IYZ, IZ);
-        let s = crate::kinematics::skew(&Vector3::new(XG, YG, ZG));
+        NpsAuv::build(NpsAuvParams::default()).unwrap_or_else(|| unreachable!("the source's M is invertible"))
+    }
+
+    fn build(c: NpsAuvParams) -> Option<Self> {
+        let mass = c.W / c.g;
+        let ig = Matrix3::new(c.Ix, -c.Ixy, -c.Ixz, -c.Ixy, c.Iy, -c.Iyz, -c.Ixz, -c.Iyz, c.Iz);
+        let s = crate::kinematics::skew(&Vector3::new(c.xG, c.yG, c.zG));
         let mut mrb = Matrix6::zeros();
         mrb.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * mass));
         mrb.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s * mass));
         mrb.fixed_view_mut::<3, 3>(3, 0).copy_from(&(s * mass));
         mrb.fixed_view_mut::<3, 3>(3, 3).copy_from(&ig);
         let mut a = Matrix6::zeros();
-        a[(0, 0)] = XUDOT;
-        a[(1, 1)] = YVDOT;
-        a[(1, 3)] = YPDOT;
-        a[(1, 5)] = YRDOT;
-        a[(2, 2)] = ZWDOT;
-        a[(2, 4)] = ZQDOT;
-        a[(3, 1)] = KVDOT;
-        a[(3, 3)] = KPDOT;
-        a[(3, 5)] = KRDOT;
-        a[(4, 2)] = MWDOT;
-        a[(4, 4)] = MQDOT;
-        a[(5, 1)] = NVDOT;
-        a[(5, 3)] = NPDOT;
-        a[(5, 5)] = NRDOT;
-        let tinv = Matrix6::from_diagonal(&Vector6::new(1.0, 1.0, 1.0, L, L, L));
-        let ma = -(tinv * a * tinv) * r_n(3);
+        a[(0, 0)] = c.Xudot;
+        a[(1, 1)] = c.Yvdot;
+        a[(1, 3)] = c.Ypdot;
+        a[(1, 5)] = c.Yrdot;
+        a[(2, 2)] = c.Zwdot;
+        a[(2, 4)] = c.Zqdot;
+        a[(3, 1)] = c.Kvdot;
+        a[(3, 3)] = c.Kpdot;
+        a[(3, 5)] = c.Krdot;
+        a[(4, 2)] = c.Mwdot;
+        a[(4, 4)] = c.Mqdot;
+        a[(5, 1)] = c.Nvdot;
+        a[(5, 3)] = c.Npdot;
+        a[(5, 5)] = c.Nrdot;
+        let tinv = Matrix6::from_diagonal(&Vector6::new(1.0, 1.0, 1.0, c.L, c.L, c.L));
+        let ma = -(tinv * a * tinv) * r_n(&c, 3);
         let m = mrb + ma;
-        NpsAuv { minv: m.try_inverse().expect("M invertible"), m, corrected_crossflow: false }
+        Some(NpsAuv { minv: m.try_inverse()?, m, corrected_crossflow: c.corrected_crossflow, c })
     }
 
     /// Mass matrix M.
@@ -205,6 +227,8 @@ impl NpsAuv {
     }
 
     fn native(&self, x: &NpsAuvState, ui: &NpsAuvInput, cur: [f64; 3], tau_env: &[f64; 6]) -> NpsAuvState {
+        let c = &self.c;
+        let max_u = [c.delta_max, c.delta_max, c.delta_max, c.delta_max, c.n_max];
         let (u, v, w, p, q, r) = (x[0], x[1], x[2], x[3], x[4], x[5]);
         let (phi, theta, psi) = (x[9], x[10], x[11]);
         let [uc, vc, wc] = cur;
@@ -214,20 +238,20 @@ impl NpsAuv {
         let mut ua = [0.0; 5];
         let mut udot = [0.0; 5];
         for i in 0..5 {
-            ua[i] = x[12 + i].clamp(-MAX_U[i], MAX_U[i]);
-            udot[i] = (ui[i] - ua[i]) / T_ACT;
+            ua[i] = x[12 + i].clamp(-max_u[i], max_u[i]);
+            udot[i] = (ui[i] - ua[i]) / c.T_act;
         }
         let (dr, ds, dbp, dbs) = (ua[0], ua[1], ua[2], ua[3]);
         let n_p = ua[4] / 60.0 * 2.0 * std::f64::consts::PI;
-        let (r2, r3, r4, r5) = (r_n(2), r_n(3), r_n(4), r_n(5));
-        let mass = W / G;
+        let (r2, r3, r4, r5) = (r_n(c, 2), r_n(c, 3), r_n(c, 4), r_n(c, 5));
+        let mass = c.W / c.g;
         let mp = mass / r3;
         // propulsion
         let eps_p = 1e-10;
-        let prop = 0.012 * n_p / (u + eps_p);
-        let xprop = CD0 * (prop.abs() * prop - 1.0);
-        let ct = 0.008 * L * L * prop.abs() * prop / 2.0;
-        let ct1 = 0.008 * L * L / 2.0;
+        let prop = c.K_prop_n * n_p / (u + eps_p);
+        let xprop = c.Cd0 * (prop.abs() * prop - 1.0);
+        let ct = c.Ct_k * c.L * c.L * prop.abs() * prop / 2.0;
+        let ct1 = c.Ct_k * c.L * c.L / 2.0;
         let sgn = |a: f64| {
             if a > 0.0 {
                 1.0
@@ -240,32 +264,33 @@ impl NpsAuv {
         let eps = -1.0
             + (sgn(n_p) / sgn(u + eps_p)) * ((ct + 1.0).max(0.0).sqrt() - 1.0) / ((ct1 + 1.0).sqrt() - 1.0 + eps_p);
         // control forces
-        let tau1 = r3 * (XRDR * ur * r * dr + (XQDS * ds + XQDB2 * dbp + XQDB2 * dbs) * ur * q)
-            + r2 * (XVDR * ur * vr * dr
-                + (XWDS * ds + XWDB2 * dbs + XWDB2 * dbp) * ur * wr
-                + (XDSDS * ds * ds + XDRDR * dr * dr) * ur * ur)
-            + r3 * XQDSN * ur * q * ds * eps
-            + r2 * (XWDSN * ur * wr * ds + XDSDSN * ur * ur * ds * ds) * eps
+        let tau1 = r3 * (c.Xrdr * ur * r * dr + (c.Xqds * ds + c.Xqdb2 * dbp + c.Xqdb2 * dbs) * ur * q)
+            + r2 * (c.Xvdr * ur * vr * dr
+                + (c.Xwds * ds + c.Xwdb2 * dbs + c.Xwdb2 * dbp) * ur * wr
+                + (c.Xdsds * ds * ds + c.Xdrdr * dr * dr) * ur * ur)
+            + r3 * c.Xqdsn * ur * q * ds * eps
+            + r2 * (c.Xwdsn * ur * wr * ds + c.Xdsdsn * ur * ur * ds * ds) * eps
             + r2 * ur * ur * xprop;
-        let tau2 = r2 * YDR * ur * ur * dr;
-        let tau3 = r2 * ur * ur * (ZDS * ds + ZDB2 * dbs + ZDB2 * dbp)
-            + r3 * ZQN * ur * q * eps
-            + r2 * (ZWN * ur * wr + ZDSN * ur * ur * ds) * eps;
-        let tau4 = r4 * KPN * ur * p * eps + r3 * ur * ur * ur * KPROP + r3 * ur * ur * (KDB2 * dbp + KDB2 * dbs);
-        let tau5 = r4 * MQN * ur * q * eps
-            + r3 * (MWN * wr * ur + MDSN * ur * ur * ds) * eps
-            + r3 * ur * ur * (MDS * ds + MDB2 * dbp + MDB2 * dbs);
-        let tau6 = r3 * ur * ur * NPROP + r3 * ur * ur * NDR * dr;
+        let tau2 = r2 * c.Ydr * ur * ur * dr;
+        let tau3 = r2 * ur * ur * (c.Zds * ds + c.Zdb2 * dbs + c.Zdb2 * dbp)
+            + r3 * c.Zqn * ur * q * eps
+            + r2 * (c.Zwn * ur * wr + c.Zdsn * ur * ur * ds) * eps;
+        let tau4 =
+            r4 * c.Kpn * ur * p * eps + r3 * ur * ur * ur * c.Kprop + r3 * ur * ur * (c.Kdb2 * dbp + c.Kdb2 * dbs);
+        let tau5 = r4 * c.Mqn * ur * q * eps
+            + r3 * (c.Mwn * wr * ur + c.Mdsn * ur * ur * ds) * eps
+            + r3 * ur * ur * (c.Mds * ds + c.Mdb2 * dbp + c.Mdb2 * dbs);
+        let tau6 = r3 * ur * ur * c.Nprop + r3 * ur * ur * c.Ndr * dr;
         let tau_control = Vector6::new(tau1, tau2, tau3, tau4, tau5, tau6);
         // cross-flow drag (11 stations)
-        let dxl = L / 10.0;
+        let dxl = c.L / 10.0;
         let (mut cy, mut cz, mut cm, mut cn) = (0.0, 0.0, 0.0, 0.0);
         for k in 0..=10 {
-            let xl = -L / 2.0 + k as f64 * dxl;
+            let xl = -c.L / 2.0 + k as f64 * dxl;
             let a = vr + xl * r;
             let b = wr - xl * q;
             let ucf = (a * a + b * b).sqrt() + 1e-6;
-            let d = CDY * 0.53 * a * a + CDZ * 0.53 * b * b;
+            let d = c.Cdy * c.Hx * a * a + c.Cdz * c.Bx * b * b;
             cy += dxl * d * a / ucf;
             cz += dxl * d * b / ucf;
             // the moment of the strip heave forces is M = -x Z: with Z ∝ -b this is Cm ∝ -b x
@@ -273,46 +298,46 @@ impl NpsAuv {
             cm += dxl * d * w_pitch / ucf * xl;
             cn += dxl * d * a / ucf * xl;
         }
-        let tau_cf = Vector6::new(0.0, -cy, -cz, 0.0, -cm, -cn) * (RHO / 2.0);
-        let tau_hs = -gvect(W, BUOY, theta, phi, &Vector3::new(XG, YG, ZG), &Vector3::zeros());
+        let tau_cf = Vector6::new(0.0, -cy, -cz, 0.0, -cm, -cn) * (c.rho / 2.0);
+        let tau_hs = -gvect(c.W, c.B, theta, phi, &Vector3::new(c.xG, c.yG, c.zG), &Vector3::zeros());
         // hydrodynamic and rigid-body velocity terms
-        let xh = r2 * (XVV * vr * vr + XWW * wr * wr)
-            + r3 * ((mp + XVR) * vr * r + (XWQ - mp) * wr * q + XVP * vr * p)
-            + r4 * ((mp * XG / L + XQQ) * q * q + (mp * XG / L + XRR) * r * r - mp * YG / L * p * q
-                + (XPR - mp * ZG / L) * p * r
-                + XPP * p * p);
-        let yh = r2 * (YV * ur * vr + YVW * vr * wr)
-            + r3 * (YP * ur * p + YR * ur * r + YVQ * vr * q + YWP * wr * p + YWR * wr * r)
-            + r4 * (YPQ * p * q + YQR * q * r)
-            - mass * (ur * r - wr * p + XG * p * q - YG * (p * p + r * r) + ZG * q * r);
-        let zh = r2 * (ZW * wr * ur + ZVV * vr * vr)
-            + r3 * (ZQ * ur * q + ZVP * vr * p + ZVR * vr * r)
-            + r4 * (ZPP * p * p + ZPR * p * r + ZRR * r * r)
-            + mass * (vr * p - ur * q + XG * p * r + YG * q * r - ZG * (p * p + q * q));
-        let kh = r3 * (KV * ur * vr + KVW * vr * wr)
-            + r4 * (KP * ur * p + KR * ur * r + KVQ * vr * q + KWP * wr * p + KWR * wr * r)
-            + r5 * (KPQ * p * q + KQR * q * r)
-            + (IY - IZ) * q * r
-            - IXY * p * r
-            - (r * r - q * q) * IYZ
-            + IXZ * p * q
-            - mass * (YG * (vr * p - ur * q) - ZG * (ur * r - wr * p));
-        let mh = r3 * (MUW * ur * wr + MVV * vr * vr)
-            + r4 * (MUQ * ur * q + MVP * vr * p + MVR * vr * r)
-            + r5 * (MPP * p * p + MPR * p * r + MRR * r * r)
-            - (IZ - IX) * p * r
-            + IXY * q * r
-            - IYZ * p * q
-            - (p * p - r * r) * IXZ
-            + mass * (XG * (vr * p - ur * q) - ZG * (wr * q - vr * r));
-        let nh = r3 * (NV * ur * vr + NVW * vr * wr)
-            + r4 * (NP * ur * p + NR * ur * r + NVQ * vr * q + NWP * wr * p + NWR * wr * r)
-            + r5 * (NPQ * p * q + NQR * q * r)
-            + (IX - IY) * p * q
-            + (p * p - q * q) * IXY
-            + IYZ * p * r
-            - IXZ * q * r
-            - mass * (XG * (ur * r - wr * p) - YG * (wr * q - vr * r));
+        let xh = r2 * (c.Xvv * vr * vr + c.Xww * wr * wr)
+            + r3 * ((mp + c.Xvr) * vr * r + (c.Xwq - mp) * wr * q + c.Xvp * vr * p)
+            + r4 * ((mp * c.xG / c.L + c.Xqq) * q * q + (mp * c.xG / c.L + c.Xrr) * r * r - mp * c.yG / c.L * p * q
+                + (c.Xpr - mp * c.zG / c.L) * p * r
+                + c.Xpp * p * p);
+        let yh = r2 * (c.Yv * ur * vr + c.Yvw * vr * wr)
+            + r3 * (c.Yp * ur * p + c.Yr * ur * r + c.Yvq * vr * q + c.Ywp * wr * p + c.Ywr * wr * r)
+            + r4 * (c.Ypq * p * q + c.Yqr * q * r)
+            - mass * (ur * r - wr * p + c.xG * p * q - c.yG * (p * p + r * r) + c.zG * q * r);
+        let zh = r2 * (c.Zw * wr * ur + c.Zvv * vr * vr)
+            + r3 * (c.Zq * ur * q + c.Zvp * vr * p + c.Zvr * vr * r)
+            + r4 * (c.Zpp * p * p + c.Zpr * p * r + c.Zrr * r * r)
+            + mass * (vr * p - ur * q + c.xG * p * r + c.yG * q * r - c.zG * (p * p + q * q));
+        let kh = r3 * (c.Kv * ur * vr + c.Kvw * vr * wr)
+            + r4 * (c.Kp * ur * p + c.Kr * ur * r + c.Kvq * vr * q + c.Kwp * wr * p + c.Kwr * wr * r)
+            + r5 * (c.Kpq * p * q + c.Kqr * q * r)
+            + (c.Iy - c.Iz) * q * r
+            - c.Ixy * p * r
+            - (r * r - q * q) * c.Iyz
+            + c.Ixz * p * q
+            - mass * (c.yG * (vr * p - ur * q) - c.zG * (ur * r - wr * p));
+        let mh = r3 * (c.Muw * ur * wr + c.Mvv * vr * vr)
+            + r4 * (c.Muq * ur * q + c.Mvp * vr * p + c.Mvr * vr * r)
+            + r5 * (c.Mpp * p * p + c.Mpr * p * r + c.Mrr * r * r)
+            - (c.Iz - c.Ix) * p * r
+            + c.Ixy * q * r
+            - c.Iyz * p * q
+            - (p * p - r * r) * c.Ixz
+            + mass * (c.xG * (vr * p - ur * q) - c.zG * (wr * q - vr * r));
+        let nh = r3 * (c.Nv * ur * vr + c.Nvw * vr * wr)
+            + r4 * (c.Np * ur * p + c.Nr * ur * r + c.Nvq * vr * q + c.Nwp * wr * p + c.Nwr * wr * r)
+            + r5 * (c.Npq * p * q + c.Nqr * q * r)
+            + (c.Ix - c.Iy) * p * q
+            + (p * p - q * q) * c.Ixy
+            + c.Iyz * p * r
+            - c.Ixz * q * r
+            - mass * (c.xG * (ur * r - wr * p) - c.yG * (wr * q - vr * r));
         let tau_h = Vector6::new(xh, yh, zh, kh, mh, nh);
         let nu_dot = dnu_c + self.minv * (tau_control + tau_h + tau_cf + tau_hs + Vector6::from_column_slice(tau_env));
         let pos = rzyx(phi, theta, psi) * Vector3::new(u, v, w);
@@ -328,13 +353,27 @@ impl Vessel for NpsAuv {
     type State = NpsAuvState;
     type Input = NpsAuvInput;
 
+    type Params = NpsAuvParams;
+
+    fn from_params(c: &NpsAuvParams) -> CoreResult<Self> {
+        check_all(c)?;
+        NpsAuv::build(c.clone())
+            .ok_or_else(|| CoreError::Parameter { key: "W".into(), message: "the mass matrix M is singular".into() })
+    }
+
+    fn params(&self) -> &NpsAuvParams {
+        &self.c
+    }
+
     fn info(&self) -> VesselInfo {
         let s = |name, unit, description| Signal { name, unit, description, limits: None };
         let l = |name, unit, description, lim: f64| Signal { name, unit, description, limits: Some([-lim, lim]) };
-        VesselInfo {
-            name: "nps_auv",
-            description: "NPS AUV II, 6-DOF with rudder, stern plane, bow planes and propeller (Healey & Lienard 1993), L = 5.3 m, 5443 kg",
-            states: vec![
+        let (dmax, nmax) = (self.c.delta_max, self.c.n_max);
+        VesselInfo::of(
+            self,
+            "nps_auv",
+            "NPS AUV II, 6-DOF with rudder, stern plane, bow planes and propeller (Healey & Lienard 1993), L = 5.3 m, 5443 kg",
+            vec![
                 s("u", "m/s", "surge speed over ground (> 0)"),
                 s("v", "m/s", "sway speed over ground"),
                 s("w", "m/s", "heave speed over ground"),
@@ -353,16 +392,17 @@ impl Vessel for NpsAuv {
                 s("delta_bs", "rad", "actual starboard bow plane"),
                 s("n_rpm", "rpm", "actual propeller speed"),
             ],
-            inputs: vec![
-                l("delta_r_c", "rad", "rudder command, positive to starboard (20 deg, lag 0.1 s)", 20.0 * DEG),
-                l("delta_s_c", "rad", "stern-plane command (20 deg)", 20.0 * DEG),
-                l("delta_bp_c", "rad", "port bow-plane command (20 deg)", 20.0 * DEG),
-                l("delta_bs_c", "rad", "starboard bow-plane command (20 deg)", 20.0 * DEG),
-                l("n_c_rpm", "rpm", "propeller command (1500 rpm)", 1500.0),
+            vec![
+                l("delta_r_c", "rad", "rudder command, positive to starboard (delta_max, lag T_act)", dmax),
+                l("delta_s_c", "rad", "stern-plane command (delta_max)", dmax),
+                l("delta_bp_c", "rad", "port bow-plane command (delta_max)", dmax),
+                l("delta_bs_c", "rad", "starboard bow-plane command (delta_max)", dmax),
+                l("n_c_rpm", "rpm", "propeller command (n_max)", nmax),
             ],
-            nominal_state: self.nominal_state().as_slice().to_vec(),
-            parameters: Vec::<Parameter>::new(),
-        }
+        )
+        .with_rudder(0, Some(12))
+        .with_shaft(4, Some(16))
+        .with_ship(Some(self.c.L), Some(self.c.u_nominal))
     }
 
     #[inline]
@@ -391,21 +431,27 @@ impl Vessel for NpsAuv {
     /// 0.4π m/s at 1000 rpm (the reference run's start).
     fn nominal_state(&self) -> NpsAuvState {
         let mut x = NpsAuvState::zeros();
-        x[0] = 0.4 * std::f64::consts::PI;
-        x[16] = 1000.0;
+        x[0] = self.c.u_nominal;
+        x[16] = self.c.n_nominal;
         x
     }
 
-    fn check_domain(&self, x: &NpsAuvState) -> Result<(), String> {
+    /// Fins midships, propeller at `n_nominal`.
+    fn nominal_input(&self) -> NpsAuvInput {
+        NpsAuvInput::from([0.0, 0.0, 0.0, 0.0, self.c.n_nominal])
+    }
+
+    fn check_domain(&self, x: &NpsAuvState, _current_ned: &[f64; 3]) -> Result<(), String> {
+        let c = &self.c;
         if x[0] <= 0.0 {
             return Err(format!(
                 "surge speed u = {} m/s <= 0: the propeller model divides by u (reversing is outside the model)",
                 x[0]
             ));
         }
-        let n_p = x[16].clamp(-1500.0, 1500.0) / 60.0 * 2.0 * std::f64::consts::PI;
-        let prop = 0.012 * n_p / (x[0] + 1e-10);
-        let ct = 0.008 * L * L * prop.abs() * prop / 2.0;
+        let n_p = x[16].clamp(-c.n_max, c.n_max) / 60.0 * 2.0 * std::f64::consts::PI;
+        let prop = c.K_prop_n * n_p / (x[0] + 1e-10);
+        let ct = c.Ct_k * c.L * c.L * prop.abs() * prop / 2.0;
         if ct < -1.0 {
             return Err(format!(
                 "thrust loading Ct = {ct} < -1: sqrt(Ct + 1) is complex (strong reversing at low speed)"
@@ -521,6 +567,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(non_snake_case)] // the spec's symbols
     fn corrected_crossflow_pitch_moment_is_the_moment_of_the_heave_strip_forces() {
         let mut m = NpsAuv::new();
         let mut x = m.nominal_state();
@@ -534,6 +581,8 @@ mod tests {
         assert!((source[4] - fixed[4]).abs() > 1e-6, "the options differ in pitch");
         // independently: tau_M(corrected) - tau_M(source) from the strip sums
         let (vr, wr, q, r) = (x[1], x[2], x[4], x[5]);
+        let c = NpsAuvParams::default();
+        let (L, CDY, CDZ, RHO) = (c.L, c.Cdy, c.Cdz, c.rho);
         let (mut m_fixed, mut m_source) = (0.0, 0.0);
         for k in 0..=10 {
             let xl = -L / 2.0 + k as f64 * L / 10.0;
@@ -562,10 +611,10 @@ mod tests {
         assert!(d[5] > d0[5]);
         let mut x = m.nominal_state();
         x[0] = -0.1;
-        assert!(m.check_domain(&x).unwrap_err().contains("reversing"));
+        assert!(m.check_domain(&x, &[0.0; 3]).unwrap_err().contains("reversing"));
         let mut x = m.nominal_state();
         x[0] = 0.05;
         x[16] = -1500.0;
-        assert!(m.check_domain(&x).unwrap_err().contains("complex"));
+        assert!(m.check_domain(&x, &[0.0; 3]).unwrap_err().contains("complex"));
     }
 }

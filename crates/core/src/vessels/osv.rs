@@ -4,11 +4,13 @@
 use crate::added_mass::surge_added_mass_soding;
 use crate::crossflow::{cross_flow_drag, CrossFlowModel};
 use crate::damping::damping_surface;
+use crate::error::{CoreError, CoreResult};
 use crate::kinematics::{euler_rates, rzyx};
+use crate::params::{check_all, ANY, FLAG, NON_NEGATIVE, POSITIVE};
 use crate::restoring::gmtrx;
 use crate::rigid_body::{coriolis_rb_times, m2c_times, rbody};
-use crate::vessel::{signals_6dof, Loads, Parameter, Signal, Vessel, VesselInfo};
-use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
+use crate::vessel::{signals_6dof, Loads, Signal, Vessel, VesselInfo};
+use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector4, Vector6};
 
 /// State `[u v w p q r x y z phi theta psi]` (m/s, rad/s, m, rad).
 pub type OsvState = SVector<f64, 12>;
@@ -16,18 +18,50 @@ pub type OsvState = SVector<f64, 12>;
 /// thrusters 3 (starboard), 4 (port) propeller speeds (rpm), azimuth angles (rad, 0 = forward).
 pub type OsvInput = SVector<f64, 6>;
 
-const L: f64 = 83.0;
-const B: f64 = 18.0;
-const T: f64 = 5.0;
-const RHO: f64 = 1025.0;
-const CB: f64 = 0.65;
-const K_MAX: [f64; 4] = [300e3, 300e3, 420e3, 655e3];
-const N_MAX: [f64; 4] = [140.0, 140.0, 150.0, 200.0];
-const L_X: [f64; 4] = [37.0, 35.0, -L / 2.0, -L / 2.0];
-const L_Y: [f64; 4] = [0.0, 0.0, 7.0, -7.0];
-const U_MAX: f64 = 7.7;
+crate::model_params! {
+    /// OSV parameters (spec §3, §5): main dimensions, hydrostatics, added mass, damping, the
+    /// four thrusters and the option of spec §8.
+    pub struct OsvParams {
+        L: f64 = 83.0, "m", POSITIVE, "length L";
+        B: f64 = 18.0, "m", POSITIVE, "beam B";
+        T: f64 = 5.0, "m", POSITIVE, "draft T";
+        rho: f64 = 1025.0, "kg/m^3", POSITIVE, "water density";
+        Cb: f64 = 0.65, "-", [1e-3, 1.0], "block coefficient";
+        Cw: f64 = 0.8, "-", [1e-3, 1.0], "waterplane-area coefficient";
+        r_bg: Vector3<f64> = Vector3::new(-4.5, 0.0, -1.2), "m", ANY, "CG from the origin CO";
+        x_b: f64 = -4.5, "m", ANY, "CB x from CO (its z = T - KB)";
+        I_L_factor: f64 = 0.7, "-", POSITIVE, "longitudinal waterplane inertia I_L = I_L_factor L^3 B / 12";
+        LCF: f64 = -0.5, "m", ANY, "longitudinal centre of flotation x";
+        R44_B: f64 = 0.35, "-", POSITIVE, "roll radius of gyration / B";
+        R55_L: f64 = 0.25, "-", POSITIVE, "pitch radius of gyration / L";
+        R66_L: f64 = 0.25, "-", POSITIVE, "yaw radius of gyration / L";
+        M_A: Matrix6<f64> = MA_SOURCE * 1e9, "kg, kg m, kg m^2", ANY, "added-mass matrix";
+        T_surge: f64 = 100.0, "s", POSITIVE, "surge time constant (X_u = -(m + A11)/T_surge)";
+        T_sway: f64 = 100.0, "s", POSITIVE, "sway time constant";
+        T_yaw: f64 = 1.0, "s", POSITIVE, "yaw time constant";
+        zeta_roll: f64 = 0.15, "-", NON_NEGATIVE, "roll relative damping";
+        zeta_pitch: f64 = 0.3, "-", NON_NEGATIVE, "pitch relative damping";
+        U_max: f64 = 7.7, "m/s", POSITIVE, "maximum speed: X_uu = -(K_max3 + K_max4)/U_max^2";
+        K_max: Vector4<f64> = Vector4::new(300e3, 300e3, 420e3, 655e3), "N", NON_NEGATIVE, "thrust of each thruster at its n_max";
+        n_max: Vector4<f64> = Vector4::new(140.0, 140.0, 150.0, 200.0), "rpm", POSITIVE, "propeller speed of each thruster's K_max";
+        l_x: Vector4<f64> = Vector4::new(37.0, 35.0, -83.0 / 2.0, -83.0 / 2.0), "m", ANY, "thruster x positions";
+        l_y: Vector4<f64> = Vector4::new(0.0, 0.0, 7.0, -7.0), "m", ANY, "thruster y positions";
+        corrected_added_mass_coriolis: bool = false, "0/1", FLAG, "1: C_A(nu_r) on the relative velocity; 0 (default): the source's C_A(nu)";
+    }
+}
 
-/// The OSV (no parameters; all constants of spec §3 computed once).
+/// The source's added mass /1e9 (spec §5).
+#[rustfmt::skip]
+const MA_SOURCE: Matrix6<f64> = Matrix6::new(
+    0.0006, 0.0, 0.0, 0.0, 0.0, 0.0,
+    0.0, 0.0020, 0.0, 0.0031, 0.0, -0.0091,
+    0.0, 0.0, 0.0083, 0.0, 0.0907, 0.0,
+    0.0, 0.0031, 0.0, 0.0748, 0.0, -0.1127,
+    0.0, 0.0, 0.0907, 0.0, 3.9875, 0.0,
+    0.0, -0.0091, 0.0, -0.1127, 0.0, 1.2416,
+);
+
+/// The OSV (the constants of spec §3 computed once from its parameters).
 ///
 /// $$\dot\nu = \dot\nu_c + M^{-1}\big(\tau_{thr} + \tau_{drag} + \tau_{cf} - (C_{RB} + C_A + D)\nu_r - G\eta\big),\quad \dot\eta = J(\eta)\nu$$
 /// with C_A = m2c(M_A, ν) on the absolute velocity (source quirk, kept), D(1,1) = 0 and the
@@ -36,6 +70,7 @@ const U_MAX: f64 = 7.7;
 /// (as the source); propeller speeds in rpm. Environmental forces `loads.tau` add to τ.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Osv {
+    p: OsvParams,
     m: Matrix6<f64>,
     minv: Matrix6<f64>,
     ma: Matrix6<f64>,
@@ -48,7 +83,7 @@ pub struct Osv {
     xuu: f64,
     /// Added-mass Coriolis C_A(ν_r) on the relative velocity instead of the source's C_A(ν)
     /// (spec §8); off by default to match the source.
-    pub corrected_added_mass_coriolis: bool,
+    corrected_added_mass_coriolis: bool,
 }
 
 impl Default for Osv {
@@ -58,40 +93,38 @@ impl Default for Osv {
 }
 
 impl Osv {
-    /// The OSV.
+    /// The OSV with the source's constants.
     pub fn new() -> Self {
+        Osv::build(OsvParams::default()).unwrap_or_else(|| unreachable!("the source's M has full rank"))
+    }
+
+    #[allow(non_snake_case)] // the source's symbols
+    fn build(p: OsvParams) -> Option<Self> {
+        let (L, B, T, RHO, CB) = (p.L, p.B, p.T, p.rho, p.Cb);
         let nabla = CB * L * B * T;
         let mass = RHO * nabla;
-        let r_bg = Vector3::new(-4.5, 0.0, -1.2);
-        let cw = 0.8;
+        let r_bg = p.r_bg;
+        let cw = p.Cw;
         let awp = cw * B * L;
         let kb = (1.0 / 3.0) * (5.0 * T / 2.0 - nabla / awp);
         let k_ms = 6.0 * cw * cw * cw / ((1.0 + cw) * (1.0 + 2.0 * cw));
-        let r_bb = Vector3::new(-4.5, 0.0, T - kb);
+        let r_bb = Vector3::new(p.x_b, 0.0, T - kb);
         let bg = r_bb[2] - r_bg[2];
         let i_t = k_ms * B * B * B * L / 12.0;
-        let i_l = 0.7 * L * L * L * B / 12.0;
+        let i_l = p.I_L_factor * L * L * L * B / 12.0;
         let gm_t = i_t / nabla - bg;
         let gm_l = i_l / nabla - bg;
-        let g = gmtrx(nabla, awp, gm_t, gm_l, -0.5, &Vector3::zeros());
-        let gyration = [0.35 * B, 0.25 * L, 0.25 * L];
+        let g = gmtrx(nabla, awp, gm_t, gm_l, p.LCF, &Vector3::zeros());
+        let gyration = [p.R44_B * B, p.R55_L * L, p.R66_L * L];
         let (mrb, _) = rbody(mass, gyration[0], gyration[1], gyration[2], &Vector3::zeros(), &r_bg);
-        #[rustfmt::skip]
-        let ma = Matrix6::new(
-            0.0006, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0020, 0.0, 0.0031, 0.0, -0.0091,
-            0.0, 0.0, 0.0083, 0.0, 0.0907, 0.0,
-            0.0, 0.0031, 0.0, 0.0748, 0.0, -0.1127,
-            0.0, 0.0, 0.0907, 0.0, 3.9875, 0.0,
-            0.0, -0.0091, 0.0, -0.1127, 0.0, 1.2416,
-        ) * 1e9;
+        let ma = p.M_A;
         let m = mrb + ma;
-        let mut d = damping_surface([100.0, 100.0, 1.0], [0.15, 0.3], &m, &g);
+        let mut d = damping_surface([p.T_surge, p.T_sway, p.T_yaw], [p.zeta_roll, p.zeta_pitch], &m, &g);
         d[(0, 0)] = 0.0;
         let a11 = surge_added_mass_soding(mass, L, RHO);
-        let thrust_max = K_MAX[2] + K_MAX[3];
-        Osv {
-            minv: m.try_inverse().expect("M has full rank"),
+        let thrust_max = p.K_max[2] + p.K_max[3];
+        Some(Osv {
+            minv: m.try_inverse()?,
             m,
             ma,
             d,
@@ -99,10 +132,11 @@ impl Osv {
             mass,
             r_bg,
             gyration,
-            xu: -(mass + a11) / 100.0,
-            xuu: -thrust_max / (U_MAX * U_MAX),
-            corrected_added_mass_coriolis: false,
-        }
+            xu: -(mass + a11) / p.T_surge,
+            xuu: -thrust_max / (p.U_max * p.U_max),
+            corrected_added_mass_coriolis: p.corrected_added_mass_coriolis,
+            p,
+        })
     }
 
     /// Mass matrix M = M_RB + M_A.
@@ -114,12 +148,13 @@ impl Osv {
     pub fn thruster_forces(&self, u: &OsvInput) -> [f64; 3] {
         let (s1, c1) = u[4].sin_cos();
         let (s2, c2) = u[5].sin_cos();
-        let k = |i: usize| K_MAX[i] / (N_MAX[i] * N_MAX[i]) * u[i].abs() * u[i];
+        let (k_max, n_max, l_x, l_y) = (&self.p.K_max, &self.p.n_max, &self.p.l_x, &self.p.l_y);
+        let k = |i: usize| k_max[i] / (n_max[i] * n_max[i]) * u[i].abs() * u[i];
         let f = [k(0), k(1), k(2), k(3)];
         [
             c1 * f[2] + c2 * f[3],
             f[0] + f[1] + s1 * f[2] + s2 * f[3],
-            L_X[0] * f[0] + L_X[1] * f[1] + (L_X[2] * s1 - L_Y[2] * c1) * f[2] + (L_X[3] * s2 - L_Y[3] * c2) * f[3],
+            l_x[0] * f[0] + l_x[1] * f[1] + (l_x[2] * s1 - l_y[2] * c1) * f[2] + (l_x[3] * s2 - l_y[3] * c2) * f[3],
         ]
     }
 
@@ -137,7 +172,7 @@ impl Osv {
         let sigma = 1.0 - (ur / 2.0).tanh();
         let x_s = sigma * self.xu * ur + (1.0 - sigma) * self.xuu * ur.abs() * ur;
         let tau_drag = Vector6::new(x_s, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let tau_cf = cross_flow_drag(L, B, T, &nu_r, CrossFlowModel::Hoerner);
+        let tau_cf = cross_flow_drag(self.p.L, self.p.B, self.p.T, &nu_r, CrossFlowModel::Hoerner);
         let [tx, ty, tn] = self.thruster_forces(u);
         let tau_thr = Vector6::new(tx, ty, 0.0, 0.0, 0.0, tn) + Vector6::from_column_slice(tau_env);
         let eta = Vector6::from_fn(|i, _| x[6 + i]);
@@ -167,13 +202,26 @@ impl Vessel for Osv {
     type State = OsvState;
     type Input = OsvInput;
 
+    type Params = OsvParams;
+
+    fn from_params(p: &OsvParams) -> CoreResult<Self> {
+        check_all(p)?;
+        Osv::build(p.clone())
+            .ok_or_else(|| CoreError::Parameter { key: "M_A".into(), message: "the mass matrix M is singular".into() })
+    }
+
+    fn params(&self) -> &OsvParams {
+        &self.p
+    }
+
     fn info(&self) -> VesselInfo {
         let s = |name, unit, description| Signal { name, unit, description, limits: None };
-        VesselInfo {
-            name: "osv",
-            description: "Offshore supply vessel, 6-DOF nonlinear with 2 tunnel + 2 azimuth thrusters (Fossen 2021), L = 83 m, B = 18 m, T = 5 m",
-            states: signals_6dof("down position"),
-            inputs: vec![
+        VesselInfo::of(
+            self,
+            "osv",
+            "Offshore supply vessel, 6-DOF nonlinear with 2 tunnel + 2 azimuth thrusters (Fossen 2021), L = 83 m, B = 18 m, T = 5 m",
+            signals_6dof("down position"),
+            vec![
                 s("n1_rpm", "rpm", "bow tunnel thruster 1 (x = 37 m), 140 rpm gives 300 kN"),
                 s("n2_rpm", "rpm", "bow tunnel thruster 2 (x = 35 m), 140 rpm gives 300 kN"),
                 s("n3_rpm", "rpm", "starboard azimuth thruster (y = 7 m), 150 rpm gives 420 kN"),
@@ -181,9 +229,8 @@ impl Vessel for Osv {
                 s("alpha1", "rad", "azimuth angle of thruster 3 (0 = forward)"),
                 s("alpha2", "rad", "azimuth angle of thruster 4 (0 = forward)"),
             ],
-            nominal_state: vec![0.0; 12],
-            parameters: Vec::<Parameter>::new(),
-        }
+        )
+        .with_ship(Some(self.p.L), Some(0.0))
     }
 
     #[inline]
@@ -207,7 +254,7 @@ impl Vessel for Osv {
         OsvState::zeros()
     }
 
-    fn check_domain(&self, x: &OsvState) -> Result<(), String> {
+    fn check_domain(&self, x: &OsvState, _current_ned: &[f64; 3]) -> Result<(), String> {
         crate::vessel::check_pitch(x[10])
     }
 }

@@ -3,9 +3,11 @@
 
 use crate::added_mass::surge_added_mass_soding;
 use crate::crossflow::{cross_flow_drag_cd, hoerner};
+use crate::error::{CoreError, CoreResult};
 use crate::kinematics::{euler_rates, hmtrx, rzyx, skew};
+use crate::params::{check_all, ANY, FLAG, NON_NEGATIVE, POSITIVE};
 use crate::rigid_body::{coriolis_rb_times, m2c_times, rigid_body_matrices};
-use crate::vessel::{signals_6dof, Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::vessel::{signals_6dof, Loads, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
 /// State `[u v w p q r x y z phi theta psi]`: ν over ground (m/s, rad/s), then η in NED (m, rad).
@@ -13,21 +15,48 @@ pub type OtterState = SVector<f64, 12>;
 /// Input `[n_left, n_right]`: propeller shaft speeds (rad/s); left faster turns to starboard.
 pub type OtterInput = SVector<f64, 2>;
 
-const G: f64 = 9.81;
-const RHO: f64 = 1025.0;
-const L: f64 = 2.0;
-const B: f64 = 1.08;
-const M_HULL: f64 = 55.0;
-const T_SWAY: f64 = 1.0;
-const T_YAW: f64 = 1.0;
-const UMAX: f64 = 6.0 * 0.5144;
-const B_PONT: f64 = 0.25;
-const Y_PONT: f64 = 0.395;
-const CW_PONT: f64 = 0.75;
-const CB_PONT: f64 = 0.4;
-const K_POS: f64 = 0.02216 / 2.0;
-const K_NEG: f64 = 0.01289 / 2.0;
-const LCF: f64 = -0.2;
+crate::model_params! {
+    /// Otter parameters (spec §5): hull, pontoons, added-mass and damping ratios, propellers,
+    /// and the payload with the options of spec §8.
+    pub struct OtterParams {
+        g: f64 = 9.81, "m/s^2", POSITIVE, "acceleration of gravity";
+        rho: f64 = 1025.0, "kg/m^3", POSITIVE, "water density";
+        L: f64 = 2.0, "m", POSITIVE, "length L";
+        B: f64 = 1.08, "m", POSITIVE, "beam B";
+        m_hull: f64 = 55.0, "kg", POSITIVE, "hull mass";
+        rg_hull: Vector3<f64> = Vector3::new(0.2, 0.0, -0.2), "m", ANY, "hull CG from CO";
+        r44_B: f64 = 0.4, "-", POSITIVE, "roll radius of gyration / B";
+        r55_L: f64 = 0.25, "-", POSITIVE, "pitch radius of gyration / L";
+        r66_L: f64 = 0.25, "-", POSITIVE, "yaw radius of gyration / L";
+        Yvdot_m: f64 = 1.5, "-", ANY, "sway added mass -Yvdot / m_hull";
+        Zwdot_m: f64 = 1.0, "-", ANY, "heave added mass -Zwdot / m_hull";
+        Kpdot_Ix: f64 = 0.2, "-", ANY, "roll added inertia -Kpdot / I_x";
+        Mqdot_Iy: f64 = 0.8, "-", ANY, "pitch added inertia -Mqdot / I_y";
+        Nrdot_Iz: f64 = 1.7, "-", ANY, "yaw added inertia -Nrdot / I_z";
+        B_pont: f64 = 0.25, "m", POSITIVE, "pontoon beam";
+        y_pont: f64 = 0.395, "m", ANY, "pontoon centre line (and propeller) y from CO";
+        Cw_pont: f64 = 0.75, "-", [1e-3, 1.0], "pontoon waterplane-area coefficient";
+        Cb_pont: f64 = 0.4, "-", [1e-3, 1.0], "pontoon block coefficient";
+        I_L_factor: f64 = 0.8, "-", POSITIVE, "longitudinal waterplane inertia factor";
+        LCF: f64 = -0.2, "m", ANY, "longitudinal centre of flotation x from CO";
+        Umax: f64 = 6.0 * 0.5144, "m/s", POSITIVE, "maximum speed (6 knots): surge damping from the maximum thrust";
+        T_sway: f64 = 1.0, "s", POSITIVE, "sway time constant";
+        T_yaw: f64 = 1.0, "s", POSITIVE, "yaw time constant";
+        zeta_heave: f64 = 0.3, "-", NON_NEGATIVE, "heave relative damping";
+        zeta_roll: f64 = 0.2, "-", NON_NEGATIVE, "roll relative damping";
+        zeta_pitch: f64 = 0.4, "-", NON_NEGATIVE, "pitch relative damping";
+        Nrr_factor: f64 = 10.0, "s/rad", ANY, "nonlinear yaw damping N_r (1 + Nrr_factor |r|) r";
+        k_pos: f64 = 0.02216 / 2.0, "N s^2/rad^2", POSITIVE, "propeller thrust coefficient, n > 0";
+        k_neg: f64 = 0.01289 / 2.0, "N s^2/rad^2", POSITIVE, "propeller thrust coefficient, n <= 0";
+        thrust_fwd_kgf: f64 = 24.4, "kgf", POSITIVE, "maximum forward thrust of the two propellers (sets n_max)";
+        thrust_rev_kgf: f64 = 13.6, "kgf", POSITIVE, "maximum reverse thrust (sets n_min)";
+        payload_mass: f64 = 25.0, "kg", [0.0, 100.0], "payload mass (documented 0-45 kg)";
+        payload_x: f64 = 0.05, "m", [-1.0, 1.0], "payload x from CO (forward)";
+        payload_y: f64 = 0.0, "m", [-1.0, 1.0], "payload y from CO (starboard)";
+        payload_z: f64 = -0.35, "m", [-1.0, 1.0], "payload z from CO (down)";
+        corrected_kinematics: bool = false, "0/1", FLAG, "1: J(eta) with the state's angles; 0 (default): the source's trim-shifted J(eta - eta_0)";
+    }
+}
 
 /// The Otter with a payload of `payload_mass` kg at `payload_position` from CO (m).
 ///
@@ -40,6 +69,7 @@ const LCF: f64 = -0.2;
 /// 0.006445, n clipped to [−101.7, 103.9] rad/s. Environmental forces `loads.tau` add to τ.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Otter {
+    p: OtterParams,
     payload_mass: f64,
     payload_position: Vector3<f64>,
     draft: f64,
@@ -57,13 +87,13 @@ pub struct Otter {
     n_max: f64,
     /// Kinematics with the state's Euler angles J(η) instead of the source's trim-shifted
     /// J(η − η₀) (spec §8); off by default to match the source.
-    pub corrected_kinematics: bool,
+    corrected_kinematics: bool,
 }
 
 impl Default for Otter {
     /// The SIMotter configuration: 25 kg at [0.05, 0, −0.35] m.
     fn default() -> Self {
-        Self::new(25.0, [0.05, 0.0, -0.35]).expect("valid payload")
+        Otter::build(OtterParams::default()).unwrap_or_else(|e| unreachable!("the default Otter is valid: {e}"))
     }
 }
 
@@ -80,16 +110,19 @@ impl Otter {
 
     /// An Otter carrying `payload_mass` kg (0–100) at `payload_position` (m, each within ±1 m).
     pub fn new(payload_mass: f64, payload_position: [f64; 3]) -> Result<Self, String> {
-        if !(0.0..=100.0).contains(&payload_mass) {
-            return Err(format!("payload_mass = {payload_mass} kg: allowed [0, 100] (documented 0-45)"));
-        }
-        if payload_position.iter().any(|v| v.is_nan() || v.abs() > 1.0) {
-            return Err(format!("payload_position = {payload_position:?} m: each coordinate within [-1, 1]"));
-        }
-        let mp = payload_mass;
-        let rp = Vector3::from(payload_position);
-        let rg_hull = Vector3::new(0.2, 0.0, -0.2);
-        let (r44, r55, r66) = (0.4 * B, 0.25 * L, 0.25 * L);
+        let [payload_x, payload_y, payload_z] = payload_position;
+        let p = OtterParams { payload_mass, payload_x, payload_y, payload_z, ..OtterParams::default() };
+        Otter::from_params(&p).map_err(|e| e.to_string())
+    }
+
+    #[allow(non_snake_case)] // the source's symbols
+    fn build(p: OtterParams) -> Result<Self, String> {
+        let (G, RHO, L, B, M_HULL) = (p.g, p.rho, p.L, p.B, p.m_hull);
+        let (B_PONT, Y_PONT, CW_PONT, CB_PONT, LCF) = (p.B_pont, p.y_pont, p.Cw_pont, p.Cb_pont, p.LCF);
+        let mp = p.payload_mass;
+        let rp = Vector3::new(p.payload_x, p.payload_y, p.payload_z);
+        let rg_hull = p.rg_hull;
+        let (r44, r55, r66) = (p.r44_B * B, p.r55_L * L, p.r66_L * L);
         let nabla = (M_HULL + mp) / RHO;
         let t = nabla / (2.0 * CB_PONT * B_PONT * L);
         let ig_cg = Matrix3::from_diagonal(&Vector3::new(r44 * r44, r55 * r55, r66 * r66)) * M_HULL;
@@ -100,11 +133,11 @@ impl Otter {
         let xudot = -surge_added_mass_soding(M_HULL, L, RHO);
         let ma = Matrix6::from_diagonal(&Vector6::new(
             -xudot,
-            1.5 * M_HULL,
-            1.0 * M_HULL,
-            0.2 * ig[(0, 0)],
-            0.8 * ig[(1, 1)],
-            1.7 * ig[(2, 2)],
+            p.Yvdot_m * M_HULL,
+            p.Zwdot_m * M_HULL,
+            p.Kpdot_Ix * ig[(0, 0)],
+            p.Mqdot_Iy * ig[(1, 1)],
+            p.Nrdot_Iz * ig[(2, 2)],
         ));
         let m = mrb + ma;
         // hydrostatics
@@ -115,7 +148,7 @@ impl Otter {
             * B_PONT.powi(3)
             * (6.0 * CW_PONT.powi(3) / ((1.0 + CW_PONT) * (1.0 + 2.0 * CW_PONT)))
             + 2.0 * aw_pont * Y_PONT * Y_PONT;
-        let i_l = 0.8 * 2.0 * (1.0 / 12.0) * B_PONT * L.powi(3);
+        let i_l = p.I_L_factor * 2.0 * (1.0 / 12.0) * B_PONT * L.powi(3);
         let kb = (1.0 / 3.0) * (5.0 * t / 2.0 - 0.5 * nabla / (L * B_PONT));
         let (bm_t, bm_l) = (i_t / nabla, i_l / nabla);
         let (km_t, km_l) = (kb + bm_t, kb + bm_l);
@@ -133,12 +166,12 @@ impl Otter {
         let w4 = (g44 / m[(3, 3)]).sqrt();
         let w5 = (g55 / m[(4, 4)]).sqrt();
         let damping = [
-            -24.4 * G / UMAX,
-            -m[(1, 1)] / T_SWAY,
-            -2.0 * 0.3 * w3 * m[(2, 2)],
-            -2.0 * 0.2 * w4 * m[(3, 3)],
-            -2.0 * 0.4 * w5 * m[(4, 4)],
-            -m[(5, 5)] / T_YAW,
+            -p.thrust_fwd_kgf * G / p.Umax,
+            -m[(1, 1)] / p.T_sway,
+            -2.0 * p.zeta_heave * w3 * m[(2, 2)],
+            -2.0 * p.zeta_roll * w4 * m[(3, 3)],
+            -2.0 * p.zeta_pitch * w5 * m[(4, 4)],
+            -m[(5, 5)] / p.T_yaw,
         ];
         let minv = m.try_inverse().ok_or("singular mass matrix")?;
         Ok(Otter {
@@ -154,9 +187,10 @@ impl Otter {
             g,
             g345_inv,
             damping,
-            n_min: -(0.5 * 13.6 * G / K_NEG).sqrt(),
-            n_max: (0.5 * 24.4 * G / K_POS).sqrt(),
-            corrected_kinematics: false,
+            n_min: -(0.5 * p.thrust_rev_kgf * G / p.k_neg).sqrt(),
+            n_max: (0.5 * p.thrust_fwd_kgf * G / p.k_pos).sqrt(),
+            corrected_kinematics: p.corrected_kinematics,
+            p,
         })
     }
 
@@ -169,6 +203,7 @@ impl Otter {
         vc: f64,
         tau_env: &[f64; 6],
     ) -> OtterState {
+        let c = &self.p;
         let nu = Vector6::from_fn(|i, _| x[i]);
         let eta = Vector6::from_fn(|i, _| x[6 + i]);
         let (p, q, r) = (x[3], x[4], x[5]);
@@ -177,7 +212,7 @@ impl Otter {
         let nu_r = nu - nu_c;
         let nu_c_dot = Vector6::new(vc * r, -uc * r, uc * q - vc * p, 0.0, 0.0, 0.0);
         // Coriolis
-        let c_nu = coriolis_rb_times(M_HULL + self.payload_mass, &self.ig, &self.rg, &nu2, &nu_r)
+        let c_nu = coriolis_rb_times(c.m_hull + self.payload_mass, &self.ig, &self.rg, &nu2, &nu_r)
             + m2c_times(&self.ma, &nu_r, &nu_r);
         // damping
         let d = &self.damping;
@@ -187,19 +222,19 @@ impl Otter {
             d[2] * nu_r[2],
             d[3] * nu_r[3],
             d[4] * nu_r[4],
-            d[5] * (1.0 + 10.0 * nu_r[5].abs()) * nu_r[5],
+            d[5] * (1.0 + c.Nrr_factor * nu_r[5].abs()) * nu_r[5],
         );
         // propulsion
         let thrust = |ni: f64| {
             let ni = ni.clamp(self.n_min, self.n_max);
             if ni > 0.0 {
-                K_POS * ni * ni.abs()
+                c.k_pos * ni * ni.abs()
             } else {
-                K_NEG * ni * ni.abs()
+                c.k_neg * ni * ni.abs()
             }
         };
         let (t1, t2) = (thrust(n[0]), thrust(n[1]));
-        let (l1, l2) = (-Y_PONT, Y_PONT);
+        let (l1, l2) = (-c.y_pont, c.y_pont);
         let tau = Vector6::new(
             t1 + t2 + tau_env[0],
             tau_env[1],
@@ -208,10 +243,10 @@ impl Otter {
             tau_env[4],
             -l1 * t1 - l2 * t2 + tau_env[5],
         );
-        let tau_cf = cross_flow_drag_cd(L, self.draft, self.cd_crossflow, &nu_r);
+        let tau_cf = cross_flow_drag_cd(c.L, self.draft, self.cd_crossflow, &nu_r);
         // payload trim
         let rot = rzyx(eta[3], eta[4], eta[5]);
-        let f_pay = rot.transpose() * Vector3::new(0.0, 0.0, self.payload_mass * G);
+        let f_pay = rot.transpose() * Vector3::new(0.0, 0.0, self.payload_mass * c.g);
         let m_pay = skew(&self.payload_position) * f_pay;
         let g0 = Vector3::new(f_pay[2], m_pay[0], m_pay[1]);
         let e0 = self.g345_inv * g0;
@@ -243,24 +278,30 @@ impl Vessel for Otter {
     type State = OtterState;
     type Input = OtterInput;
 
+    type Params = OtterParams;
+
+    fn from_params(p: &OtterParams) -> CoreResult<Self> {
+        check_all(p)?;
+        Otter::build(p.clone()).map_err(|message| CoreError::Parameter { key: "m_hull".into(), message })
+    }
+
+    fn params(&self) -> &OtterParams {
+        &self.p
+    }
+
     fn info(&self) -> VesselInfo {
         let lim = Some([self.n_min, self.n_max]);
-        VesselInfo {
-            name: "otter",
-            description: "Maritime Robotics Otter USV, 6-DOF catamaran with payload and two propellers (Fossen 2021), L = 2 m, 55 kg hull",
-            states: signals_6dof("down position (0 at the no-payload draft)"),
-            inputs: vec![
+        VesselInfo::of(
+            self,
+            "otter",
+            "Maritime Robotics Otter USV, 6-DOF catamaran with payload and two propellers (Fossen 2021), L = 2 m, 55 kg hull",
+            signals_6dof("down position (0 at the no-payload draft)"),
+            vec![
                 Signal { name: "n_left", unit: "rad/s", description: "port propeller shaft speed", limits: lim },
                 Signal { name: "n_right", unit: "rad/s", description: "starboard propeller shaft speed", limits: lim },
             ],
-            nominal_state: vec![0.0; 12],
-            parameters: vec![
-                Parameter { name: "payload_mass", value: self.payload_mass, unit: "kg", description: "payload mass", range: [0.0, 100.0] },
-                Parameter { name: "payload_x", value: self.payload_position[0], unit: "m", description: "payload x from CO", range: [-1.0, 1.0] },
-                Parameter { name: "payload_y", value: self.payload_position[1], unit: "m", description: "payload y from CO", range: [-1.0, 1.0] },
-                Parameter { name: "payload_z", value: self.payload_position[2], unit: "m", description: "payload z from CO (down)", range: [-1.0, 1.0] },
-            ],
-        }
+        )
+        .with_ship(Some(self.p.L), Some(0.0))
     }
 
     #[inline]
@@ -285,7 +326,7 @@ impl Vessel for Otter {
         OtterState::zeros()
     }
 
-    fn check_domain(&self, x: &OtterState) -> Result<(), String> {
+    fn check_domain(&self, x: &OtterState, _current_ned: &[f64; 3]) -> Result<(), String> {
         crate::vessel::check_pitch(x[10])
     }
 }
@@ -414,6 +455,6 @@ mod tests {
     #[test]
     fn bad_payload_is_an_error() {
         assert!(Otter::new(-1.0, [0.0; 3]).unwrap_err().contains("payload_mass"));
-        assert!(Otter::new(10.0, [2.0, 0.0, 0.0]).unwrap_err().contains("payload_position"));
+        assert!(Otter::new(10.0, [2.0, 0.0, 0.0]).unwrap_err().contains("payload_x: value 2 out of range [-1, 1]"));
     }
 }

@@ -4,11 +4,13 @@
 use crate::added_mass::imlay61;
 use crate::crossflow::{cross_flow_drag, CrossFlowModel};
 use crate::damping::damping_submerged;
+use crate::error::{CoreError, CoreResult};
 use crate::kinematics::{euler_rates, quat_yaw, rzyx, skew};
 use crate::lift_drag::force_lift_drag;
+use crate::params::{check_all, ANY, FLAG, NON_NEGATIVE, POSITIVE};
 use crate::restoring::{g_rvect, gravity_wgs84};
 use crate::rigid_body::{coriolis_rb_times, m2c, spheroid};
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector4, Vector6};
 
 /// Euler variant state `[u v w p q r x y z phi theta psi]` (m/s, rad/s, m, rad).
@@ -20,33 +22,56 @@ pub type Remus100QuatState = SVector<f64, 13>;
 pub type Remus100Input = SVector<f64, 3>;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
-const RHO: f64 = 1026.0;
-const L_AUV: f64 = 1.6;
-const D_AUV: f64 = 0.19;
-const S: f64 = 0.7 * L_AUV * D_AUV;
-const A: f64 = 1.0096 * L_AUV / 2.0;
-const B: f64 = 1.0096 * D_AUV / 2.0;
-const R44: f64 = 0.3;
-const ZG: f64 = 0.02;
-const CD: f64 = 0.42;
-const D_PROP: f64 = 0.14;
-const T_PROP: f64 = 0.1;
-const JA_MAX: f64 = 0.6632;
-const KT_0: f64 = 0.4566;
-const KQ_0: f64 = 0.0700;
-const KT_MAX: f64 = 0.1798;
-const KQ_MAX: f64 = 0.0312;
-const S_FIN: f64 = 0.00665;
-const CL_DELTA_R: f64 = 0.5;
-const CL_DELTA_S: f64 = 0.7;
-const DELTA_MAX: f64 = 20.0 * DEG;
-const N_MAX: f64 = 1525.0;
+
+crate::model_params! {
+    /// REMUS 100 parameters (spec §5, §6): hull, propeller, fins, damping and limits exactly as
+    /// in the source, with the option of spec §8 and the nominal state.
+    pub struct Remus100Params {
+        latitude: f64 = 63.446827 * DEG, "rad", [-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2], "latitude of the WGS-84 gravity g(mu)";
+        rho: f64 = 1026.0, "kg/m^3", POSITIVE, "water density";
+        L_auv: f64 = 1.6, "m", POSITIVE, "length";
+        D_auv: f64 = 0.19, "m", POSITIVE, "diameter";
+        S_factor: f64 = 0.7, "-", POSITIVE, "reference area S = S_factor L D";
+        ab_factor: f64 = 1.0096, "-", POSITIVE, "spheroid semi-axes a = ab_factor L/2, b = ab_factor D/2";
+        r44: f64 = 0.3, "-", POSITIVE, "roll added-inertia ratio of Imlay's formula";
+        z_G: f64 = 0.02, "m", ANY, "CG below the CB, r_bG = [0, 0, z_G]";
+        Cd: f64 = 0.42, "-", NON_NEGATIVE, "drag coefficient at zero angle of attack (based on the frontal area)";
+        D_prop: f64 = 0.14, "m", POSITIVE, "propeller diameter";
+        t_prop: f64 = 0.1, "-", ANY, "thrust deduction";
+        Va_factor: f64 = 0.944, "-", ANY, "advance speed V_a = Va_factor U";
+        Ja_max: f64 = 0.6632, "-", POSITIVE, "advance ratio at which the linearised K_T, K_Q reach KT_max, KQ_max";
+        KT_0: f64 = 0.4566, "-", ANY, "thrust coefficient at J = 0";
+        KQ_0: f64 = 0.0700, "-", ANY, "torque coefficient at J = 0";
+        KT_max: f64 = 0.1798, "-", ANY, "thrust coefficient at Ja_max";
+        KQ_max: f64 = 0.0312, "-", ANY, "torque coefficient at Ja_max";
+        K_prop_div: f64 = 10.0, "-", POSITIVE, "roll moment from the propeller torque Q / K_prop_div";
+        S_fin: f64 = 0.00665, "m^2", POSITIVE, "area of one fin";
+        CL_delta_r: f64 = 0.5, "-", ANY, "rudder lift slope";
+        CL_delta_s: f64 = 0.7, "-", ANY, "stern-plane lift slope";
+        T_surge: f64 = 20.0, "s", POSITIVE, "surge time constant T1";
+        T_sway: f64 = 20.0, "s", POSITIVE, "sway time constant T2";
+        zeta_roll: f64 = 0.3, "-", NON_NEGATIVE, "roll relative damping zeta4";
+        zeta_pitch: f64 = 0.8, "-", NON_NEGATIVE, "pitch relative damping zeta5";
+        T_yaw: f64 = 1.0, "s", POSITIVE, "yaw time constant T6";
+        fade: f64 = 3.0, "s/m", NON_NEGATIVE, "surge damping fade exp(-fade U_g)";
+        delta_max: f64 = 20.0 * DEG, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "rudder and stern-plane limit (20 deg)";
+        n_max: f64 = 1525.0, "rpm", POSITIVE, "propeller speed limit";
+        corrected_surge_fade: bool = false, "0/1", FLAG, "1: surge damping fade exp(-3 sqrt(u^2+v^2)); 0 (default): the source's exp(-3 sqrt(u+v^2))";
+        u_nominal: f64 = 1.6642, "m/s", ANY, "nominal surge speed (the reference run's start)";
+        n_nominal: f64 = 1000.0, "rpm", ANY, "nominal propeller command (the reference run's), held by a new fleet";
+    }
+}
 
 /// Shared dynamics of both attitude variants.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Remus100Dynamics {
+    p: Remus100Params,
+    /// S = S_factor L D, a and b of the spheroid, z_G.
+    s: f64,
+    a: f64,
+    b: f64,
     /// Use the intended surge-damping fade U_g = √(u² + v²) instead of the source's √(u + v²).
-    pub corrected_surge_fade: bool,
+    corrected_surge_fade: bool,
     mrb: Matrix6<f64>,
     ma: Matrix6<f64>,
     minv: Matrix6<f64>,
@@ -58,31 +83,39 @@ pub struct Remus100Dynamics {
 }
 
 impl Remus100Dynamics {
-    fn new(corrected_surge_fade: bool) -> Self {
-        let r_bg = Vector3::new(0.0, 0.0, ZG);
-        let (mrb, _) = spheroid(A, B, &Vector3::zeros(), &r_bg);
-        let ma = imlay61(A, B, R44).expect("a > b > 0");
+    fn build(p: &Remus100Params) -> Result<Self, String> {
+        let s = p.S_factor * p.L_auv * p.D_auv;
+        let a = p.ab_factor * p.L_auv / 2.0;
+        let b = p.ab_factor * p.D_auv / 2.0;
+        let zg = p.z_G;
+        let r_bg = Vector3::new(0.0, 0.0, zg);
+        let (mrb, _) = spheroid(a, b, &Vector3::zeros(), &r_bg);
+        let ma = imlay61(a, b, p.r44).map_err(|e| format!("added mass: {e}"))?;
         let m_tot = mrb + ma;
         let m = mrb[(0, 0)];
         // the spheroid's inertia about its CG (as spheroid() builds it)
         let ig = Matrix3::from_diagonal(&Vector3::new(
-            2.0 / 5.0 * m * B * B,
-            1.0 / 5.0 * m * (A * A + B * B),
-            1.0 / 5.0 * m * (A * A + B * B),
+            2.0 / 5.0 * m * b * b,
+            1.0 / 5.0 * m * (a * a + b * b),
+            1.0 / 5.0 * m * (a * a + b * b),
         ));
-        let w = m * gravity_wgs84(63.446827 * DEG);
-        let d = damping_submerged([20.0, 20.0, 1.0], [0.3, 0.8], &m_tot, w, ZG, 0.0);
-        Remus100Dynamics {
-            corrected_surge_fade,
+        let w = m * gravity_wgs84(p.latitude);
+        let d = damping_submerged([p.T_surge, p.T_sway, p.T_yaw], [p.zeta_roll, p.zeta_pitch], &m_tot, w, zg, 0.0);
+        Ok(Remus100Dynamics {
+            corrected_surge_fade: p.corrected_surge_fade,
             mrb,
             ma,
-            minv: m_tot.try_inverse().expect("M positive definite"),
+            minv: m_tot.try_inverse().ok_or("the mass matrix is singular")?,
             d,
             m,
             ig,
             w,
-            cd_0: CD * std::f64::consts::PI * B * B / S,
-        }
+            cd_0: p.Cd * std::f64::consts::PI * b * b / s,
+            s,
+            a,
+            b,
+            p: p.clone(),
+        })
     }
 
     /// Mass matrix M = M_RB + M_A.
@@ -93,6 +126,7 @@ impl Remus100Dynamics {
     /// ν̇ for velocity ν (over ground), rotation R (body → NED), heading ψ, inputs, current
     /// [u_c, v_c, w_c] in the source's truncated form, and environmental τ (spec §4).
     #[inline]
+    #[allow(non_snake_case)] // the source's symbols
     fn nu_dot(
         &self,
         nu: &Vector6<f64>,
@@ -101,6 +135,9 @@ impl Remus100Dynamics {
         cur: [f64; 3],
         tau_env: &[f64; 6],
     ) -> Vector6<f64> {
+        let c = &self.p;
+        let (RHO, D_PROP, ZG, A) = (c.rho, c.D_prop, c.z_G, self.a);
+        let (DELTA_MAX, N_MAX) = (c.delta_max, c.n_max);
         let delta_r = ui[0].clamp(-DELTA_MAX, DELTA_MAX);
         let delta_s = ui[1].clamp(-DELTA_MAX, DELTA_MAX);
         let n_p = ui[2].clamp(-N_MAX, N_MAX) / 60.0;
@@ -112,14 +149,16 @@ impl Remus100Dynamics {
         let u_r = (nu_r[0] * nu_r[0] + nu_r[1] * nu_r[1] + nu_r[2] * nu_r[2]).sqrt();
         let u = (nu[0] * nu[0] + nu[1] * nu[1] + nu[2] * nu[2]).sqrt();
         // propeller: linearised Wageningen KT(J), KQ(J), advance speed from the absolute speed
-        let va = 0.944 * u;
+        let va = c.Va_factor * u;
         let (x_prop, k_prop) = if n_p > 0.0 {
             (
-                RHO * D_PROP.powi(4) * (KT_0 * n_p.abs() * n_p + (KT_MAX - KT_0) / JA_MAX * (va / D_PROP) * n_p.abs()),
-                RHO * D_PROP.powi(5) * (KQ_0 * n_p.abs() * n_p + (KQ_MAX - KQ_0) / JA_MAX * (va / D_PROP) * n_p.abs()),
+                RHO * D_PROP.powi(4)
+                    * (c.KT_0 * n_p.abs() * n_p + (c.KT_max - c.KT_0) / c.Ja_max * (va / D_PROP) * n_p.abs()),
+                RHO * D_PROP.powi(5)
+                    * (c.KQ_0 * n_p.abs() * n_p + (c.KQ_max - c.KQ_0) / c.Ja_max * (va / D_PROP) * n_p.abs()),
             )
         } else {
-            (RHO * D_PROP.powi(4) * KT_0 * n_p.abs() * n_p, RHO * D_PROP.powi(5) * KQ_0 * n_p.abs() * n_p)
+            (RHO * D_PROP.powi(4) * c.KT_0 * n_p.abs() * n_p, RHO * D_PROP.powi(5) * c.KQ_0 * n_p.abs() * n_p)
         };
         // Coriolis: C_RB(ν₂) of the spheroid, C_A(ν_r) with the source's zeroed entries
         let nu2 = Vector3::new(nu[3], nu[4], nu[5]);
@@ -133,25 +172,25 @@ impl Remus100Dynamics {
         let ug2 = if self.corrected_surge_fade { nu[0] * nu[0] + nu[1] * nu[1] } else { nu[0] + nu[1] * nu[1] };
         let u_g = ug2.max(0.0).sqrt();
         let mut d = self.d;
-        d[(0, 0)] *= (-3.0 * u_g).exp();
-        let tau_ld = force_lift_drag(D_AUV, S, self.cd_0, alpha, u_r);
-        let tau_cf = cross_flow_drag(L_AUV, D_AUV, D_AUV, &nu_r, CrossFlowModel::Cylinder);
+        d[(0, 0)] *= (-c.fade * u_g).exp();
+        let tau_ld = force_lift_drag(c.D_auv, self.s, self.cd_0, alpha, u_r);
+        let tau_cf = cross_flow_drag(c.L_auv, c.D_auv, c.D_auv, &nu_r, CrossFlowModel::Cylinder);
         let g = g_rvect(self.w, self.w, r, &Vector3::new(0.0, 0.0, ZG), &Vector3::zeros());
         // control surfaces
         let u_rh2 = nu_r[0] * nu_r[0] + nu_r[1] * nu_r[1];
         let u_rv2 = nu_r[0] * nu_r[0] + nu_r[2] * nu_r[2];
-        let a_r = 2.0 * S_FIN;
-        let a_s = 2.0 * S_FIN;
+        let a_r = 2.0 * c.S_fin;
+        let a_s = 2.0 * c.S_fin;
         let (x_r, x_s) = (-A, -A);
-        let xr = -0.5 * RHO * u_rh2 * a_r * CL_DELTA_R * delta_r * delta_r;
-        let xs = -0.5 * RHO * u_rv2 * a_s * CL_DELTA_S * delta_s * delta_s;
-        let yr = -0.5 * RHO * u_rh2 * a_r * CL_DELTA_R * delta_r;
-        let zs = -0.5 * RHO * u_rv2 * a_s * CL_DELTA_S * delta_s;
+        let xr = -0.5 * RHO * u_rh2 * a_r * c.CL_delta_r * delta_r * delta_r;
+        let xs = -0.5 * RHO * u_rv2 * a_s * c.CL_delta_s * delta_s * delta_s;
+        let yr = -0.5 * RHO * u_rh2 * a_r * c.CL_delta_r * delta_r;
+        let zs = -0.5 * RHO * u_rv2 * a_s * c.CL_delta_s * delta_s;
         let tau = Vector6::new(
-            (1.0 - T_PROP) * x_prop + xr + xs + tau_env[0],
+            (1.0 - c.t_prop) * x_prop + xr + xs + tau_env[0],
             yr + tau_env[1],
             zs + tau_env[2],
-            k_prop / 10.0 + tau_env[3],
+            k_prop / c.K_prop_div + tau_env[3],
             -x_s * zs + tau_env[4],
             x_r * yr + tau_env[5],
         );
@@ -194,32 +233,28 @@ fn signals(attitude: &[(&'static str, &'static str)]) -> Vec<Signal> {
     v
 }
 
-fn inputs() -> Vec<Signal> {
+fn inputs(p: &Remus100Params) -> Vec<Signal> {
+    let (dmax, nmax) = (p.delta_max, p.n_max);
     vec![
         Signal {
             name: "delta_r",
             unit: "rad",
-            description: "tail rudder, positive to starboard (20 deg)",
-            limits: Some([-DELTA_MAX, DELTA_MAX]),
+            description: "tail rudder, positive to starboard (limited to delta_max)",
+            limits: Some([-dmax, dmax]),
         },
         Signal {
             name: "delta_s",
             unit: "rad",
-            description: "stern planes, positive: up and nose down (20 deg)",
-            limits: Some([-DELTA_MAX, DELTA_MAX]),
+            description: "stern planes, positive: up and nose down (limited to delta_max)",
+            limits: Some([-dmax, dmax]),
         },
-        Signal { name: "n_rpm", unit: "rpm", description: "propeller speed (1525 rpm)", limits: Some([-N_MAX, N_MAX]) },
+        Signal {
+            name: "n_rpm",
+            unit: "rpm",
+            description: "propeller speed (limited to n_max)",
+            limits: Some([-nmax, nmax]),
+        },
     ]
-}
-
-fn params(d: &Remus100Dynamics) -> Vec<Parameter> {
-    vec![Parameter {
-        name: "corrected_surge_fade",
-        value: if d.corrected_surge_fade { 1.0 } else { 0.0 },
-        unit: "bool",
-        description: "1: surge damping fade exp(-3 sqrt(u^2+v^2)); 0 (default): the source's sqrt(u + v^2)",
-        range: [0.0, 1.0],
-    }]
 }
 
 /// REMUS 100 with Euler angles (spec §4; quirks §8 kept by default: CA entries zeroed, surge
@@ -235,10 +270,20 @@ impl Default for Remus100 {
     }
 }
 
+fn default_dynamics(corrected_surge_fade: bool) -> Remus100Dynamics {
+    Remus100Dynamics::build(&Remus100Params { corrected_surge_fade, ..Remus100Params::default() })
+        .unwrap_or_else(|e| unreachable!("the default REMUS is valid: {e}"))
+}
+
+fn dynamics_of(p: &Remus100Params) -> CoreResult<Remus100Dynamics> {
+    check_all(p)?;
+    Remus100Dynamics::build(p).map_err(|message| CoreError::Parameter { key: "D_auv".into(), message })
+}
+
 impl Remus100 {
     /// The Euler-angle model; `corrected_surge_fade` selects √(u² + v²) in the surge fade.
     pub fn new(corrected_surge_fade: bool) -> Self {
-        Remus100 { dynamics: Remus100Dynamics::new(corrected_surge_fade) }
+        Remus100 { dynamics: default_dynamics(corrected_surge_fade) }
     }
 
     /// Shared dynamics (mass matrix etc.).
@@ -251,15 +296,28 @@ impl Vessel for Remus100 {
     type State = Remus100State;
     type Input = Remus100Input;
 
+    type Params = Remus100Params;
+
+    fn from_params(p: &Remus100Params) -> CoreResult<Self> {
+        Ok(Remus100 { dynamics: dynamics_of(p)? })
+    }
+
+    fn params(&self) -> &Remus100Params {
+        &self.dynamics.p
+    }
+
     fn info(&self) -> VesselInfo {
-        VesselInfo {
-            name: "remus100",
-            description: "REMUS 100 AUV, 6-DOF with Euler angles (Allen et al. 2000; Fossen), L = 1.6 m, D = 0.19 m",
-            states: signals(&[("phi", "rad"), ("theta", "rad"), ("psi", "rad")]),
-            inputs: inputs(),
-            nominal_state: self.nominal_state().as_slice().to_vec(),
-            parameters: params(&self.dynamics),
-        }
+        let p = &self.dynamics.p;
+        VesselInfo::of(
+            self,
+            "remus100",
+            "REMUS 100 AUV, 6-DOF with Euler angles (Allen et al. 2000; Fossen), L = 1.6 m, D = 0.19 m",
+            signals(&[("phi", "rad"), ("theta", "rad"), ("psi", "rad")]),
+            inputs(p),
+        )
+        .with_rudder(0, None)
+        .with_shaft(2, None)
+        .with_ship(Some(p.L_auv), Some(p.u_nominal))
     }
 
     #[inline]
@@ -286,11 +344,16 @@ impl Vessel for Remus100 {
     /// 1.6642 m/s straight and level (the reference run's start).
     fn nominal_state(&self) -> Remus100State {
         let mut x = Remus100State::zeros();
-        x[0] = 1.6642;
+        x[0] = self.dynamics.p.u_nominal;
         x
     }
 
-    fn check_domain(&self, x: &Remus100State) -> Result<(), String> {
+    /// Fins midships, propeller at `n_nominal`.
+    fn nominal_input(&self) -> Remus100Input {
+        Remus100Input::new(0.0, 0.0, self.dynamics.p.n_nominal)
+    }
+
+    fn check_domain(&self, x: &Remus100State, _current_ned: &[f64; 3]) -> Result<(), String> {
         crate::vessel::check_pitch(x[10]).map_err(|e| e + " (use remus100_quat)")?;
         self.dynamics.check(x[0], x[1])
     }
@@ -311,7 +374,7 @@ impl Default for Remus100Quat {
 impl Remus100Quat {
     /// The quaternion model.
     pub fn new(corrected_surge_fade: bool) -> Self {
-        Remus100Quat { dynamics: Remus100Dynamics::new(corrected_surge_fade) }
+        Remus100Quat { dynamics: default_dynamics(corrected_surge_fade) }
     }
 }
 
@@ -319,15 +382,28 @@ impl Vessel for Remus100Quat {
     type State = Remus100QuatState;
     type Input = Remus100Input;
 
+    type Params = Remus100Params;
+
+    fn from_params(p: &Remus100Params) -> CoreResult<Self> {
+        Ok(Remus100Quat { dynamics: dynamics_of(p)? })
+    }
+
+    fn params(&self) -> &Remus100Params {
+        &self.dynamics.p
+    }
+
     fn info(&self) -> VesselInfo {
-        VesselInfo {
-            name: "remus100_quat",
-            description: "REMUS 100 AUV, 6-DOF with a unit quaternion (no Euler singularity), L = 1.6 m, D = 0.19 m",
-            states: signals(&[("eta", "-"), ("eps1", "-"), ("eps2", "-"), ("eps3", "-")]),
-            inputs: inputs(),
-            nominal_state: self.nominal_state().as_slice().to_vec(),
-            parameters: params(&self.dynamics),
-        }
+        let p = &self.dynamics.p;
+        VesselInfo::of(
+            self,
+            "remus100_quat",
+            "REMUS 100 AUV, 6-DOF with a unit quaternion (no Euler singularity), L = 1.6 m, D = 0.19 m",
+            signals(&[("eta", "-"), ("eps1", "-"), ("eps2", "-"), ("eps3", "-")]),
+            inputs(p),
+        )
+        .with_rudder(0, None)
+        .with_shaft(2, None)
+        .with_ship(Some(p.L_auv), Some(p.u_nominal))
     }
 
     #[inline]
@@ -362,9 +438,14 @@ impl Vessel for Remus100Quat {
 
     fn nominal_state(&self) -> Remus100QuatState {
         let mut x = Remus100QuatState::zeros();
-        x[0] = 1.6642;
+        x[0] = self.dynamics.p.u_nominal;
         x[9] = 1.0;
         x
+    }
+
+    /// Fins midships, propeller at `n_nominal`.
+    fn nominal_input(&self) -> Remus100Input {
+        Remus100Input::new(0.0, 0.0, self.dynamics.p.n_nominal)
     }
 
     #[inline]
@@ -377,7 +458,7 @@ impl Vessel for Remus100Quat {
         }
     }
 
-    fn check_domain(&self, x: &Remus100QuatState) -> Result<(), String> {
+    fn check_domain(&self, x: &Remus100QuatState, _current_ned: &[f64; 3]) -> Result<(), String> {
         let n = (x[9] * x[9] + x[10] * x[10] + x[11] * x[11] + x[12] * x[12]).sqrt();
         if (n - 1.0).abs() > 1e-6 {
             return Err(format!("quaternion norm {n} is not 1"));
@@ -494,8 +575,8 @@ mod tests {
         let fixed = Remus100::new(true);
         let mut x = quirk.nominal_state();
         x[0] = -0.5;
-        assert!(quirk.check_domain(&x).unwrap_err().contains("complex"));
-        assert!(fixed.check_domain(&x).is_ok());
+        assert!(quirk.check_domain(&x, &[0.0; 3]).unwrap_err().contains("complex"));
+        assert!(fixed.check_domain(&x, &[0.0; 3]).is_ok());
         // at u = 1.5, v = 0 the source fades with exp(-3 sqrt(1.5)), the corrected model with exp(-4.5)
         x[0] = 1.5;
         let u = Remus100Input::new(0.0, 0.0, 0.0);
@@ -514,6 +595,6 @@ mod tests {
             x[i] = 0.0;
         }
         assert!(m.eta(&x)[3..].iter().all(|a| a.is_nan()));
-        assert!(m.check_domain(&x).is_err());
+        assert!(m.check_domain(&x, &[0.0; 3]).is_err());
     }
 }

@@ -1,10 +1,12 @@
 //! A user-defined 6-DOF craft from parameters alone (Fossen 1994 eq. 2.172):
 //! M ν̇ + C(ν)ν + D(ν)ν + g(η) = τ, τ = B u.
 
+use crate::error::{CoreError, CoreResult};
 use crate::kinematics::{euler_rates, rzyx};
+use crate::params::{check_all, ANY, FLAG, NON_NEGATIVE, POSITIVE};
 use crate::restoring::g_rvect;
 use crate::rigid_body::m2c;
-use crate::vessel::{signals_6dof, Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::vessel::{signals_6dof, Loads, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
 /// State `[u v w p q r x y z phi theta psi]` (m/s, rad/s, m, rad).
@@ -27,48 +29,33 @@ pub enum Restoring {
     Linear(Matrix6<f64>),
 }
 
-/// Parameters of a user-defined craft.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RigidBodyParams {
-    /// Mass m (kg), > 0.
-    pub mass: f64,
-    /// Inertia about the CG (kg·m²), symmetric positive definite.
-    pub inertia: Matrix3<f64>,
-    /// CG from the body origin (m).
-    pub r_g: Vector3<f64>,
-    /// CB from the body origin (m).
-    pub r_b: Vector3<f64>,
-    /// Added-mass matrix M_A (6×6).
-    pub added_mass: Matrix6<f64>,
-    /// Linear damping D_L (6×6).
-    pub damping_linear: Matrix6<f64>,
-    /// Quadratic damping: D_q(ν_r)ν_r = diag(d) |ν_r| ∘ ν_r.
-    pub damping_quadratic: Vector6<f64>,
-    /// Restoring model.
-    pub restoring: Restoring,
-    /// Thruster configuration matrix B: τ = B u.
-    pub thrusters: Matrix6<f64>,
-    /// Include the Coriolis–centripetal terms C_RB(ν_r) + C_A(ν_r) (false: a linear model).
-    pub coriolis: bool,
-    /// Gravity (m/s²).
-    pub g: f64,
+crate::model_params! {
+    /// Parameters of a user-defined craft (default: a neutrally buoyant 100 kg body with inertia
+    /// 10 kg m², no added mass, light linear damping).
+    pub struct RigidBodyParams {
+        mass: f64 = 100.0, "kg", POSITIVE, "mass m";
+        inertia: Matrix3<f64> = Matrix3::identity() * 10.0, "kg m^2", ANY, "inertia I_g about the CG (symmetric positive definite; 3 numbers: the diagonal)";
+        r_g: Vector3<f64> = Vector3::zeros(), "m", ANY, "CG from the body origin";
+        r_b: Vector3<f64> = Vector3::zeros(), "m", ANY, "CB from the body origin";
+        M_RB: Option<Matrix6<f64>> = None, "kg, kg m, kg m^2", ANY, "full rigid-body mass matrix about the origin (unset: from mass, inertia and r_g)";
+        added_mass: Matrix6<f64> = Matrix6::zeros(), "kg, kg m, kg m^2", ANY, "added-mass matrix M_A";
+        damping_linear: Matrix6<f64> = Matrix6::from_diagonal(&Vector6::new(10.0, 10.0, 10.0, 1.0, 1.0, 1.0)), "N s/m, N m s", ANY, "linear damping D_L";
+        damping_quadratic: Vector6<f64> = Vector6::zeros(), "N s^2/m^2, N m s^2", ANY, "quadratic damping D_q(nu_r) nu_r = diag(d) |nu_r| nu_r";
+        buoyancy: Option<f64> = None, "N", NON_NEGATIVE, "buoyancy B of a submerged body (unset: the weight m g, neutral)";
+        restoring_matrix: Option<Matrix6<f64>> = None, "N/m, N m/rad", ANY, "linear restoring G of a floating body, g(eta) = G eta (replaces the submerged model)";
+        thrusters: Matrix6<f64> = Matrix6::identity(), "-", ANY, "thruster configuration B: tau = B u";
+        coriolis: bool = true, "0/1", FLAG, "include C_RB(nu_r) + C_A(nu_r) (0: a linear model)";
+        g: f64 = 9.81, "m/s^2", POSITIVE, "acceleration of gravity";
+    }
 }
 
-impl Default for RigidBodyParams {
-    /// A neutrally buoyant 100 kg body with unit inertia, no added mass, light damping.
-    fn default() -> Self {
-        RigidBodyParams {
-            mass: 100.0,
-            inertia: Matrix3::identity() * 10.0,
-            r_g: Vector3::zeros(),
-            r_b: Vector3::zeros(),
-            added_mass: Matrix6::zeros(),
-            damping_linear: Matrix6::from_diagonal(&Vector6::new(10.0, 10.0, 10.0, 1.0, 1.0, 1.0)),
-            damping_quadratic: Vector6::zeros(),
-            restoring: Restoring::Submerged { buoyancy: 100.0 * 9.81 },
-            thrusters: Matrix6::identity(),
-            coriolis: true,
-            g: 9.81,
+impl RigidBodyParams {
+    /// The restoring model: linear when `restoring_matrix` is given, else submerged with
+    /// `buoyancy` (default the weight).
+    pub fn restoring(&self) -> Restoring {
+        match self.restoring_matrix {
+            Some(g) => Restoring::Linear(g),
+            None => Restoring::Submerged { buoyancy: self.buoyancy.unwrap_or(self.mass * self.g) },
         }
     }
 }
@@ -80,16 +67,23 @@ impl Default for RigidBodyParams {
 #[derive(Clone, Debug, PartialEq)]
 pub struct RigidBodyCraft {
     params: RigidBodyParams,
+    restoring: Restoring,
     mrb: Matrix6<f64>,
     minv: Matrix6<f64>,
 }
 
+impl Default for RigidBodyCraft {
+    fn default() -> Self {
+        RigidBodyCraft::new(RigidBodyParams::default())
+            .unwrap_or_else(|e| unreachable!("the default body is valid: {e}"))
+    }
+}
+
 impl RigidBodyCraft {
-    /// Build and validate: m > 0, finite entries, M = M_RB + M_A invertible and I_g symmetric.
+    /// Build and validate: every parameter in its range, I_g symmetric positive definite (unless
+    /// M_RB is given), M = M_RB + M_A invertible, not both buoyancy and restoring_matrix.
     pub fn new(params: RigidBodyParams) -> Result<Self, String> {
-        if !(params.mass > 0.0 && params.mass.is_finite()) {
-            return Err(format!("mass = {}: must be > 0", params.mass));
-        }
+        check_all(&params).map_err(|e| e.to_string())?;
         let ig = params.inertia;
         if (ig - ig.transpose()).abs().max() > 1e-9 * ig.abs().max().max(1.0) {
             return Err("inertia: must be symmetric".into());
@@ -97,16 +91,15 @@ impl RigidBodyCraft {
         if ig.symmetric_eigenvalues().iter().any(|&e| e <= 0.0) {
             return Err("inertia: must be positive definite".into());
         }
-        let finite = |m: &[f64]| m.iter().all(|v| v.is_finite());
-        if !finite(params.added_mass.as_slice())
-            || !finite(params.damping_linear.as_slice())
-            || !finite(params.thrusters.as_slice())
-        {
-            return Err("added_mass, damping_linear and thrusters must be finite".into());
+        if params.buoyancy.is_some() && params.restoring_matrix.is_some() {
+            return Err("buoyancy: give either buoyancy (submerged) or restoring_matrix (floating), not both".into());
         }
-        let (mrb, _) = crate::rigid_body::rigid_body_matrices(params.mass, &ig, &params.r_g, &Vector3::zeros());
+        let mrb = match params.M_RB {
+            Some(m) => m,
+            None => crate::rigid_body::rigid_body_matrices(params.mass, &ig, &params.r_g, &Vector3::zeros()).0,
+        };
         let minv = (mrb + params.added_mass).try_inverse().ok_or("mass matrix M_RB + M_A is singular")?;
-        Ok(RigidBodyCraft { params, mrb, minv })
+        Ok(RigidBodyCraft { restoring: params.restoring(), params, mrb, minv })
     }
 
     /// Parameters.
@@ -134,13 +127,28 @@ impl Vessel for RigidBodyCraft {
     type State = RigidBodyState;
     type Input = RigidBodyInput;
 
+    type Params = RigidBodyParams;
+
+    fn from_params(p: &RigidBodyParams) -> CoreResult<Self> {
+        RigidBodyCraft::new(p.clone()).map_err(|m| match m.split_once(": ") {
+            Some((key, message)) if !key.contains(' ') => {
+                CoreError::Parameter { key: key.into(), message: message.into() }
+            }
+            _ => CoreError::Parameter { key: "mass".into(), message: m },
+        })
+    }
+
+    fn params(&self) -> &RigidBodyParams {
+        &self.params
+    }
+
     fn info(&self) -> VesselInfo {
-        let p = &self.params;
-        VesselInfo {
-            name: "rigid_body",
-            description: "User-defined 6-DOF craft: M nu' + C(nu) nu + D(nu) nu + g(eta) = B u (Fossen 1994 eq. 2.172)",
-            states: signals_6dof("down position"),
-            inputs: (0..6)
+        VesselInfo::of(
+            self,
+            "rigid_body",
+            "User-defined 6-DOF craft: M nu' + C(nu) nu + D(nu) nu + g(eta) = B u (Fossen 1994 eq. 2.172)",
+            signals_6dof("down position"),
+            (0..6)
                 .map(|i| Signal {
                     name: ["u1", "u2", "u3", "u4", "u5", "u6"][i],
                     unit: "-",
@@ -148,15 +156,7 @@ impl Vessel for RigidBodyCraft {
                     limits: None,
                 })
                 .collect(),
-            nominal_state: vec![0.0; 12],
-            parameters: vec![Parameter {
-                name: "mass",
-                value: p.mass,
-                unit: "kg",
-                description: "mass",
-                range: [1e-6, 1e10],
-            }],
-        }
+        )
     }
 
     #[inline]
@@ -170,7 +170,7 @@ impl Vessel for RigidBodyCraft {
         let nu = Vector6::from_fn(|i, _| x[i]);
         let nu_r = nu - Vector6::new(vc[0], vc[1], vc[2], 0.0, 0.0, 0.0);
         let eta = Vector6::from_fn(|i, _| x[6 + i]);
-        let g = match &p.restoring {
+        let g = match &self.restoring {
             Restoring::Submerged { buoyancy } => g_rvect(p.mass * p.g, *buoyancy, &r, &p.r_g, &p.r_b),
             Restoring::Linear(gm) => gm * eta,
         };
@@ -210,7 +210,7 @@ impl Vessel for RigidBodyCraft {
         RigidBodyState::zeros()
     }
 
-    fn check_domain(&self, x: &RigidBodyState) -> Result<(), String> {
+    fn check_domain(&self, x: &RigidBodyState, _current_ned: &[f64; 3]) -> Result<(), String> {
         crate::vessel::check_pitch(x[10])
     }
 }
@@ -233,7 +233,7 @@ mod tests {
             added_mass: added,
             damping_linear: Matrix6::from_diagonal(&Vector6::new(8.0, 40.0, 40.0, 2.0, 20.0, 20.0)),
             damping_quadratic: Vector6::new(5.0, 50.0, 50.0, 1.0, 10.0, 10.0),
-            restoring: Restoring::Submerged { buoyancy: 120.0 * 9.81 },
+            buoyancy: Some(120.0 * 9.81),
             ..RigidBodyParams::default()
         })
         .unwrap()
@@ -304,10 +304,10 @@ mod tests {
             added_mass: rig.ma,
             damping_linear: rig.d,
             damping_quadratic: Vector6::zeros(),
-            restoring: Restoring::Linear(rig.g),
-            thrusters: Matrix6::identity(),
+            restoring_matrix: Some(rig.g),
             coriolis: false,
             g: data.g,
+            ..RigidBodyParams::default()
         })
         .unwrap();
         assert!((craft.mass_matrix() - rig.m).abs().max() <= 1e-12 * rig.m.abs().max());
@@ -331,7 +331,14 @@ mod tests {
     fn bad_parameters_are_errors() {
         let mut p = RigidBodyParams::default();
         p.mass = 0.0;
-        assert!(RigidBodyCraft::new(p).unwrap_err().contains("mass"));
+        assert!(RigidBodyCraft::new(p).unwrap_err().contains("mass: value 0 out of range > 0"));
+        let p = RigidBodyParams {
+            buoyancy: Some(900.0),
+            restoring_matrix: Some(Matrix6::identity()),
+            ..Default::default()
+        };
+        let e = RigidBodyCraft::from_params(&p).unwrap_err().to_string();
+        assert!(e.starts_with("buoyancy: ") && e.contains("not both"), "{e}");
         let mut p = RigidBodyParams::default();
         p.inertia[(0, 1)] = 5.0;
         assert!(RigidBodyCraft::new(p).unwrap_err().contains("symmetric"));

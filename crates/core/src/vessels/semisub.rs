@@ -1,9 +1,11 @@
 //! Semisubmersible rig: linear 6-DOF low-frequency model from its main dimensions (Fossen's rig
 //! configuration program; MSS `rig.m`, `data_rig.m`, `SIMsemisub.m`; spec `rig.md`).
 
+use crate::error::{CoreError, CoreResult};
 use crate::kinematics::{euler_rates, hmtrx, rzyx};
-use crate::vessel::{signals_6dof, Loads, Parameter, Signal, Vessel, VesselInfo};
-use nalgebra::{Matrix6, SVector, Vector3, Vector6};
+use crate::params::{check_all, ANY, NON_NEGATIVE, POSITIVE};
+use crate::vessel::{signals_6dof, Loads, Signal, Vessel, VesselInfo};
+use nalgebra::{Matrix2, Matrix4x2, Matrix6, SVector, Vector2, Vector3, Vector6};
 use std::f64::consts::PI;
 
 /// State `[u v w p q r x y z phi theta psi]`: body velocity ν (m/s, rad/s), then pose η in NED
@@ -11,6 +13,35 @@ use std::f64::consts::PI;
 pub type SemisubState = SVector<f64, 12>;
 /// Input τ = `[X Y Z K M N]` (N, N·m) in body axes about COO.
 pub type SemisubInput = SVector<f64, 6>;
+
+crate::model_params! {
+    /// Semisubmersible parameters: the rig's configuration (data_rig.m, spec §5), from which the
+    /// configuration program computes M, D and G; or the matrices M_RB, M_A, D, G themselves
+    /// (as SIMsemisub hard-codes them, rounded).
+    pub struct SemisubParams {
+        draft: f64 = 23.6, "m", POSITIVE, "draft T";
+        m: f64 = 27162500.0, "kg", POSITIVE, "mass m";
+        rho: f64 = 1026.0, "kg/m^3", POSITIVE, "water density";
+        g: f64 = 9.81, "m/s^2", POSITIVE, "acceleration of gravity";
+        r_gyr: Vector3<f64> = Vector3::new(30.0, 32.0, 37.0), "m", POSITIVE, "radii of gyration about the CG [r_x, r_y, r_z]";
+        r_cg: Vector3<f64> = Vector3::new(-0.5, 0.0, -19.5), "m", ANY, "CG from the origin COO";
+        T_surge_sway_yaw: Vector3<f64> = Vector3::new(100.0, 200.0, 80.0), "s", POSITIVE, "surge, sway and yaw time constants [T_x, T_y, T_n]";
+        pontoon_hbl: Vector3<f64> = Vector3::new(13.0, 12.0, 84.6), "m", POSITIVE, "pontoon height, width, length [H_p, B_p, L_p]";
+        CB_p: f64 = 0.75, "-", [1e-3, 1.0], "pontoon block coefficient";
+        R_p: Matrix2<f64> = Matrix2::new(0.0, 21.0, 0.0, -21.0), "m", ANY, "pontoon centres, one row (x, y) each";
+        CB_l: f64 = 0.80, "-", [1e-3, 1.0], "leg block coefficient";
+        leg_bl: Vector2<f64> = Vector2::new(16.0, 12.0), "m", POSITIVE, "leg width and length [B_l, L_l] (all legs)";
+        R_l: Matrix4x2<f64> = Matrix4x2::new(24.0, 21.0, 24.0, -21.0, -24.0, -21.0, -24.0, 21.0), "m", ANY, "leg centres, one row (x, y) each";
+        D_b: f64 = 1.7, "m", NON_NEGATIVE, "bracing diameter";
+        L_b: f64 = 2.0 * 30.0, "m", NON_NEGATIVE, "bracing length";
+        R_b: Vector3<f64> = Vector3::new(0.0, 0.0, -12.0), "m", ANY, "bracing centre";
+        beta: f64 = 0.995, "-", [0.0, 1.0], "heave, roll and pitch damped/undamped frequency ratio";
+        M_RB: Option<Matrix6<f64>> = None, "kg, kg m, kg m^2", ANY, "rigid-body mass matrix about COO (give all four of M_RB, M_A, D, G, or none: computed from the configuration)";
+        M_A: Option<Matrix6<f64>> = None, "kg, kg m, kg m^2", ANY, "added mass about COO (with M_RB, D, G)";
+        D: Option<Matrix6<f64>> = None, "N s/m, N m s", ANY, "linear damping about COO (with M_RB, M_A, G)";
+        G: Option<Matrix6<f64>> = None, "N/m, N m/rad", ANY, "restoring about COO (with M_RB, M_A, D)";
+    }
+}
 
 /// The rig's configuration (data_rig.m, spec §5). SI units.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,22 +80,30 @@ pub struct RigData {
 
 impl Default for RigData {
     fn default() -> Self {
+        SemisubParams::default().rig_data()
+    }
+}
+
+impl SemisubParams {
+    /// The configuration the rig program takes.
+    pub fn rig_data(&self) -> RigData {
+        let v3 = |v: &Vector3<f64>| [v[0], v[1], v[2]];
         RigData {
-            draft: 23.6,
-            mass: 27162500.0,
-            rho: 1026.0,
-            g: 9.81,
-            gyration: [30.0, 32.0, 37.0],
-            r_cg: [-0.5, 0.0, -19.5],
-            time_constants: [100.0, 200.0, 80.0],
-            pontoon_hbl: [13.0, 12.0, 84.6],
-            pontoon_cb: 0.75,
-            pontoon_xy: [[0.0, 21.0], [0.0, -21.0]],
-            leg_cb: 0.80,
-            leg_bl: [16.0, 12.0],
-            leg_xy: [[24.0, 21.0], [24.0, -21.0], [-24.0, -21.0], [-24.0, 21.0]],
-            bracing: (1.7, 2.0 * 30.0, [0.0, 0.0, -12.0]),
-            beta: 0.995,
+            draft: self.draft,
+            mass: self.m,
+            rho: self.rho,
+            g: self.g,
+            gyration: v3(&self.r_gyr),
+            r_cg: v3(&self.r_cg),
+            time_constants: v3(&self.T_surge_sway_yaw),
+            pontoon_hbl: v3(&self.pontoon_hbl),
+            pontoon_cb: self.CB_p,
+            pontoon_xy: [[self.R_p[(0, 0)], self.R_p[(0, 1)]], [self.R_p[(1, 0)], self.R_p[(1, 1)]]],
+            leg_cb: self.CB_l,
+            leg_bl: [self.leg_bl[0], self.leg_bl[1]],
+            leg_xy: std::array::from_fn(|i| [self.R_l[(i, 0)], self.R_l[(i, 1)]]),
+            bracing: (self.D_b, self.L_b, v3(&self.R_b)),
+            beta: self.beta,
         }
     }
 }
@@ -215,6 +254,7 @@ pub fn rig_matrices(data: &RigData) -> RigMatrices {
 /// ν̇ = ν̇_r + ν̇_c, ν̇_c = −ω × v_c (gnc_blocks.md §12). Domain: cos θ ≠ 0 (Euler singularity).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Semisub {
+    p: SemisubParams,
     matrices: RigMatrices,
     minv: Matrix6<f64>,
 }
@@ -226,11 +266,12 @@ impl Default for Semisub {
 }
 
 impl Semisub {
-    /// The rig of `data`.
+    /// The rig of `data` (the default's other parameters); panics only if its M were singular,
+    /// which the default configuration's is not.
     pub fn new(data: &RigData) -> Self {
         let matrices = rig_matrices(data);
-        let minv = matrices.m.try_inverse().expect("M is positive definite");
-        Semisub { matrices, minv }
+        let minv = matrices.m.try_inverse().unwrap_or_else(|| unreachable!("the rig's M is positive definite"));
+        Semisub { p: SemisubParams::default(), matrices, minv }
     }
 
     /// M, D, G and the rest.
@@ -243,18 +284,57 @@ impl Vessel for Semisub {
     type State = SemisubState;
     type Input = SemisubInput;
 
+    type Params = SemisubParams;
+
+    fn from_params(p: &SemisubParams) -> CoreResult<Self> {
+        check_all(p)?;
+        let matrices = match (p.M_RB, p.M_A, p.D, p.G) {
+            (None, None, None, None) => rig_matrices(&p.rig_data()),
+            (Some(mrb), Some(ma), Some(d), Some(g)) => {
+                let m = mrb + ma;
+                // the damped periods 2π/ω_d of heave, roll and pitch, with ζ from β as the rig program
+                let nu_d = 2.0 * (1.0 - p.beta * p.beta).sqrt();
+                let period =
+                    |k: usize| 2.0 * PI / ((g[(k, k)] / m[(k, k)]) * (1.0 - (nu_d / 2.0) * (nu_d / 2.0))).sqrt();
+                let periods = [period(2), period(3), period(4)];
+                RigMatrices { m, d, g, mrb, ma, r_cb: Vector3::zeros(), periods }
+            }
+            _ => {
+                let missing: Vec<&str> =
+                    [("M_RB", p.M_RB.is_none()), ("M_A", p.M_A.is_none()), ("D", p.D.is_none()), ("G", p.G.is_none())]
+                        .iter()
+                        .filter_map(|(n, m)| m.then_some(*n))
+                        .collect();
+                return Err(CoreError::Parameter {
+                    key: missing[0].into(),
+                    message: format!("give all four of M_RB, M_A, D, G or none; missing {}", missing.join(", ")),
+                });
+            }
+        };
+        let given = p.M_RB.is_some();
+        let minv = matrices.m.try_inverse().ok_or_else(|| CoreError::Parameter {
+            key: if given { "M_RB".into() } else { "m".into() },
+            message: "the mass matrix M = M_RB + M_A is singular".into(),
+        })?;
+        Ok(Semisub { p: p.clone(), matrices, minv })
+    }
+
+    fn params(&self) -> &SemisubParams {
+        &self.p
+    }
+
     fn info(&self) -> VesselInfo {
         let s = |name, unit, description| Signal { name, unit, description, limits: None };
         let names =
             [("tau_x", "N"), ("tau_y", "N"), ("tau_z", "N"), ("tau_k", "N*m"), ("tau_m", "N*m"), ("tau_n", "N*m")];
-        VesselInfo {
-            name: "semisub",
-            description: "Semisubmersible rig, linear 6-DOF low-frequency model from its main dimensions (Fossen's rig program), 27 163 t, draft 23.6 m",
-            states: signals_6dof("down position"),
-            inputs: names.iter().map(|(n, u)| s(n, u, "generalised force about the origin COO")).collect(),
-            nominal_state: vec![0.0; 12],
-            parameters: Vec::<Parameter>::new(),
-        }
+        VesselInfo::of(
+            self,
+            "semisub",
+            "Semisubmersible rig, linear 6-DOF low-frequency model from its main dimensions (Fossen's rig program), 27 163 t, draft 23.6 m",
+            signals_6dof("down position"),
+            names.iter().map(|(n, u)| s(n, u, "generalised force about the origin COO")).collect(),
+        )
+        .with_ship(None, Some(0.0))
     }
 
     #[inline(always)]
@@ -301,7 +381,7 @@ impl Vessel for Semisub {
     }
 
     #[inline]
-    fn check_domain(&self, x: &SemisubState) -> Result<(), String> {
+    fn check_domain(&self, x: &SemisubState, _current_ned: &[f64; 3]) -> Result<(), String> {
         crate::vessel::check_pitch(x[10])
     }
 }

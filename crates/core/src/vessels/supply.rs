@@ -2,7 +2,9 @@
 //! MSS `supply.m`; spec `supply.md`). L = 76.2 m, mass 6000 t, valid for U < 3 m/s.
 
 use crate::current::{surface_current_body, surface_current_rate};
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::error::{CoreError, CoreResult};
+use crate::params::{check_all, ANY, POSITIVE};
+use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
 use nalgebra::{Matrix3, SVector, Vector3};
 
 /// Supply state `[x y psi u v r]` (m, m, rad, m/s, m/s, rad/s) — the source's order, positions first.
@@ -10,9 +12,21 @@ pub type SupplyState = SVector<f64, 6>;
 /// Supply input τ = `[X Y N]` in body axes (N, N, N·m).
 pub type SupplyInput = SVector<f64, 3>;
 
-/// Length (m).
+crate::model_params! {
+    /// Supply-vessel parameters (spec §3): the length, mass and the non-dimensional "bis"
+    /// matrices M'' and D''.
+    pub struct SupplyParams {
+        L: f64 = 76.2, "m", POSITIVE, "length L";
+        m: f64 = 6000e3, "kg", POSITIVE, "mass m";
+        g: f64 = 9.81, "m/s^2", POSITIVE, "acceleration of gravity (bis-system scaling)";
+        Mbis: Matrix3<f64> = Matrix3::new(1.1274, 0.0, 0.0, 0.0, 1.8902, -0.0744, 0.0, -0.0744, 0.1278), "-", ANY, "non-dimensional inertia M'' (bis system, [surge sway yaw])";
+        Dbis: Matrix3<f64> = Matrix3::new(0.0358, 0.0, 0.0, 0.0, 0.1183, -0.0124, 0.0, -0.0041, 0.0308), "-", ANY, "non-dimensional damping D'' (bis system)";
+    }
+}
+
+/// Length (m) of the default supply vessel.
 pub const SUPPLY_LENGTH: f64 = 76.2;
-/// Mass (kg).
+/// Mass (kg) of the default supply vessel.
 pub const SUPPLY_MASS: f64 = 6000e3;
 
 /// The supply vessel, with its dimensional M and D from the "bis" system (spec §3):
@@ -23,6 +37,7 @@ pub const SUPPLY_MASS: f64 = 6000e3;
 /// explicit inverse M⁻¹ is formed and ν̇ = (−M⁻¹D) ν_r + M⁻¹ τ. No Coriolis or nonlinear terms.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Supply {
+    p: SupplyParams,
     m: Matrix3<f64>,
     d: Matrix3<f64>,
     minv: Matrix3<f64>,
@@ -38,11 +53,14 @@ impl Default for Supply {
 impl Supply {
     /// The model with the source's coefficients.
     pub fn new() -> Self {
-        let l = SUPPLY_LENGTH;
-        let g = 9.81;
-        let mass = SUPPLY_MASS;
-        let m2 = Matrix3::new(1.1274, 0.0, 0.0, 0.0, 1.8902, -0.0744, 0.0, -0.0744, 0.1278);
-        let d2 = Matrix3::new(0.0358, 0.0, 0.0, 0.0, 0.1183, -0.0124, 0.0, -0.0041, 0.0308);
+        Supply::build(SupplyParams::default()).unwrap_or_else(|| unreachable!("the source's M is positive definite"))
+    }
+
+    fn build(p: SupplyParams) -> Option<Self> {
+        let l = p.L;
+        let g = p.g;
+        let mass = p.m;
+        let (m2, d2) = (p.Mbis, p.Dbis);
         let t = [1.0, 1.0, 1.0 / l];
         let tinv = [1.0, 1.0, l];
         let sg = (g / l).sqrt();
@@ -54,8 +72,8 @@ impl Supply {
                 d[(i, j)] = mass * (tinv[i] * tinv[i]) * (sg * t[i] * d2[(i, j)] * tinv[j]);
             }
         }
-        let minv = m.try_inverse().expect("M is positive definite");
-        Supply { m, d, minus_minv_d: -(minv * d), minv }
+        let minv = m.try_inverse()?;
+        Some(Supply { p, m, d, minus_minv_d: -(minv * d), minv })
     }
 
     /// Mass matrix M (kg, kg·m, kg·m²).
@@ -73,26 +91,35 @@ impl Vessel for Supply {
     type State = SupplyState;
     type Input = SupplyInput;
 
+    type Params = SupplyParams;
+
+    fn from_params(p: &SupplyParams) -> CoreResult<Self> {
+        check_all(p)?;
+        Supply::build(p.clone())
+            .ok_or_else(|| CoreError::Parameter { key: "Mbis".into(), message: "the mass matrix M is singular".into() })
+    }
+
+    fn params(&self) -> &SupplyParams {
+        &self.p
+    }
+
     fn info(&self) -> VesselInfo {
-        VesselInfo {
-            name: "supply",
-            description: "Offshore supply vessel, linear 3-DOF DP model (Fossen, Sagatun & Sørensen 1996), L = 76.2 m, 6000 t, U < 3 m/s",
-            states: vec![
-                Signal { name: "x", unit: "m", description: "north position", limits: None },
-                Signal { name: "y", unit: "m", description: "east position", limits: None },
-                Signal { name: "psi", unit: "rad", description: "yaw angle", limits: None },
-                Signal { name: "u", unit: "m/s", description: "surge speed over ground", limits: None },
-                Signal { name: "v", unit: "m/s", description: "sway speed over ground", limits: None },
-                Signal { name: "r", unit: "rad/s", description: "yaw rate", limits: None },
+        let s = |name, unit, description| Signal { name, unit, description, limits: None };
+        VesselInfo::of(
+            self,
+            "supply",
+            "Offshore supply vessel, linear 3-DOF DP model (Fossen, Sagatun & Sørensen 1996), L = 76.2 m, 6000 t, U < 3 m/s",
+            vec![
+                s("x", "m", "north position"),
+                s("y", "m", "east position"),
+                s("psi", "rad", "yaw angle"),
+                s("u", "m/s", "surge speed over ground"),
+                s("v", "m/s", "sway speed over ground"),
+                s("r", "rad/s", "yaw rate"),
             ],
-            inputs: vec![
-                Signal { name: "tau_x", unit: "N", description: "surge force X", limits: None },
-                Signal { name: "tau_y", unit: "N", description: "sway force Y", limits: None },
-                Signal { name: "tau_n", unit: "N*m", description: "yaw moment N", limits: None },
-            ],
-            nominal_state: vec![0.0; 6],
-            parameters: Vec::<Parameter>::new(),
-        }
+            vec![s("tau_x", "N", "surge force X"), s("tau_y", "N", "sway force Y"), s("tau_n", "N*m", "yaw moment N")],
+        )
+        .with_ship(Some(self.p.L), Some(0.0))
     }
 
     #[inline(always)]

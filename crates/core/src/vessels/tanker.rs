@@ -3,7 +3,9 @@
 
 use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
-use crate::vessel::{Loads, Parameter, Signal, Vessel, VesselInfo};
+use crate::error::{CoreError, CoreResult};
+use crate::params::{check_all, ANY, POSITIVE};
+use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
 use nalgebra::SVector;
 
 /// State `[u v r x y psi delta n_rpm]` (m/s, m/s, rad/s, m, m, rad, rad, rpm) in vesselsim's
@@ -12,54 +14,61 @@ pub type TankerState = SVector<f64, 8>;
 /// Input `[delta_c, n_c_rpm]`: rudder command (rad, positive to starboard), shaft command (rpm).
 pub type TankerInput = SVector<f64, 2>;
 
-/// Length (m).
-pub const TANKER_LENGTH: f64 = 304.8;
-/// Draft (m).
-pub const TANKER_DRAFT: f64 = 18.46;
-/// Smallest water depth the model accepts (m).
-pub const TANKER_MIN_DEPTH: f64 = 18.5;
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
-const T_DED: f64 = 0.22;
-const TM: f64 = 50.0;
-const CUN: f64 = 0.605;
-const CNN: f64 = 38.2;
-const TUU: f64 = -0.00695;
-const TUN: f64 = -0.00063;
-const TNN: f64 = 0.0000354;
-const M11: f64 = 1.050;
-const M22: f64 = 2.020;
-const M33: f64 = 0.1232;
-const D11: f64 = 2.020;
-const D22: f64 = -0.752;
-const D33: f64 = -0.231;
-const XUUZ: f64 = -0.0061;
-const YT: f64 = 0.04;
-const NT: f64 = -0.02;
-const XUU: f64 = -0.0377;
-const YVV: f64 = -2.400;
-const NVR: f64 = -0.300;
-const XVV: f64 = 0.3;
-const YUV: f64 = -1.205;
-const NUV: f64 = -0.451;
-const XUDOTZ: f64 = -0.05;
-const YVDOTZ: f64 = -0.387;
-const NRDOTZ: f64 = -0.0045;
-const YURZ: f64 = 0.182;
-const NURZ: f64 = -0.047;
-const XVRZ: f64 = 0.387;
-const YVVZ: f64 = -1.5;
-const NVRZ: f64 = -0.120;
-const XCCDD: f64 = -0.093;
-const NUVZ: f64 = -0.241;
-const XCCBD: f64 = 0.152;
-const YCCD: f64 = 0.208;
-const NCCD: f64 = -0.098;
-const XVVZZ: f64 = 0.0125;
-const YCCBBD: f64 = -2.16;
-const NCCBBD: f64 = 0.688;
-const YCCBBDZ: f64 = -0.191;
-const NCCBBDZ: f64 = 0.344;
+crate::model_params! {
+    /// Tanker parameters (spec §5, §6): main data, inertia and damping per unit mass, the
+    /// hydrodynamic and shallow-water coefficients exactly as in the source, actuator limits.
+    pub struct TankerParams {
+        L: f64 = 304.8, "m", POSITIVE, "length L";
+        T: f64 = 18.46, "m", POSITIVE, "draft T";
+        depth: f64 = 100.0, "m", [18.5, f64::INFINITY], "water depth h (>= 18.5 m and above the draft; shallow-water effects below about 5 drafts)";
+        t: f64 = 0.22, "-", ANY, "thrust deduction t";
+        Tm: f64 = 50.0, "s", POSITIVE, "shaft time constant T_m";
+        cun: f64 = 0.605, "-", ANY, "propeller inflow coefficient c_un of c = sqrt(cun u n + cnn n^2)";
+        cnn: f64 = 38.2, "-", ANY, "propeller inflow coefficient c_nn";
+        Tuu: f64 = -0.00695, "-", ANY, "propeller thrust coefficient T_uu (gT = Tuu u^2/L + Tun u n + L Tnn |n| n)";
+        Tun: f64 = -0.00063, "-", ANY, "propeller thrust coefficient T_un";
+        Tnn: f64 = 0.0000354, "-", ANY, "propeller thrust coefficient T_nn";
+        m11: f64 = 1.050, "-", POSITIVE, "surge inertia 1 - Xudot (per unit mass)";
+        m22: f64 = 2.020, "-", POSITIVE, "sway inertia 1 - Yvdot";
+        m33: f64 = 0.1232, "-", POSITIVE, "yaw inertia kz^2 - Nrdot";
+        d11: f64 = 2.020, "-", ANY, "1 + Xvr";
+        d22: f64 = -0.752, "-", ANY, "Yur - 1";
+        d33: f64 = -0.231, "-", ANY, "Nur - xG";
+        Xuuz: f64 = -0.0061, "-", ANY, "hydrodynamic coefficient Xuuz (the source's per-unit-mass form; z: shallow-water factor)";
+        YT: f64 = 0.04, "-", ANY, "hydrodynamic coefficient YT (the source's per-unit-mass form; z: shallow-water factor)";
+        NT: f64 = -0.02, "-", ANY, "hydrodynamic coefficient NT (the source's per-unit-mass form; z: shallow-water factor)";
+        Xuu: f64 = -0.0377, "-", ANY, "hydrodynamic coefficient Xuu (the source's per-unit-mass form; z: shallow-water factor)";
+        Yvv: f64 = -2.400, "-", ANY, "hydrodynamic coefficient Yvv (the source's per-unit-mass form; z: shallow-water factor)";
+        Nvr: f64 = -0.300, "-", ANY, "hydrodynamic coefficient Nvr (the source's per-unit-mass form; z: shallow-water factor)";
+        Xvv: f64 = 0.3, "-", ANY, "hydrodynamic coefficient Xvv (the source's per-unit-mass form; z: shallow-water factor)";
+        Yuv: f64 = -1.205, "-", ANY, "hydrodynamic coefficient Yuv (the source's per-unit-mass form; z: shallow-water factor)";
+        Nuv: f64 = -0.451, "-", ANY, "hydrodynamic coefficient Nuv (the source's per-unit-mass form; z: shallow-water factor)";
+        Xudotz: f64 = -0.05, "-", ANY, "hydrodynamic coefficient Xudotz (the source's per-unit-mass form; z: shallow-water factor)";
+        Yvdotz: f64 = -0.387, "-", ANY, "hydrodynamic coefficient Yvdotz (the source's per-unit-mass form; z: shallow-water factor)";
+        Nrdotz: f64 = -0.0045, "-", ANY, "hydrodynamic coefficient Nrdotz (the source's per-unit-mass form; z: shallow-water factor)";
+        Yurz: f64 = 0.182, "-", ANY, "hydrodynamic coefficient Yurz (the source's per-unit-mass form; z: shallow-water factor)";
+        Nurz: f64 = -0.047, "-", ANY, "hydrodynamic coefficient Nurz (the source's per-unit-mass form; z: shallow-water factor)";
+        Xvrz: f64 = 0.387, "-", ANY, "hydrodynamic coefficient Xvrz (the source's per-unit-mass form; z: shallow-water factor)";
+        Yvvz: f64 = -1.5, "-", ANY, "hydrodynamic coefficient Yvvz (the source's per-unit-mass form; z: shallow-water factor)";
+        Nvrz: f64 = -0.120, "-", ANY, "hydrodynamic coefficient Nvrz (the source's per-unit-mass form; z: shallow-water factor)";
+        Xccdd: f64 = -0.093, "-", ANY, "hydrodynamic coefficient Xccdd (the source's per-unit-mass form; z: shallow-water factor)";
+        Nuvz: f64 = -0.241, "-", ANY, "hydrodynamic coefficient Nuvz (the source's per-unit-mass form; z: shallow-water factor)";
+        Xccbd: f64 = 0.152, "-", ANY, "hydrodynamic coefficient Xccbd (the source's per-unit-mass form; z: shallow-water factor)";
+        Yccd: f64 = 0.208, "-", ANY, "hydrodynamic coefficient Yccd (the source's per-unit-mass form; z: shallow-water factor)";
+        Nccd: f64 = -0.098, "-", ANY, "hydrodynamic coefficient Nccd (the source's per-unit-mass form; z: shallow-water factor)";
+        Xvvzz: f64 = 0.0125, "-", ANY, "hydrodynamic coefficient Xvvzz (the source's per-unit-mass form; z: shallow-water factor)";
+        Yccbbd: f64 = -2.16, "-", ANY, "hydrodynamic coefficient Yccbbd (the source's per-unit-mass form; z: shallow-water factor)";
+        Nccbbd: f64 = 0.688, "-", ANY, "hydrodynamic coefficient Nccbbd (the source's per-unit-mass form; z: shallow-water factor)";
+        Yccbbdz: f64 = -0.191, "-", ANY, "hydrodynamic coefficient Yccbbdz (the source's per-unit-mass form; z: shallow-water factor)";
+        Nccbbdz: f64 = 0.344, "-", ANY, "hydrodynamic coefficient Nccbbdz (the source's per-unit-mass form; z: shallow-water factor)";
+        delta_max: f64 = 10.0 * DEG, "rad", [1e-3, std::f64::consts::FRAC_PI_2], "rudder angle limit (10 deg)";
+        ddelta_max: f64 = 2.33 * DEG, "rad/s", POSITIVE, "rudder rate limit (2.33 deg/s)";
+        n_max: f64 = 80.0, "rpm", POSITIVE, "shaft speed command limit";
+        n_nominal: f64 = 80.0, "rpm", ANY, "nominal shaft speed: the nominal state and the command a new fleet holds";
+    }
+}
 
 /// The tanker in water of depth h (a model parameter; h ≥ 18.5 m).
 ///
@@ -79,35 +88,37 @@ const NCCBBDZ: f64 = 0.344;
 /// derivative is real and the state is inside the domain (a crash stop with the rudder amidships
 /// runs, §12.7 of control.md); with δ ≠ 0 a state in that band is outside the domain and the
 /// vessel is marked diverged with that reason. Inside a step c² is clamped at 0 so no NaN appears.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Tanker {
-    depth: f64,
+    p: TankerParams,
+    /// Shallow-water factor z = T/(h − T).
     z: f64,
+    /// Yuvz = −0.85 (1 − 0.8/z) for z ≥ 0.8, else 0 (spec §4.3).
     yuvz: f64,
 }
 
 impl Default for Tanker {
     fn default() -> Self {
-        Self::new(100.0).expect("100 m is valid")
+        Tanker::build(TankerParams::default())
     }
 }
 
 impl Tanker {
-    /// A tanker in water of depth `depth` m; errors below 18.5 m (depth must exceed the draft).
+    /// The default tanker in water of depth `depth` m; errors below 18.5 m (the depth must
+    /// exceed the draft).
     pub fn new(depth: f64) -> Result<Self, String> {
-        if depth.is_nan() || depth < TANKER_MIN_DEPTH {
-            return Err(format!(
-                "depth = {depth} m: must be >= {TANKER_MIN_DEPTH} m (larger than the draft {TANKER_DRAFT} m)"
-            ));
-        }
-        let z = TANKER_DRAFT / (depth - TANKER_DRAFT);
+        Tanker::from_params(&TankerParams { depth, ..TankerParams::default() }).map_err(|e| e.to_string())
+    }
+
+    fn build(p: TankerParams) -> Self {
+        let z = p.T / (p.depth - p.T);
         let yuvz = if z >= 0.8 { -0.85 * (1.0 - 0.8 / z) } else { 0.0 };
-        Ok(Tanker { depth, z, yuvz })
+        Tanker { p, z, yuvz }
     }
 
     /// Water depth h (m).
     pub fn depth(&self) -> f64 {
-        self.depth
+        self.p.depth
     }
 
     /// The source function in its native conventions (δ positive to port): `x` =
@@ -125,20 +136,39 @@ impl Tanker {
 
 /// c² = cun u n + cnn n² (n in rps).
 #[inline(always)]
-fn c_squared(u: f64, n: f64) -> f64 {
-    CUN * u * n + CNN * n * n
+fn c_squared(p: &TankerParams, u: f64, n: f64) -> f64 {
+    p.cun * u * n + p.cnn * n * n
 }
 
 impl Vessel for Tanker {
     type State = TankerState;
     type Input = TankerInput;
 
+    type Params = TankerParams;
+
+    fn from_params(p: &TankerParams) -> CoreResult<Self> {
+        check_all(p)?;
+        if p.depth <= p.T {
+            return Err(CoreError::Parameter {
+                key: "depth".into(),
+                message: format!("value {} m: must be larger than the draft T = {} m", p.depth, p.T),
+            });
+        }
+        Ok(Tanker::build(p.clone()))
+    }
+
+    fn params(&self) -> &TankerParams {
+        &self.p
+    }
+
     fn info(&self) -> VesselInfo {
         let s = |name, unit, description| Signal { name, unit, description, limits: None };
-        VesselInfo {
-            name: "tanker",
-            description: "Esso Osaka 190 000 dwt tanker, 3-DOF with shaft speed and shallow water (Van Berlekom & Goddard 1972), L = 304.8 m, rudder 10 deg / 2.33 deg/s",
-            states: vec![
+        let (dmax, nmax) = (self.p.delta_max, self.p.n_max);
+        VesselInfo::of(
+            self,
+            "tanker",
+            "Esso Osaka 190 000 dwt tanker, 3-DOF with shaft speed and shallow water (Van Berlekom & Goddard 1972), L = 304.8 m, rudder 10 deg / 2.33 deg/s",
+            vec![
                 s("u", "m/s", "surge speed over ground (> 0)"),
                 s("v", "m/s", "sway speed over ground"),
                 s("r", "rad/s", "yaw rate"),
@@ -148,34 +178,30 @@ impl Vessel for Tanker {
                 s("delta", "rad", "actual rudder angle, positive to starboard"),
                 s("n_rpm", "rpm", "actual shaft speed"),
             ],
-            inputs: vec![
+            vec![
                 Signal {
                     name: "delta_c",
                     unit: "rad",
-                    description: "commanded rudder angle, positive to starboard (limited to 10 deg, rate 2.33 deg/s)",
-                    limits: Some([-10.0 * DEG, 10.0 * DEG]),
+                    description: "commanded rudder angle, positive to starboard (limited to delta_max, rate ddelta_max)",
+                    limits: Some([-dmax, dmax]),
                 },
                 Signal {
                     name: "n_c_rpm",
                     unit: "rpm",
-                    description: "commanded shaft speed (limited to 80 rpm)",
-                    limits: Some([-80.0, 80.0]),
+                    description: "commanded shaft speed (limited to n_max)",
+                    limits: Some([-nmax, nmax]),
                 },
             ],
-            nominal_state: self.nominal_state().as_slice().to_vec(),
-            parameters: vec![Parameter {
-                name: "depth",
-                value: self.depth,
-                unit: "m",
-                description: "water depth h (>= 18.5 m; shallow-water effects below about 5 drafts)",
-                range: [TANKER_MIN_DEPTH, 1e9],
-            }],
-        }
+        )
+        .with_rudder(0, Some(6))
+        .with_shaft(1, Some(7))
+        .with_ship(Some(self.p.L), Some(8.23))
     }
 
     #[inline(always)]
     fn derivative(&self, _t: f64, x: &TankerState, ui: &TankerInput, loads: &Loads) -> TankerState {
-        let l = TANKER_LENGTH;
+        let p = &self.p;
+        let l = p.L;
         let (spsi, cpsi) = x[5].sin_cos();
         let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
         let [duc, dvc] = surface_current_rate(x[2], [uc, vc]);
@@ -184,51 +210,51 @@ impl Vessel for Tanker {
         let n = x[7] / 60.0;
         let z = self.z;
 
-        let delta_c = ship_limit(-ui[0], 10.0 * DEG);
-        let delta_dot = ship_limit(delta_c - delta, 2.33 * DEG);
-        let n_c = ship_limit(ui[1] / 60.0, 80.0 / 60.0);
-        let n_dot = (n_c - n) / TM * 60.0;
+        let delta_c = ship_limit(-ui[0], p.delta_max);
+        let delta_dot = ship_limit(delta_c - delta, p.ddelta_max);
+        let n_c = ship_limit(ui[1] / 60.0, p.n_max / 60.0);
+        let n_dot = (n_c - n) / p.Tm * 60.0;
 
         let beta = (v / u).atan();
-        let g_t = 1.0 / l * TUU * u * u + TUN * u * n + l * TNN * n.abs() * n;
-        let c = c_squared(u, n).max(0.0).sqrt();
+        let g_t = 1.0 / l * p.Tuu * u * u + p.Tun * u * n + l * p.Tnn * n.abs() * n;
+        let c = c_squared(p, u, n).max(0.0).sqrt();
         let cc = c.abs() * c;
 
         let g_x = 1.0 / l
-            * (XUU * u * u
-                + l * D11 * v * r
-                + XVV * v * v
-                + XCCDD * cc * delta * delta
-                + XCCBD * cc * beta * delta
-                + l * g_t * (1.0 - T_DED)
-                + XUUZ * u * u * z
-                + l * XVRZ * v * r * z
-                + XVVZZ * v * v * z * z);
+            * (p.Xuu * u * u
+                + l * p.d11 * v * r
+                + p.Xvv * v * v
+                + p.Xccdd * cc * delta * delta
+                + p.Xccbd * cc * beta * delta
+                + l * g_t * (1.0 - p.t)
+                + p.Xuuz * u * u * z
+                + l * p.Xvrz * v * r * z
+                + p.Xvvzz * v * v * z * z);
         let g_y = 1.0 / l
-            * (YUV * u * v
-                + YVV * v.abs() * v
-                + YCCD * cc * delta
-                + l * D22 * u * r
-                + YCCBBD * cc * beta.abs() * beta * delta.abs()
-                + YT * g_t * l
-                + l * YURZ * u * r * z
+            * (p.Yuv * u * v
+                + p.Yvv * v.abs() * v
+                + p.Yccd * cc * delta
+                + l * p.d22 * u * r
+                + p.Yccbbd * cc * beta.abs() * beta * delta.abs()
+                + p.YT * g_t * l
+                + l * p.Yurz * u * r * z
                 + self.yuvz * u * v * z
-                + YVVZ * v.abs() * v * z
-                + YCCBBDZ * cc * beta.abs() * beta * delta.abs() * z);
-        let g_ln = NUV * u * v
-            + l * NVR * v.abs() * r
-            + NCCD * cc * delta
-            + l * D33 * u * r
-            + NCCBBD * cc * beta.abs() * beta * delta.abs()
-            + l * NT * g_t
-            + l * NURZ * u * r * z
-            + NUVZ * u * v * z
-            + l * NVRZ * v.abs() * r * z
-            + NCCBBDZ * cc * beta.abs() * beta * delta.abs() * z;
+                + p.Yvvz * v.abs() * v * z
+                + p.Yccbbdz * cc * beta.abs() * beta * delta.abs() * z);
+        let g_ln = p.Nuv * u * v
+            + l * p.Nvr * v.abs() * r
+            + p.Nccd * cc * delta
+            + l * p.d33 * u * r
+            + p.Nccbbd * cc * beta.abs() * beta * delta.abs()
+            + l * p.NT * g_t
+            + l * p.Nurz * u * r * z
+            + p.Nuvz * u * v * z
+            + l * p.Nvrz * v.abs() * r * z
+            + p.Nccbbdz * cc * beta.abs() * beta * delta.abs() * z;
 
-        let m11z = M11 - XUDOTZ * z;
-        let m22z = M22 - YVDOTZ * z;
-        let m33z = M33 - NRDOTZ * z;
+        let m11z = p.m11 - p.Xudotz * z;
+        let m22z = p.m22 - p.Yvdotz * z;
+        let m33z = p.m33 - p.Nrdotz * z;
         TankerState::from([
             g_x / m11z + duc,
             g_y / m22z + dvc,
@@ -251,24 +277,32 @@ impl Vessel for Tanker {
         [x[0], x[1], 0.0, 0.0, 0.0, x[2]]
     }
 
-    /// 8.125 m/s at 80 rpm (the reference run's start).
+    /// 8.125 m/s at `n_nominal` = 80 rpm (the reference run's start).
     fn nominal_state(&self) -> TankerState {
-        TankerState::from([8.125, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 80.0])
+        TankerState::from([8.125, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, self.p.n_nominal])
+    }
+
+    /// Rudder midships, shaft at `n_nominal`.
+    fn nominal_input(&self) -> TankerInput {
+        TankerInput::from([0.0, self.p.n_nominal])
     }
 
     #[inline]
-    fn check_domain(&self, x: &TankerState) -> Result<(), String> {
-        // over-ground u; with a current the relative u is checked inside the step as c² and the
-        // non-finite guard
-        if x[0] <= 0.0 {
-            return Err(format!("surge speed u = {} m/s <= 0: the model requires u > 0", x[0]));
+    fn check_domain(&self, x: &TankerState, current_ned: &[f64; 3]) -> Result<(), String> {
+        // the hydrodynamics use the surge speed through the water
+        let (spsi, cpsi) = x[5].sin_cos();
+        let [uc, _] = surface_current_body(spsi, cpsi, current_ned);
+        let u = x[0] - uc;
+        if u <= 0.0 {
+            return Err(format!("surge speed through the water u_r = {u} m/s <= 0: the model requires u_r > 0"));
         }
+        let p = &self.p;
         let n = x[7] / 60.0;
-        if c_squared(x[0], n) < 0.0 && x[6] != 0.0 {
+        if c_squared(p, u, n) < 0.0 && x[6] != 0.0 {
             return Err(format!(
-                "shaft speed n = {} rpm in (-cun u/cnn, 0) = ({:.3}, 0) rpm: propeller term c = sqrt(cun u n + cnn n^2) is complex",
+                "shaft speed n = {} rpm in (-cun u_r/cnn, 0) = ({:.3}, 0) rpm: propeller term c = sqrt(cun u n + cnn n^2) is complex",
                 x[7],
-                -CUN * x[0] / CNN * 60.0
+                -p.cun * u / p.cnn * 60.0
             ));
         }
         Ok(())
@@ -361,19 +395,22 @@ mod tests {
 
     #[test]
     fn domain_limits_are_named() {
-        assert!(Tanker::new(18.0).unwrap_err().contains("larger than the draft"));
+        assert!(Tanker::new(18.0).unwrap_err().contains("depth: value 18 out of range >= 18.5"));
+        let shallow = TankerParams { T: 20.0, ..TankerParams::default() };
+        let e = Tanker::from_params(&TankerParams { depth: 19.0, ..shallow }).unwrap_err().to_string();
+        assert!(e.contains("larger than the draft"), "{e}");
         let t = Tanker::default();
         let mut x = t.nominal_state();
         x[0] = 0.0;
-        assert!(t.check_domain(&x).unwrap_err().contains("u > 0"));
+        assert!(t.check_domain(&x, &[0.0; 3]).unwrap_err().contains("u_r > 0"));
         let mut x = t.nominal_state();
         x[7] = -5.0; // band at u = 8.125: (-7.72, 0) rpm
-        assert!(t.check_domain(&x).is_ok(), "rudder midships: c does not enter the derivative");
+        assert!(t.check_domain(&x, &[0.0; 3]).is_ok(), "rudder midships: c does not enter the derivative");
         x[6] = 0.01;
-        assert!(t.check_domain(&x).unwrap_err().contains("complex"));
+        assert!(t.check_domain(&x, &[0.0; 3]).unwrap_err().contains("complex"));
         x[6] = 0.0;
         x[7] = -20.0;
-        assert!(t.check_domain(&x).is_ok());
+        assert!(t.check_domain(&x, &[0.0; 3]).is_ok());
         // inside a step the radicand is clamped, so the derivative stays finite in the band
         let mut xb = t.nominal_state();
         xb[7] = -5.0;

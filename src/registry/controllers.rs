@@ -1,0 +1,560 @@
+//! Controllers by name (vesselsim-control), with their parameter tables. A controller is built
+//! for a model from its description: the typed roles (which input is the rudder) come from
+//! [`VesselInfo`].
+
+use super::{spec, spec_named};
+use crate::params::{check_keys, check_keys_of, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
+use vesselsim_control::{ConstantCommand, HeadingPid, HeadingPidGains, LosAutopilot, LosLaw, ZigZag};
+use vesselsim_core::controller::Controller;
+use vesselsim_core::vessel::VesselInfo;
+
+/// The rudder command of a model, from its typed role.
+fn rudder_channel(info: &VesselInfo) -> Result<usize, ParamError> {
+    info.rudder.map(|a| a.command).ok_or_else(|| {
+        ParamError::new("type", format!("'{}' has no rudder command (inputs {})", info.name, input_names(info)))
+    })
+}
+
+/// Builds a controller from its parameters for a model.
+type ControllerBuilder = fn(&ParamMap, &VesselInfo) -> Result<Box<dyn Controller>, ParamError>;
+
+/// A controller kind.
+pub struct ControllerEntry {
+    /// Registry name (`type` in scenarios).
+    pub name: &'static str,
+    /// One line.
+    pub description: &'static str,
+    /// Parameters (for `constant`, also every input name, and `<input>_deg` for angles).
+    pub params: &'static [ParamSpec],
+    build: ControllerBuilder,
+}
+
+const BIG: f64 = 1e12;
+
+const CONSTANT_PARAMS: &[ParamSpec] = &[ParamSpec {
+    name: "u",
+    unit: "model units",
+    default: None,
+    range: [-BIG, BIG],
+    description:
+        "all commands as a list in the model's input order; or give each input by name (e.g. delta_c, or delta_c_deg)",
+}];
+
+fn build_constant(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    let mut allowed: Vec<String> = vec!["u".into()];
+    for s in &info.inputs {
+        allowed.push(s.name.to_string());
+        if s.unit == "rad" {
+            allowed.push(format!("{}_deg", s.name));
+        }
+    }
+    let allowed_ref: Vec<&str> = allowed.iter().map(|s| s.as_str()).collect();
+    check_keys(p, &allowed_ref)?;
+    let nu = info.inputs.len();
+    let mut u = vec![0.0; nu];
+    if let Some(v) = list(p, "u")? {
+        if v.len() != nu {
+            return Err(ParamError::new(
+                "u",
+                format!("expected {nu} commands ({}), found {}", input_names(info), v.len()),
+            ));
+        }
+        u = v;
+    }
+    for (k, s) in info.inputs.iter().enumerate() {
+        if let Some(v) = number(p, s.name, [-BIG, BIG])? {
+            u[k] = v;
+        }
+        let deg_key = format!("{}_deg", s.name);
+        if let Some(v) = number(p, &deg_key, [-BIG, BIG])? {
+            u[k] = v * DEG;
+        }
+    }
+    // commands beyond an actuator limit are saturated inside the model, as in MSS
+    Ok(Box::new(ConstantCommand { u }))
+}
+
+fn input_names(info: &VesselInfo) -> String {
+    info.inputs.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
+}
+
+const HEADING_PID_PARAMS: &[ParamSpec] = &[
+    ParamSpec {
+        name: "heading_deg",
+        unit: "deg",
+        default: Some(0.0),
+        range: [-360.0, 360.0],
+        description: "heading set-point psi_d",
+    },
+    ParamSpec {
+        name: "kp",
+        unit: "rad/rad",
+        default: None,
+        range: [0.0, 1e6],
+        description: "proportional gain (give kp, kd, ki, or omega_n and zeta)",
+    },
+    ParamSpec { name: "kd", unit: "s", default: None, range: [0.0, 1e6], description: "derivative gain on yaw rate" },
+    ParamSpec { name: "ki", unit: "1/s", default: None, range: [0.0, 1e6], description: "integral gain" },
+    ParamSpec {
+        name: "omega_n",
+        unit: "rad/s",
+        default: Some(0.05),
+        range: [1e-4, 10.0],
+        description: "closed-loop natural frequency (Nomoto pole placement)",
+    },
+    ParamSpec {
+        name: "zeta",
+        unit: "-",
+        default: Some(1.0),
+        range: [0.05, 10.0],
+        description: "closed-loop relative damping",
+    },
+    ParamSpec {
+        name: "nomoto_k",
+        unit: "1/s",
+        default: Some(0.184992),
+        range: [1e-6, 100.0],
+        description: "Nomoto gain K (default: the Mariner's)",
+    },
+    ParamSpec {
+        name: "nomoto_t",
+        unit: "s",
+        default: Some(107.21081),
+        range: [1e-3, 1e5],
+        description: "Nomoto time constant T = T1 + T2 - T3 (default: the Mariner's)",
+    },
+    ParamSpec {
+        name: "rudder_limit_deg",
+        unit: "deg",
+        default: None,
+        range: [0.1, 90.0],
+        description: "rudder limit for saturation and anti-windup (default: the model's input limit)",
+    },
+    ParamSpec {
+        name: "channel",
+        unit: "-",
+        default: None,
+        range: [0.0, 64.0],
+        description: "index of the steered command among the inputs (default: the model's rudder command)",
+    },
+];
+
+fn build_heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    check_keys_of(p, HEADING_PID_PARAMS, &[])?;
+    Ok(Box::new(heading_pid(p, info)?))
+}
+
+/// The heading PID of `p` (keys already checked by the caller).
+fn heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<HeadingPid, ParamError> {
+    let spec = |n: &str| spec_named(HEADING_PID_PARAMS, n);
+    let gains = match (
+        number(p, "kp", spec("kp").range)?,
+        number(p, "kd", spec("kd").range)?,
+        number(p, "ki", spec("ki").range)?,
+    ) {
+        (Some(kp), Some(kd), Some(ki)) => {
+            for k in ["omega_n", "zeta", "nomoto_k", "nomoto_t"] {
+                if p.contains_key(k) {
+                    return Err(ParamError::new(k, "give either kp, kd, ki or the pole-placement keys, not both"));
+                }
+            }
+            HeadingPidGains { kp, kd, ki }
+        }
+        (None, None, None) => HeadingPidGains::from_nomoto(
+            number_of(p, spec("nomoto_k"))?,
+            number_of(p, spec("nomoto_t"))?,
+            number_of(p, spec("omega_n"))?,
+            number_of(p, spec("zeta"))?,
+        )
+        .map_err(|e| ParamError::new("omega_n", e.to_string()))?,
+        _ => return Err(ParamError::new("kp", "give all three of kp, kd, ki (or none, for pole placement)")),
+    };
+    let channel = match number(p, "channel", spec("channel").range)? {
+        Some(c) if c.fract() == 0.0 && (c as usize) < info.inputs.len() => c as usize,
+        Some(_) => {
+            return Err(ParamError::new(
+                "channel",
+                format!("must be an input index 0..{} ({})", info.inputs.len() - 1, input_names(info)),
+            ))
+        }
+        None => rudder_channel(info)?,
+    };
+    let limit = match number(p, "rudder_limit_deg", spec("rudder_limit_deg").range)? {
+        Some(d) => d * DEG,
+        None => match info.inputs[channel].limits {
+            Some([lo, hi]) => hi.min(-lo),
+            None => return Err(ParamError::new("rudder_limit_deg", "required: the model's input has no limit")),
+        },
+    };
+    let psi_d = number_of(p, spec("heading_deg"))? * DEG;
+    let mut c = HeadingPid::new(gains, psi_d, limit).map_err(|e| ParamError::new("kp", e.to_string()))?;
+    c.channel = channel;
+    Ok(c)
+}
+
+const HEADING_KF_PARAMS: &[ParamSpec] = &[
+    spec!("wave_omega0", "rad/s", 0.8, 0.01, 10.0, "Kalman wave filter: wave (encounter) peak frequency"),
+    spec!("wave_lambda", "-", 0.1, 0.01, 2.0, "Kalman wave filter: relative damping of the wave model"),
+    spec!("wave_gain", "-", 0.02, 1e-9, 100.0, "Kalman wave filter: K_w of the wave model"),
+    spec!("sigma_deg", "deg", 0.5, 1e-6, 90.0, "Kalman wave filter: heading measurement noise std"),
+    spec!("q_wave", "-", 1.0, 0.0, 1e9, "Kalman wave filter: wave process-noise intensity"),
+    spec!("q_r", "rad^2/s^3", 1e-8, 0.0, 1e9, "Kalman wave filter: yaw-rate process-noise intensity"),
+    spec!("q_bias", "rad^2/s", 1e-10, 0.0, 1e9, "Kalman wave filter: rudder-bias process-noise intensity"),
+];
+
+fn build_heading_kf(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    let pid_keys: Vec<&str> = HEADING_PID_PARAMS.iter().map(|s| s.name).collect();
+    check_keys_of(p, HEADING_KF_PARAMS, &pid_keys)?;
+    let v = |n: &str| number_of(p, spec_named(HEADING_KF_PARAMS, n));
+    let spec = |n: &str| spec_named(HEADING_PID_PARAMS, n);
+    let (k, t) = (number_of(p, spec("nomoto_k"))?, number_of(p, spec("nomoto_t"))?);
+    let mut pid = p.clone();
+    for s in HEADING_KF_PARAMS {
+        pid.remove(s.name);
+    }
+    let q = [v("q_wave")?, v("q_r")?, v("q_bias")?];
+    let design = (k, t, v("wave_omega0")?, v("wave_lambda")?, v("wave_gain")?, q, (v("sigma_deg")? * DEG).powi(2));
+    vesselsim_control::observers::FilteredHeadingAutopilot::new(heading_pid(&pid, info)?, design)
+        .map(|c| Box::new(c) as Box<dyn Controller>)
+        .map_err(|e| ParamError::new("wave_omega0", e))
+}
+
+const HEADING_SMC_PARAMS: &[ParamSpec] = &[
+    spec!("heading_deg", "deg", 0.0, -360.0, 360.0, "set-point psi_ref"),
+    spec!("k_hat", "1/s", 0.184992, 1e-6, 100.0, "Nomoto gain estimate (default: the Mariner's)"),
+    spec!("t_hat", "s", 107.21081, 1e-3, 1e5, "Nomoto time-constant estimate"),
+    spec!("n3_hat", "s^2", 0.0, 0.0, 1e6, "Norrbin cubic term estimate (0: linear Nomoto)"),
+    spec!("n1_hat", "-", 1.0, 0.0, 1e3, "Norrbin linear term estimate"),
+    spec!("lambda", "rad/s", 0.05, 1e-4, 10.0, "sliding-surface bandwidth"),
+    spec!("kd", "-", 0.0, 0.0, 1e6, "linear gain K_d (with k_sigma = 0: a PID)"),
+    spec!("k_sigma", "-", 0.1, 0.0, 1e6, "switching gain K_sigma"),
+    spec!("phi_b", "rad/s", 0.01, 1e-9, 10.0, "boundary layer"),
+    spec!("omega_ref", "rad/s", 0.05, 1e-4, 10.0, "bandwidth of the reference model (s + omega)^3"),
+    spec!("rudder_limit_deg", "deg", 35.0, 0.1, 90.0, "rudder command limit"),
+];
+
+fn build_heading_smc(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    use vesselsim_control::sliding_mode::{IntegralSmcHeading, SmcHeadingAutopilot};
+    check_keys_of(p, HEADING_SMC_PARAMS, &[])?;
+    let v = |n: &str| number_of(p, spec_named(HEADING_SMC_PARAMS, n));
+    let smc = IntegralSmcHeading {
+        k_hat: v("k_hat")?,
+        t_hat: v("t_hat")?,
+        n3_hat: v("n3_hat")?,
+        n1_hat: v("n1_hat")?,
+        lambda: v("lambda")?,
+        kd: v("kd")?,
+        k_sigma: v("k_sigma")?,
+        phi_b: v("phi_b")?,
+        z: 0.0,
+    };
+    let mut c = SmcHeadingAutopilot::new(smc, v("heading_deg")? * DEG, v("omega_ref")?, v("rudder_limit_deg")? * DEG)
+        .map_err(|e| ParamError::new("k_hat", e))?;
+    c.channel = rudder_channel(info)?;
+    Ok(Box::new(c))
+}
+
+const HEADING_MRAS_PARAMS: &[ParamSpec] = &[
+    spec!("heading_deg", "deg", 0.0, -360.0, 360.0, "set-point psi_r"),
+    spec!("omega_n", "rad/s", 0.05, 1e-4, 10.0, "reference-model natural frequency"),
+    spec!("zeta", "-", 1.0, 0.05, 10.0, "reference-model relative damping"),
+    spec!("gamma_p", "-", 1e-2, 0.0, 1e6, "adaptation gain of K_p"),
+    spec!("gamma_d", "-", 3.0, 0.0, 1e6, "adaptation gain of K_d"),
+    spec!("nomoto_k", "1/s", 0.184992, 1e-6, 100.0, "Nomoto K for the initial gains (default: the Mariner's)"),
+    spec!("nomoto_t", "s", 107.21081, 1e-3, 1e5, "Nomoto T for the initial gains"),
+    spec!("initial_fraction", "-", 1.0, 1e-3, 10.0, "initial gains as a fraction of the ideal K_p*, K_d*"),
+    spec!("rudder_limit_deg", "deg", 35.0, 0.1, 90.0, "rudder command limit"),
+];
+
+fn build_heading_mras(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    use vesselsim_control::adaptive::{MrasAutopilot, MrasHeading};
+    check_keys_of(p, HEADING_MRAS_PARAMS, &[])?;
+    let v = |n: &str| number_of(p, spec_named(HEADING_MRAS_PARAMS, n));
+    let (wn, z, k, t, f) = (v("omega_n")?, v("zeta")?, v("nomoto_k")?, v("nomoto_t")?, v("initial_fraction")?);
+    let ideal = [t * wn * wn / k, (2.0 * z * wn * t - 1.0) / k];
+    if ideal[1] < 0.0 {
+        return Err(ParamError::new("omega_n", format!("value {wn}: K_d* < 0, need 2 zeta omega_n T >= 1")));
+    }
+    let mras = MrasHeading::new(wn, z, [v("gamma_p")?, v("gamma_d")?], [f * ideal[0], f * ideal[1]])
+        .map_err(|e| ParamError::new("omega_n", e))?;
+    let mut c = MrasAutopilot::new(mras, v("heading_deg")? * DEG, v("rudder_limit_deg")? * DEG)
+        .map_err(|e| ParamError::new("heading_deg", e))?;
+    c.channel = rudder_channel(info)?;
+    Ok(Box::new(c))
+}
+
+const HEADING_LQ_PARAMS: &[ParamSpec] = &[
+    spec!("lambda", "-", 10.0, 1e-6, 1e6, "rudder weight lambda in J = int(psi_err^2 + q22 r^2 + lambda delta^2)"),
+    spec!("q22", "s^2", 0.0, 0.0, 1e6, "yaw-rate weight q22"),
+];
+
+fn build_heading_lq(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    let pid_keys: Vec<&str> = HEADING_PID_PARAMS
+        .iter()
+        .map(|s| s.name)
+        .filter(|n| !["kp", "kd", "ki", "omega_n", "zeta"].contains(n))
+        .collect();
+    check_keys_of(p, HEADING_LQ_PARAMS, &pid_keys)?;
+    let spec = |n: &str| spec_named(HEADING_PID_PARAMS, n);
+    let (k, t) = (number_of(p, spec("nomoto_k"))?, number_of(p, spec("nomoto_t"))?);
+    let (kp, kd) = vesselsim_control::lq::nomoto_lq_gains(
+        k,
+        t,
+        number_of(p, spec_named(HEADING_LQ_PARAMS, "lambda"))?,
+        number_of(p, spec_named(HEADING_LQ_PARAMS, "q22"))?,
+    );
+    let mut pid = p.clone();
+    for key in ["lambda", "q22", "nomoto_k", "nomoto_t"] {
+        pid.remove(key);
+    }
+    for (key, v) in [("kp", kp), ("kd", kd), ("ki", 0.0)] {
+        pid.insert(key.into(), crate::params::ParamValue::Number(v));
+    }
+    Ok(Box::new(heading_pid(&pid, info)?))
+}
+
+const LOS_PARAMS: &[ParamSpec] = &[
+    ParamSpec {
+        name: "waypoints",
+        unit: "m",
+        default: None,
+        range: [-BIG, BIG],
+        description: "waypoints as a flat list [x1, y1, x2, y2, ...] (north, east), at least two",
+    },
+    ParamSpec {
+        name: "lookahead",
+        unit: "m",
+        default: None,
+        range: [0.1, 1e6],
+        description: "LOS lookahead distance Delta",
+    },
+    ParamSpec {
+        name: "acceptance_radius",
+        unit: "m",
+        default: None,
+        range: [0.1, 1e6],
+        description: "circle of acceptance R around each waypoint",
+    },
+    ParamSpec {
+        name: "kappa",
+        unit: "-",
+        default: Some(0.0),
+        range: [0.0, 100.0],
+        description: "integral LOS gain (0: plain lookahead LOS)",
+    },
+];
+
+const DP_PARAMS: &[ParamSpec] = &[
+    spec!("x", "m", 0.0, -1e9, 1e9, "set-point north"),
+    spec!("y", "m", 0.0, -1e9, 1e9, "set-point east"),
+    spec!("heading_deg", "deg", 0.0, -360.0, 360.0, "set-point heading"),
+    ParamSpec {
+        name: "omega",
+        unit: "rad/s",
+        default: None,
+        range: [1e-4, 10.0],
+        description: "closed-loop natural frequencies [surge, sway, yaw] (default [0.3, 0.3, 0.1])",
+    },
+    spec!("zeta", "-", 1.0, 0.05, 10.0, "relative damping (all DOFs)"),
+    spec!("t_n", "s", 1.0, 0.01, 100.0, "thruster shaft time constant"),
+    ParamSpec {
+        name: "b",
+        unit: "N/rpm^2",
+        default: None,
+        range: [-1e12, 1e12],
+        description: "thrust matrix B (3 x r, row-major), tau = B |n|n (default: the supply vessel's 4 thrusters)",
+    },
+    ParamSpec {
+        name: "n_max",
+        unit: "rpm",
+        default: None,
+        range: [1e-6, 1e6],
+        description: "shaft limits, one per thruster (default [250, 250, 160, 160])",
+    },
+    ParamSpec {
+        name: "mass_diag",
+        unit: "kg, kg, kg m^2",
+        default: None,
+        range: [1e-9, 1e15],
+        description: "diag(M) for the gains (default: the supply vessel's)",
+    },
+    ParamSpec {
+        name: "damping_diag",
+        unit: "N s/m, N s/m, N m s",
+        default: None,
+        range: [0.0, 1e15],
+        description: "diag(D) for the gains (default: the supply vessel's)",
+    },
+];
+
+fn build_dp(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    use vesselsim_control::dp::{DpController, DpGains};
+    use vesselsim_core::nalgebra::{DMatrix, DVector, Vector3};
+    check_keys_of(p, DP_PARAMS, &[])?;
+    let names: Vec<&str> = info.inputs.iter().map(|s| s.name).collect();
+    if names != ["tau_x", "tau_y", "tau_n"] {
+        return Err(ParamError::new(
+            "type",
+            format!("dp needs a model whose inputs are tau_x, tau_y, tau_n; '{}' has {}", info.name, names.join(", ")),
+        ));
+    }
+    let vec3 = |key: &str, default: Option<[f64; 3]>| -> Result<Vector3<f64>, ParamError> {
+        match list(p, key)? {
+            Some(v) if v.len() == 3 => {
+                let spec = spec_named(DP_PARAMS, key);
+                if let Some(bad) = v.iter().find(|x| !(x.is_finite() && **x >= spec.range[0] && **x <= spec.range[1])) {
+                    return Err(ParamError::new(
+                        key,
+                        format!("value {bad} out of range [{}, {}]", spec.range[0], spec.range[1]),
+                    ));
+                }
+                Ok(Vector3::new(v[0], v[1], v[2]))
+            }
+            Some(v) => Err(ParamError::new(key, format!("{} numbers: give 3 (surge, sway, yaw)", v.len()))),
+            None => default
+                .map(Vector3::from)
+                .ok_or_else(|| ParamError::new(key, format!("required for the model '{}'", info.name))),
+        }
+    };
+    let supply = vesselsim_core::vessels::Supply::new();
+    let is_supply = info.name == "supply";
+    let m_default = is_supply.then(|| supply.mass_matrix().diagonal().into());
+    let d_default = is_supply.then(|| supply.damping_matrix().diagonal().into());
+    let omega = vec3("omega", Some([0.3, 0.3, 0.1]))?;
+    let zeta = number_of(p, spec_named(DP_PARAMS, "zeta"))?;
+    let gains = DpGains::pole_placement(
+        vec3("mass_diag", m_default)?,
+        vec3("damping_diag", d_default)?,
+        omega,
+        Vector3::repeat(zeta),
+    );
+    let (b, n_max) = match (list(p, "b")?, list(p, "n_max")?) {
+        (None, None) => {
+            let t = [0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 30.0, 22.0, -38.1, 38.1];
+            let k = [2.4, 2.4, 17.6, 17.6];
+            (DMatrix::from_fn(3, 4, |i, j| t[4 * i + j] * k[j]), DVector::from_vec(vec![250.0, 250.0, 160.0, 160.0]))
+        }
+        (Some(b), Some(n)) => {
+            if b.len() != 3 * n.len() || n.is_empty() {
+                return Err(ParamError::new(
+                    "b",
+                    format!("{} numbers for {} thrusters: give 3 x r row-major", b.len(), n.len()),
+                ));
+            }
+            (DMatrix::from_row_slice(3, n.len(), &b), DVector::from_vec(n))
+        }
+        _ => return Err(ParamError::new("b", "give both b and n_max, or neither (the supply vessel's thrusters)")),
+    };
+    let v = |n: &str| number_of(p, spec_named(DP_PARAMS, n));
+    let eta_ref = Vector3::new(v("x")?, v("y")?, v("heading_deg")? * DEG);
+    let t_n = number_of(p, spec_named(DP_PARAMS, "t_n"))?;
+    DpController::new(gains, b, n_max, t_n, omega.map(|w| 5.0 / w), eta_ref)
+        .map(|c| Box::new(c) as Box<dyn Controller>)
+        .map_err(|e| ParamError::new("b", e))
+}
+
+fn build_los(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    let pid_keys: Vec<&str> = HEADING_PID_PARAMS.iter().map(|s| s.name).filter(|n| *n != "heading_deg").collect();
+    check_keys_of(p, LOS_PARAMS, &pid_keys)?;
+    let flat = list(p, "waypoints")?.ok_or_else(|| ParamError::new("waypoints", "required key is missing"))?;
+    if flat.len() % 2 != 0 || flat.len() < 4 {
+        return Err(ParamError::new(
+            "waypoints",
+            format!("{} numbers: give x, y pairs of at least two waypoints", flat.len()),
+        ));
+    }
+    let waypoints: Vec<[f64; 2]> = flat.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+    let v = |n: &str| number_of(p, spec_named(LOS_PARAMS, n));
+    let kappa = v("kappa")?;
+    let law = if kappa > 0.0 { LosLaw::Integral { kappa } } else { LosLaw::Lookahead };
+    let mut pid_params = p.clone();
+    for k in ["waypoints", "lookahead", "acceptance_radius", "kappa"] {
+        pid_params.remove(k);
+    }
+    let pid = heading_pid(&pid_params, info)?;
+    LosAutopilot::new(waypoints, v("lookahead")?, v("acceptance_radius")?, law, pid)
+        .map(|c| Box::new(c) as Box<dyn Controller>)
+        .map_err(|e| ParamError::new("waypoints", e))
+}
+
+const ZIGZAG_PARAMS: &[ParamSpec] = &[
+    ParamSpec {
+        name: "rudder_deg",
+        unit: "deg",
+        default: Some(10.0),
+        range: [0.1, 90.0],
+        description: "rudder amplitude delta",
+    },
+    ParamSpec {
+        name: "switch_deg",
+        unit: "deg",
+        default: Some(10.0),
+        range: [0.1, 180.0],
+        description: "heading change psi_sw at which the rudder reverses",
+    },
+];
+
+fn build_zigzag(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    check_keys_of(p, ZIGZAG_PARAMS, &[])?;
+    let v = |n: &str| number_of(p, spec_named(ZIGZAG_PARAMS, n));
+    let mut z = ZigZag::new(v("rudder_deg")? * DEG, v("switch_deg")? * DEG);
+    z.channel = rudder_channel(info)?;
+    Ok(Box::new(z))
+}
+
+/// Every controller kind.
+pub static CONTROLLERS: &[ControllerEntry] = &[
+    ControllerEntry { name: "constant", description: "constant actuator commands", params: CONSTANT_PARAMS, build: build_constant },
+    ControllerEntry {
+        name: "heading_pid",
+        description: "PID heading autopilot: smallest-signed-angle error, derivative on yaw rate, back-calculation anti-windup at the rudder limit",
+        params: HEADING_PID_PARAMS,
+        build: build_heading_pid,
+    },
+    ControllerEntry { name: "zigzag", description: "zig-zag manoeuvre delta/psi_sw (Kempf)", params: ZIGZAG_PARAMS, build: build_zigzag },
+    ControllerEntry {
+        name: "heading_kf",
+        description: "heading_pid acting on the low-frequency heading and yaw rate of a Kalman wave filter (Fossen 1994 §6.1.4): the rudder does not chase first-order wave motion",
+        params: HEADING_KF_PARAMS,
+        build: build_heading_kf,
+    },
+    ControllerEntry {
+        name: "heading_smc",
+        description: "integral sliding-mode heading autopilot (MSS integralSMCheading, Fossen 2021 eq. 16.479) with a third-order reference model (default estimates: the Mariner's)",
+        params: HEADING_SMC_PARAMS,
+        build: build_heading_smc,
+    },
+    ControllerEntry {
+        name: "heading_mras",
+        description: "model-reference adaptive heading autopilot (Van Amerongen 1982): PD gains adapted by Lyapunov laws to follow a second-order reference model",
+        params: HEADING_MRAS_PARAMS,
+        build: build_heading_mras,
+    },
+    ControllerEntry {
+        name: "heading_lq",
+        description: "LQ heading autopilot on the Nomoto model (Fossen 1994 §6.3.3): delta = -Kp e - Kd r from the CARE's closed form for lambda, q22 (default: the Mariner's K, T)",
+        params: HEADING_LQ_PARAMS,
+        build: build_heading_lq,
+    },
+    ControllerEntry {
+        name: "dp",
+        description: "dynamic positioning of a tau_x/tau_y/tau_n model: MIMO PID (R^T form, pole placement, set-point filter 5/omega), generalised-inverse allocation to thrusters with first-order saturated shafts (default: the supply vessel's 4)",
+        params: DP_PARAMS,
+        build: build_dp,
+    },
+    ControllerEntry {
+        name: "los",
+        description: "waypoint following: lookahead or integral LOS guidance with circle-of-acceptance switching, and the heading_pid as a course autopilot (its gain keys apply)",
+        params: LOS_PARAMS,
+        build: build_los,
+    },
+];
+
+/// The controller `kind` for a model described by `info`, with parameters `params`.
+pub fn controller(kind: &str, params: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+    let entry = CONTROLLERS.iter().find(|d| d.name == kind).ok_or_else(|| {
+        let names: Vec<_> = CONTROLLERS.iter().map(|d| d.name).collect();
+        ParamError::new("type", format!("unknown controller '{kind}'; allowed: {}", names.join(", ")))
+    })?;
+    (entry.build)(params, info)
+}
