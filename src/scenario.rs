@@ -5,14 +5,17 @@
 //! dt = 0.1              # s, fixed step
 //! duration = 600.0      # s
 //! integrator = "rk4"    # euler | ab2 | heun | rk4
-//! seed = 1              # per-vessel RNG streams derive from (seed, vessel index)
+//! seed = 1              # per-vessel RNG streams derive from (seed, group, vessel index)
 //! threads = 2           # optional; default: RAYON_NUM_THREADS or all cores
 //!
 //! [[fleet]]
 //! vessel = "mariner"
 //! count = 100
-//! params = { u0 = 7.7175 }                 # model parameters
+//! params = { u0 = 7.7175 }                 # model parameters by name (`vesselsim list`); a list of
+//!                                          # `count` numbers gives a scalar parameter per vessel
 //! initial = { psi_deg = 0.0 }              # state overrides by name (`<name>_deg` for angles)
+//! inputs = { n_c_rpm = 70.0 }              # held commands no controller drives (default: the
+//!                                          # model's nominal actuators, e.g. the tanker's 80 rpm)
 //! disperse = { psi_deg = 90.0 }            # uniform ± spread per vessel, from the seed
 //! controller = { type = "heading_pid", heading_deg = 45.0, omega_n = 0.05, zeta = 1.0 }
 //! disturbances = [ { type = "current", speed = 0.5, direction_deg = 90.0 } ]
@@ -25,14 +28,13 @@
 use crate::error::{Error, Result};
 use crate::params::{ParamError, ParamMap, ParamValue, DEG};
 use crate::registry;
-use rand_chacha::ChaCha8Rng;
-use rand_core::{RngCore, SeedableRng};
 use serde::Deserialize;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 use vesselsim_core::fleet::{AnyFleet, StepConfig};
 use vesselsim_core::integrator::Method;
+use vesselsim_core::rng;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -61,6 +63,7 @@ struct FleetToml {
     count: Option<Spanned<i64>>,
     params: Option<Spanned<toml::Table>>,
     initial: Option<Spanned<toml::Table>>,
+    inputs: Option<Spanned<toml::Table>>,
     disperse: Option<Spanned<toml::Table>>,
     controller: Option<Spanned<toml::Table>>,
     #[serde(default)]
@@ -83,10 +86,12 @@ pub struct FleetSpec {
     pub vessel: String,
     /// Number of vessels.
     pub count: usize,
-    /// Model parameters.
+    /// Model parameters (a list of `count` numbers for a scalar parameter: one per vessel).
     pub params: ParamMap,
     /// State overrides: (state index, value in SI).
     pub initial: Vec<(usize, f64)>,
+    /// Held-command overrides: (input index, value in SI).
+    pub inputs: Vec<(usize, f64)>,
     /// Uniform dispersion: (state index, ± half-width in SI).
     pub disperse: Vec<(usize, f64)>,
     /// Controller kind and parameters.
@@ -362,19 +367,10 @@ impl Scenario {
     }
 }
 
-/// The dispersion stream of vessel `index` in group `group` (separate from the fleet's streams).
-fn dispersion_rng(seed: u64, group: usize, index: usize) -> ChaCha8Rng {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5EED_D15E_u64.rotate_left(17));
-    rng.set_stream(((group as u64) << 40) | index as u64);
-    rng
-}
-
-/// Uniform in [−1, 1).
-fn symmetric_unit(rng: &mut ChaCha8Rng) -> f64 {
-    ((rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)) * 2.0 - 1.0
-}
-
-/// Build one fleet group from its spec.
+/// Build one fleet group from its spec: the model (shared, or per vessel where `params` gives a
+/// list per vessel), the RNG streams of group `group`, initial states with dispersion drawn
+/// from the dispersion streams, held commands, and the controller and disturbances — each built
+/// once for the group and cloned per vessel.
 pub fn build_fleet(
     spec: &FleetSpec,
     group: usize,
@@ -382,56 +378,72 @@ pub fn build_fleet(
     seed: u64,
     threads: Option<usize>,
 ) -> Result<Box<dyn AnyFleet>> {
-    let factory = registry::model(&spec.vessel, &spec.params)?;
-    let info = factory.info();
-    // group g's fleet streams: seed offset by the group so groups are independent
-    let mut fleet = factory.fleet(spec.count, config, seed.wrapping_add(group as u64))?;
+    let (mut fleet, info) = registry::fleet(&spec.vessel, &spec.params, spec.count, config, seed)?;
+    fleet.set_rng_streams(seed, group as u64, 0);
     fleet.set_threads(threads)?;
     let nx = fleet.nx();
     let mut x = vec![0.0; spec.count * nx];
     fleet.states_into(&mut x)?;
-    for i in 0..spec.count {
-        let row = &mut x[i * nx..(i + 1) * nx];
+    for (i, row) in x.chunks_exact_mut(nx).enumerate() {
         for &(k, v) in &spec.initial {
             row[k] = v;
         }
-        let mut rng = dispersion_rng(seed, group, i);
+        let mut rng = rng::stream(seed, rng::Purpose::Dispersion, group as u64, i as u64);
         for &(k, w) in &spec.disperse {
-            row[k] += w * symmetric_unit(&mut rng);
+            row[k] += w * rng::symmetric_unit(&mut rng);
         }
     }
     fleet.set_states(&x)?;
-    for i in 0..spec.count {
-        if let Some((kind, p)) = &spec.controller {
-            fleet.set_controller(i, Some(registry::controller(kind, p, &info)?))?;
+    if !spec.inputs.is_empty() {
+        let nu = fleet.n_inputs();
+        let mut u = vec![0.0; spec.count * nu];
+        fleet.inputs_into(&mut u)?;
+        for row in u.chunks_exact_mut(nu) {
+            for &(k, v) in &spec.inputs {
+                row[k] = v;
+            }
         }
-        for (kind, p) in &spec.disturbances {
-            fleet.add_disturbance(i, registry::disturbance(kind, p)?)?;
+        fleet.set_inputs(&u)?;
+    }
+    let controller = match &spec.controller {
+        Some((kind, p)) => Some(registry::controller(kind, p, &info)?),
+        None => None,
+    };
+    let disturbances: Vec<_> =
+        spec.disturbances.iter().map(|(kind, p)| registry::disturbance(kind, p)).collect::<std::result::Result<_, _>>()?;
+    for i in 0..spec.count {
+        if let Some(c) = &controller {
+            fleet.set_controller(i, Some(c.boxed_clone()))?;
+        }
+        for d in &disturbances {
+            fleet.add_disturbance(i, d.boxed_clone())?;
         }
     }
     Ok(fleet)
 }
 
-fn state_overrides(
+/// Overrides of named signals (`<name>_deg` for angles) from a table: (index, SI value).
+fn overrides(
     ctx: &Ctx,
     t: &Spanned<toml::Table>,
     prefix: &str,
-    info: &vesselsim_core::vessel::VesselInfo,
+    signals: &[vesselsim_core::vessel::Signal],
+    what: &str,
 ) -> Result<Vec<(usize, f64)>> {
     let p = ctx.table_to_params(t, prefix, &[])?;
     let mut out = Vec::new();
     for (k, v) in &p {
         let (name, scale) = match k.strip_suffix("_deg") {
-            Some(base) if info.states.iter().any(|s| s.name == base && s.unit == "rad") => (base, DEG),
+            Some(base) if signals.iter().any(|s| s.name == base && s.unit == "rad") => (base, DEG),
             _ => (k.as_str(), 1.0),
         };
-        let Some(idx) = info.states.iter().position(|s| s.name == name) else {
-            let mut names: Vec<String> = info.states.iter().map(|s| s.name.to_string()).collect();
-            names.extend(info.states.iter().filter(|s| s.unit == "rad").map(|s| format!("{}_deg", s.name)));
+        let Some(idx) = signals.iter().position(|s| s.name == name) else {
+            let mut names: Vec<String> = signals.iter().map(|s| s.name.to_string()).collect();
+            names.extend(signals.iter().filter(|s| s.unit == "rad").map(|s| format!("{}_deg", s.name)));
             return Err(ctx.param_err(
                 &t.span(),
                 prefix,
-                ParamError::new(k.clone(), format!("unknown state; allowed: {}", names.join(", "))),
+                ParamError::new(k.clone(), format!("unknown {what}; allowed: {}", names.join(", "))),
             ));
         };
         match v {
@@ -448,6 +460,15 @@ fn state_overrides(
     Ok(out)
 }
 
+fn state_overrides(
+    ctx: &Ctx,
+    t: &Spanned<toml::Table>,
+    prefix: &str,
+    info: &vesselsim_core::vessel::VesselInfo,
+) -> Result<Vec<(usize, f64)>> {
+    overrides(ctx, t, prefix, &info.states, "state")
+}
+
 fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpec]) -> Result<FleetSpec> {
     let prefix = format!("fleet[{g}]");
     let fl = f.get_ref();
@@ -456,11 +477,6 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
         None => ParamMap::new(),
         Some(t) => ctx.table_to_params(t, &format!("{prefix}.params"), &[])?,
     };
-    let factory = registry::model(&vessel, &params).map_err(|e| match e.key.as_str() {
-        "vessel" => ctx.err(fl.vessel.span(), format!("{prefix}.vessel"), e.message),
-        _ => ctx.param_err(&fl.params.as_ref().map(|p| p.span()).unwrap_or(f.span()), &format!("{prefix}.params"), e),
-    })?;
-    let info = factory.info();
     let count = match &fl.count {
         None => 1,
         Some(c) if (1..=MAX_VESSELS).contains(c.get_ref()) => *c.get_ref() as usize,
@@ -472,6 +488,21 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
             ))
         }
     };
+    let params_span = fl.params.as_ref().map(|p| p.span()).unwrap_or(f.span());
+    let param_err = |e: ParamError| match e.key.as_str() {
+        "vessel" => ctx.err(fl.vessel.span(), format!("{prefix}.vessel"), e.message),
+        _ => ctx.param_err(&params_span, &format!("{prefix}.params"), e),
+    };
+    let (shared, per_vessel) = registry::split_per_vessel(&vessel, &params, count).map_err(param_err)?;
+    let factory = registry::model(&vessel, &shared).map_err(param_err)?;
+    if !per_vessel.is_empty() {
+        // every vessel's parameter set must make a model
+        factory.fleet_with(count, StepConfig::default(), 0, &per_vessel).map_err(|e| match e {
+            vesselsim_core::error::CoreError::Parameter { key, message } => param_err(ParamError::new(key, message)),
+            other => ctx.err(params_span.clone(), format!("{prefix}.params"), other.to_string()),
+        })?;
+    }
+    let info = factory.info();
     let name = match &fl.name {
         Some(n) => {
             let s = n.get_ref();
@@ -496,6 +527,10 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
             }
             s
         }
+    };
+    let inputs = match &fl.inputs {
+        None => vec![],
+        Some(t) => overrides(ctx, t, &format!("{prefix}.inputs"), &info.inputs, "input")?,
     };
     let initial = match &fl.initial {
         None => vec![],
@@ -550,7 +585,7 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
         registry::disturbance(&kind, &p).map_err(|e| ctx.param_err(&t.span(), &what, e))?;
         disturbances.push((kind, p));
     }
-    Ok(FleetSpec { name, vessel, count, params, initial, disperse, controller, disturbances })
+    Ok(FleetSpec { name, vessel, count, params, initial, inputs, disperse, controller, disturbances })
 }
 
 #[cfg(test)]
@@ -650,5 +685,104 @@ mod tests {
             assert!((psi - 10.0).abs() <= 5.0, "{psi}");
         }
         assert_ne!(a[5], a[12]);
+    }
+
+    fn states(f: &dyn AnyFleet) -> Vec<f64> {
+        let mut x = vec![0.0; f.len() * f.nx()];
+        f.states_into(&mut x).unwrap();
+        x
+    }
+
+    #[test]
+    fn nominal_actuators_are_held_under_a_heading_autopilot() {
+        // the tanker (80 rpm) and the container ship (70 rpm) keep their speed within 3 % over
+        // 600 s of steering to 30 deg: only the rudder is the autopilot's
+        for vessel in ["tanker", "container"] {
+            let src = format!(
+                "[simulation]\ndt = 0.1\nduration = 600.0\n[[fleet]]\nvessel = \"{vessel}\"\n\
+                 controller = {{ type = \"heading_pid\", heading_deg = 30.0 }}\n"
+            );
+            let s = Scenario::from_toml_str(&src, "s.toml").unwrap();
+            let mut f = s.build().unwrap();
+            let nu0 = {
+                let mut v = [0.0; 6];
+                f[0].nu_into(&mut v).unwrap();
+                v
+            };
+            f[0].step(s.steps());
+            let mut nu = [0.0; 6];
+            f[0].nu_into(&mut nu).unwrap();
+            let (u0, u1) = (nu0[0].hypot(nu0[1]), nu[0].hypot(nu[1]));
+            assert!((u1 / u0 - 1.0).abs() < 0.03, "{vessel}: speed {u0} -> {u1} m/s");
+            let mut eta = [0.0; 6];
+            f[0].eta_into(&mut eta).unwrap();
+            assert!((eta[5].to_degrees() - 30.0).abs() < 3.0, "{vessel} steered: psi = {} deg", eta[5].to_degrees());
+        }
+    }
+
+    #[test]
+    fn inputs_set_the_held_commands() {
+        let src = format!("{HEAD}[[fleet]]\nvessel = \"container\"\ncount = 2\ninputs = {{ n_c_rpm = 60.0, delta_c_deg = 2.0 }}\n");
+        let f = Scenario::from_toml_str(&src, "s.toml").unwrap().build().unwrap();
+        let mut u = vec![0.0; 4];
+        f[0].inputs_into(&mut u).unwrap();
+        assert_eq!(u, vec![2.0 * DEG, 60.0, 2.0 * DEG, 60.0]);
+        let e = err_of(&format!("{HEAD}[[fleet]]\nvessel = \"container\"\ninputs = {{ n_rpm = 60.0 }}\n"));
+        assert!(e.contains("s.toml:6: fleet[0].inputs.n_rpm") && e.contains("unknown input; allowed: delta_c, n_c_rpm"), "{e}");
+        // without the key the nominal actuators are held
+        let f = Scenario::from_toml_str(&format!("{HEAD}[[fleet]]\nvessel = \"tanker\"\n"), "s.toml").unwrap().build().unwrap();
+        let mut u = vec![0.0; 2];
+        f[0].inputs_into(&mut u).unwrap();
+        assert_eq!(u, vec![0.0, 80.0]);
+    }
+
+    #[test]
+    fn per_vessel_parameters_from_a_scenario_match_one_vessel_fleets_bit_for_bit() {
+        let nr = [-166e-5, -140e-5, -190e-5];
+        let src = format!(
+            "{HEAD}[[fleet]]\nvessel = \"mariner\"\ncount = 3\nparams = {{ Nr = [{}, {}, {}], u0 = 7.0 }}\n\
+             controller = {{ type = \"heading_pid\", heading_deg = 20.0 }}\n",
+            nr[0], nr[1], nr[2]
+        );
+        let s = Scenario::from_toml_str(&src, "s.toml").unwrap();
+        let mut f = s.build().unwrap();
+        assert!(f[0].is_per_vessel());
+        let k = f[0].param_decls().iter().position(|d| d.name == "Nr").unwrap();
+        assert_eq!(f[0].param_values(k), nr.to_vec());
+        f[0].step(s.steps());
+        let all = states(f[0].as_ref());
+        for (i, v) in nr.iter().enumerate() {
+            let one = src.replace("count = 3", "count = 1").replace(&format!("[{}, {}, {}]", nr[0], nr[1], nr[2]), &v.to_string());
+            let s1 = Scenario::from_toml_str(&one, "s.toml").unwrap();
+            let mut f1 = s1.build().unwrap();
+            f1[0].step(s1.steps());
+            assert_eq!(states(f1[0].as_ref()), all[i * 7..(i + 1) * 7], "vessel {i}");
+        }
+        assert_ne!(all[0..7], all[7..14], "the yaw damping differs");
+        let e = err_of(&src.replace("count = 3", "count = 2"));
+        assert!(e.contains("fleet[0].params.Nr") && e.contains("3 values: give one, or one per vessel (2)"), "{e}");
+        let bad = src.replace(&format!("Nr = [{}, {}, {}]", nr[0], nr[1], nr[2]), "m = [0.00798, 0.00798, -1.0]");
+        let e = err_of(&bad);
+        assert!(e.contains("s.toml:7: fleet[0].params.m[vessel 2]: value -1 out of range > 0"), "{e}");
+    }
+
+    #[test]
+    fn groups_draw_from_their_own_streams() {
+        // group 1 of seed 7 is not group 0 of seed 8 (the old seed + group rule made them equal)
+        let group = "[[fleet]]\nvessel = \"mariner\"\ncount = 2\ndisturbances = [ { type = \"gauss_markov_current\", sigma = 0.05 } ]\n";
+        let two = format!("{HEAD}seed = 7\n{group}{group}");
+        let one = format!("{HEAD}seed = 8\n{group}");
+        let s2 = Scenario::from_toml_str(&two, "s.toml").unwrap();
+        let s1 = Scenario::from_toml_str(&one, "s.toml").unwrap();
+        let (mut a, mut b) = (s2.build().unwrap(), s1.build().unwrap());
+        for f in a.iter_mut().chain(b.iter_mut()) {
+            f.step(100);
+        }
+        assert_ne!(states(a[0].as_ref()), states(a[1].as_ref()), "the groups differ");
+        assert_ne!(states(a[1].as_ref()), states(b[0].as_ref()));
+        // and a group is reproducible
+        let mut again = s2.build().unwrap();
+        again[1].step(100);
+        assert_eq!(states(a[1].as_ref()), states(again[1].as_ref()));
     }
 }
