@@ -230,12 +230,13 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             if !(dt > 0.0 && dt.is_finite()) {
                 return Err(Error::Param(crate::params::ParamError::new("dt", format!("value {dt} must be > 0"))));
             }
-            let mut base = crate::trial::TrialSpec::new(&vessel, crate::trial::Manoeuvre::Turn { rudder: 0.0 }, 1.0);
-            base.config = StepConfig { dt, method };
-            base.params = parse_params(&params)?;
-            base.initial = parse_numbers("initial", &initial)?;
-            base.inputs = parse_numbers("input", &inputs)?;
-            if csv.is_some() && !["turn", "zigzag", "stop"].contains(&kind.as_str()) {
+            let kind: crate::trial::TrialKind = kind.parse().map_err(Error::from)?;
+            let model = crate::trial::TrialModel::new(&vessel, &parse_params(&params)?)?;
+            let mut req = crate::trial::TrialRequest::new(kind);
+            req.base.config = StepConfig { dt, method };
+            req.base.initial = parse_numbers("initial", &initial)?;
+            req.base.inputs = parse_numbers("input", &inputs)?;
+            if csv.is_some() && !kind.has_trajectory() {
                 return Err(Error::Param(crate::params::ParamError::new("csv", "only for turn, zigzag and stop")));
             }
             if let Some(path) = &csv {
@@ -247,8 +248,6 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
                 }
             }
             let req = crate::trial::TrialRequest {
-                kind,
-                base,
                 rudder_deg,
                 switch_deg,
                 duration,
@@ -259,15 +258,17 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
                 release_rudder_deg,
                 angles_deg,
                 hold,
+                ..req
             };
-            let outcome = crate::trial::run_request(&req)?;
+            let outcome = model.run(&req)?;
             if let (Some(path), Some(run)) = (&csv, &outcome.run) {
                 write_atomically(path, &crate::trial::samples_csv(&run.samples))?;
             }
             if json {
-                out!("{}", serde_json::to_string_pretty(&outcome.report).unwrap_or_default());
+                let v = crate::trial::report_json(&vessel, &req, &outcome.report);
+                out!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
             } else {
-                print_trial(&outcome.report);
+                print_trial(&vessel, &req, &outcome.report);
                 if let Some(path) = &csv {
                     out!("  trajectory   {}", path.display());
                 }
@@ -336,152 +337,115 @@ fn write_atomically(path: &std::path::Path, text: &str) -> Result<(), Error> {
     })
 }
 
-fn print_trial(r: &serde_json::Value) {
-    let num = |key: &str| r.get(key).and_then(|v| v.as_f64());
+fn print_trial(vessel: &str, req: &crate::trial::TrialRequest, report: &crate::trial::TrialReport) {
+    use crate::trial::TrialReport as R;
     let show = |label: &str, v: Option<f64>, unit: &str| match v {
         Some(x) => out!("  {label:<26} {x:.6} {unit}"),
         None => out!("  {label:<26} not reached"),
     };
-    let kind = r["kind"].as_str().unwrap_or("");
-    out!(
-        "vesselsim trial {kind}: {} ({}, dt {} s)",
-        r["vessel"].as_str().unwrap_or(""),
-        r["integrator"].as_str().unwrap_or(""),
-        r["dt"]
-    );
-    match kind {
-        "turn" => {
-            show("rudder", num("rudder_deg"), "deg");
-            show("advance", num("advance"), "m");
-            show("transfer", num("transfer"), "m");
-            show("tactical diameter", num("tactical_diameter"), "m");
-            show("t90", num("t90"), "s");
-            show("t180", num("t180"), "s");
-            show("steady diameter", num("steady_diameter"), "m");
-            show("speed ratio U_ss/U0", num("speed_ratio"), "");
-            show("steady yaw rate", num("r_ss_deg_s"), "deg/s");
-            show("drift angle", num("drift_angle_deg"), "deg");
+    out!("vesselsim trial {}: {vessel} ({}, dt {} s)", req.kind, req.base.config.method, req.base.config.dt);
+    match report {
+        R::Turn(t) => {
+            let m = &t.metrics;
+            show("rudder", Some(t.rudder_deg), "deg");
+            show("advance", m.advance, "m");
+            show("transfer", m.transfer, "m");
+            show("tactical diameter", m.tactical_diameter, "m");
+            show("t90", m.t90, "s");
+            show("t180", m.t180, "s");
+            show("steady diameter", Some(m.steady_diameter), "m");
+            show("speed ratio U_ss/U0", Some(m.speed_ratio), "");
+            show("steady yaw rate", Some(m.r_ss_deg_s), "deg/s");
+            show("drift angle", Some(m.drift_angle_deg), "deg");
         }
-        "zigzag" => {
-            out!("  {:<26} {}/{} deg", "zig-zag", r["rudder_deg"], r["switch_deg"]);
-            let ex: Vec<String> = r["executes"]
-                .as_array()
-                .map(|a| a.iter().filter_map(|v| v.as_f64()).map(|t| format!("{t:.1}")).collect())
-                .unwrap_or_default();
+        R::ZigZag(z) => {
+            let m = &z.metrics;
+            out!("  {:<26} {}/{} deg", "zig-zag", z.rudder_deg, z.switch_deg);
+            let ex: Vec<String> = m.executes.iter().map(|t| format!("{t:.1}")).collect();
             out!("  {:<26} {} s", "executes", ex.join(", "));
-            show("first overshoot", num("first_overshoot_deg"), "deg");
-            show("second overshoot", num("second_overshoot_deg"), "deg");
-            show("initial turning time", num("initial_turning_time"), "s");
-            show("distance to switch", num("distance_to_switch"), "m");
-            show("period", num("period"), "s");
-            if let Some(n) = r.get("nomoto") {
-                show("Nomoto K (fitted)", n["k"].as_f64(), "1/s");
-                show("Nomoto T (fitted)", n["t"].as_f64(), "s");
+            show("first overshoot", m.first_overshoot_deg, "deg");
+            show("second overshoot", m.second_overshoot_deg, "deg");
+            show("initial turning time", m.initial_turning_time, "s");
+            show("distance to switch", m.distance_to_switch, "m");
+            show("period", m.period, "s");
+            if let Some(n) = &z.nomoto {
+                show("Nomoto K (fitted)", Some(n.k), "1/s");
+                show("Nomoto T (fitted)", Some(n.t), "s");
             }
-            if let Some(p) = num("norrbin_p") {
+            if let Some(p) = z.norrbin_p {
                 show("Norrbin P", Some(p), "");
             }
         }
-        "pullout" => {
-            show("rudder returned at", num("release_time"), "s");
-            show("returned to", num("release_rudder_deg"), "deg");
-            for side in ["starboard", "port"] {
-                let v = &r[side];
+        R::PullOut(p) => {
+            show("rudder returned at", Some(p.release_time), "s");
+            show("returned to", Some(p.release_rudder_deg), "deg");
+            for (side, v) in [("starboard", &p.starboard), ("port", &p.port)] {
                 out!(
                     "  {side:<26} rudder {:>6.2} deg: r at release {:.6}, at end {:.6} deg/s",
-                    v["rudder_deg"].as_f64().unwrap_or(f64::NAN),
-                    v["r_release_deg_s"].as_f64().unwrap_or(f64::NAN),
-                    v["r_end_deg_s"].as_f64().unwrap_or(f64::NAN)
+                    v.rudder_deg,
+                    v.r_release_deg_s,
+                    v.r_end_deg_s
                 );
             }
-            show("residual difference", num("residual_difference_deg_s"), "deg/s");
+            show("residual difference", Some(p.residual_difference_deg_s), "deg/s");
         }
-        "spiral" => {
-            show("hold per angle", num("hold"), "s");
+        R::Spiral(s) => {
+            show("hold per angle", Some(s.hold), "s");
             out!("  {:>10}  {:>12}  {:>12}", "rudder deg", "r deg/s", "r_dot deg/s2");
-            for p in r["points"].as_array().into_iter().flatten() {
-                out!(
-                    "  {:>10.3}  {:>12.6}  {:>12.2e}",
-                    p["rudder_deg"].as_f64().unwrap_or(f64::NAN),
-                    p["r_deg_s"].as_f64().unwrap_or(f64::NAN),
-                    p["r_dot_deg_s2"].as_f64().unwrap_or(f64::NAN)
-                );
+            for p in &s.points {
+                out!("  {:>10.3}  {:>12.6}  {:>12.2e}", p.rudder_deg, p.r_deg_s, p.r_dot_deg_s2);
             }
         }
-        "bech" => {
-            let pts = r["points"].as_array().cloned().unwrap_or_default();
-            let stride = (pts.len() / 25).max(1);
+        R::Bech(b) => {
+            let stride = (b.points.len() / 25).max(1);
             out!("  {:>10}  {:>12}  {:>10}", "r deg/s", "rudder deg", "u m/s");
-            for p in pts.iter().step_by(stride) {
-                out!(
-                    "  {:>10.4}  {:>12.6}  {:>10.4}",
-                    p["r_deg_s"].as_f64().unwrap_or(f64::NAN),
-                    p["rudder_deg"].as_f64().unwrap_or(f64::NAN),
-                    p["u"].as_f64().unwrap_or(f64::NAN)
-                );
+            for p in b.points.iter().step_by(stride) {
+                out!("  {:>10.4}  {:>12.6}  {:>10.4}", p.r_deg_s, p.rudder_deg, p.u);
             }
-            let folds = r["folds"].as_array().cloned().unwrap_or_default();
-            if folds.is_empty() {
+            if b.folds.is_empty() {
                 out!("  {:<26} none: the rudder needed grows monotonically with r (stable)", "folds");
             }
-            for f in &folds {
-                out!(
-                    "  {:<26} r = {:.4} deg/s at {:.6} deg",
-                    "fold",
-                    f["r_deg_s"].as_f64().unwrap_or(f64::NAN),
-                    f["rudder_deg"].as_f64().unwrap_or(f64::NAN)
-                );
+            for f in &b.folds {
+                out!("  {:<26} r = {:.4} deg/s at {:.6} deg", "fold", f.r_deg_s, f.rudder_deg);
             }
-            show("loop width", num("loop_width_deg"), "deg");
-            show("loop centre", num("loop_centre_deg"), "deg");
+            show("loop width", b.loop_width_deg, "deg");
+            show("loop centre", b.loop_centre_deg, "deg");
         }
-        "stability" => {
-            show("surge speed u0", num("u0"), "m/s");
-            let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
-            let a = &r["a"];
-            out!(
-                "  {:<26} [[{:.6e}, {:.6e}], [{:.6e}, {:.6e}]]",
-                "A (sway-yaw)",
-                f(&a[0][0]),
-                f(&a[0][1]),
-                f(&a[1][0]),
-                f(&a[1][1])
-            );
-            out!("  {:<26} [{:.6e}, {:.6e}] per rad", "b", f(&r["b"][0]), f(&r["b"][1]));
-            for (i, e) in r["eigenvalues"].as_array().into_iter().flatten().enumerate() {
-                out!("  {:<26} {:.6e} {:+.6e}i 1/s", format!("eigenvalue {}", i + 1), f(&e[0]), f(&e[1]));
+        R::Stability(s) => {
+            show("surge speed u0", Some(s.u0), "m/s");
+            let a = &s.a;
+            out!("  {:<26} [[{:.6e}, {:.6e}], [{:.6e}, {:.6e}]]", "A (sway-yaw)", a[0][0], a[0][1], a[1][0], a[1][1]);
+            out!("  {:<26} [{:.6e}, {:.6e}] per rad", "b", s.b[0], s.b[1]);
+            for (i, e) in s.eigenvalues.iter().enumerate() {
+                out!("  {:<26} {:.6e} {:+.6e}i 1/s", format!("eigenvalue {}", i + 1), e.0, e.1);
             }
-            out!("  {:<26} {}", "straight-line stable", r["stable"].as_bool() == Some(true));
-            show("Nomoto K", num("k"), "1/s");
-            show("Nomoto T1", num("t1"), "s");
-            show("Nomoto T2", num("t2"), "s");
-            show("Nomoto T3", num("t3"), "s");
+            out!("  {:<26} {}", "straight-line stable", s.stable);
+            show("Nomoto K", Some(s.k), "1/s");
+            show("Nomoto T1", s.t1, "s");
+            show("Nomoto T2", s.t2, "s");
+            show("Nomoto T3", Some(s.t3), "s");
         }
-        "stop" => {
-            show("stop criterion u <=", num("u_stop"), "m/s");
-            show("time to stop", num("time_to_stop"), "s");
-            show("track reach", num("track_reach"), "m");
-            if let Some(l) = num("track_reach_lengths") {
-                show("track reach / L", Some(l), "");
+        R::Stop(s) => {
+            let m = &s.metrics;
+            show("stop criterion u <=", Some(m.u_stop), "m/s");
+            show("time to stop", m.time_to_stop, "s");
+            show("track reach", m.track_reach, "m");
+            if let Some(l) = s.track_reach_lengths {
+                show("track reach / L", l, "");
             }
-            show("head reach", num("head_reach"), "m");
-            show("lateral deviation", num("lateral_deviation"), "m");
+            show("head reach", m.head_reach, "m");
+            show("lateral deviation", m.lateral_deviation, "m");
         }
-        _ => {
-            out!(
-                "  {:<26} L = {:.2} m, V = {:.4} m/s",
-                "ship",
-                num("length").unwrap_or(0.0),
-                num("speed").unwrap_or(0.0)
-            );
-            for c in r["criteria"].as_array().into_iter().flatten() {
+        R::Imo(r) => {
+            out!("  {:<26} L = {:.2} m, V = {:.4} m/s", "ship", r.length, r.speed);
+            for c in &r.criteria {
                 out!(
                     "  {:<62} {:>10.3} <= {:>10.3} {:<3}  {}",
-                    c["name"].as_str().unwrap_or(""),
-                    c["value"].as_f64().unwrap_or(f64::NAN),
-                    c["limit"].as_f64().unwrap_or(f64::NAN),
-                    c["unit"].as_str().unwrap_or(""),
-                    if c["pass"].as_bool() == Some(true) { "pass" } else { "FAIL" }
+                    c.name,
+                    c.value,
+                    c.limit,
+                    c.unit,
+                    if c.pass { "pass" } else { "FAIL" }
                 );
             }
         }

@@ -23,7 +23,19 @@ pub enum Error {
     /// From the engine.
     #[error(transparent)]
     Core(#[from] CoreError),
+    /// From the control crate (trials, designs).
+    #[error(transparent)]
+    Control(vesselsim_control::ControlError),
 }
 
 /// Result alias.
 pub type Result<T> = std::result::Result<T, Error>;
+
+impl From<vesselsim_control::ControlError> for Error {
+    fn from(e: vesselsim_control::ControlError) -> Self {
+        match e {
+            vesselsim_control::ControlError::Core(c) => Error::Core(c),
+            other => Error::Control(other),
+        }
+    }
+}

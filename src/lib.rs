@@ -25,7 +25,6 @@ pub use vesselsim_env as env;
 
 pub mod cli;
 pub mod error;
-pub mod linearise;
 pub mod params;
 pub mod registry;
 pub mod run;

@@ -409,8 +409,11 @@ pub fn build_fleet(
         Some((kind, p)) => Some(registry::controller(kind, p, &info)?),
         None => None,
     };
-    let disturbances: Vec<_> =
-        spec.disturbances.iter().map(|(kind, p)| registry::disturbance(kind, p)).collect::<std::result::Result<_, _>>()?;
+    let disturbances: Vec<_> = spec
+        .disturbances
+        .iter()
+        .map(|(kind, p)| registry::disturbance(kind, p))
+        .collect::<std::result::Result<_, _>>()?;
     for i in 0..spec.count {
         if let Some(c) = &controller {
             fleet.set_controller(i, Some(c.boxed_clone()))?;
@@ -722,15 +725,23 @@ mod tests {
 
     #[test]
     fn inputs_set_the_held_commands() {
-        let src = format!("{HEAD}[[fleet]]\nvessel = \"container\"\ncount = 2\ninputs = {{ n_c_rpm = 60.0, delta_c_deg = 2.0 }}\n");
+        let src = format!(
+            "{HEAD}[[fleet]]\nvessel = \"container\"\ncount = 2\ninputs = {{ n_c_rpm = 60.0, delta_c_deg = 2.0 }}\n"
+        );
         let f = Scenario::from_toml_str(&src, "s.toml").unwrap().build().unwrap();
         let mut u = vec![0.0; 4];
         f[0].inputs_into(&mut u).unwrap();
         assert_eq!(u, vec![2.0 * DEG, 60.0, 2.0 * DEG, 60.0]);
         let e = err_of(&format!("{HEAD}[[fleet]]\nvessel = \"container\"\ninputs = {{ n_rpm = 60.0 }}\n"));
-        assert!(e.contains("s.toml:6: fleet[0].inputs.n_rpm") && e.contains("unknown input; allowed: delta_c, n_c_rpm"), "{e}");
+        assert!(
+            e.contains("s.toml:6: fleet[0].inputs.n_rpm") && e.contains("unknown input; allowed: delta_c, n_c_rpm"),
+            "{e}"
+        );
         // without the key the nominal actuators are held
-        let f = Scenario::from_toml_str(&format!("{HEAD}[[fleet]]\nvessel = \"tanker\"\n"), "s.toml").unwrap().build().unwrap();
+        let f = Scenario::from_toml_str(&format!("{HEAD}[[fleet]]\nvessel = \"tanker\"\n"), "s.toml")
+            .unwrap()
+            .build()
+            .unwrap();
         let mut u = vec![0.0; 2];
         f[0].inputs_into(&mut u).unwrap();
         assert_eq!(u, vec![0.0, 80.0]);
@@ -752,7 +763,9 @@ mod tests {
         f[0].step(s.steps());
         let all = states(f[0].as_ref());
         for (i, v) in nr.iter().enumerate() {
-            let one = src.replace("count = 3", "count = 1").replace(&format!("[{}, {}, {}]", nr[0], nr[1], nr[2]), &v.to_string());
+            let one = src
+                .replace("count = 3", "count = 1")
+                .replace(&format!("[{}, {}, {}]", nr[0], nr[1], nr[2]), &v.to_string());
             let s1 = Scenario::from_toml_str(&one, "s.toml").unwrap();
             let mut f1 = s1.build().unwrap();
             f1[0].step(s1.steps());

@@ -4,9 +4,10 @@
 //! The spec quotes each figure to a fixed number of digits; `quoted` accepts half a unit of the
 //! last quoted digit (the rounding of the quotation), nothing more.
 
-use vesselsim::core::fleet::StepConfig;
+use vesselsim::core::fleet::{AnyFleet, StepConfig};
 use vesselsim::core::integrator::Method;
-use vesselsim::trial::{self, Manoeuvre, TrialSpec};
+use vesselsim::params::{ParamMap, ParamValue};
+use vesselsim::trial::{self, Manoeuvre, TrialModel, TrialSpec};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -19,7 +20,25 @@ fn quoted(value: f64, text: &str) {
 }
 
 fn spec(m: Manoeuvre, duration: f64, method: Method) -> TrialSpec {
-    TrialSpec { config: StepConfig { dt: 0.1, method }, ..TrialSpec::new("mariner", m, duration) }
+    TrialSpec { config: StepConfig { dt: 0.1, method }, ..TrialSpec::new(m, duration) }
+}
+
+fn ship(vessel: &str) -> TrialModel {
+    TrialModel::new(vessel, &ParamMap::new()).unwrap()
+}
+
+fn mariner() -> TrialModel {
+    ship("mariner")
+}
+
+/// The tanker as the spec's trials run it: in 200 m of water.
+fn tanker_200m() -> TrialModel {
+    TrialModel::new("tanker", &[("depth".to_string(), ParamValue::Number(200.0))].into()).unwrap()
+}
+
+/// A one-vessel fleet of `vessel` for the linearisation.
+fn fleet_of(vessel: &str, params: &ParamMap) -> Box<dyn AnyFleet> {
+    TrialModel::new(vessel, params).unwrap().fleet(StepConfig::default()).unwrap()
 }
 
 #[test]
@@ -48,7 +67,9 @@ fn mariner_turning_circles_match_the_spec_table() {
         ),
     ];
     for (method, rudder, e) in rows {
-        let (_, c) = trial::turning_circle(&spec(Manoeuvre::Turn { rudder: rudder * DEG }, 1200.0, method)).unwrap();
+        let (_, c) =
+            trial::turning_circle(&mariner().maker(), &spec(Manoeuvre::Turn { rudder: rudder * DEG }, 1200.0, method))
+                .unwrap();
         let got = [
             c.advance.unwrap(),
             c.transfer.unwrap(),
@@ -105,8 +126,11 @@ fn mariner_zigzags_match_the_spec_table() {
         ),
     ];
     for (method, a, executes, m, check, period) in rows {
-        let (_, z) =
-            trial::zigzag(&spec(Manoeuvre::ZigZag { rudder: a * DEG, switch: a * DEG }, 1000.0, method)).unwrap();
+        let (_, z) = trial::zigzag(
+            &mariner().maker(),
+            &spec(Manoeuvre::ZigZag { rudder: a * DEG, switch: a * DEG }, 1000.0, method),
+        )
+        .unwrap();
         assert_eq!(z.executes[0], 0.0);
         for (g, q) in z.executes[1..6].iter().zip(executes) {
             quoted(*g, q);
@@ -125,7 +149,9 @@ fn mariner_zigzags_match_the_spec_table() {
 fn mariner_imo_verdict() {
     // §12.3: limits 15.4263 / 33.1395 / 25 deg, advance 724.185 m, tactical 804.650 m, initial
     // turning 402.325 m; everything passes but the tactical diameter (1029.2 m = 6.395 L)
-    let r = trial::imo(&spec(Manoeuvre::Turn { rudder: 0.0 }, 1.0, Method::Rk4), None, 1200.0, 1000.0).unwrap();
+    let r =
+        trial::imo(&mariner().maker(), &spec(Manoeuvre::Turn { rudder: 0.0 }, 1.0, Method::Rk4), None, 1200.0, 1000.0)
+            .unwrap();
     quoted(r.length / r.speed, "20.8526");
     let by = |name: &str| r.criteria.iter().find(|c| c.name.contains(name)).unwrap().clone();
     quoted(by("advance").limit, "724.185");
@@ -145,8 +171,11 @@ fn mariner_imo_verdict() {
 fn nomoto_k_and_t_from_the_20_20_zigzag() {
     // §12.9: Mariner 20/20, RK4 0.1 s, 800 s: a = 0.995712, b = 1.54597e-4, c = 3.39641e-6,
     // T = 23.2725 s, K = 0.0360561; continuous T = 23.3475, K = 0.0361111
-    let (run, _) =
-        trial::zigzag(&spec(Manoeuvre::ZigZag { rudder: 20.0 * DEG, switch: 20.0 * DEG }, 800.0, Method::Rk4)).unwrap();
+    let (run, _) = trial::zigzag(
+        &mariner().maker(),
+        &spec(Manoeuvre::ZigZag { rudder: 20.0 * DEG, switch: 20.0 * DEG }, 800.0, Method::Rk4),
+    )
+    .unwrap();
     let d = vesselsim::control::manoeuvres::nomoto_discrete(&run.samples).unwrap();
     let [a, b, c] = d.abc.unwrap();
     quoted(a, "0.995712");
@@ -161,16 +190,24 @@ fn nomoto_k_and_t_from_the_20_20_zigzag() {
 
 #[test]
 fn trial_errors_name_the_problem() {
-    let e = trial::run_manoeuvre(&TrialSpec::new("supply", Manoeuvre::Turn { rudder: 0.1 }, 10.0)).unwrap_err();
-    assert!(e.to_string().contains("no rudder command"), "{e}");
-    let mut s = TrialSpec::new("tanker", Manoeuvre::Turn { rudder: 0.1 }, 10.0);
-    s.inputs = vec![("n_rpm".into(), 70.0)];
-    assert!(trial::run_manoeuvre(&s).unwrap_err().to_string().contains("inputs.n_rpm"));
-    s.inputs = vec![("delta_c".into(), 0.1)];
-    assert!(trial::run_manoeuvre(&s).unwrap_err().to_string().contains("set by the manoeuvre"));
-    let e = trial::imo(&TrialSpec::new("naval_vessel_rudder", Manoeuvre::Turn { rudder: 0.0 }, 1.0), None, 10.0, 10.0)
+    let e = trial::run_manoeuvre(&ship("supply").maker(), &TrialSpec::new(Manoeuvre::Turn { rudder: 0.1 }, 10.0))
         .unwrap_err();
-    assert!(e.to_string().contains("length"), "{e}");
+    assert!(e.to_string().contains("no rudder command"), "{e}");
+    let mut s = TrialSpec::new(Manoeuvre::Turn { rudder: 0.1 }, 10.0);
+    let tanker = ship("tanker");
+    s.inputs = vec![("n_rpm".into(), 70.0)];
+    assert!(trial::run_manoeuvre(&tanker.maker(), &s).unwrap_err().to_string().contains("inputs.n_rpm"));
+    s.inputs = vec![("delta_c".into(), 0.1)];
+    assert!(trial::run_manoeuvre(&tanker.maker(), &s).unwrap_err().to_string().contains("set by the manoeuvre"));
+    let e =
+        trial::run_manoeuvre(&mariner().maker(), &TrialSpec::new(Manoeuvre::Turn { rudder: 0.1 }, 1e15)).unwrap_err();
+    assert!(e.to_string().contains("duration: value 1000000000000000 s is 1e16 steps"), "{e}");
+    // the IMO criteria need the ship's length: a Nomoto model has none, the naval vessel's is its
+    // typed Lpp = 51.5 m
+    let short = TrialSpec::new(Manoeuvre::Turn { rudder: 0.0 }, 1.0);
+    let e = trial::imo(&ship("nomoto1").maker(), &short, None, 10.0, 10.0).unwrap_err();
+    assert!(e.to_string().contains("length: no length for 'nomoto1'"), "{e}");
+    assert_eq!(trial::imo(&ship("naval_vessel_rudder").maker(), &short, None, 10.0, 10.0).unwrap().length, 51.5);
 }
 
 #[test]
@@ -179,7 +216,8 @@ fn the_tanker_holds_its_shaft_speed_through_a_zigzag() {
     // stopped instead (n_c_rpm = 0) the same zig-zag ends much slower
     let zz = Manoeuvre::ZigZag { rudder: 10.0 * DEG, switch: 10.0 * DEG };
     let end_speed = |inputs: Vec<(String, f64)>| {
-        let (run, z) = trial::zigzag(&TrialSpec { inputs, ..TrialSpec::new("tanker", zz.clone(), 600.0) }).unwrap();
+        let (run, z) =
+            trial::zigzag(&ship("tanker").maker(), &TrialSpec { inputs, ..TrialSpec::new(zz.clone(), 600.0) }).unwrap();
         assert!(z.executes.len() >= 2, "{z:?}");
         run.samples.last().unwrap().speed()
     };
@@ -230,11 +268,10 @@ fn tanker_crash_stop_matches_the_spec() {
     // §12.7: n_c = -80 rpm at t = 0, rudder midships, RK4 h = 0.5, stop at u <= 0.05 m/s; from the
     // design speed 8.23 m/s in 200 m of water: time 617.0 s (first sample), track reach 2728.86 m
     // = 8.953 L, head reach 2720.59 m, lateral 114.44 m, "±1 %"
-    let mut s = TrialSpec::new("tanker", Manoeuvre::Stop { shaft: None }, 1500.0);
+    let mut s = TrialSpec::new(Manoeuvre::Stop { shaft: None }, 1500.0);
     s.config = StepConfig { dt: 0.5, method: Method::Rk4 };
-    s.params = [("depth".to_string(), vesselsim::params::ParamValue::Number(200.0))].into();
     s.initial = vec![("u".into(), 8.23)];
-    let (run, m) = trial::stopping(&s, 0.05).unwrap();
+    let (run, m) = trial::stopping(&tanker_200m().maker(), &s, 0.05).unwrap();
     let within = |v: f64, e: f64| (v / e - 1.0).abs() <= 0.01;
     assert!(within(m.track_reach.unwrap(), 2728.86), "{m:?}");
     assert!(within(m.head_reach.unwrap(), 2720.59) && within(m.lateral_deviation.unwrap(), 114.44), "{m:?}");
@@ -246,24 +283,26 @@ fn tanker_crash_stop_matches_the_spec() {
     // which the ship reaches after the stop criterion, and the trial reports it
     assert!(run.diverged.as_ref().is_some_and(|(td, r)| *td > t && r.contains("u_r > 0")), "{:?}", run.diverged);
     // a ship with no shaft command has no stopping test
-    let e = trial::stopping(&TrialSpec::new("mariner", Manoeuvre::Stop { shaft: None }, 10.0), 0.05).unwrap_err();
+    let e = trial::stopping(&ship("mariner").maker(), &TrialSpec::new(Manoeuvre::Stop { shaft: None }, 10.0), 0.05)
+        .unwrap_err();
     assert!(e.to_string().contains("no shaft command"), "{e}");
 }
 
 #[test]
 fn imo_for_a_ship_with_a_shaft_includes_the_stopping_test() {
-    let r = trial::imo(&TrialSpec::new("tanker", Manoeuvre::Turn { rudder: 0.0 }, 1.0), None, 1200.0, 600.0).unwrap();
+    let r =
+        trial::imo(&ship("tanker").maker(), &TrialSpec::new(Manoeuvre::Turn { rudder: 0.0 }, 1.0), None, 1200.0, 600.0)
+            .unwrap();
     let stop = r.criteria.iter().find(|c| c.name.contains("track reach")).unwrap();
     assert_eq!(stop.limit, 15.0 * 304.8);
     assert!(stop.pass && r.stopping.unwrap().track_reach == Some(stop.value));
     assert_eq!(r.criteria.len(), 7);
 }
 
-/// The tanker as the spec's trials run it: 200 m of water, from the design speed 8.23 m/s.
+/// The tanker's trials as the spec runs them (in [`tanker_200m`]): from the design speed 8.23 m/s.
 fn tanker(dt: f64) -> TrialSpec {
-    let mut t = TrialSpec::new("tanker", Manoeuvre::Turn { rudder: 0.0 }, 1.0);
+    let mut t = TrialSpec::new(Manoeuvre::Turn { rudder: 0.0 }, 1.0);
     t.config = StepConfig { dt, method: Method::Rk4 };
-    t.params = [("depth".to_string(), vesselsim::params::ParamValue::Number(200.0))].into();
     t.initial = vec![("u".into(), 8.23)];
     t
 }
@@ -272,9 +311,9 @@ fn tanker(dt: f64) -> TrialSpec {
 fn pullout_tests_match_the_spec() {
     // §12.6 Mariner ±20 deg, h = 0.2, rudder 0 at 600 s: r(600) = 0.594166 / -0.569831 deg/s,
     // r(1200) = 0.169468 / 0.169325 (one residual: stable)
-    let mut m = TrialSpec::new("mariner", Manoeuvre::Turn { rudder: 0.0 }, 1.0);
+    let mut m = TrialSpec::new(Manoeuvre::Turn { rudder: 0.0 }, 1.0);
     m.config = StepConfig { dt: 0.2, method: Method::Rk4 };
-    let p = trial::pullout(&m, 20.0 * DEG, 600.0, 0.0, 1200.0).unwrap();
+    let p = trial::pullout(&mariner().maker(), &m, 20.0 * DEG, 600.0, 0.0, 1200.0).unwrap();
     quoted(p.starboard.r_release_deg_s, "0.594166");
     quoted(p.port.r_release_deg_s, "-0.569831");
     quoted(p.starboard.r_end_deg_s, "0.169468");
@@ -283,14 +322,14 @@ fn pullout_tests_match_the_spec() {
     // and +0.0412825 (the second still drifting); pulled out to the loop centre (-0.51 deg in the
     // source's port-positive sense, +0.51 deg here): r(3000) = -0.163648 and +0.155158, two
     // residual rates: unstable
-    let p = trial::pullout(&tanker(0.5), 20.0 * DEG, 600.0, 0.0, 2400.0).unwrap();
+    let p = trial::pullout(&tanker_200m().maker(), &tanker(0.5), 20.0 * DEG, 600.0, 0.0, 2400.0).unwrap();
     quoted(p.port.r_end_deg_s, "-0.203722");
     quoted(p.starboard.r_end_deg_s, "0.0412825");
-    let p = trial::pullout(&tanker(0.5), 20.0 * DEG, 600.0, 0.51 * DEG, 3000.0).unwrap();
+    let p = trial::pullout(&tanker_200m().maker(), &tanker(0.5), 20.0 * DEG, 600.0, 0.51 * DEG, 3000.0).unwrap();
     quoted(p.port.r_end_deg_s, "-0.163648");
     quoted(p.starboard.r_end_deg_s, "0.155158");
     assert!(p.residual_difference_deg_s > 0.3);
-    assert!(trial::pullout(&m, 0.3, 700.0, 0.0, 600.0).is_err(), "release after the end");
+    assert!(trial::pullout(&mariner().maker(), &m, 0.3, 700.0, 0.0, 600.0).is_err(), "release after the end");
 }
 
 #[test]
@@ -300,7 +339,7 @@ fn tanker_direct_spiral_shows_the_hysteresis_loop() {
     let down = [10.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.0, 0.5, 0.0, -0.5, -1.0, -2.0, -3.0, -4.0, -6.0, -8.0, -10.0];
     let native: Vec<f64> = down.iter().copied().chain(down.iter().rev().skip(1).copied()).collect();
     let public: Vec<f64> = native.iter().map(|d| -d * DEG).collect();
-    let pts = trial::spiral(&tanker(1.0), &public, 2500.0).unwrap();
+    let pts = trial::spiral(&tanker_200m().maker(), &tanker(1.0), &public, 2500.0).unwrap();
     let r = |i: usize| pts[i].r_deg_s;
     assert!(pts.iter().zip(&native).all(|(p, d)| (p.rudder_deg + d).abs() < 1e-12));
     // down branch: 10, 2, 0, -0.5, -1 (not yet steady), -2, -10 deg
@@ -329,12 +368,11 @@ fn tanker_direct_spiral_shows_the_hysteresis_loop() {
 
 #[test]
 fn straight_line_stability_and_nomoto_constants() {
-    use vesselsim::linearise::sway_yaw;
-    use vesselsim::params::{ParamMap, ParamValue};
+    use vesselsim::control::linearise::sway_yaw;
     // §12.10 / A.1 Mariner at U0: A = [[-0.0369298, -2.58499], [-0.00101142, -0.100362]],
     // b = [-0.0630441, 0.00374282] per rad of command; eigenvalues -0.00847613, -0.128816;
     // T1 117.978, T2 7.76301, T3 18.5302 s, K 0.184992 1/s
-    let m = sway_yaw("mariner", &ParamMap::new(), None).unwrap();
+    let m = sway_yaw(fleet_of("mariner", &ParamMap::new()).as_ref(), None).unwrap();
     quoted(m.a[0][0], "-0.0369298");
     quoted(m.a[0][1], "-2.58499");
     quoted(m.a[1][0] * 1e3, "-1.01142");
@@ -353,7 +391,7 @@ fn straight_line_stability_and_nomoto_constants() {
     // T1 = -380.03, T2 = 14.387, T3 = 34.655 s; K = 0.10028 per rad of the source's rudder, which
     // turns it to port: -0.10028 per rad of starboard rudder here
     let depth: ParamMap = [("depth".to_string(), ParamValue::Number(200.0))].into();
-    let t = sway_yaw("tanker", &depth, None).unwrap();
+    let t = sway_yaw(fleet_of("tanker", &depth).as_ref(), None).unwrap();
     quoted(t.u0, "8.18");
     quoted(t.a[0][0], "-0.0157034");
     quoted(t.a[0][1], "-2.91353");
@@ -368,16 +406,15 @@ fn straight_line_stability_and_nomoto_constants() {
     quoted(t.k, "-0.10028");
     // the high-frequency gain K T3/(T1 T2) is positive: starboard rudder starts a starboard turn
     assert!(t.k * t.t3 / (t.t1.unwrap() * t.t2.unwrap()) > 0.0);
-    assert!(sway_yaw("supply", &ParamMap::new(), None).is_err());
+    assert!(sway_yaw(fleet_of("supply", &ParamMap::new()).as_ref(), None).is_err());
 }
 
 #[test]
 fn bech_reverse_spiral_finds_the_loop() {
-    use vesselsim::linearise::{folds, reverse_spiral};
-    use vesselsim::params::{ParamMap, ParamValue};
+    use vesselsim::control::linearise::{folds, reverse_spiral};
     // §12.5 Mariner (stable, monotone): rudder for r = -0.6, -0.3, -0.1, 0, 0.1, 0.3, 0.6 deg/s
     let rates = [-0.6, -0.3, -0.1, 0.0, 0.1, 0.3, 0.6];
-    let m = reverse_spiral("mariner", &ParamMap::new(), &rates).unwrap();
+    let m = reverse_spiral(fleet_of("mariner", &ParamMap::new()).as_ref(), &rates).unwrap();
     for (p, q) in m.iter().zip(["-29.607", "-3.991", "-1.693", "-1.108", "-0.531", "1.676", "21.357"]) {
         quoted(p.rudder_deg, q);
     }
@@ -388,7 +425,7 @@ fn bech_reverse_spiral_finds_the_loop() {
     // -0.962, 0.904, 0.502, 0.134, 2.377 deg here
     let depth: ParamMap = [("depth".to_string(), ParamValue::Number(200.0))].into();
     let grid: Vec<f64> = (-250..=250).map(|k| k as f64 * 0.001).collect();
-    let t = reverse_spiral("tanker", &depth, &grid).unwrap();
+    let t = reverse_spiral(fleet_of("tanker", &depth).as_ref(), &grid).unwrap();
     let f = folds(&t);
     assert_eq!(f.len(), 2, "{f:?}");
     quoted(f[0].r_deg_s, "-0.083");
@@ -407,9 +444,9 @@ fn bech_reverse_spiral_finds_the_loop() {
 fn nomoto_from_a_rudder_step_by_levenberg_marquardt() {
     // §12.9 (MSS exKT): Mariner, 5 deg command, Euler h = 0.1, 2000 samples (t <= 199.9 s), r in
     // deg/s, start (1/T, K) = (0.1, 1): K = 0.0906973, T = 22.6364 s
-    let mut s = TrialSpec::new("mariner", Manoeuvre::Turn { rudder: 5.0 * DEG }, 199.9);
+    let mut s = TrialSpec::new(Manoeuvre::Turn { rudder: 5.0 * DEG }, 199.9);
     s.config = StepConfig { dt: 0.1, method: Method::Euler };
-    let run = trial::run_manoeuvre(&s).unwrap();
+    let run = trial::run_manoeuvre(&mariner().maker(), &s).unwrap();
     assert_eq!(run.samples.len(), 2000);
     let t: Vec<f64> = run.samples.iter().map(|p| p.t).collect();
     let r: Vec<f64> = run.samples.iter().map(|p| p.r.to_degrees()).collect();
@@ -426,7 +463,7 @@ fn lq_heading_controller_of_the_mariner_sway_yaw_model() {
     // K = [-0.0966952, 5.23842, 0.316228]; P11 3.97561, P22 10772.3, P33 57.8849, P12 -191.383,
     // P13 -10.1686, P23 673.612; eig(A - BK) = -0.128996, -0.0169995 ± 0.0143588j
     use vesselsim::core::nalgebra::{DMatrix, DVector};
-    let s = vesselsim::linearise::sway_yaw("mariner", &vesselsim::params::ParamMap::new(), None).unwrap();
+    let s = vesselsim::control::linearise::sway_yaw(fleet_of("mariner", &ParamMap::new()).as_ref(), None).unwrap();
     let a = DMatrix::from_row_slice(3, 3, &[s.a[0][0], s.a[0][1], 0.0, s.a[1][0], s.a[1][1], 0.0, 0.0, 1.0, 0.0]);
     let b = DMatrix::from_row_slice(3, 1, &[s.b[0], s.b[1], 0.0]);
     let qx = DMatrix::from_diagonal(&DVector::from_vec(vec![0.0, 100.0, 1.0]));
@@ -456,8 +493,9 @@ fn lq_autopilot_settles_where_the_straight_running_rudder_says() {
     // a PD (LQ) autopilot holds the heading with δ = −K_p e in steady state, so it settles at
     // e = −δ₀/K_p with δ₀ the rudder for straight running (Bech at r = 0: −1.108 deg, §12.5) and
     // K_p = 1/√λ = 0.316228: e = 3.504 deg for ψ_d = 30 deg
-    use vesselsim::params::{ParamMap, ParamValue};
-    let d0 = vesselsim::linearise::reverse_spiral("mariner", &ParamMap::new(), &[0.0]).unwrap()[0].rudder_deg;
+    let d0 = vesselsim::control::linearise::reverse_spiral(fleet_of("mariner", &ParamMap::new()).as_ref(), &[0.0])
+        .unwrap()[0]
+        .rudder_deg;
     let factory = vesselsim::registry::model("mariner", &ParamMap::new()).unwrap();
     let info = factory.info();
     let mut f = factory.fleet(1, StepConfig::default(), 0).unwrap();
@@ -479,7 +517,6 @@ fn the_kalman_wave_filter_keeps_the_rudder_off_the_waves() {
     // motion at 0.8 rad/s: the plain PID moves the rudder with the waves, the same PID behind the
     // Kalman wave filter (§9.3) does not (measured: rudder std 3.06 against 0.59 deg), and both hold
     // the true heading (RMS 0.07 and 0.27 deg)
-    use vesselsim::params::{ParamMap, ParamValue};
     let run = |kind: &str| {
         let factory = vesselsim::registry::model("mariner", &ParamMap::new()).unwrap();
         let info = factory.info();
@@ -515,7 +552,6 @@ fn integral_smc_autopilot_turns_the_mariner_without_steady_error() {
     // the Mariner's hull asymmetry needs −1.108 deg of rudder to run straight (Bech, §12.5); the
     // integral term absorbs it, so the heading settles on the set-point, and the sliding
     // variable stays near its boundary layer
-    use vesselsim::params::{ParamMap, ParamValue};
     let factory = vesselsim::registry::model("mariner", &ParamMap::new()).unwrap();
     let info = factory.info();
     let mut f = factory.fleet(1, StepConfig::default(), 0).unwrap();
@@ -526,7 +562,9 @@ fn integral_smc_autopilot_turns_the_mariner_without_steady_error() {
     f.states_into(&mut x).unwrap();
     f.inputs_into(&mut u).unwrap();
     assert!((x[5].to_degrees() - 30.0).abs() < 0.01, "heading {} deg", x[5].to_degrees());
-    let d0 = vesselsim::linearise::reverse_spiral("mariner", &ParamMap::new(), &[0.0]).unwrap()[0].rudder_deg;
+    let d0 = vesselsim::control::linearise::reverse_spiral(fleet_of("mariner", &ParamMap::new()).as_ref(), &[0.0])
+        .unwrap()[0]
+        .rudder_deg;
     assert!((u[0].to_degrees() - d0).abs() < 0.01, "rudder {} deg vs straight-running {d0} deg", u[0].to_degrees());
     let bad: ParamMap = [("lambda".to_string(), ParamValue::Number(-1.0))].into();
     assert!(vesselsim::registry::controller("heading_smc", &bad, &info).is_err());
@@ -536,7 +574,6 @@ fn integral_smc_autopilot_turns_the_mariner_without_steady_error() {
 fn mras_autopilot_follows_its_reference_model_on_the_mariner() {
     // started at half the ideal gains, the adaptive autopilot steers the (nonlinear) Mariner to
     // 30 deg and its K_p grows towards the ideal one
-    use vesselsim::params::{ParamMap, ParamValue};
     let factory = vesselsim::registry::model("mariner", &ParamMap::new()).unwrap();
     let info = factory.info();
     let mut f = factory.fleet(1, StepConfig::default(), 0).unwrap();
@@ -559,6 +596,8 @@ fn mras_autopilot_follows_its_reference_model_on_the_mariner() {
     assert!(kp > kp0, "K_p adapts upwards from half the ideal: {kp0} -> {kp}");
     // a PD in steady state: the straight-running rudder δ₀ (Bech, −1.108 deg) = K_p(ψ_r − ψ), so
     // the heading settles δ₀/K_p off the set-point with the adapted K_p
-    let d0 = vesselsim::linearise::reverse_spiral("mariner", &ParamMap::new(), &[0.0]).unwrap()[0].rudder_deg;
+    let d0 = vesselsim::control::linearise::reverse_spiral(fleet_of("mariner", &ParamMap::new()).as_ref(), &[0.0])
+        .unwrap()[0]
+        .rudder_deg;
     assert!((psi - 30.0 - (-d0 / kp)).abs() < 0.01, "heading {psi} deg, expected {}", 30.0 - d0 / kp);
 }

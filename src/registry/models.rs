@@ -26,7 +26,7 @@ pub struct PerVessel {
 }
 
 /// A configured model that can make fleets and describe itself.
-pub trait ModelFactory {
+pub trait ModelFactory: Send + Sync {
     /// The model's self-description (with the configured parameter values).
     fn info(&self) -> VesselInfo;
     /// The model's parameter declarations.

@@ -42,8 +42,9 @@ def test_imo_verdict_and_errors():
     assert r["length"] == pytest.approx(160.93) and r["speed"] == pytest.approx(7.7175)
     with pytest.raises(ValueError, match="no rudder command"):
         vesselsim.trial("turn", "supply")
-    with pytest.raises(ValueError, match="length"):
-        vesselsim.trial("imo", "naval_vessel_rudder")
+    with pytest.raises(ValueError, match="no length for 'nomoto1'"):
+        vesselsim.trial("imo", "nomoto1", duration=10.0)
+    assert vesselsim.trial("imo", "naval_vessel_rudder", duration=10.0)["length"] == 51.5
     with pytest.raises(ValueError, match="allowed turn, zigzag, stop, pullout, spiral, bech, stability, imo"):
         vesselsim.trial("crash")
     with pytest.raises(ValueError, match="inputs.n_rpm"):

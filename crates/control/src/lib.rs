@@ -1,20 +1,27 @@
-//! vesselsim-control: controllers implementing core's `Controller` trait, and manoeuvres.
+//! vesselsim-control: controllers implementing core's `Controller` trait, guidance, observers,
+//! allocation, and manoeuvring trials (running them over any fleet, analysing them, typed
+//! reports) with linearisation.
 
 pub mod adaptive;
 pub mod allocation;
 pub mod constant;
 pub mod dp;
+pub mod error;
 pub mod guidance;
 pub mod heading_pid;
+pub mod linearise;
 pub mod lq;
 pub mod manoeuvres;
 pub mod observers;
 pub mod reference;
 pub mod rudder_schedule;
 pub mod sliding_mode;
+pub mod trial;
+pub mod trial_request;
 pub mod zigzag;
 
 pub use constant::ConstantCommand;
+pub use error::{ControlError, ControlResult};
 pub use guidance::{LosAutopilot, LosLaw};
 pub use heading_pid::{HeadingPid, HeadingPidGains};
 pub use rudder_schedule::RudderSchedule;

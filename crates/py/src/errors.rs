@@ -41,7 +41,7 @@ impl From<PyVsError> for PyErr {
         let msg = e.0.to_string();
         match e.0 {
             Error::Scenario { .. } => ScenarioError::new_err(msg),
-            Error::Param(_) => ParameterError::new_err(msg),
+            Error::Param(_) | Error::Control(_) => ParameterError::new_err(msg),
             Error::Core(c) => match c {
                 CoreError::EulerSingularity { .. }
                 | CoreError::QuaternionNotUnit { .. }

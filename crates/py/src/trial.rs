@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use vesselsim::core::fleet::StepConfig;
 use vesselsim::core::integrator::Method;
-use vesselsim::trial::{run_request, Manoeuvre, TrialRequest, TrialSpec};
+use vesselsim::trial::{report_json, TrialKind, TrialModel, TrialRequest};
 
 fn numbers(d: Option<&Bound<'_, PyDict>>, what: &str) -> PyResult<Vec<(String, f64)>> {
     let mut out = Vec::new();
@@ -52,13 +52,14 @@ pub fn run_trial<'py>(
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(param_error(format!("dt = {dt}: must be > 0")));
     }
-    let mut base = TrialSpec::new(vessel, Manoeuvre::Turn { rudder: 0.0 }, 1.0);
+    let kind: TrialKind = kind.parse().map_err(|e: vesselsim::control::ControlError| param_error(e.to_string()))?;
+    let model = TrialModel::new(vessel, &params_from_dict(params)?).map_err(PyVsError::from)?;
+    let mut base = TrialRequest::new(kind).base;
     base.config = StepConfig { dt, method };
-    base.params = params_from_dict(params)?;
     base.initial = numbers(initial, "initial")?;
     base.inputs = numbers(inputs, "inputs")?;
     let req = TrialRequest {
-        kind: kind.to_string(),
+        kind,
         base,
         rudder_deg,
         switch_deg,
@@ -71,8 +72,9 @@ pub fn run_trial<'py>(
         angles_deg,
         hold,
     };
-    let outcome = py.detach(|| run_request(&req)).map_err(PyVsError::from)?;
-    let json = serde_json::to_string(&outcome.report).map_err(|e| param_error(format!("internal: {e}")))?;
+    let outcome = py.detach(|| model.run(&req)).map_err(PyVsError::from)?;
+    let json = serde_json::to_string(&report_json(vessel, &req, &outcome.report))
+        .map_err(|e| param_error(format!("internal: {e}")))?;
     let Some(run) = outcome.run else { return Ok((json, None)) };
     let d = PyDict::new(py);
     let s = &run.samples;

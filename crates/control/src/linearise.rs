@@ -1,22 +1,47 @@
-//! Numerical linearisation and straight-line stability of a registry model (control.md §12.10):
+//! Numerical linearisation and straight-line stability of a model (control.md §12.10):
 //! Jacobians by central differences, the surge equilibrium, the sway–yaw block, its eigenvalues
-//! and the Nomoto constants of r/δ.
+//! and the Nomoto constants of r/δ, and Bech's reverse spiral as steady turns (§12.5). Over any
+//! fleet ([`AnyFleet`], vessel 0's model), with the rudder and shaft taken from the model's typed
+//! roles ([`VesselInfo`]).
 
-use crate::error::{Error, Result};
-use crate::params::{ParamError, ParamMap};
-use crate::registry;
-use vesselsim_core::fleet::{AnyFleet, StepConfig};
+use crate::error::{ControlError, ControlResult};
+use vesselsim_core::fleet::AnyFleet;
 use vesselsim_core::nalgebra::DMatrix;
+use vesselsim_core::vessel::VesselInfo;
 
-fn param(key: &str, message: impl Into<String>) -> Error {
-    Error::Param(ParamError::new(key, message))
+fn param(key: &str, message: impl Into<String>) -> ControlError {
+    ControlError::param(key, message)
 }
 
-/// A surface ship of the registry set up for steady-state analysis: its surge, sway, yaw and
-/// rudder indices and its nominal state.
-struct Ship {
-    info: vesselsim_core::vessel::VesselInfo,
-    fleet: Box<dyn AnyFleet>,
+/// Commands that hold the actuators of state `x`: the model's nominal commands, with the shaft
+/// command at the shaft state's speed (so an initial shaft speed is held) and the rudder
+/// midships.
+pub fn held_commands(info: &VesselInfo, x: &[f64]) -> Vec<f64> {
+    let mut u = info.nominal_input.clone();
+    if let Some(s) = info.shaft {
+        if let Some(k) = s.state {
+            u[s.command] = x[k];
+        }
+    }
+    if let Some(r) = info.rudder {
+        u[r.command] = 0.0;
+    }
+    u
+}
+
+/// The rudder command of a model.
+pub fn rudder_channel(info: &VesselInfo) -> ControlResult<usize> {
+    info.rudder.map(|a| a.command).ok_or_else(|| {
+        let names: Vec<&str> = info.inputs.iter().map(|s| s.name).collect();
+        param("vessel", format!("'{}' has no rudder command among its inputs {}", info.name, names.join(", ")))
+    })
+}
+
+/// A surface ship set up for steady-state analysis: its surge, sway, yaw and rudder indices and
+/// its nominal state.
+struct Ship<'a> {
+    info: VesselInfo,
+    fleet: &'a dyn AnyFleet,
     iu: usize,
     iv: usize,
     ir: usize,
@@ -25,26 +50,23 @@ struct Ship {
     x: Vec<f64>,
 }
 
-impl Ship {
-    fn new(vessel: &str, params: &ParamMap) -> Result<Self> {
-        let factory = registry::model(vessel, params)?;
-        let info = factory.info();
-        let fleet = factory.fleet(1, StepConfig::default(), 0)?;
+impl<'a> Ship<'a> {
+    fn new(fleet: &'a dyn AnyFleet) -> ControlResult<Self> {
+        let info = fleet.info();
         let idx = |name: &str| info.states.iter().position(|s| s.name == name);
         let (Some(iu), Some(iv), Some(ir)) = (idx("u"), idx("v"), idx("r")) else {
-            return Err(param("vessel", format!("'{vessel}' has no surge, sway and yaw states (u, v, r)")));
+            return Err(param("vessel", format!("'{}' has no surge, sway and yaw states (u, v, r)", info.name)));
         };
-        let rudder_in = crate::trial::rudder_channel(&info)?;
-        let rudder_state = idx("delta");
-        let mut x = vec![0.0; fleet.nx()];
-        fleet.states_into(&mut x)?;
+        let rudder_in = rudder_channel(&info)?;
+        let rudder_state = info.rudder.and_then(|r| r.state);
+        let x = info.nominal_state.clone();
         Ok(Ship { info, fleet, iu, iv, ir, rudder_in, rudder_state, x })
     }
 }
 
 /// Jacobians A = ∂f/∂x and B = ∂f/∂u at (x0, u0) by central differences with steps
 /// h_j = ε max(1, |z_j|), ε = 1e-6 (§12.10).
-pub fn jacobians(fleet: &dyn AnyFleet, x0: &[f64], u0: &[f64]) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+pub fn jacobians(fleet: &dyn AnyFleet, x0: &[f64], u0: &[f64]) -> ControlResult<(DMatrix<f64>, DMatrix<f64>)> {
     let (nx, nu) = (x0.len(), u0.len());
     let eps = 1e-6;
     let mut fp = vec![0.0; nx];
@@ -104,26 +126,26 @@ pub struct SwayYaw {
     pub t3: f64,
 }
 
-/// Linearise registry model `vessel` about straight running with the rudder midships: from
-/// its nominal state with v = r = 0 and the other commands holding the nominal actuators, the
-/// surge speed solved to equilibrium (u̇ = 0) unless `u0` (m/s) is given (a model without
+/// Linearise the model of `fleet` (vessel 0) about straight running with the rudder midships:
+/// from its nominal state with v = r = 0 and the other commands holding the nominal actuators,
+/// the surge speed solved to equilibrium (u̇ = 0) unless `u0` (m/s) is given (a model without
 /// propulsion, like the Mariner, is linearised at its nominal speed).
-pub fn sway_yaw(vessel: &str, params: &ParamMap, u0: Option<f64>) -> Result<SwayYaw> {
-    let Ship { info, fleet, iu, iv, ir, rudder_in, rudder_state, mut x } = Ship::new(vessel, params)?;
+pub fn sway_yaw(fleet: &dyn AnyFleet, u0: Option<f64>) -> ControlResult<SwayYaw> {
+    let Ship { info, fleet, iu, iv, ir, rudder_in, rudder_state, mut x } = Ship::new(fleet)?;
     x[iv] = 0.0;
     x[ir] = 0.0;
     if let Some(k) = rudder_state {
         x[k] = 0.0;
     }
-    let u = crate::trial::held_commands(&info, &x, rudder_in);
-    let has_propulsion = info.inputs.iter().any(|s| s.name.starts_with("n_c"));
+    let u = held_commands(&info, &x);
+    let has_propulsion = info.shaft.is_some();
     x[iu] = match u0 {
         Some(v) if v > 0.0 && v.is_finite() => v,
         Some(v) => return Err(param("u0", format!("value {v}: must be > 0"))),
-        None if has_propulsion => surge_equilibrium(fleet.as_ref(), &x, &u, iu)?,
+        None if has_propulsion => surge_equilibrium(fleet, &x, &u, iu)?,
         None => x[iu],
     };
-    let (a_full, b_full) = jacobians(fleet.as_ref(), &x, &u)?;
+    let (a_full, b_full) = jacobians(fleet, &x, &u)?;
     let a = [[a_full[(iv, iv)], a_full[(iv, ir)]], [a_full[(ir, iv)], a_full[(ir, ir)]]];
     let b = match rudder_state {
         Some(k) => [a_full[(iv, k)], a_full[(ir, k)]],
@@ -163,10 +185,10 @@ pub fn sway_yaw(vessel: &str, params: &ParamMap, u0: Option<f64>) -> Result<Sway
 
 /// The surge speed with u̇ = 0 at the other states of `x` and commands `u` (m/s): the secant
 /// method from the nominal speed.
-fn surge_equilibrium(fleet: &dyn AnyFleet, x: &[f64], u: &[f64], iu: usize) -> Result<f64> {
+fn surge_equilibrium(fleet: &dyn AnyFleet, x: &[f64], u: &[f64], iu: usize) -> ControlResult<f64> {
     let mut d = vec![0.0; x.len()];
     let mut z = x.to_vec();
-    let mut f = |s: f64, z: &mut Vec<f64>| -> Result<f64> {
+    let mut f = |s: f64, z: &mut Vec<f64>| -> ControlResult<f64> {
         z[iu] = s;
         fleet.derivative_of(0, 0.0, z, u, &mut d)?;
         Ok(d[iu])
@@ -201,18 +223,18 @@ pub struct SteadyTurn {
     pub v: f64,
 }
 
-/// Bech's reverse spiral (§12.5) computed as steady states: for every yaw rate (deg/s) of
-/// `rates_deg_s`, in order, solve u̇ = v̇ = ṙ = 0 for (u, v, δ) by Newton's method with
-/// central-difference Jacobians, continuing from the previous solution. The rudder state (if
-/// any) equals its command, the other commands hold the nominal actuators.
-pub fn reverse_spiral(vessel: &str, params: &ParamMap, rates_deg_s: &[f64]) -> Result<Vec<SteadyTurn>> {
-    let Ship { info, fleet, iu, iv, ir, rudder_in, rudder_state, mut x } = Ship::new(vessel, params)?;
-    let mut u = crate::trial::held_commands(&info, &x, rudder_in);
+/// Bech's reverse spiral (§12.5) of the model of `fleet` (vessel 0) computed as steady states:
+/// for every yaw rate (deg/s) of `rates_deg_s`, in order, solve u̇ = v̇ = ṙ = 0 for (u, v, δ) by
+/// Newton's method with central-difference Jacobians, continuing from the previous solution. The
+/// rudder state (if any) equals its command, the other commands hold the nominal actuators.
+pub fn reverse_spiral(fleet: &dyn AnyFleet, rates_deg_s: &[f64]) -> ControlResult<Vec<SteadyTurn>> {
+    let Ship { info, fleet, iu, iv, ir, rudder_in, rudder_state, mut x } = Ship::new(fleet)?;
+    let mut u = held_commands(&info, &x);
     let limit = info.inputs[rudder_in].limits.map(|l| l[1]).unwrap_or(f64::INFINITY);
     let deg = std::f64::consts::PI / 180.0;
     let mut d = vec![0.0; x.len()];
     // residual (u̇, v̇, ṙ) at unknowns z = (u, v, δ) and yaw rate r
-    let mut residual = |z: [f64; 3], r: f64, x: &mut Vec<f64>, u: &mut Vec<f64>| -> Result<[f64; 3]> {
+    let mut residual = |z: [f64; 3], r: f64, x: &mut Vec<f64>, u: &mut Vec<f64>| -> ControlResult<[f64; 3]> {
         x[iu] = z[0];
         x[iv] = z[1];
         x[ir] = r;
@@ -225,7 +247,7 @@ pub fn reverse_spiral(vessel: &str, params: &ParamMap, rates_deg_s: &[f64]) -> R
     };
     let u_nominal = x[iu];
     // Newton from z at yaw rate rd (deg/s)
-    let mut newton = |z: &mut [f64; 3], rd: f64| -> Result<()> {
+    let mut newton = |z: &mut [f64; 3], rd: f64| -> ControlResult<()> {
         let r = rd * deg;
         for _ in 0..50 {
             let g = residual(*z, r, &mut x, &mut u)?;
