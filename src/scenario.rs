@@ -370,7 +370,9 @@ impl Scenario {
 /// Build one fleet group from its spec: the model (shared, or per vessel where `params` gives a
 /// list per vessel), the RNG streams of group `group`, initial states with dispersion drawn
 /// from the dispersion streams, held commands, and the controller and disturbances — each built
-/// once for the group and cloned per vessel.
+/// once for the group and cloned per vessel. A controller's default gains are designed on the
+/// group's nominal model (its shared parameters), not on each vessel's: the autopilot of a
+/// robustness study is the one designed for the nominal ship.
 pub fn build_fleet(
     spec: &FleetSpec,
     group: usize,
@@ -378,7 +380,9 @@ pub fn build_fleet(
     seed: u64,
     threads: Option<usize>,
 ) -> Result<Box<dyn AnyFleet>> {
-    let (mut fleet, info) = registry::fleet(&spec.vessel, &spec.params, spec.count, config, seed)?;
+    let (shared, per_vessel) = registry::split_per_vessel(&spec.vessel, &spec.params, spec.count)?;
+    let factory = registry::model(&spec.vessel, &shared)?;
+    let mut fleet = factory.fleet_with(spec.count, config, seed, &per_vessel)?;
     fleet.set_rng_streams(seed, group as u64, 0);
     fleet.set_threads(threads)?;
     let nx = fleet.nx();
@@ -406,7 +410,10 @@ pub fn build_fleet(
         fleet.set_inputs(&u)?;
     }
     let controller = match &spec.controller {
-        Some((kind, p)) => Some(registry::controller(kind, p, &info)?),
+        Some((kind, p)) => {
+            let nominal = factory.fleet(1, config, seed)?;
+            Some(registry::controller(kind, p, &registry::VesselContext::of(nominal.as_ref()))?)
+        }
         None => None,
     };
     let disturbances: Vec<_> = spec
@@ -577,7 +584,9 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
         Some(t) => {
             let what = format!("{prefix}.controller");
             let (kind, p) = typed(t, &what)?;
-            registry::controller(&kind, &p, &info).map_err(|e| ctx.param_err(&t.span(), &what, e))?;
+            let probe = factory.fleet(1, StepConfig::default(), 0)?;
+            registry::controller(&kind, &p, &registry::VesselContext::of(probe.as_ref()))
+                .map_err(|e| ctx.param_err(&t.span(), &what, e))?;
             Some((kind, p))
         }
     };
@@ -752,7 +761,7 @@ mod tests {
         let nr = [-166e-5, -140e-5, -190e-5];
         let src = format!(
             "{HEAD}[[fleet]]\nvessel = \"mariner\"\ncount = 3\nparams = {{ Nr = [{}, {}, {}], u0 = 7.0 }}\n\
-             controller = {{ type = \"heading_pid\", heading_deg = 20.0 }}\n",
+             controller = {{ type = \"heading_pid\", heading_deg = 20.0, nomoto_k = 0.18, nomoto_t = 107.0 }}\n",
             nr[0], nr[1], nr[2]
         );
         let s = Scenario::from_toml_str(&src, "s.toml").unwrap();

@@ -497,12 +497,13 @@ fn lq_autopilot_settles_where_the_straight_running_rudder_says() {
         .unwrap()[0]
         .rudder_deg;
     let factory = vesselsim::registry::model("mariner", &ParamMap::new()).unwrap();
-    let info = factory.info();
     let mut f = factory.fleet(1, StepConfig::default(), 0).unwrap();
     let p: ParamMap =
         [("heading_deg".to_string(), ParamValue::Number(30.0)), ("lambda".to_string(), ParamValue::Number(10.0))]
             .into();
-    f.set_controller(0, Some(vesselsim::registry::controller("heading_lq", &p, &info).unwrap())).unwrap();
+    let c =
+        vesselsim::registry::controller("heading_lq", &p, &vesselsim::registry::VesselContext::of(f.as_ref())).unwrap();
+    f.set_controller(0, Some(c)).unwrap();
     f.step(30_000);
     let mut x = vec![0.0; f.nx()];
     f.states_into(&mut x).unwrap();
@@ -519,9 +520,14 @@ fn the_kalman_wave_filter_keeps_the_rudder_off_the_waves() {
     // the true heading (RMS 0.07 and 0.27 deg)
     let run = |kind: &str| {
         let factory = vesselsim::registry::model("mariner", &ParamMap::new()).unwrap();
-        let info = factory.info();
         let mut f = factory.fleet(1, StepConfig::default(), 3).unwrap();
-        f.set_controller(0, Some(vesselsim::registry::controller(kind, &ParamMap::new(), &info).unwrap())).unwrap();
+        let c = vesselsim::registry::controller(
+            kind,
+            &ParamMap::new(),
+            &vesselsim::registry::VesselContext::of(f.as_ref()),
+        )
+        .unwrap();
+        f.set_controller(0, Some(c)).unwrap();
         let wf: ParamMap =
             [("sigma_yaw_deg".to_string(), ParamValue::Number(2.0)), ("omega0".to_string(), ParamValue::Number(0.8))]
                 .into();
@@ -553,10 +559,11 @@ fn integral_smc_autopilot_turns_the_mariner_without_steady_error() {
     // integral term absorbs it, so the heading settles on the set-point, and the sliding
     // variable stays near its boundary layer
     let factory = vesselsim::registry::model("mariner", &ParamMap::new()).unwrap();
-    let info = factory.info();
     let mut f = factory.fleet(1, StepConfig::default(), 0).unwrap();
     let p: ParamMap = [("heading_deg".to_string(), ParamValue::Number(30.0))].into();
-    f.set_controller(0, Some(vesselsim::registry::controller("heading_smc", &p, &info).unwrap())).unwrap();
+    let c = vesselsim::registry::controller("heading_smc", &p, &vesselsim::registry::VesselContext::of(f.as_ref()))
+        .unwrap();
+    f.set_controller(0, Some(c)).unwrap();
     f.step(20_000);
     let (mut x, mut u) = (vec![0.0; f.nx()], vec![0.0; 1]);
     f.states_into(&mut x).unwrap();
@@ -567,7 +574,8 @@ fn integral_smc_autopilot_turns_the_mariner_without_steady_error() {
         .rudder_deg;
     assert!((u[0].to_degrees() - d0).abs() < 0.01, "rudder {} deg vs straight-running {d0} deg", u[0].to_degrees());
     let bad: ParamMap = [("lambda".to_string(), ParamValue::Number(-1.0))].into();
-    assert!(vesselsim::registry::controller("heading_smc", &bad, &info).is_err());
+    assert!(vesselsim::registry::controller("heading_smc", &bad, &vesselsim::registry::VesselContext::of(f.as_ref()))
+        .is_err());
 }
 
 #[test]
@@ -575,14 +583,15 @@ fn mras_autopilot_follows_its_reference_model_on_the_mariner() {
     // started at half the ideal gains, the adaptive autopilot steers the (nonlinear) Mariner to
     // 30 deg and its K_p grows towards the ideal one
     let factory = vesselsim::registry::model("mariner", &ParamMap::new()).unwrap();
-    let info = factory.info();
     let mut f = factory.fleet(1, StepConfig::default(), 0).unwrap();
     let p: ParamMap = [
         ("heading_deg".to_string(), ParamValue::Number(30.0)),
         ("initial_fraction".to_string(), ParamValue::Number(0.5)),
     ]
     .into();
-    f.set_controller(0, Some(vesselsim::registry::controller("heading_mras", &p, &info).unwrap())).unwrap();
+    let c = vesselsim::registry::controller("heading_mras", &p, &vesselsim::registry::VesselContext::of(f.as_ref()))
+        .unwrap();
+    f.set_controller(0, Some(c)).unwrap();
     let mut snap = vesselsim::core::recorder::Snapshot::default();
     f.snapshot(&mut snap);
     let gain = |s: &vesselsim::core::recorder::Snapshot, k: &str| s.extras[0].iter().find(|(n, _)| n == k).map(|e| e.1);

@@ -6,7 +6,60 @@ use super::{spec, spec_named};
 use crate::params::{check_keys, check_keys_of, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use vesselsim_control::{ConstantCommand, HeadingPid, HeadingPidGains, LosAutopilot, LosLaw, ZigZag};
 use vesselsim_core::controller::Controller;
+use vesselsim_core::fleet::AnyFleet;
 use vesselsim_core::vessel::VesselInfo;
+
+/// What a controller is built for: the model's description and, on demand, its first-order
+/// Nomoto constants K, T — the model's own (a Nomoto-type model), or from its linearisation
+/// about straight running (K = b0/a0, T = T1 + T2 − T3 with T1 + T2 = −tr A/det A, control.md
+/// §12.10) — from which the autopilots take their default gains.
+pub struct VesselContext<'a> {
+    /// The model's description.
+    pub info: VesselInfo,
+    fleet: Option<&'a dyn AnyFleet>,
+    nomoto: std::cell::OnceCell<Option<[f64; 2]>>,
+}
+
+impl<'a> VesselContext<'a> {
+    /// The context of vessel 0 of `fleet`.
+    pub fn of(fleet: &'a dyn AnyFleet) -> Self {
+        VesselContext { info: fleet.info(), fleet: Some(fleet), nomoto: Default::default() }
+    }
+
+    /// A context from a description alone (no linearisation: Nomoto constants only if the model
+    /// states them).
+    pub fn from_info(info: VesselInfo) -> VesselContext<'static> {
+        VesselContext { info, fleet: None, nomoto: Default::default() }
+    }
+
+    /// First-order Nomoto [K (1/s), T (s)] of the vessel, if it has a rudder and they exist.
+    pub fn nomoto(&self) -> Option<[f64; 2]> {
+        *self.nomoto.get_or_init(|| {
+            self.info.nomoto.or_else(|| {
+                let s = vesselsim_control::linearise::sway_yaw(self.fleet?, None).ok()?;
+                let (tr, det) = (s.a[0][0] + s.a[1][1], s.a[0][0] * s.a[1][1] - s.a[0][1] * s.a[1][0]);
+                let t = -tr / det - s.t3;
+                (s.k.is_finite() && t.is_finite()).then_some([s.k, t])
+            })
+        })
+    }
+
+    /// The Nomoto constants under `keys` (both or neither), else the vessel's.
+    fn nomoto_from(&self, p: &ParamMap, keys: [&str; 2], table: &'static [ParamSpec]) -> Result<[f64; 2], ParamError> {
+        let get = |k: &str| number(p, k, spec_named(table, k).range);
+        match (get(keys[0])?, get(keys[1])?) {
+            (Some(k), Some(t)) => Ok([k, t]),
+            (None, None) => self.nomoto().ok_or_else(|| {
+                ParamError::new(
+                    keys[0],
+                    format!("required: '{}' has no Nomoto constants; give {} and {}", self.info.name, keys[0], keys[1]),
+                )
+            }),
+            (Some(_), None) => Err(ParamError::new(keys[1], format!("give it with {}, or neither", keys[0]))),
+            (None, Some(_)) => Err(ParamError::new(keys[0], format!("give it with {}, or neither", keys[1]))),
+        }
+    }
+}
 
 /// The rudder command of a model, from its typed role.
 fn rudder_channel(info: &VesselInfo) -> Result<usize, ParamError> {
@@ -16,7 +69,7 @@ fn rudder_channel(info: &VesselInfo) -> Result<usize, ParamError> {
 }
 
 /// Builds a controller from its parameters for a model.
-type ControllerBuilder = fn(&ParamMap, &VesselInfo) -> Result<Box<dyn Controller>, ParamError>;
+type ControllerBuilder = fn(&ParamMap, &VesselContext) -> Result<Box<dyn Controller>, ParamError>;
 
 /// A controller kind.
 pub struct ControllerEntry {
@@ -40,7 +93,8 @@ const CONSTANT_PARAMS: &[ParamSpec] = &[ParamSpec {
         "all commands as a list in the model's input order; or give each input by name (e.g. delta_c, or delta_c_deg)",
 }];
 
-fn build_constant(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+fn build_constant(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    let info = &vessel.info;
     let mut allowed: Vec<String> = vec!["u".into()];
     for s in &info.inputs {
         allowed.push(s.name.to_string());
@@ -112,16 +166,16 @@ const HEADING_PID_PARAMS: &[ParamSpec] = &[
     ParamSpec {
         name: "nomoto_k",
         unit: "1/s",
-        default: Some(0.184992),
-        range: [1e-6, 100.0],
-        description: "Nomoto gain K (default: the Mariner's)",
+        default: None,
+        range: [-100.0, 100.0],
+        description: "Nomoto gain K for the pole placement (default: the vessel's, from its linearisation)",
     },
     ParamSpec {
         name: "nomoto_t",
         unit: "s",
-        default: Some(107.21081),
-        range: [1e-3, 1e5],
-        description: "Nomoto time constant T = T1 + T2 - T3 (default: the Mariner's)",
+        default: None,
+        range: [-1e5, 1e5],
+        description: "Nomoto time constant T = T1 + T2 - T3 (default: the vessel's; negative: course unstable)",
     },
     ParamSpec {
         name: "rudder_limit_deg",
@@ -139,13 +193,14 @@ const HEADING_PID_PARAMS: &[ParamSpec] = &[
     },
 ];
 
-fn build_heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+fn build_heading_pid(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
     check_keys_of(p, HEADING_PID_PARAMS, &[])?;
-    Ok(Box::new(heading_pid(p, info)?))
+    Ok(Box::new(heading_pid(p, vessel)?))
 }
 
 /// The heading PID of `p` (keys already checked by the caller).
-fn heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<HeadingPid, ParamError> {
+fn heading_pid(p: &ParamMap, vessel: &VesselContext) -> Result<HeadingPid, ParamError> {
+    let info = &vessel.info;
     let spec = |n: &str| spec_named(HEADING_PID_PARAMS, n);
     let gains = match (
         number(p, "kp", spec("kp").range)?,
@@ -160,12 +215,10 @@ fn heading_pid(p: &ParamMap, info: &VesselInfo) -> Result<HeadingPid, ParamError
             }
             HeadingPidGains { kp, kd, ki }
         }
-        (None, None, None) => HeadingPidGains::from_nomoto(
-            number_of(p, spec("nomoto_k"))?,
-            number_of(p, spec("nomoto_t"))?,
-            number_of(p, spec("omega_n"))?,
-            number_of(p, spec("zeta"))?,
-        )
+        (None, None, None) => {
+            let [k, t] = vessel.nomoto_from(p, ["nomoto_k", "nomoto_t"], HEADING_PID_PARAMS)?;
+            HeadingPidGains::from_nomoto(k, t, number_of(p, spec("omega_n"))?, number_of(p, spec("zeta"))?)
+        }
         .map_err(|e| ParamError::new("omega_n", e.to_string()))?,
         _ => return Err(ParamError::new("kp", "give all three of kp, kd, ki (or none, for pole placement)")),
     };
@@ -202,27 +255,38 @@ const HEADING_KF_PARAMS: &[ParamSpec] = &[
     spec!("q_bias", "rad^2/s", 1e-10, 0.0, 1e9, "Kalman wave filter: rudder-bias process-noise intensity"),
 ];
 
-fn build_heading_kf(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+fn build_heading_kf(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
     let pid_keys: Vec<&str> = HEADING_PID_PARAMS.iter().map(|s| s.name).collect();
     check_keys_of(p, HEADING_KF_PARAMS, &pid_keys)?;
     let v = |n: &str| number_of(p, spec_named(HEADING_KF_PARAMS, n));
-    let spec = |n: &str| spec_named(HEADING_PID_PARAMS, n);
-    let (k, t) = (number_of(p, spec("nomoto_k"))?, number_of(p, spec("nomoto_t"))?);
+    let [k, t] = vessel.nomoto_from(p, ["nomoto_k", "nomoto_t"], HEADING_PID_PARAMS)?;
     let mut pid = p.clone();
     for s in HEADING_KF_PARAMS {
         pid.remove(s.name);
     }
     let q = [v("q_wave")?, v("q_r")?, v("q_bias")?];
     let design = (k, t, v("wave_omega0")?, v("wave_lambda")?, v("wave_gain")?, q, (v("sigma_deg")? * DEG).powi(2));
-    vesselsim_control::observers::FilteredHeadingAutopilot::new(heading_pid(&pid, info)?, design)
+    vesselsim_control::observers::FilteredHeadingAutopilot::new(heading_pid(&pid, vessel)?, design)
         .map(|c| Box::new(c) as Box<dyn Controller>)
         .map_err(|e| ParamError::new("wave_omega0", e))
 }
 
 const HEADING_SMC_PARAMS: &[ParamSpec] = &[
     spec!("heading_deg", "deg", 0.0, -360.0, 360.0, "set-point psi_ref"),
-    spec!("k_hat", "1/s", 0.184992, 1e-6, 100.0, "Nomoto gain estimate (default: the Mariner's)"),
-    spec!("t_hat", "s", 107.21081, 1e-3, 1e5, "Nomoto time-constant estimate"),
+    ParamSpec {
+        name: "k_hat",
+        unit: "1/s",
+        default: None,
+        range: [1e-6, 100.0],
+        description: "Nomoto gain estimate (default: the vessel's, from its linearisation)",
+    },
+    ParamSpec {
+        name: "t_hat",
+        unit: "s",
+        default: None,
+        range: [1e-3, 1e5],
+        description: "Nomoto time-constant estimate (default: the vessel's)",
+    },
     spec!("n3_hat", "s^2", 0.0, 0.0, 1e6, "Norrbin cubic term estimate (0: linear Nomoto)"),
     spec!("n1_hat", "-", 1.0, 0.0, 1e3, "Norrbin linear term estimate"),
     spec!("lambda", "rad/s", 0.05, 1e-4, 10.0, "sliding-surface bandwidth"),
@@ -233,13 +297,15 @@ const HEADING_SMC_PARAMS: &[ParamSpec] = &[
     spec!("rudder_limit_deg", "deg", 35.0, 0.1, 90.0, "rudder command limit"),
 ];
 
-fn build_heading_smc(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+fn build_heading_smc(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    let info = &vessel.info;
     use vesselsim_control::sliding_mode::{IntegralSmcHeading, SmcHeadingAutopilot};
     check_keys_of(p, HEADING_SMC_PARAMS, &[])?;
     let v = |n: &str| number_of(p, spec_named(HEADING_SMC_PARAMS, n));
+    let [k_hat, t_hat] = vessel.nomoto_from(p, ["k_hat", "t_hat"], HEADING_SMC_PARAMS)?;
     let smc = IntegralSmcHeading {
-        k_hat: v("k_hat")?,
-        t_hat: v("t_hat")?,
+        k_hat,
+        t_hat,
         n3_hat: v("n3_hat")?,
         n1_hat: v("n1_hat")?,
         lambda: v("lambda")?,
@@ -260,17 +326,31 @@ const HEADING_MRAS_PARAMS: &[ParamSpec] = &[
     spec!("zeta", "-", 1.0, 0.05, 10.0, "reference-model relative damping"),
     spec!("gamma_p", "-", 1e-2, 0.0, 1e6, "adaptation gain of K_p"),
     spec!("gamma_d", "-", 3.0, 0.0, 1e6, "adaptation gain of K_d"),
-    spec!("nomoto_k", "1/s", 0.184992, 1e-6, 100.0, "Nomoto K for the initial gains (default: the Mariner's)"),
-    spec!("nomoto_t", "s", 107.21081, 1e-3, 1e5, "Nomoto T for the initial gains"),
+    ParamSpec {
+        name: "nomoto_k",
+        unit: "1/s",
+        default: None,
+        range: [1e-6, 100.0],
+        description: "Nomoto K for the initial gains (default: the vessel's, from its linearisation)",
+    },
+    ParamSpec {
+        name: "nomoto_t",
+        unit: "s",
+        default: None,
+        range: [1e-3, 1e5],
+        description: "Nomoto T for the initial gains (default: the vessel's)",
+    },
     spec!("initial_fraction", "-", 1.0, 1e-3, 10.0, "initial gains as a fraction of the ideal K_p*, K_d*"),
     spec!("rudder_limit_deg", "deg", 35.0, 0.1, 90.0, "rudder command limit"),
 ];
 
-fn build_heading_mras(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+fn build_heading_mras(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    let info = &vessel.info;
     use vesselsim_control::adaptive::{MrasAutopilot, MrasHeading};
     check_keys_of(p, HEADING_MRAS_PARAMS, &[])?;
     let v = |n: &str| number_of(p, spec_named(HEADING_MRAS_PARAMS, n));
-    let (wn, z, k, t, f) = (v("omega_n")?, v("zeta")?, v("nomoto_k")?, v("nomoto_t")?, v("initial_fraction")?);
+    let [k, t] = vessel.nomoto_from(p, ["nomoto_k", "nomoto_t"], HEADING_MRAS_PARAMS)?;
+    let (wn, z, f) = (v("omega_n")?, v("zeta")?, v("initial_fraction")?);
     let ideal = [t * wn * wn / k, (2.0 * z * wn * t - 1.0) / k];
     if ideal[1] < 0.0 {
         return Err(ParamError::new("omega_n", format!("value {wn}: K_d* < 0, need 2 zeta omega_n T >= 1")));
@@ -288,15 +368,14 @@ const HEADING_LQ_PARAMS: &[ParamSpec] = &[
     spec!("q22", "s^2", 0.0, 0.0, 1e6, "yaw-rate weight q22"),
 ];
 
-fn build_heading_lq(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+fn build_heading_lq(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
     let pid_keys: Vec<&str> = HEADING_PID_PARAMS
         .iter()
         .map(|s| s.name)
         .filter(|n| !["kp", "kd", "ki", "omega_n", "zeta"].contains(n))
         .collect();
     check_keys_of(p, HEADING_LQ_PARAMS, &pid_keys)?;
-    let spec = |n: &str| spec_named(HEADING_PID_PARAMS, n);
-    let (k, t) = (number_of(p, spec("nomoto_k"))?, number_of(p, spec("nomoto_t"))?);
+    let [k, t] = vessel.nomoto_from(p, ["nomoto_k", "nomoto_t"], HEADING_PID_PARAMS)?;
     let (kp, kd) = vesselsim_control::lq::nomoto_lq_gains(
         k,
         t,
@@ -310,7 +389,7 @@ fn build_heading_lq(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controlle
     for (key, v) in [("kp", kp), ("kd", kd), ("ki", 0.0)] {
         pid.insert(key.into(), crate::params::ParamValue::Number(v));
     }
-    Ok(Box::new(heading_pid(&pid, info)?))
+    Ok(Box::new(heading_pid(&pid, vessel)?))
 }
 
 const LOS_PARAMS: &[ParamSpec] = &[
@@ -387,7 +466,8 @@ const DP_PARAMS: &[ParamSpec] = &[
     },
 ];
 
-fn build_dp(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    let info = &vessel.info;
     use vesselsim_control::dp::{DpController, DpGains};
     use vesselsim_core::nalgebra::{DMatrix, DVector, Vector3};
     check_keys_of(p, DP_PARAMS, &[])?;
@@ -453,7 +533,7 @@ fn build_dp(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, Para
         .map_err(|e| ParamError::new("b", e))
 }
 
-fn build_los(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+fn build_los(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
     let pid_keys: Vec<&str> = HEADING_PID_PARAMS.iter().map(|s| s.name).filter(|n| *n != "heading_deg").collect();
     check_keys_of(p, LOS_PARAMS, &pid_keys)?;
     let flat = list(p, "waypoints")?.ok_or_else(|| ParamError::new("waypoints", "required key is missing"))?;
@@ -471,7 +551,7 @@ fn build_los(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, Par
     for k in ["waypoints", "lookahead", "acceptance_radius", "kappa"] {
         pid_params.remove(k);
     }
-    let pid = heading_pid(&pid_params, info)?;
+    let pid = heading_pid(&pid_params, vessel)?;
     LosAutopilot::new(waypoints, v("lookahead")?, v("acceptance_radius")?, law, pid)
         .map(|c| Box::new(c) as Box<dyn Controller>)
         .map_err(|e| ParamError::new("waypoints", e))
@@ -494,7 +574,8 @@ const ZIGZAG_PARAMS: &[ParamSpec] = &[
     },
 ];
 
-fn build_zigzag(p: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+fn build_zigzag(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    let info = &vessel.info;
     check_keys_of(p, ZIGZAG_PARAMS, &[])?;
     let v = |n: &str| number_of(p, spec_named(ZIGZAG_PARAMS, n));
     let mut z = ZigZag::new(v("rudder_deg")? * DEG, v("switch_deg")? * DEG);
@@ -551,10 +632,10 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
 ];
 
 /// The controller `kind` for a model described by `info`, with parameters `params`.
-pub fn controller(kind: &str, params: &ParamMap, info: &VesselInfo) -> Result<Box<dyn Controller>, ParamError> {
+pub fn controller(kind: &str, params: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
     let entry = CONTROLLERS.iter().find(|d| d.name == kind).ok_or_else(|| {
         let names: Vec<_> = CONTROLLERS.iter().map(|d| d.name).collect();
         ParamError::new("type", format!("unknown controller '{kind}'; allowed: {}", names.join(", ")))
     })?;
-    (entry.build)(params, info)
+    (entry.build)(params, vessel)
 }

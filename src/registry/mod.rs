@@ -6,7 +6,7 @@ pub mod controllers;
 pub mod disturbances;
 pub mod models;
 
-pub use controllers::{controller, ControllerEntry, CONTROLLERS};
+pub use controllers::{controller, ControllerEntry, VesselContext, CONTROLLERS};
 pub use disturbances::{disturbance, DisturbanceEntry, DISTURBANCES};
 pub use models::{
     fleet, model, model_entry, model_names, split_per_vessel, ModelEntry, ModelFactory, PerVessel, MODELS,
@@ -212,7 +212,8 @@ mod tests {
     #[test]
     fn los_controller_from_parameters() {
         use crate::params::ParamValue::{List, Number as N};
-        let info = model("mariner", &ParamMap::new()).unwrap().info();
+        let fleet = model("mariner", &ParamMap::new()).unwrap().fleet(1, StepConfig::default(), 0).unwrap();
+        let info = VesselContext::of(fleet.as_ref());
         let ok = pm(&[
             ("waypoints", List(vec![0.0, 0.0, 2000.0, 0.0, 4000.0, 2000.0])),
             ("lookahead", N(600.0)),
@@ -239,12 +240,43 @@ mod tests {
     #[test]
     fn heading_lq_controller() {
         use crate::params::ParamValue::Number as N;
-        let info = model("mariner", &ParamMap::new()).unwrap().info();
+        let fleet = model("mariner", &ParamMap::new()).unwrap().fleet(1, StepConfig::default(), 0).unwrap();
+        let info = VesselContext::of(fleet.as_ref());
         let c = controller("heading_lq", &pm(&[("heading_deg", N(30.0)), ("lambda", N(10.0))]), &info).unwrap();
         assert_eq!(c.name(), "heading_pid", "an LQ-tuned PD autopilot");
         let e = controller("heading_lq", &pm(&[("kp", N(1.0))]), &info).err().unwrap();
         assert_eq!(e.key, "kp", "the gains come from the LQ design");
         let e = controller("heading_lq", &pm(&[("lambda", N(-1.0))]), &info).err().unwrap();
         assert_eq!(e.key, "lambda");
+    }
+
+    #[test]
+    fn autopilot_defaults_come_from_the_vessel() {
+        use crate::params::ParamValue::Number as N;
+        let ctx = |name: &str| model(name, &ParamMap::new()).unwrap().fleet(1, StepConfig::default(), 0).unwrap();
+        // the Mariner's from its numerical linearisation: K 0.184992, T = T1 + T2 - T3 = 107.211 s
+        // (nomoto.md §9.2, from the analytic derivatives; the central differences agree to 1e-11)
+        use vesselsim_core::vessels::nomoto_ship::{MARINER_K, MARINER_T1, MARINER_T2, MARINER_T3};
+        let t_analytic = MARINER_T1 + MARINER_T2 - MARINER_T3;
+        let m = ctx("mariner");
+        let [k, t] = VesselContext::of(m.as_ref()).nomoto().unwrap();
+        assert!((k / MARINER_K - 1.0).abs() < 1e-9 && (t / t_analytic - 1.0).abs() < 1e-9, "{k} {t}");
+        // a Nomoto model states its own; the frigate's are scheduled on its speed
+        let n = ctx("nomoto1");
+        assert_eq!(VesselContext::of(n.as_ref()).nomoto(), Some([MARINER_K, t_analytic]));
+        let fr = model("frigate", &pm(&[("speed", N(9.0))])).unwrap().fleet(1, StepConfig::default(), 0).unwrap();
+        assert_eq!(VesselContext::of(fr.as_ref()).nomoto(), Some([0.18, 27.0]));
+        // the container ship at its 70 rpm equilibrium is course unstable: K < 0 and T < 0 per rad
+        // of starboard rudder (K/T > 0), and its autopilot's pole placement takes them as they are
+        let c = ctx("container");
+        let [kc, tc] = VesselContext::of(c.as_ref()).nomoto().unwrap();
+        assert!(kc < 0.0 && tc < 0.0, "{kc} {tc}");
+        assert!(controller("heading_pid", &ParamMap::new(), &VesselContext::of(c.as_ref())).is_ok());
+        // a vessel without a rudder has none: the keys are then required
+        let s = ctx("supply");
+        let e = controller("heading_pid", &ParamMap::new(), &VesselContext::of(s.as_ref())).err().unwrap();
+        assert!(e.key == "nomoto_k" && e.message.contains("'supply' has no Nomoto constants"), "{e}");
+        let e = controller("heading_pid", &pm(&[("nomoto_k", N(0.1))]), &VesselContext::of(m.as_ref())).err().unwrap();
+        assert_eq!(e.key, "nomoto_t");
     }
 }

@@ -18,13 +18,27 @@ pub struct HeadingPidGains {
 impl HeadingPidGains {
     /// Pole placement on the first-order Nomoto model T ṙ + r = K δ (control.md §2.4):
     /// K_p = T ω_n²/K, K_d = (2ζω_nT − 1)/K, K_i = ω_n K_p / 10, which gives the closed loop
-    /// (s² + 2ζω_n s + ω_n²)(s + ω_n/10) to first order. Errors unless K, T, ω_n, ζ > 0 and
-    /// ω_n ≥ 1/(2ζT) (K_d ≥ 0).
+    /// (s² + 2ζω_n s + ω_n²)(s + ω_n/10) to first order. Errors unless ω_n, ζ > 0, K/T > 0 (a
+    /// course-unstable ship has both negative) and K_d ≥ 0 (for T > 0: ω_n ≥ 1/(2ζT)).
     pub fn from_nomoto(k: f64, t: f64, omega_n: f64, zeta: f64) -> CoreResult<Self> {
-        for (name, v) in [("K", k), ("T", t), ("omega_n", omega_n), ("zeta", zeta)] {
+        for (name, v) in [("omega_n", omega_n), ("zeta", zeta)] {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(CoreError::OutOfRange { name: name.into(), value: v, allowed: "> 0".into() });
             }
+        }
+        // T ψ̈ + ψ̇ = K δ: a course-unstable ship has T < 0 and (per rad of starboard rudder) K < 0;
+        // the placement needs K/T > 0, the sign of the yaw acceleration a rudder gives
+        for (name, v) in [("K", k), ("T", t)] {
+            if !(v != 0.0 && v.is_finite()) {
+                return Err(CoreError::OutOfRange { name: name.into(), value: v, allowed: "finite, not 0".into() });
+            }
+        }
+        if k * t < 0.0 {
+            return Err(CoreError::OutOfRange {
+                name: "K".into(),
+                value: k,
+                allowed: format!("the sign of T = {t} (K/T > 0: a rudder must start a turn its way)"),
+            });
         }
         let kd = (2.0 * zeta * omega_n * t - 1.0) / k;
         if kd < 0.0 {

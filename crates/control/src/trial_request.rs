@@ -218,7 +218,7 @@ pub enum TrialReport {
     /// Straight-line stability.
     Stability(SwayYaw),
     /// The IMO set.
-    Imo(ImoReport),
+    Imo(Box<ImoReport>),
 }
 
 /// A finished trial: the report and, for turn, zig-zag and stop, the samples.
@@ -338,7 +338,7 @@ pub fn run_request(maker: FleetMaker, req: &TrialRequest) -> ControlResult<Trial
         TrialKind::Imo => {
             let d = req.duration;
             let r = trial::imo(maker, &req.base, req.length, d.unwrap_or(1200.0), d.unwrap_or(1000.0))?;
-            (TrialReport::Imo(r), None)
+            (TrialReport::Imo(Box::new(r)), None)
         }
     };
     Ok(TrialOutcome { report, run })

@@ -160,6 +160,9 @@ pub struct VesselInfo {
     pub length: Option<f64>,
     /// Nominal (service) speed (m/s).
     pub nominal_speed: Option<f64>,
+    /// First-order Nomoto constants [K (1/s), T (s)] of r/δ for a model that is a Nomoto-type
+    /// steering model itself (a hydrodynamic model's come from its linearisation instead).
+    pub nomoto: Option<[f64; 2]>,
     /// Every parameter with its declaration and current value.
     pub parameters: Vec<ParamEntry>,
 }
@@ -185,6 +188,7 @@ impl VesselInfo {
             shaft: None,
             length: None,
             nominal_speed: None,
+            nomoto: None,
             parameters: param_table(model.params()),
         }
     }
@@ -198,6 +202,12 @@ impl VesselInfo {
     /// With the shaft commanded by input `command`, its speed in state `state`.
     pub fn with_shaft(mut self, command: usize, state: Option<usize>) -> Self {
         self.shaft = Some(Actuator { command, state });
+        self
+    }
+
+    /// With first-order Nomoto constants K (1/s), T (s).
+    pub fn with_nomoto(mut self, k: f64, t: f64) -> Self {
+        self.nomoto = Some([k, t]);
         self
     }
 

@@ -239,7 +239,8 @@ impl PyFleet {
     #[pyo3(signature = (kind, index=None, **params))]
     fn set_controller(&mut self, kind: &str, index: Option<usize>, params: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
         let p = params_from_dict(params)?;
-        let proto = registry::controller(kind, &p, &self.info).map_err(PyVsError::from)?;
+        let proto = registry::controller(kind, &p, &registry::VesselContext::of(self.inner.as_ref()))
+            .map_err(PyVsError::from)?;
         for i in indices(index, self.inner.len())? {
             self.inner.set_controller(i, Some(proto.boxed_clone())).map_err(PyVsError::from)?;
         }

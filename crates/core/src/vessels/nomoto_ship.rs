@@ -276,6 +276,7 @@ impl<P: FirstOrderSet> Vessel for Nomoto1<P> {
         )
         .with_rudder(0, Some(2))
         .with_ship(None, Some(self.speed))
+        .with_nomoto(self.k, self.t)
     }
 
     #[inline(always)]
@@ -409,6 +410,7 @@ impl<P: SecondOrderSet> Vessel for Nomoto2<P> {
         )
         .with_rudder(0, Some(3))
         .with_ship(None, Some(self.speed))
+        .with_nomoto(self.k, self.t1_plus_t2 - self.t3)
     }
 
     #[inline(always)]

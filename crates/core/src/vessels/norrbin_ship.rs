@@ -226,6 +226,7 @@ impl<P: NorrbinCraft> Vessel for NorrbinShip<P> {
         )
         .with_rudder(0, Some(2))
         .with_ship(Some(P::LENGTH), Some(self.speed))
+        .with_nomoto(self.k, self.t)
     }
 
     #[inline(always)]
