@@ -49,13 +49,19 @@ fn supply_vessel_dp_reaches_the_set_point() {
     // §10 (±2 %): η(400) = (4.99976, 5.00011, 20.1625 deg); max x 5.226, max y 5.239, max ψ 21.714 deg;
     // bow thrusters saturate at ±250 rpm; mains peak 139.5 / 129.7 rpm; final (130.76, 130.95, 30.44, -50.99).
     // Measured here: (4.99977, 5.00002, 20.146 deg); maxima 5.210, 5.200, 21.30 deg; final
-    // (130.62, 130.81, 30.33, -50.97). The second main's peak |n| is 121.9 rpm, not 129.7 (6 %
-    // off the spec's figure), so it is not asserted; every other figure is, within the ±2 %.
+    // (130.62, 130.81, 30.33, -50.97). The second main's peak |n| is 121.9 rpm, not 129.7: a
+    // known deviation (the table in vesselsim_core::test_support says why), asserted at its size;
+    // every other figure is asserted within the ±2 %.
     let within = |v: f64, e: f64| (v / e - 1.0).abs() <= 0.02;
     assert!(within(e[0], 4.99976) && within(e[1], 5.00011) && within(e[5] / DEG, 20.1625), "{e:?}");
     assert!(within(max_x, 5.226) && within(max_y, 5.239) && within(max_psi / DEG, 21.714), "{max_x} {max_y} {max_psi}");
     assert!(peak[0] == 250.0 && peak[1] == 250.0, "bow thrusters saturate: {peak:?}");
     assert!(within(peak[2], 139.5), "{peak:?}");
+    vesselsim::core::test_support::assert_known_deviation(
+        "control.md §10 DP run: peak |n| of the second main propeller (rpm)",
+        peak[3],
+        1e-9,
+    );
     for (v, e) in n.iter().zip([130.76, 130.95, 30.44, -50.99]) {
         assert!(within(*v, e), "final rpm {n:?}");
     }

@@ -50,6 +50,25 @@ impl Disturbance for PoisonAfter {
     }
 }
 
+/// Records which pool thread advanced it (no loads).
+#[derive(Clone)]
+struct ThreadSpy(std::sync::Arc<std::sync::Mutex<std::collections::BTreeSet<usize>>>);
+
+impl Disturbance for ThreadSpy {
+    fn name(&self) -> &'static str {
+        "thread_spy"
+    }
+    fn advance(&mut self, _t: f64, _dt: f64, _rng: &mut dyn RngCore) {
+        if let Some(i) = rayon::current_thread_index() {
+            self.0.lock().unwrap().insert(i);
+        }
+    }
+    fn add_loads(&self, _t: f64, _eta: &[f64; 6], _nu: &[f64; 6], _loads: &mut Loads) {}
+    fn boxed_clone(&self) -> Box<dyn Disturbance> {
+        Box::new(self.clone())
+    }
+}
+
 fn random_fleet(n: usize, threads: usize) -> Fleet<Mariner> {
     let mut fleet = Fleet::new(Mariner::default(), n, StepConfig { dt: 0.1, method: Method::Rk4 }, 42).unwrap();
     fleet.set_threads(Some(threads)).unwrap();
@@ -269,24 +288,58 @@ fn environment_disturbances_are_bit_identical_on_one_and_two_threads() {
         .unwrap(),
         vesselsim::registry::disturbance("wave_frequency_motion", &p(&[("sigma_yaw_deg", n(1.0))])).unwrap(),
     ];
+    // 64 vessels: enough for the pool to split them across its threads (at least 16 per task),
+    // which the spy below confirms, so the comparison can fail
+    let n_vessels = 64;
+    let threads_seen = std::sync::Arc::new(std::sync::Mutex::new(std::collections::BTreeSet::new()));
     let run = |threads: usize| {
-        let mut f = Fleet::new(Mariner::default(), 20, StepConfig::default(), 8).unwrap();
+        let mut f = Fleet::new(Mariner::default(), n_vessels, StepConfig::default(), 8).unwrap();
         f.set_threads(Some(threads)).unwrap();
-        for i in 0..20 {
+        for i in 0..n_vessels {
             f.set_controller(i, Some(Box::new(HeadingPid::new(HeadingPidGains::mariner(), 0.3, 40.0 * DEG).unwrap())))
                 .unwrap();
             for d in &dists {
                 f.add_disturbance(i, d.boxed_clone()).unwrap();
             }
+            f.add_disturbance(i, Box::new(ThreadSpy(threads_seen.clone()))).unwrap();
         }
-        f.step(200);
-        (0..20).map(|i| *f.state(i).unwrap()).collect::<Vec<_>>()
+        f.step(100);
+        (0..n_vessels).map(|i| *f.state(i).unwrap()).collect::<Vec<_>>()
     };
-    let (a, b) = (run(1), run(2));
-    for i in 0..20 {
+    let a = run(1);
+    threads_seen.lock().unwrap().clear();
+    let b = run(2);
+    assert_eq!(threads_seen.lock().unwrap().len(), 2, "the two-thread run used both threads");
+    for i in 0..n_vessels {
         for k in 0..7 {
             assert_eq!(a[i][k].to_bits(), b[i][k].to_bits(), "vessel {i} state {k}");
         }
     }
     assert_ne!(a[0][4], a[1][4], "vessels get independent realisations");
+}
+
+#[test]
+fn domain_checks_see_the_water() {
+    // a 1 m/s current towards north: a Mariner heading north at 1 m/s over ground has no speed
+    // through the water (the prime system divides by it), one at rest over ground has 1 m/s
+    let mut f = Fleet::new(Mariner::default(), 1, StepConfig::default(), 0).unwrap();
+    f.add_disturbance(0, Box::new(ConstantCurrent::new(1.0, 0.0).unwrap())).unwrap();
+    let mut x = *f.state(0).unwrap();
+    x[0] = 1.0;
+    let e = f.set_state(0, x).unwrap_err().to_string();
+    assert!(e.contains("speed through the water U = 0"), "{e}");
+    x[0] = 0.0;
+    f.set_state(0, x).unwrap();
+    f.step(10);
+    assert!(!f.status(0).unwrap().is_diverged(), "drifting with the water is inside the domain");
+    // without the current the same state is outside
+    let mut g = Fleet::new(Mariner::default(), 1, StepConfig::default(), 0).unwrap();
+    assert!(g.set_state(0, x).unwrap_err().to_string().contains("U = 0"));
+    // the tanker needs a positive surge speed through the water: 2 m/s over ground into a 2.5 m/s
+    // head current is -0.5 m/s through it
+    let mut t = Fleet::new(vesselsim::core::vessels::Tanker::default(), 1, StepConfig::default(), 0).unwrap();
+    t.add_disturbance(0, Box::new(ConstantCurrent::new(2.5, 0.0).unwrap())).unwrap();
+    let mut x = *t.state(0).unwrap();
+    x[0] = 2.0;
+    assert!(t.set_state(0, x).unwrap_err().to_string().contains("u_r = -0.5"));
 }

@@ -11,13 +11,7 @@ use vesselsim::trial::{self, Manoeuvre, TrialModel, TrialSpec};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
-#[track_caller]
-fn quoted(value: f64, text: &str) {
-    let expected: f64 = text.parse().unwrap();
-    let decimals = text.split_once('.').map(|(_, d)| d.len()).unwrap_or(0) as i32;
-    let tol = 0.5 * 10f64.powi(-decimals) * (1.0 + 1e-9);
-    assert!((value - expected).abs() <= tol, "{value} vs quoted {text} (±{tol})");
-}
+use vesselsim::core::test_support::quoted;
 
 fn spec(m: Manoeuvre, duration: f64, method: Method) -> TrialSpec {
     TrialSpec { config: StepConfig { dt: 0.1, method }, ..TrialSpec::new(m, duration) }

@@ -35,8 +35,9 @@ __all__ = ["HeadingEnv"]
 
 
 def _ssa(a: np.ndarray) -> np.ndarray:
-    """Smallest signed angle, (-π, π]."""
-    return np.pi - np.mod(np.pi - a, 2.0 * np.pi)
+    """Smallest signed angle, [-π, π): the engine's heading-error convention (``ssa`` of
+    gnc_blocks.md §13, as the Rust autopilots use it)."""
+    return np.mod(a + np.pi, 2.0 * np.pi) - np.pi
 
 
 class HeadingEnv(VectorEnv):
@@ -62,7 +63,7 @@ class HeadingEnv(VectorEnv):
     num_envs : int
         Number of ships.
     vessel : str
-        A model with a rudder command (``delta_c`` or ``delta_r``).
+        A model with a rudder command (its ``describe()["rudder"]``).
     control_interval, dt : float
         Seconds per environment step, and the integrator step inside it (s).
     max_episode_steps : int
@@ -110,20 +111,18 @@ class HeadingEnv(VectorEnv):
         self.fleet = Fleet(vessel, n=num_envs, dt=dt, seed=0 if seed is None else seed, params=params, threads=threads)
         d = self.fleet.describe()
         names = list(d["input_names"])
-        channel = next((names.index(n) for n in ("delta_c", "delta_r") if n in names), None)
-        if channel is None:
-            raise ValueError(f"vessel '{vessel}' has no rudder command (delta_c or delta_r) among {names}")
+        if d["rudder"] is None:
+            raise ValueError(f"vessel '{vessel}' has no rudder command among {names}")
+        channel = names.index(d["rudder"]["command"])
         self._channel = channel
         self._rudder_max = float(d["inputs"][channel]["limits"][1]) if d["inputs"][channel]["limits"] else 0.5
         states = list(d["state_names"])
-        self._x0 = np.asarray(d["nominal_state"], dtype=np.float64)
-        self._u0 = np.zeros(len(names))
-        for j, n in enumerate(names):
-            if j != channel and "_c" in n:
-                stem, unit = n.split("_c", 1)
-                if stem + unit in states:
-                    self._u0[j] = self._x0[states.index(stem + unit)]
-        self._rudder_state = states.index("delta") if "delta" in states else None
+        # every vessel's own nominal state and commands (the shaft at its nominal speed)
+        self._x0 = self.fleet.state.copy()
+        self._u0 = self.fleet.inputs.copy()
+        self._u0[:, channel] = 0.0
+        rudder_state = d["rudder"]["state"]
+        self._rudder_state = states.index(rudder_state) if rudder_state is not None else None
         self.single_action_space = gym.spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
         high = np.array([1.0, 1.0, np.inf, 1.0], dtype=np.float32)
         self.single_observation_space = gym.spaces.Box(-high, high, dtype=np.float32)
@@ -136,11 +135,10 @@ class HeadingEnv(VectorEnv):
 
     def _reset_rows(self, mask: np.ndarray) -> None:
         x = self.fleet.state
-        x[mask] = self._x0
+        x[mask] = self._x0[mask]
         self.fleet.set_state(x)
         u = self.fleet.inputs
-        u[mask] = self._u0
-        u[mask, self._channel] = 0.0
+        u[mask] = self._u0[mask]
         self.fleet.step(u=u, steps=0)  # hold the reset commands; no time passes
         k = int(mask.sum())
         self._psi_d[mask] = self._rng.uniform(-self.heading_range, self.heading_range, size=k)

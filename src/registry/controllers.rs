@@ -2,7 +2,7 @@
 //! for a model from its description: the typed roles (which input is the rudder) come from
 //! [`VesselInfo`].
 
-use super::{spec, spec_named};
+use super::{from_control, spec, spec_named};
 use crate::params::{check_keys, check_keys_of, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use vesselsim_control::{ConstantCommand, HeadingPid, HeadingPidGains, LosAutopilot, LosLaw, ZigZag};
 use vesselsim_core::controller::Controller;
@@ -268,7 +268,7 @@ fn build_heading_kf(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Cont
     let design = (k, t, v("wave_omega0")?, v("wave_lambda")?, v("wave_gain")?, q, (v("sigma_deg")? * DEG).powi(2));
     vesselsim_control::observers::FilteredHeadingAutopilot::new(heading_pid(&pid, vessel)?, design)
         .map(|c| Box::new(c) as Box<dyn Controller>)
-        .map_err(|e| ParamError::new("wave_omega0", e))
+        .map_err(from_control)
 }
 
 const HEADING_SMC_PARAMS: &[ParamSpec] = &[
@@ -315,7 +315,7 @@ fn build_heading_smc(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Con
         z: 0.0,
     };
     let mut c = SmcHeadingAutopilot::new(smc, v("heading_deg")? * DEG, v("omega_ref")?, v("rudder_limit_deg")? * DEG)
-        .map_err(|e| ParamError::new("k_hat", e))?;
+        .map_err(from_control)?;
     c.channel = rudder_channel(info)?;
     Ok(Box::new(c))
 }
@@ -355,10 +355,10 @@ fn build_heading_mras(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Co
     if ideal[1] < 0.0 {
         return Err(ParamError::new("omega_n", format!("value {wn}: K_d* < 0, need 2 zeta omega_n T >= 1")));
     }
-    let mras = MrasHeading::new(wn, z, [v("gamma_p")?, v("gamma_d")?], [f * ideal[0], f * ideal[1]])
-        .map_err(|e| ParamError::new("omega_n", e))?;
-    let mut c = MrasAutopilot::new(mras, v("heading_deg")? * DEG, v("rudder_limit_deg")? * DEG)
-        .map_err(|e| ParamError::new("heading_deg", e))?;
+    let mras =
+        MrasHeading::new(wn, z, [v("gamma_p")?, v("gamma_d")?], [f * ideal[0], f * ideal[1]]).map_err(from_control)?;
+    let mut c =
+        MrasAutopilot::new(mras, v("heading_deg")? * DEG, v("rudder_limit_deg")? * DEG).map_err(from_control)?;
     c.channel = rudder_channel(info)?;
     Ok(Box::new(c))
 }
@@ -530,7 +530,7 @@ fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>,
     let t_n = number_of(p, spec_named(DP_PARAMS, "t_n"))?;
     DpController::new(gains, b, n_max, t_n, omega.map(|w| 5.0 / w), eta_ref)
         .map(|c| Box::new(c) as Box<dyn Controller>)
-        .map_err(|e| ParamError::new("b", e))
+        .map_err(from_control)
 }
 
 fn build_los(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
@@ -554,7 +554,7 @@ fn build_los(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>
     let pid = heading_pid(&pid_params, vessel)?;
     LosAutopilot::new(waypoints, v("lookahead")?, v("acceptance_radius")?, law, pid)
         .map(|c| Box::new(c) as Box<dyn Controller>)
-        .map_err(|e| ParamError::new("waypoints", e))
+        .map_err(from_control)
 }
 
 const ZIGZAG_PARAMS: &[ParamSpec] = &[

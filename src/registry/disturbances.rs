@@ -1,7 +1,7 @@
 //! Disturbances by name: currents, waves, wind and wave-frequency motion (vesselsim-env), with
 //! their parameter tables.
 
-use super::{spec, spec_named};
+use super::{from_env, spec, spec_named};
 use crate::params::{check_keys_of, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use vesselsim_core::disturbance::Disturbance;
 use vesselsim_env::spectra::{Jonswap, JonswapNormalisation};
@@ -219,14 +219,14 @@ pub(crate) fn sea_spectrum(p: &ParamMap) -> Result<vesselsim_env::waves::SeaSpec
     Ok(match kind {
         "jonswap" => match (opt("u10")?, opt("fetch")?) {
             (None, None) => Jonswap::new(get("hs")?, get("tp")?, get("gamma")?, JonswapNormalisation::Exact)
-                .map_err(|e| ParamError::new("hs", e))?
+                .map_err(from_env)?
                 .into(),
             (Some(u10), Some(fetch)) => {
                 reject(
                     &["hs", "tp", "gamma"],
                     "not with u10 and fetch: the fetch-limited sea sets H_s, T_p and gamma = 3.3",
                 )?;
-                FetchLimitedJonswap::new(u10, fetch).map_err(|e| ParamError::new("u10", e))?.as_jonswap().into()
+                FetchLimitedJonswap::new(u10, fetch).map_err(from_env)?.as_jonswap().into()
             }
             (Some(_), None) => return Err(ParamError::new("fetch", "required with u10 (fetch-limited JONSWAP)")),
             (None, Some(_)) => return Err(ParamError::new("u10", "required with fetch (fetch-limited JONSWAP)")),
@@ -234,11 +234,7 @@ pub(crate) fn sea_spectrum(p: &ParamMap) -> Result<vesselsim_env::waves::SeaSpec
         "torsethaugen" => {
             reject(&["gamma", "u10", "fetch"], "not with spectrum = \"torsethaugen\" (H_s and T_p set both peaks)")?;
             let (hs, tp) = (get("hs")?, get("tp")?);
-            SeaSpectrum::Torsethaugen {
-                spectrum: Torsethaugen::new(hs, tp, true).map_err(|e| ParamError::new("hs", e))?,
-                hs,
-                tp,
-            }
+            SeaSpectrum::Torsethaugen { spectrum: Torsethaugen::new(hs, tp, true).map_err(from_env)?, hs, tp }
         }
         other => {
             return Err(ParamError::new("spectrum", format!("\"{other}\": allowed \"jonswap\", \"torsethaugen\"")))
@@ -367,7 +363,7 @@ fn build_wf_motion(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
         [v("sigma_north")?, v("sigma_east")?, v("sigma_yaw_deg")? * DEG],
     )
     .map(|w| Box::new(w) as Box<dyn Disturbance>)
-    .map_err(|e| ParamError::new("omega0", e))
+    .map_err(from_env)
 }
 
 /// Every disturbance kind.

@@ -34,6 +34,19 @@ pub(crate) fn spec_named(specs: &'static [ParamSpec], name: &str) -> &'static Pa
     specs.iter().find(|s| s.name == name).expect("a parameter name of its own table")
 }
 
+/// A control-crate error as the parameter error it is (its own key).
+pub(crate) fn from_control(e: vesselsim_control::ControlError) -> crate::params::ParamError {
+    match e {
+        vesselsim_control::ControlError::Parameter { key, message } => crate::params::ParamError::new(key, message),
+        other => crate::params::ParamError::new("type", other.to_string()),
+    }
+}
+
+/// An environment-crate error as the parameter error it is.
+pub(crate) fn from_env(e: vesselsim_env::error::EnvError) -> crate::params::ParamError {
+    crate::params::ParamError::new(e.key(), e.message())
+}
+
 /// Everything `vesselsim list --json` prints.
 pub fn catalogue() -> serde_json::Value {
     let models: Vec<_> = MODELS
@@ -175,9 +188,12 @@ mod tests {
         use rand_core::SeedableRng;
         let sea = |kv: &[(&str, crate::params::ParamValue)]| sea_spectrum(&pm(kv)).unwrap();
         let ws = [0.3, 0.6, 0.8, 1.2, 2.0];
+        // the same formula on the same numbers: equal to round-off (not bit for bit: an optimised
+        // build may fold powi at compile time, which rounds differently from the runtime powi)
+        let same = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * b.abs();
         let j = sea(&[("hs", N(3.0)), ("tp", N(9.0)), ("gamma", N(2.0))]);
         let e = Jonswap::new(3.0, 9.0, 2.0, JonswapNormalisation::Exact).unwrap();
-        assert!(ws.iter().all(|&w| j.density(w) == e.density(w)) && j.hs() == 3.0);
+        assert!(ws.iter().all(|&w| same(j.density(w), e.density(w))) && j.hs() == 3.0);
         // fetch-limited: the same function as the Hasselmann form, H_s its output
         let f = vesselsim_env::spectra::FetchLimitedJonswap::new(15.0, 1e5).unwrap();
         let s = sea(&[("u10", N(15.0)), ("fetch", N(1e5))]);
@@ -185,7 +201,7 @@ mod tests {
         assert!((s.hs() - f.significant_height()).abs() < 1e-12);
         let t = sea(&[("spectrum", Text("torsethaugen".into())), ("hs", N(4.0)), ("tp", N(8.0))]);
         let e = vesselsim_env::spectra::Torsethaugen::new(4.0, 8.0, true).unwrap();
-        assert!(ws.iter().all(|&w| t.density(w) == e.density(w)));
+        assert!(ws.iter().all(|&w| same(t.density(w), e.density(w))));
         // its realised band spans both peaks (wind sea 8 s, swell 12.48 s, §8.1)
         let band = t.band();
         assert!(band[0] < 2.0 * std::f64::consts::PI / 12.4768 && band[1] > 2.0 * std::f64::consts::PI / 8.0);

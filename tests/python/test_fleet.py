@@ -107,13 +107,21 @@ def test_heading_autopilot_and_current():
 
 
 def test_same_seed_same_result_for_any_thread_count():
+    # 257 vessels (split across the pool's threads) that differ: per-vessel yaw damping and a
+    # Gauss-Markov current drawn from each vessel's own stream
+    n = 257
+    nr = -166e-5 * (1.0 + 0.1 * np.sin(np.arange(n)))
+
     def run(threads):
-        f = vesselsim.Fleet("mariner", n=64, seed=9, threads=threads)
+        f = vesselsim.Fleet("mariner", n=n, seed=9, threads=threads, params={"Nr": nr})
         f.set_controller("zigzag", rudder_deg=10.0, switch_deg=10.0)
-        f.step(steps=500)
+        f.add_disturbance("gauss_markov_current", sigma=0.05)
+        f.step(steps=300)
         return f.state
 
-    np.testing.assert_array_equal(run(1), run(2))
+    a = run(1)
+    np.testing.assert_array_equal(a, run(2))
+    assert len(np.unique(a[:, 5])) == n, "every vessel has its own trajectory"
 
 
 def test_step_zero_and_negative():

@@ -2,6 +2,7 @@
 //! 1-DOF laws for m ẍ + d|ẋ|ẋ = τ (feedback linearisation, Slotine & Li adaptive tracking) and
 //! the model-reference adaptive heading autopilot of Van Amerongen.
 
+use crate::error::{ControlError, ControlResult};
 /// Feedback linearisation (§6.1) of m ẍ + d|ẋ|ẋ = τ with estimates (m̂, d̂):
 /// τ = m̂ a + d̂|ẋ|ẋ, a = ẍ_d − K_d(ẋ − ẋ_d) − K_p(x − x_d), K_p = ω², K_d = 2ζω.
 pub fn feedback_linearisation(
@@ -147,9 +148,12 @@ pub struct MrasHeading {
 
 impl MrasHeading {
     /// The adaptive autopilot from the initial gains, with P of [`MrasHeading::lyapunov`].
-    pub fn new(omega_n: f64, zeta: f64, gamma: [f64; 2], gains: [f64; 2]) -> Result<Self, String> {
+    pub fn new(omega_n: f64, zeta: f64, gamma: [f64; 2], gains: [f64; 2]) -> ControlResult<Self> {
         if !(omega_n > 0.0 && zeta > 0.0) || gamma.iter().chain(&gains).any(|v| !v.is_finite()) {
-            return Err(format!("omega_n = {omega_n}, zeta = {zeta}: must be > 0, gains finite"));
+            return Err(ControlError::param(
+                "omega_n",
+                format!("omega_n = {omega_n}, zeta = {zeta}: must be > 0, gains finite"),
+            ));
         }
         let p = Self::lyapunov(omega_n, zeta);
         Ok(MrasHeading { omega_n, zeta, gamma, gains, model: [0.0, 0.0], p12_p22: [p[1], p[2]] })
@@ -233,9 +237,13 @@ mod tests {
             let tau = c.control((x, v), (t.sin(), t.cos(), -t.sin()), h);
             plant_step(&mut x, &mut v, tau, h);
         }
-        // to the spec's digits (half a unit of the last), except m̂: 200.8863 against 200.885,
-        // within 1e-5 relative
-        assert!((c.theta[0] / 200.885 - 1.0).abs() < 1e-5, "{:?}", c.theta);
+        // to the spec's digits (half a unit of the last), except m̂: 200.8863 against 200.885, a
+        // known deviation
+        vesselsim_core::test_support::assert_known_deviation(
+            "control.md §6.3 Slotine-Li: m-hat(300 s)",
+            c.theta[0],
+            1e-6,
+        );
         assert!(
             (c.theta[1] - 48.888).abs() <= 5e-4 && (first - 0.2956).abs() <= 5e-5 && (last - 4.43e-4).abs() <= 5e-7,
             "{:?} {first} {last}",
@@ -290,8 +298,13 @@ mod tests {
             plant_step(&mut x, &mut v, tau, h);
         }
         // d̂ and the error to the spec's digits; m̂ ends at 201.894 where the spec lists 201.859
-        // (1.7e-4 relative), so for m̂ the test asserts the convergence to the true 200 kg (1 %)
+        // (1.7e-4 relative): a known deviation, asserted at its size, and converging to the true 200 kg
         assert!((c.theta[1] - 49.213).abs() <= 5e-4 && (last - 1.33e-3).abs() <= 5e-6, "{:?} {last}", c.theta);
+        vesselsim_core::test_support::assert_known_deviation(
+            "control.md §6.4 Sadegh-Horowitz: m-hat(300 s)",
+            c.theta[0],
+            5e-6,
+        );
         assert!((c.theta[0] / 200.0 - 1.0).abs() < 0.01, "{:?}", c.theta);
     }
 
@@ -329,8 +342,13 @@ mod tests {
             psi += h * r;
             r += h * rdot;
         }
-        // to the spec's digits, except K_d: 46.00753 against 46.0077, within 1e-5 relative
-        assert!((c.gains[0] - 1.29237).abs() <= 5e-6 && (c.gains[1] / 46.0077 - 1.0).abs() < 1e-5, "{:?}", c.gains);
+        // to the spec's digits, except K_d: 46.00753 against 46.0077, a known deviation
+        assert!((c.gains[0] - 1.29237).abs() <= 5e-6, "{:?}", c.gains);
+        vesselsim_core::test_support::assert_known_deviation(
+            "control.md §6.5 MRAS on the Mariner Nomoto model: K_d(300 s)",
+            c.gains[1],
+            2e-7,
+        );
         assert!((first / d - 2.691).abs() <= 5e-4 && (last / d - 0.4378).abs() <= 5e-5, "{} {}", first / d, last / d);
     }
 }
@@ -353,10 +371,11 @@ pub struct MrasAutopilot {
 
 impl MrasAutopilot {
     /// The autopilot; errors unless the rudder limit is positive and ψ_r finite.
-    pub fn new(mras: MrasHeading, psi_ref: f64, delta_max: f64) -> Result<Self, String> {
+    pub fn new(mras: MrasHeading, psi_ref: f64, delta_max: f64) -> ControlResult<Self> {
         if !(delta_max > 0.0 && delta_max.is_finite() && psi_ref.is_finite()) {
-            return Err(format!(
-                "delta_max = {delta_max}, psi_ref = {psi_ref}: need delta_max > 0 and a finite set-point"
+            return Err(ControlError::param(
+                "delta_max",
+                format!("delta_max = {delta_max}, psi_ref = {psi_ref}: need delta_max > 0 and a finite set-point"),
             ));
         }
         Ok(MrasAutopilot { mras, psi_ref, delta_max, channel: 0, started: false })

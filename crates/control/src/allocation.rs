@@ -2,6 +2,7 @@
 //! torque, the DC-motor shaft constants, thrust configuration matrices, the weighted generalised
 //! inverse and three saturation strategies. 3-DOF (surge, sway, yaw) as in the spec.
 
+use crate::error::{ControlError, ControlResult};
 use vesselsim_core::nalgebra::{DMatrix, DVector, Vector3};
 
 /// Propeller thrust T = ρ D⁴ K_T |n| n (N) and torque Q = ρ D⁵ K_Q |n| n (N·m) for shaft speed n
@@ -113,16 +114,18 @@ pub struct Allocator {
 impl Allocator {
     /// The allocator of `b` with diagonal weights `weights` (None: W = I); errors unless the
     /// weights are positive and B W⁻¹ Bᵀ is positive definite (B has full row rank).
-    pub fn new(b: DMatrix<f64>, weights: Option<DVector<f64>>) -> Result<Self, String> {
+    pub fn new(b: DMatrix<f64>, weights: Option<DVector<f64>>) -> ControlResult<Self> {
         let w = weights.unwrap_or_else(|| DVector::from_element(b.ncols(), 1.0));
         if w.len() != b.ncols() {
-            return Err(format!("{} weights for {} inputs", w.len(), b.ncols()));
+            return Err(ControlError::param("weights", format!("{} weights for {} inputs", w.len(), b.ncols())));
         }
         if let Some(i) = w.iter().position(|v| !(*v > 0.0 && v.is_finite())) {
-            return Err(format!("weight {i} = {}: must be > 0", w[i]));
+            return Err(ControlError::param("weights", format!("weight {i} = {}: must be > 0", w[i])));
         }
         let a = Allocator { b, weights: w };
-        a.normal_matrix().cholesky().ok_or("B W^-1 B^T is not positive definite: B must have full row rank")?;
+        a.normal_matrix().cholesky().ok_or_else(|| {
+            ControlError::param("weights", "B W^-1 B^T is not positive definite: B must have full row rank")
+        })?;
         Ok(a)
     }
 
@@ -236,11 +239,7 @@ pub fn shaft_speed(u: f64) -> f64 {
 mod tests {
     use super::*;
 
-    fn q(v: f64, text: &str) {
-        let e: f64 = text.parse().unwrap();
-        let dec = text.split_once('.').map(|(_, d)| d.len()).unwrap_or(0) as i32;
-        assert!((v - e).abs() <= 0.5 * 10f64.powi(-dec) * (1.0 + 1e-9), "{v} vs {text}");
-    }
+    use vesselsim_core::test_support::quoted as q;
 
     /// A quoted figure with `sig` significant digits: within half a unit of its last digit.
     fn qs(v: f64, e: f64, sig: i32) {

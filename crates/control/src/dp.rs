@@ -4,6 +4,7 @@
 //! τ = [X, Y, N].
 
 use crate::allocation::{shaft_speed, Allocator};
+use crate::error::{ControlError, ControlResult};
 use vesselsim_core::angle::ssa;
 use vesselsim_core::controller::{Controller, Observation};
 use vesselsim_core::nalgebra::{DMatrix, DVector, Vector3};
@@ -51,6 +52,7 @@ pub struct DpController {
     eta_d: Option<Vector3<f64>>,
     z: Vector3<f64>,
     n: DVector<f64>,
+    n_c: DVector<f64>,
     last_tau: Vector3<f64>,
 }
 
@@ -65,20 +67,18 @@ impl DpController {
         t_n: f64,
         t_f: Vector3<f64>,
         eta_ref: Vector3<f64>,
-    ) -> Result<Self, String> {
+    ) -> ControlResult<Self> {
         if b.nrows() != 3 || n_max.len() != b.ncols() {
-            return Err(format!(
-                "B is {}x{} with {} limits: need 3 x r and r limits",
-                b.nrows(),
-                b.ncols(),
-                n_max.len()
+            return Err(ControlError::param(
+                "b",
+                format!("B is {}x{} with {} limits: need 3 x r and r limits", b.nrows(), b.ncols(), n_max.len()),
             ));
         }
         if !(t_n > 0.0 && t_n.is_finite()) || t_f.iter().any(|t| !(*t > 0.0 && t.is_finite())) {
-            return Err(format!("t_n = {t_n}, t_f = {t_f:?}: must be > 0"));
+            return Err(ControlError::param("t_n", format!("t_n = {t_n}, t_f = {t_f:?}: must be > 0")));
         }
         if n_max.iter().any(|m| !(*m > 0.0 && m.is_finite())) {
-            return Err("n_max: every limit must be > 0".into());
+            return Err(ControlError::param("n_max", "n_max: every limit must be > 0"));
         }
         let r = b.ncols();
         Ok(DpController {
@@ -92,6 +92,7 @@ impl DpController {
             z: Vector3::zeros(),
             n: DVector::zeros(r),
             last_tau: Vector3::zeros(),
+            n_c: DVector::zeros(r),
         })
     }
 
@@ -127,6 +128,7 @@ impl Controller for DpController {
         // propagate: shafts (Euler, then the limit), integrator, set-point filter
         for i in 0..self.n.len() {
             let nc = shaft_speed(cmd[i]);
+            self.n_c[i] = nc;
             self.n[i] = (self.n[i] + dt * (nc - self.n[i]) / self.t_n).clamp(-self.n_max[i], self.n_max[i]);
         }
         self.z += e * dt;
@@ -141,6 +143,9 @@ impl Controller for DpController {
     fn recorded(&self, out: &mut Vec<(String, f64)>) {
         for (i, n) in self.n.iter().enumerate() {
             out.push((format!("dp.n{}", i + 1), *n));
+        }
+        for (i, n) in self.n_c.iter().enumerate() {
+            out.push((format!("dp.n_c{}", i + 1), *n));
         }
         if let Some(d) = self.eta_d {
             out.push(("dp.x_d".into(), d[0]));

@@ -5,6 +5,7 @@
 //! Angles in rad; positions NED (x north, y east) in m. y_e > 0: the craft is to starboard of
 //! the path direction.
 
+use crate::error::{ControlError, ControlResult};
 use crate::heading_pid::HeadingPid;
 use vesselsim_core::angle::ssa;
 use vesselsim_core::controller::{Controller, Observation};
@@ -151,25 +152,31 @@ impl LosAutopilot {
         acceptance_radius: f64,
         law: LosLaw,
         pid: HeadingPid,
-    ) -> Result<Self, String> {
+    ) -> ControlResult<Self> {
         if waypoints.len() < 2 {
-            return Err(format!("{} waypoints: need at least 2", waypoints.len()));
+            return Err(ControlError::param("waypoints", format!("{} waypoints: need at least 2", waypoints.len())));
         }
         if let Some(i) = waypoints.iter().flatten().position(|v| !v.is_finite()) {
-            return Err(format!("waypoint coordinate {i} is not finite"));
+            return Err(ControlError::param("waypoints", format!("waypoint coordinate {i} is not finite")));
         }
         if let Some(i) = waypoints.windows(2).position(|w| w[0] == w[1]) {
-            return Err(format!("waypoints {i} and {} coincide: a leg needs a length", i + 1));
+            return Err(ControlError::param(
+                "waypoints",
+                format!("waypoints {i} and {} coincide: a leg needs a length", i + 1),
+            ));
         }
         if !(lookahead > 0.0 && lookahead.is_finite()) {
-            return Err(format!("lookahead = {lookahead}: must be > 0"));
+            return Err(ControlError::param("lookahead", format!("lookahead = {lookahead}: must be > 0")));
         }
         if !(acceptance_radius > 0.0 && acceptance_radius.is_finite()) {
-            return Err(format!("acceptance_radius = {acceptance_radius}: must be > 0"));
+            return Err(ControlError::param(
+                "acceptance_radius",
+                format!("acceptance_radius = {acceptance_radius}: must be > 0"),
+            ));
         }
         let kappa = match law {
             LosLaw::Integral { kappa } if !(kappa > 0.0 && kappa.is_finite()) => {
-                return Err(format!("kappa = {kappa}: must be > 0"))
+                return Err(ControlError::param("kappa", format!("kappa = {kappa}: must be > 0")))
             }
             LosLaw::Integral { kappa } => kappa,
             LosLaw::Lookahead => 0.0,
@@ -288,12 +295,15 @@ mod tests {
         assert!(LosAutopilot::new(vec![[0.0, 0.0]], 100.0, 50.0, LosLaw::Lookahead, pid.clone()).is_err());
         assert!(LosAutopilot::new(vec![[0.0, 0.0], [0.0, 0.0]], 100.0, 50.0, LosLaw::Lookahead, pid.clone())
             .unwrap_err()
+            .to_string()
             .contains("coincide"));
         assert!(LosAutopilot::new(wp.clone(), 0.0, 50.0, LosLaw::Lookahead, pid.clone())
             .unwrap_err()
+            .to_string()
             .contains("lookahead"));
         assert!(LosAutopilot::new(wp, 100.0, 50.0, LosLaw::Integral { kappa: -1.0 }, pid)
             .unwrap_err()
+            .to_string()
             .contains("kappa"));
     }
 }

@@ -3,6 +3,7 @@
 //! the spec's acceptance checks; the LQ regulator and the approximate LQ tracker; the LQ course
 //! autopilot on the Nomoto model.
 
+use crate::error::{ControlError, ControlResult};
 use vesselsim_core::nalgebra::DMatrix;
 
 /// The stabilising solution P of AᵀP + PA − PBR⁻¹BᵀP + Q_x = 0 and the gain K = R⁻¹BᵀP.
@@ -45,12 +46,12 @@ fn inf_norm(m: &DMatrix<f64>) -> f64 {
 /// H = [[A, −BR⁻¹Bᵀ], [−Q_x, −Aᵀ]] (scaled Newton iteration), P from its stable invariant
 /// subspace, then Newton–Kleinman steps to polish it. Errors unless the result passes the spec's
 /// checks: residual ≤ 1e-9 max(1, ‖P‖), P symmetric positive semidefinite, A − BK Hurwitz.
-pub fn care(a: &DMatrix<f64>, b: &DMatrix<f64>, qx: &DMatrix<f64>, r: &DMatrix<f64>) -> Result<Lqr, String> {
+pub fn care(a: &DMatrix<f64>, b: &DMatrix<f64>, qx: &DMatrix<f64>, r: &DMatrix<f64>) -> ControlResult<Lqr> {
     let n = a.nrows();
     if a.ncols() != n || b.nrows() != n || qx.shape() != (n, n) || r.shape() != (b.ncols(), b.ncols()) {
-        return Err("shapes: A n×n, B n×m, Q_x n×n, R m×m".into());
+        return Err(ControlError::param("care", "shapes: A n×n, B n×m, Q_x n×n, R m×m"));
     }
-    let rinv = r.clone().try_inverse().ok_or("R is singular")?;
+    let rinv = r.clone().try_inverse().ok_or_else(|| ControlError::param("care", "R is singular"))?;
     let g = b * &rinv * b.transpose();
     let mut h = DMatrix::zeros(2 * n, 2 * n);
     h.view_mut((0, 0), (n, n)).copy_from(a);
@@ -60,7 +61,10 @@ pub fn care(a: &DMatrix<f64>, b: &DMatrix<f64>, qx: &DMatrix<f64>, r: &DMatrix<f
     // sign(H) by Z ← (cZ + Z⁻¹/c)/2 with determinant scaling c = |det Z|^{-1/(2n)}
     let mut z = h;
     for _ in 0..100 {
-        let zi = z.clone().try_inverse().ok_or("the Hamiltonian has eigenvalues on the imaginary axis")?;
+        let zi = z
+            .clone()
+            .try_inverse()
+            .ok_or_else(|| ControlError::param("care", "the Hamiltonian has eigenvalues on the imaginary axis"))?;
         let det = z.determinant().abs();
         let c = if det > 0.0 && det.is_finite() { det.powf(-1.0 / (2 * n) as f64) } else { 1.0 };
         let next = (&z * c + zi / c) * 0.5;
@@ -81,7 +85,10 @@ pub fn care(a: &DMatrix<f64>, b: &DMatrix<f64>, qx: &DMatrix<f64>, r: &DMatrix<f
     let mut rhs = DMatrix::zeros(2 * n, n);
     rhs.view_mut((0, 0), (n, n)).copy_from(&(-w11));
     rhs.view_mut((n, 0), (n, n)).copy_from(&(-w21));
-    let mut p = lhs.svd(true, true).solve(&rhs, 1e-14).map_err(|e| format!("stable subspace: {e}"))?;
+    let mut p = lhs
+        .svd(true, true)
+        .solve(&rhs, 1e-14)
+        .map_err(|e| ControlError::param("care", format!("stable subspace: {e}")))?;
     p = (&p + p.transpose()) * 0.5;
     // Newton–Kleinman polish
     for _ in 0..20 {
@@ -99,13 +106,16 @@ pub fn care(a: &DMatrix<f64>, b: &DMatrix<f64>, qx: &DMatrix<f64>, r: &DMatrix<f
     let res = a.transpose() * &p + &p * a - &p * &g * &p + qx;
     let residual = inf_norm(&res);
     if residual > 1e-9 * inf_norm(&p).max(1.0) {
-        return Err(format!("CARE residual {residual:e}: (A, B) stabilisable and (A, Q_x) detectable?"));
+        return Err(ControlError::param(
+            "care",
+            format!("CARE residual {residual:e}: (A, B) stabilisable and (A, Q_x) detectable?"),
+        ));
     }
     if p.clone().symmetric_eigenvalues().iter().any(|e| *e < -1e-9 * inf_norm(&p).max(1.0)) {
-        return Err("P is not positive semidefinite".into());
+        return Err(ControlError::param("care", "P is not positive semidefinite"));
     }
     if (a - b * &k).complex_eigenvalues().iter().any(|e| e.re >= 0.0) {
-        return Err("A - BK is not Hurwitz".into());
+        return Err(ControlError::param("care", "A - BK is not Hurwitz"));
     }
     Ok(Lqr { p, k, residual })
 }
@@ -118,11 +128,12 @@ pub fn lq_tracker(
     c: &DMatrix<f64>,
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
-) -> Result<(DMatrix<f64>, DMatrix<f64>), String> {
+) -> ControlResult<(DMatrix<f64>, DMatrix<f64>)> {
     let lqr = care(a, b, &(c.transpose() * q * c), r)?;
-    let rinv = r.clone().try_inverse().ok_or("R is singular")?;
+    let rinv = r.clone().try_inverse().ok_or_else(|| ControlError::param("care", "R is singular"))?;
     let g1 = -&lqr.k;
-    let acl_t_inv = (a + b * &g1).transpose().try_inverse().ok_or("A + BG1 is singular")?;
+    let acl_t_inv =
+        (a + b * &g1).transpose().try_inverse().ok_or_else(|| ControlError::param("care", "A + BG1 is singular"))?;
     let g2 = -(rinv * b.transpose() * acl_t_inv * c.transpose() * q);
     Ok((g1, g2))
 }

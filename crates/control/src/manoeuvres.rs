@@ -6,6 +6,7 @@
 //! linearly between samples; heading extremes are sample extremes; path length s(t) = ∫U dt by
 //! the trapezoidal rule. Angles are rad inside, degrees only in names that say so.
 
+use crate::error::{ControlError, ControlResult};
 /// One sample of a trial: time, pose in the horizontal plane, velocities and the rudder.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TrialSample {
@@ -104,9 +105,9 @@ pub struct TurningCircle {
 }
 
 /// Analyse a turning circle from `samples` (execute at the first sample).
-pub fn turning_circle(samples: &[TrialSample]) -> Result<TurningCircle, String> {
+pub fn turning_circle(samples: &[TrialSample]) -> ControlResult<TurningCircle> {
     let (Some(first), Some(last)) = (samples.first(), samples.last()) else {
-        return Err("a turning circle needs samples".into());
+        return Err(ControlError::param("samples", "a turning circle needs samples"));
     };
     let psi0 = first.psi;
     let direction = if last.psi >= psi0 { 1.0 } else { -1.0 };
@@ -121,7 +122,7 @@ pub fn turning_circle(samples: &[TrialSample]) -> Result<TurningCircle, String> 
     };
     let (p90, p180) = (at(90.0), at(180.0));
     if last.r == 0.0 {
-        return Err("the yaw rate at the end of the run is zero: no steady turn".into());
+        return Err(ControlError::param("samples", "the yaw rate at the end of the run is zero: no steady turn"));
     }
     Ok(TurningCircle {
         direction,
@@ -158,8 +159,8 @@ pub struct ZigZagMetrics {
 
 /// Analyse a δ/ψ_sw zig-zag with switching heading `psi_switch` (rad) relative to the first
 /// sample's heading.
-pub fn zigzag(samples: &[TrialSample], psi_switch: f64) -> Result<ZigZagMetrics, String> {
-    let Some(first) = samples.first() else { return Err("a zig-zag needs samples".into()) };
+pub fn zigzag(samples: &[TrialSample], psi_switch: f64) -> ControlResult<ZigZagMetrics> {
+    let Some(first) = samples.first() else { return Err(ControlError::param("samples", "a zig-zag needs samples")) };
     let psi0 = first.psi;
     let mut executes = vec![0usize];
     for k in 1..samples.len() {
@@ -215,10 +216,15 @@ pub struct Stopping {
 }
 
 /// Analyse a crash or inertia stop from `samples` with the stop criterion u ≤ `u_stop` (m/s).
-pub fn stopping(samples: &[TrialSample], u_stop: f64) -> Result<Stopping, String> {
-    let Some(first) = samples.first() else { return Err("a stopping test needs samples".into()) };
+pub fn stopping(samples: &[TrialSample], u_stop: f64) -> ControlResult<Stopping> {
+    let Some(first) = samples.first() else {
+        return Err(ControlError::param("samples", "a stopping test needs samples"));
+    };
     if !(u_stop.is_finite() && u_stop < first.u) {
-        return Err(format!("u_stop = {u_stop} m/s: must be below the initial speed {} m/s", first.u));
+        return Err(ControlError::param(
+            "u_stop",
+            format!("u_stop = {u_stop} m/s: must be below the initial speed {} m/s", first.u),
+        ));
     }
     let (c, s) = (first.psi.cos(), first.psi.sin());
     let path = path_length(samples);
@@ -326,30 +332,33 @@ pub struct NomotoFit {
 /// Nomoto K, T by linear least squares on the exact discretisation r_{k+1} = a r_k + b δ_k + c
 /// over equally spaced samples (§12.9): T = −h/ln a, K = b/(1 − a), δ₀ = c/(1 − a). δ is the
 /// actual rudder angle (positive to starboard). Solved by Householder QR.
-pub fn nomoto_discrete(samples: &[TrialSample]) -> Result<NomotoFit, String> {
+pub fn nomoto_discrete(samples: &[TrialSample]) -> ControlResult<NomotoFit> {
     if samples.len() < 4 {
-        return Err(format!("{} samples: need at least 4", samples.len()));
+        return Err(ControlError::param("samples", format!("{} samples: need at least 4", samples.len())));
     }
     let h = samples[1].t - samples[0].t;
     let rows: Vec<([f64; 3], f64)> = samples.windows(2).map(|w| ([w[0].r, w[0].rudder, 1.0], w[1].r)).collect();
     let [a, b, c] = least_squares3(&rows)?;
     if !(a > 0.0 && a < 1.0) {
-        return Err(format!("fitted a = {a}: not a stable first-order response (need 0 < a < 1)"));
+        return Err(ControlError::param(
+            "samples",
+            format!("fitted a = {a}: not a stable first-order response (need 0 < a < 1)"),
+        ));
     }
     Ok(NomotoFit { k: b / (1.0 - a), t: -h / a.ln(), delta0: c / (1.0 - a), abc: Some([a, b, c]) })
 }
 
 /// Nomoto K, T by linear least squares on ṙ = −r/T + (K/T) δ + c′ with ṙ from central
 /// differences (§12.9, the continuous alternative): T = −1/p, K = qT, δ₀ = c′T.
-pub fn nomoto_continuous(samples: &[TrialSample]) -> Result<NomotoFit, String> {
+pub fn nomoto_continuous(samples: &[TrialSample]) -> ControlResult<NomotoFit> {
     if samples.len() < 5 {
-        return Err(format!("{} samples: need at least 5", samples.len()));
+        return Err(ControlError::param("samples", format!("{} samples: need at least 5", samples.len())));
     }
     let rows: Vec<([f64; 3], f64)> =
         samples.windows(3).map(|w| ([w[1].r, w[1].rudder, 1.0], (w[2].r - w[0].r) / (w[2].t - w[0].t))).collect();
     let [p, q, c] = least_squares3(&rows)?;
     if p >= 0.0 {
-        return Err(format!("fitted −1/T = {p}: not a stable first-order response"));
+        return Err(ControlError::param("samples", format!("fitted −1/T = {p}: not a stable first-order response")));
     }
     let t = -1.0 / p;
     Ok(NomotoFit { k: q * t, t, delta0: c * t, abc: None })
@@ -359,15 +368,18 @@ pub fn nomoto_continuous(samples: &[TrialSample]) -> Result<NomotoFit, String> {
 /// r(t) = K δ_R (1 − e^{−t/T}) to samples (t_i, r_i) for the step δ_R, by Levenberg–Marquardt on
 /// (1/T, K) from the start (`inv_t0`, `k0`). Units are the caller's (e.g. r in deg/s and δ_R in
 /// deg give K in 1/s).
-pub fn nomoto_step(t: &[f64], r: &[f64], delta_r: f64, inv_t0: f64, k0: f64) -> Result<NomotoFit, String> {
+pub fn nomoto_step(t: &[f64], r: &[f64], delta_r: f64, inv_t0: f64, k0: f64) -> ControlResult<NomotoFit> {
     if t.len() != r.len() || t.len() < 3 {
-        return Err(format!("t and r: need equal lengths >= 3, got {} and {}", t.len(), r.len()));
+        return Err(ControlError::param(
+            "samples",
+            format!("t and r: need equal lengths >= 3, got {} and {}", t.len(), r.len()),
+        ));
     }
     if !(delta_r.is_finite() && delta_r != 0.0) {
-        return Err(format!("delta_r = {delta_r}: must be finite and nonzero"));
+        return Err(ControlError::param("delta_r", format!("delta_r = {delta_r}: must be finite and nonzero")));
     }
     if t.iter().chain(r).any(|v| !v.is_finite()) {
-        return Err("t and r must be finite".into());
+        return Err(ControlError::param("samples", "t and r must be finite"));
     }
     let cost = |p: [f64; 2]| -> f64 {
         t.iter().zip(r).map(|(&ti, &ri)| (ri - p[1] * delta_r * (1.0 - (-p[0] * ti).exp())).powi(2)).sum()
@@ -421,15 +433,18 @@ pub fn nomoto_step(t: &[f64], r: &[f64], delta_r: f64, inv_t0: f64, k0: f64) -> 
     finish_step(p)
 }
 
-fn finish_step(p: [f64; 2]) -> Result<NomotoFit, String> {
+fn finish_step(p: [f64; 2]) -> ControlResult<NomotoFit> {
     if p[0].is_nan() || p[0] <= 0.0 || !p[1].is_finite() {
-        return Err(format!("fitted 1/T = {}: not a stable first-order step response", p[0]));
+        return Err(ControlError::param(
+            "samples",
+            format!("fitted 1/T = {}: not a stable first-order step response", p[0]),
+        ));
     }
     Ok(NomotoFit { k: p[1], t: 1.0 / p[0], delta0: 0.0, abc: None })
 }
 
 /// Least squares min ‖A x − y‖ for three unknowns by Householder QR (rows (a_i, y_i)).
-fn least_squares3(rows: &[([f64; 3], f64)]) -> Result<[f64; 3], String> {
+fn least_squares3(rows: &[([f64; 3], f64)]) -> ControlResult<[f64; 3]> {
     use vesselsim_core::nalgebra::{DMatrix, DVector};
     let a = DMatrix::from_fn(rows.len(), 3, |i, j| rows[i].0[j]);
     let y = DVector::from_iterator(rows.len(), rows.iter().map(|r| r.1));
@@ -438,11 +453,11 @@ fn least_squares3(rows: &[([f64; 3], f64)]) -> Result<[f64; 3], String> {
     let r = qr.r();
     let scale = (0..3).map(|i| r[(i, i)].abs()).fold(0.0, f64::max);
     if (0..3).any(|i| r[(i, i)].abs() <= 1e-12 * scale) {
-        return Err("the regressors are collinear (is the rudder ever moved?)".into());
+        return Err(ControlError::param("samples", "the regressors are collinear (is the rudder ever moved?)"));
     }
     let x = r
         .solve_upper_triangular(&qty.rows(0, 3).into_owned())
-        .ok_or_else(|| "singular least-squares system".to_string())?;
+        .ok_or_else(|| ControlError::param("samples", "singular least-squares system"))?;
     Ok([x[0], x[1], x[2]])
 }
 
@@ -578,6 +593,6 @@ mod tests {
         // central differences of a piecewise-exponential: close, not exact
         assert!((c.k / k - 1.0).abs() < 1e-2 && (c.t / t - 1.0).abs() < 1e-2, "{c:?}");
         let flat: Vec<TrialSample> = s.iter().map(|p| TrialSample { rudder: 0.1, ..*p }).collect();
-        assert!(nomoto_discrete(&flat).unwrap_err().contains("collinear"));
+        assert!(nomoto_discrete(&flat).unwrap_err().to_string().contains("collinear"));
     }
 }

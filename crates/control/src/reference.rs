@@ -186,11 +186,7 @@ mod tests {
                 }
             }
         }
-        let quoted = |v: f64, text: &str| {
-            let e: f64 = text.parse().unwrap();
-            let dec = text.split_once('.').map(|(_, f)| f.len()).unwrap_or(0) as i32;
-            assert!((v - e).abs() <= 0.5 * 10f64.powi(-dec) * (1.0 + 1e-9), "{v} vs {text}");
-        };
+        use vesselsim_core::test_support::quoted;
         for (v_max, rows) in [
             (None, ["2.3812", "17.3381", "28.1677", "29.9196"]),
             (Some(0.5), ["2.35792", "12.3579", "25.4444", "29.7301"]),

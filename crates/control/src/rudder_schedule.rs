@@ -1,6 +1,7 @@
 //! A piecewise-constant rudder schedule, for pull-out tests and direct spirals (control.md §12.4,
 //! §12.6): the rudder command is the value of the last entry whose start time has come.
 
+use crate::error::{ControlError, ControlResult};
 use vesselsim_core::controller::{Controller, Observation};
 
 /// Rudder command δ_i (rad, positive to starboard) from t_i on, for entries (t_i, δ_i) sorted by
@@ -16,13 +17,16 @@ pub struct RudderSchedule {
 impl RudderSchedule {
     /// The schedule `entries` on input `channel`; errors unless the times are finite and
     /// increasing and the angles finite.
-    pub fn new(entries: Vec<(f64, f64)>, channel: usize) -> Result<Self, String> {
+    pub fn new(entries: Vec<(f64, f64)>, channel: usize) -> ControlResult<Self> {
         for (i, &(t, d)) in entries.iter().enumerate() {
             if !t.is_finite() || !d.is_finite() {
-                return Err(format!("entry {i}: ({t}, {d}) must be finite"));
+                return Err(ControlError::param("schedule", format!("entry {i}: ({t}, {d}) must be finite")));
             }
             if i > 0 && t <= entries[i - 1].0 {
-                return Err(format!("entry {i}: start time {t} s is not after {} s", entries[i - 1].0));
+                return Err(ControlError::param(
+                    "schedule",
+                    format!("entry {i}: start time {t} s is not after {} s", entries[i - 1].0),
+                ));
             }
         }
         Ok(RudderSchedule { entries, channel })
@@ -65,7 +69,7 @@ mod tests {
         assert_eq!(s.command(1e6), Some(-0.1));
         let late = RudderSchedule::new(vec![(10.0, 0.1)], 0).unwrap();
         assert_eq!(late.command(5.0), None);
-        assert!(RudderSchedule::new(vec![(5.0, 0.1), (5.0, 0.2)], 0).unwrap_err().contains("not after"));
+        assert!(RudderSchedule::new(vec![(5.0, 0.1), (5.0, 0.2)], 0).unwrap_err().to_string().contains("not after"));
         assert!(RudderSchedule::new(vec![(5.0, f64::NAN)], 0).is_err());
     }
 }

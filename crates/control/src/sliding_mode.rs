@@ -2,6 +2,7 @@
 //! m ẍ + d|ẋ|ẋ = τ with boundary-layer variants, and the SIMS design of Healey & Lienard
 //! (pole placement with a zero pole, the sliding surface from the left null vector).
 
+use crate::error::{ControlError, ControlResult};
 use vesselsim_core::nalgebra::{Matrix3, Vector3};
 
 /// How the discontinuous term K sgn(s) is smoothed (§5.1).
@@ -82,17 +83,17 @@ pub fn sims_design(
     b: &Vector3<f64>,
     p2: f64,
     p3: f64,
-) -> Result<(Vector3<f64>, Vector3<f64>, f64), String> {
+) -> ControlResult<(Vector3<f64>, Vector3<f64>, f64)> {
     // desired polynomial s (s − p₂)(s − p₃) = s³ + c₂s² + c₁s
     let (c2, c1) = (-(p2 + p3), p2 * p3);
     let phi = a * a * a + a * a * c2 + a * c1;
     let ctrb = Matrix3::from_columns(&[*b, a * b, a * a * b]);
-    let ci = ctrb.try_inverse().ok_or("(A, b) is not controllable")?;
+    let ci = ctrb.try_inverse().ok_or_else(|| ControlError::param("design", "(A, b) is not controllable"))?;
     let k = (Vector3::new(0.0, 0.0, 1.0).transpose() * ci * phi).transpose();
     let ac = a - b * k.transpose();
     // left null vector of A_c: the right singular vector of A_cᵀ for the smallest singular value
     let svd = ac.transpose().svd(false, true);
-    let v_t = svd.v_t.ok_or("SVD failed")?;
+    let v_t = svd.v_t.ok_or_else(|| ControlError::param("design", "SVD failed"))?;
     let (idx, _) = svd
         .singular_values
         .iter()
@@ -109,7 +110,7 @@ pub fn sims_design(
     }
     let hb = h.dot(b);
     if hb.abs() < 1e-12 {
-        return Err("h^T b = 0: the surface cannot be reached".into());
+        return Err(ControlError::param("design", "h^T b = 0: the surface cannot be reached"));
     }
     Ok((k, h, hb))
 }
@@ -425,11 +426,7 @@ mod integral_smc_tests {
             a_d += h * j_d;
             at.push(((kk + 1) as f64 * h, psi, psi_d));
         }
-        let quoted = |v: f64, text: &str| {
-            let e: f64 = text.parse().unwrap();
-            let dec = text.split_once('.').map(|(_, f)| f.len()).unwrap_or(0) as i32;
-            assert!((v - e).abs() <= 0.5 * 10f64.powi(-dec) * (1.0 + 1e-9), "{v} vs {text}");
-        };
+        use vesselsim_core::test_support::quoted;
         for (tt, e) in [(100.0, "9.97277"), (200.0, "-9.9453"), (300.0, "19.9179")] {
             let (_, p, pd) = *at.iter().find(|(x, _, _)| (*x - tt).abs() < 1e-9).unwrap();
             quoted(p / d, e);
@@ -463,7 +460,7 @@ pub struct SmcHeadingAutopilot {
 impl SmcHeadingAutopilot {
     /// The autopilot; errors unless K̂, T̂, λ, φ_b, ω and the rudder limit are positive and the
     /// gains are finite and ≥ 0.
-    pub fn new(smc: IntegralSmcHeading, psi_ref: f64, omega_ref: f64, delta_max: f64) -> Result<Self, String> {
+    pub fn new(smc: IntegralSmcHeading, psi_ref: f64, omega_ref: f64, delta_max: f64) -> ControlResult<Self> {
         for (name, v) in [
             ("k_hat", smc.k_hat),
             ("t_hat", smc.t_hat),
@@ -473,16 +470,16 @@ impl SmcHeadingAutopilot {
             ("delta_max", delta_max),
         ] {
             if !(v > 0.0 && v.is_finite()) {
-                return Err(format!("{name} = {v}: must be > 0"));
+                return Err(ControlError::param(name, format!("{name} = {v}: must be > 0")));
             }
         }
         for (name, v) in [("kd", smc.kd), ("k_sigma", smc.k_sigma), ("n3_hat", smc.n3_hat), ("n1_hat", smc.n1_hat)] {
             if !(v >= 0.0 && v.is_finite()) {
-                return Err(format!("{name} = {v}: must be >= 0"));
+                return Err(ControlError::param(name, format!("{name} = {v}: must be >= 0")));
             }
         }
         if !psi_ref.is_finite() {
-            return Err(format!("psi_ref = {psi_ref}: must be finite"));
+            return Err(ControlError::param("psi_ref", format!("psi_ref = {psi_ref}: must be finite")));
         }
         Ok(SmcHeadingAutopilot { smc, psi_ref, omega_ref, delta_max, channel: 0, reference: None, last_sigma: 0.0 })
     }
@@ -556,11 +553,7 @@ mod speed_tests {
             u += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
             u_d += h * u_d_dot;
         }
-        let quoted = |v: f64, text: &str| {
-            let e: f64 = text.parse().unwrap();
-            let dec = text.split_once('.').map(|(_, f)| f.len()).unwrap_or(0) as i32;
-            assert!((v - e).abs() <= 0.5 * 10f64.powi(-dec) * (1.0 + 1e-9), "{v} vs {text}");
-        };
+        use vesselsim_core::test_support::quoted;
         quoted(u, "1.97613");
         quoted(u - u_d, "-0.02387");
         quoted(n, "110.38");

@@ -150,7 +150,7 @@ pub fn run_manoeuvre(maker: FleetMaker, spec: &TrialSpec) -> ControlResult<Trial
             if entries.first().map(|e| e.0) != Some(0.0) {
                 return Err(param("schedule", "the first entry must start at t = 0"));
             }
-            Box::new(RudderSchedule::new(entries, channel).map_err(|e| param("schedule", e))?)
+            Box::new(RudderSchedule::new(entries, channel)?)
         }
         Manoeuvre::Turn { rudder } => {
             let mut c = u.clone();
@@ -247,7 +247,7 @@ fn names(signals: &[vesselsim_core::vessel::Signal]) -> String {
 /// A turning circle with rudder `rudder` (rad) for `duration` (s), analysed (§12.1).
 pub fn turning_circle(maker: FleetMaker, spec: &TrialSpec) -> ControlResult<(TrialRun, TurningCircle)> {
     let run = run_manoeuvre(maker, spec)?.complete()?;
-    let m = manoeuvres::turning_circle(&run.samples).map_err(|e| param("manoeuvre", e))?;
+    let m = manoeuvres::turning_circle(&run.samples)?;
     Ok((run, m))
 }
 
@@ -257,7 +257,7 @@ pub fn zigzag(maker: FleetMaker, spec: &TrialSpec) -> ControlResult<(TrialRun, Z
         return Err(param("manoeuvre", "a zig-zag trial needs Manoeuvre::ZigZag"));
     };
     let run = run_manoeuvre(maker, spec)?.complete()?;
-    let m = manoeuvres::zigzag(&run.samples, switch).map_err(|e| param("manoeuvre", e))?;
+    let m = manoeuvres::zigzag(&run.samples, switch)?;
     Ok((run, m))
 }
 
@@ -373,7 +373,7 @@ pub fn spiral(maker: FleetMaker, base: &TrialSpec, angles: &[f64], hold: f64) ->
 /// state of that step locates the crossing of `u_stop`, and any other divergence is an error.
 pub fn stopping(maker: FleetMaker, spec: &TrialSpec, u_stop: f64) -> ControlResult<(TrialRun, manoeuvres::Stopping)> {
     let run = run_manoeuvre(maker, spec)?;
-    let m = manoeuvres::stopping(&run.samples, u_stop).map_err(|e| param("u_stop", e))?;
+    let m = manoeuvres::stopping(&run.samples, u_stop)?;
     if let Some((t, reason)) = &run.diverged {
         let stopped_first = m.time_to_stop.is_some_and(|ts| ts <= *t);
         if !stopped_first {

@@ -1,4 +1,7 @@
-//! Angle and saturation helpers (gnc_blocks.md §13).
+//! Angle and saturation helpers (gnc_blocks.md §13): the one home of angle wrapping. Two
+//! conventions are specified and each has one definition here: [`ssa`] (MSS, [−π, π), for
+//! heading errors and every controller) and [`wrap`] (environment.md §0, (−π, π], for the
+//! environment's directions, where "from astern" is +π).
 
 use std::f64::consts::PI;
 
@@ -9,6 +12,18 @@ pub fn ssa(angle: f64) -> f64 {
     let two_pi = 2.0 * PI;
     let a = angle + PI;
     (a - (a / two_pi).floor() * two_pi) - PI
+}
+
+/// An angle in (−π, π] (environment.md §0): directions of waves, wind and currents.
+#[inline]
+pub fn wrap(a: f64) -> f64 {
+    let two_pi = 2.0 * PI;
+    let r = a - two_pi * ((a + PI) / two_pi).floor();
+    if r <= -PI {
+        r + two_pi
+    } else {
+        r
+    }
 }
 
 /// Smallest signed angle in degrees, ∈ [−180, 180).
@@ -48,6 +63,10 @@ mod tests {
         assert_eq!(ssa_deg(190.0), -170.0);
         assert_eq!(ssa_deg(-190.0), 170.0);
         assert_eq!(ssa_deg(180.0), -180.0);
+        // the environment's convention keeps +π
+        assert_eq!(wrap(PI), PI);
+        assert_eq!(wrap(-PI), PI);
+        assert!((wrap(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15 && (wrap(0.5) - 0.5).abs() < 1e-16);
     }
 
     #[test]

@@ -154,9 +154,7 @@ pub fn cross_flow_drag_cd(l: f64, t: f64, cd: f64, nu_r: &Vector6<f64>) -> Vecto
 mod tests {
     use super::*;
 
-    fn rel(a: f64, b: f64) -> f64 {
-        ((a - b) / b).abs()
-    }
+    use crate::test_support::rel_err as rel;
 
     #[test]
     fn source_heave_sign_equals_the_correct_strip_velocity() {

@@ -27,6 +27,7 @@ pub mod restoring;
 pub mod rigid_body;
 pub mod rng;
 pub mod test_models;
+pub mod test_support;
 pub mod vessel;
 pub mod vessels;
 

@@ -87,9 +87,7 @@ pub fn mariner_sway_yaw_prime() -> (Matrix2<f64>, Matrix2<f64>, Vector2<f64>) {
 mod tests {
     use super::*;
 
-    fn rel(a: f64, b: f64) -> f64 {
-        ((a - b) / b).abs()
-    }
+    use crate::test_support::rel_err as rel;
 
     #[test]
     fn mariner_constants() {

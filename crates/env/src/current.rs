@@ -1,6 +1,6 @@
 //! Ocean currents (environment.md §7; Fossen 1994 §3.4).
 
-use crate::wind::wrap;
+use vesselsim_core::angle::wrap;
 use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::error::{ensure_range, CoreResult};
 use vesselsim_core::vessel::Loads;

@@ -5,6 +5,7 @@
 #![cfg_attr(test, allow(clippy::needless_range_loop))]
 
 pub mod current;
+pub mod error;
 pub mod quadrature;
 pub mod spectra;
 pub mod wave_filter;

@@ -1,6 +1,7 @@
 //! Wave spectra S(ω) (one-sided, m²·s), spectral moments and period relations
 //! (environment.md §2; Fossen 1994 §3.2).
 
+use crate::error::{EnvError, EnvResult};
 use crate::quadrature::integrate;
 
 /// Gravity used by the wind-speed forms (m/s²).
@@ -130,15 +131,15 @@ pub struct Jonswap {
 
 impl Jonswap {
     /// JONSWAP(H_s, Tp, γ) with `normalisation`; errors unless H_s > 0, Tp > 0 and 1 ≤ γ ≤ 20.
-    pub fn new(hs: f64, tp: f64, gamma: f64, normalisation: JonswapNormalisation) -> Result<Self, String> {
+    pub fn new(hs: f64, tp: f64, gamma: f64, normalisation: JonswapNormalisation) -> EnvResult<Self> {
         if !(hs > 0.0 && hs.is_finite()) {
-            return Err(format!("hs = {hs}: must be > 0"));
+            return Err(EnvError::param("hs", format!("hs = {hs}: must be > 0")));
         }
         if !(tp > 0.0 && tp.is_finite()) {
-            return Err(format!("tp = {tp}: must be > 0"));
+            return Err(EnvError::param("tp", format!("tp = {tp}: must be > 0")));
         }
         if !(1.0..=20.0).contains(&gamma) {
-            return Err(format!("gamma = {gamma}: allowed [1, 20]"));
+            return Err(EnvError::param("gamma", format!("gamma = {gamma}: allowed [1, 20]")));
         }
         Ok(Jonswap { hs, tp, gamma, a_gamma: jonswap_normalisation(gamma, normalisation) })
     }
@@ -192,12 +193,12 @@ impl FetchLimitedJonswap {
     pub const GAMMA: f64 = 3.3;
 
     /// The spectrum for wind speed `u10` (m/s, > 0) over fetch `fetch` (m, > 0).
-    pub fn new(u10: f64, fetch: f64) -> Result<Self, String> {
+    pub fn new(u10: f64, fetch: f64) -> EnvResult<Self> {
         if !(u10 > 0.0 && u10.is_finite()) {
-            return Err(format!("u10 = {u10}: must be > 0"));
+            return Err(EnvError::param("u10", format!("u10 = {u10}: must be > 0")));
         }
         if !(fetch > 0.0 && fetch.is_finite()) {
-            return Err(format!("fetch = {fetch}: must be > 0"));
+            return Err(EnvError::param("fetch", format!("fetch = {fetch}: must be > 0")));
         }
         let x = G * fetch / (u10 * u10);
         Ok(FetchLimitedJonswap {
@@ -297,9 +298,7 @@ pub fn spreading_weights(s: f64, m: usize) -> Vec<f64> {
 mod tests {
     use super::*;
 
-    fn rel(a: f64, b: f64) -> f64 {
-        ((a - b) / b).abs()
-    }
+    use vesselsim_core::test_support::rel_err as rel;
 
     #[test]
     fn pierson_moskowitz_spot_values() {
@@ -387,7 +386,7 @@ mod tests {
             let m0 = spectral_moment(&|w| j.density(w), 0, j.peak_frequency());
             assert!((m0 / (hs * hs / 16.0) - 1.0).abs() < 1e-9, "{hs} {tp} {g}: {m0}");
         }
-        assert!(Jonswap::new(3.0, 9.0, 0.5, JonswapNormalisation::Exact).unwrap_err().contains("gamma"));
+        assert!(Jonswap::new(3.0, 9.0, 0.5, JonswapNormalisation::Exact).unwrap_err().to_string().contains("gamma"));
     }
 
     #[test]
@@ -522,9 +521,9 @@ pub struct Torsethaugen {
 
 impl Torsethaugen {
     /// From H_s (m) and the primary peak period Tp (s).
-    pub fn new(hs: f64, tp: f64, exact: bool) -> Result<Self, String> {
+    pub fn new(hs: f64, tp: f64, exact: bool) -> EnvResult<Self> {
         if !(hs > 0.0 && tp > 0.0 && hs.is_finite() && tp.is_finite()) {
-            return Err(format!("hs = {hs}, tp = {tp}: must be > 0"));
+            return Err(EnvError::param("hs", format!("hs = {hs}, tp = {tp}: must be > 0")));
         }
         let (af, ae, au, a10, a1, kg, kg0, kg1, r, k0, k00, m0, b1) =
             (6.6, 2.0, 25.0, 0.7, 0.5, 35.0, 3.5, 1.0, 0.857, 0.5, 3.2, 4.0, 2.0);
@@ -572,9 +571,7 @@ impl Torsethaugen {
 mod torsethaugen_tests {
     use super::*;
 
-    fn rel(a: f64, b: f64) -> f64 {
-        ((a - b) / b).abs()
-    }
+    use vesselsim_core::test_support::rel_err as rel;
 
     fn m0(t: &Torsethaugen) -> f64 {
         let f = |w: f64| t.density(w);
@@ -641,9 +638,9 @@ pub struct TorsethaugenHaver {
 
 impl TorsethaugenHaver {
     /// From H_s (m) and the peak period Tp (s).
-    pub fn new(hs: f64, tp: f64) -> Result<Self, String> {
+    pub fn new(hs: f64, tp: f64) -> EnvResult<Self> {
         if !(hs > 0.0 && tp > 0.0 && hs.is_finite() && tp.is_finite()) {
-            return Err(format!("hs = {hs}, tp = {tp}: must be > 0"));
+            return Err(EnvError::param("hs", format!("hs = {hs}, tp = {tp}: must be > 0")));
         }
         let (af, ae, au, a10, a1, kg, b1, a20, a2, a3) = (6.6, 2.0, 25.0, 0.7, 0.5, 35.0, 2.0, 0.6, 0.3, 6.0);
         let tf = af * hs.powf(1.0 / 3.0);
@@ -696,9 +693,7 @@ impl TorsethaugenHaver {
 mod torsethaugen_haver_tests {
     use super::*;
 
-    fn rel(a: f64, b: f64) -> f64 {
-        ((a - b) / b).abs()
-    }
+    use vesselsim_core::test_support::rel_err as rel;
 
     #[test]
     fn spot_values() {
@@ -726,9 +721,7 @@ mod torsethaugen_haver_tests {
 mod period_and_fetch_tests {
     use super::*;
 
-    fn rel(a: f64, b: f64) -> f64 {
-        ((a - b) / b).abs()
-    }
+    use vesselsim_core::test_support::rel_err as rel;
 
     /// (T1/Tp, Tz/Tp) of a spectrum from its numerical moments.
     fn ratios(s: &dyn Fn(f64) -> f64, tp: f64) -> (f64, f64) {
@@ -803,7 +796,7 @@ mod period_and_fetch_tests {
         // a longer fetch grows a higher, longer sea
         let far = FetchLimitedJonswap::new(15.0, 4e5).unwrap();
         assert!(far.significant_height() > f.significant_height() && far.peak_period() > f.peak_period());
-        assert!(FetchLimitedJonswap::new(0.0, 1e5).unwrap_err().contains("u10"));
-        assert!(FetchLimitedJonswap::new(10.0, -1.0).unwrap_err().contains("fetch"));
+        assert!(FetchLimitedJonswap::new(0.0, 1e5).unwrap_err().to_string().contains("u10"));
+        assert!(FetchLimitedJonswap::new(10.0, -1.0).unwrap_err().to_string().contains("fetch"));
     }
 }

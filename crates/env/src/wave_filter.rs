@@ -2,6 +2,7 @@
 //! (environment.md §4; Fossen 1994 eqs. 3.47, 3.64).
 
 use crate::current::standard_normal;
+use crate::error::{EnvError, EnvResult};
 use nalgebra::{Matrix2, Vector2};
 use vesselsim_core::nalgebra;
 use vesselsim_core::rand_core::RngCore;
@@ -33,9 +34,12 @@ pub struct WaveFilter {
 
 impl WaveFilter {
     /// The filter for a spectrum peaking at ω₀ with peak value σ² = S_max, damping λ, scaling.
-    pub fn new(omega0: f64, s_max: f64, lambda: f64, scaling: WaveFilterScaling) -> Result<Self, String> {
+    pub fn new(omega0: f64, s_max: f64, lambda: f64, scaling: WaveFilterScaling) -> EnvResult<Self> {
         if !(omega0 > 0.0 && s_max > 0.0 && lambda > 0.0) {
-            return Err(format!("omega0 = {omega0}, s_max = {s_max}, lambda = {lambda}: all must be > 0"));
+            return Err(EnvError::param(
+                "omega0",
+                format!("omega0 = {omega0}, s_max = {s_max}, lambda = {lambda}: all must be > 0"),
+            ));
         }
         let sigma = s_max.sqrt();
         let kw = 2.0 * lambda * omega0 * sigma;
@@ -123,9 +127,7 @@ mod tests {
     use super::*;
     use crate::spectra::{Jonswap, JonswapNormalisation};
 
-    fn rel(a: f64, b: f64) -> f64 {
-        ((a - b) / b).abs()
-    }
+    use vesselsim_core::test_support::rel_err as rel;
 
     fn filter(scaling: WaveFilterScaling) -> WaveFilter {
         let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
@@ -236,9 +238,12 @@ pub struct WaveFrequencyMotion {
 impl WaveFrequencyMotion {
     /// Oscillators at ω₀ (rad/s) with damping λ and RMS `sigma` = [σ_x (m), σ_y (m), σ_ψ (rad)]
     /// (0 disables a DOF).
-    pub fn new(omega0: f64, lambda: f64, sigma: [f64; 3]) -> Result<Self, String> {
+    pub fn new(omega0: f64, lambda: f64, sigma: [f64; 3]) -> EnvResult<Self> {
         if !(omega0 > 0.0 && lambda > 0.0) || sigma.iter().any(|s| !(*s >= 0.0 && s.is_finite())) {
-            return Err(format!("omega0 = {omega0}, lambda = {lambda} must be > 0, sigma = {sigma:?} >= 0"));
+            return Err(EnvError::param(
+                "omega0",
+                format!("omega0 = {omega0}, lambda = {lambda} must be > 0, sigma = {sigma:?} >= 0"),
+            ));
         }
         let filters = sigma.map(|s| WaveFilter { omega0, lambda, kw: s * (4.0 * lambda * omega0).sqrt(), qw: 1.0 });
         Ok(WaveFrequencyMotion { filters, step: None, x: [Vector2::zeros(); 3] })

@@ -266,7 +266,7 @@ impl WaveElevation {
     /// Drift loads [X, Y, N] at relative mean direction χ̄ = μ̄ − ψ (rad).
     pub fn drift_loads(&self, psi: f64) -> [f64; 3] {
         let Some((table, _, xi)) = &self.drift else { return [0.0; 3] };
-        let chi = crate::wind::wrap(self.direction - psi);
+        let chi = vesselsim_core::angle::wrap(self.direction - psi);
         let pos = (chi.to_degrees() + 180.0) / 5.0;
         let k = (pos.floor() as usize).min(71);
         let f = pos - k as f64;
@@ -392,9 +392,7 @@ mod tests {
     use super::*;
     use crate::spectra::{Jonswap, JonswapNormalisation};
 
-    fn rel(a: f64, b: f64) -> f64 {
-        ((a - b) / b).abs()
-    }
+    use vesselsim_core::test_support::rel_err as rel;
 
     #[test]
     fn dispersion_and_encounter_spot_values() {

@@ -7,16 +7,7 @@ use vesselsim_core::vessel::Loads;
 /// Air density (kg/m³), the value used by MSS.
 pub const RHO_AIR: f64 = 1.224;
 
-/// Wrap to (−π, π].
-pub fn wrap(a: f64) -> f64 {
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let r = a - two_pi * ((a + std::f64::consts::PI) / two_pi).floor();
-    if r <= -std::f64::consts::PI {
-        r + two_pi
-    } else {
-        r
-    }
-}
+use vesselsim_core::angle::wrap;
 
 /// Relative wind (§6.2) for wind speed V_w (m/s) towards β_w (rad), heading ψ and body velocity
 /// (u, v): returns (u_rw, v_rw, V_rw, γ_rw) with γ_rw = wrap(−atan2(v_rw, u_rw)) (0: from ahead,

@@ -58,7 +58,8 @@ impl From<PyVsError> for PyErr {
     }
 }
 
-/// Shorthand for a `ParameterError`.
-pub fn param_error(msg: impl Into<String>) -> PyErr {
-    ParameterError::new_err(msg.into())
+/// Shorthand for a `ParameterError` (from a message, or from the env and control crates'
+/// parameter errors, which name their parameter).
+pub fn param_error(msg: impl std::fmt::Display) -> PyErr {
+    ParameterError::new_err(msg.to_string())
 }

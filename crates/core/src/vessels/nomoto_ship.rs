@@ -445,9 +445,7 @@ mod tests {
     use super::*;
     use crate::integrator::{ClassicRk4, Integrator, IntegratorState};
 
-    fn rel(a: f64, b: f64) -> f64 {
-        ((a - b) / b).abs()
-    }
+    use crate::test_support::rel_err as rel;
 
     #[test]
     fn model_evaluations() {

@@ -346,4 +346,26 @@ mod tests {
         p.inertia = Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0));
         assert!(RigidBodyCraft::new(p).unwrap_err().contains("positive definite"));
     }
+
+    #[test]
+    fn a_full_rigid_body_mass_matrix_can_be_given() {
+        // M_RB given as the matrix from mass, inertia and r_g: the same craft, bit for bit
+        let b = body();
+        let computed = b.mass_matrix() - b.params().added_mass;
+        let given = RigidBodyCraft::new(RigidBodyParams { M_RB: Some(computed), ..b.params().clone() }).unwrap();
+        let mut x = RigidBodyState::zeros();
+        x.as_mut_slice()[..6].copy_from_slice(&[1.0, 0.2, -0.1, 0.05, 0.02, -0.03]);
+        x[9] = 0.1;
+        let u = RigidBodyInput::from([10.0, 0.0, 5.0, 0.0, 1.0, 0.0]);
+        assert_eq!(b.derivative(0.0, &x, &u, &Loads::ZERO), given.derivative(0.0, &x, &u, &Loads::ZERO));
+        // an M_RB the mass, inertia and CG cannot express (a coupled yaw-sway product) is used as given
+        let mut coupled = computed;
+        coupled[(1, 5)] += 7.0;
+        coupled[(5, 1)] += 7.0;
+        let c = RigidBodyCraft::new(RigidBodyParams { M_RB: Some(coupled), ..b.params().clone() }).unwrap();
+        assert_eq!(c.mass_matrix(), coupled + b.params().added_mass);
+        assert_ne!(c.derivative(0.0, &x, &u, &Loads::ZERO), b.derivative(0.0, &x, &u, &Loads::ZERO));
+        let singular = RigidBodyParams { M_RB: Some(Matrix6::zeros()), ..RigidBodyParams::default() };
+        assert!(RigidBodyCraft::new(singular).unwrap_err().contains("singular"));
+    }
 }

@@ -463,4 +463,58 @@ mod tests {
             assert!((d[i] / e[i] - 1.0).abs() < 1e-12, "[{i}] {:e} vs {:e}", d[i], e[i]);
         }
     }
+
+    #[test]
+    fn simsemisub_runs_on_its_rounded_matrices_given_as_parameters() {
+        // spec §9 spot 5: η = [0, 0, 0, 10°, 5°, 0], ν = 0, ν_c = [−1, −0.2, 0] in BODY, τ = 0; the
+        // exact matrices and SIMsemisub's (M_RB, M_A, G rounded to 4 decimals of 1e10, D of 1e9)
+        let d2r = std::f64::consts::PI / 180.0;
+        let mut x = SemisubState::zeros();
+        x[9] = 10.0 * d2r;
+        x[10] = 5.0 * d2r;
+        let r = crate::kinematics::rzyx(x[9], x[10], x[11]);
+        let vc = r * Vector3::new(-1.0, -0.2, 0.0);
+        let loads = Loads { tau: [0.0; 6], current_ned: [vc[0], vc[1], vc[2]] };
+        let check = |s: &Semisub, e: [f64; 6]| {
+            let d = s.derivative(0.0, &x, &SemisubInput::zeros(), &loads);
+            for i in 0..6 {
+                assert!((d[i] / e[i] - 1.0).abs() < 1e-12, "[{i}] {:e} vs {:e}", d[i], e[i]);
+            }
+        };
+        check(
+            &Semisub::default(),
+            [
+                -0.89453720046862573,
+                0.88053009809650051,
+                0.013919736191023878,
+                -0.068146826400983337,
+                -0.049335028091373065,
+                -8.7438379919128979e-05,
+            ],
+        );
+        let rig = rig_matrices(&RigData::default());
+        let round = |m: &Matrix6<f64>, scale: f64| m.map(|v| (v / scale * 1e4).round() / 1e4 * scale);
+        let p = SemisubParams {
+            M_RB: Some(round(&rig.mrb, 1e10)),
+            M_A: Some(round(&rig.ma, 1e10)),
+            D: Some(round(&rig.d, 1e9)),
+            G: Some(round(&rig.g, 1e10)),
+            ..SemisubParams::default()
+        };
+        check(
+            &Semisub::from_params(&p).unwrap(),
+            [
+                -0.8879404356794387,
+                0.8840216867639642,
+                0.014367603725544962,
+                -0.0682219455902498,
+                -0.049260355630439866,
+                -8.1779754288942942e-05,
+            ],
+        );
+        // all four matrices or none
+        let partial = SemisubParams { D: None, ..p };
+        let e = Semisub::from_params(&partial).unwrap_err().to_string();
+        assert!(e.starts_with("D: give all four of M_RB, M_A, D, G or none; missing D"), "{e}");
+    }
 }

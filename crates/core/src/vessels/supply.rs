@@ -159,13 +159,7 @@ impl Vessel for Supply {
 mod tests {
     use super::*;
 
-    fn rel(a: f64, b: f64) -> f64 {
-        if b == 0.0 {
-            a.abs()
-        } else {
-            ((a - b) / b).abs()
-        }
-    }
+    use crate::test_support::rel_err as rel;
 
     #[test]
     fn matrices_match_the_spec() {
