@@ -126,5 +126,41 @@ fn disturbance_cost(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, fleet_sizes, machinery_overhead, disturbance_cost);
+/// Per-vessel parameters against the shared model (1 thread, RK4): 1000 Mariners with their own
+/// yaw damping N_r (±10 %), and 1000 NPS AUVs (a 6-DOF model whose struct is 30× the Mariner's)
+/// each with its own copy of the model.
+fn per_vessel_parameters(c: &mut Criterion) {
+    use vesselsim::core::vessels::NpsAuv;
+    let n = 1000;
+    let mut g = c.benchmark_group("per_vessel_parameters");
+    g.sample_size(20);
+    g.throughput(Throughput::Elements(n as u64 * LONG_STEPS));
+    let mut shared = rudder_fleet(n, Some(1));
+    g.bench_function("mariner_shared", |b| b.iter(|| shared.step(LONG_STEPS)));
+    let models: Vec<Mariner> = (0..n)
+        .map(|i| {
+            let mut p = vesselsim::core::vessels::mariner::MarinerParams::default();
+            p.Nr *= 1.0 + 0.1 * (i as f64 * 0.7).sin();
+            Mariner::from_params(&p).unwrap()
+        })
+        .collect();
+    let mut own = Fleet::from_models(models, StepConfig { dt: DT, method: Method::Rk4 }, 0).unwrap();
+    own.set_threads(Some(1)).unwrap();
+    for i in 0..n {
+        own.set_input(i, MarinerInput::from([10f64.to_radians()])).unwrap();
+    }
+    g.bench_function("mariner_per_vessel", |b| b.iter(|| own.step(LONG_STEPS)));
+    let steps = LONG_STEPS / 10;
+    g.throughput(Throughput::Elements(n as u64 * steps));
+    let cfg = StepConfig { dt: 0.05, method: Method::Rk4 };
+    let mut auv = Fleet::new(NpsAuv::new(), n, cfg, 0).unwrap();
+    auv.set_threads(Some(1)).unwrap();
+    g.bench_function("nps_auv_shared", |b| b.iter(|| auv.step(steps)));
+    let mut auv_own = Fleet::from_models(vec![NpsAuv::new(); n], cfg, 0).unwrap();
+    auv_own.set_threads(Some(1)).unwrap();
+    g.bench_function("nps_auv_per_vessel", |b| b.iter(|| auv_own.step(steps)));
+    g.finish();
+}
+
+criterion_group!(benches, fleet_sizes, machinery_overhead, disturbance_cost, per_vessel_parameters);
 criterion_main!(benches);

@@ -155,6 +155,10 @@ enum Command {
         /// Step (s).
         #[arg(long, default_value_t = 0.1)]
         dt: f64,
+        /// Give every vessel its own copy of the model (the per-vessel layout a study with
+        /// dispersed parameters uses), to measure its cost against the shared model.
+        #[arg(long)]
+        per_vessel: bool,
         /// Print JSON: {"vessel_steps_per_s", "ns_per_vessel_step", ...}.
         #[arg(long)]
         json: bool,
@@ -275,8 +279,8 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             }
             Ok(())
         }
-        Command::Bench { vessel, vessels, steps, threads, integrator, dt, json } => {
-            bench(&vessel, vessels, steps, threads, &integrator, dt, json)
+        Command::Bench { vessel, vessels, steps, threads, integrator, dt, per_vessel, json } => {
+            bench(&vessel, vessels, steps, threads, &integrator, dt, per_vessel, json)
         }
     }
 }
@@ -599,10 +603,12 @@ pub struct BenchResult {
     pub vessel_steps_per_s: f64,
     /// Inverse throughput (ns).
     pub ns_per_vessel_step: f64,
+    /// Each vessel had its own copy of the model.
+    pub per_vessel: bool,
 }
 
 /// Step `vessels` of `vessel` for `steps` steps with a constant 10 deg rudder (no controller,
-/// no disturbance) and time it.
+/// no disturbance) and time it; with `per_vessel` every vessel has its own copy of the model.
 pub fn measure(
     vessel: &str,
     vessels: usize,
@@ -610,6 +616,7 @@ pub fn measure(
     threads: Option<usize>,
     method: Method,
     dt: f64,
+    per_vessel: bool,
 ) -> Result<BenchResult, Error> {
     if vessels == 0 || steps == 0 {
         return Err(Error::Param(crate::params::ParamError::new("vessels/steps", "must be >= 1")));
@@ -617,6 +624,15 @@ pub fn measure(
     let factory = registry::model(vessel, &ParamMap::new())?;
     let mut fleet = factory.fleet(vessels, StepConfig { dt, method }, 0)?;
     fleet.set_threads(threads)?;
+    if per_vessel {
+        // every vessel its own copy: the first scalar parameter set to its own value, per vessel
+        let decls = fleet.param_decls();
+        let k = decls.iter().position(|d| d.shape == vesselsim_core::params::ParamShape::Scalar && !d.optional);
+        if let Some(k) = k {
+            let values = fleet.param_values(k);
+            fleet.set_param_element(decls[k].name, &values)?;
+        }
+    }
     // the nominal commands (a tanker keeps its shaft speed) with 10 deg of rudder
     let info = fleet.info();
     let mut u = info.nominal_input.clone();
@@ -639,9 +655,11 @@ pub fn measure(
         wall_s,
         vessel_steps_per_s: vs / wall_s,
         ns_per_vessel_step: wall_s * 1e9 / vs,
+        per_vessel: fleet.is_per_vessel(),
     })
 }
 
+#[allow(clippy::too_many_arguments)]
 fn bench(
     vessel: &str,
     vessels: usize,
@@ -649,6 +667,7 @@ fn bench(
     threads: Option<usize>,
     integrator: &str,
     dt: f64,
+    per_vessel: bool,
     json: bool,
 ) -> Result<(), Error> {
     let method: Method =
@@ -656,13 +675,22 @@ fn bench(
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(Error::Param(crate::params::ParamError::new("dt", format!("value {dt} must be > 0"))));
     }
-    let r = measure(vessel, vessels, steps, threads, method, dt)?;
+    let r = measure(vessel, vessels, steps, threads, method, dt, per_vessel)?;
     if json {
         out!("{}", serde_json::to_string(&r).unwrap_or_default());
     } else {
         out!(
-            "{} x {} steps of {} ({}, dt {} s) on {} thread(s): {:.3} s, {:.4e} vessel-steps/s, {:.1} ns per vessel-step",
-            r.vessels, r.steps, r.vessel, r.integrator, dt, r.threads, r.wall_s, r.vessel_steps_per_s, r.ns_per_vessel_step
+            "{} x {} steps of {}{} ({}, dt {} s) on {} thread(s): {:.3} s, {:.4e} vessel-steps/s, {:.1} ns per vessel-step",
+            r.vessels,
+            r.steps,
+            r.vessel,
+            if r.per_vessel { " (per-vessel models)" } else { "" },
+            r.integrator,
+            dt,
+            r.threads,
+            r.wall_s,
+            r.vessel_steps_per_s,
+            r.ns_per_vessel_step
         );
     }
     Ok(())

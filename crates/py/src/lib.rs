@@ -163,8 +163,9 @@ fn bench_fleet(
     dt: f64,
 ) -> PyResult<String> {
     let method = integrator.parse().map_err(|m: String| crate::errors::param_error(format!("integrator: {m}")))?;
-    let r =
-        py.detach(|| vesselsim::cli::measure(vessel, vessels, steps, threads, method, dt)).map_err(PyVsError::from)?;
+    let r = py
+        .detach(|| vesselsim::cli::measure(vessel, vessels, steps, threads, method, dt, false))
+        .map_err(PyVsError::from)?;
     Ok(serde_json::to_string(&r).unwrap_or_default())
 }
 
