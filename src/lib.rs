@@ -1,7 +1,10 @@
 //! vesselsim: guidance and control simulation of marine craft (Fossen 1994).
 //!
 //! This umbrella crate re-exports the engine crates, reads scenario files, keeps the registry of
-//! models, disturbances and controllers by name, runs scenarios, and holds the `vesselsim` CLI.
+//! models (generated from each model's parameter table), disturbances and controllers by name,
+//! runs scenarios, connects registry models to the control crate's manoeuvring trials
+//! ([`trial::TrialModel`]), and holds the `vesselsim` CLI. Dependencies point one way:
+//! core ← env, core ← control, (core, env, control) ← this crate ← py.
 //!
 //! ```
 //! use vesselsim::core::prelude::*;

@@ -59,7 +59,8 @@ def vessels() -> list[str]:
 
 
 def describe(name: str, **params: float) -> dict:
-    """Describe model ``name``: states, inputs (names, units, limits), nominal state, parameters.
+    """Describe model ``name``: states, inputs (names, units, limits), typed roles, nominal state
+    and commands, and every parameter (value, unit, range, shape, description).
 
     Parameters
     ----------
@@ -73,7 +74,10 @@ def describe(name: str, **params: float) -> dict:
     dict
         Keys ``name``, ``description``, ``states``, ``inputs`` (lists of dicts with ``name``,
         ``unit``, ``description``, ``limits``), ``state_names``, ``input_names``,
-        ``nominal_state`` and ``parameters``.
+        ``nominal_state``, ``nominal_input`` (the commands a new fleet holds), ``rudder`` and
+        ``shaft`` (``{"command": input, "state": state or None}`` or None), ``length`` (m),
+        ``nominal_speed`` (m/s) and ``parameters`` (``{name: {"value", "unit", "range",
+        "shape", "optional", "description"}}``; a vector or matrix value is an array).
 
     Raises
     ------
@@ -87,6 +91,12 @@ def describe(name: str, **params: float) -> dict:
     ['u', 'v', 'r', 'x', 'y', 'psi', 'delta']
     >>> d["inputs"][0]["unit"]
     'rad'
+    >>> d["rudder"], d["length"]
+    ({'command': 'delta_c', 'state': 'delta'}, 160.93)
+    >>> d["parameters"]["Nr"]["value"], d["parameters"]["Nr"]["unit"]
+    (-0.00166, '-')
+    >>> describe("rigid_body")["parameters"]["added_mass"]["shape"]
+    [6, 6]
     """
     return _native.describe(name, params or None)
 

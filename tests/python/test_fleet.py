@@ -318,3 +318,42 @@ def test_env_disturbances_for_fleets_and_scenarios(tmp_path):
     vesselsim.run_scenario(sc, out=tmp_path / "t.mcap")
     d = vesselsim.read_mcap(tmp_path / "t.mcap")["/mariner/vessel_0/state"]
     assert d["waves.elevation"][1:].std() > 0.2 and d["wind.speed"].std() > 0.0
+
+
+def test_per_vessel_parameters_match_one_vessel_fleets_bit_for_bit():
+    nr = np.array([-166e-5, -140e-5, -190e-5, -166e-5])
+    f = vesselsim.Fleet("mariner", n=4, params={"Nr": nr, "u0": 7.0})
+    assert f.params["Nr"].tolist() == nr.tolist() and f.params["u0"].tolist() == [7.0] * 4
+    f.step(u=np.radians([[10.0]] * 4), steps=300)
+    for i, v in enumerate(nr):
+        one = vesselsim.Fleet("mariner", n=1, params={"Nr": float(v), "u0": 7.0})
+        one.step(u=np.radians([[10.0]]), steps=300)
+        np.testing.assert_array_equal(one.state[0], f.state[i])
+    assert not np.array_equal(f.state[0], f.state[1])
+
+
+def test_parameters_of_every_shape_by_name():
+    p = vesselsim.Fleet("rigid_body", n=2).params
+    assert p["mass"].shape == (2,) and p["inertia"].shape == (2, 3, 3) and p["r_g"].shape == (2, 3)
+    assert np.isnan(p["buoyancy"]).all(), "unset optional: the weight"
+    # a full M_RB, a diagonal added mass, one element per vessel, an angle in degrees
+    mrb = np.diag([50.0, 50.0, 50.0, 2.0, 5.0, 5.0])
+    g = vesselsim.Fleet("rigid_body", n=2, params={"M_RB": mrb, "added_mass": [1, 2, 3, 4, 5, 6], "damping_linear[0,0]": [5.0, 7.0]})
+    assert g.params["M_RB"][1].tolist() == mrb.tolist()
+    assert g.params["added_mass"][0, 2, 2] == 3.0 and g.params["damping_linear"][:, 0, 0].tolist() == [5.0, 7.0]
+    m = vesselsim.Fleet("mariner", n=1, params={"delta_max_deg": 30.0})
+    assert m.params["delta_max"][0] == pytest.approx(np.radians(30.0), rel=1e-15)
+    with pytest.raises(ValueError, match="Nr: 3 values: give one, or one per vessel"):
+        vesselsim.Fleet("mariner", n=2, params={"Nr": [1e-3, 2e-3, 3e-3]})
+    with pytest.raises(ValueError, match=r"m\[vessel 1\]: value -1 out of range > 0"):
+        vesselsim.Fleet("mariner", n=2, params={"m": [798e-5, -1.0]})
+    with pytest.raises(ValueError, match="unknown parameter; allowed: L, u0"):
+        vesselsim.Fleet("mariner", n=1, params={"Nrr": 1.0})
+
+
+def test_a_new_fleet_holds_the_nominal_actuators():
+    assert vesselsim.Fleet("tanker", n=1).inputs.tolist() == [[0.0, 80.0]]
+    assert vesselsim.Fleet("container", n=1).inputs.tolist() == [[0.0, 70.0]]
+    assert vesselsim.Fleet("remus100", n=1).inputs[0, 2] == 1000.0
+    d = vesselsim.describe("tanker")
+    assert d["shaft"] == {"command": "n_c_rpm", "state": "n_rpm"} and d["nominal_input"] == [0.0, 80.0]
