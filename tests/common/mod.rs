@@ -82,7 +82,4 @@ pub fn run_mariner(man: Manoeuvre, method: Method, dt: f64, times: &[f64]) -> Ve
     out
 }
 
-/// |a − b| ≤ tol · max(|b|, 1): relative `tol`, absolute `tol` near zero.
-pub fn close(a: f64, b: f64, tol: f64) -> bool {
-    (a - b).abs() <= tol * b.abs().max(1.0)
-}
+pub use vesselsim::core::test_support::close;

@@ -69,7 +69,7 @@ struct VesselSlot<V: Vessel> {
     status: VesselStatus,
 }
 
-pub use crate::rng::vessel_rng;
+use crate::rng::vessel_rng;
 
 /// N vessels of one model. States have shape (n_vessels × nx), inputs (n_vessels × nu).
 ///

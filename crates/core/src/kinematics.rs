@@ -146,7 +146,7 @@ mod tests {
     use proptest::prelude::*;
 
     fn close(a: f64, b: f64) -> bool {
-        (a - b).abs() <= 1e-12 * b.abs().max(1.0) * 1.0 + 1e-15
+        crate::test_support::close(a, b, 1e-12)
     }
 
     fn assert_mat3(m: &Matrix3<f64>, rows: [[f64; 3]; 3]) {

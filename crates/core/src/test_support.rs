@@ -10,6 +10,20 @@ pub fn rel_err(a: f64, b: f64) -> f64 {
     }
 }
 
+/// |a − b| ≤ tol · max(|b|, 1): relative `tol` for |b| ≥ 1, absolute below.
+pub fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * b.abs().max(1.0)
+}
+
+/// |a − b| < tol |b| for b ≠ 0, and |a| ≤ `zero_tol` for an expected exact zero.
+pub fn close_rel(a: f64, b: f64, tol: f64, zero_tol: f64) -> bool {
+    if b == 0.0 {
+        a.abs() <= zero_tol
+    } else {
+        rel_err(a, b) < tol
+    }
+}
+
 /// True when `value` rounds to the figure `text` as the spec quotes it: within half a unit of
 /// its last quoted digit (the rounding of the quotation), nothing more. `"570.179"` accepts
 /// [570.1785, 570.1795].

@@ -115,7 +115,7 @@ mod tests {
     use super::*;
 
     fn close(a: f64, b: f64, tol: f64) -> bool {
-        ((a - b) / b).abs() < tol
+        vesselsim_core::test_support::close_rel(a, b, tol, 0.0)
     }
 
     #[test]

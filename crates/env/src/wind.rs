@@ -371,11 +371,7 @@ mod tests {
     const D: f64 = std::f64::consts::PI / 180.0;
 
     fn close(a: f64, b: f64, tol: f64) -> bool {
-        if b == 0.0 {
-            a.abs() < 1e-14
-        } else {
-            ((a - b) / b).abs() < tol
-        }
+        vesselsim_core::test_support::close_rel(a, b, tol, 1e-14)
     }
 
     fn ship() -> IsherwoodShip {

@@ -312,7 +312,7 @@ mod tests {
     use super::*;
 
     fn rel_close(a: f64, b: f64, rel: f64) -> bool {
-        (a - b).abs() <= rel * b.abs().max(1e-300) || (a - b).abs() <= 1e-18
+        crate::test_support::close_rel(a, b, rel, 1e-18)
     }
 
     /// Spec §9 spot checks, in native conventions (the source function) and in public conventions.

@@ -445,7 +445,7 @@ mod rudder_tests {
     use super::*;
 
     fn close(a: f64, b: f64) -> bool {
-        ((a - b) / b).abs() < 1e-12
+        crate::test_support::close_rel(a, b, 1e-12, 0.0)
     }
 
     #[test]

@@ -472,11 +472,7 @@ mod tests {
     use super::*;
 
     fn close(a: f64, b: f64, tol: f64) -> bool {
-        if b == 0.0 {
-            a.abs() < 1e-15
-        } else {
-            ((a - b) / b).abs() < tol
-        }
+        crate::test_support::close_rel(a, b, tol, 1e-15)
     }
 
     #[test]
