@@ -7,6 +7,7 @@
 
 mod common;
 use common::*;
+use vesselsim::core::test_support::close;
 use vesselsim::core::prelude::*;
 
 const TOL: f64 = 1e-9;

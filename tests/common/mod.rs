@@ -82,4 +82,3 @@ pub fn run_mariner(man: Manoeuvre, method: Method, dt: f64, times: &[f64]) -> Ve
     out
 }
 
-pub use vesselsim::core::test_support::close;
