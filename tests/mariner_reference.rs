@@ -7,8 +7,8 @@
 
 mod common;
 use common::*;
-use vesselsim::core::test_support::close;
 use vesselsim::core::prelude::*;
+use vesselsim::core::test_support::close;
 
 const TOL: f64 = 1e-9;
 

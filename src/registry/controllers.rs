@@ -90,7 +90,7 @@ const CONSTANT_PARAMS: &[ParamSpec] = &[ParamSpec {
     default: None,
     range: [-BIG, BIG],
     description:
-        "all commands as a list in the model's input order; or give each input by name (e.g. delta_c, or delta_c_deg)",
+        "all commands as a list in the model's input order; or give each input by name (e.g. delta_c, or delta_c_deg); inputs not given hold their nominal commands",
 }];
 
 fn build_constant(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
@@ -105,7 +105,8 @@ fn build_constant(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Contro
     let allowed_ref: Vec<&str> = allowed.iter().map(|s| s.as_str()).collect();
     check_keys(p, &allowed_ref)?;
     let nu = info.inputs.len();
-    let mut u = vec![0.0; nu];
+    // commands not given hold the model's nominal actuators (a tanker's shaft stays at 80 rpm)
+    let mut u = info.nominal_input.clone();
     if let Some(v) = list(p, "u")? {
         if v.len() != nu {
             return Err(ParamError::new(

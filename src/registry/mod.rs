@@ -295,4 +295,17 @@ mod tests {
         let e = controller("heading_pid", &pm(&[("nomoto_k", N(0.1))]), &VesselContext::of(m.as_ref())).err().unwrap();
         assert_eq!(e.key, "nomoto_t");
     }
+
+    #[test]
+    fn a_constant_command_leaves_the_other_channels_at_their_nominal_values() {
+        use crate::params::ParamValue::Number as N;
+        let fleet = model("tanker", &ParamMap::new()).unwrap().fleet(1, StepConfig::default(), 0).unwrap();
+        let mut c =
+            controller("constant", &pm(&[("delta_c_deg", N(5.0))]), &VesselContext::of(fleet.as_ref())).unwrap();
+        let mut u = [0.0, 0.0];
+        let (eta, nu) = ([0.0; 6], [0.0; 6]);
+        let obs = vesselsim_core::controller::Observation { t: 0.0, eta: &eta, nu: &nu, state: &[0.0; 8] };
+        c.control(0.0, 0.1, &obs, &mut u);
+        assert_eq!(u, [5f64.to_radians(), 80.0]);
+    }
 }

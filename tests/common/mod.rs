@@ -81,4 +81,3 @@ pub fn run_mariner(man: Manoeuvre, method: Method, dt: f64, times: &[f64]) -> Ve
     }
     out
 }
-
