@@ -406,6 +406,10 @@ impl vesselsim_core::controller::Controller for MrasAutopilot {
         out.push(("heading_mras.psi_m".into(), self.mras.model[0]));
     }
 
+    fn reference(&self) -> vesselsim_core::metric::Reference {
+        vesselsim_core::metric::Reference { heading: Some(self.psi_ref), ..Default::default() }
+    }
+
     fn boxed_clone(&self) -> Box<dyn vesselsim_core::controller::Controller> {
         Box::new(self.clone())
     }

@@ -154,6 +154,14 @@ impl Controller for DpController {
         }
     }
 
+    fn reference(&self) -> vesselsim_core::metric::Reference {
+        vesselsim_core::metric::Reference {
+            heading: Some(self.eta_ref[2]),
+            position: Some([self.eta_ref[0], self.eta_ref[1]]),
+            cross_track: None,
+        }
+    }
+
     fn boxed_clone(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
     }

@@ -237,6 +237,15 @@ impl Controller for LosAutopilot {
         self.pid.recorded(out);
     }
 
+    fn reference(&self) -> vesselsim_core::metric::Reference {
+        // the course autopilot's present set-point and the path's cross-track error y_e
+        vesselsim_core::metric::Reference {
+            heading: Some(self.pid.psi_d),
+            cross_track: Some(self.last.1),
+            ..Default::default()
+        }
+    }
+
     fn boxed_clone(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
     }

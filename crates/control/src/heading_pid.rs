@@ -135,6 +135,10 @@ impl Controller for HeadingPid {
         out.push(("heading_pid.integral".into(), self.z));
     }
 
+    fn reference(&self) -> vesselsim_core::metric::Reference {
+        vesselsim_core::metric::Reference { heading: Some(self.psi_d), ..Default::default() }
+    }
+
     fn boxed_clone(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
     }

@@ -662,6 +662,10 @@ impl vesselsim_core::controller::Controller for FilteredHeadingAutopilot {
         self.pid.recorded(out);
     }
 
+    fn reference(&self) -> vesselsim_core::metric::Reference {
+        vesselsim_core::controller::Controller::reference(&self.pid)
+    }
+
     fn boxed_clone(&self) -> Box<dyn vesselsim_core::controller::Controller> {
         Box::new(self.clone())
     }

@@ -514,6 +514,10 @@ impl vesselsim_core::controller::Controller for SmcHeadingAutopilot {
         out.push(("heading_smc.integral".into(), self.smc.z));
     }
 
+    fn reference(&self) -> vesselsim_core::metric::Reference {
+        vesselsim_core::metric::Reference { heading: Some(self.psi_ref), ..Default::default() }
+    }
+
     fn boxed_clone(&self) -> Box<dyn vesselsim_core::controller::Controller> {
         Box::new(self.clone())
     }

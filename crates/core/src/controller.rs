@@ -23,6 +23,11 @@ pub trait Controller: Send + Sync {
     fn control(&mut self, t: f64, dt: f64, obs: &Observation, u: &mut [f64]);
     /// Named internal values to record (e.g. setpoint, error).
     fn recorded(&self, _out: &mut Vec<(String, f64)>) {}
+    /// The references the controller steers to now (for derived metrics: heading error,
+    /// cross-track error, position error). Default: none.
+    fn reference(&self) -> crate::metric::Reference {
+        crate::metric::Reference::default()
+    }
     /// A boxed copy.
     fn boxed_clone(&self) -> Box<dyn Controller>;
 }

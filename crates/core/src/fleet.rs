@@ -9,6 +9,7 @@ use crate::controller::{Controller, Observation};
 use crate::disturbance::Disturbance;
 use crate::error::{CoreError, CoreResult};
 use crate::integrator::{AdamsBashforth2, ClassicRk4, ForwardEuler, HeunRk2, Integrator, IntegratorState, Method};
+use crate::metric::{reference_of, MetricAcc, MetricSpec, SampleView};
 use crate::params::{element_of, ParamDecl, ParamSet};
 use crate::recorder::{Recorder, Snapshot};
 use crate::vessel::{Loads, StateVector, Vessel, VesselInfo};
@@ -67,6 +68,7 @@ struct VesselSlot<V: Vessel> {
     disturbances: Vec<Box<dyn Disturbance>>,
     rng: ChaCha8Rng,
     status: VesselStatus,
+    metrics: Vec<MetricAcc>,
 }
 
 use crate::rng::vessel_rng;
@@ -86,6 +88,7 @@ pub struct Fleet<V: Vessel> {
     group: u64,
     first_index: u64,
     pool: Option<Arc<rayon::ThreadPool>>,
+    metrics: Arc<[MetricSpec]>,
 }
 
 /// Smallest number of vessels one rayon task steps.
@@ -108,6 +111,7 @@ impl<V: Vessel> Fleet<V> {
             group: 0,
             first_index: 0,
             pool: None,
+            metrics: Arc::new([]),
         })
     }
 
@@ -115,7 +119,18 @@ impl<V: Vessel> Fleet<V> {
     /// state holding its own nominal commands.
     pub fn from_models(models: Vec<V>, config: StepConfig, seed: u64) -> CoreResult<Self> {
         let slots = Self::slots(models.len(), config, seed, |i| &models[i])?;
-        Ok(Fleet { models, per_vessel: true, config, slots, steps_done: 0, seed, group: 0, first_index: 0, pool: None })
+        Ok(Fleet {
+            models,
+            per_vessel: true,
+            config,
+            slots,
+            steps_done: 0,
+            seed,
+            group: 0,
+            first_index: 0,
+            pool: None,
+            metrics: Arc::new([]),
+        })
     }
 
     fn slots<'a>(
@@ -154,6 +169,7 @@ impl<V: Vessel> Fleet<V> {
                 disturbances: Vec::new(),
                 rng: vessel_rng(seed, 0, i as u64),
                 status: VesselStatus::Active,
+                metrics: Vec::new(),
             }
         }));
         Ok(slots)
@@ -196,6 +212,25 @@ impl<V: Vessel> Fleet<V> {
             self.per_vessel = true;
         }
         Ok(())
+    }
+
+    /// Compute `metrics` for every vessel from now on (replacing any): each accumulator starts
+    /// with the sample at the present time.
+    pub fn set_metrics(&mut self, metrics: Vec<MetricSpec>) {
+        self.metrics = metrics.into();
+        let (t, dt) = (self.t(), self.config.dt);
+        let stride = usize::from(self.per_vessel);
+        for (i, slot) in self.slots.iter_mut().enumerate() {
+            slot.metrics = vec![MetricAcc::default(); self.metrics.len()];
+            sample_metrics(&self.models[i * stride], &self.metrics, slot, t, dt, &slot.x.clone());
+        }
+    }
+
+    /// The metrics' values of vessel `i`, in the order they were set (NaN where a window held
+    /// no sample).
+    pub fn metric_values(&self, i: usize) -> CoreResult<Vec<f64>> {
+        self.check_index(i)?;
+        Ok(self.metrics.iter().zip(&self.slots[i].metrics).map(|(m, a)| m.value(a)).collect())
     }
 
     /// Re-derive every vessel's RNG stream from (`seed`, `group`, `first_index` + i): a fleet
@@ -360,15 +395,18 @@ impl<V: Vessel> Fleet<V> {
         let stride = usize::from(self.per_vessel);
         let config = self.config;
         let k0 = self.steps_done;
+        let metrics: &[MetricSpec] = &self.metrics;
         let slots = &mut self.slots;
         let mut work = move || {
             slots.par_iter_mut().enumerate().with_min_len(MIN_VESSELS_PER_TASK).for_each(|(i, slot)| {
                 let model = &models[i * stride];
                 match config.method {
-                    Method::Euler => advance_vessel(model, &ForwardEuler, config.dt, k0, n_steps, slot),
-                    Method::AdamsBashforth2 => advance_vessel(model, &AdamsBashforth2, config.dt, k0, n_steps, slot),
-                    Method::Heun => advance_vessel(model, &HeunRk2, config.dt, k0, n_steps, slot),
-                    Method::Rk4 => advance_vessel(model, &ClassicRk4, config.dt, k0, n_steps, slot),
+                    Method::Euler => advance_vessel(model, &ForwardEuler, metrics, config.dt, k0, n_steps, slot),
+                    Method::AdamsBashforth2 => {
+                        advance_vessel(model, &AdamsBashforth2, metrics, config.dt, k0, n_steps, slot)
+                    }
+                    Method::Heun => advance_vessel(model, &HeunRk2, metrics, config.dt, k0, n_steps, slot),
+                    Method::Rk4 => advance_vessel(model, &ClassicRk4, metrics, config.dt, k0, n_steps, slot),
                 }
             });
         };
@@ -492,7 +530,15 @@ pub(crate) fn environment_loads<V: Vessel>(
 /// the disturbances' own state), integrate (ν̇ and η̇ with the environment loads at every stage),
 /// project, check. State and input are kept in locals over the loop and written back at the end.
 #[inline(always)]
-fn advance_vessel<V: Vessel, I: Integrator>(model: &V, method: &I, dt: f64, k0: u64, n: u64, slot: &mut VesselSlot<V>) {
+fn advance_vessel<V: Vessel, I: Integrator>(
+    model: &V,
+    method: &I,
+    metrics: &[MetricSpec],
+    dt: f64,
+    k0: u64,
+    n: u64,
+    slot: &mut VesselSlot<V>,
+) {
     if slot.status.is_diverged() {
         return;
     }
@@ -513,9 +559,38 @@ fn advance_vessel<V: Vessel, I: Integrator>(model: &V, method: &I, dt: f64, k0: 
             break;
         }
         x = next;
+        if !metrics.is_empty() {
+            slot.u = u;
+            sample_metrics(model, metrics, slot, (k + 1) as f64 * dt, dt, &x);
+        }
     }
     slot.x = x;
     slot.u = u;
+}
+
+/// Metrics: add the sample of state `x` (with the slot's held commands and controller) at `t`.
+#[inline(never)]
+fn sample_metrics<V: Vessel>(
+    model: &V,
+    metrics: &[MetricSpec],
+    slot: &mut VesselSlot<V>,
+    t: f64,
+    dt: f64,
+    x: &V::State,
+) {
+    let (eta, nu) = (model.eta(x), model.nu(x));
+    let view = SampleView {
+        t,
+        dt,
+        x: x.as_slice(),
+        u: slot.u.as_slice(),
+        eta: &eta,
+        nu: &nu,
+        reference: reference_of(slot.controller.as_deref()),
+    };
+    for (m, acc) in metrics.iter().zip(slot.metrics.iter_mut()) {
+        m.update(acc, &view);
+    }
 }
 
 /// Control: the controller sees the state at the start of the step, with the disturbances'
@@ -662,6 +737,12 @@ pub trait AnyFleet: Send + Sync {
     fn is_per_vessel(&self) -> bool;
     /// Re-derive the vessels' RNG streams (see [`Fleet::set_rng_streams`]).
     fn set_rng_streams(&mut self, seed: u64, group: u64, first_index: u64);
+    /// Compute `metrics` for every vessel from now on (see [`Fleet::set_metrics`]).
+    fn set_metrics(&mut self, metrics: Vec<MetricSpec>);
+    /// The metrics' values of every vessel: n × (number of metrics), vessel-major.
+    fn metric_values_into(&self, out: &mut Vec<f64>);
+    /// The controller of vessel `i`, if it has one.
+    fn controller_of(&self, i: usize) -> CoreResult<Option<&dyn Controller>>;
     /// Status of every vessel.
     fn statuses(&self) -> Vec<VesselStatus>;
     /// Give vessel `i` a controller.
@@ -837,6 +918,19 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
     }
     fn set_rng_streams(&mut self, seed: u64, group: u64, first_index: u64) {
         Fleet::set_rng_streams(self, seed, group, first_index)
+    }
+    fn set_metrics(&mut self, metrics: Vec<MetricSpec>) {
+        Fleet::set_metrics(self, metrics)
+    }
+    fn metric_values_into(&self, out: &mut Vec<f64>) {
+        out.clear();
+        for s in &self.slots {
+            out.extend(self.metrics.iter().zip(&s.metrics).map(|(m, a)| m.value(a)));
+        }
+    }
+    fn controller_of(&self, i: usize) -> CoreResult<Option<&dyn Controller>> {
+        self.check_index(i)?;
+        Ok(self.slots[i].controller.as_deref())
     }
     fn statuses(&self) -> Vec<VesselStatus> {
         self.slots.iter().map(|s| s.status.clone()).collect()

@@ -20,6 +20,7 @@ pub mod fleet;
 pub mod integrator;
 pub mod kinematics;
 pub mod lift_drag;
+pub mod metric;
 pub mod nomoto;
 pub mod params;
 pub mod recorder;
