@@ -26,6 +26,7 @@ pub use vesselsim_control as control;
 pub use vesselsim_core as core;
 pub use vesselsim_env as env;
 
+pub mod campaign;
 pub mod cli;
 pub mod error;
 pub mod params;
