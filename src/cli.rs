@@ -123,6 +123,9 @@ enum Command {
         /// Seed (overrides [simulation] seed).
         #[arg(long)]
         seed: Option<u64>,
+        /// Results table, one row per vessel: .parquet or .csv (overrides [results] path).
+        #[arg(long)]
+        results: Option<PathBuf>,
         /// Overwrite an existing output file.
         #[arg(long)]
         force: bool,
@@ -192,12 +195,12 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             list(json);
             Ok(())
         }
-        Command::Run { scenario, out, threads, seed, force, json, quiet } => {
+        Command::Run { scenario, out, threads, seed, results, force, json, quiet } => {
             let (sc, out) = match scenario {
                 Some(path) => (Scenario::from_file(&path)?, out),
                 None => (Scenario::demo(), Some(out.unwrap_or_else(|| PathBuf::from(DEMO_OUTPUT)))),
             };
-            let summary = run_cli(&sc, out, threads, seed, force, quiet || json)?;
+            let summary = run_cli(&sc, out, threads, seed, results, force, quiet || json)?;
             if json {
                 out!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
             } else {
@@ -461,6 +464,7 @@ fn run_cli(
     out: Option<PathBuf>,
     threads: Option<usize>,
     seed: Option<u64>,
+    results: Option<PathBuf>,
     force: bool,
     quiet: bool,
 ) -> Result<RunSummary, Error> {
@@ -485,7 +489,15 @@ fn run_cli(
     let mut progress = |done: u64, _total: u64| bar.set_position(done);
     let result = run_scenario(
         sc,
-        RunOptions { out, overwrite: force, threads, seed, progress: Some(&mut progress), cancel: Some(&cancel) },
+        RunOptions {
+            out,
+            overwrite: force,
+            threads,
+            seed,
+            results,
+            progress: Some(&mut progress),
+            cancel: Some(&cancel),
+        },
     );
     bar.finish_and_clear();
     result
@@ -504,6 +516,37 @@ fn print_summary(sc: &Scenario, s: &RunSummary) {
     match &s.output {
         Some(o) => out!("  output       {} ({} messages)", o, s.messages),
         None => out!("  output       none (give -o OUT.mcap or [record] path to record)"),
+    }
+    if let Some(r) = &s.results {
+        out!("  results      {r}");
+    }
+    if let Some(st) = &s.statistics {
+        if !st.metrics.is_empty() {
+            out!("  metrics      {:<22} {:>11} {:>11} {:>11} {:>11} {:>11}", "", "mean", "std", "p5", "p50", "p95");
+            for m in &st.metrics {
+                let unit = if m.unit.is_empty() { String::new() } else { format!(" [{}]", m.unit) };
+                out!(
+                    "    {:<33} {:>11.4} {:>11.4} {:>11.4} {:>11.4} {:>11.4}",
+                    format!("{}{unit}", m.name),
+                    m.mean,
+                    m.std,
+                    m.p5,
+                    m.p50,
+                    m.p95
+                );
+            }
+        }
+        for c in &st.criteria {
+            out!(
+                "  criterion    {:<22} failed {}/{}: P(fail) = {:.4}, 95% CI [{:.4}, {:.4}]",
+                c.name,
+                c.failures,
+                c.n,
+                c.probability,
+                c.ci95[0],
+                c.ci95[1]
+            );
+        }
     }
 }
 

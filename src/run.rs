@@ -1,6 +1,9 @@
 //! Running a scenario: build the fleets, step them in lockstep, record, summarise.
 
-use crate::error::Result;
+use crate::campaign::results::{Column, ColumnData, ColumnRole, ResultsTable, Statistics};
+use crate::campaign::{resolve_metric, resolve_signal, MetricDef};
+use crate::error::{Error, Result};
+use crate::params::ParamError;
 use crate::scenario::Scenario;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -21,6 +24,8 @@ pub struct RunOptions<'a> {
     pub threads: Option<usize>,
     /// Seed (overrides `[simulation] seed`).
     pub seed: Option<u64>,
+    /// Results table path, `.parquet` or `.csv` (overrides `[results] path`).
+    pub results: Option<PathBuf>,
     /// Called with (steps done, total steps) between chunks.
     pub progress: Option<&'a mut dyn FnMut(u64, u64)>,
     /// Set to stop the run; it then fails with `Interrupted` and writes no output file.
@@ -59,6 +64,13 @@ pub struct RunSummary {
     pub output: Option<String>,
     /// Messages written to it.
     pub messages: u64,
+    /// The results table written, if any.
+    pub results: Option<String>,
+    /// Statistics of the metrics and criteria (a campaign with metrics or a results table).
+    pub statistics: Option<Statistics>,
+    /// The results table itself (not serialised: write it with `results`).
+    #[serde(skip)]
+    pub table: Option<ResultsTable>,
 }
 
 /// Run `scenario` with `opts`.
@@ -74,6 +86,36 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
         scenario.threads = Some(t);
     }
     let mut fleets = scenario.build()?;
+    let campaign = &scenario.campaign;
+    let results_path = opts.results.clone().or_else(|| campaign.results.clone());
+    if let Some(p) = &results_path {
+        let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if ext != "parquet" && ext != "csv" {
+            return Err(Error::Param(ParamError::new(
+                "results",
+                format!("'{}': give a .parquet or .csv path", p.display()),
+            )));
+        }
+        if p.exists() && !opts.overwrite {
+            return Err(CoreError::OutputExists { path: p.display().to_string() }.into());
+        }
+    }
+    if !campaign.metrics.is_empty() {
+        for (spec, f) in scenario.fleets.iter().zip(fleets.iter_mut()) {
+            let info = f.info();
+            let reference = vesselsim_core::metric::reference_of(f.controller_of(0)?);
+            let metrics = campaign
+                .metrics
+                .iter()
+                .map(|m| {
+                    resolve_metric(m, &info, &reference).map_err(|e| {
+                        Error::Param(ParamError::new(format!("metrics.{}", m.name), format!("{}: {e}", spec.name)))
+                    })
+                })
+                .collect::<Result<Vec<_>>>()?;
+            f.set_metrics(metrics);
+        }
+    }
     let out = opts.out.clone().or_else(|| scenario.record.as_ref().and_then(|r| r.path.clone()));
     let every =
         scenario.record.as_ref().map(|r| r.every).unwrap_or_else(|| ((1.0 / scenario.dt).round() as u64).max(1));
@@ -135,6 +177,16 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
             }
         }
     }
+    let (table, statistics, results) = if campaign.has_results() || results_path.is_some() {
+        let table = results_table(&scenario, &fleets);
+        if let Some(p) = &results_path {
+            table.write(p, opts.overwrite)?;
+        }
+        let stats = table.statistics();
+        (Some(table), Some(stats), results_path.map(|p| p.display().to_string()))
+    } else {
+        (None, None, None)
+    };
     Ok(RunSummary {
         vessels,
         steps: total,
@@ -144,5 +196,108 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
         diverged,
         output: out.map(|p| p.display().to_string()),
         messages,
+        results,
+        statistics,
+        table,
     })
+}
+
+/// The unit of metric `m` on a model: the signal's (deg for `_deg`, per second for `_rate`),
+/// s for the time reductions, unit·s for the integral.
+fn metric_unit(m: &MetricDef, info: &vesselsim_core::vessel::VesselInfo) -> String {
+    use vesselsim_core::metric::{Reduce, SignalSource};
+    let base = match resolve_signal(&m.signal, info) {
+        Ok((src, scale, rate)) => {
+            let u = if scale != 1.0 {
+                "deg".to_string()
+            } else {
+                match src {
+                    SignalSource::State(k) => info.states[k].unit.to_string(),
+                    SignalSource::Input(k) => info.inputs[k].unit.to_string(),
+                    SignalSource::Eta(k) | SignalSource::Nu(k) if k >= 3 => {
+                        if matches!(src, SignalSource::Eta(_)) { "rad" } else { "rad/s" }.to_string()
+                    }
+                    SignalSource::Eta(_) | SignalSource::CrossTrackError | SignalSource::PositionError => "m".into(),
+                    SignalSource::DistanceTo(_) => "m".into(),
+                    SignalSource::Nu(_) | SignalSource::Speed => "m/s".into(),
+                    SignalSource::HeadingError => "rad".into(),
+                }
+            };
+            if rate {
+                format!("{u}/s")
+            } else {
+                u
+            }
+        }
+        Err(_) => String::new(),
+    };
+    match m.reduce {
+        Reduce::TimeAbove | Reduce::FirstTimeAbove | Reduce::LastTimeAbove => "s".into(),
+        Reduce::Integral => format!("{base}*s"),
+        _ => base,
+    }
+}
+
+/// One row per vessel: fleet, index, the drawn samples, the metrics, the criteria (a diverged
+/// vessel's criteria read false), status, diverged_t, diverged_reason.
+pub fn results_table(scenario: &Scenario, fleets: &[Box<dyn AnyFleet>]) -> ResultsTable {
+    let campaign = &scenario.campaign;
+    let mut table = ResultsTable::default();
+    let mut values = Vec::new();
+    for (g, (spec, f)) in scenario.fleets.iter().zip(fleets).enumerate() {
+        let n = f.len();
+        let info = f.info();
+        let col = |name: &str, unit: &str, role, data| Column { name: name.into(), unit: unit.into(), role, data };
+        let mut t = ResultsTable { columns: Vec::new() };
+        t.columns.push(col("fleet", "", ColumnRole::Id, ColumnData::Str(vec![spec.name.clone(); n])));
+        t.columns.push(col("index", "", ColumnRole::Id, ColumnData::U64((0..n as u64).collect())));
+        for (d, v) in spec.dispersions.iter().zip(scenario.samples(g)) {
+            t.columns.push(col(&d.key, &d.unit, ColumnRole::Sample, ColumnData::F64(v)));
+        }
+        f.metric_values_into(&mut values);
+        let nm = campaign.metrics.len();
+        for (j, m) in campaign.metrics.iter().enumerate() {
+            let v: Vec<f64> = (0..n).map(|i| values[i * nm + j]).collect();
+            t.columns.push(col(&m.name, &metric_unit(m, &info), ColumnRole::Metric, ColumnData::F64(v)));
+        }
+        let statuses = f.statuses();
+        for c in &campaign.criteria {
+            let pass: Vec<bool> = (0..n)
+                .map(|i| {
+                    let vars = campaign
+                        .metrics
+                        .iter()
+                        .enumerate()
+                        .map(|(j, m)| (m.name.as_str(), values[i * nm + j]))
+                        .collect();
+                    matches!(statuses[i], VesselStatus::Active) && c.expr.holds(&vars)
+                })
+                .collect();
+            t.columns.push(col(&c.name, "", ColumnRole::Criterion, ColumnData::Bool(pass)));
+        }
+        let (mut st, mut dt, mut why) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+        for s in statuses {
+            match s {
+                VesselStatus::Active => {
+                    st.push("ok".to_string());
+                    dt.push(f64::NAN);
+                    why.push(String::new());
+                }
+                VesselStatus::Diverged { t, reason, .. } => {
+                    st.push("diverged".to_string());
+                    dt.push(t);
+                    why.push(reason);
+                }
+            }
+        }
+        t.columns.push(col("status", "", ColumnRole::Status, ColumnData::Str(st)));
+        t.columns.push(col("diverged_t", "s", ColumnRole::Status, ColumnData::F64(dt)));
+        t.columns.push(col("diverged_reason", "", ColumnRole::Status, ColumnData::Str(why)));
+        if g == 0 {
+            table = t;
+        } else {
+            table.append(&t);
+        }
+    }
+    table
 }

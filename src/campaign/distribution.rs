@@ -56,7 +56,7 @@ impl Distribution {
                     return Err(format!("normal = [{mean}, {std}]: need a finite mean and std >= 0"));
                 }
                 if let Some([lo, hi]) = clip {
-                    if !(lo < hi) {
+                    if lo.partial_cmp(hi) != Some(std::cmp::Ordering::Less) {
                         return Err(format!("clip = [{lo}, {hi}]: need lo < hi"));
                     }
                     let mass = if *std == 0.0 {

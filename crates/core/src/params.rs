@@ -326,6 +326,11 @@ pub fn expand_shape(d: &ParamDecl, values: &[f64]) -> Result<Vec<f64>, ParamErro
 
 /// (parameter position, element position) of an element name `Nr`, `r_g[2]`, `M_A[1,1]`.
 pub fn element_of<P: ParamSet>(element: &str) -> Result<(usize, usize), ParamError> {
+    element_in(P::decls(), element)
+}
+
+/// [`element_of`] over a declaration list (for a model known only at run time).
+pub fn element_in(decls: &[ParamDecl], element: &str) -> Result<(usize, usize), ParamError> {
     let (name, index) = match element.split_once('[') {
         None => (element, None),
         Some((n, rest)) => match rest.strip_suffix(']') {
@@ -333,8 +338,11 @@ pub fn element_of<P: ParamSet>(element: &str) -> Result<(usize, usize), ParamErr
             None => return Err(ParamError::new(element, "expected name[i] or name[i,j]")),
         },
     };
-    let k = P::index_of(name).ok_or_else(|| unknown_param::<P>(name))?;
-    let d = P::decls()[k];
+    let k = decls.iter().position(|d| d.name == name).ok_or_else(|| {
+        let names: Vec<&str> = decls.iter().map(|d| d.name).collect();
+        ParamError::new(name, format!("unknown parameter; allowed: {}", names.join(", ")))
+    })?;
+    let d = decls[k];
     let parse =
         |s: &str| s.trim().parse::<usize>().map_err(|_| ParamError::new(element, "indices must be whole numbers"));
     let e = match (d.shape, index) {

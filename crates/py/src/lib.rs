@@ -59,6 +59,30 @@ fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyD
     d.set_item("diverged_count", s.diverged.len())?;
     d.set_item("output", s.output.clone())?;
     d.set_item("messages", s.messages)?;
+    d.set_item("results", s.results.clone())?;
+    let stats = s.statistics.as_ref().map(|st| serde_json::to_string(st).unwrap_or_default());
+    d.set_item("statistics_json", stats)?;
+    match &s.table {
+        None => d.set_item("table", py.None())?,
+        Some(t) => {
+            use vesselsim::campaign::results::ColumnData;
+            let cols = PyDict::new(py);
+            for c in &t.columns {
+                match &c.data {
+                    ColumnData::F64(v) => cols.set_item(&c.name, numpy::PyArray1::from_slice(py, v))?,
+                    ColumnData::U64(v) => cols.set_item(&c.name, numpy::PyArray1::from_slice(py, v))?,
+                    ColumnData::Bool(v) => cols.set_item(&c.name, numpy::PyArray1::from_slice(py, v))?,
+                    ColumnData::Str(v) => cols.set_item(&c.name, v.clone())?,
+                }
+            }
+            d.set_item("table", cols)?;
+            let units = PyDict::new(py);
+            for c in &t.columns {
+                units.set_item(&c.name, &c.unit)?;
+            }
+            d.set_item("units", units)?;
+        }
+    }
     Ok(d)
 }
 
@@ -69,6 +93,7 @@ fn run_checked<'py>(
     overwrite: bool,
     threads: Option<usize>,
     seed: Option<u64>,
+    results: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cancel = AtomicBool::new(false);
     let mut pending: Option<PyErr> = None;
@@ -86,7 +111,15 @@ fn run_checked<'py>(
             };
             run_scenario(
                 &sc,
-                RunOptions { out, overwrite, threads, seed, progress: Some(&mut progress), cancel: Some(cancel) },
+                RunOptions {
+                    out,
+                    overwrite,
+                    threads,
+                    seed,
+                    results,
+                    progress: Some(&mut progress),
+                    cancel: Some(cancel),
+                },
             )
         })
     };
@@ -99,7 +132,7 @@ fn run_checked<'py>(
 
 /// Run the scenario file at `path`.
 #[pyfunction]
-#[pyo3(signature = (path, out=None, overwrite=false, threads=None, seed=None))]
+#[pyo3(signature = (path, out=None, overwrite=false, threads=None, seed=None, results=None))]
 fn run_scenario_file<'py>(
     py: Python<'py>,
     path: PathBuf,
@@ -107,14 +140,15 @@ fn run_scenario_file<'py>(
     overwrite: bool,
     threads: Option<usize>,
     seed: Option<u64>,
+    results: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sc = Scenario::from_file(&path).map_err(PyVsError::from)?;
-    run_checked(py, sc, out, overwrite, threads, seed)
+    run_checked(py, sc, out, overwrite, threads, seed, results)
 }
 
 /// Run a scenario given as TOML text (`origin` names it in errors).
 #[pyfunction]
-#[pyo3(signature = (text, origin="<dict>", out=None, overwrite=false, threads=None, seed=None))]
+#[pyo3(signature = (text, origin="<dict>", out=None, overwrite=false, threads=None, seed=None, results=None))]
 fn run_scenario_text<'py>(
     py: Python<'py>,
     text: &str,
@@ -123,9 +157,10 @@ fn run_scenario_text<'py>(
     overwrite: bool,
     threads: Option<usize>,
     seed: Option<u64>,
+    results: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sc = Scenario::from_toml_str(text, origin).map_err(PyVsError::from)?;
-    run_checked(py, sc, out, overwrite, threads, seed)
+    run_checked(py, sc, out, overwrite, threads, seed, results)
 }
 
 /// Convert a scenario given as JSON text (from a Python dict) to TOML text.

@@ -16,7 +16,9 @@
 //! initial = { psi_deg = 0.0 }              # state overrides by name (`<name>_deg` for angles)
 //! inputs = { n_c_rpm = 70.0 }              # held commands no controller drives (default: the
 //!                                          # model's nominal actuators, e.g. the tanker's 80 rpm)
-//! disperse = { psi_deg = 90.0 }            # uniform ± spread per vessel, from the seed
+//! disperse = { psi_deg = 90.0 }            # uniform ± spread per vessel, from the seed; or
+//!                                          # "params.Nr" = { normal_relative = 0.1 } (any target,
+//!                                          # see `crate::campaign`)
 //! controller = { type = "heading_pid", heading_deg = 45.0, omega_n = 0.05, zeta = 1.0 }
 //! disturbances = [ { type = "current", speed = 0.5, direction_deg = 90.0 } ]
 //!
@@ -24,7 +26,13 @@
 //! path = "out.mcap"   # optional; the CLI's -o wins
 //! every = 10          # record every 10th step
 //! ```
+//!
+//! A Monte Carlo campaign adds `[campaign]`, `[[metrics]]`, `[[criteria]]` and `[results]`
+//! (see [`crate::campaign`]).
 
+mod campaign;
+
+use crate::campaign::{CampaignSpec, Dispersion, Target};
 use crate::error::{Error, Result};
 use crate::params::{ParamError, ParamMap, ParamValue, DEG};
 use crate::registry;
@@ -34,7 +42,7 @@ use std::path::{Path, PathBuf};
 use toml::Spanned;
 use vesselsim_core::fleet::{AnyFleet, StepConfig};
 use vesselsim_core::integrator::Method;
-use vesselsim_core::rng;
+use vesselsim_core::metric::Reference;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -43,6 +51,12 @@ struct FileToml {
     #[serde(default)]
     fleet: Vec<Spanned<FleetToml>>,
     record: Option<Spanned<RecordToml>>,
+    campaign: Option<Spanned<campaign::CampaignToml>>,
+    #[serde(default)]
+    metrics: Vec<Spanned<campaign::MetricToml>>,
+    #[serde(default)]
+    criteria: Vec<Spanned<campaign::CriterionToml>>,
+    results: Option<Spanned<campaign::ResultsToml>>,
 }
 
 #[derive(Deserialize)]
@@ -92,12 +106,14 @@ pub struct FleetSpec {
     pub initial: Vec<(usize, f64)>,
     /// Held-command overrides: (input index, value in SI).
     pub inputs: Vec<(usize, f64)>,
-    /// Uniform dispersion: (state index, ± half-width in SI).
-    pub disperse: Vec<(usize, f64)>,
+    /// What is dispersed, and how (in the order written).
+    pub dispersions: Vec<Dispersion>,
     /// Controller kind and parameters.
     pub controller: Option<(String, ParamMap)>,
     /// Disturbances: kind and parameters.
     pub disturbances: Vec<(String, ParamMap)>,
+    /// The references the controller provides (for the metrics' derived signals).
+    pub reference: Reference,
 }
 
 /// Where and how often to record.
@@ -130,6 +146,8 @@ pub struct Scenario {
     pub fleets: Vec<FleetSpec>,
     /// Recording, if requested.
     pub record: Option<RecordSpec>,
+    /// Sampling plan, metrics, criteria and results table.
+    pub campaign: CampaignSpec,
 }
 
 /// The built-in demo: 100 Mariners with initial headings dispersed ±90 deg, a heading autopilot
@@ -182,8 +200,11 @@ impl Ctx<'_> {
         for piece in text.split_inclusive('\n') {
             let mut rest = piece;
             while let Some(pos) = rest.find(key) {
-                let before = rest[..pos].chars().last();
-                let after = rest[pos + key.len()..].trim_start();
+                // a bare key, or a quoted one ("params.Nr" = ...)
+                let quoted = rest[..pos].ends_with('"') && rest[pos + key.len()..].starts_with('"');
+                let (start, end) = if quoted { (pos - 1, pos + key.len() + 1) } else { (pos, pos + key.len()) };
+                let before = rest[..start].chars().last();
+                let after = rest[end..].trim_start();
                 let starts = before.is_none_or(|c| c == '{' || c == ',' || c.is_whitespace());
                 if starts && after.starts_with('=') {
                     return self.line_of(span.start + offset);
@@ -343,7 +364,26 @@ impl Scenario {
                 Some(RecordSpec { path, every })
             }
         };
-        Ok(Scenario { origin: origin.into(), source: src.into(), dt, duration, method, seed, threads, fleets, record })
+        let campaign = campaign::parse_campaign(
+            &ctx,
+            file.campaign.as_ref(),
+            &file.metrics,
+            &file.criteria,
+            file.results.as_ref(),
+            &fleets,
+        )?;
+        Ok(Scenario {
+            origin: origin.into(),
+            source: src.into(),
+            dt,
+            duration,
+            method,
+            seed,
+            threads,
+            fleets,
+            record,
+            campaign,
+        })
     }
 
     /// Number of steps, duration / dt.
@@ -361,10 +401,21 @@ impl Scenario {
         let config = StepConfig { dt: self.dt, method: self.method };
         let mut out = Vec::with_capacity(self.fleets.len());
         for (g, spec) in self.fleets.iter().enumerate() {
-            out.push(build_fleet(spec, g, config, self.seed, self.threads)?);
+            out.push(build_fleet(spec, g, config, self.seed, self.threads, self.campaign.sampling)?);
         }
         Ok(out)
     }
+
+    /// The drawn values of group `g`'s dispersions: one row per dispersion (in the key's unit),
+    /// one column per vessel. Deterministic in (seed, group, key, vessel index, plan).
+    pub fn samples(&self, g: usize) -> Vec<Vec<f64>> {
+        samples_of(&self.fleets[g], g, self.seed, self.campaign.sampling)
+    }
+}
+
+fn samples_of(spec: &FleetSpec, group: usize, seed: u64, sampling: crate::campaign::Sampling) -> Vec<Vec<f64>> {
+    let targets: Vec<_> = spec.dispersions.iter().map(|d| (d.key.clone(), d.dist.clone(), d.base)).collect();
+    crate::campaign::distribution::draw_group(&targets, sampling, seed, group as u64, spec.count)
 }
 
 /// Build one fleet group from its spec: the model (shared, or per vessel where `params` gives a
@@ -379,12 +430,29 @@ pub fn build_fleet(
     config: StepConfig,
     seed: u64,
     threads: Option<usize>,
+    sampling: crate::campaign::Sampling,
 ) -> Result<Box<dyn AnyFleet>> {
     let (shared, per_vessel) = registry::split_per_vessel(&spec.vessel, &spec.params, spec.count)?;
     let factory = registry::model(&spec.vessel, &shared)?;
     let mut fleet = factory.fleet_with(spec.count, config, seed, &per_vessel)?;
     fleet.set_rng_streams(seed, group as u64, 0);
     fleet.set_threads(threads)?;
+    let samples = samples_of(spec, group, seed, sampling);
+    let prefix = format!("fleet[{group}].disperse");
+    let drawn = |d: &Dispersion, value: f64, i: usize, e: String| {
+        Error::Param(ParamError::new(format!("{prefix}.{}", d.key), format!("vessel {i} drew {value}: {e}")))
+    };
+    for (d, values) in spec.dispersions.iter().zip(&samples) {
+        if let Target::Param(element, scale) = &d.target {
+            let si: Vec<f64> = values.iter().map(|v| v * scale).collect();
+            if let Err(e) = fleet.set_param_element(element, &si) {
+                // name the first vessel whose value the model refuses
+                let mut probe = factory.fleet(1, config, seed)?;
+                let bad = (0..spec.count).find(|&i| probe.set_param_element(element, &si[i..=i]).is_err()).unwrap_or(0);
+                return Err(drawn(d, values[bad], bad, e.to_string()));
+            }
+        }
+    }
     let nx = fleet.nx();
     let mut x = vec![0.0; spec.count * nx];
     fleet.states_into(&mut x)?;
@@ -392,41 +460,76 @@ pub fn build_fleet(
         for &(k, v) in &spec.initial {
             row[k] = v;
         }
-        let mut rng = rng::stream(seed, rng::Purpose::Dispersion, group as u64, i as u64);
-        for &(k, w) in &spec.disperse {
-            row[k] += w * rng::symmetric_unit(&mut rng);
+        for (d, values) in spec.dispersions.iter().zip(&samples) {
+            if let Target::Initial(k, scale) = d.target {
+                row[k] = values[i] * scale;
+            }
         }
     }
-    fleet.set_states(&x)?;
-    if !spec.inputs.is_empty() {
+    fleet.set_states(&x).map_err(|e| Error::Param(ParamError::new(prefix.clone(), e.to_string())))?;
+    let inputs_dispersed = spec.dispersions.iter().any(|d| matches!(d.target, Target::Input(..)));
+    if !spec.inputs.is_empty() || inputs_dispersed {
         let nu = fleet.n_inputs();
         let mut u = vec![0.0; spec.count * nu];
         fleet.inputs_into(&mut u)?;
-        for row in u.chunks_exact_mut(nu) {
+        for (i, row) in u.chunks_exact_mut(nu).enumerate() {
             for &(k, v) in &spec.inputs {
                 row[k] = v;
+            }
+            for (d, values) in spec.dispersions.iter().zip(&samples) {
+                if let Target::Input(k, scale) = d.target {
+                    row[k] = values[i] * scale;
+                }
             }
         }
         fleet.set_inputs(&u)?;
     }
-    let controller = match &spec.controller {
-        Some((kind, p)) => {
-            let nominal = factory.fleet(1, config, seed)?;
-            Some(registry::controller(kind, p, &registry::VesselContext::of(nominal.as_ref()))?)
-        }
-        None => None,
+    // controller and disturbances: one built for the group and cloned, unless dispersed, then
+    // one per vessel from its own parameters
+    let keys_of = |pick: &dyn Fn(&Target) -> Option<String>| -> Vec<(String, &Dispersion, &Vec<f64>)> {
+        spec.dispersions.iter().zip(&samples).filter_map(|(d, v)| pick(&d.target).map(|k| (k, d, v))).collect()
     };
-    let disturbances: Vec<_> = spec
-        .disturbances
-        .iter()
-        .map(|(kind, p)| registry::disturbance(kind, p))
-        .collect::<std::result::Result<_, _>>()?;
-    for i in 0..spec.count {
-        if let Some(c) = &controller {
-            fleet.set_controller(i, Some(c.boxed_clone()))?;
+    let map_for = |base: &ParamMap, keys: &[(String, &Dispersion, &Vec<f64>)], i: usize| {
+        let mut p = base.clone();
+        for (k, _, v) in keys {
+            p.insert(k.clone(), ParamValue::Number(v[i]));
         }
-        for d in &disturbances {
-            fleet.add_disturbance(i, d.boxed_clone())?;
+        p
+    };
+    if let Some((kind, p)) = &spec.controller {
+        let nominal = factory.fleet(1, config, seed)?;
+        let ctx = registry::VesselContext::of(nominal.as_ref());
+        let keys = keys_of(&|t| match t {
+            Target::Controller(k) => Some(k.clone()),
+            _ => None,
+        });
+        let shared = if keys.is_empty() { Some(registry::controller(kind, p, &ctx)?) } else { None };
+        for i in 0..spec.count {
+            let c = match &shared {
+                Some(c) => c.boxed_clone(),
+                None => registry::controller(kind, &map_for(p, &keys, i), &ctx).map_err(|e| {
+                    let k = keys.iter().find(|k| k.0 == e.key).unwrap_or(&keys[0]);
+                    drawn(k.1, k.2[i], i, e.message)
+                })?,
+            };
+            fleet.set_controller(i, Some(c))?;
+        }
+    }
+    for (j, (kind, p)) in spec.disturbances.iter().enumerate() {
+        let keys = keys_of(&|t| match t {
+            Target::Disturbance(jj, k) if *jj == j => Some(k.clone()),
+            _ => None,
+        });
+        let shared = if keys.is_empty() { Some(registry::disturbance(kind, p)?) } else { None };
+        for i in 0..spec.count {
+            let d = match &shared {
+                Some(d) => d.boxed_clone(),
+                None => registry::disturbance(kind, &map_for(p, &keys, i)).map_err(|e| {
+                    let k = keys.iter().find(|k| k.0 == e.key).unwrap_or(&keys[0]);
+                    drawn(k.1, k.2[i], i, e.message)
+                })?,
+            };
+            fleet.add_disturbance(i, d)?;
         }
     }
     Ok(fleet)
@@ -556,21 +659,6 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
         }
         probe.set_states(&x).map_err(|e| ctx.err(t.span(), format!("{prefix}.initial"), e.to_string()))?;
     }
-    let disperse = match &fl.disperse {
-        None => vec![],
-        Some(t) => {
-            let d = state_overrides(ctx, t, &format!("{prefix}.disperse"), &info)?;
-            if let Some((k, w)) = d.iter().find(|(_, w)| *w < 0.0) {
-                let key = info.states[*k].name;
-                return Err(ctx.param_err(
-                    &t.span(),
-                    &format!("{prefix}.disperse"),
-                    ParamError::new(key, format!("half-width {w} must be >= 0")),
-                ));
-            }
-            d
-        }
-    };
     let typed = |t: &Spanned<toml::Table>, what: &str| -> Result<(String, ParamMap)> {
         let kind = match t.get_ref().get("type") {
             Some(toml::Value::String(s)) => s.clone(),
@@ -597,7 +685,30 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
         registry::disturbance(&kind, &p).map_err(|e| ctx.param_err(&t.span(), &what, e))?;
         disturbances.push((kind, p));
     }
-    Ok(FleetSpec { name, vessel, count, params, initial, inputs, disperse, controller, disturbances })
+    let reference = match &controller {
+        Some((kind, p)) => {
+            let probe = factory.fleet(1, StepConfig::default(), 0)?;
+            let c = registry::controller(kind, p, &registry::VesselContext::of(probe.as_ref()))?;
+            c.reference()
+        }
+        None => Reference::default(),
+    };
+    let mut spec = FleetSpec {
+        name,
+        vessel,
+        count,
+        params,
+        initial,
+        inputs,
+        dispersions: Vec::new(),
+        controller,
+        disturbances,
+        reference,
+    };
+    if let Some(t) = &fl.disperse {
+        spec.dispersions = campaign::parse_disperse(ctx, &format!("{prefix}.disperse"), t, factory.as_ref(), &spec)?;
+    }
+    Ok(spec)
 }
 
 #[cfg(test)]
