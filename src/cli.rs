@@ -126,6 +126,14 @@ enum Command {
         /// Results table, one row per vessel: .parquet or .csv (overrides [results] path).
         #[arg(long)]
         results: Option<PathBuf>,
+        /// Rerun only these rows of the campaign (comma-separated; fleets in order, then index),
+        /// each bit-identical to its campaign row, recording every step.
+        #[arg(long, value_delimiter = ',')]
+        only: Option<Vec<usize>>,
+        /// Run part K of N of the campaign's rows (contiguous; the parts' tables concatenated
+        /// equal the whole table).
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<(usize, usize)>,
         /// Overwrite an existing output file.
         #[arg(long)]
         force: bool,
@@ -195,12 +203,13 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             list(json);
             Ok(())
         }
-        Command::Run { scenario, out, threads, seed, results, force, json, quiet } => {
+        Command::Run { scenario, out, threads, seed, results, only, shard, force, json, quiet } => {
             let (sc, out) = match scenario {
                 Some(path) => (Scenario::from_file(&path)?, out),
                 None => (Scenario::demo(), Some(out.unwrap_or_else(|| PathBuf::from(DEMO_OUTPUT)))),
             };
-            let summary = run_cli(&sc, out, threads, seed, results, force, quiet || json)?;
+            let sel = Selection { results, only, shard };
+            let summary = run_cli(&sc, out, threads, seed, sel, force, quiet || json)?;
             if json {
                 out!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
             } else {
@@ -464,7 +473,7 @@ fn run_cli(
     out: Option<PathBuf>,
     threads: Option<usize>,
     seed: Option<u64>,
-    results: Option<PathBuf>,
+    sel: Selection,
     force: bool,
     quiet: bool,
 ) -> Result<RunSummary, Error> {
@@ -494,13 +503,35 @@ fn run_cli(
             overwrite: force,
             threads,
             seed,
-            results,
+            results: sel.results,
+            only: sel.only,
+            shard: sel.shard,
             progress: Some(&mut progress),
             cancel: Some(&cancel),
         },
     );
     bar.finish_and_clear();
     result
+}
+
+/// Which rows of a campaign to run and where their table goes.
+struct Selection {
+    results: Option<PathBuf>,
+    only: Option<Vec<usize>>,
+    shard: Option<(usize, usize)>,
+}
+
+/// `K/N` with 1 <= K <= N.
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let (k, n) = s.split_once('/').ok_or_else(|| format!("'{s}': give K/N, e.g. 2/8"))?;
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| format!("'{s}': K must be a whole number"))?,
+        n.trim().parse().map_err(|_| format!("'{s}': N must be a whole number"))?,
+    );
+    if k == 0 || k > n {
+        return Err(format!("'{s}': need 1 <= K <= N"));
+    }
+    Ok((k, n))
 }
 
 fn print_summary(sc: &Scenario, s: &RunSummary) {

@@ -26,6 +26,10 @@ pub struct RunOptions<'a> {
     pub seed: Option<u64>,
     /// Results table path, `.parquet` or `.csv` (overrides `[results] path`).
     pub results: Option<PathBuf>,
+    /// Run only these rows of the campaign (exact reruns), recording every step.
+    pub only: Option<Vec<usize>>,
+    /// Run part K of N (1-based) of the campaign's rows.
+    pub shard: Option<(usize, usize)>,
     /// Called with (steps done, total steps) between chunks.
     pub progress: Option<&'a mut dyn FnMut(u64, u64)>,
     /// Set to stop the run; it then fails with `Interrupted` and writes no output file.
@@ -85,6 +89,18 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
         }
         scenario.threads = Some(t);
     }
+    if let Some((k, n)) = opts.shard {
+        scenario.select_shard(k, n)?;
+    }
+    if let Some(rows) = &opts.only {
+        if opts.shard.is_some() {
+            return Err(Error::Param(ParamError::new("only", "give --only or --shard, not both")));
+        }
+        scenario.select_rows(rows)?;
+        if let Some(r) = scenario.record.as_mut() {
+            r.every = 1;
+        }
+    }
     let mut fleets = scenario.build()?;
     let campaign = &scenario.campaign;
     let results_path = opts.results.clone().or_else(|| campaign.results.clone());
@@ -117,8 +133,11 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
         }
     }
     let out = opts.out.clone().or_else(|| scenario.record.as_ref().and_then(|r| r.path.clone()));
-    let every =
-        scenario.record.as_ref().map(|r| r.every).unwrap_or_else(|| ((1.0 / scenario.dt).round() as u64).max(1));
+    let every = match (&scenario.record, &opts.only) {
+        (_, Some(_)) => 1,
+        (Some(r), None) => r.every,
+        (None, None) => ((1.0 / scenario.dt).round() as u64).max(1),
+    };
     let mut recorder = match &out {
         None => None,
         Some(path) => {
@@ -250,7 +269,12 @@ pub fn results_table(scenario: &Scenario, fleets: &[Box<dyn AnyFleet>]) -> Resul
         let col = |name: &str, unit: &str, role, data| Column { name: name.into(), unit: unit.into(), role, data };
         let mut t = ResultsTable { columns: Vec::new() };
         t.columns.push(col("fleet", "", ColumnRole::Id, ColumnData::Str(vec![spec.name.clone(); n])));
-        t.columns.push(col("index", "", ColumnRole::Id, ColumnData::U64((0..n as u64).collect())));
+        t.columns.push(col(
+            "index",
+            "",
+            ColumnRole::Id,
+            ColumnData::U64(spec.vessel_indices().iter().map(|&i| i as u64).collect()),
+        ));
         for (d, v) in spec.dispersions.iter().zip(scenario.samples(g)) {
             t.columns.push(col(&d.key, &d.unit, ColumnRole::Sample, ColumnData::F64(v)));
         }

@@ -122,7 +122,32 @@ fn grid_plan_runs_the_full_factorial() {
     )
     .unwrap_err()
     .to_string();
-    assert!(e.contains("g.toml:5: campaign.sampling") && e.contains("2 cells"), "{e}");
+    assert!(e.contains("g.toml:8: fleet[0].count") && e.contains("2 cells"), "{e}");
+    // count omitted: the number of cells; more than 1e8 cases is refused
+    let g = scenario(
+        "[[fleet]]\nvessel = \"mariner\"\n[fleet.disperse]\n\"params.Nr\" = { grid = [-0.002, -0.0016, -0.001] }\n",
+    );
+    assert_eq!(g.fleets[0].count, 3);
+    let grid = (0..10).map(|_| "1.0").collect::<Vec<_>>().join(", ");
+    let keys = [
+        "params.Nr",
+        "params.Yv",
+        "params.Nv",
+        "params.Yr",
+        "params.Xu",
+        "params.Xuu",
+        "params.Xuuu",
+        "params.Nvvv",
+        "params.Yvvv",
+    ];
+    let body: String = keys.iter().map(|k| format!("\"{k}\" = {{ grid = [{grid}] }}\n")).collect();
+    let e = Scenario::from_toml_str(
+        &format!("[simulation]\ndt = 0.1\nduration = 0.1\n[[fleet]]\nvessel = \"mariner\"\n[fleet.disperse]\n{body}"),
+        "big.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("big.toml:6: fleet[0].disperse") && e.contains("1000000000 cases"), "{e}");
 }
 
 /// The streaming metrics equal the same reductions of the trajectory stepped and read back.
@@ -305,4 +330,95 @@ disturbances = [ { type = "current", speed = 0.5, direction_deg = 90.0 } ]
     let mut by_speed: Vec<usize> = (0..20).collect();
     by_speed.sort_by(|a, b| s[0][*a].total_cmp(&s[0][*b]));
     assert!(by_speed.windows(2).all(|w| ys[w[0]] < ys[w[1]]), "{ys:?}");
+}
+
+const EVERYTHING: &str = r#"[simulation]
+dt = 0.1
+duration = 20.0
+seed = 9
+[campaign]
+sampling = "lhs"
+[[fleet]]
+vessel = "mariner"
+count = 13
+controller = { type = "heading_pid", heading_deg = 30.0 }
+disturbances = [ { type = "current", speed = 0.5, direction_deg = 90.0 } ]
+[fleet.disperse]
+"initial.psi_deg" = { uniform = [-5.0, 5.0] }
+"params.Nr" = { normal_relative = 0.1 }
+"params.Yv" = { normal_relative = 0.1 }
+"controller.omega_n" = { uniform = [0.03, 0.08] }
+"disturbances.0.speed" = { normal = [0.5, 0.2], clip = [0.0, 1.5] }
+[[fleet]]
+vessel = "tanker"
+count = 4
+[fleet.disperse]
+psi_deg = 10.0
+[[metrics]]
+name = "peak_r"
+signal = "r_deg"
+reduce = "max_abs"
+[[metrics]]
+name = "u_end"
+signal = "u"
+reduce = "final"
+"#;
+
+/// A whole campaign's table as text (round-trip float formatting: equal text = equal bits).
+fn table_text(opts: RunOptions) -> String {
+    let sc = Scenario::from_toml_str(EVERYTHING, "e.toml").unwrap();
+    run_scenario(&sc, opts).unwrap().table.unwrap().to_csv()
+}
+
+#[test]
+fn shards_concatenate_to_the_whole_table_bit_for_bit() {
+    let whole = table_text(RunOptions::default());
+    assert_eq!(whole.lines().count(), 1 + 17);
+    let mut joined: Vec<String> = Vec::new();
+    for k in 1..=3 {
+        let part = table_text(RunOptions { shard: Some((k, 3)), ..Default::default() });
+        // every shard has the header of the columns it has; rows in order
+        let mut lines = part.lines();
+        let header = lines.next().unwrap().to_string();
+        joined.extend(lines.map(|l| format!("{header}\u{1}{l}")));
+    }
+    // compare row by row, each against the whole table's row under the whole header
+    let mut whole_lines = whole.lines();
+    let whole_header: Vec<&str> = whole_lines.next().unwrap().split(',').collect();
+    let whole_rows: Vec<Vec<&str>> = whole_lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(joined.len(), whole_rows.len());
+    for (j, line) in joined.iter().enumerate() {
+        let (h, row) = line.split_once('\u{1}').unwrap();
+        for (name, value) in h.split(',').zip(row.split(',')) {
+            let c = whole_header.iter().position(|x| *x == name).unwrap();
+            assert_eq!(whole_rows[j][c], value, "row {j} column {name}");
+        }
+    }
+    let sc = Scenario::from_toml_str(EVERYTHING, "e.toml").unwrap();
+    for bad in [(3, 2), (0, 2)] {
+        let e = run_scenario(&sc, RunOptions { shard: Some(bad), ..Default::default() }).unwrap_err().to_string();
+        assert!(e.contains("shard") && e.contains("1 <= K <= N"), "{e}");
+    }
+}
+
+#[test]
+fn only_reruns_rows_bit_identical_to_the_campaign() {
+    let whole = table_text(RunOptions::default());
+    let rows: Vec<&str> = whole.lines().collect();
+    let header: Vec<&str> = rows[0].split(',').collect();
+    for pick in [vec![7], vec![0, 12, 15]] {
+        let part = table_text(RunOptions { only: Some(pick.clone()), ..Default::default() });
+        let mut lines = part.lines();
+        let h: Vec<&str> = lines.next().unwrap().split(',').collect();
+        for (row, line) in pick.iter().zip(lines) {
+            let full: Vec<&str> = rows[1 + row].split(',').collect();
+            for (name, value) in h.iter().zip(line.split(',')) {
+                let c = header.iter().position(|x| x == name).unwrap();
+                assert_eq!(full[c], value, "row {row} column {name}");
+            }
+        }
+    }
+    let sc = Scenario::from_toml_str(EVERYTHING, "e.toml").unwrap();
+    let e = run_scenario(&sc, RunOptions { only: Some(vec![17]), ..Default::default() }).unwrap_err().to_string();
+    assert!(e.contains("only") && e.contains("row 17 out of range 0..16"), "{e}");
 }

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from vesselsim import _native, env, plot
 from vesselsim._fleet import Fleet
+from vesselsim._results import RunSummary, read_results, summarise
 from vesselsim._scenario import demo_scenario, run_scenario
 from vesselsim._trial import identify_nomoto, trial
 from vesselsim.exceptions import ParameterError, ScenarioError, VesselsimError
@@ -29,6 +30,7 @@ __version__: str = _native.__version__
 __all__ = [
     "Fleet",
     "ParameterError",
+    "RunSummary",
     "ScenarioError",
     "VesselsimError",
     "bench",
@@ -40,7 +42,9 @@ __all__ = [
     "plot",
     "read_mcap",
     "read_mcap_metadata",
+    "read_results",
     "run_scenario",
+    "summarise",
     "to_dataframe",
     "trial",
     "vessels",

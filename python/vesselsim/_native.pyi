@@ -28,6 +28,7 @@ __all__ = [
     "jonswap_spectrum",
     "modified_pm_spectrum",
     "pierson_moskowitz_spectrum",
+    "clopper_pearson",
     "run_scenario_file",
     "run_scenario_text",
     "scenario_json_to_toml",
@@ -108,6 +109,8 @@ def run_scenario_file(
     threads: Optional[int] = None,
     seed: Optional[int] = None,
     results: Optional[str] = None,
+    only: Optional[list[int]] = None,
+    shard: Optional[tuple[int, int]] = None,
 ) -> dict[str, Any]: ...
 def run_scenario_text(
     text: str,
@@ -117,8 +120,11 @@ def run_scenario_text(
     threads: Optional[int] = None,
     seed: Optional[int] = None,
     results: Optional[str] = None,
+    only: Optional[list[int]] = None,
+    shard: Optional[tuple[int, int]] = None,
 ) -> dict[str, Any]: ...
 def scenario_json_to_toml(json: str) -> str: ...
+def clopper_pearson(k: int, n: int, level: float) -> tuple[float, float]: ...
 def demo_scenario() -> str: ...
 def cli_main(argv: list[str]) -> int: ...
 def bench(

@@ -7,6 +7,7 @@ import os
 from typing import Optional, Union
 
 from vesselsim import _native, env
+from vesselsim._results import RunSummary
 
 
 def demo_scenario() -> str:
@@ -28,7 +29,9 @@ def run_scenario(
     threads: Optional[int] = None,
     seed: Optional[int] = None,
     results: Optional[Union[str, "os.PathLike[str]"]] = None,
-) -> dict:
+    only: Optional[list[int]] = None,
+    shard: Optional[tuple[int, int]] = None,
+) -> RunSummary:
     """Run a scenario and return its summary.
 
     Parameters
@@ -45,17 +48,23 @@ def run_scenario(
         Overrides of ``[simulation]``.
     results : path, optional
         The results table of a campaign, ``.parquet`` or ``.csv`` (overrides ``[results] path``).
+    only : list of int, optional
+        Run only these rows of the campaign (fleets in order, then index; for one fleet the
+        vessel index), each bit-identical to its row in the full campaign.
+    shard : (k, n), optional
+        Run the k-th (1-based) of n contiguous parts of the rows; the parts' tables concatenated
+        equal the whole campaign's table.
 
     Returns
     -------
-    dict
-        ``vessels``, ``steps``, ``t_end``, ``wall_s``, ``vessel_steps_per_s``, ``diverged`` (list
-        of (fleet, index, t, reason)), ``diverged_count``, ``output``, ``messages``; for a
-        campaign (``[[metrics]]``, ``[[criteria]]`` or a results table) also ``results`` (the
-        path written or None), ``table`` (column name -> numpy array or list of str, one row per
-        vessel: ``pandas.DataFrame(s["table"])``), ``units`` (column name -> unit) and
-        ``statistics`` (per metric mean, std, p5, p50, p95, p99, min, max; per criterion failures,
-        probability and its 95 % Clopper-Pearson interval ``ci95``).
+    RunSummary
+        A dict: ``vessels``, ``steps``, ``t_end``, ``wall_s``, ``vessel_steps_per_s``,
+        ``diverged`` (list of (fleet, index, t, reason)), ``diverged_count``, ``output``,
+        ``messages``; for a campaign (``[[metrics]]``, ``[[criteria]]`` or a results table) also
+        ``results_path`` (the table written, or None), ``table`` (column name -> numpy array or
+        list of str), ``units``, ``roles`` and ``statistics`` (per metric mean, std, p5, p50,
+        p95, p99, min, max; per criterion failures, probability and its 95 % Clopper-Pearson
+        interval ``ci95``). ``.results`` is the table as a pandas DataFrame.
 
     Raises
     ------
@@ -79,19 +88,21 @@ def run_scenario(
     ...                "disperse": {"params.Nr": {"normal_relative": 0.1}}}],
     ...     "metrics": [{"name": "peak_r_deg", "signal": "r_deg", "reduce": "max_abs"}],
     ...     "criteria": [{"name": "gentle", "expr": "peak_r_deg < 5.0"}]})
-    >>> len(s["table"]["params.Nr"]), s["units"]["peak_r_deg"], s["statistics"]["criteria"][0]["failures"]
+    >>> df = s.results
+    >>> len(df), df.attrs["units"]["peak_r_deg"], s.statistics["criteria"][0]["failures"]
     (50, 'deg', 0)
     """
     out_s = None if out is None else os.fspath(out)
     res_s = None if results is None else os.fspath(results)
+    sel = (None if only is None else [int(i) for i in only], None if shard is None else (int(shard[0]), int(shard[1])))
     if isinstance(scenario, dict):
         text = _native.scenario_json_to_toml(json.dumps(scenario, default=_encode))
-        summary = _native.run_scenario_text(text, "<dict>", out_s, overwrite, threads, seed, res_s)
+        summary = _native.run_scenario_text(text, "<dict>", out_s, overwrite, threads, seed, res_s, *sel)
     else:
-        summary = _native.run_scenario_file(os.fspath(scenario), out_s, overwrite, threads, seed, res_s)
+        summary = _native.run_scenario_file(os.fspath(scenario), out_s, overwrite, threads, seed, res_s, *sel)
     stats = summary.pop("statistics_json", None)
     if stats is not None:
         summary["statistics"] = json.loads(stats)
     if summary.get("table") is None:
         summary.pop("table", None)
-    return summary
+    return RunSummary(summary)

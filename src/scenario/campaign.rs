@@ -230,26 +230,6 @@ pub(super) fn parse_campaign(
         out.sampling =
             Sampling::from_name(s.get_ref()).map_err(|e| ctx.err(s.span(), "campaign.sampling", e.message))?;
     }
-    if out.sampling == Sampling::Grid {
-        for (g, f) in fleets.iter().enumerate() {
-            let cells: usize = f
-                .dispersions
-                .iter()
-                .map(|d| match &d.dist {
-                    Distribution::Grid { values } => values.len(),
-                    _ => 1,
-                })
-                .product();
-            if cells != f.count {
-                let s = campaign.and_then(|c| c.get_ref().sampling.as_ref()).map(|s| s.span()).unwrap_or_default();
-                return Err(ctx.err(
-                    s,
-                    "campaign.sampling",
-                    format!("a grid of {cells} cells needs fleet[{g}].count = {cells}, found {}", f.count),
-                ));
-            }
-        }
-    }
     for (j, m) in metrics.iter().enumerate() {
         let what = format!("metrics[{j}]");
         let m = m.get_ref();

@@ -114,6 +114,17 @@ pub struct FleetSpec {
     pub disturbances: Vec<(String, ParamMap)>,
     /// The references the controller provides (for the metrics' derived signals).
     pub reference: Reference,
+    /// Its position among the file's fleets: the group of its RNG streams and draws.
+    pub group: usize,
+    /// The vessels of the group to build (global indices, ascending); None: all `count`.
+    pub indices: Option<Vec<usize>>,
+}
+
+impl FleetSpec {
+    /// The global indices of the vessels built.
+    pub fn vessel_indices(&self) -> Vec<usize> {
+        self.indices.clone().unwrap_or_else(|| (0..self.count).collect())
+    }
 }
 
 /// Where and how often to record.
@@ -169,6 +180,9 @@ disturbances = [ { type = "current", speed = 0.5, direction_deg = 90.0 } ]
 [record]
 every = 10
 "#;
+
+/// Most cases a grid may have.
+pub const MAX_GRID_CASES: usize = 100_000_000;
 
 /// Largest fleet a scenario may ask for.
 pub const MAX_VESSELS: i64 = 10_000_000;
@@ -400,22 +414,67 @@ impl Scenario {
     pub fn build(&self) -> Result<Vec<Box<dyn AnyFleet>>> {
         let config = StepConfig { dt: self.dt, method: self.method };
         let mut out = Vec::with_capacity(self.fleets.len());
-        for (g, spec) in self.fleets.iter().enumerate() {
-            out.push(build_fleet(spec, g, config, self.seed, self.threads, self.campaign.sampling)?);
+        for spec in &self.fleets {
+            out.push(build_fleet(spec, config, self.seed, self.threads, self.campaign.sampling)?);
         }
         Ok(out)
     }
 
-    /// The drawn values of group `g`'s dispersions: one row per dispersion (in the key's unit),
-    /// one column per vessel. Deterministic in (seed, group, key, vessel index, plan).
+    /// The drawn values of the dispersions of `self.fleets[g]`: one row per dispersion (in the
+    /// key's unit), one column per vessel built. Deterministic in (seed, group, key, vessel
+    /// index, plan): a selection draws what the whole campaign drew for those vessels.
     pub fn samples(&self, g: usize) -> Vec<Vec<f64>> {
-        samples_of(&self.fleets[g], g, self.seed, self.campaign.sampling)
+        samples_of(&self.fleets[g], self.seed, self.campaign.sampling)
+    }
+
+    /// Number of rows of the whole campaign (every vessel of every fleet, as written).
+    pub fn rows(&self) -> usize {
+        self.fleets.iter().map(|f| f.count).sum()
+    }
+
+    /// Keep only `rows` of the campaign (fleets in order, then index): each is simulated
+    /// exactly as in the whole campaign. Fleets left with no vessel are dropped.
+    pub fn select_rows(&mut self, rows: &[usize]) -> Result<()> {
+        let total = self.rows();
+        if let Some(bad) = rows.iter().find(|r| **r >= total) {
+            return Err(Error::Param(ParamError::new(
+                "only",
+                format!("row {bad} out of range 0..{}", total.max(1) - 1),
+            )));
+        }
+        let mut rows = rows.to_vec();
+        rows.sort_unstable();
+        rows.dedup();
+        let mut start = 0;
+        for f in self.fleets.iter_mut() {
+            let own: Vec<usize> =
+                rows.iter().filter(|r| (start..start + f.count).contains(*r)).map(|r| r - start).collect();
+            start += f.count;
+            f.indices = Some(own);
+        }
+        self.fleets.retain(|f| f.indices.as_ref().is_some_and(|i| !i.is_empty()));
+        Ok(())
+    }
+
+    /// Keep the `k`-th (1-based) of `n` contiguous parts of the campaign's rows.
+    pub fn select_shard(&mut self, k: usize, n: usize) -> Result<()> {
+        if n == 0 || k == 0 || k > n {
+            return Err(Error::Param(ParamError::new("shard", format!("{k}/{n}: need 1 <= K <= N"))));
+        }
+        let total = self.rows();
+        let (a, b) = ((k - 1) * total / n, k * total / n);
+        let rows: Vec<usize> = (a..b).collect();
+        self.select_rows(&rows)
     }
 }
 
-fn samples_of(spec: &FleetSpec, group: usize, seed: u64, sampling: crate::campaign::Sampling) -> Vec<Vec<f64>> {
+fn samples_of(spec: &FleetSpec, seed: u64, sampling: crate::campaign::Sampling) -> Vec<Vec<f64>> {
     let targets: Vec<_> = spec.dispersions.iter().map(|d| (d.key.clone(), d.dist.clone(), d.base)).collect();
-    crate::campaign::distribution::draw_group(&targets, sampling, seed, group as u64, spec.count)
+    let full = crate::campaign::distribution::draw_group(&targets, sampling, seed, spec.group as u64, spec.count);
+    match &spec.indices {
+        None => full,
+        Some(idx) => full.iter().map(|row| idx.iter().map(|&i| row[i]).collect()).collect(),
+    }
 }
 
 /// Build one fleet group from its spec: the model (shared, or per vessel where `params` gives a
@@ -426,18 +485,30 @@ fn samples_of(spec: &FleetSpec, group: usize, seed: u64, sampling: crate::campai
 /// robustness study is the one designed for the nominal ship.
 pub fn build_fleet(
     spec: &FleetSpec,
-    group: usize,
     config: StepConfig,
     seed: u64,
     threads: Option<usize>,
     sampling: crate::campaign::Sampling,
 ) -> Result<Box<dyn AnyFleet>> {
+    let group = spec.group;
+    let idx = spec.vessel_indices();
+    let n = idx.len();
     let (shared, per_vessel) = registry::split_per_vessel(&spec.vessel, &spec.params, spec.count)?;
+    let per_vessel: Vec<registry::PerVessel> = per_vessel
+        .into_iter()
+        .map(|p| registry::PerVessel {
+            values: idx.iter().flat_map(|&i| p.values[i * p.width..(i + 1) * p.width].iter().copied()).collect(),
+            ..p
+        })
+        .collect();
     let factory = registry::model(&spec.vessel, &shared)?;
-    let mut fleet = factory.fleet_with(spec.count, config, seed, &per_vessel)?;
-    fleet.set_rng_streams(seed, group as u64, 0);
+    let mut fleet = factory.fleet_with(n, config, seed, &per_vessel)?;
+    fleet.set_rng_streams(seed, group as u64, idx.first().copied().unwrap_or(0) as u64);
+    for (i, &g) in idx.iter().enumerate() {
+        fleet.set_vessel_stream(i, g as u64)?;
+    }
     fleet.set_threads(threads)?;
-    let samples = samples_of(spec, group, seed, sampling);
+    let samples = samples_of(spec, seed, sampling);
     let prefix = format!("fleet[{group}].disperse");
     let drawn = |d: &Dispersion, value: f64, i: usize, e: String| {
         Error::Param(ParamError::new(format!("{prefix}.{}", d.key), format!("vessel {i} drew {value}: {e}")))
@@ -448,13 +519,13 @@ pub fn build_fleet(
             if let Err(e) = fleet.set_param_element(element, &si) {
                 // name the first vessel whose value the model refuses
                 let mut probe = factory.fleet(1, config, seed)?;
-                let bad = (0..spec.count).find(|&i| probe.set_param_element(element, &si[i..=i]).is_err()).unwrap_or(0);
+                let bad = (0..n).find(|&i| probe.set_param_element(element, &si[i..=i]).is_err()).unwrap_or(0);
                 return Err(drawn(d, values[bad], bad, e.to_string()));
             }
         }
     }
     let nx = fleet.nx();
-    let mut x = vec![0.0; spec.count * nx];
+    let mut x = vec![0.0; n * nx];
     fleet.states_into(&mut x)?;
     for (i, row) in x.chunks_exact_mut(nx).enumerate() {
         for &(k, v) in &spec.initial {
@@ -470,7 +541,7 @@ pub fn build_fleet(
     let inputs_dispersed = spec.dispersions.iter().any(|d| matches!(d.target, Target::Input(..)));
     if !spec.inputs.is_empty() || inputs_dispersed {
         let nu = fleet.n_inputs();
-        let mut u = vec![0.0; spec.count * nu];
+        let mut u = vec![0.0; n * nu];
         fleet.inputs_into(&mut u)?;
         for (i, row) in u.chunks_exact_mut(nu).enumerate() {
             for &(k, v) in &spec.inputs {
@@ -504,7 +575,7 @@ pub fn build_fleet(
             _ => None,
         });
         let shared = if keys.is_empty() { Some(registry::controller(kind, p, &ctx)?) } else { None };
-        for i in 0..spec.count {
+        for i in 0..n {
             let c = match &shared {
                 Some(c) => c.boxed_clone(),
                 None => registry::controller(kind, &map_for(p, &keys, i), &ctx).map_err(|e| {
@@ -521,7 +592,7 @@ pub fn build_fleet(
             _ => None,
         });
         let shared = if keys.is_empty() { Some(registry::disturbance(kind, p)?) } else { None };
-        for i in 0..spec.count {
+        for i in 0..n {
             let d = match &shared {
                 Some(d) => d.boxed_clone(),
                 None => registry::disturbance(kind, &map_for(p, &keys, i)).map_err(|e| {
@@ -704,9 +775,41 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
         controller,
         disturbances,
         reference,
+        group: g,
+        indices: None,
     };
     if let Some(t) = &fl.disperse {
         spec.dispersions = campaign::parse_disperse(ctx, &format!("{prefix}.disperse"), t, factory.as_ref(), &spec)?;
+        // a grid runs its full factorial: count is the number of cells (or omitted)
+        let grid: Vec<usize> = spec
+            .dispersions
+            .iter()
+            .filter_map(|d| match &d.dist {
+                crate::campaign::Distribution::Grid { values } => Some(values.len()),
+                _ => None,
+            })
+            .collect();
+        if !grid.is_empty() {
+            let cells = grid.iter().try_fold(1usize, |a, b| a.checked_mul(*b)).unwrap_or(usize::MAX);
+            if cells > MAX_GRID_CASES {
+                return Err(ctx.err(
+                    t.span(),
+                    format!("{prefix}.disperse"),
+                    format!("a grid of {cells} cases; at most {MAX_GRID_CASES}"),
+                ));
+            }
+            match &fl.count {
+                None => spec.count = cells,
+                Some(c) if *c.get_ref() as usize == cells => {}
+                Some(c) => {
+                    return Err(ctx.err(
+                        c.span(),
+                        format!("{prefix}.count"),
+                        format!("the grid has {cells} cells: give count = {cells} or omit it, found {}", c.get_ref()),
+                    ))
+                }
+            }
+        }
     }
     Ok(spec)
 }

@@ -244,6 +244,14 @@ impl<V: Vessel> Fleet<V> {
         }
     }
 
+    /// Give vessel `i` the RNG stream of global index `index` of its group (a vessel rerun
+    /// alone, or picked out of a campaign, draws exactly what it drew there).
+    pub fn set_vessel_stream(&mut self, i: usize, index: u64) -> CoreResult<()> {
+        self.check_index(i)?;
+        self.slots[i].rng = vessel_rng(self.seed, self.group, index);
+        Ok(())
+    }
+
     /// Number of vessels.
     pub fn len(&self) -> usize {
         self.slots.len()
@@ -737,6 +745,8 @@ pub trait AnyFleet: Send + Sync {
     fn is_per_vessel(&self) -> bool;
     /// Re-derive the vessels' RNG streams (see [`Fleet::set_rng_streams`]).
     fn set_rng_streams(&mut self, seed: u64, group: u64, first_index: u64);
+    /// Give vessel `i` the stream of global index `index` (see [`Fleet::set_vessel_stream`]).
+    fn set_vessel_stream(&mut self, i: usize, index: u64) -> CoreResult<()>;
     /// Compute `metrics` for every vessel from now on (see [`Fleet::set_metrics`]).
     fn set_metrics(&mut self, metrics: Vec<MetricSpec>);
     /// The metrics' values of every vessel: n × (number of metrics), vessel-major.
@@ -918,6 +928,9 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
     }
     fn set_rng_streams(&mut self, seed: u64, group: u64, first_index: u64) {
         Fleet::set_rng_streams(self, seed, group, first_index)
+    }
+    fn set_vessel_stream(&mut self, i: usize, index: u64) -> CoreResult<()> {
+        Fleet::set_vessel_stream(self, i, index)
     }
     fn set_metrics(&mut self, metrics: Vec<MetricSpec>) {
         Fleet::set_metrics(self, metrics)

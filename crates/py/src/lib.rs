@@ -59,7 +59,7 @@ fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyD
     d.set_item("diverged_count", s.diverged.len())?;
     d.set_item("output", s.output.clone())?;
     d.set_item("messages", s.messages)?;
-    d.set_item("results", s.results.clone())?;
+    d.set_item("results_path", s.results.clone())?;
     let stats = s.statistics.as_ref().map(|st| serde_json::to_string(st).unwrap_or_default());
     d.set_item("statistics_json", stats)?;
     match &s.table {
@@ -81,6 +81,12 @@ fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyD
                 units.set_item(&c.name, &c.unit)?;
             }
             d.set_item("units", units)?;
+            let roles = PyDict::new(py);
+            for c in &t.columns {
+                roles
+                    .set_item(&c.name, serde_json::to_value(c.role).ok().and_then(|v| v.as_str().map(String::from)))?;
+            }
+            d.set_item("roles", roles)?;
         }
     }
     Ok(d)
@@ -94,6 +100,8 @@ fn run_checked<'py>(
     threads: Option<usize>,
     seed: Option<u64>,
     results: Option<PathBuf>,
+    only: Option<Vec<usize>>,
+    shard: Option<(usize, usize)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cancel = AtomicBool::new(false);
     let mut pending: Option<PyErr> = None;
@@ -117,6 +125,8 @@ fn run_checked<'py>(
                     threads,
                     seed,
                     results,
+                    only,
+                    shard,
                     progress: Some(&mut progress),
                     cancel: Some(cancel),
                 },
@@ -132,7 +142,7 @@ fn run_checked<'py>(
 
 /// Run the scenario file at `path`.
 #[pyfunction]
-#[pyo3(signature = (path, out=None, overwrite=false, threads=None, seed=None, results=None))]
+#[pyo3(signature = (path, out=None, overwrite=false, threads=None, seed=None, results=None, only=None, shard=None))]
 fn run_scenario_file<'py>(
     py: Python<'py>,
     path: PathBuf,
@@ -141,14 +151,16 @@ fn run_scenario_file<'py>(
     threads: Option<usize>,
     seed: Option<u64>,
     results: Option<PathBuf>,
+    only: Option<Vec<usize>>,
+    shard: Option<(usize, usize)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sc = Scenario::from_file(&path).map_err(PyVsError::from)?;
-    run_checked(py, sc, out, overwrite, threads, seed, results)
+    run_checked(py, sc, out, overwrite, threads, seed, results, only, shard)
 }
 
 /// Run a scenario given as TOML text (`origin` names it in errors).
 #[pyfunction]
-#[pyo3(signature = (text, origin="<dict>", out=None, overwrite=false, threads=None, seed=None, results=None))]
+#[pyo3(signature = (text, origin="<dict>", out=None, overwrite=false, threads=None, seed=None, results=None, only=None, shard=None))]
 fn run_scenario_text<'py>(
     py: Python<'py>,
     text: &str,
@@ -158,9 +170,23 @@ fn run_scenario_text<'py>(
     threads: Option<usize>,
     seed: Option<u64>,
     results: Option<PathBuf>,
+    only: Option<Vec<usize>>,
+    shard: Option<(usize, usize)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sc = Scenario::from_toml_str(text, origin).map_err(PyVsError::from)?;
-    run_checked(py, sc, out, overwrite, threads, seed, results)
+    run_checked(py, sc, out, overwrite, threads, seed, results, only, shard)
+}
+
+/// The exact two-sided `level` (Clopper–Pearson) interval of a binomial probability from `k`
+/// events in `n` trials.
+#[pyfunction]
+fn clopper_pearson(k: u64, n: u64, level: f64) -> PyResult<(f64, f64)> {
+    if k > n || !(level > 0.0 && level < 1.0) {
+        return Err(crate::errors::param_error(format!(
+            "clopper_pearson: need k <= n and 0 < level < 1, found k = {k}, n = {n}, level = {level}"
+        )));
+    }
+    Ok(vesselsim::campaign::results::clopper_pearson(k, n, level))
 }
 
 /// Convert a scenario given as JSON text (from a Python dict) to TOML text.
@@ -221,6 +247,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_scenario_file, m)?)?;
     m.add_function(wrap_pyfunction!(run_scenario_text, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_json_to_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(clopper_pearson, m)?)?;
     m.add_function(wrap_pyfunction!(demo_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(cli_main, m)?)?;
     m.add_function(wrap_pyfunction!(bench_fleet, m)?)?;
