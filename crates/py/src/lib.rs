@@ -92,9 +92,8 @@ fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyD
     Ok(d)
 }
 
-fn run_checked<'py>(
-    py: Python<'py>,
-    sc: Scenario,
+/// The Python run functions' keyword arguments (the options of [`RunOptions`] without hooks).
+struct RunArgs {
     out: Option<PathBuf>,
     overwrite: bool,
     threads: Option<usize>,
@@ -102,7 +101,10 @@ fn run_checked<'py>(
     results: Option<PathBuf>,
     only: Option<Vec<usize>>,
     shard: Option<(usize, usize)>,
-) -> PyResult<Bound<'py, PyDict>> {
+}
+
+fn run_checked<'py>(py: Python<'py>, sc: Scenario, args: RunArgs) -> PyResult<Bound<'py, PyDict>> {
+    let RunArgs { out, overwrite, threads, seed, results, only, shard } = args;
     let cancel = AtomicBool::new(false);
     let mut pending: Option<PyErr> = None;
     let result = {
@@ -142,6 +144,7 @@ fn run_checked<'py>(
 
 /// Run the scenario file at `path`.
 #[pyfunction]
+#[allow(clippy::too_many_arguments)] // the Python keyword signature
 #[pyo3(signature = (path, out=None, overwrite=false, threads=None, seed=None, results=None, only=None, shard=None))]
 fn run_scenario_file<'py>(
     py: Python<'py>,
@@ -155,11 +158,12 @@ fn run_scenario_file<'py>(
     shard: Option<(usize, usize)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sc = Scenario::from_file(&path).map_err(PyVsError::from)?;
-    run_checked(py, sc, out, overwrite, threads, seed, results, only, shard)
+    run_checked(py, sc, RunArgs { out, overwrite, threads, seed, results, only, shard })
 }
 
 /// Run a scenario given as TOML text (`origin` names it in errors).
 #[pyfunction]
+#[allow(clippy::too_many_arguments)] // the Python keyword signature
 #[pyo3(signature = (text, origin="<dict>", out=None, overwrite=false, threads=None, seed=None, results=None, only=None, shard=None))]
 fn run_scenario_text<'py>(
     py: Python<'py>,
@@ -174,7 +178,7 @@ fn run_scenario_text<'py>(
     shard: Option<(usize, usize)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sc = Scenario::from_toml_str(text, origin).map_err(PyVsError::from)?;
-    run_checked(py, sc, out, overwrite, threads, seed, results, only, shard)
+    run_checked(py, sc, RunArgs { out, overwrite, threads, seed, results, only, shard })
 }
 
 /// The exact two-sided `level` (Clopper–Pearson) interval of a binomial probability from `k`
