@@ -103,7 +103,9 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
     }
     let mut fleets = scenario.build()?;
     let campaign = &scenario.campaign;
-    let results_path = opts.results.clone().or_else(|| campaign.results.clone());
+    // a rerun or a shard writes a table only where told (never over the campaign's own)
+    let selected = opts.only.is_some() || opts.shard.is_some();
+    let results_path = opts.results.clone().or_else(|| if selected { None } else { campaign.results.clone() });
     if let Some(p) = &results_path {
         let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
         if ext != "parquet" && ext != "csv" {

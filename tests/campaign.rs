@@ -147,7 +147,7 @@ fn grid_plan_runs_the_full_factorial() {
     )
     .unwrap_err()
     .to_string();
-    assert!(e.contains("big.toml:6: fleet[0].disperse") && e.contains("1000000000 cases"), "{e}");
+    assert!(e.contains("big.toml:7: fleet[0].disperse") && e.contains("1000000000 cases"), "{e}");
 }
 
 /// The streaming metrics equal the same reductions of the trajectory stepped and read back.
@@ -421,4 +421,20 @@ fn only_reruns_rows_bit_identical_to_the_campaign() {
     let sc = Scenario::from_toml_str(EVERYTHING, "e.toml").unwrap();
     let e = run_scenario(&sc, RunOptions { only: Some(vec![17]), ..Default::default() }).unwrap_err().to_string();
     assert!(e.contains("only") && e.contains("row 17 out of range 0..16"), "{e}");
+}
+
+#[test]
+fn header_form_of_a_quoted_target_parses() {
+    // what a Python dict becomes in TOML: [fleet.disperse."params.Nr"]
+    let sc = scenario(
+        "[[fleet]]\nvessel = \"mariner\"\ncount = 3\n\n[fleet.disperse.\"params.Nr\"]\nnormal_relative = 0.1\n",
+    );
+    assert_eq!(sc.fleets[0].dispersions[0].key, "params.Nr");
+    let e = Scenario::from_toml_str(
+        "[simulation]\ndt = 0.1\nduration = 1.0\n[[fleet]]\nvessel = \"mariner\"\n[fleet.disperse.\"params.Nx\"]\nnormal_relative = 0.1\n",
+        "h.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.starts_with("h.toml:4: fleet[0].disperse.params.Nx: unknown parameter"), "{e}");
 }

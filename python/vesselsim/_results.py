@@ -32,7 +32,7 @@ class RunSummary(dict):  # type: ignore[type-arg]
 
 
 def _frame(table: dict[str, Any], units: dict[str, str], roles: dict[str, str]) -> Any:
-    import pandas as pd
+    import pandas as pd  # type: ignore[import-untyped]
 
     df = pd.DataFrame(table)
     df.attrs["units"] = dict(units)
@@ -47,11 +47,11 @@ def read_results(path: Union[str, "os.PathLike[str]"]) -> Any:
     CSV has neither, so :func:`summarise` then treats float columns after the samples as
     metrics only if told by ``roles``.
     """
-    import pandas as pd
+    import pandas as pd  # type: ignore[import-untyped]
 
     p = os.fspath(path)
     if p.endswith(".parquet"):
-        import pyarrow.parquet as pq
+        import pyarrow.parquet as pq  # type: ignore[import-untyped]
 
         schema = pq.read_schema(p)
         df = pd.read_parquet(p)

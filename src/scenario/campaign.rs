@@ -62,11 +62,11 @@ fn is_identifier(s: &str) -> bool {
 pub(super) fn parse_disperse(
     ctx: &Ctx,
     prefix: &str,
-    t: &Spanned<toml::Table>,
+    table: &toml::Table,
+    span: std::ops::Range<usize>,
     factory: &dyn ModelFactory,
     spec: &FleetSpec,
 ) -> Result<Vec<Dispersion>> {
-    let span = t.span();
     let info = factory.info();
     let err = |key: &str, msg: String| ctx.param_err(&span, prefix, ParamError::new(key, msg));
     let probe = factory.fleet(1, StepConfig::default(), 0)?;
@@ -110,7 +110,7 @@ pub(super) fn parse_disperse(
         (base, unit)
     };
     let mut out = Vec::new();
-    for (key, v) in t.get_ref() {
+    for (key, v) in table {
         let d = match v {
             toml::Value::Float(_) | toml::Value::Integer(_) => {
                 let w = v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).unwrap_or(f64::NAN);

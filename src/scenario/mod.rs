@@ -78,7 +78,9 @@ struct FleetToml {
     params: Option<Spanned<toml::Table>>,
     initial: Option<Spanned<toml::Table>>,
     inputs: Option<Spanned<toml::Table>>,
-    disperse: Option<Spanned<toml::Table>>,
+    // not Spanned: toml 0.8 cannot give a span to a table with a quoted dotted key defined by
+    // a header (`[fleet.disperse."params.Nr"]`); lines are found from the fleet's position
+    disperse: Option<toml::Table>,
     controller: Option<Spanned<toml::Table>>,
     #[serde(default)]
     disturbances: Vec<Spanned<toml::Table>>,
@@ -779,7 +781,9 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
         indices: None,
     };
     if let Some(t) = &fl.disperse {
-        spec.dispersions = campaign::parse_disperse(ctx, &format!("{prefix}.disperse"), t, factory.as_ref(), &spec)?;
+        let span = f.span().start..ctx.src.len();
+        spec.dispersions =
+            campaign::parse_disperse(ctx, &format!("{prefix}.disperse"), t, span.clone(), factory.as_ref(), &spec)?;
         // a grid runs its full factorial: count is the number of cells (or omitted)
         let grid: Vec<usize> = spec
             .dispersions
@@ -792,11 +796,14 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
         if !grid.is_empty() {
             let cells = grid.iter().try_fold(1usize, |a, b| a.checked_mul(*b)).unwrap_or(usize::MAX);
             if cells > MAX_GRID_CASES {
-                return Err(ctx.err(
-                    t.span(),
-                    format!("{prefix}.disperse"),
-                    format!("a grid of {cells} cases; at most {MAX_GRID_CASES}"),
-                ));
+                let first =
+                    spec.dispersions.iter().find(|d| matches!(d.dist, crate::campaign::Distribution::Grid { .. }));
+                return Err(Error::Scenario {
+                    file: ctx.file.into(),
+                    line: Some(ctx.key_line(&span, first.map(|d| d.key.as_str()).unwrap_or("disperse"))),
+                    key: format!("{prefix}.disperse"),
+                    message: format!("a grid of {cells} cases; at most {MAX_GRID_CASES}"),
+                });
             }
             match &fl.count {
                 None => spec.count = cells,
