@@ -288,7 +288,7 @@ fn dispersed_value_a_model_refuses_names_the_vessel() {
         "[[fleet]]\nvessel = \"mariner\"\ncount = 50\n[fleet.disperse]\n\"params.u0\" = { normal = [0.5, 1.0] }\n",
     );
     let e = sc.build().err().expect("an error").to_string();
-    assert!(e.contains("fleet[0].disperse.params.u0") && e.contains("vessel ") && e.contains(" drew -"), "{e}");
+    assert!(e.starts_with("c.toml:9: fleet[0].disperse.params.u0: vessel ") && e.contains(" drew -"), "{e}");
 }
 
 #[test]

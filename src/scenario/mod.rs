@@ -416,8 +416,23 @@ impl Scenario {
     pub fn build(&self) -> Result<Vec<Box<dyn AnyFleet>>> {
         let config = StepConfig { dt: self.dt, method: self.method };
         let mut out = Vec::with_capacity(self.fleets.len());
+        let ctx = Ctx { file: &self.origin, src: &self.source };
         for spec in &self.fleets {
-            out.push(build_fleet(spec, config, self.seed, self.threads, self.campaign.sampling)?);
+            let fleet =
+                build_fleet(spec, config, self.seed, self.threads, self.campaign.sampling).map_err(|e| match e {
+                    // a drawn value the model refuses: name the file and the dispersion's line
+                    Error::Param(pe) if pe.key.contains(".disperse.") => {
+                        let target = pe.key.split_once(".disperse.").map(|x| x.1).unwrap_or("");
+                        Error::Scenario {
+                            file: self.origin.clone(),
+                            line: Some(ctx.key_line(&(0..self.source.len()), target)),
+                            key: pe.key,
+                            message: pe.message,
+                        }
+                    }
+                    other => other,
+                })?;
+            out.push(fleet);
         }
         Ok(out)
     }
