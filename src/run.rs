@@ -287,19 +287,20 @@ pub fn results_table(scenario: &Scenario, fleets: &[Box<dyn AnyFleet>]) -> Resul
             t.columns.push(col(&m.name, &metric_unit(m, &info), ColumnRole::Metric, ColumnData::F64(v)));
         }
         let statuses = f.statuses();
-        for c in &campaign.criteria {
-            let pass: Vec<bool> = (0..n)
-                .map(|i| {
-                    let vars = campaign
-                        .metrics
-                        .iter()
-                        .enumerate()
-                        .map(|(j, m)| (m.name.as_str(), values[i * nm + j]))
-                        .collect();
-                    matches!(statuses[i], VesselStatus::Active) && c.expr.holds(&vars)
-                })
-                .collect();
-            t.columns.push(col(&c.name, "", ColumnRole::Criterion, ColumnData::Bool(pass)));
+        // every vessel's metrics as the criteria's variables, filled once per vessel
+        let mut pass = vec![Vec::with_capacity(n); campaign.criteria.len()];
+        let mut vars = std::collections::BTreeMap::new();
+        for i in 0..n {
+            for (j, m) in campaign.metrics.iter().enumerate() {
+                vars.insert(m.name.as_str(), values[i * nm + j]);
+            }
+            let active = matches!(statuses[i], VesselStatus::Active);
+            for (c, p) in campaign.criteria.iter().zip(pass.iter_mut()) {
+                p.push(active && c.expr.holds(&vars));
+            }
+        }
+        for (c, p) in campaign.criteria.iter().zip(pass) {
+            t.columns.push(col(&c.name, "", ColumnRole::Criterion, ColumnData::Bool(p)));
         }
         let (mut st, mut dt, mut why) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
         for s in statuses {

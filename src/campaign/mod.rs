@@ -33,7 +33,7 @@ pub mod results;
 pub use criteria::Expr;
 pub use distribution::{Distribution, Sampling};
 
-use crate::params::{ParamMap, DEG};
+use crate::params::DEG;
 use std::path::PathBuf;
 use vesselsim_core::metric::{MetricSpec, Reduce, Reference, SignalSource};
 use vesselsim_core::vessel::VesselInfo;
@@ -274,20 +274,6 @@ pub fn resolve_metric(def: &MetricDef, info: &VesselInfo, reference: &Reference)
         after: def.after,
         before: def.before,
     })
-}
-
-/// The per-vessel parameter maps of a controller or disturbance with dispersed `keys`: vessel
-/// i's map is `base` with each key set to its value.
-pub fn dispersed_maps(base: &ParamMap, keys: &[(&str, &[f64])], n: usize) -> Vec<ParamMap> {
-    (0..n)
-        .map(|i| {
-            let mut p = base.clone();
-            for (k, v) in keys {
-                p.insert(k.to_string(), crate::params::ParamValue::Number(v[i]));
-            }
-            p
-        })
-        .collect()
 }
 
 #[cfg(test)]

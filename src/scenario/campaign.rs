@@ -8,7 +8,7 @@ use crate::campaign::{
     Sampling, Target,
 };
 use crate::error::Result;
-use crate::params::{ParamError, ParamValue, DEG};
+use crate::params::{ParamError, ParamValue};
 use crate::registry::{self, ModelFactory};
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -82,12 +82,8 @@ pub(super) fn parse_disperse(
     }
     // a signal name (`psi` or `psi_deg`) as (index, key unit -> SI scale)
     let signal = |signals: &[vesselsim_core::vessel::Signal], name: &str, key: &str| -> Result<(usize, f64)> {
-        let (stem, scale) = match name.strip_suffix("_deg") {
-            Some(b) if signals.iter().any(|s| s.name == b && s.unit == "rad") => (b, DEG),
-            _ => (name, 1.0),
-        };
-        match signals.iter().position(|s| s.name == stem) {
-            Some(k) => Ok((k, scale)),
+        match super::signal_named(signals, name) {
+            Some(found) => Ok(found),
             None => {
                 let names: Vec<&str> = signals.iter().map(|s| s.name).collect();
                 Err(err(key, format!("unknown name '{name}'; allowed: {} (or <angle>_deg)", names.join(", "))))

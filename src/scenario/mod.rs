@@ -634,11 +634,7 @@ fn overrides(
     let p = ctx.table_to_params(t, prefix, &[])?;
     let mut out = Vec::new();
     for (k, v) in &p {
-        let (name, scale) = match k.strip_suffix("_deg") {
-            Some(base) if signals.iter().any(|s| s.name == base && s.unit == "rad") => (base, DEG),
-            _ => (k.as_str(), 1.0),
-        };
-        let Some(idx) = signals.iter().position(|s| s.name == name) else {
+        let Some((idx, scale)) = signal_named(signals, k) else {
             let mut names: Vec<String> = signals.iter().map(|s| s.name.to_string()).collect();
             names.extend(signals.iter().filter(|s| s.unit == "rad").map(|s| format!("{}_deg", s.name)));
             return Err(ctx.param_err(
@@ -659,6 +655,15 @@ fn overrides(
         }
     }
     Ok(out)
+}
+
+/// The signal called `name` (`<angle>_deg` for degrees): (index, key unit → SI factor).
+fn signal_named(signals: &[vesselsim_core::vessel::Signal], name: &str) -> Option<(usize, f64)> {
+    let (stem, scale) = match name.strip_suffix("_deg") {
+        Some(base) if signals.iter().any(|s| s.name == base && s.unit == "rad") => (base, DEG),
+        _ => (name, 1.0),
+    };
+    signals.iter().position(|s| s.name == stem).map(|k| (k, scale))
 }
 
 fn state_overrides(
@@ -755,15 +760,16 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
         };
         Ok((kind, ctx.table_to_params(t, what, &["type"])?))
     };
-    let controller = match &fl.controller {
-        None => None,
+    // the controller is built once on the nominal model: to check it, and for its references
+    let (controller, reference) = match &fl.controller {
+        None => (None, Reference::default()),
         Some(t) => {
             let what = format!("{prefix}.controller");
             let (kind, p) = typed(t, &what)?;
             let probe = factory.fleet(1, StepConfig::default(), 0)?;
-            registry::controller(&kind, &p, &registry::VesselContext::of(probe.as_ref()))
+            let c = registry::controller(&kind, &p, &registry::VesselContext::of(probe.as_ref()))
                 .map_err(|e| ctx.param_err(&t.span(), &what, e))?;
-            Some((kind, p))
+            (Some((kind, p)), c.reference())
         }
     };
     let mut disturbances = Vec::new();
@@ -773,14 +779,6 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
         registry::disturbance(&kind, &p).map_err(|e| ctx.param_err(&t.span(), &what, e))?;
         disturbances.push((kind, p));
     }
-    let reference = match &controller {
-        Some((kind, p)) => {
-            let probe = factory.fleet(1, StepConfig::default(), 0)?;
-            let c = registry::controller(kind, p, &registry::VesselContext::of(probe.as_ref()))?;
-            c.reference()
-        }
-        None => Reference::default(),
-    };
     let mut spec = FleetSpec {
         name,
         vessel,
