@@ -4,7 +4,7 @@ use crate::campaign::results::{Column, ColumnData, ColumnRole, ResultsTable, Sta
 use crate::campaign::{resolve_metric, resolve_signal, MetricDef};
 use crate::error::{Error, Result};
 use crate::params::ParamError;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, MAX_RECORDED_BY_DEFAULT};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
@@ -143,12 +143,7 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
     let mut recorder = match &out {
         None => None,
         Some(path) => {
-            let groups: Vec<RecordGroup> = scenario
-                .fleets
-                .iter()
-                .zip(&fleets)
-                .map(|(spec, f)| RecordGroup { name: spec.name.clone(), info: f.info(), n: f.len() })
-                .collect();
+            let groups = record_groups(&scenario, &fleets, opts.only.is_some(), path)?;
             let mut extra = BTreeMap::new();
             extra.insert("dt".into(), scenario.dt.to_string());
             extra.insert("duration".into(), scenario.duration.to_string());
@@ -221,6 +216,44 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
         statistics,
         table,
     })
+}
+
+/// Which vessels a log records: a rerun (`only`) records every vessel it runs; otherwise the rows
+/// `[record] vessels`/`first` chose, or all of them up to [`MAX_RECORDED_BY_DEFAULT`]. Topics are
+/// labelled with each vessel's index in its group.
+fn record_groups(
+    scenario: &Scenario,
+    fleets: &[Box<dyn AnyFleet>],
+    rerun: bool,
+    path: &std::path::Path,
+) -> Result<Vec<RecordGroup>> {
+    let chosen = if rerun { None } else { scenario.record.as_ref().and_then(|r| r.vessels.as_ref()) };
+    let built: usize = fleets.iter().map(|f| f.len()).sum();
+    if chosen.is_none() && !rerun && built > MAX_RECORDED_BY_DEFAULT {
+        return Err(Error::Param(ParamError::new(
+            "record",
+            format!(
+                "{built} vessels would be recorded to {}; choose them with [record] vessels = [...] or \
+                 first = N (all are recorded by default up to {MAX_RECORDED_BY_DEFAULT})",
+                path.display()
+            ),
+        )));
+    }
+    Ok(scenario
+        .fleets
+        .iter()
+        .zip(fleets)
+        .map(|(spec, f)| {
+            let (mut rows, mut labels) = (Vec::new(), Vec::new());
+            for (k, i) in spec.vessel_indices().into_iter().enumerate() {
+                if chosen.is_none_or(|c| c.binary_search(&(spec.row_offset + i)).is_ok()) {
+                    rows.push(k);
+                    labels.push(i);
+                }
+            }
+            RecordGroup { name: spec.name.clone(), info: f.info(), rows, labels }
+        })
+        .collect())
 }
 
 /// The unit of metric `m` on a model: the signal's (deg for `_deg`, per second for `_rate`),

@@ -147,3 +147,107 @@ fn an_interrupted_run_leaves_no_file() {
     assert!(!out.exists());
     assert!(leftovers(dir.path()).is_empty(), "{:?}", leftovers(dir.path()));
 }
+
+/// Topic → (message count, last state message).
+fn topics(path: &std::path::Path) -> BTreeMap<String, (usize, serde_json::Value)> {
+    let bytes = std::fs::read(path).unwrap();
+    let mut out: BTreeMap<String, (usize, serde_json::Value)> = BTreeMap::new();
+    for msg in mcap::MessageStream::new(&bytes).unwrap() {
+        let msg = msg.unwrap();
+        let e = out.entry(msg.channel.topic.clone()).or_insert((0, serde_json::Value::Null));
+        e.0 += 1;
+        e.1 = serde_json::from_slice(&msg.data).unwrap();
+    }
+    out
+}
+
+const SUBSET: &str = r#"[simulation]
+dt = 0.1
+duration = 2.0
+seed = 3
+[[fleet]]
+vessel = "mariner"
+count = 6
+controller = { type = "heading_pid", heading_deg = 20.0 }
+disperse = { psi_deg = 30.0 }
+[[fleet]]
+name = "tankers"
+vessel = "tanker"
+count = 3
+[record]
+every = 10
+"#;
+
+#[test]
+fn a_chosen_subset_of_vessels_is_recorded_under_its_own_indices() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |extra: &str, name: &str, only: Option<Vec<usize>>| {
+        let sc = Scenario::from_toml_str(&format!("{SUBSET}{extra}"), "subset.toml").unwrap();
+        let out = dir.path().join(name);
+        run_scenario(&sc, RunOptions { out: Some(out.clone()), only, ..Default::default() }).unwrap();
+        topics(&out)
+    };
+    // campaign rows: mariner 0..6, tankers 6..9
+    let t = run("vessels = [4, 1, 7, 4]\n", "pick.mcap", None);
+    let names: Vec<&str> = t.keys().map(|s| s.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "/mariner/vessel_1/pose",
+            "/mariner/vessel_1/state",
+            "/mariner/vessel_4/pose",
+            "/mariner/vessel_4/state",
+            "/tankers/vessel_1/pose",
+            "/tankers/vessel_1/state",
+            "/tf"
+        ]
+    );
+    assert_eq!(t["/mariner/vessel_4/state"].0, 3);
+    // the recorded vessel 4 is the fleet's vessel 4
+    let sc = Scenario::from_toml_str(SUBSET, "subset.toml").unwrap();
+    let mut fleets = sc.build().unwrap();
+    fleets[0].step(20);
+    let mut x = vec![0.0; 6 * 7];
+    fleets[0].states_into(&mut x).unwrap();
+    assert_eq!(t["/mariner/vessel_4/state"].1["psi"].as_f64().unwrap(), x[4 * 7 + 5]);
+
+    let t = run("first = 2\n", "first.mcap", None);
+    assert_eq!(t.keys().filter(|k| k.ends_with("/pose")).count(), 2);
+    assert!(t.contains_key("/mariner/vessel_1/pose") && !t.contains_key("/mariner/vessel_2/pose"));
+
+    // a rerun records the vessels it runs, at every step, under their campaign indices
+    let t = run("first = 1\n", "rerun.mcap", Some(vec![5, 8]));
+    assert_eq!(t["/mariner/vessel_5/state"].0, 21);
+    assert_eq!(t["/tankers/vessel_2/state"].0, 21);
+    assert_eq!(t["/mariner/vessel_5/state"].1["psi"].as_f64().unwrap(), {
+        let mut f = Scenario::from_toml_str(SUBSET, "s.toml").unwrap().build().unwrap().remove(0);
+        f.step(20);
+        let mut x = vec![0.0; 6 * 7];
+        f.states_into(&mut x).unwrap();
+        x[5 * 7 + 5]
+    });
+}
+
+#[test]
+fn a_large_campaign_must_choose_what_it_records() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("big.mcap");
+    let src = "[simulation]\ndt = 0.1\nduration = 0.2\n[[fleet]]\nvessel = \"mariner\"\ncount = 1001\n";
+    let sc = Scenario::from_toml_str(src, "big.toml").unwrap();
+    let e = run_scenario(&sc, RunOptions { out: Some(out.clone()), ..Default::default() }).unwrap_err().to_string();
+    assert!(e.contains("1001 vessels would be recorded") && e.contains("first = N"), "{e}");
+    assert!(leftovers(dir.path()).is_empty());
+    let sc = Scenario::from_toml_str(&format!("{src}[record]\nfirst = 1001\n"), "big.toml").unwrap();
+    let s = run_scenario(&sc, RunOptions { out: Some(out.clone()), ..Default::default() }).unwrap();
+    assert_eq!(s.messages, 3 * (2 * 1001 + 1));
+
+    for (rec, msg) in [
+        ("vessels = [0, 1001]", "big.toml:8: record.vessels: vessel 1001 out of range 0..=1000"),
+        ("vessels = [-1]", "record.vessels: vessel -1 out of range"),
+        ("first = 0", "big.toml:8: record.first: value 0 must be >= 1"),
+        ("vessels = [1]\nfirst = 2", "record.first: give `vessels` or `first`, not both"),
+    ] {
+        let e = Scenario::from_toml_str(&format!("{src}[record]\n{rec}\n"), "big.toml").unwrap_err().to_string();
+        assert!(e.contains(msg), "{e}");
+    }
+}

@@ -25,6 +25,8 @@
 //! [record]
 //! path = "out.mcap"   # optional; the CLI's -o wins
 //! every = 10          # record every 10th step
+//! first = 10          # or vessels = [0, 5, 4711]: the campaign rows recorded (default: all, up
+//!                     # to 1000 vessels; a larger campaign must choose)
 //! ```
 //!
 //! A Monte Carlo campaign adds `[campaign]`, `[[metrics]]`, `[[criteria]]` and `[results]`
@@ -91,6 +93,8 @@ struct FleetToml {
 struct RecordToml {
     path: Option<Spanned<String>>,
     every: Option<Spanned<i64>>,
+    vessels: Option<Spanned<Vec<i64>>>,
+    first: Option<Spanned<i64>>,
 }
 
 /// A `[[fleet]]` entry, validated.
@@ -120,6 +124,8 @@ pub struct FleetSpec {
     pub group: usize,
     /// The vessels of the group to build (global indices, ascending); None: all `count`.
     pub indices: Option<Vec<usize>>,
+    /// The campaign row of its vessel 0 (the counts of the fleets before it).
+    pub row_offset: usize,
 }
 
 impl FleetSpec {
@@ -136,7 +142,14 @@ pub struct RecordSpec {
     pub path: Option<PathBuf>,
     /// Record every `every` steps (≥ 1).
     pub every: u64,
+    /// The campaign rows recorded (`vessels = [...]`, or `first = N` as 0..N), ascending; None:
+    /// every vessel (allowed up to [`MAX_RECORDED_BY_DEFAULT`]).
+    pub vessels: Option<Vec<usize>>,
 }
+
+/// A log records at most this many vessels unless `[record] vessels` or `first` chooses them:
+/// never 10^6 vessels by accident.
+pub const MAX_RECORDED_BY_DEFAULT: usize = 1000;
 
 /// A validated scenario.
 #[derive(Clone, Debug, PartialEq)]
@@ -359,8 +372,11 @@ impl Scenario {
         }
         let mut fleets = Vec::with_capacity(file.fleet.len());
         for (g, f) in file.fleet.iter().enumerate() {
-            fleets.push(parse_fleet(&ctx, g, f, &fleets)?);
+            let mut spec = parse_fleet(&ctx, g, f, &fleets)?;
+            spec.row_offset = fleets.iter().map(|f: &FleetSpec| f.count).sum();
+            fleets.push(spec);
         }
+        let rows: usize = fleets.iter().map(|f| f.count).sum();
         let record = match &file.record {
             None => None,
             Some(r) => {
@@ -377,7 +393,36 @@ impl Scenario {
                     Some(p) if !p.get_ref().trim().is_empty() => Some(PathBuf::from(p.get_ref())),
                     Some(p) => return Err(ctx.err(p.span(), "record.path", "must not be empty")),
                 };
-                Some(RecordSpec { path, every })
+                let vessels = match (&r.vessels, &r.first) {
+                    (Some(_), Some(f)) => {
+                        return Err(ctx.err(f.span(), "record.first", "give `vessels` or `first`, not both"))
+                    }
+                    (Some(v), None) => {
+                        let mut out = Vec::with_capacity(v.get_ref().len());
+                        for &i in v.get_ref() {
+                            if i < 0 || i as u64 >= rows as u64 {
+                                return Err(ctx.err(
+                                    v.span(),
+                                    "record.vessels",
+                                    format!("vessel {i} out of range 0..={} (the campaign's rows)", rows - 1),
+                                ));
+                            }
+                            out.push(i as usize);
+                        }
+                        out.sort_unstable();
+                        out.dedup();
+                        Some(out)
+                    }
+                    (None, Some(f)) => {
+                        let k = *f.get_ref();
+                        if k < 1 {
+                            return Err(ctx.err(f.span(), "record.first", format!("value {k} must be >= 1")));
+                        }
+                        Some((0..(k as u64).min(rows as u64) as usize).collect())
+                    }
+                    (None, None) => None,
+                };
+                Some(RecordSpec { path, every, vessels })
             }
         };
         let campaign = campaign::parse_campaign(
@@ -792,6 +837,7 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
         reference,
         group: g,
         indices: None,
+        row_offset: 0,
     };
     if let Some(t) = &fl.disperse {
         let span = f.span().start..ctx.src.len();

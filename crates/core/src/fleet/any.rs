@@ -74,6 +74,8 @@ pub trait AnyFleet: Send + Sync {
     fn step(&mut self, n_steps: u64);
     /// Snapshot of the fleet.
     fn snapshot(&self, snap: &mut Snapshot);
+    /// Snapshot of the vessels at `rows` (None: all), in that order.
+    fn snapshot_rows(&self, rows: Option<&[usize]>, snap: &mut Snapshot);
     /// Summary of `steps` steps in `wall_s` seconds.
     fn report(&self, steps: u64, wall_s: f64) -> RunReport;
 }
@@ -273,6 +275,9 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
     fn snapshot(&self, snap: &mut Snapshot) {
         Fleet::snapshot(self, snap)
     }
+    fn snapshot_rows(&self, rows: Option<&[usize]>, snap: &mut Snapshot) {
+        Fleet::snapshot_rows(self, rows, snap)
+    }
     fn report(&self, steps: u64, wall_s: f64) -> RunReport {
         Fleet::report(self, steps, wall_s)
     }
@@ -295,7 +300,7 @@ pub fn run_lockstep(
     let mut record = |fleets: &[&mut dyn AnyFleet], recorder: &mut Option<&mut dyn Recorder>| -> CoreResult<()> {
         if let Some(r) = recorder.as_deref_mut() {
             for (g, f) in fleets.iter().enumerate() {
-                f.snapshot(&mut snap);
+                f.snapshot_rows(r.rows(g), &mut snap);
                 r.record(g, &snap)?;
             }
         }

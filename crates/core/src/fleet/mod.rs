@@ -430,7 +430,14 @@ impl<V: Vessel> Fleet<V> {
 
     /// Fill a snapshot of the whole fleet at the current time.
     pub fn snapshot(&self, snap: &mut Snapshot) {
-        let n = self.slots.len();
+        self.snapshot_rows(None, snap)
+    }
+
+    /// Snapshot of the vessels at `rows` (None: every vessel), in that order; rows out of range
+    /// are skipped.
+    pub fn snapshot_rows(&self, rows: Option<&[usize]>, snap: &mut Snapshot) {
+        let all = self.slots.len();
+        let n = rows.map_or(all, |r| r.iter().filter(|&&i| i < all).count());
         let nx = V::State::DIM;
         let nu = V::Input::DIM;
         snap.t = self.t();
@@ -443,15 +450,16 @@ impl<V: Vessel> Fleet<V> {
         snap.extras.resize_with(n, Vec::new);
         let t = self.t();
         let stride = usize::from(self.per_vessel);
-        for (i, s) in self.slots.iter().enumerate() {
+        let mut fill = |k: usize, i: usize| {
+            let s = &self.slots[i];
             let model = &self.models[i * stride];
-            snap.states[i * nx..(i + 1) * nx].copy_from_slice(s.x.as_slice());
-            snap.inputs[i * nu..(i + 1) * nu].copy_from_slice(s.u.as_slice());
+            snap.states[k * nx..(k + 1) * nx].copy_from_slice(s.x.as_slice());
+            snap.inputs[k * nu..(k + 1) * nu].copy_from_slice(s.u.as_slice());
             let eta = model.eta(&s.x);
-            snap.eta[i] = eta;
-            snap.nu[i] = model.nu(&s.x);
-            snap.diverged[i] = s.status.is_diverged();
-            let extras = &mut snap.extras[i];
+            snap.eta[k] = eta;
+            snap.nu[k] = model.nu(&s.x);
+            snap.diverged[k] = s.status.is_diverged();
+            let extras = &mut snap.extras[k];
             extras.clear();
             if let Some(c) = &s.controller {
                 c.recorded(extras);
@@ -459,6 +467,10 @@ impl<V: Vessel> Fleet<V> {
             for d in &s.disturbances {
                 d.recorded(t, &eta, extras);
             }
+        };
+        match rows {
+            None => (0..all).for_each(|i| fill(i, i)),
+            Some(r) => r.iter().filter(|&&i| i < all).enumerate().for_each(|(k, &i)| fill(k, i)),
         }
     }
 

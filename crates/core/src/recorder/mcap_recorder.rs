@@ -33,15 +33,26 @@ pub struct RecordMeta {
     pub extra: BTreeMap<String, String>,
 }
 
-/// One group of vessels of one model in a log (a `[[fleet]]` entry of a scenario).
+/// One group of vessels of one model in a log (a `[[fleet]]` entry of a scenario), and which of
+/// its vessels are recorded.
 #[derive(Clone, Debug)]
 pub struct RecordGroup {
     /// Topic prefix, e.g. `mariner`.
     pub name: String,
     /// The model's self-description (state and input names).
     pub info: VesselInfo,
-    /// Number of vessels.
-    pub n: usize,
+    /// The fleet's rows (positions in the built fleet) recorded, ascending.
+    pub rows: Vec<usize>,
+    /// Topic label of each recorded row: its topics are `/<name>/vessel_<label>/…` (the vessel's
+    /// index in its scenario group, so a rerun of vessel 4711 logs `vessel_4711`).
+    pub labels: Vec<usize>,
+}
+
+impl RecordGroup {
+    /// Record all `n` vessels of a fleet, labelled 0..n.
+    pub fn all(name: impl Into<String>, info: VesselInfo, n: usize) -> Self {
+        RecordGroup { name: name.into(), info, rows: (0..n).collect(), labels: (0..n).collect() }
+    }
 }
 
 /// Writes snapshots to an MCAP file on a background thread.
@@ -52,6 +63,7 @@ pub struct McapRecorder {
     path: PathBuf,
     overwrite: bool,
     finished: bool,
+    rows: Vec<Vec<usize>>,
 }
 
 fn io_err(context: impl Into<String>, e: impl std::fmt::Display) -> CoreError {
@@ -90,7 +102,13 @@ impl McapRecorder {
             md.insert("scenario".to_string(), meta.scenario.clone());
             md.insert("seed".to_string(), meta.seed.to_string());
             md.insert("version".to_string(), meta.version.clone());
-            let names: Vec<String> = groups.iter().map(|g| format!("{}:{}x{}", g.name, g.info.name, g.n)).collect();
+            for g in groups {
+                if g.rows.len() != g.labels.len() {
+                    return Err(io_err("MCAP recorder", format!("group {}: rows and labels differ in length", g.name)));
+                }
+            }
+            let names: Vec<String> =
+                groups.iter().map(|g| format!("{}:{}x{}", g.name, g.info.name, g.rows.len())).collect();
             md.insert("groups".to_string(), names.join(","));
             for (k, v) in &meta.extra {
                 md.insert(k.clone(), v.clone());
@@ -115,9 +133,9 @@ impl McapRecorder {
                         state_schema(&g.info).as_bytes(),
                     )
                     .map_err(|e| io_err("adding schema", e))?;
-                let mut gp = Vec::with_capacity(g.n);
-                let mut gs = Vec::with_capacity(g.n);
-                for i in 0..g.n {
+                let mut gp = Vec::with_capacity(g.rows.len());
+                let mut gs = Vec::with_capacity(g.rows.len());
+                for &i in &g.labels {
                     gp.push(
                         w.add_channel(pose_schema, &format!("/{}/vessel_{i}/pose", g.name), "json", &empty)
                             .map_err(|e| io_err("adding channel", e))?,
@@ -140,6 +158,7 @@ impl McapRecorder {
             }
         };
         let (sender, receiver) = sync_channel::<(usize, Snapshot)>(16);
+        let rows = groups.iter().map(|g| g.rows.clone()).collect();
         let groups = groups.to_vec();
         let worker = std::thread::Builder::new()
             .name("vesselsim-mcap".into())
@@ -152,6 +171,7 @@ impl McapRecorder {
             path: path.to_path_buf(),
             overwrite,
             finished: false,
+            rows,
         })
     }
 
@@ -188,6 +208,10 @@ impl McapRecorder {
 }
 
 impl Recorder for McapRecorder {
+    fn rows(&self, group: usize) -> Option<&[usize]> {
+        self.rows.get(group).map(|r| r.as_slice())
+    }
+
     fn record(&mut self, group: usize, snapshot: &Snapshot) -> CoreResult<()> {
         match &self.sender {
             Some(s) => s.send((group, snapshot.clone())).map_err(|_| {
@@ -250,10 +274,11 @@ fn write_loop(
         let group = groups.get(g).ok_or_else(|| io_err("MCAP recorder", format!("no group {g}")))?;
         let info = &group.info;
         let (nx, nu) = (info.states.len(), info.inputs.len());
-        if snap.eta.len() != group.n || snap.states.len() != group.n * nx {
+        let n = group.rows.len();
+        if snap.eta.len() != n || snap.states.len() != n * nx {
             return Err(io_err(
                 "MCAP recorder",
-                format!("snapshot of group {} does not match its {} vessels", group.name, group.n),
+                format!("snapshot of group {} does not match its {n} recorded vessels", group.name),
             ));
         }
         let (ts, ns) = stamp(snap.t);
@@ -267,7 +292,6 @@ fn write_loop(
             count += 1;
             Ok(())
         };
-        let n = snap.eta.len();
         let mut transforms = Vec::with_capacity(n + 1);
         transforms.push(json!({
             "timestamp": ts, "parent_frame_id": "world", "child_frame_id": "ned",
@@ -278,7 +302,8 @@ fn write_loop(
             let pos = json!({"x": e[0], "y": e[1], "z": e[2]});
             let rot = quat_json(e[3], e[4], e[5]);
             transforms.push(json!({
-                "timestamp": ts, "parent_frame_id": "ned", "child_frame_id": format!("{}/vessel_{i}", group.name),
+                "timestamp": ts, "parent_frame_id": "ned",
+                "child_frame_id": format!("{}/vessel_{}", group.name, group.labels[i]),
                 "translation": pos, "rotation": rot,
             }));
             write(

@@ -29,6 +29,12 @@ pub struct Snapshot {
 
 /// Receives decimated snapshots of a run.
 pub trait Recorder: Send {
+    /// The rows (positions in the fleet) of group `group` to snapshot, ascending; None: every
+    /// vessel. A snapshot then holds those vessels only, in this order.
+    fn rows(&self, _group: usize) -> Option<&[usize]> {
+        None
+    }
+
     /// Record one snapshot of fleet group `group` (0 for a single fleet).
     fn record(&mut self, group: usize, snapshot: &Snapshot) -> CoreResult<()>;
 }
