@@ -3,9 +3,10 @@
 use crate::error::Error;
 use crate::params::ParamMap;
 use crate::registry;
-use crate::run::{run_scenario, RunOptions, RunSummary};
+use crate::run::{run_scenario, Progress, RunOptions, RunSummary};
 use crate::scenario::Scenario;
 use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -483,19 +484,35 @@ fn run_cli(
         // a second handler (e.g. when called twice in one process) cannot be installed: ignore
         let _ = ctrlc::set_handler(move || c.store(true, Ordering::Relaxed));
     }
-    let bar = if quiet {
+    let vessels_total = sc.rows();
+    let tty = std::io::stderr().is_terminal();
+    let bar = if quiet || !tty {
         indicatif::ProgressBar::hidden()
     } else {
         let b = indicatif::ProgressBar::new(sc.steps());
         b.set_style(
             indicatif::ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} steps ({per_sec}, eta {eta})",
+                "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} steps, eta {eta} ({msg})",
             )
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
+        b.set_message(format!("{vessels_total} vessels"));
         b
     };
-    let mut progress = |done: u64, _total: u64| bar.set_position(done);
+    // not on a terminal (a log file, a batch job): one line on stderr every few seconds, and at the end
+    let mut last_line: Option<std::time::Instant> = None;
+    let mut progress = |p: &Progress| {
+        if quiet {
+            return;
+        }
+        if tty {
+            bar.set_position(p.steps);
+            bar.set_message(format!("{:.3e} vessel-steps/s, {} diverged", p.vessel_steps_per_s(), p.diverged));
+        } else if p.steps == p.total || last_line.is_none_or(|t| t.elapsed().as_secs_f64() >= PROGRESS_LINE_EVERY_S) {
+            last_line = Some(std::time::Instant::now());
+            eprintln!("{}", progress_line(p));
+        }
+    };
     let result = run_scenario(
         sc,
         RunOptions {
@@ -512,6 +529,26 @@ fn run_cli(
     );
     bar.finish_and_clear();
     result
+}
+
+/// Seconds between progress lines when stderr is not a terminal.
+const PROGRESS_LINE_EVERY_S: f64 = 5.0;
+
+/// A progress line for logs: `vesselsim: 1200/6000 steps (20.0 %), 3.10e6 vessel-steps/s, eta 42 s,
+/// 0 diverged`.
+fn progress_line(p: &Progress) -> String {
+    let pct = 100.0 * p.steps as f64 / p.total.max(1) as f64;
+    let eta = match p.eta_s() {
+        Some(s) => format!("{s:.0} s"),
+        None => "?".into(),
+    };
+    format!(
+        "vesselsim: {}/{} steps ({pct:.1} %), {:.3e} vessel-steps/s, eta {eta}, {} diverged",
+        p.steps,
+        p.total,
+        p.vessel_steps_per_s(),
+        p.diverged
+    )
 }
 
 /// Which rows of a campaign to run and where their table goes.
@@ -553,17 +590,27 @@ fn print_summary(sc: &Scenario, s: &RunSummary) {
     }
     if let Some(st) = &s.statistics {
         if !st.metrics.is_empty() {
-            out!("  metrics      {:<22} {:>11} {:>11} {:>11} {:>11} {:>11}", "", "mean", "std", "p5", "p50", "p95");
+            out!(
+                "  metrics      {:<22} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
+                "",
+                "mean",
+                "std",
+                "p5",
+                "p50",
+                "p95",
+                "p99"
+            );
             for m in &st.metrics {
                 let unit = if m.unit.is_empty() { String::new() } else { format!(" [{}]", m.unit) };
                 out!(
-                    "    {:<33} {:>11.4} {:>11.4} {:>11.4} {:>11.4} {:>11.4}",
+                    "    {:<33} {:>11.4} {:>11.4} {:>11.4} {:>11.4} {:>11.4} {:>11.4}",
                     format!("{}{unit}", m.name),
                     m.mean,
                     m.std,
                     m.p5,
                     m.p50,
-                    m.p95
+                    m.p95,
+                    m.p99
                 );
             }
         }
@@ -768,4 +815,20 @@ fn bench(
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_progress_line_says_rate_eta_and_divergence() {
+        let p = Progress { steps: 1500, total: 6000, vessels: 1000, diverged: 3, elapsed_s: 2.0 };
+        assert_eq!(
+            progress_line(&p),
+            "vesselsim: 1500/6000 steps (25.0 %), 7.500e5 vessel-steps/s, eta 6 s, 3 diverged"
+        );
+        let start = Progress { steps: 0, ..p };
+        assert!(progress_line(&start).contains("eta ?"));
+    }
 }

@@ -30,10 +30,37 @@ pub struct RunOptions<'a> {
     pub only: Option<Vec<usize>>,
     /// Run part K of N (1-based) of the campaign's rows.
     pub shard: Option<(usize, usize)>,
-    /// Called with (steps done, total steps) between chunks.
-    pub progress: Option<&'a mut dyn FnMut(u64, u64)>,
+    /// Called between chunks of steps (every 200 steps, or at each recording).
+    pub progress: Option<&'a mut dyn FnMut(&Progress)>,
     /// Set to stop the run; it then fails with `Interrupted` and writes no output file.
     pub cancel: Option<&'a AtomicBool>,
+}
+
+/// Where a run is, as reported to [`RunOptions::progress`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Progress {
+    /// Steps done.
+    pub steps: u64,
+    /// Steps of the whole run.
+    pub total: u64,
+    /// Vessels simulated.
+    pub vessels: usize,
+    /// Vessels diverged so far.
+    pub diverged: usize,
+    /// Wall-clock time since stepping began (s).
+    pub elapsed_s: f64,
+}
+
+impl Progress {
+    /// Vessel-steps per second of wall time so far.
+    pub fn vessel_steps_per_s(&self) -> f64 {
+        self.vessels as f64 * self.steps as f64 / self.elapsed_s.max(1e-9)
+    }
+
+    /// Estimated wall time to the end (s) at the rate so far; None before the first chunk.
+    pub fn eta_s(&self) -> Option<f64> {
+        (self.steps > 0).then(|| self.elapsed_s * (self.total - self.steps.min(self.total)) as f64 / self.steps as f64)
+    }
 }
 
 /// A diverged vessel in a summary.
@@ -163,9 +190,10 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
     let never = AtomicBool::new(false);
     let cancel = opts.cancel.unwrap_or(&never);
     let start = Instant::now();
-    let mut progress = |done: u64| {
+    let vessels: usize = fleets.iter().map(|f| f.len()).sum();
+    let mut progress = |steps: u64, diverged: usize| {
         if let Some(p) = opts.progress.as_mut() {
-            p(done, total);
+            p(&Progress { steps, total, vessels, diverged, elapsed_s: start.elapsed().as_secs_f64() });
         }
     };
     {
@@ -184,7 +212,6 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
         None => 0,
     };
     let wall_s = start.elapsed().as_secs_f64();
-    let vessels: usize = fleets.iter().map(|f| f.len()).sum();
     let mut diverged = Vec::new();
     for (spec, f) in scenario.fleets.iter().zip(&fleets) {
         for (i, s) in f.statuses().into_iter().enumerate() {

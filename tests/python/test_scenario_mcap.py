@@ -136,6 +136,12 @@ def test_cli_console_script(tmp_path):
     r = subprocess.run([exe, "run", str(bad), "-o", str(tmp_path / "b.mcap")], capture_output=True, text=True)
     assert r.returncode == 1 and "bad.toml:6: fleet[0].count" in r.stderr
     assert not (tmp_path / "b.mcap").exists()
+    # not on a terminal, progress is a line on stderr (every few seconds, and at the end)
+    r = subprocess.run([exe, "run", "-o", str(tmp_path / "p.mcap")], cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    last = r.stderr.strip().splitlines()[-1]
+    assert last.startswith("vesselsim: 6000/6000 steps (100.0 %),") and last.endswith("eta 0 s, 0 diverged"), last
+    assert "vessel-steps/s" in last
 
 
 def _interrupt(code, cwd):

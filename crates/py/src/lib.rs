@@ -111,7 +111,7 @@ fn run_checked<'py>(py: Python<'py>, sc: Scenario, args: RunArgs) -> PyResult<Bo
         let pending = &mut pending;
         let cancel = &cancel;
         py.detach(move || {
-            let mut progress = |_done: u64, _total: u64| {
+            let mut progress = |_: &vesselsim::run::Progress| {
                 if pending.is_none() {
                     if let Err(e) = Python::attach(|py| py.check_signals()) {
                         *pending = Some(e);

@@ -62,6 +62,8 @@ pub trait AnyFleet: Send + Sync {
     fn controller_of(&self, i: usize) -> CoreResult<Option<&dyn Controller>>;
     /// Status of every vessel.
     fn statuses(&self) -> Vec<VesselStatus>;
+    /// How many vessels have diverged.
+    fn n_diverged(&self) -> usize;
     /// Give vessel `i` a controller.
     fn set_controller(&mut self, i: usize, c: Option<Box<dyn Controller>>) -> CoreResult<()>;
     /// Add a disturbance to vessel `i`.
@@ -275,6 +277,9 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
     fn snapshot(&self, snap: &mut Snapshot) {
         Fleet::snapshot(self, snap)
     }
+    fn n_diverged(&self) -> usize {
+        Fleet::n_diverged(self)
+    }
     fn snapshot_rows(&self, rows: Option<&[usize]>, snap: &mut Snapshot) {
         Fleet::snapshot_rows(self, rows, snap)
     }
@@ -285,14 +290,14 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
 
 /// Step several fleets (groups) in lockstep for `n_steps` steps. The recorder gets a snapshot of
 /// every group (group index = position in `fleets`) at the start, every `every` steps and at the
-/// end; `progress(steps done)` is called between chunks; setting `cancel` stops the run with
+/// end; `progress(steps done, vessels diverged)` is called between chunks; setting `cancel` stops the run with
 /// [`CoreError::Interrupted`] (a recorder dropped unfinished leaves no file).
 pub fn run_lockstep(
     fleets: &mut [&mut dyn AnyFleet],
     n_steps: u64,
     every: u64,
     mut recorder: Option<&mut dyn Recorder>,
-    progress: &mut dyn FnMut(u64),
+    progress: &mut dyn FnMut(u64, usize),
     cancel: &AtomicBool,
 ) -> CoreResult<()> {
     let every = every.max(1);
@@ -323,7 +328,7 @@ pub fn run_lockstep(
         if done % every == 0 || done == n_steps {
             record(fleets, &mut recorder)?;
         }
-        progress(done);
+        progress(done, fleets.iter().map(|f| f.n_diverged()).sum());
     }
     Ok(())
 }

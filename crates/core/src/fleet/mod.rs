@@ -480,12 +480,17 @@ impl<V: Vessel> Fleet<V> {
         n_steps: u64,
         every: u64,
         recorder: Option<&mut dyn Recorder>,
-        progress: &mut dyn FnMut(u64),
+        progress: &mut dyn FnMut(u64, usize),
         cancel: &AtomicBool,
     ) -> CoreResult<RunReport> {
         let start = Instant::now();
         run_lockstep(&mut [self as &mut dyn AnyFleet], n_steps, every, recorder, progress, cancel)?;
         Ok(self.report(n_steps, start.elapsed().as_secs_f64()))
+    }
+
+    /// How many vessels have diverged.
+    pub fn n_diverged(&self) -> usize {
+        self.slots.iter().filter(|s| s.status.is_diverged()).count()
     }
 
     /// Summary after a run of `steps` steps taking `wall_s` seconds.
