@@ -126,9 +126,10 @@ fn an_interrupted_run_leaves_no_file() {
     let sc = Scenario::from_toml_str(SCENARIO, "roundtrip.toml").unwrap();
     let cancel = AtomicBool::new(false);
     let mut seen = 0;
-    let mut progress = |done: u64, _total: u64| {
-        seen = done;
-        if done >= 100 {
+    let mut progress = |p: &vesselsim::run::Progress| {
+        assert_eq!((p.total, p.vessels, p.diverged), (300, 5, 0));
+        seen = p.steps;
+        if p.steps >= 100 {
             cancel.store(true, Ordering::Relaxed);
         }
     };
