@@ -135,6 +135,9 @@ enum Command {
         /// equal the whole table).
         #[arg(long, value_parser = parse_shard)]
         shard: Option<(usize, usize)>,
+        /// Write no MCAP log, even where [record] path asks for one (e.g. shards of a batch job).
+        #[arg(long, conflicts_with = "out")]
+        no_record: bool,
         /// Overwrite an existing output file.
         #[arg(long)]
         force: bool,
@@ -204,12 +207,12 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             list(json);
             Ok(())
         }
-        Command::Run { scenario, out, threads, seed, results, only, shard, force, json, quiet } => {
+        Command::Run { scenario, out, threads, seed, results, only, shard, no_record, force, json, quiet } => {
             let (sc, out) = match scenario {
                 Some(path) => (Scenario::from_file(&path)?, out),
                 None => (Scenario::demo(), Some(out.unwrap_or_else(|| PathBuf::from(DEMO_OUTPUT)))),
             };
-            let sel = Selection { results, only, shard };
+            let sel = Selection { results, only, shard, no_record };
             let summary = run_cli(&sc, out, threads, seed, sel, force, quiet || json)?;
             if json {
                 out!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
@@ -523,6 +526,7 @@ fn run_cli(
             results: sel.results,
             only: sel.only,
             shard: sel.shard,
+            no_record: sel.no_record,
             progress: Some(&mut progress),
             cancel: Some(&cancel),
         },
@@ -556,6 +560,7 @@ struct Selection {
     results: Option<PathBuf>,
     only: Option<Vec<usize>>,
     shard: Option<(usize, usize)>,
+    no_record: bool,
 }
 
 /// `K/N` with 1 <= K <= N.

@@ -30,6 +30,9 @@ pub struct RunOptions<'a> {
     pub only: Option<Vec<usize>>,
     /// Run part K of N (1-based) of the campaign's rows.
     pub shard: Option<(usize, usize)>,
+    /// Write no MCAP log, even if the scenario's `[record] path` asks for one (shards run as
+    /// tasks elsewhere: only their tables come back).
+    pub no_record: bool,
     /// Called between chunks of steps (every 200 steps, or at each recording).
     pub progress: Option<&'a mut dyn FnMut(&Progress)>,
     /// Set to stop the run; it then fails with `Interrupted` and writes no output file.
@@ -161,7 +164,11 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
             f.set_metrics(metrics);
         }
     }
-    let out = opts.out.clone().or_else(|| scenario.record.as_ref().and_then(|r| r.path.clone()));
+    let out = if opts.no_record {
+        None
+    } else {
+        opts.out.clone().or_else(|| scenario.record.as_ref().and_then(|r| r.path.clone()))
+    };
     let every = match (&scenario.record, &opts.only) {
         (_, Some(_)) => 1,
         (Some(r), None) => r.every,

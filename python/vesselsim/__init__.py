@@ -17,7 +17,7 @@ True
 
 from __future__ import annotations
 
-from vesselsim import _native, env, plot
+from vesselsim import _native, distributed, env, plot
 from vesselsim._fleet import Fleet
 from vesselsim._results import RunSummary, read_results, summarise
 from vesselsim._scenario import demo_scenario, run_scenario
@@ -37,6 +37,7 @@ __all__ = [
     "catalogue",
     "demo_scenario",
     "describe",
+    "distributed",
     "env",
     "identify_nomoto",
     "plot",

@@ -32,6 +32,7 @@ __all__ = [
     "run_scenario_file",
     "run_scenario_text",
     "scenario_json_to_toml",
+    "scenario_rows",
     "identify_nomoto",
     "run_trial",
     "torsethaugen_spectrum",
@@ -111,6 +112,7 @@ def run_scenario_file(
     results: Optional[str] = None,
     only: Optional[list[int]] = None,
     shard: Optional[tuple[int, int]] = None,
+    record: bool = True,
 ) -> dict[str, Any]: ...
 def run_scenario_text(
     text: str,
@@ -122,8 +124,10 @@ def run_scenario_text(
     results: Optional[str] = None,
     only: Optional[list[int]] = None,
     shard: Optional[tuple[int, int]] = None,
+    record: bool = True,
 ) -> dict[str, Any]: ...
 def scenario_json_to_toml(json: str) -> str: ...
+def scenario_rows(text: str, origin: str = "<dict>") -> int: ...
 def clopper_pearson(k: int, n: int, level: float) -> tuple[float, float]: ...
 def demo_scenario() -> str: ...
 def cli_main(argv: list[str]) -> int: ...

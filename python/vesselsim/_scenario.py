@@ -31,6 +31,7 @@ def run_scenario(
     results: Optional[Union[str, "os.PathLike[str]"]] = None,
     only: Optional[list[int]] = None,
     shard: Optional[tuple[int, int]] = None,
+    record: bool = True,
 ) -> RunSummary:
     """Run a scenario and return its summary.
 
@@ -54,6 +55,8 @@ def run_scenario(
     shard : (k, n), optional
         Run the k-th (1-based) of n contiguous parts of the rows; the parts' tables concatenated
         equal the whole campaign's table.
+    record : bool, default True
+        False: write no MCAP log, even where ``[record] path`` asks for one.
 
     Returns
     -------
@@ -96,10 +99,34 @@ def run_scenario(
     res_s = None if results is None else os.fspath(results)
     sel = (None if only is None else [int(i) for i in only], None if shard is None else (int(shard[0]), int(shard[1])))
     if isinstance(scenario, dict):
-        text = _native.scenario_json_to_toml(json.dumps(scenario, default=_encode))
-        summary = _native.run_scenario_text(text, "<dict>", out_s, overwrite, threads, seed, res_s, *sel)
+        text, origin = scenario_source(scenario)
+        summary = _native.run_scenario_text(text, origin, out_s, overwrite, threads, seed, res_s, *sel, record)
     else:
-        summary = _native.run_scenario_file(os.fspath(scenario), out_s, overwrite, threads, seed, res_s, *sel)
+        summary = _native.run_scenario_file(os.fspath(scenario), out_s, overwrite, threads, seed, res_s, *sel, record)
+    return _summary(summary)
+
+
+def scenario_source(scenario: Union[str, "os.PathLike[str]", dict]) -> tuple[str, str]:
+    """The TOML text of a scenario (a file path or a dict) and the name its errors give."""
+    if isinstance(scenario, dict):
+        return _native.scenario_json_to_toml(json.dumps(scenario, default=_encode)), "<dict>"
+    path = os.fspath(scenario)
+    try:
+        with open(path, encoding="utf-8") as f:
+            return f.read(), path
+    except OSError as e:
+        from vesselsim.exceptions import ScenarioError
+
+        raise ScenarioError(f"{path}: cannot read: {e}") from e
+
+
+def run_scenario_source(text: str, origin: str, **kwargs: object) -> RunSummary:
+    """Run a scenario given as TOML text (``origin`` names it in errors); the keywords of
+    :func:`run_scenario`."""
+    return _summary(_native.run_scenario_text(text, origin, **kwargs))  # type: ignore[arg-type]
+
+
+def _summary(summary: dict) -> RunSummary:  # type: ignore[type-arg]
     stats = summary.pop("statistics_json", None)
     if stats is not None:
         summary["statistics"] = json.loads(stats)

@@ -145,10 +145,8 @@ fn inputs_set_the_held_commands() {
         "{e}"
     );
     // without the key the nominal actuators are held
-    let f = Scenario::from_toml_str(&format!("{HEAD}[[fleet]]\nvessel = \"tanker\"\n"), "s.toml")
-        .unwrap()
-        .build()
-        .unwrap();
+    let f =
+        Scenario::from_toml_str(&format!("{HEAD}[[fleet]]\nvessel = \"tanker\"\n"), "s.toml").unwrap().build().unwrap();
     let mut u = vec![0.0; 2];
     f[0].inputs_into(&mut u).unwrap();
     assert_eq!(u, vec![0.0, 80.0]);

@@ -101,10 +101,11 @@ struct RunArgs {
     results: Option<PathBuf>,
     only: Option<Vec<usize>>,
     shard: Option<(usize, usize)>,
+    record: bool,
 }
 
 fn run_checked<'py>(py: Python<'py>, sc: Scenario, args: RunArgs) -> PyResult<Bound<'py, PyDict>> {
-    let RunArgs { out, overwrite, threads, seed, results, only, shard } = args;
+    let RunArgs { out, overwrite, threads, seed, results, only, shard, record } = args;
     let cancel = AtomicBool::new(false);
     let mut pending: Option<PyErr> = None;
     let result = {
@@ -129,6 +130,7 @@ fn run_checked<'py>(py: Python<'py>, sc: Scenario, args: RunArgs) -> PyResult<Bo
                     results,
                     only,
                     shard,
+                    no_record: !record,
                     progress: Some(&mut progress),
                     cancel: Some(cancel),
                 },
@@ -145,7 +147,7 @@ fn run_checked<'py>(py: Python<'py>, sc: Scenario, args: RunArgs) -> PyResult<Bo
 /// Run the scenario file at `path`.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)] // the Python keyword signature
-#[pyo3(signature = (path, out=None, overwrite=false, threads=None, seed=None, results=None, only=None, shard=None))]
+#[pyo3(signature = (path, out=None, overwrite=false, threads=None, seed=None, results=None, only=None, shard=None, record=true))]
 fn run_scenario_file<'py>(
     py: Python<'py>,
     path: PathBuf,
@@ -156,15 +158,16 @@ fn run_scenario_file<'py>(
     results: Option<PathBuf>,
     only: Option<Vec<usize>>,
     shard: Option<(usize, usize)>,
+    record: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sc = Scenario::from_file(&path).map_err(PyVsError::from)?;
-    run_checked(py, sc, RunArgs { out, overwrite, threads, seed, results, only, shard })
+    run_checked(py, sc, RunArgs { out, overwrite, threads, seed, results, only, shard, record })
 }
 
 /// Run a scenario given as TOML text (`origin` names it in errors).
 #[pyfunction]
 #[allow(clippy::too_many_arguments)] // the Python keyword signature
-#[pyo3(signature = (text, origin="<dict>", out=None, overwrite=false, threads=None, seed=None, results=None, only=None, shard=None))]
+#[pyo3(signature = (text, origin="<dict>", out=None, overwrite=false, threads=None, seed=None, results=None, only=None, shard=None, record=true))]
 fn run_scenario_text<'py>(
     py: Python<'py>,
     text: &str,
@@ -176,9 +179,18 @@ fn run_scenario_text<'py>(
     results: Option<PathBuf>,
     only: Option<Vec<usize>>,
     shard: Option<(usize, usize)>,
+    record: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sc = Scenario::from_toml_str(text, origin).map_err(PyVsError::from)?;
-    run_checked(py, sc, RunArgs { out, overwrite, threads, seed, results, only, shard })
+    run_checked(py, sc, RunArgs { out, overwrite, threads, seed, results, only, shard, record })
+}
+
+/// Validate a scenario given as TOML text and return its number of campaign rows (vessels over
+/// all fleets), the unit a shard or an `only` selection counts in.
+#[pyfunction]
+#[pyo3(signature = (text, origin="<dict>"))]
+fn scenario_rows(text: &str, origin: &str) -> PyResult<usize> {
+    Ok(Scenario::from_toml_str(text, origin).map_err(PyVsError::from)?.rows())
 }
 
 /// The exact two-sided `level` (Clopper–Pearson) interval of a binomial probability from `k`
@@ -252,6 +264,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_scenario_text, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_json_to_toml, m)?)?;
     m.add_function(wrap_pyfunction!(clopper_pearson, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_rows, m)?)?;
     m.add_function(wrap_pyfunction!(demo_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(cli_main, m)?)?;
     m.add_function(wrap_pyfunction!(bench_fleet, m)?)?;
