@@ -60,8 +60,10 @@ def read_results(path: Union[str, "os.PathLike[str]"]) -> Any:
         df.attrs["roles"] = {k: v.get(b"role", b"").decode() for k, v in meta.items()}
         return df
     if p.endswith(".csv"):
-        df = pd.read_csv(p, keep_default_na=False, na_values=[""])
-        df["diverged_reason"] = df["diverged_reason"].fillna("").astype(str)
+        text = ["fleet", "status", "diverged_reason"]
+        df = pd.read_csv(p, keep_default_na=False, na_values=[""], dtype={c: str for c in text})
+        for c in text:
+            df[c] = df[c].fillna("")
         return df
     raise ValueError(f"{p}: give a .parquet or .csv path")
 
