@@ -438,3 +438,24 @@ fn header_form_of_a_quoted_target_parses() {
     .to_string();
     assert!(e.starts_with("h.toml:4: fleet[0].disperse.params.Nx: unknown parameter"), "{e}");
 }
+
+#[test]
+fn sample_columns_come_in_the_order_written() {
+    let sc = scenario(
+        r#"[[fleet]]
+vessel = "mariner"
+count = 3
+[fleet.disperse]
+"params.Yv" = { normal_relative = 0.1 }
+"initial.psi_deg" = { uniform = [-5.0, 5.0] }
+"params.Nr" = { normal_relative = 0.1 }
+[[metrics]]
+name = "peak_r"
+signal = "r"
+reduce = "max_abs"
+"#,
+    );
+    let t = run_scenario(&sc, RunOptions::default()).unwrap().table.unwrap();
+    let names: Vec<&str> = t.columns.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names[..6], ["fleet", "index", "params.Yv", "initial.psi_deg", "params.Nr", "peak_r"]);
+}

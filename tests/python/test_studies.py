@@ -1,0 +1,80 @@
+"""The studies the shipped campaign files run, end to end: the Mariner autopilot in a seaway and the
+supply vessel's DP capability grid."""
+
+import itertools
+import os
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import vesselsim
+
+SCENARIOS = os.path.join(os.path.dirname(__file__), "..", "..", "scenarios")
+
+
+def shipped(name):
+    return os.path.join(SCENARIOS, name)
+
+
+def rank_correlation(a, b):
+    ra, rb = pd.Series(a).rank().to_numpy(), pd.Series(b).rank().to_numpy()
+    return float(np.corrcoef(ra, rb)[0, 1])
+
+
+def test_autopilot_robustness_in_a_seaway(tmp_path):
+    path = shipped("mariner_seaway_robustness.toml")
+    # the first 200 of the file's 10,000 ships: the rows are those of the whole campaign
+    s = vesselsim.run_scenario(path, shard=(1, 50), record=False, results=tmp_path / "sea.parquet")
+    df = s.results
+    assert len(df) == 200 and list(df["index"]) == list(range(200))
+    targets = [
+        "params.Nr", "params.Nv", "params.Yv", "initial.psi_deg", "disturbances.0.hs",
+        "disturbances.0.direction_deg", "disturbances.1.speed", "disturbances.1.direction_deg",
+    ]
+    metrics = ["overshoot_deg", "settling_s", "rms_rudder_deg", "max_rudder_rate_deg_s"]
+    assert list(df.columns) == ["fleet", "index", *targets, *metrics, "small_overshoot", "status", "diverged_t",
+                                "diverged_reason"]
+    assert (df["status"] == "ok").all()
+    assert df["disturbances.0.hs"].between(1.0, 4.0).all()
+    assert df["disturbances.0.direction_deg"].between(0.0, 360.0).all()
+    # every vessel drew its own sea: the higher the waves, the busier the rudder
+    assert rank_correlation(df["disturbances.0.hs"], df["rms_rudder_deg"]) > 0.5
+    # the steering machine's 5 deg/s rate limit bounds the rudder rate, and the waves reach it
+    assert df["max_rudder_rate_deg_s"].max() <= 5.0 * (1 + 1e-12)
+    assert df["max_rudder_rate_deg_s"].median() > 4.0
+    assert (df["small_overshoot"] == (df["overshoot_deg"] < 10.0)).all()
+    crit = s.statistics["criteria"][0]
+    assert crit["name"] == "small_overshoot" and crit["n"] == 200
+    assert crit["failures"] == int((~df["small_overshoot"]).sum())
+    assert crit["ci95"][0] <= crit["probability"] <= crit["ci95"][1]
+    pd.testing.assert_frame_equal(vesselsim.read_results(tmp_path / "sea.parquet"), df, check_dtype=False)
+    # any ship again, alone and bit-identical, with every step in its log
+    again = vesselsim.run_scenario(path, only=[137], out=tmp_path / "case.mcap")
+    row = again.results.iloc[0]
+    for c in [*targets, *metrics]:
+        assert row[c] == df[c][137], c
+    log = vesselsim.read_mcap(tmp_path / "case.mcap")
+    assert len(log["/mariner/vessel_137/state"]["t"]) == 3001
+
+
+def test_dp_capability_grid():
+    s = vesselsim.run_scenario(shipped("supply_dp_capability.toml"), record=False)
+    df = s.results
+    d, v = "disturbances.0.direction_deg", "disturbances.0.speed"
+    assert len(df) == 108 and (df["status"] == "ok").all()
+    # the full factorial: every (direction, speed) pair exactly once
+    cases = set(zip(df[d], df[v]))
+    assert cases == set(itertools.product([10.0 * k for k in range(36)], [0.25, 0.5, 0.75]))
+    ex = df.pivot(index=d, columns=v, values="max_excursion_m")
+    # a linear plant under linear control and unsaturated thrusters: the excursion scales with speed
+    np.testing.assert_allclose(ex[0.5] / ex[0.25], 2.0, rtol=1e-9)
+    np.testing.assert_allclose(ex[0.75] / ex[0.25], 3.0, rtol=1e-9)
+    # a beam current pushes the hull further than a head or following one
+    for speed in [0.25, 0.5, 0.75]:
+        assert ex.loc[90.0, speed] > 1.5 * ex.loc[0.0, speed]
+        assert ex.loc[270.0, speed] > 1.5 * ex.loc[180.0, speed]
+    # port and starboard currents mirror each other on the symmetric hull
+    np.testing.assert_allclose(ex.loc[90.0], ex.loc[270.0], rtol=1e-9)
+    assert df["within_2m"].all()
+    assert s.statistics["criteria"][0]["failures"] == 0
