@@ -1,6 +1,7 @@
 //! Running a scenario: build the fleets, step them in lockstep, record, summarise.
 
 use crate::campaign::results::{Column, ColumnData, ColumnRole, ResultsTable, Statistics};
+use crate::campaign::trials::{run_trials, TrialDef};
 use crate::campaign::{resolve_metric, resolve_signal, MetricDef};
 use crate::error::{Error, Result};
 use crate::params::ParamError;
@@ -133,20 +134,9 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
     }
     let mut fleets = scenario.build()?;
     let campaign = &scenario.campaign;
-    // a rerun or a shard writes a table only where told (never over the campaign's own)
-    let selected = opts.only.is_some() || opts.shard.is_some();
-    let results_path = opts.results.clone().or_else(|| if selected { None } else { campaign.results.clone() });
-    if let Some(p) = &results_path {
-        let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
-        if ext != "parquet" && ext != "csv" {
-            return Err(Error::Param(ParamError::new(
-                "results",
-                format!("'{}': give a .parquet or .csv path", p.display()),
-            )));
-        }
-        if p.exists() && !opts.overwrite {
-            return Err(CoreError::OutputExists { path: p.display().to_string() }.into());
-        }
+    let results_path = results_path_of(&scenario, &opts)?;
+    if let Some(def) = &campaign.trial {
+        return run_trial_campaign(&scenario, def, &fleets, &opts, results_path);
     }
     if !campaign.metrics.is_empty() {
         for (spec, f) in scenario.fleets.iter().zip(fleets.iter_mut()) {
@@ -252,6 +242,27 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
     })
 }
 
+/// Where the results table goes: `opts.results`, else `[results] path` unless a rerun or shard
+/// (which write a table only where told, never over the campaign's own); checked to be a free
+/// `.parquet` or `.csv` path.
+fn results_path_of(scenario: &Scenario, opts: &RunOptions) -> Result<Option<PathBuf>> {
+    let selected = opts.only.is_some() || opts.shard.is_some();
+    let results_path = opts.results.clone().or_else(|| if selected { None } else { scenario.campaign.results.clone() });
+    if let Some(p) = &results_path {
+        let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if ext != "parquet" && ext != "csv" {
+            return Err(Error::Param(ParamError::new(
+                "results",
+                format!("'{}': give a .parquet or .csv path", p.display()),
+            )));
+        }
+        if p.exists() && !opts.overwrite {
+            return Err(CoreError::OutputExists { path: p.display().to_string() }.into());
+        }
+    }
+    Ok(results_path)
+}
+
 /// Which vessels a log records: a rerun (`only`) records every vessel it runs; otherwise the rows
 /// `[record] vessels`/`first` chose, or all of them up to [`MAX_RECORDED_BY_DEFAULT`]. Topics are
 /// labelled with each vessel's index in its group.
@@ -326,15 +337,45 @@ fn metric_unit(m: &MetricDef, info: &vesselsim_core::vessel::VesselInfo) -> Stri
     }
 }
 
+/// One group's outcome for the results table: metric columns (name, unit, one value per vessel)
+/// and each vessel's status.
+pub struct GroupOutcome {
+    /// The metric columns.
+    pub metrics: Vec<(String, String, Vec<f64>)>,
+    /// Per vessel.
+    pub statuses: Vec<VesselStatus>,
+}
+
 /// One row per vessel: fleet, index, the drawn samples, the metrics, the criteria (a diverged
 /// vessel's criteria read false), status, diverged_t, diverged_reason.
 pub fn results_table(scenario: &Scenario, fleets: &[Box<dyn AnyFleet>]) -> ResultsTable {
     let campaign = &scenario.campaign;
-    let mut table = ResultsTable::default();
     let mut values = Vec::new();
-    for (g, (spec, f)) in scenario.fleets.iter().zip(fleets).enumerate() {
-        let n = f.len();
-        let info = f.info();
+    let outcomes: Vec<GroupOutcome> = fleets
+        .iter()
+        .map(|f| {
+            let n = f.len();
+            let info = f.info();
+            f.metric_values_into(&mut values);
+            let nm = campaign.metrics.len();
+            let metrics = campaign
+                .metrics
+                .iter()
+                .enumerate()
+                .map(|(j, m)| (m.name.clone(), metric_unit(m, &info), (0..n).map(|i| values[i * nm + j]).collect()))
+                .collect();
+            GroupOutcome { metrics, statuses: f.statuses() }
+        })
+        .collect();
+    table_of(scenario, &outcomes)
+}
+
+/// The results table of groups' outcomes (in the order of `scenario.fleets`).
+pub fn table_of(scenario: &Scenario, outcomes: &[GroupOutcome]) -> ResultsTable {
+    let campaign = &scenario.campaign;
+    let mut table = ResultsTable::default();
+    for (g, (spec, out)) in scenario.fleets.iter().zip(outcomes).enumerate() {
+        let n = out.statuses.len();
         let col = |name: &str, unit: &str, role, data| Column { name: name.into(), unit: unit.into(), role, data };
         let mut t = ResultsTable { columns: Vec::new() };
         t.columns.push(col("fleet", "", ColumnRole::Id, ColumnData::Str(vec![spec.name.clone(); n])));
@@ -347,21 +388,17 @@ pub fn results_table(scenario: &Scenario, fleets: &[Box<dyn AnyFleet>]) -> Resul
         for (d, v) in spec.dispersions.iter().zip(scenario.samples(g)) {
             t.columns.push(col(&d.key, &d.unit, ColumnRole::Sample, ColumnData::F64(v)));
         }
-        f.metric_values_into(&mut values);
-        let nm = campaign.metrics.len();
-        for (j, m) in campaign.metrics.iter().enumerate() {
-            let v: Vec<f64> = (0..n).map(|i| values[i * nm + j]).collect();
-            t.columns.push(col(&m.name, &metric_unit(m, &info), ColumnRole::Metric, ColumnData::F64(v)));
+        for (name, unit, v) in &out.metrics {
+            t.columns.push(col(name, unit, ColumnRole::Metric, ColumnData::F64(v.clone())));
         }
-        let statuses = f.statuses();
         // every vessel's metrics as the criteria's variables, filled once per vessel
         let mut pass = vec![Vec::with_capacity(n); campaign.criteria.len()];
         let mut vars = std::collections::BTreeMap::new();
         for i in 0..n {
-            for (j, m) in campaign.metrics.iter().enumerate() {
-                vars.insert(m.name.as_str(), values[i * nm + j]);
+            for (name, _, v) in &out.metrics {
+                vars.insert(name.as_str(), v[i]);
             }
-            let active = matches!(statuses[i], VesselStatus::Active);
+            let active = matches!(out.statuses[i], VesselStatus::Active);
             for (c, p) in campaign.criteria.iter().zip(pass.iter_mut()) {
                 p.push(active && c.expr.holds(&vars));
             }
@@ -370,7 +407,7 @@ pub fn results_table(scenario: &Scenario, fleets: &[Box<dyn AnyFleet>]) -> Resul
             t.columns.push(col(&c.name, "", ColumnRole::Criterion, ColumnData::Bool(p)));
         }
         let (mut st, mut dt, mut why) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
-        for s in statuses {
+        for s in &out.statuses {
             match s {
                 VesselStatus::Active => {
                     st.push("ok".to_string());
@@ -379,8 +416,8 @@ pub fn results_table(scenario: &Scenario, fleets: &[Box<dyn AnyFleet>]) -> Resul
                 }
                 VesselStatus::Diverged { t, reason, .. } => {
                     st.push("diverged".to_string());
-                    dt.push(t);
-                    why.push(reason);
+                    dt.push(*t);
+                    why.push(reason.clone());
                 }
             }
         }
@@ -394,4 +431,74 @@ pub fn results_table(scenario: &Scenario, fleets: &[Box<dyn AnyFleet>]) -> Resul
         }
     }
     table
+}
+
+/// A campaign of manoeuvring trials (`[campaign] trial`): each vessel's trial, its figures as
+/// the metrics; no MCAP log (rerun a case with `vesselsim trial`).
+fn run_trial_campaign(
+    scenario: &Scenario,
+    def: &TrialDef,
+    fleets: &[Box<dyn AnyFleet>],
+    opts: &RunOptions,
+    results_path: Option<PathBuf>,
+) -> Result<RunSummary> {
+    let out = if opts.no_record {
+        None
+    } else {
+        opts.out.clone().or_else(|| scenario.record.as_ref().and_then(|r| r.path.clone()))
+    };
+    if let Some(p) = out {
+        return Err(Error::Param(ParamError::new(
+            "record",
+            format!(
+                "{}: a trial campaign writes no MCAP log; give none (rerun a case with `vesselsim trial`)",
+                p.display()
+            ),
+        )));
+    }
+    let start = Instant::now();
+    let config = vesselsim_core::fleet::StepConfig { dt: scenario.dt, method: scenario.method };
+    // the trial lasts `[simulation] duration` unless it says otherwise
+    let def = TrialDef { duration: def.duration.or(Some(scenario.duration)), ..def.clone() };
+    let mut outcomes = Vec::with_capacity(scenario.fleets.len());
+    let mut steps = 0;
+    for spec in &scenario.fleets {
+        let rows = run_trials(&def, spec, config, scenario.seed, scenario.campaign.sampling, scenario.threads)?;
+        steps = steps.max(rows.iter().map(|r| r.steps).max().unwrap_or(0));
+        let metrics = def
+            .figures()
+            .iter()
+            .enumerate()
+            .map(|(k, (name, unit))| (name.to_string(), unit.to_string(), rows.iter().map(|r| r.figures[k]).collect()))
+            .collect();
+        outcomes.push(GroupOutcome { metrics, statuses: rows.into_iter().map(|r| r.status).collect() });
+    }
+    let wall_s = start.elapsed().as_secs_f64();
+    let vessels: usize = fleets.iter().map(|f| f.len()).sum();
+    let mut diverged = Vec::new();
+    for (spec, out) in scenario.fleets.iter().zip(&outcomes) {
+        for (i, s) in spec.vessel_indices().into_iter().zip(&out.statuses) {
+            if let VesselStatus::Diverged { t, reason, .. } = s {
+                diverged.push(DivergedVessel { fleet: spec.name.clone(), index: i, t: *t, reason: reason.clone() });
+            }
+        }
+    }
+    let table = table_of(scenario, &outcomes);
+    if let Some(p) = &results_path {
+        table.write(p, opts.overwrite)?;
+    }
+    let statistics = Some(table.statistics());
+    Ok(RunSummary {
+        vessels,
+        steps,
+        t_end: steps as f64 * scenario.dt,
+        wall_s,
+        vessel_steps_per_s: vessels as f64 * steps as f64 / wall_s.max(1e-12),
+        diverged,
+        output: None,
+        messages: 0,
+        results: results_path.map(|p| p.display().to_string()),
+        statistics,
+        table: Some(table),
+    })
 }

@@ -459,3 +459,89 @@ reduce = "max_abs"
     let names: Vec<&str> = t.columns.iter().map(|c| c.name.as_str()).collect();
     assert_eq!(names[..6], ["fleet", "index", "params.Yv", "initial.psi_deg", "params.Nr", "peak_r"]);
 }
+
+#[test]
+fn a_trial_campaign_runs_each_ships_own_trial() {
+    use vesselsim::params::{ParamMap, ParamValue};
+    use vesselsim::trial::{TrialKind, TrialModel, TrialRequest};
+    let src = r#"[simulation]
+dt = 0.2
+duration = 700.0
+seed = 4
+[[fleet]]
+vessel = "tanker"
+count = 4
+[fleet.disperse]
+"params.depth" = { uniform = [25.0, 100.0] }
+"params.Yuv" = { uniform_relative = 0.05 }
+[campaign]
+trial = { kind = "turn", rudder_deg = 20.0 }
+[[criteria]]
+name = "imo_tactical_diameter"
+expr = "tactical_diameter_L < 5.0"
+"#;
+    let sc = Scenario::from_toml_str(src, "t.toml").unwrap();
+    let s = run_scenario(&sc, RunOptions::default()).unwrap();
+    let t = s.table.unwrap();
+    let (depth, yuv, td, tdl) = (
+        f64s(&t, "params.depth"),
+        f64s(&t, "params.Yuv"),
+        f64s(&t, "tactical_diameter"),
+        f64s(&t, "tactical_diameter_L"),
+    );
+    assert_eq!(s.steps, 3500);
+    for i in 0..4 {
+        // the same trial of a ship built with row i's drawn values, by hand
+        let mut p = ParamMap::new();
+        p.insert("depth".into(), ParamValue::Number(depth[i]));
+        p.insert("Yuv".into(), ParamValue::Number(yuv[i]));
+        let mut req = TrialRequest::new(TrialKind::Turn);
+        req.base.config =
+            vesselsim::core::fleet::StepConfig { dt: 0.2, method: vesselsim::core::integrator::Method::Rk4 };
+        req.rudder_deg = Some(20.0);
+        req.duration = Some(700.0);
+        let out = TrialModel::new("tanker", &p).unwrap().run(&req).unwrap();
+        let v = serde_json::to_value(&out.report).unwrap();
+        assert_eq!(td[i], v["tactical_diameter"].as_f64().unwrap(), "row {i}");
+        assert_eq!(tdl[i], td[i] / 304.8);
+    }
+    let pass = match &t.column("imo_tactical_diameter").unwrap().data {
+        ColumnData::Bool(b) => b.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(pass, tdl.iter().map(|v| *v < 5.0).collect::<Vec<_>>());
+    // a row again, alone
+    let again = run_scenario(&sc, RunOptions { only: Some(vec![2]), ..Default::default() }).unwrap();
+    assert_eq!(f64s(again.table.as_ref().unwrap(), "tactical_diameter"), [td[2]]);
+
+    for (change, msg) in [
+        ("kind = \"turn\", rudder_deg = 20.0", "kind = \"spiral\""),
+        ("rudder_deg = 20.0", "rudder_deg = 20.0, switch_deg = 5.0"),
+        ("vessel = \"tanker\"", "vessel = \"tanker\"\ncontroller = { type = \"constant\" }"),
+        ("expr = \"tactical_diameter_L < 5.0\"", "expr = \"diameter < 5.0\""),
+    ]
+    .iter()
+    .map(|(a, b)| (src.replace(a, b), *b))
+    {
+        let e = Scenario::from_toml_str(&change, "t.toml").unwrap_err().to_string();
+        let want = match msg {
+            m if m.contains("spiral") => {
+                "t.toml:12: campaign.trial.kind: 'spiral': a campaign runs one of turn, zigzag"
+            }
+            m if m.contains("switch") => "campaign.trial.switch_deg: only a zigzag has a switching heading",
+            m if m.contains("constant") => {
+                "fleet[0].controller: a trial steers the ship itself: remove the constant controller"
+            }
+            _ => "criteria[0].expr: unknown metric 'diameter'",
+        };
+        assert!(e.contains(want), "{e}");
+    }
+    let with_metric = format!("{src}[[metrics]]\nname = \"peak_r\"\nsignal = \"r\"\nreduce = \"max_abs\"\n");
+    let e = Scenario::from_toml_str(&with_metric, "t.toml").unwrap_err().to_string();
+    assert!(e.contains("metrics: a trial campaign's metrics are the trial's figures"), "{e}");
+    let dir = tempfile::tempdir().unwrap();
+    let e = run_scenario(&sc, RunOptions { out: Some(dir.path().join("t.mcap")), ..Default::default() })
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("a trial campaign writes no MCAP log"), "{e}");
+}

@@ -29,6 +29,7 @@
 pub mod criteria;
 pub mod distribution;
 pub mod results;
+pub mod trials;
 
 pub use criteria::Expr;
 pub use distribution::{Distribution, Sampling};
@@ -109,18 +110,27 @@ pub struct CampaignSpec {
     pub criteria: Vec<CriterionDef>,
     /// Where to write the results table, if anywhere.
     pub results: Option<PathBuf>,
+    /// A manoeuvring trial per vessel instead of the `[simulation]` run (its figures are the
+    /// metrics).
+    pub trial: Option<trials::TrialDef>,
 }
 
 impl Default for CampaignSpec {
     fn default() -> Self {
-        CampaignSpec { sampling: Sampling::Random, metrics: Vec::new(), criteria: Vec::new(), results: None }
+        CampaignSpec {
+            sampling: Sampling::Random,
+            metrics: Vec::new(),
+            criteria: Vec::new(),
+            results: None,
+            trial: None,
+        }
     }
 }
 
 impl CampaignSpec {
     /// True if the scenario asks for results (metrics, criteria or a table).
     pub fn has_results(&self) -> bool {
-        !self.metrics.is_empty() || !self.criteria.is_empty() || self.results.is_some()
+        !self.metrics.is_empty() || !self.criteria.is_empty() || self.results.is_some() || self.trial.is_some()
     }
 }
 

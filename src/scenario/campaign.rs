@@ -4,8 +4,8 @@
 
 use super::{Ctx, FleetSpec};
 use crate::campaign::{
-    parse_distribution, resolve_signal, CampaignSpec, CriterionDef, Dispersion, Distribution, Expr, MetricDef,
-    Sampling, Target,
+    parse_distribution, resolve_signal, trials::TrialDef, CampaignSpec, CriterionDef, Dispersion, Distribution, Expr,
+    MetricDef, Sampling, Target,
 };
 use crate::error::Result;
 use crate::params::{ParamError, ParamValue};
@@ -20,6 +20,16 @@ use vesselsim_core::metric::Reduce;
 #[serde(deny_unknown_fields)]
 pub(super) struct CampaignToml {
     sampling: Option<Spanned<String>>,
+    trial: Option<Spanned<TrialToml>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct TrialToml {
+    kind: Spanned<String>,
+    rudder_deg: Option<Spanned<f64>>,
+    switch_deg: Option<Spanned<f64>>,
+    duration: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -226,6 +236,9 @@ pub(super) fn parse_campaign(
         out.sampling =
             Sampling::from_name(s.get_ref()).map_err(|e| ctx.err(s.span(), "campaign.sampling", e.message))?;
     }
+    if let Some(t) = campaign.and_then(|c| c.get_ref().trial.as_ref()) {
+        out.trial = Some(parse_trial(ctx, t, metrics, fleets)?);
+    }
     for (j, m) in metrics.iter().enumerate() {
         let what = format!("metrics[{j}]");
         let m = m.get_ref();
@@ -304,7 +317,9 @@ pub(super) fn parse_campaign(
         let what = format!("criteria[{j}]");
         let c = c.get_ref();
         let name = c.name.get_ref();
-        let taken = out.metrics.iter().any(|m| m.name == *name) || out.criteria.iter().any(|o| o.name == *name);
+        let taken = out.metrics.iter().any(|m| m.name == *name)
+            || out.criteria.iter().any(|o| o.name == *name)
+            || out.trial.as_ref().is_some_and(|t| t.figures().iter().any(|f| f.0 == name));
         if !is_identifier(name) || RESERVED.contains(&name.as_str()) || taken {
             return Err(ctx.err(
                 c.name.span(),
@@ -318,8 +333,9 @@ pub(super) fn parse_campaign(
         let expr = Expr::parse(c.expr.get_ref()).map_err(|e| ctx.err(c.expr.span(), format!("{what}.expr"), e))?;
         let mut names = Vec::new();
         expr.names(&mut names);
-        if let Some(bad) = names.iter().find(|n| !out.metrics.iter().any(|m| &m.name == *n)) {
-            let known: Vec<&str> = out.metrics.iter().map(|m| m.name.as_str()).collect();
+        let figures = out.trial.as_ref().map_or(&[][..], |t| t.figures());
+        let known: Vec<&str> = out.metrics.iter().map(|m| m.name.as_str()).chain(figures.iter().map(|f| f.0)).collect();
+        if let Some(bad) = names.iter().find(|n| !known.contains(&n.as_str())) {
             return Err(ctx.err(
                 c.expr.span(),
                 format!("{what}.expr"),
@@ -341,4 +357,62 @@ pub(super) fn parse_campaign(
         out.results = Some(PathBuf::from(p));
     }
     Ok(out)
+}
+
+/// `[campaign] trial = { kind, rudder_deg, switch_deg, duration }`: a trial per vessel. The
+/// trial steers, so no fleet may have a controller, and its figures are the metrics.
+fn parse_trial(
+    ctx: &Ctx,
+    t: &Spanned<TrialToml>,
+    metrics: &[Spanned<MetricToml>],
+    fleets: &[FleetSpec],
+) -> Result<TrialDef> {
+    use vesselsim_control::trial_request::TrialKind;
+    let tr = t.get_ref();
+    let kind = match tr.kind.get_ref().as_str() {
+        "turn" => TrialKind::Turn,
+        "zigzag" => TrialKind::ZigZag,
+        other => {
+            return Err(ctx.err(
+                tr.kind.span(),
+                "campaign.trial.kind",
+                format!("'{other}': a campaign runs one of {}", TrialDef::KINDS.join(", ")),
+            ))
+        }
+    };
+    let angle = |v: &Option<Spanned<f64>>, key: &str, lo: f64, hi: f64| -> Result<Option<f64>> {
+        match v {
+            Some(a) if !(a.get_ref() >= &lo && a.get_ref() <= &hi) => Err(ctx.err(
+                a.span(),
+                format!("campaign.trial.{key}"),
+                format!("value {} out of range [{lo}, {hi}]", a.get_ref()),
+            )),
+            Some(a) => Ok(Some(*a.get_ref())),
+            None => Ok(None),
+        }
+    };
+    let rudder_deg = angle(&tr.rudder_deg, "rudder_deg", -90.0, 90.0)?;
+    let switch_deg = angle(&tr.switch_deg, "switch_deg", 0.0, 180.0)?;
+    let duration = angle(&tr.duration, "duration", 0.0, 1e7)?;
+    if switch_deg.is_some() && kind != TrialKind::ZigZag {
+        return Err(ctx.err(t.span(), "campaign.trial.switch_deg", "only a zigzag has a switching heading"));
+    }
+    if let Some(m) = metrics.first() {
+        return Err(ctx.err(
+            m.span(),
+            "metrics",
+            "a trial campaign's metrics are the trial's figures (name them in [[criteria]]); give no [[metrics]]",
+        ));
+    }
+    if let Some((g, f)) = fleets.iter().enumerate().find(|(_, f)| f.controller.is_some()) {
+        return Err(ctx.err(
+            t.span(),
+            format!("fleet[{g}].controller"),
+            format!(
+                "a trial steers the ship itself: remove the {} controller",
+                f.controller.as_ref().map_or("", |c| c.0.as_str())
+            ),
+        ));
+    }
+    Ok(TrialDef { kind, rudder_deg, switch_deg, duration })
 }

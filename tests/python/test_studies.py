@@ -78,3 +78,25 @@ def test_dp_capability_grid():
     np.testing.assert_allclose(ex.loc[90.0], ex.loc[270.0], rtol=1e-9)
     assert df["within_2m"].all()
     assert s.statistics["criteria"][0]["failures"] == 0
+
+
+def test_dispersed_tanker_turning_circles(tmp_path):
+    path = shipped("tanker_turning_dispersed.toml")
+    s = vesselsim.run_scenario(path, results=tmp_path / "turns.parquet")
+    df = s.results
+    assert len(df) == 200 and (df["status"] == "ok").all()
+    assert df["params.depth"].between(25.0, 100.0).all()
+    assert df.attrs["units"]["tactical_diameter"] == "m" and df.attrs["units"]["tactical_diameter_L"] == "L"
+    # shallow water widens the turn: the tactical diameter falls with depth
+    assert rank_correlation(df["params.depth"], df["tactical_diameter"]) < -0.5
+    np.testing.assert_allclose(df["tactical_diameter_L"], df["tactical_diameter"] / 304.8, rtol=1e-15)
+    # the IMO criteria are the figures' comparisons; the statistics count them
+    assert (df["imo_tactical_diameter"] == (df["tactical_diameter_L"] < 5.0)).all()
+    assert (df["imo_advance"] == (df["advance_L"] < 4.5)).all()
+    crit = {c["name"]: c for c in s.statistics["criteria"]}
+    assert crit["imo_advance"]["failures"] == int((~df["imo_advance"]).sum())
+    # a deep-water row is the single trial of that ship
+    deep = int(df["params.depth"].idxmax())
+    one = vesselsim.trial("turn", vessel="tanker", rudder_deg=35.0, duration=1200.0,
+                          params={k[len("params."):]: float(df[k][deep]) for k in df.columns if k.startswith("params.")})
+    assert one["tactical_diameter"] == df["tactical_diameter"][deep]
