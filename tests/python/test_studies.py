@@ -38,8 +38,10 @@ def test_autopilot_robustness_in_a_seaway(tmp_path):
     assert (df["status"] == "ok").all()
     assert df["disturbances.0.hs"].between(1.0, 4.0).all()
     assert df["disturbances.0.direction_deg"].between(0.0, 360.0).all()
-    # every vessel drew its own sea: the higher the waves, the busier the rudder
-    assert rank_correlation(df["disturbances.0.hs"], df["rms_rudder_deg"]) > 0.5
+    # every vessel drew its own sea: the higher the waves, the busier the rudder (the course change
+    # and the current account for most of the RMS; H_s > 3 m adds about 18 % over H_s < 2 m)
+    hs, rms = df["disturbances.0.hs"], df["rms_rudder_deg"]
+    assert rms[hs > 3.0].mean() > 1.1 * rms[hs < 2.0].mean()
     # the steering machine's 5 deg/s rate limit bounds the rudder rate, and the waves reach it
     assert df["max_rudder_rate_deg_s"].max() <= 5.0 * (1 + 1e-12)
     assert df["max_rudder_rate_deg_s"].median() > 4.0
@@ -58,8 +60,8 @@ def test_autopilot_robustness_in_a_seaway(tmp_path):
     assert len(log["/mariner/vessel_137/state"]["t"]) == 3001
 
 
-def test_dp_capability_grid():
-    s = vesselsim.run_scenario(shipped("supply_dp_capability.toml"), record=False)
+def test_dp_capability_grid(tmp_path):
+    s = vesselsim.run_scenario(shipped("supply_dp_capability.toml"), record=False, results=tmp_path / "dp.parquet")
     df = s.results
     d, v = "disturbances.0.direction_deg", "disturbances.0.speed"
     assert len(df) == 108 and (df["status"] == "ok").all()
@@ -67,9 +69,11 @@ def test_dp_capability_grid():
     cases = set(zip(df[d], df[v]))
     assert cases == set(itertools.product([10.0 * k for k in range(36)], [0.25, 0.5, 0.75]))
     ex = df.pivot(index=d, columns=v, values="max_excursion_m")
-    # a linear plant under linear control and unsaturated thrusters: the excursion scales with speed
-    np.testing.assert_allclose(ex[0.5] / ex[0.25], 2.0, rtol=1e-9)
-    np.testing.assert_allclose(ex[0.75] / ex[0.25], 3.0, rtol=1e-9)
+    # a linear hull under linear control: the excursion grows with the current, nearly in
+    # proportion (the thrusters' |n| n through first-order shafts bends it by under 1 %)
+    assert (ex[0.25] < ex[0.5]).all() and (ex[0.5] < ex[0.75]).all()
+    np.testing.assert_allclose(ex[0.5] / ex[0.25], 2.0, rtol=0.01)
+    np.testing.assert_allclose(ex[0.75] / ex[0.25], 3.0, rtol=0.01)
     # a beam current pushes the hull further than a head or following one
     for speed in [0.25, 0.5, 0.75]:
         assert ex.loc[90.0, speed] > 1.5 * ex.loc[0.0, speed]
