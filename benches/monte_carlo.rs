@@ -3,7 +3,8 @@
 //! and without the campaign machinery — 4 dispersed model parameters (the fleet per vessel), a
 //! dispersed initial heading, controller gain and current speed, and 4 streaming metrics.
 //!
-//! `cargo bench --bench monte_carlo`; the ratio of the two is the cost of dispersions + metrics.
+//! `cargo bench --bench monte_carlo`; the ratio of `dispersed_4_metrics` to `plain` is the cost
+//! of dispersions + metrics (`dispersed` and `4_metrics` show each part alone).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use vesselsim::campaign::resolve_metric;
@@ -23,7 +24,7 @@ controller = { type = "heading_pid", heading_deg = 30.0 }
 disturbances = [ { type = "current", speed = 0.5, direction_deg = 90.0 } ]
 "#;
 
-const CAMPAIGN: &str = r#"
+const DISPERSE: &str = r#"
 [fleet.disperse]
 "initial.psi_deg" = { uniform = [-5.0, 5.0] }
 "params.Nr" = { normal_relative = 0.1 }
@@ -32,6 +33,9 @@ const CAMPAIGN: &str = r#"
 "params.Yr" = { normal_relative = 0.1 }
 "controller.omega_n" = { uniform = [0.03, 0.08] }
 "disturbances.0.speed" = { uniform = [0.0, 1.0] }
+"#;
+
+const METRICS: &str = r#"
 [[metrics]]
 name = "overshoot_deg"
 signal = "heading_error_deg"
@@ -69,8 +73,12 @@ fn campaign(c: &mut Criterion) {
     g.throughput(Throughput::Elements(N as u64 * STEPS));
     g.sample_size(20);
     let plain = PLAIN.to_string();
-    let full = format!("{PLAIN}{CAMPAIGN}");
-    for (name, src) in [("plain", &plain), ("dispersed_4_metrics", &full)] {
+    let dispersed = format!("{PLAIN}{DISPERSE}");
+    let metrics = format!("{PLAIN}{METRICS}");
+    let full = format!("{PLAIN}{DISPERSE}{METRICS}");
+    for (name, src) in
+        [("plain", &plain), ("dispersed", &dispersed), ("4_metrics", &metrics), ("dispersed_4_metrics", &full)]
+    {
         let mut f = fleet(src);
         g.bench_function(name, |b| b.iter(|| f.step(STEPS)));
     }

@@ -343,3 +343,39 @@ fn domain_checks_see_the_water() {
     x[0] = 2.0;
     assert!(t.set_state(0, x).unwrap_err().to_string().contains("u_r = -0.5"));
 }
+
+#[test]
+fn several_parameters_set_at_once_equal_one_after_another() {
+    use vesselsim::core::fleet::AnyFleet;
+    let n = 300; // several rayon tasks on two threads
+    let nr: Vec<f64> = (0..n).map(|i| -0.5e-3 * (1.0 + 0.001 * i as f64)).collect();
+    let yv: Vec<f64> = (0..n).map(|i| -0.0116 * (1.0 - 0.0005 * i as f64)).collect();
+    let make = || {
+        let mut f = Fleet::new(Mariner::default(), n, StepConfig { dt: 0.1, method: Method::Rk4 }, 1).unwrap();
+        f.set_threads(Some(2)).unwrap();
+        f
+    };
+    let (mut a, mut b) = (make(), make());
+    a.set_param_elements(&[("Nr", &nr), ("Yv", &yv), ("u0", &[8.0])]).unwrap();
+    b.set_param_element("Nr", &nr).unwrap();
+    b.set_param_element("Yv", &yv).unwrap();
+    b.set_param_element("u0", &[8.0]).unwrap();
+    for f in [&mut a, &mut b] {
+        for i in 0..n {
+            let pid = HeadingPid::new(HeadingPidGains::mariner(), 0.0, 30.0 * DEG).unwrap();
+            f.set_controller(i, Some(Box::new(pid))).unwrap();
+        }
+        f.step(200);
+    }
+    for i in 0..n {
+        assert_eq!(a.model_of(i).unwrap().params(), b.model_of(i).unwrap().params(), "vessel {i}");
+        assert_eq!(a.state(i).unwrap(), b.state(i).unwrap(), "vessel {i}");
+    }
+    // the first refused value (in index order) is reported, and nothing changes
+    let mut bad = nr.clone();
+    bad[250] = f64::NAN;
+    bad[120] = f64::INFINITY;
+    let e = a.set_param_elements(&[("Yv", &yv), ("Nr", &bad)]).unwrap_err().to_string();
+    assert!(e.contains("Nr[vessel 120]"), "{e}");
+    assert_eq!(a.model_of(7).unwrap().params(), b.model_of(7).unwrap().params());
+}

@@ -575,15 +575,31 @@ pub fn build_fleet(
     let drawn = |d: &Dispersion, value: f64, i: usize, e: String| {
         Error::Param(ParamError::new(format!("{prefix}.{}", d.key), format!("vessel {i} drew {value}: {e}")))
     };
-    for (d, values) in spec.dispersions.iter().zip(&samples) {
-        if let Target::Param(element, scale) = &d.target {
-            let si: Vec<f64> = values.iter().map(|v| v * scale).collect();
-            if let Err(e) = fleet.set_param_element(element, &si) {
-                // name the first vessel whose value the model refuses
-                let mut probe = factory.fleet(1, config, seed)?;
-                let bad = (0..n).find(|&i| probe.set_param_element(element, &si[i..=i]).is_err()).unwrap_or(0);
-                return Err(drawn(d, values[bad], bad, e.to_string()));
+    // every dispersed parameter at once: each vessel's model is built once
+    let params: Vec<(&Dispersion, &str, &Vec<f64>, Vec<f64>)> = spec
+        .dispersions
+        .iter()
+        .zip(&samples)
+        .filter_map(|(d, values)| match &d.target {
+            Target::Param(element, scale) => {
+                Some((d, element.as_str(), values, values.iter().map(|v| v * scale).collect()))
             }
+            _ => None,
+        })
+        .collect();
+    if !params.is_empty() {
+        let elements: Vec<(&str, &[f64])> = params.iter().map(|(_, e, _, si)| (*e, si.as_slice())).collect();
+        if let Err(e) = fleet.set_param_elements(&elements) {
+            // name the first vessel and dispersion whose value the model refuses
+            for (i, _) in idx.iter().enumerate() {
+                let mut probe = factory.fleet(1, config, seed)?;
+                for (d, element, values, si) in &params {
+                    if let Err(e) = probe.set_param_element(element, &si[i..=i]) {
+                        return Err(drawn(d, values[i], i, e.to_string()));
+                    }
+                }
+            }
+            return Err(Error::Core(e));
         }
     }
     let nx = fleet.nx();

@@ -11,6 +11,11 @@ use std::f64::consts::PI;
 pub fn ssa(angle: f64) -> f64 {
     let two_pi = 2.0 * PI;
     let a = angle + PI;
+    // the common case 0 <= a < 2π, where a / 2π < 1 and its floor is 0: the same bits
+    // (a − 0·2π = a) without the division and the floor
+    if (0.0..two_pi).contains(&a) {
+        return a - PI;
+    }
     (a - (a / two_pi).floor() * two_pi) - PI
 }
 
@@ -67,6 +72,40 @@ mod tests {
         assert_eq!(wrap(PI), PI);
         assert_eq!(wrap(-PI), PI);
         assert!((wrap(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15 && (wrap(0.5) - 0.5).abs() < 1e-16);
+    }
+
+    /// The definition with its floored modulus, evaluated in full.
+    fn ssa_by_definition(angle: f64) -> f64 {
+        let two_pi = 2.0 * PI;
+        let a = angle + PI;
+        (a - (a / two_pi).floor() * two_pi) - PI
+    }
+
+    #[test]
+    fn ssa_short_cut_is_the_definition_bit_for_bit() {
+        let two_pi = 2.0 * PI;
+        // the edges of the short cut: a = angle + π at 0 and 2π and a few ulps either side
+        let mut cases = vec![0.0, PI, -PI, two_pi, -two_pi, 3.0 * PI, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+        for edge in [-PI, PI] {
+            for dir in [1i64, -1] {
+                let mut x = edge;
+                for _ in 0..4 {
+                    x = f64::from_bits((x.to_bits() as i64 + dir) as u64);
+                    cases.push(x);
+                }
+            }
+        }
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        for _ in 0..200_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            cases.push(((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 40.0);
+        }
+        for a in cases {
+            let (fast, full) = (ssa(a), ssa_by_definition(a));
+            assert!(fast.to_bits() == full.to_bits() || (fast.is_nan() && full.is_nan()), "{a:e}: {fast:e} {full:e}");
+        }
     }
 
     #[test]

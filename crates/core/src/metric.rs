@@ -166,7 +166,7 @@ pub struct SampleView<'a> {
 
 impl SignalSource {
     /// The raw signal (SI) at a sample; NaN where a reference is missing.
-    #[inline]
+    #[inline(always)]
     pub fn value(&self, s: &SampleView) -> f64 {
         match *self {
             SignalSource::State(k) => s.x[k],
@@ -186,7 +186,7 @@ impl SignalSource {
 
 impl MetricSpec {
     /// Add the sample `s` to `acc`.
-    #[inline]
+    #[inline(always)]
     pub fn update(&self, acc: &mut MetricAcc, s: &SampleView) {
         let raw = self.source.value(s) * self.scale;
         let v = if self.rate {

@@ -287,6 +287,22 @@ pub trait ParamSet: Clone + std::fmt::Debug + PartialEq + Default + Send + Sync 
         Ok(())
     }
 
+    /// Set element `e` of parameter `k` (as [`element_of`] resolves a name), checked; `buf` is
+    /// scratch space, so a loop over many parameter sets allocates nothing per set.
+    fn set_element_at(&mut self, k: usize, e: usize, value: f64, buf: &mut Vec<f64>) -> Result<(), ParamError> {
+        let d = Self::decls()[k];
+        let name = || d.shape.element_name(d.name, e);
+        d.check(value).map_err(|m| ParamError::new(name(), m))?;
+        buf.clear();
+        self.write_param(k, buf);
+        if d.optional && buf.iter().any(|x| x.is_nan()) {
+            return Err(ParamError::new(name(), format!("{} is not set: give all of it first", d.name)));
+        }
+        buf[e] = value;
+        self.read_param(k, buf);
+        Ok(())
+    }
+
     /// The value of one element by its name.
     fn element(&self, element: &str) -> Result<f64, ParamError> {
         let (k, e) = element_of::<Self>(element)?;

@@ -48,6 +48,9 @@ pub trait AnyFleet: Send + Sync {
     /// vessel, or n values, one per vessel (the fleet becomes per vessel). States, commands and
     /// integrator memory are kept; every value is checked and nothing changes on error.
     fn set_param_element(&mut self, element: &str, values: &[f64]) -> CoreResult<()>;
+    /// Set several elements at once, each to one value or one per vessel: every vessel's model
+    /// is rebuilt once (in parallel), not once per element. Nothing changes on error.
+    fn set_param_elements(&mut self, elements: &[(&str, &[f64])]) -> CoreResult<()>;
     /// True once vessels have models of their own.
     fn is_per_vessel(&self) -> bool;
     /// Re-derive the vessels' RNG streams (see [`Fleet::set_rng_streams`]).
@@ -199,39 +202,75 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
         out
     }
     fn set_param_element(&mut self, element: &str, values: &[f64]) -> CoreResult<()> {
+        self.set_param_elements(&[(element, values)])
+    }
+    fn set_param_elements(&mut self, elements: &[(&str, &[f64])]) -> CoreResult<()> {
         let n = self.slots.len();
-        element_of::<V::Params>(element)?;
-        if values.len() != 1 && values.len() != n {
-            return Err(CoreError::ShapeMismatch {
-                what: format!("values of parameter {element} (1, or one per vessel)"),
-                expected: n,
-                found: values.len(),
-            });
+        let mut at = Vec::with_capacity(elements.len());
+        for (element, values) in elements {
+            let (k, e) = element_of::<V::Params>(element)?;
+            if values.len() != 1 && values.len() != n {
+                return Err(CoreError::ShapeMismatch {
+                    what: format!("values of parameter {element} (1, or one per vessel)"),
+                    expected: n,
+                    found: values.len(),
+                });
+            }
+            at.push((k, e, *values));
         }
-        if values.len() == 1 && !self.per_vessel {
+        let value = |v: &[f64], i: usize| v[if v.len() == 1 { 0 } else { i }];
+        if !self.per_vessel && at.iter().all(|(_, _, v)| v.len() == 1) {
             let mut p = self.models[0].params().clone();
-            p.set_element(element, values[0])?;
+            let mut buf = Vec::new();
+            for &(k, e, v) in &at {
+                p.set_element_at(k, e, v[0], &mut buf)?;
+            }
             self.models[0] = V::from_params(&p)?;
             return Ok(());
         }
-        // build every new model first, so an error leaves the fleet as it was
+        // build every new model first, so an error leaves the fleet as it was; the first
+        // failing vessel (in index order) is reported, whatever the thread count
         let stride = usize::from(self.per_vessel);
-        let mut models = Vec::new();
-        models.try_reserve_exact(n).map_err(|_| CoreError::OutOfMemory { what: format!("{n} per-vessel models") })?;
-        for i in 0..n {
-            let mut p = self.models[i * stride].params().clone();
-            let v = values[if values.len() == 1 { 0 } else { i }];
-            p.set_element(element, v)
-                .map_err(|e| CoreError::Parameter { key: format!("{}[vessel {i}]", e.key), message: e.message })?;
-            models.push(V::from_params(&p).map_err(|e| match e {
+        let old = &self.models;
+        let build = |i: usize, buf: &mut Vec<f64>| -> CoreResult<V> {
+            let tag = |e: CoreError| match e {
                 CoreError::Parameter { key, message } => {
                     CoreError::Parameter { key: format!("{key}[vessel {i}]"), message }
                 }
                 other => other,
-            })?);
+            };
+            let mut p = old[i * stride].params().clone();
+            for &(k, e, v) in &at {
+                p.set_element_at(k, e, value(v, i), buf)
+                    .map_err(|e| CoreError::Parameter { key: e.key, message: e.message })
+                    .map_err(tag)?;
+            }
+            V::from_params(&p).map_err(tag)
+        };
+        let oom = || CoreError::OutOfMemory { what: format!("{n} per-vessel models") };
+        let mut built: Vec<CoreResult<V>> = Vec::new();
+        built.try_reserve_exact(n).map_err(|_| oom())?;
+        {
+            let mut work = || built.par_extend((0..n).into_par_iter().map_init(Vec::new, |buf, i| build(i, buf)));
+            match &self.pool {
+                Some(pool) => pool.install(work),
+                None => work(),
+            }
         }
-        self.models = models;
-        self.per_vessel = true;
+        if let Some(pos) = built.iter().position(|r| r.is_err()) {
+            built.swap_remove(pos)?;
+        }
+        if self.per_vessel {
+            for (m, new) in self.models.iter_mut().zip(built.into_iter().flatten()) {
+                *m = new;
+            }
+        } else {
+            let mut models = Vec::new();
+            models.try_reserve_exact(n).map_err(|_| oom())?;
+            models.extend(built.into_iter().flatten());
+            self.models = models;
+            self.per_vessel = true;
+        }
         Ok(())
     }
     fn is_per_vessel(&self) -> bool {
