@@ -24,10 +24,10 @@ def rank_correlation(a, b):
 
 def test_autopilot_robustness_in_a_seaway(tmp_path):
     path = shipped("mariner_seaway_robustness.toml")
-    # the first 200 of the file's 10,000 ships: the rows are those of the whole campaign
-    s = vesselsim.run_scenario(path, shard=(1, 50), record=False, results=tmp_path / "sea.parquet")
+    # the whole study: 10,000 ships in their own seas (about three minutes on two cores)
+    s = vesselsim.run_scenario(path, record=False, results=tmp_path / "sea.parquet")
     df = s.results
-    assert len(df) == 200 and list(df["index"]) == list(range(200))
+    assert len(df) == 10_000 and list(df["index"]) == list(range(10_000))
     targets = [
         "params.Nr", "params.Nv", "params.Yv", "initial.psi_deg", "disturbances.0.hs",
         "disturbances.0.direction_deg", "disturbances.1.speed", "disturbances.1.direction_deg",
@@ -38,8 +38,12 @@ def test_autopilot_robustness_in_a_seaway(tmp_path):
     assert (df["status"] == "ok").all()
     assert df["disturbances.0.hs"].between(1.0, 4.0).all()
     assert df["disturbances.0.direction_deg"].between(0.0, 360.0).all()
+    # the normal 10 % dispersions have their spread
+    for p in ["params.Nr", "params.Nv", "params.Yv"]:
+        rel = df[p] / df[p].median() - 1.0
+        assert 0.09 < rel.std() < 0.11, p
     # every vessel drew its own sea: the higher the waves, the busier the rudder (the course change
-    # and the current account for most of the RMS; H_s > 3 m adds about 18 % over H_s < 2 m)
+    # and the current account for most of the RMS)
     hs, rms = df["disturbances.0.hs"], df["rms_rudder_deg"]
     assert rms[hs > 3.0].mean() > 1.1 * rms[hs < 2.0].mean()
     # the steering machine's 5 deg/s rate limit bounds the rudder rate, and the waves reach it
@@ -47,17 +51,20 @@ def test_autopilot_robustness_in_a_seaway(tmp_path):
     assert df["max_rudder_rate_deg_s"].median() > 4.0
     assert (df["small_overshoot"] == (df["overshoot_deg"] < 10.0)).all()
     crit = s.statistics["criteria"][0]
-    assert crit["name"] == "small_overshoot" and crit["n"] == 200
+    assert crit["name"] == "small_overshoot" and crit["n"] == 10_000
     assert crit["failures"] == int((~df["small_overshoot"]).sum())
     assert crit["ci95"][0] <= crit["probability"] <= crit["ci95"][1]
     pd.testing.assert_frame_equal(vesselsim.read_results(tmp_path / "sea.parquet"), df, check_dtype=False)
+    # a shard of the study is its rows, bit for bit
+    part = vesselsim.run_scenario(path, shard=(2, 50), record=False).results
+    pd.testing.assert_frame_equal(part, df.iloc[200:400].reset_index(drop=True), check_exact=True)
     # any ship again, alone and bit-identical, with every step in its log
-    again = vesselsim.run_scenario(path, only=[137], out=tmp_path / "case.mcap")
+    again = vesselsim.run_scenario(path, only=[4711], out=tmp_path / "case.mcap")
     row = again.results.iloc[0]
     for c in [*targets, *metrics]:
-        assert row[c] == df[c][137], c
+        assert row[c] == df[c][4711], c
     log = vesselsim.read_mcap(tmp_path / "case.mcap")
-    assert len(log["/mariner/vessel_137/state"]["t"]) == 3001
+    assert len(log["/mariner/vessel_4711/state"]["t"]) == 3001
 
 
 def test_dp_capability_grid(tmp_path):

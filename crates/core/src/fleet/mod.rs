@@ -597,7 +597,7 @@ fn advance_vessel<V: Vessel, I: Integrator>(
 }
 
 /// Metrics: add the sample of state `x` (with the slot's held commands and controller) at `t`.
-#[inline(never)]
+#[inline(always)]
 fn sample_metrics<V: Vessel>(
     model: &V,
     metrics: &[MetricSpec],
