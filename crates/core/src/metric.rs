@@ -204,7 +204,8 @@ impl MetricSpec {
         if s.t < self.after || s.t > self.before {
             return;
         }
-        let c = if self.abs { v.abs() } else { v };
+        // the threshold reductions compare |v| if `abs`
+        let c = || if self.abs { v.abs() } else { v };
         let first = acc.n == 0;
         acc.n += 1;
         match self.reduce {
@@ -217,16 +218,16 @@ impl MetricSpec {
             // each sample stands for the step that ends at it (the one at t = 0 for none)
             Reduce::Integral => acc.acc = if first { 0.0 } else { acc.acc + v * s.dt },
             Reduce::TimeAbove => {
-                let above = if c > self.threshold && !first { s.dt } else { 0.0 };
+                let above = if c() > self.threshold && !first { s.dt } else { 0.0 };
                 acc.acc = if first { 0.0 } else { acc.acc + above };
             }
             Reduce::FirstTimeAbove => {
-                if acc.acc.is_nan() && c > self.threshold {
+                if acc.acc.is_nan() && c() > self.threshold {
                     acc.acc = s.t;
                 }
             }
             Reduce::LastTimeAbove => {
-                if c > self.threshold {
+                if c() > self.threshold {
                     acc.acc = s.t;
                 }
             }
