@@ -136,7 +136,7 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
     let campaign = &scenario.campaign;
     let results_path = results_path_of(&scenario, &opts)?;
     if let Some(def) = &campaign.trial {
-        return run_trial_campaign(&scenario, def, &fleets, &opts, results_path);
+        return run_trial_campaign(&scenario, def, &fleets, &mut opts, results_path);
     }
     if !campaign.metrics.is_empty() {
         for (spec, f) in scenario.fleets.iter().zip(fleets.iter_mut()) {
@@ -439,7 +439,7 @@ fn run_trial_campaign(
     scenario: &Scenario,
     def: &TrialDef,
     fleets: &[Box<dyn AnyFleet>],
-    opts: &RunOptions,
+    opts: &mut RunOptions,
     results_path: Option<PathBuf>,
 ) -> Result<RunSummary> {
     let out = if opts.no_record {
@@ -456,6 +456,8 @@ fn run_trial_campaign(
             ),
         )));
     }
+    let never = AtomicBool::new(false);
+    let cancel = opts.cancel.unwrap_or(&never);
     let start = Instant::now();
     let config = vesselsim_core::fleet::StepConfig { dt: scenario.dt, method: scenario.method };
     // the trial lasts `[simulation] duration` unless it says otherwise
@@ -463,7 +465,7 @@ fn run_trial_campaign(
     let mut outcomes = Vec::with_capacity(scenario.fleets.len());
     let mut steps = 0;
     for spec in &scenario.fleets {
-        let rows = run_trials(&def, spec, config, scenario.seed, scenario.campaign.sampling, scenario.threads)?;
+        let rows = run_trials(&def, spec, config, scenario.seed, scenario.campaign.sampling, scenario.threads, cancel)?;
         steps = steps.max(rows.iter().map(|r| r.steps).max().unwrap_or(0));
         let metrics = def
             .figures()
@@ -482,6 +484,10 @@ fn run_trial_campaign(
                 diverged.push(DivergedVessel { fleet: spec.name.clone(), index: i, t: *t, reason: reason.clone() });
             }
         }
+    }
+    // one report, at the end (the trials run in parallel, not in lockstep)
+    if let Some(p) = opts.progress.as_mut() {
+        p(&Progress { steps, total: steps, vessels, diverged: diverged.len(), elapsed_s: wall_s });
     }
     let table = table_of(scenario, &outcomes);
     if let Some(p) = &results_path {

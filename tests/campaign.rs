@@ -545,3 +545,29 @@ expr = "tactical_diameter_L < 5.0"
         .to_string();
     assert!(e.contains("a trial campaign writes no MCAP log"), "{e}");
 }
+
+#[test]
+fn a_cancelled_trial_campaign_stops_and_writes_nothing() {
+    let src = r#"[simulation]
+dt = 0.2
+duration = 100.0
+[[fleet]]
+vessel = "tanker"
+count = 3
+[campaign]
+trial = { kind = "turn" }
+"#;
+    let sc = Scenario::from_toml_str(src, "t.toml").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.csv");
+    let cancel = std::sync::atomic::AtomicBool::new(true);
+    let e = run_scenario(&sc, RunOptions { results: Some(out.clone()), cancel: Some(&cancel), ..Default::default() })
+        .unwrap_err();
+    assert!(matches!(e, vesselsim::error::Error::Core(vesselsim::core::error::CoreError::Interrupted)), "{e}");
+    assert!(!out.exists());
+    // and its one progress report comes at the end
+    let mut reports = Vec::new();
+    let mut progress = |p: &vesselsim::run::Progress| reports.push((p.steps, p.total, p.vessels));
+    run_scenario(&sc, RunOptions { progress: Some(&mut progress), ..Default::default() }).unwrap();
+    assert_eq!(reports, [(500, 500, 3)]);
+}

@@ -12,6 +12,7 @@
 //!
 //! [campaign]
 //! sampling = "random"                    # random | lhs | sobol | grid
+//! # trial = { kind = "turn" }            # or a manoeuvring trial per vessel (see `trials`)
 //!
 //! [[metrics]]
 //! name = "overshoot_deg"

@@ -20,6 +20,7 @@ use crate::error::{Error, Result};
 use crate::params::ParamError;
 use crate::scenario::{build_fleet, FleetSpec};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 use vesselsim_control::trial_request::{run_request, TrialKind, TrialRequest};
 use vesselsim_core::error::CoreError;
 use vesselsim_core::fleet::{StepConfig, VesselStatus};
@@ -97,7 +98,9 @@ pub struct TrialRow {
 }
 
 /// Run the trial on every vessel of `spec` (its `vessel_indices`), on `threads` threads (None:
-/// rayon's default). An error of the trial's own settings (not of a vessel) fails the campaign.
+/// rayon's default). An error of the trial's own settings (not of a vessel) fails the campaign;
+/// setting `cancel` stops it (no new trial starts) with [`CoreError::Interrupted`].
+#[allow(clippy::too_many_arguments)] // the group, its step and draws, and the run's controls
 pub fn run_trials(
     def: &TrialDef,
     spec: &FleetSpec,
@@ -105,10 +108,19 @@ pub fn run_trials(
     seed: u64,
     sampling: Sampling,
     threads: Option<usize>,
+    cancel: &AtomicBool,
 ) -> Result<Vec<TrialRow>> {
     let indices = spec.vessel_indices();
     let run = || -> Vec<Result<TrialRow>> {
-        indices.par_iter().map(|&i| trial_row(def, spec, config, seed, sampling, i)).collect()
+        indices
+            .par_iter()
+            .map(|&i| {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(CoreError::Interrupted.into());
+                }
+                trial_row(def, spec, config, seed, sampling, i)
+            })
+            .collect()
     };
     let rows = match threads {
         Some(t) => rayon::ThreadPoolBuilder::new()
