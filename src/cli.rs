@@ -210,7 +210,7 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
         Command::Run { scenario, out, threads, seed, results, only, shard, no_record, force, json, quiet } => {
             let (sc, out) = match scenario {
                 Some(path) => (Scenario::from_file(&path)?, out),
-                None => (Scenario::demo(), Some(out.unwrap_or_else(|| PathBuf::from(DEMO_OUTPUT)))),
+                None => (Scenario::demo()?, Some(out.unwrap_or_else(|| PathBuf::from(DEMO_OUTPUT)))),
             };
             let sel = Selection { results, only, shard, no_record };
             let summary = run_cli(&sc, out, threads, seed, sel, force, quiet || json)?;

@@ -367,11 +367,11 @@ pub fn results_table(scenario: &Scenario, fleets: &[Box<dyn AnyFleet>]) -> Resul
             GroupOutcome { metrics, statuses: f.statuses() }
         })
         .collect();
-    table_of(scenario, &outcomes)
+    table_of(scenario, outcomes)
 }
 
 /// The results table of groups' outcomes (in the order of `scenario.fleets`).
-pub fn table_of(scenario: &Scenario, outcomes: &[GroupOutcome]) -> ResultsTable {
+pub fn table_of(scenario: &Scenario, outcomes: Vec<GroupOutcome>) -> ResultsTable {
     let campaign = &scenario.campaign;
     let mut table = ResultsTable::default();
     for (g, (spec, out)) in scenario.fleets.iter().zip(outcomes).enumerate() {
@@ -388,9 +388,6 @@ pub fn table_of(scenario: &Scenario, outcomes: &[GroupOutcome]) -> ResultsTable 
         for (d, v) in spec.dispersions.iter().zip(scenario.samples(g)) {
             t.columns.push(col(&d.key, &d.unit, ColumnRole::Sample, ColumnData::F64(v)));
         }
-        for (name, unit, v) in &out.metrics {
-            t.columns.push(col(name, unit, ColumnRole::Metric, ColumnData::F64(v.clone())));
-        }
         // every vessel's metrics as the criteria's variables, filled once per vessel
         let mut pass = vec![Vec::with_capacity(n); campaign.criteria.len()];
         let mut vars = std::collections::BTreeMap::new();
@@ -402,6 +399,10 @@ pub fn table_of(scenario: &Scenario, outcomes: &[GroupOutcome]) -> ResultsTable 
             for (c, p) in campaign.criteria.iter().zip(pass.iter_mut()) {
                 p.push(active && c.expr.holds(&vars));
             }
+        }
+        drop(vars);
+        for (name, unit, v) in out.metrics {
+            t.columns.push(col(&name, &unit, ColumnRole::Metric, ColumnData::F64(v)));
         }
         for (c, p) in campaign.criteria.iter().zip(pass) {
             t.columns.push(col(&c.name, "", ColumnRole::Criterion, ColumnData::Bool(p)));
@@ -489,7 +490,7 @@ fn run_trial_campaign(
     if let Some(p) = opts.progress.as_mut() {
         p(&Progress { steps, total: steps, vessels, diverged: diverged.len(), elapsed_s: wall_s });
     }
-    let table = table_of(scenario, &outcomes);
+    let table = table_of(scenario, outcomes);
     if let Some(p) = &results_path {
         table.write(p, opts.overwrite)?;
     }

@@ -146,7 +146,6 @@ fn trial_row(
         build_fleet(&one, c, seed, None, sampling)
             .map_err(|e| CoreError::Parameter { key: "trial".into(), message: e.to_string() })
     };
-    let length = maker(config)?.info().length;
     let nan_row = |status| TrialRow { figures: vec![f64::NAN; def.figures().len()], status, steps: 0 };
     let outcome = match run_request(&maker, &def.request(config)) {
         Ok(o) => o,
@@ -157,6 +156,8 @@ fn trial_row(
     };
     let report = serde_json::to_value(&outcome.report).unwrap_or_default();
     let get = |k: &str| report.get(k).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
+    // the ship's own length (a dispersed `L` included), from the model the trial ran
+    let length = outcome.run.as_ref().and_then(|r| r.info.length);
     let per_length = |v: f64| length.map_or(f64::NAN, |l| v / l);
     let figures = def
         .figures()

@@ -309,9 +309,9 @@ impl Scenario {
         Scenario::from_toml_str(&text, &path.display().to_string())
     }
 
-    /// The built-in demo scenario.
-    pub fn demo() -> Scenario {
-        Scenario::from_toml_str(DEMO_SCENARIO, "<demo>").expect("the demo scenario is valid")
+    /// The built-in demo scenario (its text is a constant; `demo_parses` tests it).
+    pub fn demo() -> Result<Scenario> {
+        Scenario::from_toml_str(DEMO_SCENARIO, "<demo>")
     }
 
     /// Parse and validate TOML text; `origin` names it in errors.
@@ -602,35 +602,36 @@ pub fn build_fleet(
             return Err(Error::Core(e));
         }
     }
+    // each vessel's row: the file's overrides, then its drawn values
+    let fill = |rows: &mut [f64], width: usize, fixed: &[(usize, f64)], pick: fn(&Target) -> Option<(usize, f64)>| {
+        for (i, row) in rows.chunks_exact_mut(width).enumerate() {
+            for &(k, v) in fixed {
+                row[k] = v;
+            }
+            for (d, values) in spec.dispersions.iter().zip(&samples) {
+                if let Some((k, scale)) = pick(&d.target) {
+                    row[k] = values[i] * scale;
+                }
+            }
+        }
+    };
     let nx = fleet.nx();
     let mut x = vec![0.0; n * nx];
     fleet.states_into(&mut x)?;
-    for (i, row) in x.chunks_exact_mut(nx).enumerate() {
-        for &(k, v) in &spec.initial {
-            row[k] = v;
-        }
-        for (d, values) in spec.dispersions.iter().zip(&samples) {
-            if let Target::Initial(k, scale) = d.target {
-                row[k] = values[i] * scale;
-            }
-        }
-    }
+    fill(&mut x, nx, &spec.initial, |t| match *t {
+        Target::Initial(k, scale) => Some((k, scale)),
+        _ => None,
+    });
     fleet.set_states(&x).map_err(|e| Error::Param(ParamError::new(prefix.clone(), e.to_string())))?;
     let inputs_dispersed = spec.dispersions.iter().any(|d| matches!(d.target, Target::Input(..)));
     if !spec.inputs.is_empty() || inputs_dispersed {
         let nu = fleet.n_inputs();
         let mut u = vec![0.0; n * nu];
         fleet.inputs_into(&mut u)?;
-        for (i, row) in u.chunks_exact_mut(nu).enumerate() {
-            for &(k, v) in &spec.inputs {
-                row[k] = v;
-            }
-            for (d, values) in spec.dispersions.iter().zip(&samples) {
-                if let Target::Input(k, scale) = d.target {
-                    row[k] = values[i] * scale;
-                }
-            }
-        }
+        fill(&mut u, nu, &spec.inputs, |t| match *t {
+            Target::Input(k, scale) => Some((k, scale)),
+            _ => None,
+        });
         fleet.set_inputs(&u)?;
     }
     // controller and disturbances: one built for the group and cloned, unless dispersed, then

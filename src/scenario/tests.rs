@@ -10,7 +10,7 @@ const HEAD: &str = "[simulation]\ndt = 0.1\nduration = 10.0\n";
 
 #[test]
 fn demo_parses() {
-    let s = Scenario::demo();
+    let s = Scenario::demo().unwrap();
     assert_eq!(s.vessels(), 100);
     assert_eq!(s.steps(), 6000);
     assert_eq!(s.record.as_ref().unwrap().every, 10);

@@ -104,27 +104,20 @@ impl<V: Vessel> Fleet<V> {
     /// `n` vessels sharing `model`, at its nominal state holding its nominal commands.
     pub fn new(model: V, n: usize, config: StepConfig, seed: u64) -> CoreResult<Self> {
         let slots = Self::slots(n, config, seed, |_| &model)?;
-        Ok(Fleet {
-            models: vec![model],
-            per_vessel: false,
-            config,
-            slots,
-            steps_done: 0,
-            seed,
-            group: 0,
-            first_index: 0,
-            pool: None,
-            metrics: Arc::new([]),
-        })
+        Ok(Self::assemble(vec![model], false, config, seed, slots))
     }
 
     /// One vessel per model of `models` (their parameters may differ), each at its own nominal
     /// state holding its own nominal commands.
     pub fn from_models(models: Vec<V>, config: StepConfig, seed: u64) -> CoreResult<Self> {
         let slots = Self::slots(models.len(), config, seed, |i| &models[i])?;
-        Ok(Fleet {
+        Ok(Self::assemble(models, true, config, seed, slots))
+    }
+
+    fn assemble(models: Vec<V>, per_vessel: bool, config: StepConfig, seed: u64, slots: Vec<VesselSlot<V>>) -> Self {
+        Fleet {
             models,
-            per_vessel: true,
+            per_vessel,
             config,
             slots,
             steps_done: 0,
@@ -133,7 +126,7 @@ impl<V: Vessel> Fleet<V> {
             first_index: 0,
             pool: None,
             metrics: Arc::new([]),
-        })
+        }
     }
 
     fn slots<'a>(
