@@ -20,6 +20,14 @@ pub trait Disturbance: Send + Sync {
     /// wave-frequency motion y = y_L + y_H (Fossen 1994 eq. 3.68). Default: none.
     fn add_measurement_offset(&self, _t: f64, _eta_offset: &mut [f64; 6]) {}
 
+    /// Draw this disturbance's random realisation (e.g. a sea's wave components) now, from
+    /// `rng`, so that every clone made afterwards shares it: one sea for a whole group, as in a
+    /// real seaway (a scenario's `shared = true`). Returns false, drawing nothing, for a
+    /// disturbance with no realisation to share.
+    fn realise_shared(&mut self, _rng: &mut dyn RngCore) -> bool {
+        false
+    }
+
     /// Named scalar values to record next to the vessel's state (e.g. current speed).
     fn recorded(&self, _t: f64, _eta: &[f64; 6], _out: &mut Vec<(String, f64)>) {}
     /// A boxed copy (fleets clone per-vessel disturbances from a template).

@@ -6,6 +6,7 @@
 
 pub mod current;
 pub mod error;
+pub mod froude_krylov_sum;
 pub mod quadrature;
 pub mod spectra;
 pub mod wave_filter;

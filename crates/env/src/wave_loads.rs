@@ -28,6 +28,21 @@ pub struct DepthFactors {
     zt: f64,
 }
 
+impl DepthFactors {
+    /// Z₀ = ∫ Λ dz over the draft (m).
+    pub fn z0(&self) -> f64 {
+        self.z0
+    }
+    /// Z₁ = ∫ z Λ dz over the draft (m²).
+    pub fn z1(&self) -> f64 {
+        self.z1
+    }
+    /// Λ(T), the pressure attenuation at the keel.
+    pub fn zt(&self) -> f64 {
+        self.zt
+    }
+}
+
 impl BoxHull {
     /// The depth factors of wave number `k` (rad/m, > 0).
     pub fn depth_factors(&self, k: f64) -> DepthFactors {

@@ -2,7 +2,9 @@
 //! frequencies and phases, and the elevation at a (moving) point (environment.md §3).
 
 use crate::current::standard_normal;
+use crate::froude_krylov_sum::FroudeKrylovTable;
 use crate::quadrature::integrate;
+use std::sync::Arc;
 use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::rand_core::RngCore;
 use vesselsim_core::vessel::Loads;
@@ -182,41 +184,29 @@ impl From<crate::spectra::Jonswap> for SeaSpectrum {
     }
 }
 
-/// One component's Froude–Krylov data, precomputed when the realisation is drawn: everything of
-/// §5.1 that does not depend on the vessel's heading or position.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct FkTerm {
-    amplitude: f64,
-    frequency: f64,
-    phase: f64,
-    /// k cos μ, k sin μ (rad/m): θ = ω t − (k cos μ · x + k sin μ · y) + φ.
-    k_north: f64,
-    k_east: f64,
-    cos_mu: f64,
-    sin_mu: f64,
-    wave_number: f64,
-    factors: crate::wave_loads::DepthFactors,
-}
-
 /// A sea state seen by one vessel: the wave elevation at its position is recorded and, when a box
 /// hull (L, B, T) is given, the first-order Froude–Krylov loads of every component act on it
 /// (environment.md §5.1, moments about the waterplane centre, taken as the body origin), evaluated
-/// exactly at each integrator stage from the vessel's position and heading. Each vessel draws its
-/// own realisation from its RNG stream on the first step (recorded from then on).
-#[derive(Clone, Debug, PartialEq)]
+/// exactly at each integrator stage from the vessel's position and heading, summed in SIMD lanes
+/// ([`FroudeKrylovTable`]). Each vessel draws its own realisation from its RNG stream on the first
+/// step (recorded from then on), unless one was drawn for a whole group
+/// ([`Disturbance::realise_shared`]): clones share the realisation, its load table and the drift
+/// table (reference-counted, never copied).
+#[derive(Clone, Debug)]
 pub struct WaveElevation {
     spectrum: SeaSpectrum,
     band: [f64; 2],
     n: usize,
     direction: f64,
     weights: Vec<f64>,
-    field: Option<WaveField>,
+    field: Option<Arc<WaveField>>,
     hull: Option<crate::wave_loads::BoxHull>,
-    /// The box-hull terms of the realisation (empty without a hull or before the first step).
-    fk: Vec<FkTerm>,
-    /// Drift: D_j(χ̄) tabulated every 5° of χ̄ over [−180°, 180°], T_d, and the unit-variance
-    /// Gauss–Markov states ξ_j (d̃_j = D_j ξ_j).
-    drift: Option<(Vec<[f64; 3]>, f64, [f64; 3])>,
+    /// The box-hull table of the realisation (None without a hull or before the first step).
+    fk: Option<Arc<FroudeKrylovTable>>,
+    /// Drift: D_j(χ̄) tabulated every 5° of χ̄ over [−180°, 180°] and T_d (shared by clones).
+    drift: Option<(Arc<Vec<[f64; 3]>>, f64)>,
+    /// The drift's unit-variance Gauss–Markov states ξ_j (d̃_j = D_j ξ_j), this vessel's own.
+    xi: [f64; 3],
 }
 
 impl WaveElevation {
@@ -234,8 +224,9 @@ impl WaveElevation {
             weights,
             field: None,
             hull: None,
-            fk: Vec::new(),
+            fk: None,
             drift: None,
+            xi: [0.0; 3],
         }
     }
 
@@ -258,14 +249,15 @@ impl WaveElevation {
                     crate::wave_loads::drift_scale(sp.hs(), s1)
                 })
                 .collect();
-            self.drift = Some((table, t_d, [0.0; 3]));
+            self.drift = Some((Arc::new(table), t_d));
         }
         self
     }
 
     /// Drift loads [X, Y, N] at relative mean direction χ̄ = μ̄ − ψ (rad).
     pub fn drift_loads(&self, psi: f64) -> [f64; 3] {
-        let Some((table, _, xi)) = &self.drift else { return [0.0; 3] };
+        let Some((table, _)) = &self.drift else { return [0.0; 3] };
+        let xi = &self.xi;
         let chi = vesselsim_core::angle::wrap(self.direction - psi);
         let pos = (chi.to_degrees() + 180.0) / 5.0;
         let k = (pos.floor() as usize).min(71);
@@ -280,56 +272,46 @@ impl WaveElevation {
     pub fn with_box_hull(mut self, length: f64, beam: f64, draft: f64) -> Self {
         self.hull =
             Some(crate::wave_loads::BoxHull { length, beam, draft, depth: None, rho: 1025.0, g: crate::spectra::G });
-        self.fk = self.fk_terms();
+        self.fk = self.fk_table();
         self
     }
 
-    fn fk_terms(&self) -> Vec<FkTerm> {
-        let (Some(field), Some(hull)) = (self.field.as_ref(), self.hull) else { return Vec::new() };
-        field
-            .components
-            .iter()
-            .map(|c| {
-                let (sin_mu, cos_mu) = c.direction.sin_cos();
-                FkTerm {
-                    amplitude: c.amplitude,
-                    frequency: c.frequency,
-                    phase: c.phase,
-                    k_north: c.wave_number * cos_mu,
-                    k_east: c.wave_number * sin_mu,
-                    cos_mu,
-                    sin_mu,
-                    wave_number: c.wave_number,
-                    factors: hull.depth_factors(c.wave_number),
-                }
-            })
-            .collect()
+    fn fk_table(&self) -> Option<Arc<FroudeKrylovTable>> {
+        let (Some(field), Some(hull)) = (self.field.as_ref(), self.hull.as_ref()) else { return None };
+        Some(Arc::new(FroudeKrylovTable::new(field, hull)))
     }
 
     /// Wave loads [X Y Z K M N] (N, N·m) at time t for a vessel at NED (x, y) with heading ψ:
-    /// Σ_i A_i (c_s sin θ_i + c_c cos θ_i) with χ_i = μ_i − ψ (§5.1).
+    /// Σ_i A_i (c_s sin θ_i + c_c cos θ_i) with χ_i = μ_i − ψ (§5.1); zero without a hull or
+    /// before the realisation is drawn.
     pub fn box_loads(&self, t: f64, x: f64, y: f64, psi: f64) -> [f64; 6] {
-        let mut tau = [0.0; 6];
-        let Some(hull) = self.hull else { return tau };
-        let (sin_psi, cos_psi) = psi.sin_cos();
-        for c in &self.fk {
-            let theta = c.frequency * t - (c.k_north * x + c.k_east * y) + c.phase;
-            let (st, ct) = theta.sin_cos();
-            // χ = μ − ψ by the difference formulas
-            let cos_chi = c.cos_mu * cos_psi + c.sin_mu * sin_psi;
-            let sin_chi = c.sin_mu * cos_psi - c.cos_mu * sin_psi;
-            let (cs, cc) = hull.coefficients(c.wave_number, &c.factors, cos_chi, sin_chi);
-            let (a_s, a_c) = (c.amplitude * st, c.amplitude * ct);
-            for i in 0..6 {
-                tau[i] += cs[i] * a_s + cc[i] * a_c;
-            }
+        match &self.fk {
+            Some(table) => table.loads(t, x, y, psi),
+            None => [0.0; 6],
         }
-        tau
+    }
+
+    /// Draw the realisation from `rng` (the first step does it from the vessel's stream).
+    fn realise(&mut self, rng: &mut dyn RngCore) {
+        let sp = self.spectrum;
+        // draw a throw-away normal first so this stream's use differs from a current's
+        let _ = standard_normal(rng);
+        self.field = Some(Arc::new(WaveField::realise(
+            &|w| sp.density(w),
+            self.band[0],
+            self.band[1],
+            self.n,
+            self.direction,
+            &self.weights,
+            None,
+            rng,
+        )));
+        self.fk = self.fk_table();
     }
 
     /// The realisation, once drawn.
     pub fn field(&self) -> Option<&WaveField> {
-        self.field.as_ref()
+        self.field.as_deref()
     }
 }
 
@@ -340,28 +322,20 @@ impl Disturbance for WaveElevation {
 
     fn advance(&mut self, _t: f64, dt: f64, rng: &mut dyn RngCore) {
         if self.field.is_none() {
-            let sp = self.spectrum;
-            // draw a throw-away normal first so this stream's use differs from a current's
-            let _ = standard_normal(rng);
-            self.field = Some(WaveField::realise(
-                &|w| sp.density(w),
-                self.band[0],
-                self.band[1],
-                self.n,
-                self.direction,
-                &self.weights,
-                None,
-                rng,
-            ));
-            self.fk = self.fk_terms();
+            self.realise(rng);
         }
         // drift: unit-variance Gauss-Markov states, exact step
-        if let Some((_, t_d, xi)) = self.drift.as_mut() {
+        if let Some((_, t_d)) = &self.drift {
             let (a, b) = crate::current::GaussMarkov { mu: 1.0 / *t_d, sigma: 1.0 }.coefficients(dt);
-            for x in xi.iter_mut() {
+            for x in self.xi.iter_mut() {
                 *x = a * *x + b * standard_normal(rng);
             }
         }
+    }
+
+    fn realise_shared(&mut self, rng: &mut dyn RngCore) -> bool {
+        self.realise(rng);
+        true
     }
 
     fn add_loads(&self, t: f64, eta: &[f64; 6], _nu: &[f64; 6], loads: &mut Loads) {
@@ -378,7 +352,11 @@ impl Disturbance for WaveElevation {
     }
 
     fn recorded(&self, t: f64, eta: &[f64; 6], out: &mut Vec<(String, f64)>) {
-        let z = self.field.as_ref().map(|f| f.elevation(eta[0], eta[1], t)).unwrap_or(0.0);
+        let z = match (&self.fk, &self.field) {
+            (Some(table), _) => table.elevation(t, eta[0], eta[1]),
+            (None, Some(f)) => f.elevation(eta[0], eta[1], t),
+            (None, None) => 0.0,
+        };
         out.push(("waves.elevation".into(), z));
     }
 
