@@ -285,7 +285,9 @@ def waves(**params: Any) -> Disturbance:
     """Irregular sea: ``hs``, ``tp``, ``gamma`` (JONSWAP), or ``u10`` and ``fetch`` (fetch-limited),
     or ``spectrum="torsethaugen"`` with ``hs``, ``tp``; ``direction_deg``, ``components``,
     ``spreading``, ``directions``; a box hull ``length``, ``beam``, ``draft`` adds Froude–Krylov
-    loads and ``drift_time_constant`` second-order drift."""
+    loads and ``drift_time_constant`` second-order drift; ``shared=True`` gives every vessel of
+    the fleet (or scenario group) one and the same sea, drawn from the seed, instead of each
+    vessel its own."""
     return Disturbance("waves", params)
 
 

@@ -243,7 +243,8 @@ pub(crate) fn sea_spectrum(p: &ParamMap) -> Result<vesselsim_env::waves::SeaSpec
 }
 
 fn build_waves(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
-    check_keys_of(p, WAVES_PARAMS, &["spectrum"])?;
+    check_keys_of(p, WAVES_PARAMS, &["spectrum", "shared"])?;
+    is_shared(p)?;
     let get = |name: &str| number_of(p, waves_spec(name));
     let opt = |name: &str| number(p, name, waves_spec(name).range);
     let whole = |name: &str| -> Result<usize, ParamError> {
@@ -382,7 +383,7 @@ pub static DISTURBANCES: &[DisturbanceEntry] = &[
     },
     DisturbanceEntry {
         name: "waves",
-        description: "irregular sea: spectrum = \"jonswap\" (exact normalisation; or fetch-limited from u10 and fetch) | \"torsethaugen\" (two-peak, exact); random frequencies and phases per vessel; records the elevation at the vessel; with length, beam, draft also applies first-order Froude-Krylov box loads",
+        description: "irregular sea: spectrum = \"jonswap\" (exact normalisation; or fetch-limited from u10 and fetch) | \"torsethaugen\" (two-peak, exact); random frequencies and phases per vessel, or shared = true: one sea for the whole fleet group; records the elevation at the vessel; with length, beam, draft also applies first-order Froude-Krylov box loads (summed in SIMD lanes)",
         params: WAVES_PARAMS,
         build: build_waves,
     },
@@ -399,6 +400,45 @@ pub static DISTURBANCES: &[DisturbanceEntry] = &[
         build: build_wf_motion,
     },
 ];
+
+/// Whether `params` ask for one realisation shared by the group (`shared = true`).
+pub fn is_shared(params: &ParamMap) -> Result<bool, ParamError> {
+    match params.get("shared") {
+        None => Ok(false),
+        Some(crate::params::ParamValue::Bool(b)) => Ok(*b),
+        Some(other) => Err(ParamError::new("shared", format!("{other:?}: must be true or false"))),
+    }
+}
+
+/// The disturbance `kind` of `params` as the template of a fleet group: with `shared = true`
+/// (waves) its realisation is drawn now from the group's shared stream (`seed`, `group`, `slot` =
+/// the disturbance's place in the group's list), so every vessel it is cloned to sails the same
+/// sea; otherwise each clone draws its own from its vessel's stream on the first step.
+pub fn group_disturbance(
+    kind: &str,
+    params: &ParamMap,
+    seed: u64,
+    group: u64,
+    slot: u64,
+) -> Result<Box<dyn Disturbance>, ParamError> {
+    let mut d = checked_disturbance(kind, params)?;
+    if is_shared(params)? {
+        let mut rng = vesselsim_core::rng::stream(seed, vesselsim_core::rng::Purpose::Shared, group, slot);
+        d.realise_shared(&mut rng);
+    }
+    Ok(d)
+}
+
+/// [`disturbance`], with `shared` refused (clearly) on a kind that has no realisation to share.
+pub fn checked_disturbance(kind: &str, params: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
+    if params.contains_key("shared") && kind != "waves" {
+        return Err(ParamError::new(
+            "shared",
+            format!("applies to waves (one sea for the group); a {kind}'s processes are each vessel's own"),
+        ));
+    }
+    disturbance(kind, params)
+}
 
 /// The disturbance `kind` with parameters `params`.
 pub fn disturbance(kind: &str, params: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {

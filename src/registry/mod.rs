@@ -7,7 +7,9 @@ pub mod disturbances;
 pub mod models;
 
 pub use controllers::{controller, ControllerEntry, VesselContext, CONTROLLERS};
-pub use disturbances::{disturbance, DisturbanceEntry, DISTURBANCES};
+pub use disturbances::{
+    checked_disturbance, disturbance, group_disturbance, is_shared, DisturbanceEntry, DISTURBANCES,
+};
 pub use models::{
     fleet, model, model_entry, model_names, split_per_vessel, ModelEntry, ModelFactory, PerVessel, MODELS,
 };

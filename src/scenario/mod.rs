@@ -670,7 +670,17 @@ pub fn build_fleet(
             Target::Disturbance(jj, k) if *jj == j => Some(k.clone()),
             _ => None,
         });
-        let shared = if keys.is_empty() { Some(registry::disturbance(kind, p)?) } else { None };
+        if registry::is_shared(p)? && !keys.is_empty() {
+            return Err(Error::Param(ParamError::new(
+                format!("{prefix}.disturbances.{j}.{}", keys[0].0),
+                "shared = true draws one sea for the whole group: its parameters cannot be dispersed per vessel",
+            )));
+        }
+        let shared = if keys.is_empty() {
+            Some(registry::group_disturbance(kind, p, seed, group as u64, j as u64)?)
+        } else {
+            None
+        };
         for i in 0..n {
             let d = match &shared {
                 Some(d) => d.boxed_clone(),
@@ -838,7 +848,7 @@ fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpe
     for (j, t) in fl.disturbances.iter().enumerate() {
         let what = format!("{prefix}.disturbances[{j}]");
         let (kind, p) = typed(t, &what)?;
-        registry::disturbance(&kind, &p).map_err(|e| ctx.param_err(&t.span(), &what, e))?;
+        registry::checked_disturbance(&kind, &p).map_err(|e| ctx.param_err(&t.span(), &what, e))?;
         disturbances.push((kind, p));
     }
     let mut spec = FleetSpec {

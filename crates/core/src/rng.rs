@@ -19,6 +19,9 @@ pub enum Purpose {
     Vessel = 0,
     /// Draws of a scenario's dispersions (initial states and parameters), once at build time.
     Dispersion = 1,
+    /// Realisations shared by a whole fleet group (`shared = true` waves: one sea), once at build
+    /// time; the stream index is the disturbance's slot in the group's list.
+    Shared = 2,
 }
 
 /// The stream of vessel `index` (global, across groups and shards) in group `group` for

@@ -22,5 +22,21 @@ fn box_loads(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, box_loads);
+fn wind_loads(c: &mut Criterion) {
+    use vesselsim_env::wind::{IsherwoodShip, Wind, WindCoefficients};
+    let ship = IsherwoodShip {
+        loa: 100.0,
+        beam: 20.0,
+        a_lateral: 900.0,
+        a_transverse: 300.0,
+        a_superstructure: 100.0,
+        perimeter: 100.0,
+        centroid: 50.0,
+        masts: 1.0,
+    };
+    let w = Wind::new(15.0, 1.0, WindCoefficients::Isherwood(ship));
+    c.bench_function("isherwood_wind_loads", |b| b.iter(|| w.loads(black_box(0.3), black_box(7.0), black_box(0.2))));
+}
+
+criterion_group!(benches, box_loads, wind_loads);
 criterion_main!(benches);

@@ -16,6 +16,8 @@ pub struct ConstantCurrent {
     speed: f64,
     direction: f64,
     vertical: f64,
+    /// vⁿ_c, computed once.
+    ned: [f64; 3],
 }
 
 /// Largest current speed accepted (m/s).
@@ -32,13 +34,13 @@ impl ConstantCurrent {
         ensure_range("current.speed", speed, 0.0, MAX_CURRENT_SPEED)?;
         ensure_range("current.direction", direction, -100.0, 100.0)?;
         ensure_range("current.vertical", vertical, -MAX_CURRENT_SPEED, MAX_CURRENT_SPEED)?;
-        Ok(ConstantCurrent { speed, direction, vertical })
+        let (s, c) = direction.sin_cos();
+        Ok(ConstantCurrent { speed, direction, vertical, ned: [speed * c, speed * s, vertical] })
     }
 
     /// Velocity in NED (m/s).
     pub fn velocity_ned(&self) -> [f64; 3] {
-        let (s, c) = self.direction.sin_cos();
-        [self.speed * c, self.speed * s, self.vertical]
+        self.ned
     }
 
     /// Body-frame components for a surface vessel at heading ψ:
@@ -171,6 +173,11 @@ pub struct GaussMarkovCurrent {
     limiter: Limiter,
     speed: f64,
     direction: f64,
+    /// The exact-step coefficients (a, b) of the speed and direction processes for `step`.
+    step: f64,
+    coefficients: [(f64, f64); 2],
+    /// [V cos β, V sin β] (m/s), held over the step.
+    ned: [f64; 2],
 }
 
 impl GaussMarkovCurrent {
@@ -203,6 +210,9 @@ impl GaussMarkovCurrent {
             limiter,
             speed: mean_speed,
             direction: mean_direction,
+            step: 0.0,
+            coefficients: [(1.0, 0.0); 2],
+            ned: [mean_speed * mean_direction.cos(), mean_speed * mean_direction.sin()],
         })
     }
 
@@ -218,20 +228,24 @@ impl Disturbance for GaussMarkovCurrent {
     }
 
     fn advance(&mut self, _t: f64, dt: f64, rng: &mut dyn vesselsim_core::rand_core::RngCore) {
-        let (a, b) = self.speed_process.coefficients(dt);
+        if dt != self.step {
+            self.coefficients = [self.speed_process.coefficients(dt), self.direction_process.coefficients(dt)];
+            self.step = dt;
+        }
+        let [(a, b), (ab, bb)] = self.coefficients;
         let x = self.speed - self.mean_speed;
         let v_star = self.mean_speed + a * x + b * standard_normal(rng);
         self.speed = limit(self.limiter, self.speed, v_star, self.limits[0], self.limits[1]);
-        let (a, b) = self.direction_process.coefficients(dt);
         let xb = wrap(self.direction - self.mean_direction);
-        self.direction = wrap(self.mean_direction + a * xb + b * standard_normal(rng));
+        self.direction = wrap(self.mean_direction + ab * xb + bb * standard_normal(rng));
+        let (s, c) = self.direction.sin_cos();
+        self.ned = [self.speed * c, self.speed * s];
     }
 
     #[inline]
     fn add_loads(&self, _t: f64, _eta: &[f64; 6], _nu: &[f64; 6], loads: &mut Loads) {
-        let (s, c) = self.direction.sin_cos();
-        loads.current_ned[0] += self.speed * c;
-        loads.current_ned[1] += self.speed * s;
+        loads.current_ned[0] += self.ned[0];
+        loads.current_ned[1] += self.ned[1];
     }
 
     fn recorded(&self, _t: f64, _eta: &[f64; 6], out: &mut Vec<(String, f64)>) {

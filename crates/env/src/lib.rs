@@ -4,6 +4,7 @@
 // tests index spot-value tables by i like the spec does
 #![cfg_attr(test, allow(clippy::needless_range_loop))]
 
+pub mod cosine_sum;
 pub mod current;
 pub mod error;
 pub mod froude_krylov_sum;

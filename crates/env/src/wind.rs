@@ -1,6 +1,8 @@
 //! Wind: relative wind, gust spectra, wind-load coefficients of Isherwood (1972) and
 //! Blendermann (1994), and a mean-wind disturbance (environment.md §6).
 
+use crate::cosine_sum::CosineSum;
+use std::sync::Arc;
 use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::vessel::Loads;
 
@@ -117,6 +119,36 @@ pub struct IsherwoodShip {
     pub centroid: f64,
     /// Number of mast groups M.
     pub masts: f64,
+}
+
+/// Isherwood's coefficients of one ship tabulated at the regression's 10° nodes: the
+/// regression is linear in the table rows, so interpolating (C_X, |C_Y|, |C_N|) between nodes
+/// equals [`isherwood`] (to round-off) at a fraction of its cost.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IsherwoodTable {
+    nodes: [[f64; 3]; 19],
+}
+
+impl IsherwoodTable {
+    /// The table of `ship`.
+    pub fn new(ship: &IsherwoodShip) -> Self {
+        let mut nodes = [[0.0; 3]; 19];
+        for (k, n) in nodes.iter_mut().enumerate() {
+            let (cx, cy, cn) = isherwood(ship, ISH_DEG[k].to_radians());
+            *n = [cx, cy, cn];
+        }
+        IsherwoodTable { nodes }
+    }
+
+    /// (C_X, C_Y, C_N) at γ_rw (rad), as [`isherwood`].
+    #[inline]
+    pub fn coefficients(&self, gamma_rw: f64) -> (f64, f64, f64) {
+        let g = wrap(gamma_rw);
+        let sign = if g >= 0.0 { 1.0 } else { -1.0 };
+        let deg = g.abs().to_degrees().min(180.0);
+        let [cx, cy, cn] = interp_row(&self.nodes, deg);
+        (cx, sign * cy, sign * cn)
+    }
 }
 
 /// Isherwood's (C_X, C_Y, C_N) at relative wind angle γ_rw (rad): interpolated table rows, sign
@@ -270,7 +302,7 @@ impl Gust {
 /// relative wind at each integrator stage.
 /// With `gust`, V_w(t) = V̄_w + ũ(t) along β_w (longitudinal gust only), the gust realised per
 /// vessel from its RNG stream on the first step.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Wind {
     /// Mean speed (m/s).
     pub speed: f64,
@@ -280,14 +312,19 @@ pub struct Wind {
     pub coefficients: WindCoefficients,
     /// Gust spectrum and number of components, if gusting.
     pub gust: Option<(GustSpectrum, usize)>,
-    realisation: Option<Gust>,
+    realisation: Option<Arc<(Gust, CosineSum)>>,
+    isherwood: Option<IsherwoodTable>,
     current_speed: f64,
 }
 
 impl Wind {
     /// A mean wind (no gust).
     pub fn new(speed: f64, direction: f64, coefficients: WindCoefficients) -> Self {
-        Wind { speed, direction, coefficients, gust: None, realisation: None, current_speed: speed }
+        let isherwood = match &coefficients {
+            WindCoefficients::Isherwood(s) => Some(IsherwoodTable::new(s)),
+            WindCoefficients::Blendermann(_) => None,
+        };
+        Wind { speed, direction, coefficients, gust: None, realisation: None, isherwood, current_speed: speed }
     }
 
     /// A gusting wind.
@@ -312,7 +349,10 @@ impl Wind {
         let q = 0.5 * RHO_AIR * vrw * vrw;
         match self.coefficients {
             WindCoefficients::Isherwood(s) => {
-                let (cx, cy, cn) = isherwood(&s, g);
+                let (cx, cy, cn) = match &self.isherwood {
+                    Some(table) => table.coefficients(g),
+                    None => isherwood(&s, g),
+                };
                 [q * cx * s.a_transverse, q * cy * s.a_lateral, 0.0, 0.0, 0.0, q * cn * s.a_lateral * s.loa]
             }
             WindCoefficients::Blendermann(s) => {
@@ -339,9 +379,12 @@ impl Disturbance for Wind {
     fn advance(&mut self, t: f64, _dt: f64, rng: &mut dyn vesselsim_core::rand_core::RngCore) {
         if let Some((spectrum, n)) = self.gust {
             if self.realisation.is_none() {
-                self.realisation = Some(Gust::realise(spectrum, self.speed, n, rng));
+                let gust = Gust::realise(spectrum, self.speed, n, rng);
+                let two_pi = 2.0 * std::f64::consts::PI;
+                let sum = CosineSum::new(gust.components.iter().map(|&(a, f, p)| (a, two_pi * f, p)));
+                self.realisation = Some(Arc::new((gust, sum)));
             }
-            let g = self.realisation.as_ref().map(|r| r.value(t)).unwrap_or(0.0);
+            let g = self.realisation.as_ref().map(|r| r.1.value(t)).unwrap_or(0.0);
             self.current_speed = (self.speed + g).max(0.0);
         }
     }
@@ -431,6 +474,18 @@ mod tests {
         assert!(calm.loads(0.0, 5.0, 0.0).iter().all(|v| v.abs() < 1e-9));
         let from_port = Wind::new(10.0, 90.0 * D, WindCoefficients::Isherwood(ship()));
         assert!(from_port.loads(0.0, 0.0, 0.0)[1] > 0.0);
+    }
+
+    #[test]
+    fn the_isherwood_table_equals_the_regression() {
+        let table = IsherwoodTable::new(&ship());
+        for i in -3600..=3600 {
+            let g = (i as f64 * 0.1 + 0.037).to_radians();
+            let (a, b) = (isherwood(&ship(), g), table.coefficients(g));
+            for (x, y) in [(a.0, b.0), (a.1, b.1), (a.2, b.2)] {
+                assert!((x - y).abs() <= 1e-14 * (1.0 + x.abs()), "gamma {g}: {x} vs {y}");
+            }
+        }
     }
 
     #[test]

@@ -19,6 +19,10 @@ pub struct PyFleet {
     inner: Box<dyn AnyFleet>,
     info: VesselInfo,
     vessel: String,
+    /// The fleet's seed, and how many shared (`shared = True`) disturbances it has drawn: the
+    /// shared stream of the next one.
+    seed: u64,
+    shared_drawn: u64,
 }
 
 fn indices(index: Option<usize>, n: usize) -> PyResult<Vec<usize>> {
@@ -66,7 +70,7 @@ impl PyFleet {
         let (mut inner, info) =
             registry::fleet(vessel, &params, n, StepConfig { dt, method }, seed).map_err(PyVsError::from)?;
         inner.set_threads(threads).map_err(PyVsError::from)?;
-        Ok(PyFleet { info, inner, vessel: vessel.to_string() })
+        Ok(PyFleet { info, inner, vessel: vessel.to_string(), seed, shared_drawn: 0 })
     }
 
     /// Registry name of the model.
@@ -256,7 +260,8 @@ impl PyFleet {
         Ok(())
     }
 
-    /// Add a disturbance of `kind` to vessel `index` (None: every vessel).
+    /// Add a disturbance of `kind` to vessel `index` (None: every vessel); `shared=True` (waves)
+    /// draws one realisation for all of them from the fleet's seed.
     #[pyo3(signature = (kind, index=None, **params))]
     fn add_disturbance(
         &mut self,
@@ -265,7 +270,11 @@ impl PyFleet {
         params: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<()> {
         let p = params_from_dict(params)?;
-        let proto = registry::disturbance(kind, &p).map_err(PyVsError::from)?;
+        let shared = registry::is_shared(&p).map_err(PyVsError::from)?;
+        let proto = registry::group_disturbance(kind, &p, self.seed, 0, self.shared_drawn).map_err(PyVsError::from)?;
+        if shared {
+            self.shared_drawn += 1;
+        }
         for i in indices(index, self.inner.len())? {
             self.inner.add_disturbance(i, proto.boxed_clone()).map_err(PyVsError::from)?;
         }

@@ -5,7 +5,7 @@
 #[cfg(target_arch = "x86_64")]
 use super::isa::{Avx2, Avx512};
 use super::isa::{Baseline, Isa};
-use std::sync::OnceLock;
+use std::sync::atomic::{AtomicU8, Ordering};
 
 /// A computation over lanes, written once; [`dispatch`] instantiates it per instruction set.
 /// Implementations mark `run` and everything it calls `#[inline(always)]`, so the body is compiled
@@ -58,23 +58,59 @@ impl SimdLevel {
     }
 }
 
+/// The path in force: 0 = not decided yet, else `SimdLevel as u8 + 1`.
+static LEVEL: AtomicU8 = AtomicU8::new(0);
+
+impl SimdLevel {
+    fn from_code(c: u8) -> SimdLevel {
+        match c {
+            1 => SimdLevel::Baseline,
+            2 => SimdLevel::Avx2Fma,
+            _ => SimdLevel::Avx512,
+        }
+    }
+
+    /// Parse a `VESSELSIM_SIMD` value: `baseline`, `avx2`, `avx512`.
+    pub fn parse(s: &str) -> Option<SimdLevel> {
+        match s {
+            "baseline" => Some(SimdLevel::Baseline),
+            "avx2" => Some(SimdLevel::Avx2Fma),
+            "avx512" => Some(SimdLevel::Avx512),
+            _ => None,
+        }
+    }
+}
+
 /// The path lane code takes in this process: the best the CPU has, or `VESSELSIM_SIMD`
 /// (`baseline`, `avx2`, `avx512`; capped at what the CPU has; another value is ignored with a
-/// warning on stderr). Decided once.
+/// warning on stderr), or what [`set_simd_level`] chose. Decided on first use.
 pub fn simd_level() -> SimdLevel {
-    static LEVEL: OnceLock<SimdLevel> = OnceLock::new();
-    *LEVEL.get_or_init(|| match std::env::var("VESSELSIM_SIMD") {
-        Ok(v) => match v.as_str() {
-            "baseline" => SimdLevel::Baseline,
-            "avx2" => SimdLevel::capped(SimdLevel::Avx2Fma),
-            "avx512" => SimdLevel::capped(SimdLevel::Avx512),
-            other => {
-                eprintln!("vesselsim: VESSELSIM_SIMD={other:?} is not one of baseline, avx2, avx512; using the CPU's best");
-                SimdLevel::detect()
-            }
-        },
-        Err(_) => SimdLevel::detect(),
-    })
+    match LEVEL.load(Ordering::Relaxed) {
+        0 => {
+            let level = match std::env::var("VESSELSIM_SIMD") {
+                Ok(v) => SimdLevel::parse(&v).map(SimdLevel::capped).unwrap_or_else(|| {
+                    eprintln!(
+                        "vesselsim: VESSELSIM_SIMD={v:?} is not one of baseline, avx2, avx512; using the CPU's best"
+                    );
+                    SimdLevel::detect()
+                }),
+                Err(_) => SimdLevel::detect(),
+            };
+            // a concurrent first use decides the same way; keep whichever landed first
+            let _ = LEVEL.compare_exchange(0, level as u8 + 1, Ordering::Relaxed, Ordering::Relaxed);
+            SimdLevel::from_code(LEVEL.load(Ordering::Relaxed))
+        }
+        c => SimdLevel::from_code(c),
+    }
+}
+
+/// Make every later lane computation of the process take path `level` (capped at what the CPU
+/// has); returns the path now in force. For comparing the paths (benches, tests) in one process:
+/// results computed before and after differ at round-off.
+pub fn set_simd_level(level: SimdLevel) -> SimdLevel {
+    let level = SimdLevel::capped(level);
+    LEVEL.store(level as u8 + 1, Ordering::Relaxed);
+    level
 }
 
 /// Run `k` on the path of [`simd_level`].

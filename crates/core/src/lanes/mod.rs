@@ -14,7 +14,7 @@ mod isa;
 mod trig;
 mod vector;
 
-pub use dispatch::{dispatch, dispatch_at, simd_level, LaneKernel, SimdLevel};
+pub use dispatch::{dispatch, dispatch_at, set_simd_level, simd_level, LaneKernel, SimdLevel};
 #[cfg(target_arch = "x86_64")]
 pub use isa::{Avx2, Avx512};
 pub use isa::{Baseline, Isa};
