@@ -74,7 +74,8 @@ fn machinery_overhead(c: &mut Criterion) {
 
 /// Cost of each disturbance on the Mariner (1000 vessels, 1 thread): undisturbed, constant current,
 /// Gauss–Markov current, mean wind, gusting wind, waves with 100 components (elevation only, and
-/// with Froude–Krylov box loads at every stage).
+/// with Froude–Krylov box loads at every stage: each vessel its own sea or one shared sea, and on
+/// every SIMD path of the CPU).
 fn disturbance_cost(c: &mut Criterion) {
     use vesselsim::params::{ParamMap, ParamValue};
     let n = 1000;
@@ -112,10 +113,16 @@ fn disturbance_cost(c: &mut Criterion) {
         ),
         ("wave_frequency_motion", Some(("wave_frequency_motion", p(&[("sigma_yaw_deg", num(1.0))])))),
     ];
-    for (name, dist) in cases {
+    let box_sea = p(&[("components", num(100.0)), ("length", num(160.0)), ("beam", num(23.0)), ("draft", num(8.0))]);
+    let shared_sea = {
+        let mut s = box_sea.clone();
+        s.insert("shared".into(), ParamValue::Bool(true));
+        s
+    };
+    for (name, dist) in cases.into_iter().chain([("waves_100_box_loads_shared", Some(("waves", shared_sea)))]) {
         let mut fleet = rudder_fleet(n, Some(1));
         if let Some((kind, params)) = &dist {
-            let d = vesselsim::registry::disturbance(kind, params).unwrap();
+            let d = vesselsim::registry::group_disturbance(kind, params, 0, 0, 0).unwrap();
             for i in 0..n {
                 fleet.add_disturbance(i, d.boxed_clone()).unwrap();
             }
@@ -123,6 +130,22 @@ fn disturbance_cost(c: &mut Criterion) {
         fleet.step(1); // realise per-vessel random fields outside the measurement
         g.bench_function(name, |b| b.iter(|| fleet.step(STEPS)));
     }
+    // the seaway on every SIMD path of this CPU (the lanes against the baseline build's code)
+    use vesselsim::core::lanes::{set_simd_level, SimdLevel};
+    for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
+        if SimdLevel::capped(level) != level {
+            continue;
+        }
+        set_simd_level(level);
+        let mut fleet = rudder_fleet(n, Some(1));
+        let d = vesselsim::registry::disturbance("waves", &box_sea).unwrap();
+        for i in 0..n {
+            fleet.add_disturbance(i, d.boxed_clone()).unwrap();
+        }
+        fleet.step(1);
+        g.bench_function(format!("waves_100_box_loads/{}", level.name()), |b| b.iter(|| fleet.step(STEPS)));
+    }
+    set_simd_level(SimdLevel::detect());
     g.finish();
 }
 

@@ -7,7 +7,7 @@ use crate::run::{run_scenario, Progress, RunOptions, RunSummary};
 use crate::scenario::Scenario;
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
@@ -150,17 +150,24 @@ enum Command {
     },
     /// Manoeuvring trial of one ship: turning circle, zig-zag, stopping, pull-out, direct spiral, or the IMO MSC.137(76) set.
     Trial(Box<TrialArgs>),
-    /// Measure stepping throughput (vessel-steps per second).
+    /// Measure stepping throughput (vessel-steps per second) of a model, with disturbances, or of
+    /// a scenario's fleets (its controllers and disturbances; nothing recorded).
     Bench {
+        /// A scenario to measure instead of `--vessel` (its fleets, dt, integrator, threads).
+        scenario: Option<PathBuf>,
         /// Model name.
         #[arg(long, default_value = "mariner")]
         vessel: String,
         /// Fleet size.
         #[arg(long, default_value_t = 10_000)]
         vessels: usize,
-        /// Steps.
-        #[arg(long, default_value_t = 1_000)]
-        steps: u64,
+        /// Steps (default 1000; with a scenario, its duration).
+        #[arg(long)]
+        steps: Option<u64>,
+        /// Disturbance on every vessel, KIND or KIND:KEY=VALUE,... (repeatable), e.g.
+        /// `waves:components=100,length=160,beam=23,draft=8`.
+        #[arg(long = "disturbance", value_name = "KIND[:KEY=VALUE,...]")]
+        disturbances: Vec<String>,
         /// Worker threads (default: RAYON_NUM_THREADS or all cores).
         #[arg(long)]
         threads: Option<usize>,
@@ -295,8 +302,46 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             }
             Ok(())
         }
-        Command::Bench { vessel, vessels, steps, threads, integrator, dt, per_vessel, json } => {
-            bench(&vessel, vessels, steps, threads, &integrator, dt, per_vessel, json)
+        Command::Bench {
+            scenario,
+            vessel,
+            vessels,
+            steps,
+            disturbances,
+            threads,
+            integrator,
+            dt,
+            per_vessel,
+            json,
+        } => {
+            let r = match scenario {
+                Some(path) => measure_scenario(&path, steps, threads)?,
+                None => {
+                    let method: Method = integrator
+                        .parse()
+                        .map_err(|m: String| Error::Param(crate::params::ParamError::new("integrator", m)))?;
+                    if !(dt > 0.0 && dt.is_finite()) {
+                        return Err(Error::Param(crate::params::ParamError::new(
+                            "dt",
+                            format!("value {dt} must be > 0"),
+                        )));
+                    }
+                    let disturbances =
+                        disturbances.iter().map(|d| parse_disturbance(d)).collect::<Result<Vec<_>, Error>>()?;
+                    let spec = BenchSpec {
+                        vessel: &vessel,
+                        vessels,
+                        steps: steps.unwrap_or(1000),
+                        threads,
+                        method,
+                        dt,
+                        per_vessel,
+                    };
+                    measure_disturbed(&spec, &disturbances)?
+                }
+            };
+            print_bench(&r, json);
+            Ok(())
         }
     }
 }
@@ -713,7 +758,7 @@ fn param_default(p: &vesselsim_core::params::ParamEntry) -> String {
 /// Result of a throughput measurement.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct BenchResult {
-    /// Model.
+    /// Model (a scenario: its file).
     pub vessel: String,
     /// Fleet size.
     pub vessels: usize,
@@ -723,6 +768,12 @@ pub struct BenchResult {
     pub threads: usize,
     /// Integrator.
     pub integrator: String,
+    /// Step (s).
+    pub dt: f64,
+    /// Disturbances on every vessel (registry names).
+    pub disturbances: Vec<String>,
+    /// The instruction-set path of the lane code: `baseline`, `avx2`, `avx512`.
+    pub simd: String,
     /// Wall time (s).
     pub wall_s: f64,
     /// Throughput.
@@ -730,6 +781,26 @@ pub struct BenchResult {
     /// Inverse throughput (ns).
     pub ns_per_vessel_step: f64,
     /// Each vessel had its own copy of the model.
+    pub per_vessel: bool,
+}
+
+/// What [`measure_disturbed`] measures: `vessels` of `vessel` stepped `steps` times with
+/// `method` at `dt` on `threads`, every vessel its own model copy with `per_vessel`.
+#[derive(Clone, Copy, Debug)]
+pub struct BenchSpec<'a> {
+    /// Model name.
+    pub vessel: &'a str,
+    /// Fleet size.
+    pub vessels: usize,
+    /// Steps timed.
+    pub steps: u64,
+    /// Worker threads (None: rayon's default).
+    pub threads: Option<usize>,
+    /// Integrator.
+    pub method: Method,
+    /// Step (s).
+    pub dt: f64,
+    /// Every vessel its own model copy.
     pub per_vessel: bool,
 }
 
@@ -744,6 +815,24 @@ pub fn measure(
     dt: f64,
     per_vessel: bool,
 ) -> Result<BenchResult, Error> {
+    measure_disturbed(&BenchSpec { vessel, vessels, steps, threads, method, dt, per_vessel }, &[])
+}
+
+/// `KIND` or `KIND:KEY=VALUE,...` as a disturbance (checked by building it).
+pub fn parse_disturbance(text: &str) -> Result<(String, ParamMap), Error> {
+    let (kind, rest) = text.split_once(':').unwrap_or((text, ""));
+    let pairs: Vec<String> = rest.split(',').filter(|p| !p.trim().is_empty()).map(|p| p.trim().to_string()).collect();
+    let params = parse_params(&pairs)?;
+    registry::checked_disturbance(kind, &params).map_err(|e| {
+        Error::Param(crate::params::ParamError::new(format!("--disturbance {kind}.{}", e.key), e.message))
+    })?;
+    Ok((kind.to_string(), params))
+}
+
+/// As [`measure`], with `disturbances` (kind, parameters) on every vessel: each vessel draws its
+/// own realisation (one untimed warm-up step draws them), or one for all with `shared = true`.
+pub fn measure_disturbed(spec: &BenchSpec, disturbances: &[(String, ParamMap)]) -> Result<BenchResult, Error> {
+    let BenchSpec { vessel, vessels, steps, threads, method, dt, per_vessel } = *spec;
     if vessels == 0 || steps == 0 {
         return Err(Error::Param(crate::params::ParamError::new("vessels/steps", "must be >= 1")));
     }
@@ -759,6 +848,12 @@ pub fn measure(
             fleet.set_param_element(decls[k].name, &values)?;
         }
     }
+    for (j, (kind, p)) in disturbances.iter().enumerate() {
+        let d = registry::group_disturbance(kind, p, 0, 0, j as u64)?;
+        for i in 0..vessels {
+            fleet.add_disturbance(i, d.boxed_clone())?;
+        }
+    }
     // the nominal commands (a tanker keeps its shaft speed) with 10 deg of rudder
     let info = fleet.info();
     let mut u = info.nominal_input.clone();
@@ -766,7 +861,7 @@ pub fn measure(
         u[r.command] = 10.0 * crate::params::DEG;
     }
     fleet.set_inputs(&u)?;
-    fleet.step(1); // warm-up: thread pool, page faults
+    fleet.step(1); // warm-up: thread pool, page faults, each vessel's realisation
     let start = Instant::now();
     fleet.step(steps);
     let wall_s = start.elapsed().as_secs_f64();
@@ -778,6 +873,9 @@ pub fn measure(
         steps,
         threads: used,
         integrator: method.to_string(),
+        dt,
+        disturbances: disturbances.iter().map(|(k, _)| k.clone()).collect(),
+        simd: vesselsim_core::lanes::simd_level().name().to_string(),
         wall_s,
         vessel_steps_per_s: vs / wall_s,
         ns_per_vessel_step: wall_s * 1e9 / vs,
@@ -785,41 +883,69 @@ pub fn measure(
     })
 }
 
-#[allow(clippy::too_many_arguments)]
-fn bench(
-    vessel: &str,
-    vessels: usize,
-    steps: u64,
-    threads: Option<usize>,
-    integrator: &str,
-    dt: f64,
-    per_vessel: bool,
-    json: bool,
-) -> Result<(), Error> {
-    let method: Method =
-        integrator.parse().map_err(|m: String| Error::Param(crate::params::ParamError::new("integrator", m)))?;
-    if !(dt > 0.0 && dt.is_finite()) {
-        return Err(Error::Param(crate::params::ParamError::new("dt", format!("value {dt} must be > 0"))));
+/// Step every fleet of the scenario at `path` for `steps` steps (default: its duration) with its
+/// controllers and disturbances, recording nothing, and time it (after one warm-up step).
+pub fn measure_scenario(path: &Path, steps: Option<u64>, threads: Option<usize>) -> Result<BenchResult, Error> {
+    let sc = Scenario::from_file(path)?;
+    let steps = steps.unwrap_or_else(|| sc.steps());
+    if steps == 0 {
+        return Err(Error::Param(crate::params::ParamError::new("steps", "must be >= 1")));
     }
-    let r = measure(vessel, vessels, steps, threads, method, dt, per_vessel)?;
+    let mut fleets = sc.build()?;
+    let threads = threads.or(sc.threads);
+    for f in fleets.iter_mut() {
+        f.set_threads(threads)?;
+        f.step(1);
+    }
+    let start = Instant::now();
+    for f in fleets.iter_mut() {
+        f.step(steps);
+    }
+    let wall_s = start.elapsed().as_secs_f64();
+    let vessels: usize = fleets.iter().map(|f| f.len()).sum();
+    let vs = vessels as f64 * steps as f64;
+    let mut kinds: Vec<String> = sc.fleets.iter().flat_map(|f| f.disturbances.iter().map(|(k, _)| k.clone())).collect();
+    kinds.dedup();
+    let mut names: Vec<String> = sc.fleets.iter().map(|f| f.vessel.clone()).collect();
+    names.dedup();
+    Ok(BenchResult {
+        vessel: format!("{} ({})", path.display(), names.join(", ")),
+        vessels,
+        steps,
+        threads: threads.unwrap_or_else(rayon::current_num_threads),
+        integrator: sc.method.to_string(),
+        dt: sc.dt,
+        disturbances: kinds,
+        simd: vesselsim_core::lanes::simd_level().name().to_string(),
+        wall_s,
+        vessel_steps_per_s: vs / wall_s,
+        ns_per_vessel_step: wall_s * 1e9 / vs,
+        per_vessel: false,
+    })
+}
+
+fn print_bench(r: &BenchResult, json: bool) {
     if json {
-        out!("{}", serde_json::to_string(&r).unwrap_or_default());
+        out!("{}", serde_json::to_string(r).unwrap_or_default());
     } else {
+        let with =
+            if r.disturbances.is_empty() { String::new() } else { format!(" with {}", r.disturbances.join(", ")) };
         out!(
-            "{} x {} steps of {}{} ({}, dt {} s) on {} thread(s): {:.3} s, {:.4e} vessel-steps/s, {:.1} ns per vessel-step",
+            "{} x {} steps of {}{}{} ({}, dt {} s) on {} thread(s), simd {}: {:.3} s, {:.4e} vessel-steps/s, {:.1} ns per vessel-step",
             r.vessels,
             r.steps,
             r.vessel,
             if r.per_vessel { " (per-vessel models)" } else { "" },
+            with,
             r.integrator,
-            dt,
+            r.dt,
             r.threads,
+            r.simd,
             r.wall_s,
             r.vessel_steps_per_s,
             r.ns_per_vessel_step
         );
     }
-    Ok(())
 }
 
 #[cfg(test)]

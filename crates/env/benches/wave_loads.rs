@@ -1,11 +1,14 @@
 //! Micro-benchmarks of vesselsim-env: the first-order Froude–Krylov box loads of a 100-component
-//! JONSWAP sea on a 160 m × 23 m × 8 m box (one evaluation = one integrator stage), and the wave
-//! elevation of the same sea. `cargo bench -p vesselsim-env`.
+//! JONSWAP sea on a 160 m × 23 m × 8 m box (one evaluation = one integrator stage) on every SIMD
+//! path this CPU has against the scalar component-by-component sum, the wave elevation of the
+//! same sea, and Isherwood wind loads. `cargo bench -p vesselsim-env`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use vesselsim_core::disturbance::Disturbance;
+use vesselsim_core::lanes::{set_simd_level, SimdLevel};
 use vesselsim_env::spectra::{Jonswap, JonswapNormalisation};
+use vesselsim_env::wave_loads::froude_krylov_box;
 use vesselsim_env::waves::WaveElevation;
 
 fn box_loads(c: &mut Criterion) {
@@ -13,10 +16,34 @@ fn box_loads(c: &mut Criterion) {
     let mut w = WaveElevation::new(j, 100, 0.0, 1.0, 1).with_box_hull(160.0, 23.0, 8.0);
     w.advance(0.0, 0.1, &mut vesselsim_core::rng::vessel_rng(1, 0, 0));
     // late in a run, far from the origin: the phases' arguments are large, as in a long simulation
-    c.bench_function("froude_krylov_box_loads_100_components", |b| {
-        b.iter(|| w.box_loads(black_box(3600.0), black_box(25_000.0), black_box(1_000.0), black_box(0.3)))
-    });
+    for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
+        if SimdLevel::capped(level) != level {
+            continue;
+        }
+        set_simd_level(level);
+        c.bench_function(&format!("froude_krylov_box_loads_100_components/{}", level.name()), |b| {
+            b.iter(|| w.box_loads(black_box(3600.0), black_box(25_000.0), black_box(1_000.0), black_box(0.3)))
+        });
+    }
+    set_simd_level(SimdLevel::detect());
     let field = w.field().unwrap().clone();
+    // the scalar sum, component by component, over the one-off coefficients
+    c.bench_function("froude_krylov_box_loads_100_components/scalar", |b| {
+        b.iter(|| {
+            let (t, x, y, psi) = (black_box(3600.0), black_box(25_000.0), black_box(1_000.0), black_box(0.3));
+            let mut tau = [0.0; 6];
+            for c in &field.components {
+                let theta = c.frequency * t - c.wave_number * (x * c.direction.cos() + y * c.direction.sin()) + c.phase;
+                let (cs, cc) =
+                    froude_krylov_box(160.0, 23.0, 8.0, c.wave_number, c.direction - psi, None, 1025.0, 9.81);
+                let (s, co) = theta.sin_cos();
+                for i in 0..6 {
+                    tau[i] += c.amplitude * (cs[i] * s + cc[i] * co);
+                }
+            }
+            tau
+        })
+    });
     c.bench_function("wave_elevation_100_components", |b| {
         b.iter(|| field.elevation(black_box(25_000.0), black_box(1_000.0), black_box(3600.0)))
     });
