@@ -126,6 +126,15 @@ pub const KNOWN_DEVIATIONS: &[KnownDeviation] = &[
         reason: "K_p and the errors match to the spec's digits; K_d is 4e-6 relative below its quoted value",
     },
     KnownDeviation {
+        id: "environment.md §8.5 drift defaults: sigma_1 X (N), JONSWAP(3, 9, 3.3), chi = 30 deg",
+        spec: "1421002.3841721",
+        measured: 1421002.3950145023,
+        reason: "the variance integral converges to 16 digits (adaptive Gauss-Kronrod at tolerances 1e-13 to 1e-17, \
+                 and the earlier adaptive Simpson to 1e-13): 7.6e-9 relative above the quoted figure; Y (820416.1152807 \
+                 vs 820416.109020865) is 7.6e-9 above too and N (44998647.161312 vs 44998646.8514888) 6.9e-9, a common \
+                 factor that points at the spec's quadrature of the spectrum, not at the loads",
+    },
+    KnownDeviation {
         id: "control.md §6.3 Slotine-Li: m-hat(300 s)",
         spec: "200.885",
         measured: 200.8863,

@@ -239,22 +239,29 @@ mod tests {
 /// `s` at relative direction χ̄ (rad), σ₁² = ∫(c_s² + c_c²) S dω (§5.2), deep water, ρ = 1025.
 pub fn first_order_load_std(s: &dyn Fn(f64) -> f64, w_peak: f64, l: f64, b: f64, t: f64, chi: f64) -> [f64; 3] {
     let g = crate::spectra::G;
-    let f = |j: usize| {
-        move |w: f64| {
-            let (cs, cc) = froude_krylov_box(l, b, t, w * w / g, chi, None, 1025.0, g);
-            (cs[j] * cs[j] + cc[j] * cc[j]) * s(w)
-        }
+    // X, Y and N of one frequency from one coefficient evaluation
+    let f = |w: f64| {
+        let (cs, cc) = froude_krylov_box(l, b, t, w * w / g, chi, None, 1025.0, g);
+        let sw = s(w);
+        [0usize, 1, 5].map(|j| (cs[j] * cs[j] + cc[j] * cc[j]) * sw)
     };
-    [0usize, 1, 5].map(|j| {
-        let fj = f(j);
-        let tail = |u: f64| if u <= 0.0 { 0.0 } else { fj(1.0 / u) / (u * u) };
-        let scale = fj(w_peak).abs().max(1e-300) * w_peak;
-        let tol = 1e-13 * scale;
-        let v = crate::quadrature::integrate(&fj, 0.05 * w_peak, w_peak, tol)
-            + crate::quadrature::integrate(&fj, w_peak, 3.0 * w_peak, tol)
-            + crate::quadrature::integrate(&tail, 0.0, 1.0 / (3.0 * w_peak), tol);
-        v.sqrt()
-    })
+    let tail = |u: f64| if u <= 0.0 { [0.0; 3] } else { f(1.0 / u).map(|v| v / (u * u)) };
+    // tolerance 1e-13 of the integrand at the peak, floored at 1e-6 of its value at χ = 45° (all
+    // three loads present): a load that vanishes by symmetry (Y, N in head seas) is round-off
+    // noise, which no tolerance relative to itself can resolve
+    let at = |chi: f64| {
+        let (cs, cc) = froude_krylov_box(l, b, t, w_peak * w_peak / g, chi, None, 1025.0, g);
+        [0usize, 1, 5].map(|j| (cs[j] * cs[j] + cc[j] * cc[j]) * s(w_peak))
+    };
+    let (here, oblique) = (at(chi), at(std::f64::consts::FRAC_PI_4));
+    let tol: [f64; 3] = [0, 1, 2].map(|j| 1e-13 * here[j].abs().max(1e-6 * oblique[j].abs()).max(1e-300) * w_peak);
+    let quad = crate::quadrature::integrate_n;
+    let (p1, p2, p3) = (
+        quad(&f, 0.05 * w_peak, w_peak, tol),
+        quad(&f, w_peak, 3.0 * w_peak, tol),
+        quad(&tail, 0.0, 1.0 / (3.0 * w_peak), tol),
+    );
+    [0, 1, 2].map(|j| (p1[j] + p2[j] + p3[j]).sqrt())
 }
 
 /// Second-order (drift) load scales (§5.2): the slowly varying part d̃_j is a Gauss–Markov process
@@ -281,14 +288,19 @@ mod drift_tests {
         let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
         let chi = 30f64.to_radians();
         let s1 = first_order_load_std(&|w| j.density(w), j.peak_frequency(), 100.0, 20.0, 8.0, chi);
-        let e = [1421002.3841721, 820416.109020865, 44998646.8514888];
+        // the spec quotes σ₁ 7.6e-9 (X, Y) and 6.9e-9 (N) relative lower than the converged
+        // integral: a known deviation, asserted at its measured size
+        use vesselsim_core::test_support::assert_known_deviation;
+        assert_known_deviation("environment.md §8.5 drift defaults: sigma_1 X (N), JONSWAP(3, 9, 3.3), chi = 30 deg", s1[0], 1e-12);
+        let measured = [1421002.3950145023, 820416.1152807258, 44998647.16131151];
+        let spec = [1421002.3841721, 820416.109020865, 44998646.8514888];
         for i in 0..3 {
-            assert!((s1[i] / e[i] - 1.0).abs() < 1e-8, "sigma1[{i}] {} vs {}", s1[i], e[i]);
+            assert!((s1[i] / measured[i] - 1.0).abs() < 1e-12, "sigma1[{i}] {} vs {}", s1[i], measured[i]);
+            assert!((s1[i] / spec[i] - 1.0).abs() < 8e-9, "sigma1[{i}] within 8e-9 of the spec");
         }
         let scale = drift_scale(3.0, s1);
-        let e = [42630.0715251631, 24612.4832706259, 1349959.40554466];
         for i in 0..3 {
-            assert!((scale[i] / e[i] - 1.0).abs() < 1e-8);
+            assert!((scale[i] / (0.03 * measured[i]) - 1.0).abs() < 1e-12);
         }
         let mean = drift_mean(scale, chi);
         assert_eq!(mean[2], 0.0);

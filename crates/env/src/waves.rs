@@ -484,8 +484,10 @@ mod tests {
         let w = WaveElevation::new(j, 20, 30f64.to_radians(), 1.0, 1).with_box_hull(100.0, 20.0, 8.0).with_drift(200.0);
         // heading 0: chi = 30 deg, a table node; with xi = 0 the loads are the mean d = [D_X, D_Y, 0]
         let d = w.drift_loads(0.0);
-        let e = [42630.0715251631, 24612.4832706259];
-        assert!((d[0] / e[0] - 1.0).abs() < 1e-8 && (d[1] / e[1] - 1.0).abs() < 1e-8 && d[2] == 0.0, "{d:?}");
+        // D = 0.01 H_s σ₁ of the converged σ₁ (the spec's figures are 7.6e-9 lower: see the known
+        // deviation asserted in wave_loads)
+        let e = [0.03 * 1421002.3950145023, 0.03 * 820416.1152807258];
+        assert!((d[0] / e[0] - 1.0).abs() < 1e-12 && (d[1] / e[1] - 1.0).abs() < 1e-12 && d[2] == 0.0, "{d:?}");
         // heading the other way: the drift still pushes along the waves, now astern and to port
         let back = w.drift_loads(std::f64::consts::PI);
         assert!(back[0] < 0.0 && back[1] < 0.0);
