@@ -229,6 +229,24 @@ def test_waves_record_the_elevation(tmp_path):
     assert 0.2 < z0.std() < 2.0 and not np.array_equal(z0, z1)
 
 
+def test_a_shared_sea_is_one_sea_for_the_fleet():
+    from vesselsim import env
+
+    def run(**extra):
+        f = vesselsim.Fleet("mariner", n=3, seed=4)
+        f.add_disturbance(env.waves(hs=3.0, tp=9.0, components=30, length=160.0, beam=23.0, draft=8.0, **extra))
+        f.step(200)
+        return f.eta.copy()
+
+    shared = run(shared=True)
+    assert np.array_equal(shared[0], shared[1]) and np.array_equal(shared[0], shared[2])
+    own = run()
+    assert not np.array_equal(own[0], own[1])
+    np.testing.assert_array_equal(run(shared=True), shared)  # drawn from the seed
+    with pytest.raises(ValueError, match="applies to waves"):
+        vesselsim.Fleet("mariner", n=1).add_disturbance("current", speed=0.5, shared=True)
+
+
 def test_env_blocks_reproduce_the_spec_values():
     from vesselsim import env
 

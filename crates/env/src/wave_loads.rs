@@ -291,7 +291,11 @@ mod drift_tests {
         // the spec quotes σ₁ 7.6e-9 (X, Y) and 6.9e-9 (N) relative lower than the converged
         // integral: a known deviation, asserted at its measured size
         use vesselsim_core::test_support::assert_known_deviation;
-        assert_known_deviation("environment.md §8.5 drift defaults: sigma_1 X (N), JONSWAP(3, 9, 3.3), chi = 30 deg", s1[0], 1e-12);
+        assert_known_deviation(
+            "environment.md §8.5 drift defaults: sigma_1 X (N), JONSWAP(3, 9, 3.3), chi = 30 deg",
+            s1[0],
+            1e-12,
+        );
         let measured = [1421002.3950145023, 820416.1152807258, 44998647.16131151];
         let spec = [1421002.3841721, 820416.109020865, 44998646.8514888];
         for i in 0..3 {
