@@ -1,7 +1,9 @@
 //! Adaptive quadrature for spectral integrals (normalisation constants, moments, band energies,
-//! load variances): Gauss–Kronrod 7–15 on each interval, bisected until the difference of the two
-//! rules (a pessimistic bound on the 15-point rule's error for smooth integrands) meets the
-//! tolerance.
+//! load variances): Gauss–Kronrod 7–15 on each interval, bisected until QUADPACK's error estimate
+//! (the two rules' difference, scaled) meets the tolerance or the round-off of the sum.
+
+// the published 33-digit values, as printed
+#![allow(clippy::excessive_precision)]
 
 /// Kronrod 15-point abscissae on [−1, 1] (non-negative half; the Gauss 7-point nodes are every
 /// other one, starting with the second) and weights (Piessens et al. 1983, QUADPACK).
@@ -98,9 +100,9 @@ fn gk<const N: usize>(
         }
         err = err.max(50.0 * f64::EPSILON * abs);
         out[j] = kr;
-        if !(err <= tol[j].max(50.0 * f64::EPSILON * abs)) {
-            done = false;
-        }
+        // a NaN estimate is not met
+        let met = err <= tol[j].max(50.0 * f64::EPSILON * abs);
+        done &= met;
     }
     // stop where the estimate meets the tolerance, at the depth limit, or where the interval
     // cannot be halved
