@@ -84,6 +84,7 @@ fn disturbance_cost(c: &mut Criterion) {
     g.throughput(Throughput::Elements(n as u64 * STEPS));
     let p = |kv: &[(&str, ParamValue)]| -> ParamMap { kv.iter().map(|(k, v)| (k.to_string(), v.clone())).collect() };
     let num = ParamValue::Number;
+    let box_sea = p(&[("components", num(100.0)), ("length", num(160.0)), ("beam", num(23.0)), ("draft", num(8.0))]);
     let cases: Vec<(&str, Option<(&str, ParamMap)>)> = vec![
         ("none", None),
         ("current", Some(("current", p(&[("speed", num(0.5))])))),
@@ -91,13 +92,7 @@ fn disturbance_cost(c: &mut Criterion) {
         ("wind", Some(("wind", p(&[("speed", num(15.0))])))),
         ("gusting_wind", Some(("wind", p(&[("speed", num(15.0)), ("gust", ParamValue::Text("harris".into()))])))),
         ("waves_100", Some(("waves", p(&[("components", num(100.0))])))),
-        (
-            "waves_100_box_loads",
-            Some((
-                "waves",
-                p(&[("components", num(100.0)), ("length", num(160.0)), ("beam", num(23.0)), ("draft", num(8.0))]),
-            )),
-        ),
+        ("waves_100_box_loads", Some(("waves", box_sea.clone()))),
         (
             "waves_100_box_loads_drift",
             Some((
@@ -113,7 +108,6 @@ fn disturbance_cost(c: &mut Criterion) {
         ),
         ("wave_frequency_motion", Some(("wave_frequency_motion", p(&[("sigma_yaw_deg", num(1.0))])))),
     ];
-    let box_sea = p(&[("components", num(100.0)), ("length", num(160.0)), ("beam", num(23.0)), ("draft", num(8.0))]);
     let shared_sea = {
         let mut s = box_sea.clone();
         s.insert("shared".into(), ParamValue::Bool(true));

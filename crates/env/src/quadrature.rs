@@ -64,17 +64,13 @@ fn gk<const N: usize>(
     budget: &mut usize,
 ) -> [f64; N] {
     let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+    // node k of `values`: ∓XGK[k / 2] for k < 14, the centre (XGK[7] = 0) last
     let mut values = [[0.0; N]; 15];
-    let mut k = 0;
-    for &x in &XGK {
-        for dx in if x == 0.0 { [0.0, f64::NAN] } else { [-x, x] } {
-            if !dx.is_nan() {
-                values[k] = f(c + h * dx);
-                k += 1;
-            }
-        }
+    for i in 0..7 {
+        values[2 * i] = f(c - h * XGK[i]);
+        values[2 * i + 1] = f(c + h * XGK[i]);
     }
-    // node k of `values`: XGK[k / 2] (sign alternating), the centre last
+    values[14] = f(c);
     let weight = |k: usize| WGK[k / 2];
     let gauss_weight = |k: usize| if (k / 2) % 2 == 1 { WG[k / 4] } else { 0.0 };
     let mut out = [0.0; N];
@@ -94,11 +90,10 @@ fn gk<const N: usize>(
             abs += weight(k) * v[j].abs();
         }
         let (kr, asc, abs) = (kr * h, asc * h.abs(), abs * h.abs());
-        let mut err = ((kr - ga * h) * 1.0).abs();
+        let mut err = (kr - ga * h).abs();
         if asc != 0.0 && err != 0.0 {
             err = asc * (200.0 * err / asc).powf(1.5).min(1.0);
         }
-        err = err.max(50.0 * f64::EPSILON * abs);
         out[j] = kr;
         // a NaN estimate is not met
         let met = err <= tol[j].max(50.0 * f64::EPSILON * abs);

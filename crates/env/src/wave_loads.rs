@@ -239,21 +239,18 @@ mod tests {
 /// `s` at relative direction χ̄ (rad), σ₁² = ∫(c_s² + c_c²) S dω (§5.2), deep water, ρ = 1025.
 pub fn first_order_load_std(s: &dyn Fn(f64) -> f64, w_peak: f64, l: f64, b: f64, t: f64, chi: f64) -> [f64; 3] {
     let g = crate::spectra::G;
-    // X, Y and N of one frequency from one coefficient evaluation
-    let f = |w: f64| {
+    // X, Y and N of one frequency at relative direction `chi` from one coefficient evaluation
+    let at = |w: f64, chi: f64| {
         let (cs, cc) = froude_krylov_box(l, b, t, w * w / g, chi, None, 1025.0, g);
         let sw = s(w);
         [0usize, 1, 5].map(|j| (cs[j] * cs[j] + cc[j] * cc[j]) * sw)
     };
+    let f = |w: f64| at(w, chi);
     let tail = |u: f64| if u <= 0.0 { [0.0; 3] } else { f(1.0 / u).map(|v| v / (u * u)) };
     // tolerance 1e-13 of the integrand at the peak, floored at 1e-6 of its value at χ = 45° (all
     // three loads present): a load that vanishes by symmetry (Y, N in head seas) is round-off
     // noise, which no tolerance relative to itself can resolve
-    let at = |chi: f64| {
-        let (cs, cc) = froude_krylov_box(l, b, t, w_peak * w_peak / g, chi, None, 1025.0, g);
-        [0usize, 1, 5].map(|j| (cs[j] * cs[j] + cc[j] * cc[j]) * s(w_peak))
-    };
-    let (here, oblique) = (at(chi), at(std::f64::consts::FRAC_PI_4));
+    let (here, oblique) = (at(w_peak, chi), at(w_peak, std::f64::consts::FRAC_PI_4));
     let tol: [f64; 3] = [0, 1, 2].map(|j| 1e-13 * here[j].abs().max(1e-6 * oblique[j].abs()).max(1e-300) * w_peak);
     let quad = crate::quadrature::integrate_n;
     let (p1, p2, p3) = (

@@ -126,6 +126,7 @@ pub struct IsherwoodShip {
 /// equals [`isherwood`] (to round-off) at a fraction of its cost.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IsherwoodTable {
+    ship: IsherwoodShip,
     nodes: [[f64; 3]; 19],
 }
 
@@ -137,7 +138,7 @@ impl IsherwoodTable {
             let (cx, cy, cn) = isherwood(ship, ISH_DEG[k].to_radians());
             *n = [cx, cy, cn];
         }
-        IsherwoodTable { nodes }
+        IsherwoodTable { ship: *ship, nodes }
     }
 
     /// (C_X, C_Y, C_N) at γ_rw (rad), as [`isherwood`].
@@ -349,9 +350,10 @@ impl Wind {
         let q = 0.5 * RHO_AIR * vrw * vrw;
         match self.coefficients {
             WindCoefficients::Isherwood(s) => {
+                // the table of the ship it was built for (`coefficients` is a public field)
                 let (cx, cy, cn) = match &self.isherwood {
-                    Some(table) => table.coefficients(g),
-                    None => isherwood(&s, g),
+                    Some(table) if table.ship == s => table.coefficients(g),
+                    _ => isherwood(&s, g),
                 };
                 [q * cx * s.a_transverse, q * cy * s.a_lateral, 0.0, 0.0, 0.0, q * cn * s.a_lateral * s.loa]
             }
@@ -478,6 +480,17 @@ mod tests {
 
     #[test]
     fn the_isherwood_table_equals_the_regression() {
+        // a wind whose public ship data changed after construction loads by the new ship
+        let other = IsherwoodShip { loa: 150.0, ..ship() };
+        let mut w = Wind::new(15.0, 1.0, WindCoefficients::Isherwood(ship()));
+        w.coefficients = WindCoefficients::Isherwood(other);
+        let got = w.loads(0.3, 7.0, 0.2);
+        let want = Wind::new(15.0, 1.0, WindCoefficients::Isherwood(other)).loads(0.3, 7.0, 0.2);
+        let stale = Wind::new(15.0, 1.0, WindCoefficients::Isherwood(ship())).loads(0.3, 7.0, 0.2);
+        for i in [0, 1, 5] {
+            assert!((got[i] - want[i]).abs() <= 1e-13 * want[i].abs(), "[{i}] {} vs {}", got[i], want[i]);
+            assert!((got[i] - stale[i]).abs() > 1e-6 * stale[i].abs(), "[{i}] not the old ship's table");
+        }
         let table = IsherwoodTable::new(&ship());
         for i in -3600..=3600 {
             let g = (i as f64 * 0.1 + 0.037).to_radians();

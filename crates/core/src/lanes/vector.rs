@@ -19,9 +19,6 @@ pub struct Mask<I: Isa> {
 }
 
 impl<I: Isa> Lanes<I> {
-    /// Lanes per vector.
-    pub const W: usize = I::W;
-
     #[inline(always)]
     fn wrap(isa: I, v: I::V) -> Self {
         Lanes { v, isa }
