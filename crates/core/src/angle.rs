@@ -3,6 +3,8 @@
 //! heading errors and every controller) and [`wrap`] (environment.md §0, (−π, π], for the
 //! environment's directions, where "from astern" is +π).
 
+use crate::lanes::Real;
+
 use std::f64::consts::PI;
 
 /// Smallest signed angle: ssa(a) = ((a + π) mod 2π) − π ∈ [−π, π), with the floored modulus.
@@ -44,14 +46,11 @@ pub fn sat(x: f64, x_max: f64) -> f64 {
     x.clamp(-x_max, x_max)
 }
 
-/// The inline limiter of the MSS ship models: if |x| ≥ x_max then x := sign(x) x_max.
-#[inline]
-pub fn ship_limit(x: f64, x_max: f64) -> f64 {
-    if x.abs() >= x_max {
-        x.signum() * x_max
-    } else {
-        x
-    }
+/// The inline limiter of the MSS ship models: if |x| ≥ x_max then x := sign(x) x_max
+/// (`x_max` > 0), for one value or per lane (a masked select).
+#[inline(always)]
+pub fn ship_limit<R: Real>(x: R, x_max: R) -> R {
+    R::select(x.abs().ge(x_max), x_max.copysign(x), x)
 }
 
 #[cfg(test)]

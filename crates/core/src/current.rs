@@ -1,10 +1,12 @@
-//! Ocean-current building blocks (gnc_blocks.md §12; Fossen 1994 §3.4).
+//! Ocean-current building blocks (gnc_blocks.md §12; Fossen 1994 §3.4), for one vessel or per lane.
+
+use crate::lanes::Real;
 
 /// Body-frame current [u_c, v_c] (m/s) of a surface vessel at heading ψ (rad) for a current
 /// `current_ned` = [north, east, down] (m/s): u_c = V_c cos(β_c − ψ), v_c = V_c sin(β_c − ψ),
 /// written with the NED components and (sin ψ, cos ψ) as given.
 #[inline(always)]
-pub fn surface_current_body(spsi: f64, cpsi: f64, current_ned: &[f64; 3]) -> [f64; 2] {
+pub fn surface_current_body<R: Real>(spsi: R, cpsi: R, current_ned: &[R; 3]) -> [R; 2] {
     let [cn, ce, _] = *current_ned;
     [cpsi * cn + spsi * ce, -spsi * cn + cpsi * ce]
 }
@@ -13,7 +15,7 @@ pub fn surface_current_body(spsi: f64, cpsi: f64, current_ned: &[f64; 3]) -> [f6
 /// u̇_c = r v_c, v̇_c = −r u_c (environment.md §7.1). Added to the relative accelerations
 /// ν̇_r to give ν̇ = ν̇_r + ν̇_c.
 #[inline(always)]
-pub fn surface_current_rate(r: f64, current_body: [f64; 2]) -> [f64; 2] {
+pub fn surface_current_rate<R: Real>(r: R, current_body: [R; 2]) -> [R; 2] {
     [r * current_body[1], -r * current_body[0]]
 }
 

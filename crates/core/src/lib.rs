@@ -19,6 +19,7 @@ pub mod error;
 pub mod fleet;
 pub mod integrator;
 pub mod kinematics;
+pub mod lane_form;
 pub mod lanes;
 pub mod lift_drag;
 pub mod metric;

@@ -2,6 +2,8 @@
 //! model tells about itself (state and input names, units, limits, parameters).
 
 use crate::error::CoreResult;
+use crate::lane_form::LaneForm;
+use crate::lanes::{Real, RealVec, RealVector};
 use crate::params::{param_table, ParamEntry, ParamSet};
 use nalgebra::SVector;
 use std::fmt::Debug;
@@ -13,6 +15,9 @@ pub trait StateVector:
 {
     /// Number of elements.
     const DIM: usize;
+    /// The same vector over [`Real`] elements `R`: one vessel (`f64`) or W vessels in lanes, as
+    /// the model's lane form ([`crate::lane_form::LaneForm`]) computes with it.
+    type Of<R: Real>: RealVector<R>;
     /// The zero vector.
     fn zeros() -> Self;
     /// The elements, in order.
@@ -25,6 +30,20 @@ pub trait StateVector:
         x.as_mut_slice().copy_from_slice(s);
         x
     }
+    /// The elements as the model's `f64` form.
+    #[inline(always)]
+    fn to_real(&self) -> Self::Of<f64> {
+        let mut v = Self::Of::<f64>::filled(0.0);
+        v.as_mut_slice().copy_from_slice(self.as_slice());
+        v
+    }
+    /// From the model's `f64` form.
+    #[inline(always)]
+    fn from_real(v: &Self::Of<f64>) -> Self {
+        let mut x = Self::zeros();
+        x.as_mut_slice().copy_from_slice(v.as_slice());
+        x
+    }
     /// True if every element is finite. Branch-free: v·0 is 0 for finite v and NaN for ±∞ or
     /// NaN, so the sum is 0 exactly when every element is finite.
     #[inline(always)]
@@ -35,6 +54,7 @@ pub trait StateVector:
 
 impl<const N: usize> StateVector for SVector<f64, N> {
     const DIM: usize = N;
+    type Of<R: Real> = RealVec<R, N>;
     #[inline]
     fn zeros() -> Self {
         SVector::<f64, N>::zeros()
@@ -231,6 +251,9 @@ pub trait Vessel: Clone + Send + Sync + 'static {
     type Input: StateVector;
     /// The parameter struct: every coefficient, mass, dimension, limit and time constant.
     type Params: ParamSet;
+    /// The model's equations over [`Real`], which fleets step W vessels at a time in SIMD lanes
+    /// (the model itself, for a model that has them), or [`crate::lane_form::NoLanes`].
+    type Lanes: LaneForm<Self>;
 
     /// The model with parameters `p`: checks what the per-parameter ranges cannot (a singular
     /// mass matrix, say) and precomputes everything that does not depend on the state.

@@ -8,6 +8,8 @@
 use crate::controller::{Controller, Observation};
 use crate::disturbance::Disturbance;
 use crate::error::{CoreError, CoreResult};
+use crate::lane_form::LaneForm;
+use crate::lanes::{dispatch_at, simd_level};
 use crate::integrator::{AdamsBashforth2, ClassicRk4, ForwardEuler, HeunRk2, Integrator, IntegratorState, Method};
 use crate::metric::{reference_of, MetricAcc, MetricSpec, SampleView};
 use crate::params::{element_of, ParamDecl, ParamSet};
@@ -20,6 +22,8 @@ use std::sync::Arc;
 use std::time::Instant;
 
 mod any;
+mod lanes;
+use lanes::LaneChunk;
 pub use any::{run_lockstep, AnyFleet};
 
 /// Step settings: plain `Copy` data.
@@ -395,6 +399,9 @@ impl<V: Vessel> Fleet<V> {
         if n_steps == 0 {
             return;
         }
+        if <V::Lanes as LaneForm<V>>::ACTIVE {
+            return self.step_lanes(n_steps);
+        }
         let models: &[V] = &self.models;
         let stride = usize::from(self.per_vessel);
         let config = self.config;
@@ -413,6 +420,49 @@ impl<V: Vessel> Fleet<V> {
                     Method::Rk4 => advance_vessel(model, &ClassicRk4, metrics, config.dt, k0, n_steps, slot),
                 }
             });
+        };
+        match &self.pool {
+            Some(pool) => pool.install(work),
+            None => work(),
+        }
+        self.steps_done += n_steps;
+    }
+
+    /// [`Fleet::step`] for a model with a lane form: chunks of W vessels (the SIMD path's width)
+    /// stepped together, each chunk a task of its own.
+    fn step_lanes(&mut self, n_steps: u64) {
+        let level = simd_level();
+        let w = level.width();
+        let models: &[V] = &self.models;
+        let stride = usize::from(self.per_vessel);
+        let config = self.config;
+        let (dt, k0, n) = (config.dt, self.steps_done, n_steps);
+        let metrics: &[MetricSpec] = &self.metrics;
+        let slots = &mut self.slots;
+        let mut work = move || {
+            slots.par_chunks_mut(w).enumerate().with_min_len(MIN_VESSELS_PER_TASK.div_ceil(w)).for_each(
+                |(c, slots)| {
+                    let first = c * w;
+                    match config.method {
+                        Method::Euler => dispatch_at(
+                            level,
+                            LaneChunk { models, stride, first, slots, method: ForwardEuler, metrics, dt, k0, n },
+                        ),
+                        Method::AdamsBashforth2 => dispatch_at(
+                            level,
+                            LaneChunk { models, stride, first, slots, method: AdamsBashforth2, metrics, dt, k0, n },
+                        ),
+                        Method::Heun => dispatch_at(
+                            level,
+                            LaneChunk { models, stride, first, slots, method: HeunRk2, metrics, dt, k0, n },
+                        ),
+                        Method::Rk4 => dispatch_at(
+                            level,
+                            LaneChunk { models, stride, first, slots, method: ClassicRk4, metrics, dt, k0, n },
+                        ),
+                    }
+                },
+            );
         };
         match &self.pool {
             Some(pool) => pool.install(work),

@@ -9,8 +9,8 @@ mod tableau;
 
 pub use tableau::{ButcherTableau, EULER, HEUN, RK4};
 
-use crate::vessel::StateVector;
 use std::fmt;
+use std::ops::{Add, Mul};
 use std::str::FromStr;
 
 /// Which integration method a fleet uses. Plain `Copy` data.
@@ -91,19 +91,35 @@ impl<X> IntegratorState<X> {
     pub fn reset(&mut self) {
         self.previous_derivative = None;
     }
+
+    /// The history: the previous step's derivative, if there was a previous step.
+    pub fn previous(&self) -> Option<&X> {
+        self.previous_derivative.as_ref()
+    }
+
+    /// With history `previous`.
+    pub fn with_previous(previous: Option<X>) -> Self {
+        IntegratorState { previous_derivative: previous }
+    }
 }
+
+/// What an integrator steps: a vector that adds and scales by f64 — a vessel's state
+/// ([`crate::vessel::StateVector`]) or W states in lanes ([`crate::lanes::RealVec`]).
+pub trait OdeVector: Copy + Add<Output = Self> + Mul<f64, Output = Self> {}
+
+impl<X: Copy + Add<Output = X> + Mul<f64, Output = X>> OdeVector for X {}
 
 /// One explicit Runge–Kutta step of size `h` from (t, x) with right-hand side `f`.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // indices i, j are those of the tableau a_ij, b_i, c_i
-pub fn rk_step<X: StateVector, const S: usize>(
+pub fn rk_step<X: OdeVector, const S: usize>(
     tableau: &ButcherTableau<S>,
     t: f64,
     x: &X,
     h: f64,
     mut f: impl FnMut(f64, &X) -> X,
 ) -> X {
-    let mut k = [X::zeros(); S];
+    let mut k = [*x; S]; // every k_i is written before it is read
     for i in 0..S {
         let mut xi = *x;
         for j in 0..i {
@@ -128,7 +144,7 @@ pub fn rk_step<X: StateVector, const S: usize>(
 /// One Adams–Bashforth 2 step x⁺ = x + h (3/2 fₖ − 1/2 fₖ₋₁); forward Euler when there is no
 /// previous derivative (first step).
 #[inline(always)]
-pub fn ab2_step<X: StateVector>(
+pub fn ab2_step<X: OdeVector>(
     memory: &mut IntegratorState<X>,
     t: f64,
     x: &X,
@@ -149,7 +165,7 @@ pub fn ab2_step<X: StateVector>(
 /// (one generic explicit Runge–Kutta stepper) and by [`AdamsBashforth2`].
 pub trait Integrator: Copy + Send + Sync {
     /// One step.
-    fn step<X: StateVector, F: FnMut(f64, &X) -> X>(
+    fn step<X: OdeVector, F: FnMut(f64, &X) -> X>(
         &self,
         memory: &mut IntegratorState<X>,
         t: f64,
@@ -169,7 +185,7 @@ macro_rules! explicit_rk {
 
         impl Integrator for $name {
             #[inline(always)]
-            fn step<X: StateVector, F: FnMut(f64, &X) -> X>(&self, _memory: &mut IntegratorState<X>, t: f64, x: &X, h: f64, f: F) -> X {
+            fn step<X: OdeVector, F: FnMut(f64, &X) -> X>(&self, _memory: &mut IntegratorState<X>, t: f64, x: &X, h: f64, f: F) -> X {
                 rk_step(&$tableau, t, x, h, f)
             }
         }
@@ -195,7 +211,7 @@ pub struct ClassicRk4;
 
 impl Integrator for ClassicRk4 {
     #[inline(always)]
-    fn step<X: StateVector, F: FnMut(f64, &X) -> X>(
+    fn step<X: OdeVector, F: FnMut(f64, &X) -> X>(
         &self,
         _memory: &mut IntegratorState<X>,
         t: f64,
@@ -220,7 +236,7 @@ pub struct AdamsBashforth2;
 
 impl Integrator for AdamsBashforth2 {
     #[inline(always)]
-    fn step<X: StateVector, F: FnMut(f64, &X) -> X>(
+    fn step<X: OdeVector, F: FnMut(f64, &X) -> X>(
         &self,
         memory: &mut IntegratorState<X>,
         t: f64,
@@ -235,7 +251,7 @@ impl Integrator for AdamsBashforth2 {
 /// One step of `method` of size `h` from (t, x) (dispatching on the method at each call; hot
 /// loops dispatch once and use [`Integrator`] directly).
 #[inline(always)]
-pub fn step<X: StateVector>(
+pub fn step<X: OdeVector>(
     method: Method,
     memory: &mut IntegratorState<X>,
     t: f64,

@@ -38,6 +38,14 @@ impl SimdLevel {
         }
     }
 
+    /// Lanes per vector on this path: 8 for AVX-512, else 4.
+    pub fn width(self) -> usize {
+        match self {
+            SimdLevel::Avx512 => 8,
+            SimdLevel::Baseline | SimdLevel::Avx2Fma => 4,
+        }
+    }
+
     /// The best path this CPU runs.
     pub fn detect() -> SimdLevel {
         #[cfg(target_arch = "x86_64")]

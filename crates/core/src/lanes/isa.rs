@@ -6,15 +6,15 @@
 /// An instruction set's lane primitives. `V` holds [`Isa::W`] f64 values, `M` as many conditions.
 /// All operations are `#[inline(always)]`: inlined into the `#[target_feature]` wrapper that
 /// [`super::dispatch`] calls, they compile to that instruction set.
-pub trait Isa: Copy + Send + Sync + 'static {
+pub trait Isa: Copy + Send + Sync + std::fmt::Debug + 'static {
     /// Lanes per vector.
     const W: usize;
     /// `mul_add` is fused (one rounding).
     const FMA: bool;
     /// W f64 values.
-    type V: Copy;
+    type V: Copy + Send + Sync + std::fmt::Debug;
     /// W conditions.
-    type M: Copy;
+    type M: Copy + Send + Sync + std::fmt::Debug;
     /// Every lane `v`.
     fn splat(self, v: f64) -> Self::V;
     /// Lanes `s[..W]` (panics if `s` is shorter).
@@ -29,6 +29,8 @@ pub trait Isa: Copy + Send + Sync + 'static {
     fn mul(self, a: Self::V, b: Self::V) -> Self::V;
     /// a / b.
     fn div(self, a: Self::V, b: Self::V) -> Self::V;
+    /// √a (correctly rounded, IEEE 754).
+    fn sqrt(self, a: Self::V) -> Self::V;
     /// a · b + c (fused where [`Isa::FMA`]).
     fn mul_add(self, a: Self::V, b: Self::V, c: Self::V) -> Self::V;
     /// Bitwise exclusive or of the representations (sign flips).
@@ -109,6 +111,10 @@ impl Isa for Baseline {
     #[inline(always)]
     fn mul(self, a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         each!(|i| a[i] * b[i])
+    }
+    #[inline(always)]
+    fn sqrt(self, a: [f64; 4]) -> [f64; 4] {
+        each!(|i| a[i].sqrt())
     }
     #[inline(always)]
     fn div(self, a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
@@ -219,6 +225,10 @@ mod x86 {
             unsafe { _mm256_mul_pd(a, b) }
         }
         #[inline(always)]
+        fn sqrt(self, a: __m256d) -> __m256d {
+            unsafe { _mm256_sqrt_pd(a) }
+        }
+        #[inline(always)]
         fn div(self, a: __m256d, b: __m256d) -> __m256d {
             unsafe { _mm256_div_pd(a, b) }
         }
@@ -312,6 +322,10 @@ mod x86 {
         #[inline(always)]
         fn mul(self, a: __m512d, b: __m512d) -> __m512d {
             unsafe { _mm512_mul_pd(a, b) }
+        }
+        #[inline(always)]
+        fn sqrt(self, a: __m512d) -> __m512d {
+            unsafe { _mm512_sqrt_pd(a) }
         }
         #[inline(always)]
         fn div(self, a: __m512d, b: __m512d) -> __m512d {

@@ -11,6 +11,7 @@
 
 mod dispatch;
 mod isa;
+mod real;
 mod trig;
 mod vector;
 
@@ -18,5 +19,6 @@ pub use dispatch::{dispatch, dispatch_at, set_simd_level, simd_level, LaneKernel
 #[cfg(target_arch = "x86_64")]
 pub use isa::{Avx2, Avx512};
 pub use isa::{Baseline, Isa};
+pub use real::{Real, RealVec, RealVector};
 pub use trig::{sin_cos, sin_cos_n, SIN_COS_REDUCTION_LIMIT};
 pub use vector::{Lanes, Mask};

@@ -36,6 +36,18 @@ impl<I: Isa> Lanes<I> {
         Lanes::wrap(isa, isa.load(s))
     }
 
+    /// Lane i = `values[i]`, the last value repeated into lanes beyond `values.len()` (a short
+    /// chunk padded with copies of its last member); `values` holds 1 to W values.
+    #[inline(always)]
+    pub fn gather(isa: I, values: &[f64]) -> Self {
+        let mut a = [0.0; 8];
+        let last = values.len() - 1;
+        for (i, v) in a.iter_mut().enumerate().take(I::W) {
+            *v = values[i.min(last)];
+        }
+        Lanes::load(isa, &a)
+    }
+
     /// The lanes, in `[..W]` of the array.
     #[inline(always)]
     pub fn to_array(self) -> [f64; 8] {
@@ -66,6 +78,12 @@ impl<I: Isa> Lanes<I> {
     #[inline(always)]
     pub fn mul_add(self, b: Self, c: Self) -> Self {
         Lanes::wrap(self.isa, self.isa.mul_add(self.v, b.v, c.v))
+    }
+
+    /// √x per lane (correctly rounded).
+    #[inline(always)]
+    pub fn sqrt(self) -> Self {
+        Lanes::wrap(self.isa, self.isa.sqrt(self.v))
     }
 
     /// |x|.
@@ -212,6 +230,8 @@ mod tests {
                 assert!(same(arr(a + b)[i], x + 2.0) && same(arr(a - b)[i], x - 2.0));
                 assert!(same(arr(a * b)[i], x * 2.0) && same(arr(a / b)[i], x / 2.0));
                 assert!(same(arr(-a)[i], -x) && same(arr(a.abs())[i], x.abs()));
+                assert!(same(arr(a.sqrt())[i], x.sqrt()));
+                assert_eq!(arr(Lanes::gather(isa, &src[..3]))[i], src[i.min(2)]);
                 assert_eq!(sel(a.lt(b))[i], f64::from(x < 2.0));
                 assert_eq!(sel(a.le(Lanes::splat(isa, 1.0)))[i], f64::from(x <= 1.0));
                 assert_eq!(sel(!a.lt(b))[i], f64::from(x.partial_cmp(&2.0) != Some(std::cmp::Ordering::Less)));

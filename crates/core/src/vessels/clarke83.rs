@@ -162,6 +162,9 @@ impl Clarke83 {
 }
 
 impl Vessel for Clarke83 {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = Clarke83State;
     type Input = Clarke83Input;
 

@@ -137,6 +137,9 @@ impl Container {
 }
 
 impl Vessel for Container {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = ContainerState;
     type Input = ContainerInput;
 

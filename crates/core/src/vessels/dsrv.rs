@@ -64,6 +64,9 @@ impl Dsrv {
 }
 
 impl Vessel for Dsrv {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = DsrvState;
     type Input = DsrvInput;
 

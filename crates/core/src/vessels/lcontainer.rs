@@ -78,6 +78,9 @@ impl Lcontainer {
 }
 
 impl Vessel for Lcontainer {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = LcontainerState;
     type Input = LcontainerInput;
 

@@ -5,7 +5,9 @@ use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::{CoreError, CoreResult};
 use crate::params::{check_all, ANY, POSITIVE};
-use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
+use crate::lane_form::{LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::SVector;
 
 /// Mariner state in vesselsim's public conventions: `[u v r x y psi delta]` —
@@ -78,6 +80,65 @@ crate::model_params! {
     }
 }
 
+crate::lane_coefficients! {
+    /// What the Mariner's equations read: length (m), nominal speed U0 (m/s), rudder limits
+    /// (rad, rad/s), water density (kg/m³), the prime-system inertia m11, m22, m23, m32, m33 and
+    /// det = m22 m33 − m23 m32 (spec §4.4), and the hydrodynamic derivatives of [`MarinerParams`].
+    pub struct MarinerCoef {
+        L,
+        u0,
+        delta_max,
+        ddelta_max,
+        rho,
+        m11,
+        m22,
+        m23,
+        m32,
+        m33,
+        det,
+        Xu,
+        Xuu,
+        Yv,
+        Nv,
+        Xuuu,
+        Yr,
+        Nr,
+        Xvv,
+        Yvvv,
+        Nvvv,
+        Xrr,
+        Yvvr,
+        Nvvr,
+        Xdd,
+        Yvu,
+        Nvu,
+        Xudd,
+        Yru,
+        Nru,
+        Xrv,
+        Yd,
+        Nd,
+        Xvd,
+        Yddd,
+        Nddd,
+        Xuvd,
+        Yud,
+        Nud,
+        Yuud,
+        Nuud,
+        Yvdd,
+        Nvdd,
+        Yvvd,
+        Nvvd,
+        Y0,
+        N0,
+        Y0u,
+        N0u,
+        Y0uu,
+        N0uu,
+    }
+}
+
 /// Length between perpendiculars (m) of the default Mariner.
 pub const MARINER_LENGTH: f64 = 160.93;
 /// Default nominal speed U0 = 15 knots (m/s).
@@ -106,8 +167,7 @@ pub const MARINER_U0_DEFAULT: f64 = 7.7175;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mariner {
     p: MarinerParams,
-    /// m11, m22, m23, m32, m33 and det = m22 m33 − m23 m32.
-    inertia: [f64; 6],
+    c: MarinerCoef<f64>,
 }
 
 impl Default for Mariner {
@@ -128,7 +188,9 @@ impl Mariner {
         let m23 = p.m * p.xG - p.Yrdot;
         let m32 = p.m * p.xG - p.Nvdot;
         let m33 = p.Iz - p.Nrdot;
-        Mariner { inertia: [m11, m22, m23, m32, m33, m22 * m33 - m23 * m32], p }
+        let det = m22 * m33 - m23 * m32;
+        let c = MarinerCoef { m11, m22, m23, m32, m33, det, L: p.L, u0: p.u0, delta_max: p.delta_max, ddelta_max: p.ddelta_max, rho: p.rho, Xu: p.Xu, Xuu: p.Xuu, Yv: p.Yv, Nv: p.Nv, Xuuu: p.Xuuu, Yr: p.Yr, Nr: p.Nr, Xvv: p.Xvv, Yvvv: p.Yvvv, Nvvv: p.Nvvv, Xrr: p.Xrr, Yvvr: p.Yvvr, Nvvr: p.Nvvr, Xdd: p.Xdd, Yvu: p.Yvu, Nvu: p.Nvu, Xudd: p.Xudd, Yru: p.Yru, Nru: p.Nru, Xrv: p.Xrv, Yd: p.Yd, Nd: p.Nd, Xvd: p.Xvd, Yddd: p.Yddd, Nddd: p.Nddd, Xuvd: p.Xuvd, Yud: p.Yud, Nud: p.Nud, Yuud: p.Yuud, Nuud: p.Nuud, Yvdd: p.Yvdd, Nvdd: p.Nvdd, Yvvd: p.Yvvd, Nvvd: p.Nvvd, Y0: p.Y0, N0: p.N0, Y0u: p.Y0u, N0u: p.N0u, Y0uu: p.Y0uu, N0uu: p.N0uu };
+        Mariner { c, p }
     }
 
     /// Nominal speed U0 (m/s).
@@ -140,59 +202,104 @@ impl Mariner {
     /// perturbation about U0 and δᵢ = −δ, `ui` the commanded rudder (positive to starboard).
     /// Returns (ẋ, U). Spec §4, §7 (MSS `mariner.m`).
     pub fn native_derivative(&self, x: &[f64; 7], ui: f64) -> ([f64; 7], f64) {
-        let (xd, u) = self.relative_derivative(x[0], x[1], x[2], x[6], ui, [0.0; 3]);
+        let (xd, u) = relative_derivative(&self.c, x[0], x[1], x[2], x[6], ui, None);
         let (spsi, cpsi) = x[5].sin_cos();
         let ug = self.p.u0 + x[0];
         ([xd[0], xd[1], xd[2], cpsi * ug - spsi * x[1], spsi * ug + cpsi * x[1], x[2], xd[3]], u)
     }
 
-    /// Hydrodynamic part in native conventions from the relative surge perturbation `u1`, relative
-    /// sway `vr`, yaw rate `r`, internal rudder `di` and command `ui`; `tau` = [X Y N] (N, N·m).
-    /// Returns ([u̇_r, v̇_r, ṙ, δ̇ᵢ], U).
+}
+
+/// Hydrodynamic part in native conventions from the relative surge perturbation `u1`, relative
+/// sway `vr`, yaw rate `r`, internal rudder `di` and command `ui`; `tau` = [X Y N] (N, N·m) if
+/// environmental forces act. Returns ([u̇_r, v̇_r, ṙ, δ̇ᵢ], U).
+#[inline(always)]
+fn relative_derivative<R: Real>(c: &MarinerCoef<R>, u1: R, vr: R, r: R, di: R, ui: R, tau: Option<[R; 3]>) -> ([R; 4], R) {
+    let l = c.L;
+    let big_u = ((c.u0 + u1) * (c.u0 + u1) + vr * vr).sqrt();
+
+    // rudder command in the internal sign, amplitude limit, servo with rate limit
+    let delta_c = ship_limit(-ui, c.delta_max);
+    let delta_dot = ship_limit(delta_c - di, c.ddelta_max);
+
+    let inv_u = big_u.lit(1.0) / big_u;
+    let u = u1 * inv_u;
+    let v = vr * inv_u;
+    let rr = r * l * inv_u;
+    let d = di;
+    let (uu, vv, dd) = (u * u, v * v, d * d);
+
+    // X', Y', N' of spec §4.5, terms grouped by common factors
+    let mut xp = u * (c.Xu + u * (c.Xuu + c.Xuuu * u))
+        + c.Xvv * vv
+        + rr * (c.Xrr * rr + c.Xrv * v)
+        + dd * (c.Xdd + c.Xudd * u)
+        + v * d * (c.Xvd + c.Xuvd * u);
+    let mut yp = v * (c.Yv + c.Yvu * u + c.Yvvv * vv + c.Yvvr * v * rr)
+        + rr * (c.Yr + c.Yru * u)
+        + d * (c.Yd + c.Yud * u + c.Yuud * uu + c.Yddd * dd + c.Yvdd * v * d + c.Yvvd * vv)
+        + (c.Y0 + c.Y0u * u + c.Y0uu * uu);
+    let mut np = v * (c.Nv + c.Nvu * u + c.Nvvv * vv + c.Nvvr * v * rr)
+        + rr * (c.Nr + c.Nru * u)
+        + d * (c.Nd + c.Nud * u + c.Nuud * uu + c.Nddd * dd + c.Nvdd * v * d + c.Nvvd * vv)
+        + (c.N0 + c.N0u * u + c.N0uu * uu);
+    if let Some(tau) = tau {
+        let q = c.rho * 0.5 * l * l * big_u * big_u;
+        xp = xp + tau[0] / q;
+        yp = yp + tau[1] / q;
+        np = np + tau[2] / (q * l);
+    }
+
+    // dimensional accelerations; the coupled sway-yaw inertia solved explicitly (spec §4.6–7)
+    let u2l = big_u * big_u / l;
+    let s = u2l / c.det;
+    ([xp * (u2l / c.m11), (c.m33 * yp - c.m23 * np) * s, (-c.m32 * yp + c.m22 * np) * (s / l), delta_dot], big_u)
+}
+
+impl LaneForm<Mariner> for Mariner {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = MarinerCoef<R>;
+
     #[inline(always)]
-    fn relative_derivative(&self, u1: f64, vr: f64, r: f64, di: f64, ui: f64, tau: [f64; 3]) -> ([f64; 4], f64) {
-        let p = &self.p;
-        let l = p.L;
-        let big_u = ((p.u0 + u1) * (p.u0 + u1) + vr * vr).sqrt();
-
-        // rudder command in the internal sign, amplitude limit, servo with rate limit
-        let delta_c = ship_limit(-ui, p.delta_max);
-        let delta_dot = ship_limit(delta_c - di, p.ddelta_max);
-
-        let [m11, m22, m23, m32, m33, det] = self.inertia;
-
-        let inv_u = 1.0 / big_u;
-        let u = u1 * inv_u;
-        let v = vr * inv_u;
-        let rr = r * l * inv_u;
-        let d = di;
-        let (uu, vv, dd) = (u * u, v * v, d * d);
-
-        // X', Y', N' of spec §4.5, terms grouped by common factors
-        let mut xp = u * (p.Xu + u * (p.Xuu + p.Xuuu * u))
-            + p.Xvv * vv
-            + rr * (p.Xrr * rr + p.Xrv * v)
-            + dd * (p.Xdd + p.Xudd * u)
-            + v * d * (p.Xvd + p.Xuvd * u);
-        let mut yp = v * (p.Yv + p.Yvu * u + p.Yvvv * vv + p.Yvvr * v * rr)
-            + rr * (p.Yr + p.Yru * u)
-            + d * (p.Yd + p.Yud * u + p.Yuud * uu + p.Yddd * dd + p.Yvdd * v * d + p.Yvvd * vv)
-            + (p.Y0 + p.Y0u * u + p.Y0uu * uu);
-        let mut np = v * (p.Nv + p.Nvu * u + p.Nvvv * vv + p.Nvvr * v * rr)
-            + rr * (p.Nr + p.Nru * u)
-            + d * (p.Nd + p.Nud * u + p.Nuud * uu + p.Nddd * dd + p.Nvdd * v * d + p.Nvvd * vv)
-            + (p.N0 + p.N0u * u + p.N0uu * uu);
-        if tau != [0.0; 3] {
-            let q = 0.5 * p.rho * l * l * big_u * big_u;
-            xp += tau[0] / q;
-            yp += tau[1] / q;
-            np += tau[2] / (q * l);
+    fn coef<I: Isa>(isa: I, models: &[&Mariner]) -> MarinerCoef<Lanes<I>> {
+        let mut c = [&models[0].c; 8];
+        for (ci, m) in c.iter_mut().zip(models) {
+            *ci = &m.c;
         }
+        MarinerCoef::gather(isa, &c[..models.len().min(8)])
+    }
 
-        // dimensional accelerations; the coupled sway-yaw inertia solved explicitly (spec §4.6–7)
-        let u2l = big_u * big_u / l;
-        let s = u2l / det;
-        ([xp * (u2l / m11), (m33 * yp - m23 * np) * s, (-m32 * yp + m22 * np) * (s / l), delta_dot], big_u)
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &MarinerCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 7>,
+        u: &RealVec<R, 1>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 7> {
+        let (spsi, cpsi) = x[5].sin_cos();
+        let (ur, vr, dc, tau) = match loads {
+            None => (x[0], x[1], None, None),
+            Some(l) => {
+                let [uc, vc] = surface_current_body(spsi, cpsi, &l.current_ned);
+                let dc = surface_current_rate(x[2], [uc, vc]);
+                (x[0] - uc, x[1] - vc, Some(dc), Some([l.tau[0], l.tau[1], l.tau[5]]))
+            }
+        };
+        let (d, _) = relative_derivative(c, ur - c.u0, vr, x[2], -x[6], u[0], tau);
+        let (du, dv) = match dc {
+            None => (d[0], d[1]),
+            Some([duc, dvc]) => (d[0] + duc, d[1] + dvc),
+        };
+        RealVec([du, dv, d[2], cpsi * x[0] - spsi * x[1], spsi * x[0] + cpsi * x[1], x[2], -d[3]])
+    }
+
+    #[inline(always)]
+    fn in_domain<R: Real>(_c: &MarinerCoef<R>, x: &RealVec<R, 7>, current_ned: &[R; 3]) -> R::Mask {
+        // the prime system divides by the speed through water U (MSS has no guard, spec §8)
+        let (spsi, cpsi) = x[5].sin_cos();
+        let [uc, vc] = surface_current_body(spsi, cpsi, current_ned);
+        !((x[0] - uc).eq(x[0].lit(0.0)) & (x[1] - vc).eq(x[0].lit(0.0)))
     }
 }
 
@@ -201,11 +308,12 @@ impl Vessel for Mariner {
     type Input = MarinerInput;
 
     type Params = MarinerParams;
+    type Lanes = Mariner;
 
     fn from_params(p: &MarinerParams) -> CoreResult<Self> {
         check_all(p)?;
         let m = Mariner::build(p.clone());
-        let [m11, .., det] = m.inertia;
+        let (m11, det) = (m.c.m11, m.c.det);
         if m11 <= 0.0 || det <= 0.0 {
             return Err(CoreError::Parameter {
                 key: "m".into(),
@@ -249,24 +357,10 @@ impl Vessel for Mariner {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &MarinerState, u: &MarinerInput, loads: &Loads) -> MarinerState {
-        let psi = x[5];
-        let (spsi, cpsi) = psi.sin_cos();
-        let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
-        let [duc, dvc] = surface_current_rate(x[2], [uc, vc]);
-        let ur = x[0] - uc;
-        let vr = x[1] - vc;
-        let tau = [loads.tau[0], loads.tau[1], loads.tau[5]];
-        let (d, _) = self.relative_derivative(ur - self.p.u0, vr, x[2], -x[6], u[0], tau);
-        MarinerState::from([
-            d[0] + duc,
-            d[1] + dvc,
-            d[2],
-            cpsi * x[0] - spsi * x[1],
-            spsi * x[0] + cpsi * x[1],
-            x[2],
-            -d[3],
-        ])
+    fn derivative(&self, t: f64, x: &MarinerState, u: &MarinerInput, loads: &Loads) -> MarinerState {
+        let l = RealLoads::of(loads);
+        let d = <Mariner as LaneForm<Mariner>>::derivative(&self.c, t, &x.to_real(), &u.to_real(), l.as_ref());
+        MarinerState::from_real(&d)
     }
 
     #[inline]
@@ -285,13 +379,11 @@ impl Vessel for Mariner {
 
     #[inline]
     fn check_domain(&self, x: &MarinerState, current_ned: &[f64; 3]) -> Result<(), String> {
-        // the prime system divides by the speed through water U (MSS has no guard, spec §8)
-        let (spsi, cpsi) = x[5].sin_cos();
-        let [uc, vc] = surface_current_body(spsi, cpsi, current_ned);
-        if x[0] - uc == 0.0 && x[1] - vc == 0.0 {
-            return Err("speed through the water U = 0: the prime-system model divides by U".to_string());
+        if <Mariner as LaneForm<Mariner>>::in_domain(&self.c, &x.to_real(), current_ned) {
+            Ok(())
+        } else {
+            Err("speed through the water U = 0: the prime-system model divides by U".to_string())
         }
-        Ok(())
     }
 }
 

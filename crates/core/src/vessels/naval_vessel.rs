@@ -156,6 +156,9 @@ impl NavalVessel {
 }
 
 impl Vessel for NavalVessel {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = NavalVesselState;
     type Input = NavalVesselInput;
     type Params = NavalVesselParams;
@@ -361,6 +364,9 @@ pub struct NavalVesselRudder {
 }
 
 impl Vessel for NavalVesselRudder {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = NavalVesselRudderState;
     type Input = NavalVesselRudderInput;
 

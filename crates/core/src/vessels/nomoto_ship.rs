@@ -239,6 +239,9 @@ impl Nomoto1<NorrbinParams> {
 }
 
 impl<P: FirstOrderSet> Vessel for Nomoto1<P> {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = Nomoto1State;
     type Input = NomotoInput;
     type Params = P;
@@ -370,6 +373,9 @@ impl Nomoto2<BechParams> {
 }
 
 impl<P: SecondOrderSet> Vessel for Nomoto2<P> {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = Nomoto2State;
     type Input = NomotoInput;
     type Params = P;

@@ -175,6 +175,9 @@ impl NorrbinShip<ZeefakkelParams> {
 }
 
 impl<P: NorrbinCraft> Vessel for NorrbinShip<P> {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = NorrbinState;
     type Input = NorrbinInput;
 

@@ -350,6 +350,9 @@ impl NpsAuv {
 }
 
 impl Vessel for NpsAuv {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = NpsAuvState;
     type Input = NpsAuvInput;
 

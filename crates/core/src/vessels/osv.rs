@@ -199,6 +199,9 @@ impl Osv {
 }
 
 impl Vessel for Osv {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = OsvState;
     type Input = OsvInput;
 

@@ -275,6 +275,9 @@ impl Otter {
 }
 
 impl Vessel for Otter {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = OtterState;
     type Input = OtterInput;
 

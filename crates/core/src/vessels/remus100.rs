@@ -293,6 +293,9 @@ impl Remus100 {
 }
 
 impl Vessel for Remus100 {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = Remus100State;
     type Input = Remus100Input;
 
@@ -379,6 +382,9 @@ impl Remus100Quat {
 }
 
 impl Vessel for Remus100Quat {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = Remus100QuatState;
     type Input = Remus100Input;
 

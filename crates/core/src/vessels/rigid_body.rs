@@ -124,6 +124,9 @@ impl RigidBodyCraft {
 }
 
 impl Vessel for RigidBodyCraft {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = RigidBodyState;
     type Input = RigidBodyInput;
 

@@ -281,6 +281,9 @@ impl Semisub {
 }
 
 impl Vessel for Semisub {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = SemisubState;
     type Input = SemisubInput;
 

@@ -88,6 +88,9 @@ impl Supply {
 }
 
 impl Vessel for Supply {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = SupplyState;
     type Input = SupplyInput;
 

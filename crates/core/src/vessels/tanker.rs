@@ -141,6 +141,9 @@ fn c_squared(p: &TankerParams, u: f64, n: f64) -> f64 {
 }
 
 impl Vessel for Tanker {
+    /// No lane form yet: fleets step this model vessel by vessel.
+    type Lanes = crate::lane_form::NoLanes;
+
     type State = TankerState;
     type Input = TankerInput;
 

@@ -1,0 +1,131 @@
+//! The lane form of a vessel model: its equations written once over [`Real`], so the same code
+//! is the model's `f64` derivative and, over [`Lanes`], W vessels at once in a fleet.
+//!
+//! A model with a lane form names itself as its [`Vessel::Lanes`] and implements [`LaneForm`];
+//! a model without one names [`NoLanes`], and its fleets step vessel by vessel.
+
+use crate::lanes::{Isa, Lanes, Real};
+use crate::vessel::{Loads, StateVector, Vessel};
+
+/// The state vector of model `V` over `R` (`f64`: one vessel; [`Lanes`]: W vessels).
+pub type StateOf<V, R> = <<V as Vessel>::State as StateVector>::Of<R>;
+/// The input vector of model `V` over `R`.
+pub type InputOf<V, R> = <<V as Vessel>::Input as StateVector>::Of<R>;
+
+/// [`Loads`] over `R`: τ_env = [X Y Z K M N] in {b} (N, N·m) and the ocean current in {n} (m/s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RealLoads<R> {
+    /// Generalised environmental force in body axes.
+    pub tau: [R; 6],
+    /// Ocean-current velocity [north east down].
+    pub current_ned: [R; 3],
+}
+
+impl RealLoads<f64> {
+    /// The loads of one vessel; `None` for no loads and no current, so a model skips them.
+    #[inline(always)]
+    pub fn of(loads: &Loads) -> Option<RealLoads<f64>> {
+        if *loads == Loads::ZERO {
+            None
+        } else {
+            Some(RealLoads { tau: loads.tau, current_ned: loads.current_ned })
+        }
+    }
+}
+
+/// A model's equations over [`Real`]: the derivative and the domain check, reading the model's
+/// coefficients in the form [`LaneForm::Coef`] (one value per coefficient for `f64`; one lane per
+/// vessel, gathered once per chunk of W vessels, for [`Lanes`], so vessels of a fleet may have
+/// different parameters).
+///
+/// Implementations mark every function `#[inline(always)]` (they are compiled inside the
+/// instruction set's `#[target_feature]` wrapper) and write branches as masked selects.
+pub trait LaneForm<V: Vessel>: 'static {
+    /// Whether the model has a lane form (false only for [`NoLanes`]).
+    const ACTIVE: bool;
+
+    /// The coefficients the equations read, over `R`.
+    type Coef<R: Real>: Copy + Send + Sync;
+
+    /// The coefficients of `models` (one per lane, exactly W of them) as lanes.
+    fn coef<I: Isa>(isa: I, models: &[&V]) -> Self::Coef<Lanes<I>>;
+
+    /// ẋ = f(t, x, u, loads), as [`Vessel::derivative`]; `loads` is `None` when no disturbance
+    /// acts (the model then skips the current and the environmental forces).
+    fn derivative<R: Real>(
+        c: &Self::Coef<R>,
+        t: f64,
+        x: &StateOf<V, R>,
+        u: &InputOf<V, R>,
+        loads: Option<&RealLoads<R>>,
+    ) -> StateOf<V, R>;
+
+    /// Per lane: whether `x` is inside the model's domain with the water's velocity
+    /// `current_ned` ([`Vessel::check_domain`] says why not).
+    fn in_domain<R: Real>(c: &Self::Coef<R>, x: &StateOf<V, R>, current_ned: &[R; 3]) -> R::Mask;
+
+    /// Projection after each step, as [`Vessel::normalize`] (default: none).
+    #[inline(always)]
+    fn normalize<R: Real>(_c: &Self::Coef<R>, _x: &mut StateOf<V, R>) {}
+}
+
+/// The lane form of a model that has none yet: its fleets step vessel by vessel.
+#[derive(Clone, Copy, Debug)]
+pub struct NoLanes;
+
+impl<V: Vessel> LaneForm<V> for NoLanes {
+    const ACTIVE: bool = false;
+    type Coef<R: Real> = ();
+
+    fn coef<I: Isa>(_isa: I, _models: &[&V]) {}
+
+    fn derivative<R: Real>(
+        _c: &(),
+        _t: f64,
+        _x: &StateOf<V, R>,
+        _u: &InputOf<V, R>,
+        _loads: Option<&RealLoads<R>>,
+    ) -> StateOf<V, R> {
+        unreachable!("a fleet steps a model without a lane form vessel by vessel (LaneForm::ACTIVE is false)")
+    }
+
+    fn in_domain<R: Real>(_c: &(), _x: &StateOf<V, R>, _current_ned: &[R; 3]) -> R::Mask {
+        unreachable!("a fleet steps a model without a lane form vessel by vessel (LaneForm::ACTIVE is false)")
+    }
+}
+
+/// Declares a model's coefficient struct for its [`LaneForm`]: `pub struct Name<R> { pub a: R, … }`
+/// (one field per coefficient the equations read) and `Name::<f64>::gather(isa, &[&Name<f64>])`,
+/// which makes lane i hold the i-th model's values (a short list padded with its last).
+#[macro_export]
+macro_rules! lane_coefficients {
+    (
+        $(#[$meta:meta])*
+        $vis:vis struct $Name:ident { $( $(#[$fmeta:meta])* $field:ident ),* $(,)? }
+    ) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[allow(non_snake_case)]
+        $vis struct $Name<R> {
+            $( $(#[$fmeta])* pub $field: R, )*
+        }
+
+        impl $Name<f64> {
+            /// The coefficients of `models` as lanes: lane i holds `models[i]`'s (1 to W models;
+            /// the last fills the lanes beyond).
+            #[inline(always)]
+            pub fn gather<I: $crate::lanes::Isa>(isa: I, models: &[&$Name<f64>]) -> $Name<$crate::lanes::Lanes<I>> {
+                let mut a = [0.0f64; 8];
+                let n = models.len().min(8);
+                $Name {
+                    $( $field: {
+                        for (v, m) in a.iter_mut().zip(models) {
+                            *v = m.$field;
+                        }
+                        $crate::lanes::Lanes::gather(isa, &a[..n])
+                    }, )*
+                }
+            }
+        }
+    };
+}

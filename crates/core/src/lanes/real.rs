@@ -1,0 +1,284 @@
+//! [`Real`]: the number type model equations are written over, once, for one vessel (`f64`) and
+//! for W vessels in lanes ([`Lanes`]); [`RealVec`], a fixed-size vector of it (states, inputs).
+//!
+//! The arithmetic of both is IEEE 754 double precision operation by operation (no contraction
+//! into FMA), so an equation gives the same bits in a lane as in a scalar, except where it calls
+//! [`Real::sin_cos`]: the scalar uses the correctly reduced `f64::sin_cos`, the lanes the
+//! polynomial of [`super::sin_cos`] (within 2 ulp).
+
+use super::isa::Isa;
+use super::trig;
+use super::vector::{Lanes, Mask};
+use std::fmt::Debug;
+use std::ops::{Add, BitAnd, BitOr, Div, Index, IndexMut, Mul, Neg, Not, Sub};
+
+/// A real number, or W of them in lanes: the operators, `√`, `|·|`, sin/cos, comparisons giving
+/// a [`Real::Mask`] and masked selects (a branch of scalar code becomes a select: both sides are
+/// computed, each lane keeps its own).
+///
+/// Constants enter as `x * 0.5` or `x + 1.0` (an f64 on the right), or `x.lit(v)` for a lone one.
+pub trait Real:
+    Copy
+    + Send
+    + Sync
+    + Debug
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+{
+    /// Conditions, one per lane (`bool` for a scalar).
+    type Mask: Copy + BitAnd<Output = Self::Mask> + BitOr<Output = Self::Mask> + Not<Output = Self::Mask>;
+
+    /// The constant `v` in every lane (of the kind of `self`).
+    fn lit(self, v: f64) -> Self;
+    /// √x (correctly rounded).
+    fn sqrt(self) -> Self;
+    /// |x|.
+    fn abs(self) -> Self;
+    /// (sin x, cos x).
+    fn sin_cos(self) -> (Self, Self);
+    /// |x| with the sign of `sign`.
+    fn copysign(self, sign: Self) -> Self;
+    /// x < b (false for NaN).
+    fn lt(self, b: Self) -> Self::Mask;
+    /// x ≤ b (false for NaN).
+    fn le(self, b: Self) -> Self::Mask;
+    /// x ≥ b (false for NaN).
+    #[inline(always)]
+    fn ge(self, b: Self) -> Self::Mask {
+        b.le(self)
+    }
+    /// x = b (false for NaN).
+    #[inline(always)]
+    fn eq(self, b: Self) -> Self::Mask {
+        self.le(b) & b.le(self)
+    }
+    /// Where `m`: `a`, else `b`.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// Whether any lane of `m` is set.
+    fn any(m: Self::Mask) -> bool;
+    /// The lanes as f64 values, in `[..W]`.
+    fn lanes(self) -> [f64; 8];
+}
+
+impl Real for f64 {
+    type Mask = bool;
+
+    #[inline(always)]
+    fn lit(self, v: f64) -> f64 {
+        v
+    }
+    #[inline(always)]
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> f64 {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (f64, f64) {
+        f64::sin_cos(self)
+    }
+    #[inline(always)]
+    fn copysign(self, sign: f64) -> f64 {
+        f64::copysign(self, sign)
+    }
+    #[inline(always)]
+    fn lt(self, b: f64) -> bool {
+        self < b
+    }
+    #[inline(always)]
+    fn le(self, b: f64) -> bool {
+        self <= b
+    }
+    #[inline(always)]
+    fn select(m: bool, a: f64, b: f64) -> f64 {
+        if m {
+            a
+        } else {
+            b
+        }
+    }
+    #[inline(always)]
+    fn any(m: bool) -> bool {
+        m
+    }
+    #[inline(always)]
+    fn lanes(self) -> [f64; 8] {
+        [self; 8]
+    }
+}
+
+impl<I: Isa> Real for Lanes<I> {
+    type Mask = Mask<I>;
+
+    #[inline(always)]
+    fn lit(self, v: f64) -> Self {
+        self.splat_like(v)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Lanes::sqrt(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Lanes::abs(self)
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        trig::sin_cos(self)
+    }
+    #[inline(always)]
+    fn copysign(self, sign: Self) -> Self {
+        // sign ^ |sign| is the sign bit alone
+        let a = Lanes::abs(self);
+        a.xor(sign.xor(Lanes::abs(sign)))
+    }
+    #[inline(always)]
+    fn lt(self, b: Self) -> Mask<I> {
+        Lanes::lt(self, b)
+    }
+    #[inline(always)]
+    fn le(self, b: Self) -> Mask<I> {
+        Lanes::le(self, b)
+    }
+    #[inline(always)]
+    fn select(m: Mask<I>, a: Self, b: Self) -> Self {
+        Lanes::select(m, a, b)
+    }
+    #[inline(always)]
+    fn any(m: Mask<I>) -> bool {
+        m.any()
+    }
+    #[inline(always)]
+    fn lanes(self) -> [f64; 8] {
+        self.to_array()
+    }
+}
+
+/// `N` values of a [`Real`]: a state or input vector, for one vessel or W in lanes (structure of
+/// arrays: element j of every lane together). Adds and scales element by element, so the
+/// integrators step it like a state vector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RealVec<R, const N: usize>(pub [R; N]);
+
+/// A fixed-size vector of [`Real`] elements that integrators step: [`RealVec`] (the form every
+/// [`crate::vessel::StateVector`] has over any `R`, see its `Of`).
+pub trait RealVector<R: Real>:
+    Copy + Send + Sync + Debug + Add<Output = Self> + Mul<f64, Output = Self> + Index<usize, Output = R> + IndexMut<usize>
+{
+    /// Number of elements.
+    const DIM: usize;
+    /// Every element `v`.
+    fn filled(v: R) -> Self;
+    /// The elements.
+    fn as_slice(&self) -> &[R];
+    /// The elements, mutable.
+    fn as_mut_slice(&mut self) -> &mut [R];
+}
+
+impl<R: Real, const N: usize> RealVector<R> for RealVec<R, N> {
+    const DIM: usize = N;
+    #[inline(always)]
+    fn filled(v: R) -> Self {
+        RealVec([v; N])
+    }
+    #[inline(always)]
+    fn as_slice(&self) -> &[R] {
+        &self.0
+    }
+    #[inline(always)]
+    fn as_mut_slice(&mut self) -> &mut [R] {
+        &mut self.0
+    }
+}
+
+impl<R, const N: usize> Index<usize> for RealVec<R, N> {
+    type Output = R;
+    #[inline(always)]
+    fn index(&self, i: usize) -> &R {
+        &self.0[i]
+    }
+}
+
+impl<R, const N: usize> IndexMut<usize> for RealVec<R, N> {
+    #[inline(always)]
+    fn index_mut(&mut self, i: usize) -> &mut R {
+        &mut self.0[i]
+    }
+}
+
+impl<R: Real, const N: usize> Add for RealVec<R, N> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(mut self, b: Self) -> Self {
+        for i in 0..N {
+            self.0[i] = self.0[i] + b.0[i];
+        }
+        self
+    }
+}
+
+impl<R: Real, const N: usize> Mul<f64> for RealVec<R, N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(mut self, h: f64) -> Self {
+        for v in self.0.iter_mut() {
+            *v = *v * h;
+        }
+        self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::dispatch::{dispatch_at, LaneKernel, SimdLevel};
+    use super::*;
+
+    /// Scalar and lanes agree bit for bit on everything but sin/cos (within 2 ulp).
+    struct Agree;
+    impl LaneKernel for Agree {
+        type Output = ();
+        #[inline(always)]
+        fn run<I: Isa>(self, isa: I) {
+            let src = [1.5, -2.0, 0.0, -0.0, 7.25, -1e-300, 3.0e8, f64::NAN];
+            let x = Lanes::load(isa, &src);
+            let y = x.lit(-3.0);
+            for i in 0..I::W {
+                let s = src[i];
+                let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+                assert!(same(Real::copysign(y, x).lanes()[i], Real::copysign(-3.0, s)), "copysign {s}");
+                assert!(same(Real::sqrt(x.abs()).lanes()[i], s.abs().sqrt()));
+                let m = Real::select(Real::ge(x, y.lit(0.0)), x, y);
+                assert!(same(m.lanes()[i], f64::select(s >= 0.0, s, -3.0)));
+                let e = Real::select(Real::eq(x, x.lit(0.0)), y, x);
+                assert!(same(e.lanes()[i], f64::select(Real::eq(s, 0.0), -3.0, s)));
+                if s.is_finite() {
+                    let (sn, cs) = Real::sin_cos(x);
+                    let (sw, cw) = Real::sin_cos(s);
+                    for (got, want) in [(sn.lanes()[i], sw), (cs.lanes()[i], cw)] {
+                        let ulp = (want.abs() * f64::EPSILON).max(f64::MIN_POSITIVE);
+                        assert!((got - want).abs() <= 2.0 * ulp, "sin_cos({s}): {got} vs {want}");
+                    }
+                }
+            }
+            let v = RealVec([x, y]) * 0.5 + RealVec::filled(x.lit(1.0));
+            assert_eq!(v[1].lanes()[0], -0.5);
+        }
+    }
+
+    #[test]
+    fn lanes_compute_what_scalars_do() {
+        for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
+            dispatch_at(level, Agree);
+        }
+    }
+}
