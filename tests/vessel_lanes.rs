@@ -1,0 +1,149 @@
+//! Vessels in SIMD lanes: on every instruction-set path this CPU has (baseline, AVX2+FMA,
+//! AVX-512), a fleet of a model with a lane form (the Mariner)
+//! - ends a 600 s run within 1e-12 relative of the model's `f64` form integrated vessel by vessel
+//!   (the lanes compute sin/cos by their own polynomial, within 2 ulp, so positions differ at
+//!   round-off; measured 2.0e-16 on the baseline and AVX2+FMA paths),
+//! - gives each vessel bit for bit what a fleet of that vessel alone gives (lanes never mix, the
+//!   short last chunk is padded), with per-vessel parameters, a diverged neighbour frozen in its
+//!   lane, and Adams–Bashforth 2 with one vessel's history reset mid-run.
+//!
+//! One test in its own binary: it switches the process-wide path.
+
+use vesselsim::core::integrator::{ClassicRk4, Integrator, IntegratorState};
+use vesselsim::core::lanes::{set_simd_level, SimdLevel};
+use vesselsim::core::prelude::*;
+use vesselsim::core::vessels::mariner::MarinerParams;
+use vesselsim::core::vessels::{MarinerInput, MarinerState};
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+const DT: f64 = 0.1;
+
+/// Five Mariners with their own nominal speed and rudder command (one chunk of 4 and a padded one).
+fn models() -> Vec<(Mariner, f64)> {
+    [(7.7175, 10.0), (5.0, -20.0), (9.0, 35.0), (6.5, 5.0), (8.0, 0.0)]
+        .iter()
+        .map(|&(u0, rudder)| {
+            let m = Mariner::from_params(&MarinerParams { u0, ..MarinerParams::default() }).unwrap();
+            (m, rudder * DEG)
+        })
+        .collect()
+}
+
+fn fleet_of(ms: &[(Mariner, f64)], method: Method) -> Fleet<Mariner> {
+    let mut f =
+        Fleet::from_models(ms.iter().map(|(m, _)| m.clone()).collect(), StepConfig { dt: DT, method }, 7).unwrap();
+    for (i, (_, rudder)) in ms.iter().enumerate() {
+        f.set_input(i, MarinerInput::from([*rudder])).unwrap();
+    }
+    f
+}
+
+/// The `f64` form, vessel by vessel: RK4 of `Vessel::derivative`.
+fn scalar_run(m: &Mariner, rudder: f64, steps: u64) -> MarinerState {
+    let u = MarinerInput::from([rudder]);
+    let mut x = m.nominal_state();
+    let mut mem = IntegratorState::default();
+    for k in 0..steps {
+        x = ClassicRk4.step(&mut mem, k as f64 * DT, &x, DT, |t, x| m.derivative(t, x, &u, &Loads::ZERO));
+    }
+    x
+}
+
+fn bits(x: &MarinerState) -> Vec<u64> {
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
+/// NaN sway force from `t0` on.
+#[derive(Clone)]
+struct PoisonAfter(f64);
+
+impl Disturbance for PoisonAfter {
+    fn name(&self) -> &'static str {
+        "poison"
+    }
+    fn add_loads(&self, t: f64, _eta: &[f64; 6], _nu: &[f64; 6], loads: &mut Loads) {
+        if t >= self.0 {
+            loads.tau[1] = f64::NAN;
+        }
+    }
+    fn boxed_clone(&self) -> Box<dyn Disturbance> {
+        Box::new(self.clone())
+    }
+}
+
+fn check_path(level: SimdLevel) -> f64 {
+    let ms = models();
+
+    // 1. the lanes against the f64 form over 600 s
+    let mut fleet = fleet_of(&ms, Method::Rk4);
+    fleet.step(6000);
+    let mut worst = 0.0f64;
+    for (i, (m, rudder)) in ms.iter().enumerate() {
+        let want = scalar_run(m, *rudder, 6000);
+        let got = fleet.state(i).unwrap();
+        let scale = want.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        for k in 0..7 {
+            let d = (got[k] - want[k]).abs() / want[k].abs().max(1e-3 * scale);
+            worst = worst.max(d);
+        }
+    }
+    assert!(worst <= 1e-12, "{level:?}: lanes vs the f64 form, worst relative difference {worst:e}");
+
+    // 2. each vessel as if alone: per-vessel parameters, a padded last chunk
+    for (i, m) in ms.iter().enumerate() {
+        let mut alone = fleet_of(std::slice::from_ref(m), Method::Rk4);
+        alone.step(6000);
+        assert_eq!(bits(fleet.state(i).unwrap()), bits(alone.state(0).unwrap()), "{level:?}: vessel {i}");
+    }
+
+    // 3. a neighbour diverging in the same lane chunk changes nothing for the others
+    let mut poisoned = fleet_of(&ms, Method::Rk4);
+    poisoned.add_disturbance(2, Box::new(PoisonAfter(20.05))).unwrap();
+    poisoned.step(600);
+    let mut clean = fleet_of(&ms, Method::Rk4);
+    clean.step(600);
+    for i in [0, 1, 3, 4] {
+        assert_eq!(bits(poisoned.state(i).unwrap()), bits(clean.state(i).unwrap()), "{level:?}: vessel {i}");
+        assert!(!poisoned.status(i).unwrap().is_diverged());
+    }
+    match poisoned.status(2).unwrap() {
+        VesselStatus::Diverged { t, reason, .. } => {
+            assert!((t - 20.1).abs() < 1e-9 && reason.contains("non-finite"), "{t} {reason}")
+        }
+        s => panic!("{level:?}: vessel 2 is {s:?}"),
+    }
+    let mut until = fleet_of(&ms[2..3], Method::Rk4);
+    until.step(200);
+    assert_eq!(bits(poisoned.state(2).unwrap()), bits(until.state(0).unwrap()), "frozen at its last valid state");
+
+    // 4. Adams–Bashforth 2 with one vessel's history reset mid-run (the others keep theirs)
+    let mut ab2 = fleet_of(&ms, Method::AdamsBashforth2);
+    ab2.step(100);
+    let mut x = *ab2.state(1).unwrap();
+    x[2] = 0.01;
+    ab2.set_state(1, x).unwrap();
+    ab2.step(100);
+    for (i, m) in ms.iter().enumerate() {
+        let mut alone = fleet_of(std::slice::from_ref(m), Method::AdamsBashforth2);
+        alone.step(100);
+        if i == 1 {
+            alone.set_state(0, x).unwrap();
+        }
+        alone.step(100);
+        assert_eq!(bits(ab2.state(i).unwrap()), bits(alone.state(0).unwrap()), "{level:?}: AB2 vessel {i}");
+    }
+    worst
+}
+
+#[test]
+fn lanes_equal_the_scalar_form_and_never_mix_on_every_path() {
+    for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
+        if SimdLevel::capped(level) != level {
+            eprintln!("{level:?}: not on this CPU");
+            continue;
+        }
+        assert_eq!(set_simd_level(level), level);
+        let worst = check_path(level);
+        eprintln!("{level:?}: lanes vs the f64 form over 600 s, worst relative difference {worst:.2e}");
+    }
+}
