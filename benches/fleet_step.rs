@@ -1,13 +1,17 @@
 //! Fleet stepping throughput, end to end: the Mariner with RK4 at dt = 0.1 s for fleets of 1, 1000
-//! and 100 000 vessels (rayon's global pool: `RAYON_NUM_THREADS` or all cores), and on one thread
-//! the fleet against a bare hand-written RK4 loop over the same derivative (the cost of the fleet
-//! machinery: controller/disturbance hooks, divergence checks, integrator dispatch).
+//! and 100 000 vessels (rayon's global pool: `RAYON_NUM_THREADS` or all cores); every model of the
+//! registry on one thread, in SIMD lanes and vessel by vessel where it has a lane form; on one
+//! thread the fleet against bare hand-written RK4 loops over the same derivative, scalar and in
+//! lanes of 4 or 8 vessels (the cost of the fleet machinery: controller/disturbance hooks,
+//! divergence checks, integrator dispatch); each disturbance; per-vessel parameters.
 //!
 //! `cargo bench --bench fleet_step`; throughput is reported in vessel-steps per second.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
 use vesselsim::core::prelude::*;
+use vesselsim::core::lane_form::LaneForm;
+use vesselsim::core::lanes::{dispatch, simd_level, Isa, LaneKernel, Lanes, RealVec};
 use vesselsim::core::vessels::{MarinerInput, MarinerState};
 
 const DT: f64 = 0.1;
@@ -52,6 +56,43 @@ fn bare_rk4(model: &Mariner, xs: &mut [MarinerState], u: &MarinerInput, steps: u
     }
 }
 
+/// The same work written by hand over lanes: RK4 of the Mariner's lane form, W vessels at a time
+/// on the CPU's best SIMD path, the states of each chunk of W vessels kept as 7 lane arrays.
+struct LaneRk4<'a> {
+    model: &'a Mariner,
+    chunks: &'a mut [[[f64; 8]; 7]],
+    u: f64,
+    steps: u64,
+    k0: u64,
+}
+
+impl LaneKernel for LaneRk4<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<I: Isa>(self, isa: I) {
+        let c = <Mariner as LaneForm<Mariner>>::coef(isa, &vec![self.model; I::W]);
+        let u = RealVec([Lanes::splat(isa, self.u)]);
+        for xs in self.chunks.iter_mut() {
+            let mut x = RealVec([Lanes::splat(isa, 0.0); 7]);
+            for j in 0..7 {
+                x[j] = Lanes::from_array(isa, &xs[j]);
+            }
+            for k in self.k0..self.k0 + self.steps {
+                let t = k as f64 * DT;
+                let f = |t: f64, x: &RealVec<Lanes<I>, 7>| <Mariner as LaneForm<Mariner>>::derivative(&c, t, x, &u, None);
+                let k1 = f(t, &x);
+                let k2 = f(t + 0.5 * DT, &(x + k1 * (0.5 * DT)));
+                let k3 = f(t + 0.5 * DT, &(x + k2 * (0.5 * DT)));
+                let k4 = f(t + DT, &(x + k3 * DT));
+                x = x + (k1 * (DT / 6.0) + k2 * (DT / 3.0) + k3 * (DT / 3.0) + k4 * (DT / 6.0));
+            }
+            for j in 0..7 {
+                xs[j] = x[j].to_array();
+            }
+        }
+    }
+}
+
 fn machinery_overhead(c: &mut Criterion) {
     let n = 1000;
     let mut g = c.benchmark_group("one_thread_1000_vessels");
@@ -59,6 +100,23 @@ fn machinery_overhead(c: &mut Criterion) {
     g.throughput(Throughput::Elements(n as u64 * LONG_STEPS));
     let mut fleet = rudder_fleet(n, Some(1));
     g.bench_function("fleet", |b| b.iter(|| fleet.step(LONG_STEPS)));
+    let mut by_vessel = rudder_fleet(n, Some(1));
+    by_vessel.set_lanes(false);
+    g.bench_function("fleet_vessel_by_vessel", |b| b.iter(|| by_vessel.step(LONG_STEPS)));
+    {
+        let model = Mariner::default();
+        let mut x0 = [[0.0; 8]; 7];
+        x0[0] = [model.u0(); 8];
+        let mut chunks = vec![x0; n / simd_level().width()];
+        let mut k0 = 0;
+        g.bench_function(format!("bare_rk4_lanes/{}", simd_level().name()), |b| {
+            b.iter(|| {
+                let k = LaneRk4 { model: &model, chunks: &mut chunks, u: 10f64.to_radians(), steps: LONG_STEPS, k0 };
+                dispatch(black_box(k));
+                k0 += LONG_STEPS;
+            })
+        });
+    }
     let model = Mariner::default();
     let mut xs = vec![model.nominal_state(); n];
     let u = MarinerInput::from([10f64.to_radians()]);
@@ -69,6 +127,34 @@ fn machinery_overhead(c: &mut Criterion) {
             k0 += LONG_STEPS;
         })
     });
+    g.finish();
+}
+
+/// Every model of the registry, 1000 vessels on one thread (RK4, dt 0.1 s, nominal commands
+/// and 10° of rudder): in SIMD lanes and vessel by vessel where the model has a lane form.
+fn every_model(c: &mut Criterion) {
+    let n = 1000;
+    let mut g = c.benchmark_group("every_model_one_thread");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(n as u64 * STEPS));
+    for name in vesselsim::registry::model_names() {
+        let factory = vesselsim::registry::model(name, &Default::default()).unwrap();
+        let mut fleet = factory.fleet(n, StepConfig { dt: DT, method: Method::Rk4 }, 0).unwrap();
+        fleet.set_threads(Some(1)).unwrap();
+        let info = fleet.info();
+        let mut u = info.nominal_input.clone();
+        if let Some(r) = info.rudder {
+            u[r.command] = 10f64.to_radians();
+        }
+        fleet.set_inputs(&u).unwrap();
+        if fleet.in_lanes() {
+            g.bench_function(format!("{name}/lanes"), |b| b.iter(|| fleet.step(STEPS)));
+            fleet.set_lanes(false);
+            g.bench_function(format!("{name}/vessel_by_vessel"), |b| b.iter(|| fleet.step(STEPS)));
+        } else {
+            g.bench_function(name, |b| b.iter(|| fleet.step(STEPS)));
+        }
+    }
     g.finish();
 }
 
@@ -179,5 +265,5 @@ fn per_vessel_parameters(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, fleet_sizes, machinery_overhead, disturbance_cost, per_vessel_parameters);
+criterion_group!(benches, fleet_sizes, every_model, machinery_overhead, disturbance_cost, per_vessel_parameters);
 criterion_main!(benches);

@@ -181,6 +181,10 @@ enum Command {
         /// dispersed parameters uses), to measure its cost against the shared model.
         #[arg(long)]
         per_vessel: bool,
+        /// Step vessel by vessel even where the model has a lane form (SIMD lanes of vessels),
+        /// to measure the lanes against the scalar path.
+        #[arg(long)]
+        no_lanes: bool,
         /// Print JSON: {"vessel_steps_per_s", "ns_per_vessel_step", ...}.
         #[arg(long)]
         json: bool,
@@ -312,6 +316,7 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             integrator,
             dt,
             per_vessel,
+            no_lanes,
             json,
         } => {
             let r = match scenario {
@@ -336,6 +341,7 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
                         method,
                         dt,
                         per_vessel,
+                        lanes: !no_lanes,
                     };
                     measure_disturbed(&spec, &disturbances)?
                 }
@@ -774,6 +780,9 @@ pub struct BenchResult {
     pub disturbances: Vec<String>,
     /// The instruction-set path of the lane code: `baseline`, `avx2`, `avx512`.
     pub simd: String,
+    /// Vessels were stepped in SIMD lanes (the model has a lane form and `--no-lanes` was not
+    /// given); otherwise vessel by vessel.
+    pub lanes: bool,
     /// Wall time (s).
     pub wall_s: f64,
     /// Throughput.
@@ -802,6 +811,8 @@ pub struct BenchSpec<'a> {
     pub dt: f64,
     /// Every vessel its own model copy.
     pub per_vessel: bool,
+    /// Step in SIMD lanes where the model has a lane form (false: vessel by vessel).
+    pub lanes: bool,
 }
 
 /// Step `vessels` of `vessel` for `steps` steps with a constant 10 deg rudder (no controller,
@@ -815,7 +826,7 @@ pub fn measure(
     dt: f64,
     per_vessel: bool,
 ) -> Result<BenchResult, Error> {
-    measure_disturbed(&BenchSpec { vessel, vessels, steps, threads, method, dt, per_vessel }, &[])
+    measure_disturbed(&BenchSpec { vessel, vessels, steps, threads, method, dt, per_vessel, lanes: true }, &[])
 }
 
 /// `KIND` or `KIND:KEY=VALUE,...` as a disturbance (checked by building it).
@@ -832,13 +843,14 @@ pub fn parse_disturbance(text: &str) -> Result<(String, ParamMap), Error> {
 /// As [`measure`], with `disturbances` (kind, parameters) on every vessel: each vessel draws its
 /// own realisation (one untimed warm-up step draws them), or one for all with `shared = true`.
 pub fn measure_disturbed(spec: &BenchSpec, disturbances: &[(String, ParamMap)]) -> Result<BenchResult, Error> {
-    let BenchSpec { vessel, vessels, steps, threads, method, dt, per_vessel } = *spec;
+    let BenchSpec { vessel, vessels, steps, threads, method, dt, per_vessel, lanes } = *spec;
     if vessels == 0 || steps == 0 {
         return Err(Error::Param(crate::params::ParamError::new("vessels/steps", "must be >= 1")));
     }
     let factory = registry::model(vessel, &ParamMap::new())?;
     let mut fleet = factory.fleet(vessels, StepConfig { dt, method }, 0)?;
     fleet.set_threads(threads)?;
+    fleet.set_lanes(lanes);
     if per_vessel {
         // every vessel its own copy: the first scalar parameter set to its own value, per vessel
         let decls = fleet.param_decls();
@@ -876,6 +888,7 @@ pub fn measure_disturbed(spec: &BenchSpec, disturbances: &[(String, ParamMap)]) 
         dt,
         disturbances: disturbances.iter().map(|(k, _)| k.clone()).collect(),
         simd: vesselsim_core::lanes::simd_level().name().to_string(),
+        lanes: fleet.in_lanes(),
         wall_s,
         vessel_steps_per_s: vs / wall_s,
         ns_per_vessel_step: wall_s * 1e9 / vs,
@@ -917,6 +930,7 @@ pub fn measure_scenario(path: &Path, steps: Option<u64>, threads: Option<usize>)
         dt: sc.dt,
         disturbances: kinds,
         simd: vesselsim_core::lanes::simd_level().name().to_string(),
+        lanes: fleets.iter().all(|f| f.in_lanes()),
         wall_s,
         vessel_steps_per_s: vs / wall_s,
         ns_per_vessel_step: wall_s * 1e9 / vs,
@@ -931,7 +945,7 @@ fn print_bench(r: &BenchResult, json: bool) {
         let with =
             if r.disturbances.is_empty() { String::new() } else { format!(" with {}", r.disturbances.join(", ")) };
         out!(
-            "{} x {} steps of {}{}{} ({}, dt {} s) on {} thread(s), simd {}: {:.3} s, {:.4e} vessel-steps/s, {:.1} ns per vessel-step",
+            "{} x {} steps of {}{}{} ({}, dt {} s) on {} thread(s), simd {}, {}: {:.3} s, {:.4e} vessel-steps/s, {:.1} ns per vessel-step",
             r.vessels,
             r.steps,
             r.vessel,
@@ -941,6 +955,7 @@ fn print_bench(r: &BenchResult, json: bool) {
             r.dt,
             r.threads,
             r.simd,
+            if r.lanes { "vessels in lanes" } else { "vessel by vessel" },
             r.wall_s,
             r.vessel_steps_per_s,
             r.ns_per_vessel_step

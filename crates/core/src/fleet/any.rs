@@ -77,6 +77,10 @@ pub trait AnyFleet: Send + Sync {
     fn set_threads(&mut self, threads: Option<usize>) -> CoreResult<()>;
     /// Advance `n_steps`.
     fn step(&mut self, n_steps: u64);
+    /// Whether stepping evaluates vessels in SIMD lanes (see [`Fleet::in_lanes`]).
+    fn in_lanes(&self) -> bool;
+    /// Turn the lanes off or on again (see [`Fleet::set_lanes`]).
+    fn set_lanes(&mut self, on: bool);
     /// Snapshot of the fleet.
     fn snapshot(&self, snap: &mut Snapshot);
     /// Snapshot of the vessels at `rows` (None: all), in that order.
@@ -312,6 +316,12 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
     }
     fn step(&mut self, n_steps: u64) {
         Fleet::step(self, n_steps)
+    }
+    fn in_lanes(&self) -> bool {
+        Fleet::in_lanes(self)
+    }
+    fn set_lanes(&mut self, on: bool) {
+        Fleet::set_lanes(self, on)
     }
     fn snapshot(&self, snap: &mut Snapshot) {
         Fleet::snapshot(self, snap)

@@ -96,6 +96,7 @@ pub struct Fleet<V: Vessel> {
     first_index: u64,
     pool: Option<Arc<rayon::ThreadPool>>,
     metrics: Arc<[MetricSpec]>,
+    lanes: bool,
 }
 
 /// Smallest number of vessels one rayon task steps.
@@ -130,6 +131,7 @@ impl<V: Vessel> Fleet<V> {
             first_index: 0,
             pool: None,
             metrics: Arc::new([]),
+            lanes: true,
         }
     }
 
@@ -303,6 +305,19 @@ impl<V: Vessel> Fleet<V> {
         Ok(())
     }
 
+    /// True if [`Fleet::step`] evaluates vessels in SIMD lanes: the model has a lane form and
+    /// [`Fleet::set_lanes`] did not turn them off.
+    pub fn in_lanes(&self) -> bool {
+        <V::Lanes as LaneForm<V>>::ACTIVE && self.lanes
+    }
+
+    /// Step vessel by vessel (`false`) even where the model has a lane form, or in lanes again
+    /// (`true`, the default): for comparing the two paths (benches, tests). The model's `f64`
+    /// form then computes sin/cos with `f64::sin_cos`, so results differ at round-off.
+    pub fn set_lanes(&mut self, on: bool) {
+        self.lanes = on;
+    }
+
     /// `x` must be finite and, with the current the vessel's disturbances impose at t, inside
     /// its model's domain.
     fn check_state(&self, i: usize, x: &V::State) -> CoreResult<()> {
@@ -399,7 +414,7 @@ impl<V: Vessel> Fleet<V> {
         if n_steps == 0 {
             return;
         }
-        if <V::Lanes as LaneForm<V>>::ACTIVE {
+        if self.in_lanes() {
             return self.step_lanes(n_steps);
         }
         let models: &[V] = &self.models;
