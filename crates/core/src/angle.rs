@@ -40,10 +40,12 @@ pub fn ssa_deg(angle_deg: f64) -> f64 {
     (a - (a / 360.0).floor() * 360.0) - 180.0
 }
 
-/// Symmetric saturation min(max(x, −x_max), x_max); `x_max` must be > 0.
-#[inline]
-pub fn sat(x: f64, x_max: f64) -> f64 {
-    x.clamp(-x_max, x_max)
+/// Symmetric saturation min(max(x, −x_max), x_max) (`x_max` > 0; NaN stays NaN), for one value
+/// or per lane (masked selects).
+#[inline(always)]
+pub fn sat<R: Real>(x: R, x_max: R) -> R {
+    let lo = -x_max;
+    R::select(x_max.lt(x), x_max, R::select(x.lt(lo), lo, x))
 }
 
 /// The inline limiter of the MSS ship models: if |x| ≥ x_max then x := sign(x) x_max

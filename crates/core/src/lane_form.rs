@@ -61,8 +61,13 @@ pub trait LaneForm<V: Vessel>: 'static {
     ) -> StateOf<V, R>;
 
     /// Per lane: whether `x` is inside the model's domain with the water's velocity
-    /// `current_ned` ([`Vessel::check_domain`] says why not).
-    fn in_domain<R: Real>(c: &Self::Coef<R>, x: &StateOf<V, R>, current_ned: &[R; 3]) -> R::Mask;
+    /// `current_ned` ([`Vessel::check_domain`] says why not). Default: a model whose domain is
+    /// every finite state (true for every finite lane).
+    #[inline(always)]
+    fn in_domain<R: Real>(_c: &Self::Coef<R>, x: &StateOf<V, R>, _current_ned: &[R; 3]) -> R::Mask {
+        let zero = x[0] * 0.0;
+        zero.eq(zero)
+    }
 
     /// Projection after each step, as [`Vessel::normalize`] (default: none).
     #[inline(always)]

@@ -3,7 +3,10 @@
 
 use crate::error::{CoreError, CoreResult};
 use crate::params::{check_all, ParamSet, ANY, POSITIVE};
-use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
+use crate::angle::sat;
+use crate::lane_form::{LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::SVector;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -38,17 +41,28 @@ impl Default for RudderServo {
     }
 }
 
-impl RudderServo {
-    #[inline(always)]
-    fn rate(&self, delta_c: f64, delta: f64) -> f64 {
-        (delta_c.clamp(-self.max_angle, self.max_angle) - delta).clamp(-self.max_rate, self.max_rate)
-    }
+/// δ̇ of the servo with angle limit `max_angle` and rate limit `max_rate`.
+#[inline(always)]
+fn servo_rate<R: Real>(max_angle: R, max_rate: R, delta_c: R, delta: R) -> R {
+    sat(sat(delta_c, max_angle) - delta, max_rate)
 }
 
 /// Cubic H(r) = h₃r³ + h₂r² + h₁r + h₀ with coefficients [h₃, h₂, h₁, h₀].
 #[inline(always)]
-fn cubic(h: &[f64; 4], r: f64) -> f64 {
+fn cubic<R: Real>(h: [R; 4], r: R) -> R {
     ((h[0] * r + h[1]) * r + h[2]) * r + h[3]
+}
+
+crate::lane_coefficients! {
+    /// What the first-order equations read: K (1/s), T (s), H_N = [n3 n2 n1 n0], speed U (m/s)
+    /// and the servo's limits (rad, rad/s).
+    pub struct Nomoto1Coef { k, t, n3, n2, n1, n0, speed, max_angle, max_rate }
+}
+
+crate::lane_coefficients! {
+    /// What the second-order equations read: K (1/s), T1·T2 (s²), T1 + T2 (s), T3 (s),
+    /// K·H_B = [kh3 kh2 kh1 kh0], speed U (m/s) and the servo's limits (rad, rad/s).
+    pub struct Nomoto2Coef { k, t1_t2, t1_plus_t2, t3, kh3, kh2, kh1, kh0, speed, max_angle, max_rate }
 }
 
 crate::model_params! {
@@ -213,8 +227,55 @@ impl<P: FirstOrderSet> Nomoto1<P> {
 
     /// ṙ = (K δ − H_N(r))/T.
     pub fn r_dot(&self, r: f64, delta: f64) -> f64 {
-        (self.k * delta - cubic(&self.h, r)) / self.t
+        first_order_r_dot(&self.coef(), r, delta)
     }
+
+    /// The coefficients as the equations read them (from the public fields, as they are now).
+    #[inline(always)]
+    pub fn coef(&self) -> Nomoto1Coef<f64> {
+        let [n3, n2, n1, n0] = self.h;
+        let RudderServo { max_angle, max_rate } = self.servo;
+        Nomoto1Coef { k: self.k, t: self.t, n3, n2, n1, n0, speed: self.speed, max_angle, max_rate }
+    }
+}
+
+/// ṙ = (K δ − H_N(r))/T.
+#[inline(always)]
+fn first_order_r_dot<R: Real>(c: &Nomoto1Coef<R>, r: R, delta: R) -> R {
+    (c.k * delta - cubic([c.n3, c.n2, c.n1, c.n0], r)) / c.t
+}
+
+impl<P: FirstOrderSet> LaneForm<Nomoto1<P>> for Nomoto1<P> {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = Nomoto1Coef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> Nomoto1Coef<Lanes<I>> {
+        let mut c = [models[0].coef(); 8];
+        for (ci, m) in c.iter_mut().zip(models) {
+            *ci = m.coef();
+        }
+        let refs: [&Nomoto1Coef<f64>; 8] = std::array::from_fn(|i| &c[i]);
+        Nomoto1Coef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &Nomoto1Coef<R>,
+        _t: f64,
+        x: &RealVec<R, 5>,
+        u: &RealVec<R, 1>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 5> {
+        let (s, co) = x[0].sin_cos();
+        let (mut xd, mut yd) = (c.speed * co, c.speed * s);
+        if let Some(l) = loads {
+            xd = xd + l.current_ned[0];
+            yd = yd + l.current_ned[1];
+        }
+        RealVec([x[1], first_order_r_dot(c, x[1], x[2]), servo_rate(c.max_angle, c.max_rate, u[0], x[2]), xd, yd])
+    }
+
 }
 
 impl<P: FirstOrderSet> Default for Nomoto1<P> {
@@ -239,8 +300,7 @@ impl Nomoto1<NorrbinParams> {
 }
 
 impl<P: FirstOrderSet> Vessel for Nomoto1<P> {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = Nomoto1State;
     type Input = NomotoInput;
@@ -283,15 +343,15 @@ impl<P: FirstOrderSet> Vessel for Nomoto1<P> {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &Nomoto1State, u: &NomotoInput, loads: &Loads) -> Nomoto1State {
-        let (s, c) = x[0].sin_cos();
-        Nomoto1State::from([
-            x[1],
-            self.r_dot(x[1], x[2]),
-            self.servo.rate(u[0], x[2]),
-            self.speed * c + loads.current_ned[0],
-            self.speed * s + loads.current_ned[1],
-        ])
+    fn derivative(&self, t: f64, x: &Nomoto1State, u: &NomotoInput, loads: &Loads) -> Nomoto1State {
+        let l = RealLoads::of(loads);
+        Nomoto1State::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef(),
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     fn eta(&self, x: &Nomoto1State) -> [f64; 6] {
@@ -346,9 +406,69 @@ impl<P: SecondOrderSet> Nomoto2<P> {
 
     /// (ṙ, ξ̇) at (r, ξ, δ).
     pub fn rates(&self, r: f64, xi: f64, delta: f64) -> (f64, f64) {
-        let r_dot = (xi + self.k * self.t3 * delta) / self.t1_t2;
-        (r_dot, self.k * delta - cubic(&self.kh, r) - self.t1_plus_t2 * r_dot)
+        second_order_rates(&self.coef(), r, xi, delta)
     }
+
+    /// The coefficients as the equations read them (from the public fields, as they are now).
+    #[inline(always)]
+    pub fn coef(&self) -> Nomoto2Coef<f64> {
+        let [kh3, kh2, kh1, kh0] = self.kh;
+        let RudderServo { max_angle, max_rate } = self.servo;
+        Nomoto2Coef {
+            k: self.k,
+            t1_t2: self.t1_t2,
+            t1_plus_t2: self.t1_plus_t2,
+            t3: self.t3,
+            kh3,
+            kh2,
+            kh1,
+            kh0,
+            speed: self.speed,
+            max_angle,
+            max_rate,
+        }
+    }
+}
+
+/// (ṙ, ξ̇) at (r, ξ, δ): ṙ = (ξ + K T3 δ)/(T1T2), ξ̇ = K δ − K H_B(r) − (T1 + T2) ṙ.
+#[inline(always)]
+fn second_order_rates<R: Real>(c: &Nomoto2Coef<R>, r: R, xi: R, delta: R) -> (R, R) {
+    let r_dot = (xi + c.k * c.t3 * delta) / c.t1_t2;
+    (r_dot, c.k * delta - cubic([c.kh3, c.kh2, c.kh1, c.kh0], r) - c.t1_plus_t2 * r_dot)
+}
+
+impl<P: SecondOrderSet> LaneForm<Nomoto2<P>> for Nomoto2<P> {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = Nomoto2Coef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> Nomoto2Coef<Lanes<I>> {
+        let mut c = [models[0].coef(); 8];
+        for (ci, m) in c.iter_mut().zip(models) {
+            *ci = m.coef();
+        }
+        let refs: [&Nomoto2Coef<f64>; 8] = std::array::from_fn(|i| &c[i]);
+        Nomoto2Coef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &Nomoto2Coef<R>,
+        _t: f64,
+        x: &RealVec<R, 6>,
+        u: &RealVec<R, 1>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 6> {
+        let (r_dot, xi_dot) = second_order_rates(c, x[1], x[2], x[3]);
+        let (s, co) = x[0].sin_cos();
+        let (mut xd, mut yd) = (c.speed * co, c.speed * s);
+        if let Some(l) = loads {
+            xd = xd + l.current_ned[0];
+            yd = yd + l.current_ned[1];
+        }
+        RealVec([x[1], r_dot, xi_dot, servo_rate(c.max_angle, c.max_rate, u[0], x[3]), xd, yd])
+    }
+
 }
 
 impl<P: SecondOrderSet> Default for Nomoto2<P> {
@@ -373,8 +493,7 @@ impl Nomoto2<BechParams> {
 }
 
 impl<P: SecondOrderSet> Vessel for Nomoto2<P> {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = Nomoto2State;
     type Input = NomotoInput;
@@ -420,17 +539,15 @@ impl<P: SecondOrderSet> Vessel for Nomoto2<P> {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &Nomoto2State, u: &NomotoInput, loads: &Loads) -> Nomoto2State {
-        let (r_dot, xi_dot) = self.rates(x[1], x[2], x[3]);
-        let (s, c) = x[0].sin_cos();
-        Nomoto2State::from([
-            x[1],
-            r_dot,
-            xi_dot,
-            self.servo.rate(u[0], x[3]),
-            self.speed * c + loads.current_ned[0],
-            self.speed * s + loads.current_ned[1],
-        ])
+    fn derivative(&self, t: f64, x: &Nomoto2State, u: &NomotoInput, loads: &Loads) -> Nomoto2State {
+        let l = RealLoads::of(loads);
+        Nomoto2State::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef(),
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     fn eta(&self, x: &Nomoto2State) -> [f64; 6] {

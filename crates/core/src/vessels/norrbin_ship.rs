@@ -2,7 +2,10 @@
 //! the frigate and the Zeefakkel (MSS `frigate.m`, `zeefakkel.m`; specs `frigate.md`,
 //! `zeefakkel.md`).
 
-use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
+use crate::angle::sat;
+use crate::lane_form::{LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 
 /// State `[psi r delta x y]` (rad, rad/s, rad, m, m): the source's implied state [ψ r δ], plus the
 /// position from ẋ = U cos ψ, ẏ = U sin ψ so the craft can be tracked and logged.
@@ -153,10 +156,60 @@ impl<P: NorrbinCraft> NorrbinShip<P> {
 
     /// The source function: (ψ̇, ṙ, δ̇) from r, δ, δ_c and the yaw disturbance d_r.
     pub fn native_derivative(&self, r: f64, delta: f64, delta_c: f64, d_r: f64) -> [f64; 3] {
-        let [dmax, ddmax, t_delta] = self.servo;
-        let dc = delta_c.clamp(-dmax, dmax);
-        let delta_dot = ((dc - delta) / t_delta).clamp(-ddmax, ddmax);
-        [r, (1.0 / self.t) * (self.k * delta + d_r - self.n3 * r * r * r - r), delta_dot]
+        native(&self.coef(), r, delta, delta_c, d_r)
+    }
+
+    #[inline(always)]
+    fn coef(&self) -> NorrbinCoef<f64> {
+        let [delta_max, ddelta_max, t_delta] = self.servo;
+        NorrbinCoef { speed: self.speed, k: self.k, t: self.t, n3: self.n3, delta_max, ddelta_max, t_delta }
+    }
+}
+
+crate::lane_coefficients! {
+    /// What the equations read: speed U (m/s), K (1/s), T (s), n3 (s²/rad²) at that speed, the
+    /// rudder limits (rad, rad/s) and servo time constant (s).
+    pub struct NorrbinCoef { speed, k, t, n3, delta_max, ddelta_max, t_delta }
+}
+
+/// (ψ̇, ṙ, δ̇) from r, δ, δ_c and the yaw disturbance d_r (in units of K δ).
+#[inline(always)]
+fn native<R: Real>(c: &NorrbinCoef<R>, r: R, delta: R, delta_c: R, d_r: R) -> [R; 3] {
+    let dc = sat(delta_c, c.delta_max);
+    let delta_dot = sat((dc - delta) / c.t_delta, c.ddelta_max);
+    [r, (r.lit(1.0) / c.t) * (c.k * delta + d_r - c.n3 * r * r * r - r), delta_dot]
+}
+
+impl<P: NorrbinCraft> LaneForm<NorrbinShip<P>> for NorrbinShip<P> {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = NorrbinCoef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> NorrbinCoef<Lanes<I>> {
+        let mut c = [models[0].coef(); 8];
+        for (ci, m) in c.iter_mut().zip(models) {
+            *ci = m.coef();
+        }
+        let refs: [&NorrbinCoef<f64>; 8] = std::array::from_fn(|i| &c[i]);
+        NorrbinCoef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &NorrbinCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 5>,
+        u: &RealVec<R, 1>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 5> {
+        let [psi_dot, r_dot, delta_dot] = native(c, x[1], x[2], u[0], x[0].lit(0.0));
+        let (s, co) = x[0].sin_cos();
+        let (mut xd, mut yd) = (c.speed * co, c.speed * s);
+        if let Some(l) = loads {
+            xd = xd + l.current_ned[0];
+            yd = yd + l.current_ned[1];
+        }
+        RealVec([psi_dot, r_dot, delta_dot, xd, yd])
     }
 }
 
@@ -175,8 +228,7 @@ impl NorrbinShip<ZeefakkelParams> {
 }
 
 impl<P: NorrbinCraft> Vessel for NorrbinShip<P> {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = NorrbinState;
     type Input = NorrbinInput;
@@ -233,16 +285,15 @@ impl<P: NorrbinCraft> Vessel for NorrbinShip<P> {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &NorrbinState, u: &NorrbinInput, loads: &Loads) -> NorrbinState {
-        let [psi_dot, r_dot, delta_dot] = self.native_derivative(x[1], x[2], u[0], 0.0);
-        let (s, c) = x[0].sin_cos();
-        NorrbinState::from([
-            psi_dot,
-            r_dot,
-            delta_dot,
-            self.speed * c + loads.current_ned[0],
-            self.speed * s + loads.current_ned[1],
-        ])
+    fn derivative(&self, t: f64, x: &NorrbinState, u: &NorrbinInput, loads: &Loads) -> NorrbinState {
+        let l = RealLoads::of(loads);
+        NorrbinState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef(),
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]
