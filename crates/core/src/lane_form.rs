@@ -99,20 +99,22 @@ impl<V: Vessel> LaneForm<V> for NoLanes {
     }
 }
 
-/// Declares a model's coefficient struct for its [`LaneForm`]: `pub struct Name<R> { pub a: R, … }`
-/// (one field per coefficient the equations read) and `Name::<f64>::gather(isa, &[&Name<f64>])`,
-/// which makes lane i hold the i-th model's values (a short list padded with its last).
+/// Declares a model's coefficient struct for its [`LaneForm`]: `pub struct Name<R> { pub a: R, …,
+/// pub m: [R; 9], … }` (scalar coefficients, then after a `;` fixed-size arrays such as matrices
+/// stored row by row) and `Name::<f64>::gather(isa, &[&Name<f64>])`, which makes lane i hold the
+/// i-th model's values (a short list padded with its last).
 #[macro_export]
 macro_rules! lane_coefficients {
     (
         $(#[$meta:meta])*
-        $vis:vis struct $Name:ident { $( $(#[$fmeta:meta])* $field:ident ),* $(,)? }
+        $vis:vis struct $Name:ident { $( $field:ident ),* $(,)? $( ; $( $afield:ident [$n:literal] ),* $(,)? )? }
     ) => {
         $(#[$meta])*
         #[derive(Clone, Copy, Debug, PartialEq)]
         #[allow(non_snake_case)]
         $vis struct $Name<R> {
-            $( $(#[$fmeta])* pub $field: R, )*
+            $( #[allow(missing_docs)] pub $field: R, )*
+            $( $( #[allow(missing_docs)] pub $afield: [R; $n], )* )?
         }
 
         impl $Name<f64> {
@@ -129,6 +131,16 @@ macro_rules! lane_coefficients {
                         }
                         $crate::lanes::Lanes::gather(isa, &a[..n])
                     }, )*
+                    $( $( $afield: {
+                        let mut out = [$crate::lanes::Lanes::splat(isa, 0.0); $n];
+                        for (k, o) in out.iter_mut().enumerate() {
+                            for (v, m) in a.iter_mut().zip(models) {
+                                *v = m.$afield[k];
+                            }
+                            *o = $crate::lanes::Lanes::gather(isa, &a[..n]);
+                        }
+                        out
+                    }, )* )?
                 }
             }
         }

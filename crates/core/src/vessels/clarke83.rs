@@ -5,8 +5,10 @@ use crate::added_mass::surge_added_mass_soding;
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::{CoreError, CoreResult};
 use crate::params::{check_all, POSITIVE};
-use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
-use nalgebra::{Matrix3, SVector, Vector3};
+use crate::lane_form::{LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
+use nalgebra::{Matrix3, SVector};
 
 /// State `[u v r x y psi]` (m/s, m/s, rad/s, m, m, rad); u total surge speed over ground.
 pub type Clarke83State = SVector<f64, 6>;
@@ -159,11 +161,87 @@ impl Clarke83 {
     pub fn matrices(&self) -> (&Matrix3<f64>, &Matrix3<f64>) {
         (&self.m, &self.n)
     }
+
+    #[inline(always)]
+    fn coef(&self) -> Clarke83Coef<f64> {
+        let (a, n) = (&self.minv, &self.n);
+        Clarke83Coef {
+            a00: a[(0, 0)],
+            a01: a[(0, 1)],
+            a02: a[(0, 2)],
+            a10: a[(1, 0)],
+            a11: a[(1, 1)],
+            a12: a[(1, 2)],
+            a20: a[(2, 0)],
+            a21: a[(2, 1)],
+            a22: a[(2, 2)],
+            n00: n[(0, 0)],
+            n01: n[(0, 1)],
+            n02: n[(0, 2)],
+            n10: n[(1, 0)],
+            n11: n[(1, 1)],
+            n12: n[(1, 2)],
+            n20: n[(2, 0)],
+            n21: n[(2, 1)],
+            n22: n[(2, 2)],
+        }
+    }
+}
+
+crate::lane_coefficients! {
+    /// What the equations read: M⁻¹ = [a_ij] and N = [n_ij] (row i, column j).
+    pub struct Clarke83Coef { a00, a01, a02, a10, a11, a12, a20, a21, a22, n00, n01, n02, n10, n11, n12, n20, n21, n22 }
+}
+
+impl LaneForm<Clarke83> for Clarke83 {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = Clarke83Coef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> Clarke83Coef<Lanes<I>> {
+        let mut c = [models[0].coef(); 8];
+        for (ci, m) in c.iter_mut().zip(models) {
+            *ci = m.coef();
+        }
+        let refs: [&Clarke83Coef<f64>; 8] = std::array::from_fn(|i| &c[i]);
+        Clarke83Coef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    /// ν̇_r = M⁻¹(τ + τ_env − N ν_r), ν_r = ν − ν_c; ν̇ = ν̇_r + ν̇_c; η̇ = R(ψ) ν.
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &Clarke83Coef<R>,
+        _t: f64,
+        x: &RealVec<R, 6>,
+        u: &RealVec<R, 3>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 6> {
+        let (spsi, cpsi) = x[5].sin_cos();
+        let (nu_r, tau, dc) = match loads {
+            None => ([x[0], x[1], x[2]], [u[0], u[1], u[2]], None),
+            Some(l) => {
+                let [uc, vc] = surface_current_body(spsi, cpsi, &l.current_ned);
+                let dc = surface_current_rate(x[2], [uc, vc]);
+                ([x[0] - uc, x[1] - vc, x[2]], [u[0] + l.tau[0], u[1] + l.tau[1], u[2] + l.tau[5]], Some(dc))
+            }
+        };
+        let [u_r, v_r, r] = nu_r;
+        let f0 = tau[0] - (c.n00 * u_r + c.n01 * v_r + c.n02 * r);
+        let f1 = tau[1] - (c.n10 * u_r + c.n11 * v_r + c.n12 * r);
+        let f2 = tau[2] - (c.n20 * u_r + c.n21 * v_r + c.n22 * r);
+        let mut du = c.a00 * f0 + c.a01 * f1 + c.a02 * f2;
+        let mut dv = c.a10 * f0 + c.a11 * f1 + c.a12 * f2;
+        let dr = c.a20 * f0 + c.a21 * f1 + c.a22 * f2;
+        if let Some([duc, dvc]) = dc {
+            du = du + duc;
+            dv = dv + dvc;
+        }
+        RealVec([du, dv, dr, cpsi * x[0] - spsi * x[1], spsi * x[0] + cpsi * x[1], x[2]])
+    }
 }
 
 impl Vessel for Clarke83 {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = Clarke83State;
     type Input = Clarke83Input;
@@ -204,21 +282,15 @@ impl Vessel for Clarke83 {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &Clarke83State, u: &Clarke83Input, loads: &Loads) -> Clarke83State {
-        let (spsi, cpsi) = x[5].sin_cos();
-        let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
-        let [duc, dvc] = surface_current_rate(x[2], [uc, vc]);
-        let nu_r = Vector3::new(x[0] - uc, x[1] - vc, x[2]);
-        let tau = Vector3::new(u[0] + loads.tau[0], u[1] + loads.tau[1], u[2] + loads.tau[5]);
-        let nu_dot = self.minv * (tau - self.n * nu_r);
-        Clarke83State::from([
-            nu_dot[0] + duc,
-            nu_dot[1] + dvc,
-            nu_dot[2],
-            cpsi * x[0] - spsi * x[1],
-            spsi * x[0] + cpsi * x[1],
-            x[2],
-        ])
+    fn derivative(&self, t: f64, x: &Clarke83State, u: &Clarke83Input, loads: &Loads) -> Clarke83State {
+        let l = RealLoads::of(loads);
+        Clarke83State::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef(),
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]

@@ -5,7 +5,9 @@ use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::{CoreError, CoreResult};
 use crate::params::{check_all, ANY, POSITIVE};
-use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
+use crate::lane_form::{LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::{Matrix3, SVector, Vector3};
 
 /// State `[u v r x y psi p phi delta]` (m/s, m/s, rad/s, m, m, rad, rad/s, rad, rad); δ positive
@@ -75,11 +77,113 @@ impl Lcontainer {
     pub fn u0(&self) -> f64 {
         self.p.u0
     }
+
+    #[inline(always)]
+    fn coef(&self) -> LcontainerCoef<f64> {
+        let rows = |m: &Matrix3<f64>| std::array::from_fn(|k| m[(k / 3, k % 3)]);
+        LcontainerCoef {
+            L: self.p.L,
+            delta_max: self.p.delta_max,
+            ddelta_max: self.p.ddelta_max,
+            rho: self.p.rho,
+            minv: rows(&self.minv),
+            n: rows(&self.n),
+            g: rows(&self.g),
+            b: [self.b[0], self.b[1], self.b[2]],
+        }
+    }
+}
+
+crate::lane_coefficients! {
+    /// What the equations read: L (m), the rudder limits (rad, rad/s), ρ (kg/m³), and
+    /// (TM'T⁻¹)⁻¹, TN'T⁻¹, TG'T⁻¹ (row by row) and Tb'.
+    pub struct LcontainerCoef { L, delta_max, ddelta_max, rho; minv[9], n[9], g[9], b[3] }
+}
+
+/// m v for a 3×3 matrix stored row by row.
+#[inline(always)]
+fn mat3_vec<R: Real>(m: &[R; 9], v: [R; 3]) -> [R; 3] {
+    [
+        m[0] * v[0] + m[1] * v[1] + m[2] * v[2],
+        m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
+        m[6] * v[0] + m[7] * v[1] + m[8] * v[2],
+    ]
+}
+
+impl LaneForm<Lcontainer> for Lcontainer {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = LcontainerCoef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> LcontainerCoef<Lanes<I>> {
+        let mut c = [models[0].coef(); 8];
+        for (ci, m) in c.iter_mut().zip(models) {
+            *ci = m.coef();
+        }
+        let refs: [&LcontainerCoef<f64>; 8] = std::array::from_fn(|i| &c[i]);
+        LcontainerCoef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &LcontainerCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 9>,
+        u: &RealVec<R, 1>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 9> {
+        let l = c.L;
+        let delta_c = ship_limit(u[0], c.delta_max);
+        let delta_dot = ship_limit(delta_c - x[8], c.ddelta_max);
+        let (spsi, cpsi) = x[5].sin_cos();
+        let (_, cphi) = x[7].sin_cos();
+        let zero = x[0].lit(0.0);
+        let (uc, vc, duc, dvc) = match loads {
+            None => (zero, zero, zero, zero),
+            Some(ld) => {
+                let [uc, vc] = surface_current_body(spsi, cpsi, &ld.current_ned);
+                let [duc, dvc] = surface_current_rate(x[2], [uc, vc]);
+                (uc, vc, duc, dvc)
+            }
+        };
+        let (ur, vr) = (x[0] - uc, x[1] - vc);
+        let big_u = (ur * ur + vr * vr).sqrt();
+        let ul = big_u / l;
+        let nn = mat3_vec(&c.n, [vr, x[2], x[6]]);
+        let gg = mat3_vec(&c.g, [x[4], x[5], x[7]]);
+        let bu = big_u * big_u / l * x[8];
+        let ul2 = ul * ul;
+        let mut rhs = [
+            c.b[0] * bu - nn[0] * ul - gg[0] * ul2,
+            c.b[1] * bu - nn[1] * ul - gg[1] * ul2,
+            c.b[2] * bu - nn[2] * ul - gg[2] * ul2,
+        ];
+        if let Some(ld) = loads {
+            // environmental Y, N, K as prime forces Y/(½ρL²U²), N/(½ρL³U²), K/(½ρL³U²) in the rows
+            // (U²/L) T of the equation: Y/(½ρL³), N/(½ρL⁵), K/(½ρL⁵), with ρ = `rho` (a choice:
+            // the source takes no external forces)
+            let q3 = c.rho * 0.5 * l * l * l;
+            rhs[0] = rhs[0] + ld.tau[1] / q3;
+            rhs[1] = rhs[1] + ld.tau[5] / (q3 * l * l);
+            rhs[2] = rhs[2] + ld.tau[3] / (q3 * l * l);
+        }
+        let nu_dot = mat3_vec(&c.minv, rhs);
+        RealVec([
+            duc,
+            nu_dot[0] + dvc,
+            nu_dot[1],
+            cpsi * x[0] - spsi * cphi * x[1],
+            spsi * x[0] + cpsi * cphi * x[1],
+            cphi * x[2],
+            nu_dot[2],
+            x[6],
+            delta_dot,
+        ])
+    }
 }
 
 impl Vessel for Lcontainer {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = LcontainerState;
     type Input = LcontainerInput;
@@ -128,39 +232,15 @@ impl Vessel for Lcontainer {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &LcontainerState, u: &LcontainerInput, loads: &Loads) -> LcontainerState {
-        let l = self.p.L;
-        let delta_c = ship_limit(u[0], self.p.delta_max);
-        let delta_dot = ship_limit(delta_c - x[8], self.p.ddelta_max);
-        let (spsi, cpsi) = x[5].sin_cos();
-        let cphi = x[7].cos();
-        let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
-        let [duc, dvc] = surface_current_rate(x[2], [uc, vc]);
-        let (ur, vr) = (x[0] - uc, x[1] - vc);
-        let big_u = (ur * ur + vr * vr).sqrt();
-        let nu = Vector3::new(vr, x[2], x[6]);
-        let eta = Vector3::new(x[4], x[5], x[7]);
-        let ul = big_u / l;
-        let mut rhs = self.b * (big_u * big_u / l * x[8]) - self.n * nu * ul - self.g * eta * (ul * ul);
-        if loads.tau != [0.0; 6] {
-            // environmental Y, N, K as prime forces Y/(½ρL²U²), N/(½ρL³U²), K/(½ρL³U²) in the rows
-            // (U²/L) T of the equation: Y/(½ρL³), N/(½ρL⁵), K/(½ρL⁵), with ρ = `rho` (a
-            // choice: the source takes no external forces)
-            let q3 = 0.5 * self.p.rho * l * l * l;
-            rhs += Vector3::new(loads.tau[1] / q3, loads.tau[5] / (q3 * l * l), loads.tau[3] / (q3 * l * l));
-        }
-        let nu_dot = self.minv * rhs;
-        LcontainerState::from([
-            duc,
-            nu_dot[0] + dvc,
-            nu_dot[1],
-            cpsi * x[0] - spsi * cphi * x[1],
-            spsi * x[0] + cpsi * cphi * x[1],
-            cphi * x[2],
-            nu_dot[2],
-            x[6],
-            delta_dot,
-        ])
+    fn derivative(&self, t: f64, x: &LcontainerState, u: &LcontainerInput, loads: &Loads) -> LcontainerState {
+        let l = RealLoads::of(loads);
+        LcontainerState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef(),
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]
