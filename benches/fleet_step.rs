@@ -9,9 +9,9 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
-use vesselsim::core::prelude::*;
 use vesselsim::core::lane_form::LaneForm;
 use vesselsim::core::lanes::{dispatch, simd_level, Isa, LaneKernel, Lanes, RealVec};
+use vesselsim::core::prelude::*;
 use vesselsim::core::vessels::{MarinerInput, MarinerState};
 
 const DT: f64 = 0.1;
@@ -79,7 +79,8 @@ impl LaneKernel for LaneRk4<'_> {
             }
             for k in self.k0..self.k0 + self.steps {
                 let t = k as f64 * DT;
-                let f = |t: f64, x: &RealVec<Lanes<I>, 7>| <Mariner as LaneForm<Mariner>>::derivative(&c, t, x, &u, None);
+                let f =
+                    |t: f64, x: &RealVec<Lanes<I>, 7>| <Mariner as LaneForm<Mariner>>::derivative(&c, t, x, &u, None);
                 let k1 = f(t, &x);
                 let k2 = f(t + 0.5 * DT, &(x + k1 * (0.5 * DT)));
                 let k3 = f(t + 0.5 * DT, &(x + k2 * (0.5 * DT)));

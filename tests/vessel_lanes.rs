@@ -7,6 +7,9 @@
 //!   short last chunk is padded), with per-vessel parameters, a diverged neighbour frozen in its
 //!   lane, and Adams–Bashforth 2 with one vessel's history reset mid-run.
 //!
+//! Every other registry model with a lane form ends 600 s within 1e-12 relative of the same fleet
+//! stepped vessel by vessel.
+//!
 //! One test in its own binary: it switches the process-wide path.
 
 use vesselsim::core::integrator::{ClassicRk4, Integrator, IntegratorState};
@@ -135,6 +138,55 @@ fn check_path(level: SimdLevel) -> f64 {
     worst
 }
 
+/// Every registry model with a lane form: 5 vessels with distinct rudder commands (or yaw moments), 600 s in lanes
+/// against the same fleet stepped vessel by vessel (its `f64` form). Returns (model, worst).
+fn every_lane_model(level: SimdLevel) -> Vec<(&'static str, f64)> {
+    let mut out = Vec::new();
+    for name in vesselsim::registry::model_names() {
+        let factory = vesselsim::registry::model(name, &Default::default()).unwrap();
+        let make = || {
+            let mut f = factory.fleet(5, StepConfig { dt: DT, method: Method::Rk4 }, 1).unwrap();
+            let info = f.info();
+            let mut u = Vec::new();
+            for i in 0..5 {
+                let mut ui = info.nominal_input.clone();
+                match info.rudder {
+                    Some(r) => ui[r.command] = (10.0 - 6.0 * i as f64) * DEG,
+                    // a craft commanded by forces (clarke83: [X Y N]): a yaw moment of its own
+                    None => *ui.last_mut().unwrap() += 1e6 * (i as f64 - 2.5),
+                }
+                u.extend(ui);
+            }
+            f.set_inputs(&u).unwrap();
+            f
+        };
+        let mut lanes = make();
+        if !lanes.in_lanes() {
+            continue;
+        }
+        let mut scalar = make();
+        scalar.set_lanes(false);
+        lanes.step(6000);
+        scalar.step(6000);
+        let nx = lanes.nx();
+        let (mut a, mut b) = (vec![0.0; 5 * nx], vec![0.0; 5 * nx]);
+        lanes.states_into(&mut a).unwrap();
+        scalar.states_into(&mut b).unwrap();
+        assert_eq!(lanes.n_diverged() + scalar.n_diverged(), 0, "{name}");
+        let mut worst = 0.0f64;
+        for i in 0..5 {
+            let (ra, rb) = (&a[i * nx..(i + 1) * nx], &b[i * nx..(i + 1) * nx]);
+            let scale = rb.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for k in 0..nx {
+                worst = worst.max((ra[k] - rb[k]).abs() / rb[k].abs().max(1e-3 * scale));
+            }
+        }
+        assert!(worst <= 1e-12, "{level:?} {name}: lanes vs vessel by vessel, worst relative difference {worst:e}");
+        out.push((name, worst));
+    }
+    out
+}
+
 #[test]
 fn lanes_equal_the_scalar_form_and_never_mix_on_every_path() {
     for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
@@ -145,5 +197,10 @@ fn lanes_equal_the_scalar_form_and_never_mix_on_every_path() {
         assert_eq!(set_simd_level(level), level);
         let worst = check_path(level);
         eprintln!("{level:?}: lanes vs the f64 form over 600 s, worst relative difference {worst:.2e}");
+        let models = every_lane_model(level);
+        assert!(models.len() >= 9, "{models:?}");
+        for (name, worst) in models {
+            eprintln!("{level:?}: {name} in lanes vs vessel by vessel over 600 s: {worst:.2e}");
+        }
     }
 }

@@ -8,9 +8,9 @@
 use crate::controller::{Controller, Observation};
 use crate::disturbance::Disturbance;
 use crate::error::{CoreError, CoreResult};
+use crate::integrator::{AdamsBashforth2, ClassicRk4, ForwardEuler, HeunRk2, Integrator, IntegratorState, Method};
 use crate::lane_form::LaneForm;
 use crate::lanes::{dispatch_at, simd_level};
-use crate::integrator::{AdamsBashforth2, ClassicRk4, ForwardEuler, HeunRk2, Integrator, IntegratorState, Method};
 use crate::metric::{reference_of, MetricAcc, MetricSpec, SampleView};
 use crate::params::{element_of, ParamDecl, ParamSet};
 use crate::recorder::{Recorder, Snapshot};
@@ -23,8 +23,8 @@ use std::time::Instant;
 
 mod any;
 mod lanes;
-use lanes::LaneChunk;
 pub use any::{run_lockstep, AnyFleet};
+use lanes::LaneChunk;
 
 /// Step settings: plain `Copy` data.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -4,9 +4,9 @@
 use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::{CoreError, CoreResult};
-use crate::params::{check_all, ANY, POSITIVE};
 use crate::lane_form::{LaneForm, RealLoads};
 use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::params::{check_all, ANY, POSITIVE};
 use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::{Matrix3, SVector, Vector3};
 

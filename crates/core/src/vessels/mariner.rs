@@ -4,9 +4,9 @@
 use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::{CoreError, CoreResult};
-use crate::params::{check_all, ANY, POSITIVE};
 use crate::lane_form::{LaneForm, RealLoads};
 use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::params::{check_all, ANY, POSITIVE};
 use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::SVector;
 
@@ -189,7 +189,59 @@ impl Mariner {
         let m32 = p.m * p.xG - p.Nvdot;
         let m33 = p.Iz - p.Nrdot;
         let det = m22 * m33 - m23 * m32;
-        let c = MarinerCoef { m11, m22, m23, m32, m33, det, L: p.L, u0: p.u0, delta_max: p.delta_max, ddelta_max: p.ddelta_max, rho: p.rho, Xu: p.Xu, Xuu: p.Xuu, Yv: p.Yv, Nv: p.Nv, Xuuu: p.Xuuu, Yr: p.Yr, Nr: p.Nr, Xvv: p.Xvv, Yvvv: p.Yvvv, Nvvv: p.Nvvv, Xrr: p.Xrr, Yvvr: p.Yvvr, Nvvr: p.Nvvr, Xdd: p.Xdd, Yvu: p.Yvu, Nvu: p.Nvu, Xudd: p.Xudd, Yru: p.Yru, Nru: p.Nru, Xrv: p.Xrv, Yd: p.Yd, Nd: p.Nd, Xvd: p.Xvd, Yddd: p.Yddd, Nddd: p.Nddd, Xuvd: p.Xuvd, Yud: p.Yud, Nud: p.Nud, Yuud: p.Yuud, Nuud: p.Nuud, Yvdd: p.Yvdd, Nvdd: p.Nvdd, Yvvd: p.Yvvd, Nvvd: p.Nvvd, Y0: p.Y0, N0: p.N0, Y0u: p.Y0u, N0u: p.N0u, Y0uu: p.Y0uu, N0uu: p.N0uu };
+        let c = MarinerCoef {
+            m11,
+            m22,
+            m23,
+            m32,
+            m33,
+            det,
+            L: p.L,
+            u0: p.u0,
+            delta_max: p.delta_max,
+            ddelta_max: p.ddelta_max,
+            rho: p.rho,
+            Xu: p.Xu,
+            Xuu: p.Xuu,
+            Yv: p.Yv,
+            Nv: p.Nv,
+            Xuuu: p.Xuuu,
+            Yr: p.Yr,
+            Nr: p.Nr,
+            Xvv: p.Xvv,
+            Yvvv: p.Yvvv,
+            Nvvv: p.Nvvv,
+            Xrr: p.Xrr,
+            Yvvr: p.Yvvr,
+            Nvvr: p.Nvvr,
+            Xdd: p.Xdd,
+            Yvu: p.Yvu,
+            Nvu: p.Nvu,
+            Xudd: p.Xudd,
+            Yru: p.Yru,
+            Nru: p.Nru,
+            Xrv: p.Xrv,
+            Yd: p.Yd,
+            Nd: p.Nd,
+            Xvd: p.Xvd,
+            Yddd: p.Yddd,
+            Nddd: p.Nddd,
+            Xuvd: p.Xuvd,
+            Yud: p.Yud,
+            Nud: p.Nud,
+            Yuud: p.Yuud,
+            Nuud: p.Nuud,
+            Yvdd: p.Yvdd,
+            Nvdd: p.Nvdd,
+            Yvvd: p.Yvvd,
+            Nvvd: p.Nvvd,
+            Y0: p.Y0,
+            N0: p.N0,
+            Y0u: p.Y0u,
+            N0u: p.N0u,
+            Y0uu: p.Y0uu,
+            N0uu: p.N0uu,
+        };
         Mariner { c, p }
     }
 
@@ -207,14 +259,21 @@ impl Mariner {
         let ug = self.p.u0 + x[0];
         ([xd[0], xd[1], xd[2], cpsi * ug - spsi * x[1], spsi * ug + cpsi * x[1], x[2], xd[3]], u)
     }
-
 }
 
 /// Hydrodynamic part in native conventions from the relative surge perturbation `u1`, relative
 /// sway `vr`, yaw rate `r`, internal rudder `di` and command `ui`; `tau` = [X Y N] (N, N·m) if
 /// environmental forces act. Returns ([u̇_r, v̇_r, ṙ, δ̇ᵢ], U).
 #[inline(always)]
-fn relative_derivative<R: Real>(c: &MarinerCoef<R>, u1: R, vr: R, r: R, di: R, ui: R, tau: Option<[R; 3]>) -> ([R; 4], R) {
+fn relative_derivative<R: Real>(
+    c: &MarinerCoef<R>,
+    u1: R,
+    vr: R,
+    r: R,
+    di: R,
+    ui: R,
+    tau: Option<[R; 3]>,
+) -> ([R; 4], R) {
     let l = c.L;
     let big_u = ((c.u0 + u1) * (c.u0 + u1) + vr * vr).sqrt();
 

@@ -1,11 +1,11 @@
 //! Nomoto steering models as vessels: first order (linear, and Norrbin's nonlinear H_N) and second
 //! order (linear, and Bech's nonlinear H_B) (spec `nomoto.md` §4.3–4.6, §6).
 
-use crate::error::{CoreError, CoreResult};
-use crate::params::{check_all, ParamSet, ANY, POSITIVE};
 use crate::angle::sat;
+use crate::error::{CoreError, CoreResult};
 use crate::lane_form::{LaneForm, RealLoads};
 use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::params::{check_all, ParamSet, ANY, POSITIVE};
 use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::SVector;
 
@@ -275,7 +275,6 @@ impl<P: FirstOrderSet> LaneForm<Nomoto1<P>> for Nomoto1<P> {
         }
         RealVec([x[1], first_order_r_dot(c, x[1], x[2]), servo_rate(c.max_angle, c.max_rate, u[0], x[2]), xd, yd])
     }
-
 }
 
 impl<P: FirstOrderSet> Default for Nomoto1<P> {
@@ -468,7 +467,6 @@ impl<P: SecondOrderSet> LaneForm<Nomoto2<P>> for Nomoto2<P> {
         }
         RealVec([x[1], r_dot, xi_dot, servo_rate(c.max_angle, c.max_rate, u[0], x[3]), xd, yd])
     }
-
 }
 
 impl<P: SecondOrderSet> Default for Nomoto2<P> {
