@@ -108,12 +108,16 @@ fn select<R: Real, X: RealVector<R>>(m: R::Mask, a: &X, b: &X) -> X {
     out
 }
 
+/// A chunk's vessels for their loads: each lane's model, the slots (disturbances) and which
+/// lanes are live.
+type ChunkVessels<'a, 'b, V> = (&'a [&'b V; 8], &'a [VesselSlot<V>], &'a [bool; 8]);
+
 /// What the derivative of a chunk reads besides the state.
 struct Rhs<'a, 'b, V: Vessel, I: Isa> {
     coef: &'a <V::Lanes as LaneForm<V>>::Coef<Lanes<I>>,
     u: &'a InputOf<V, Lanes<I>>,
     /// The vessels' disturbances, if any acts on the chunk.
-    disturbed: Option<(&'a [&'b V; 8], &'a [VesselSlot<V>], &'a [bool; 8])>,
+    disturbed: Option<ChunkVessels<'a, 'b, V>>,
     isa: I,
 }
 
@@ -151,21 +155,21 @@ fn lane_loads<V: Vessel, I: Isa>(
     for (i, slot) in slots.iter().enumerate() {
         if live[i] && !slot.disturbances.is_empty() {
             let l = environment_loads(models[i], &slot.disturbances, t, &states[i]);
-            for j in 0..6 {
-                tau[j][i] = l.tau[j];
+            for (tj, v) in tau.iter_mut().zip(l.tau) {
+                tj[i] = v;
             }
-            for j in 0..3 {
-                current[j][i] = l.current_ned[j];
+            for (cj, v) in current.iter_mut().zip(l.current_ned) {
+                cj[i] = v;
             }
         }
     }
     let zero = Lanes::splat(isa, 0.0);
     let mut out = RealLoads { tau: [zero; 6], current_ned: [zero; 3] };
-    for j in 0..6 {
-        out.tau[j] = Lanes::from_array(isa, &tau[j]);
+    for (o, a) in out.tau.iter_mut().zip(&tau) {
+        *o = Lanes::from_array(isa, a);
     }
-    for j in 0..3 {
-        out.current_ned[j] = Lanes::from_array(isa, &current[j]);
+    for (o, a) in out.current_ned.iter_mut().zip(&current) {
+        *o = Lanes::from_array(isa, a);
     }
     out
 }
