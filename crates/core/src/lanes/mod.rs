@@ -9,12 +9,14 @@
 //! round-off (FMA contraction, summation order over the lanes). `VESSELSIM_SIMD=baseline|avx2|avx512`
 //! forces a path (a path the CPU lacks falls back to the best it has).
 
+mod atan;
 mod dispatch;
 mod isa;
 mod real;
 mod trig;
 mod vector;
 
+pub use atan::atan;
 pub use dispatch::{dispatch, dispatch_at, set_simd_level, simd_level, LaneKernel, SimdLevel};
 #[cfg(target_arch = "x86_64")]
 pub use isa::{Avx2, Avx512};

@@ -44,6 +44,13 @@ pub trait Real:
     fn abs(self) -> Self;
     /// (sin x, cos x).
     fn sin_cos(self) -> (Self, Self);
+    /// arctan x (rad, in [−π/2, π/2]); fdlibm's in both forms (< 1 ulp, the same bits).
+    fn atan(self) -> Self;
+    /// The larger of x and b; b if x is NaN, x if b is NaN (as `f64::max`).
+    #[inline(always)]
+    fn max(self, b: Self) -> Self {
+        Self::select(self.lt(b) | !self.eq(self), b, self)
+    }
     /// |x| with the sign of `sign`.
     fn copysign(self, sign: Self) -> Self;
     /// x < b (false for NaN).
@@ -86,6 +93,11 @@ impl Real for f64 {
     #[inline(always)]
     fn sin_cos(self) -> (f64, f64) {
         f64::sin_cos(self)
+    }
+    #[inline(always)]
+    fn atan(self) -> f64 {
+        // the lanes' fdlibm kernel on one lane, so scalar and lanes agree bit for bit
+        super::atan(Lanes::splat(super::Baseline(()), self)).to_array()[0]
     }
     #[inline(always)]
     fn copysign(self, sign: f64) -> f64 {
@@ -135,6 +147,10 @@ impl<I: Isa> Real for Lanes<I> {
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         trig::sin_cos(self)
+    }
+    #[inline(always)]
+    fn atan(self) -> Self {
+        super::atan(self)
     }
     #[inline(always)]
     fn copysign(self, sign: Self) -> Self {

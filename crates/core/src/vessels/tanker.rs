@@ -5,7 +5,9 @@ use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::{CoreError, CoreResult};
 use crate::params::{check_all, ANY, POSITIVE};
-use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
+use crate::lane_form::{LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::SVector;
 
 /// State `[u v r x y psi delta n_rpm]` (m/s, m/s, rad/s, m, m, rad, rad, rpm) in vesselsim's
@@ -91,10 +93,9 @@ crate::model_params! {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tanker {
     p: TankerParams,
-    /// Shallow-water factor z = T/(h − T).
-    z: f64,
-    /// Yuvz = −0.85 (1 − 0.8/z) for z ≥ 0.8, else 0 (spec §4.3).
-    yuvz: f64,
+    /// The coefficients, with z = T/(h − T) and Yuvz = −0.85 (1 − 0.8/z) for z ≥ 0.8, else 0
+    /// (spec §4.3).
+    c: TankerCoef<f64>,
 }
 
 impl Default for Tanker {
@@ -113,7 +114,9 @@ impl Tanker {
     fn build(p: TankerParams) -> Self {
         let z = p.T / (p.depth - p.T);
         let yuvz = if z >= 0.8 { -0.85 * (1.0 - 0.8 / z) } else { 0.0 };
-        Tanker { p, z, yuvz }
+        let (m11z, m22z, m33z) = (p.m11 - p.Xudotz * z, p.m22 - p.Yvdotz * z, p.m33 - p.Nrdotz * z);
+        let c = TankerCoef { L: p.L, T: p.T, depth: p.depth, t: p.t, Tm: p.Tm, cun: p.cun, cnn: p.cnn, Tuu: p.Tuu, Tun: p.Tun, Tnn: p.Tnn, m11: p.m11, m22: p.m22, m33: p.m33, d11: p.d11, d22: p.d22, d33: p.d33, Xuuz: p.Xuuz, YT: p.YT, NT: p.NT, Xuu: p.Xuu, Yvv: p.Yvv, Nvr: p.Nvr, Xvv: p.Xvv, Yuv: p.Yuv, Nuv: p.Nuv, Xudotz: p.Xudotz, Yvdotz: p.Yvdotz, Nrdotz: p.Nrdotz, Yurz: p.Yurz, Nurz: p.Nurz, Xvrz: p.Xvrz, Yvvz: p.Yvvz, Nvrz: p.Nvrz, Xccdd: p.Xccdd, Nuvz: p.Nuvz, Xccbd: p.Xccbd, Yccd: p.Yccd, Nccd: p.Nccd, Xvvzz: p.Xvvzz, Yccbbd: p.Yccbbd, Nccbbd: p.Nccbbd, Yccbbdz: p.Yccbbdz, Nccbbdz: p.Nccbbdz, delta_max: p.delta_max, ddelta_max: p.ddelta_max, n_max: p.n_max, n_nominal: p.n_nominal, z, yuvz, m11z, m22z, m33z };
+        Tanker { p, c }
     }
 
     /// Water depth h (m).
@@ -134,15 +137,178 @@ impl Tanker {
     }
 }
 
+crate::lane_coefficients! {
+    /// What the tanker's equations read: the parameters of [`TankerParams`], the shallow-water
+    /// factor z = T/(h − T), Yuvz(z) and the depth-corrected inertia m11 − Xudotz z, m22 − Yvdotz z,
+    /// m33 − Nrdotz z.
+    pub struct TankerCoef {
+        L,
+        T,
+        depth,
+        t,
+        Tm,
+        cun,
+        cnn,
+        Tuu,
+        Tun,
+        Tnn,
+        m11,
+        m22,
+        m33,
+        d11,
+        d22,
+        d33,
+        Xuuz,
+        YT,
+        NT,
+        Xuu,
+        Yvv,
+        Nvr,
+        Xvv,
+        Yuv,
+        Nuv,
+        Xudotz,
+        Yvdotz,
+        Nrdotz,
+        Yurz,
+        Nurz,
+        Xvrz,
+        Yvvz,
+        Nvrz,
+        Xccdd,
+        Nuvz,
+        Xccbd,
+        Yccd,
+        Nccd,
+        Xvvzz,
+        Yccbbd,
+        Nccbbd,
+        Yccbbdz,
+        Nccbbdz,
+        delta_max,
+        ddelta_max,
+        n_max,
+        n_nominal,
+        z,
+        yuvz,
+        m11z,
+        m22z,
+        m33z,
+    }
+}
+
 /// c² = cun u n + cnn n² (n in rps).
 #[inline(always)]
-fn c_squared(p: &TankerParams, u: f64, n: f64) -> f64 {
-    p.cun * u * n + p.cnn * n * n
+fn c_squared<R: Real>(cun: R, cnn: R, u: R, n: R) -> R {
+    cun * u * n + cnn * n * n
+}
+
+impl LaneForm<Tanker> for Tanker {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = TankerCoef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> TankerCoef<Lanes<I>> {
+        let mut c = [&models[0].c; 8];
+        for (ci, m) in c.iter_mut().zip(models) {
+            *ci = &m.c;
+        }
+        TankerCoef::gather(isa, &c[..models.len().min(8)])
+    }
+
+    #[inline(always)]
+    fn derivative<R: Real>(
+        p: &TankerCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 8>,
+        u_in: &RealVec<R, 2>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 8> {
+        let l = p.L;
+        let (spsi, cpsi) = x[5].sin_cos();
+        let zero = x[0].lit(0.0);
+        let (uc, vc, duc, dvc) = match loads {
+            None => (zero, zero, zero, zero),
+            Some(ld) => {
+                let [uc, vc] = surface_current_body(spsi, cpsi, &ld.current_ned);
+                let [duc, dvc] = surface_current_rate(x[2], [uc, vc]);
+                (uc, vc, duc, dvc)
+            }
+        };
+        let (u, v, r) = (x[0] - uc, x[1] - vc, x[2]);
+        let delta = -x[6]; // source sign: positive to port
+        let n = x[7] / 60.0;
+        let z = p.z;
+
+        let delta_c = ship_limit(-u_in[0], p.delta_max);
+        let delta_dot = ship_limit(delta_c - delta, p.ddelta_max);
+        let n_c = ship_limit(u_in[1] / 60.0, p.n_max / 60.0);
+        let n_dot = (n_c - n) / p.Tm * 60.0;
+
+        let beta = (v / u).atan();
+        let g_t = l.lit(1.0) / l * p.Tuu * u * u + p.Tun * u * n + l * p.Tnn * n.abs() * n;
+        let cp = c_squared(p.cun, p.cnn, u, n).max(zero).sqrt();
+        let cc = cp.abs() * cp;
+
+        let g_x = l.lit(1.0) / l
+            * (p.Xuu * u * u
+                + l * p.d11 * v * r
+                + p.Xvv * v * v
+                + p.Xccdd * cc * delta * delta
+                + p.Xccbd * cc * beta * delta
+                + l * g_t * (-p.t + 1.0)
+                + p.Xuuz * u * u * z
+                + l * p.Xvrz * v * r * z
+                + p.Xvvzz * v * v * z * z);
+        let g_y = l.lit(1.0) / l
+            * (p.Yuv * u * v
+                + p.Yvv * v.abs() * v
+                + p.Yccd * cc * delta
+                + l * p.d22 * u * r
+                + p.Yccbbd * cc * beta.abs() * beta * delta.abs()
+                + p.YT * g_t * l
+                + l * p.Yurz * u * r * z
+                + p.yuvz * u * v * z
+                + p.Yvvz * v.abs() * v * z
+                + p.Yccbbdz * cc * beta.abs() * beta * delta.abs() * z);
+        let g_ln = p.Nuv * u * v
+            + l * p.Nvr * v.abs() * r
+            + p.Nccd * cc * delta
+            + l * p.d33 * u * r
+            + p.Nccbbd * cc * beta.abs() * beta * delta.abs()
+            + l * p.NT * g_t
+            + l * p.Nurz * u * r * z
+            + p.Nuvz * u * v * z
+            + l * p.Nvrz * v.abs() * r * z
+            + p.Nccbbdz * cc * beta.abs() * beta * delta.abs() * z;
+
+        let (m11z, m22z, m33z) = (p.m11z, p.m22z, p.m33z);
+        RealVec([
+            g_x / m11z + duc,
+            g_y / m22z + dvc,
+            g_ln / (l * l * m33z),
+            cpsi * x[0] - spsi * x[1],
+            spsi * x[0] + cpsi * x[1],
+            r,
+            -delta_dot,
+            n_dot,
+        ])
+    }
+
+    /// u_r > 0, and c² ≥ 0 unless the rudder is exactly midships (see [`Tanker`]).
+    #[inline(always)]
+    fn in_domain<R: Real>(p: &TankerCoef<R>, x: &RealVec<R, 8>, current_ned: &[R; 3]) -> R::Mask {
+        let (spsi, cpsi) = x[5].sin_cos();
+        let [uc, _] = surface_current_body(spsi, cpsi, current_ned);
+        let u = x[0] - uc;
+        let zero = u.lit(0.0);
+        let complex = c_squared(p.cun, p.cnn, u, x[7] / 60.0).lt(zero) & !x[6].eq(zero);
+        zero.lt(u) & !complex
+    }
 }
 
 impl Vessel for Tanker {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = TankerState;
     type Input = TankerInput;
@@ -202,72 +368,9 @@ impl Vessel for Tanker {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &TankerState, ui: &TankerInput, loads: &Loads) -> TankerState {
-        let p = &self.p;
-        let l = p.L;
-        let (spsi, cpsi) = x[5].sin_cos();
-        let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
-        let [duc, dvc] = surface_current_rate(x[2], [uc, vc]);
-        let (u, v, r) = (x[0] - uc, x[1] - vc, x[2]);
-        let delta = -x[6]; // source sign: positive to port
-        let n = x[7] / 60.0;
-        let z = self.z;
-
-        let delta_c = ship_limit(-ui[0], p.delta_max);
-        let delta_dot = ship_limit(delta_c - delta, p.ddelta_max);
-        let n_c = ship_limit(ui[1] / 60.0, p.n_max / 60.0);
-        let n_dot = (n_c - n) / p.Tm * 60.0;
-
-        let beta = (v / u).atan();
-        let g_t = 1.0 / l * p.Tuu * u * u + p.Tun * u * n + l * p.Tnn * n.abs() * n;
-        let c = c_squared(p, u, n).max(0.0).sqrt();
-        let cc = c.abs() * c;
-
-        let g_x = 1.0 / l
-            * (p.Xuu * u * u
-                + l * p.d11 * v * r
-                + p.Xvv * v * v
-                + p.Xccdd * cc * delta * delta
-                + p.Xccbd * cc * beta * delta
-                + l * g_t * (1.0 - p.t)
-                + p.Xuuz * u * u * z
-                + l * p.Xvrz * v * r * z
-                + p.Xvvzz * v * v * z * z);
-        let g_y = 1.0 / l
-            * (p.Yuv * u * v
-                + p.Yvv * v.abs() * v
-                + p.Yccd * cc * delta
-                + l * p.d22 * u * r
-                + p.Yccbbd * cc * beta.abs() * beta * delta.abs()
-                + p.YT * g_t * l
-                + l * p.Yurz * u * r * z
-                + self.yuvz * u * v * z
-                + p.Yvvz * v.abs() * v * z
-                + p.Yccbbdz * cc * beta.abs() * beta * delta.abs() * z);
-        let g_ln = p.Nuv * u * v
-            + l * p.Nvr * v.abs() * r
-            + p.Nccd * cc * delta
-            + l * p.d33 * u * r
-            + p.Nccbbd * cc * beta.abs() * beta * delta.abs()
-            + l * p.NT * g_t
-            + l * p.Nurz * u * r * z
-            + p.Nuvz * u * v * z
-            + l * p.Nvrz * v.abs() * r * z
-            + p.Nccbbdz * cc * beta.abs() * beta * delta.abs() * z;
-
-        let m11z = p.m11 - p.Xudotz * z;
-        let m22z = p.m22 - p.Yvdotz * z;
-        let m33z = p.m33 - p.Nrdotz * z;
-        TankerState::from([
-            g_x / m11z + duc,
-            g_y / m22z + dvc,
-            g_ln / (l * l * m33z),
-            cpsi * x[0] - spsi * x[1],
-            spsi * x[0] + cpsi * x[1],
-            r,
-            -delta_dot,
-            n_dot,
-        ])
+    fn derivative(&self, t: f64, x: &TankerState, u: &TankerInput, loads: &Loads) -> TankerState {
+        let l = RealLoads::of(loads);
+        TankerState::from_real(&<Self as LaneForm<Self>>::derivative(&self.c, t, &x.to_real(), &u.to_real(), l.as_ref()))
     }
 
     #[inline]
@@ -301,7 +404,7 @@ impl Vessel for Tanker {
         }
         let p = &self.p;
         let n = x[7] / 60.0;
-        if c_squared(p, u, n) < 0.0 && x[6] != 0.0 {
+        if c_squared(p.cun, p.cnn, u, n) < 0.0 && x[6] != 0.0 {
             return Err(format!(
                 "shaft speed n = {} rpm in (-cun u_r/cnn, 0) = ({:.3}, 0) rpm: propeller term c = sqrt(cun u n + cnn n^2) is complex",
                 x[7],
