@@ -5,7 +5,9 @@ use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::CoreResult;
 use crate::params::{check_all, ANY, NON_NEGATIVE, POSITIVE};
-use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
+use crate::lane_form::{LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::SVector;
 use std::f64::consts::PI;
 
@@ -110,6 +112,98 @@ crate::model_params! {
     }
 }
 
+crate::lane_coefficients! {
+    /// What the container ship's equations read: the parameters of [`ContainerParams`] and D⁴.
+    pub struct ContainerCoef {
+        L,
+        m,
+        mx,
+        my,
+        Ix,
+        alphay,
+        lx,
+        ly,
+        Iz,
+        Jx,
+        Jz,
+        g,
+        nabla,
+        AR,
+        Delta,
+        D,
+        rho,
+        t,
+        Xuu,
+        Xvr,
+        Xrr,
+        Xphiphi,
+        Xvv,
+        Kv,
+        Kr,
+        Kp,
+        Kphi,
+        Kvvv,
+        Krrr,
+        Kvvr,
+        Kvrr,
+        Kvvphi,
+        Kvphiphi,
+        Krrphi,
+        Krphiphi,
+        Yv,
+        Yr,
+        Yp,
+        Yphi,
+        Yvvv,
+        Yrrr,
+        Yvvr,
+        Yvrr,
+        Yvvphi,
+        Yvphiphi,
+        Yrrphi,
+        Yrphiphi,
+        Nv,
+        Nr,
+        Np,
+        Nphi,
+        Nvvv,
+        Nrrr,
+        Nvvr,
+        Nvrr,
+        Nvvphi,
+        Nvphiphi,
+        Nrrphi,
+        Nrphiphi,
+        kk,
+        epsilon,
+        xR,
+        wp,
+        tau,
+        xp,
+        cpv,
+        cpr,
+        ga,
+        cRr,
+        cRrrr,
+        cRrrv,
+        cRX,
+        aH,
+        zR,
+        xH,
+        GM,
+        KT0,
+        KT1,
+        delta_max,
+        ddelta_max,
+        n_max,
+        Tm_n,
+        Tm_slow,
+        n_Tm,
+        n_nominal,
+        D4,
+    }
+}
+
 /// The container ship.
 ///
 /// Prime system with the speed U = √(u_r² + v_r²) from the state (relative to the current);
@@ -120,12 +214,24 @@ crate::model_params! {
 ///
 /// Domain (spec §8): U > 0 and n > 0 (the source errors otherwise); a vessel leaving it is
 /// marked diverged. Environmental loads `tau` enter as prime forces with ρ = 1025 kg/m³.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Container {
     c: ContainerParams,
+    k: ContainerCoef<f64>,
+}
+
+impl Default for Container {
+    fn default() -> Self {
+        Container::build(ContainerParams::default())
+    }
 }
 
 impl Container {
+    fn build(c: ContainerParams) -> Self {
+        let k = ContainerCoef { L: c.L, m: c.m, mx: c.mx, my: c.my, Ix: c.Ix, alphay: c.alphay, lx: c.lx, ly: c.ly, Iz: c.Iz, Jx: c.Jx, Jz: c.Jz, g: c.g, nabla: c.nabla, AR: c.AR, Delta: c.Delta, D: c.D, rho: c.rho, t: c.t, Xuu: c.Xuu, Xvr: c.Xvr, Xrr: c.Xrr, Xphiphi: c.Xphiphi, Xvv: c.Xvv, Kv: c.Kv, Kr: c.Kr, Kp: c.Kp, Kphi: c.Kphi, Kvvv: c.Kvvv, Krrr: c.Krrr, Kvvr: c.Kvvr, Kvrr: c.Kvrr, Kvvphi: c.Kvvphi, Kvphiphi: c.Kvphiphi, Krrphi: c.Krrphi, Krphiphi: c.Krphiphi, Yv: c.Yv, Yr: c.Yr, Yp: c.Yp, Yphi: c.Yphi, Yvvv: c.Yvvv, Yrrr: c.Yrrr, Yvvr: c.Yvvr, Yvrr: c.Yvrr, Yvvphi: c.Yvvphi, Yvphiphi: c.Yvphiphi, Yrrphi: c.Yrrphi, Yrphiphi: c.Yrphiphi, Nv: c.Nv, Nr: c.Nr, Np: c.Np, Nphi: c.Nphi, Nvvv: c.Nvvv, Nrrr: c.Nrrr, Nvvr: c.Nvvr, Nvrr: c.Nvrr, Nvvphi: c.Nvvphi, Nvphiphi: c.Nvphiphi, Nrrphi: c.Nrrphi, Nrphiphi: c.Nrphiphi, kk: c.kk, epsilon: c.epsilon, xR: c.xR, wp: c.wp, tau: c.tau, xp: c.xp, cpv: c.cpv, cpr: c.cpr, ga: c.ga, cRr: c.cRr, cRrrr: c.cRrrr, cRrrv: c.cRrrv, cRX: c.cRX, aH: c.aH, zR: c.zR, xH: c.xH, GM: c.GM, KT0: c.KT0, KT1: c.KT1, delta_max: c.delta_max, ddelta_max: c.ddelta_max, n_max: c.n_max, Tm_n: c.Tm_n, Tm_slow: c.Tm_slow, n_Tm: c.n_Tm, n_nominal: c.n_nominal, D4: c.D.powi(4) };
+        Container { c, k }
+    }
+
     /// The source function in native conventions (identical to the public ones for this model)
     /// with no current: returns (ẋ, U).
     pub fn native_derivative(&self, x: &[f64; 10], ui: [f64; 2]) -> ([f64; 10], f64) {
@@ -136,9 +242,169 @@ impl Container {
     }
 }
 
+impl LaneForm<Container> for Container {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = ContainerCoef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> ContainerCoef<Lanes<I>> {
+        let mut k = [&models[0].k; 8];
+        for (ki, m) in k.iter_mut().zip(models) {
+            *ki = &m.k;
+        }
+        ContainerCoef::gather(isa, &k[..models.len().min(8)])
+    }
+
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &ContainerCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 10>,
+        u_in: &RealVec<R, 2>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 10> {
+        let l = c.L;
+        let (spsi, cpsi) = x[5].sin_cos();
+        let zero = x[0].lit(0.0);
+        let (uc, vc, duc, dvc) = match loads {
+            None => (zero, zero, zero, zero),
+            Some(ld) => {
+                let [uc, vc] = surface_current_body(spsi, cpsi, &ld.current_ned);
+                let [duc, dvc] = surface_current_rate(x[2], [uc, vc]);
+                (uc, vc, duc, dvc)
+            }
+        };
+        let (ur, vr) = (x[0] - uc, x[1] - vc);
+        let big_u = (ur * ur + vr * vr).sqrt();
+
+        // prime states; shaft speeds round-tripped through the prime system as in the source
+        let u = ur / big_u;
+        let v = vr / big_u;
+        let r = x[2] * l / big_u;
+        let p = x[6] * l / big_u;
+        let phi = x[7];
+        let delta = x[8];
+        let n = (x[9] / 60.0) * l / big_u * big_u / l;
+        let mut n_c = (u_in[1] / 60.0) * l / big_u * big_u / l;
+
+        // rudder servo
+        let delta_c = ship_limit(u_in[0], c.delta_max);
+        let delta_dot = ship_limit(delta_c - delta, c.ddelta_max);
+        // shaft
+        n_c = ship_limit(n_c, c.n_max / 60.0);
+        let tm = R::select(c.n_Tm.lt(n), c.Tm_n / n, c.Tm_slow);
+        let n_dot = (n_c - n) / tm * 60.0;
+
+        let w = c.rho * c.g * c.nabla / (c.rho * l * l * big_u * big_u / 2.0);
+        let gm = c.GM / l;
+
+        let m11 = c.m + c.mx;
+        let m22 = c.m + c.my;
+        let m32 = -c.my * c.ly;
+        let m42 = c.my * c.alphay;
+        let m33 = c.Ix + c.Jx;
+        let m44 = c.Iz + c.Jz;
+
+        let v_r = c.ga * v + c.cRr * r + c.cRrrr * r * r * r + c.cRrrv * r * r * v;
+        let u_p = u * ((-c.wp + 1.0) + c.tau * ((v + c.xp * r) * (v + c.xp * r) + c.cpv * v + c.cpr * r));
+        let j = u_p * big_u / (n * c.D);
+        let kt = c.KT0 - c.KT1 * j;
+        let u_r = u_p * c.epsilon * (c.kk * 8.0 * kt / (j * PI * j) + 1.0).sqrt();
+        let alpha_r = delta + (v_r / u_r).atan();
+        let f_n = -((c.Delta * 6.13) / (c.Delta + 2.25)) * (c.AR / (l * l)) * (u_r * u_r + v_r * v_r) * alpha_r.sin_cos().0;
+        let thrust = c.rho * 2.0 * c.D4 / (big_u * big_u * l * l * c.rho) * kt * n * n.abs();
+
+        let (sd, cd) = delta.sin_cos();
+        let mut xp = c.Xuu * u * u
+            + (-c.t + 1.0) * thrust
+            + c.Xvr * v * r
+            + c.Xvv * v * v
+            + c.Xrr * r * r
+            + c.Xphiphi * phi * phi
+            + c.cRX * f_n * sd
+            + (c.m + c.my) * v * r;
+        let mut yp = c.Yv * v
+            + c.Yr * r
+            + c.Yp * p
+            + c.Yphi * phi
+            + c.Yvvv * v * v * v
+            + c.Yrrr * r * r * r
+            + c.Yvvr * v * v * r
+            + c.Yvrr * v * r * r
+            + c.Yvvphi * v * v * phi
+            + c.Yvphiphi * v * phi * phi
+            + c.Yrrphi * r * r * phi
+            + c.Yrphiphi * r * phi * phi
+            + (c.aH + 1.0) * f_n * cd
+            - (c.m + c.mx) * u * r;
+        let mut kp = c.Kv * v
+            + c.Kr * r
+            + c.Kp * p
+            + c.Kphi * phi
+            + c.Kvvv * v * v * v
+            + c.Krrr * r * r * r
+            + c.Kvvr * v * v * r
+            + c.Kvrr * v * r * r
+            + c.Kvvphi * v * v * phi
+            + c.Kvphiphi * v * phi * phi
+            + c.Krrphi * r * r * phi
+            + c.Krphiphi * r * phi * phi
+            - (c.aH + 1.0) * c.zR * f_n * cd
+            + c.mx * c.lx * u * r
+            - w * gm * phi;
+        let mut np = c.Nv * v
+            + c.Nr * r
+            + c.Np * p
+            + c.Nphi * phi
+            + c.Nvvv * v * v * v
+            + c.Nrrr * r * r * r
+            + c.Nvvr * v * v * r
+            + c.Nvrr * v * r * r
+            + c.Nvvphi * v * v * phi
+            + c.Nvphiphi * v * phi * phi
+            + c.Nrrphi * r * r * phi
+            + c.Nrphiphi * r * phi * phi
+            + (c.xR + c.aH * c.xH) * f_n * cd;
+        if let Some(ld) = loads {
+            let q = c.rho * 0.5 * l * l * big_u * big_u;
+            xp = xp + ld.tau[0] / q;
+            yp = yp + ld.tau[1] / q;
+            kp = kp + ld.tau[3] / (q * l);
+            np = np + ld.tau[5] / (q * l);
+        }
+
+        let det_m = m22 * m33 * m44 - m32 * m32 * m44 - m42 * m42 * m33;
+        let vd = (m33 * m44 * yp - m32 * m44 * kp - m42 * m33 * np) / det_m;
+        let pd = (-m32 * m44 * yp + (m22 * m44 - m42 * m42) * kp + m32 * m42 * np) / det_m;
+        let rd = (-m42 * m33 * yp + m32 * m42 * kp + (m22 * m33 - m32 * m32) * np) / det_m;
+        let (_, cphi) = phi.sin_cos();
+        let u2l = big_u * big_u / l;
+        RealVec([
+            xp * u2l / m11 + duc,
+            vd * u2l + dvc,
+            rd * u2l / l,
+            cpsi * x[0] - spsi * cphi * x[1],
+            spsi * x[0] + cpsi * cphi * x[1],
+            cphi * x[2],
+            pd * u2l / l,
+            x[6],
+            delta_dot,
+            n_dot,
+        ])
+    }
+
+    /// n > 0 and U > 0 through the water (spec §8).
+    #[inline(always)]
+    fn in_domain<R: Real>(_c: &ContainerCoef<R>, x: &RealVec<R, 10>, current_ned: &[R; 3]) -> R::Mask {
+        let (spsi, cpsi) = x[5].sin_cos();
+        let [uc, vc] = surface_current_body(spsi, cpsi, current_ned);
+        let zero = x[0].lit(0.0);
+        zero.lt(x[9]) & !((x[0] - uc).eq(zero) & (x[1] - vc).eq(zero))
+    }
+}
+
 impl Vessel for Container {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = ContainerState;
     type Input = ContainerInput;
@@ -147,7 +413,7 @@ impl Vessel for Container {
 
     fn from_params(c: &ContainerParams) -> CoreResult<Self> {
         check_all(c)?;
-        Ok(Container { c: c.clone() })
+        Ok(Container::build(c.clone()))
     }
 
     fn params(&self) -> &ContainerParams {
@@ -194,129 +460,9 @@ impl Vessel for Container {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &ContainerState, ui: &ContainerInput, loads: &Loads) -> ContainerState {
-        let c = &self.c;
-        let l = c.L;
-        let (spsi, cpsi) = x[5].sin_cos();
-        let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
-        let [duc, dvc] = surface_current_rate(x[2], [uc, vc]);
-        let (ur, vr) = (x[0] - uc, x[1] - vc);
-        let big_u = (ur * ur + vr * vr).sqrt();
-
-        // prime states; shaft speeds round-tripped through the prime system as in the source
-        let u = ur / big_u;
-        let v = vr / big_u;
-        let r = x[2] * l / big_u;
-        let p = x[6] * l / big_u;
-        let phi = x[7];
-        let delta = x[8];
-        let n = (x[9] / 60.0) * l / big_u * big_u / l;
-        let mut n_c = (ui[1] / 60.0) * l / big_u * big_u / l;
-
-        // rudder servo
-        let delta_c = ship_limit(ui[0], c.delta_max);
-        let delta_dot = ship_limit(delta_c - delta, c.ddelta_max);
-        // shaft
-        n_c = ship_limit(n_c, c.n_max / 60.0);
-        let tm = if n > c.n_Tm { c.Tm_n / n } else { c.Tm_slow };
-        let n_dot = (n_c - n) / tm * 60.0;
-
-        let w = c.rho * c.g * c.nabla / (c.rho * l * l * big_u * big_u / 2.0);
-        let gm = c.GM / l;
-
-        let m11 = c.m + c.mx;
-        let m22 = c.m + c.my;
-        let m32 = -c.my * c.ly;
-        let m42 = c.my * c.alphay;
-        let m33 = c.Ix + c.Jx;
-        let m44 = c.Iz + c.Jz;
-
-        let v_r = c.ga * v + c.cRr * r + c.cRrrr * r * r * r + c.cRrrv * r * r * v;
-        let u_p = u * ((1.0 - c.wp) + c.tau * ((v + c.xp * r) * (v + c.xp * r) + c.cpv * v + c.cpr * r));
-        let j = u_p * big_u / (n * c.D);
-        let kt = c.KT0 - c.KT1 * j;
-        let u_r = u_p * c.epsilon * (1.0 + 8.0 * c.kk * kt / (PI * j * j)).sqrt();
-        let alpha_r = delta + (v_r / u_r).atan();
-        let f_n = -((6.13 * c.Delta) / (c.Delta + 2.25)) * (c.AR / (l * l)) * (u_r * u_r + v_r * v_r) * alpha_r.sin();
-        let thrust = 2.0 * c.rho * c.D.powi(4) / (big_u * big_u * l * l * c.rho) * kt * n * n.abs();
-
-        let (sd, cd) = delta.sin_cos();
-        let mut xp = c.Xuu * u * u
-            + (1.0 - c.t) * thrust
-            + c.Xvr * v * r
-            + c.Xvv * v * v
-            + c.Xrr * r * r
-            + c.Xphiphi * phi * phi
-            + c.cRX * f_n * sd
-            + (c.m + c.my) * v * r;
-        let mut yp = c.Yv * v
-            + c.Yr * r
-            + c.Yp * p
-            + c.Yphi * phi
-            + c.Yvvv * v * v * v
-            + c.Yrrr * r * r * r
-            + c.Yvvr * v * v * r
-            + c.Yvrr * v * r * r
-            + c.Yvvphi * v * v * phi
-            + c.Yvphiphi * v * phi * phi
-            + c.Yrrphi * r * r * phi
-            + c.Yrphiphi * r * phi * phi
-            + (1.0 + c.aH) * f_n * cd
-            - (c.m + c.mx) * u * r;
-        let mut kp = c.Kv * v
-            + c.Kr * r
-            + c.Kp * p
-            + c.Kphi * phi
-            + c.Kvvv * v * v * v
-            + c.Krrr * r * r * r
-            + c.Kvvr * v * v * r
-            + c.Kvrr * v * r * r
-            + c.Kvvphi * v * v * phi
-            + c.Kvphiphi * v * phi * phi
-            + c.Krrphi * r * r * phi
-            + c.Krphiphi * r * phi * phi
-            - (1.0 + c.aH) * c.zR * f_n * cd
-            + c.mx * c.lx * u * r
-            - w * gm * phi;
-        let mut np = c.Nv * v
-            + c.Nr * r
-            + c.Np * p
-            + c.Nphi * phi
-            + c.Nvvv * v * v * v
-            + c.Nrrr * r * r * r
-            + c.Nvvr * v * v * r
-            + c.Nvrr * v * r * r
-            + c.Nvvphi * v * v * phi
-            + c.Nvphiphi * v * phi * phi
-            + c.Nrrphi * r * r * phi
-            + c.Nrphiphi * r * phi * phi
-            + (c.xR + c.aH * c.xH) * f_n * cd;
-        if loads.tau != [0.0; 6] {
-            let q = 0.5 * c.rho * l * l * big_u * big_u;
-            xp += loads.tau[0] / q;
-            yp += loads.tau[1] / q;
-            kp += loads.tau[3] / (q * l);
-            np += loads.tau[5] / (q * l);
-        }
-
-        let det_m = m22 * m33 * m44 - m32 * m32 * m44 - m42 * m42 * m33;
-        let vd = (m33 * m44 * yp - m32 * m44 * kp - m42 * m33 * np) / det_m;
-        let pd = (-m32 * m44 * yp + (m22 * m44 - m42 * m42) * kp + m32 * m42 * np) / det_m;
-        let rd = (-m42 * m33 * yp + m32 * m42 * kp + (m22 * m33 - m32 * m32) * np) / det_m;
-        let cphi = phi.cos();
-        let u2l = big_u * big_u / l;
-        ContainerState::from([
-            xp * u2l / m11 + duc,
-            vd * u2l + dvc,
-            rd * u2l / l,
-            cpsi * x[0] - spsi * cphi * x[1],
-            spsi * x[0] + cpsi * cphi * x[1],
-            cphi * x[2],
-            pd * u2l / l,
-            x[6],
-            delta_dot,
-            n_dot,
-        ])
+    fn derivative(&self, t: f64, x: &ContainerState, u: &ContainerInput, loads: &Loads) -> ContainerState {
+        let l = RealLoads::of(loads);
+        ContainerState::from_real(&<Self as LaneForm<Self>>::derivative(&self.k, t, &x.to_real(), &u.to_real(), l.as_ref()))
     }
 
     #[inline]
