@@ -122,19 +122,14 @@ struct Rhs<'a, 'b, V: Vessel, I: Isa> {
 }
 
 impl<V: Vessel, I: Isa> Rhs<'_, '_, V, I> {
-    /// ẋ of every lane at (t, x), and the current the lanes' vessels are in.
+    /// ẋ of every lane at (t, x), and the current the lanes' vessels are in (one call of the
+    /// derivative, so it is inlined once per integrator stage).
     #[inline(always)]
     fn eval(&self, t: f64, x: &LaneState<V, I>) -> (LaneState<V, I>, [Lanes<I>; 3]) {
-        match self.disturbed {
-            None => {
-                let zero = Lanes::splat(self.isa, 0.0);
-                (<V::Lanes as LaneForm<V>>::derivative(self.coef, t, x, self.u, None), [zero; 3])
-            }
-            Some((models, slots, live)) => {
-                let loads = lane_loads(self.isa, models, slots, live, t, x);
-                (<V::Lanes as LaneForm<V>>::derivative(self.coef, t, x, self.u, Some(&loads)), loads.current_ned)
-            }
-        }
+        let loads = self.disturbed.map(|(models, slots, live)| lane_loads(self.isa, models, slots, live, t, x));
+        let d = <V::Lanes as LaneForm<V>>::derivative(self.coef, t, x, self.u, loads.as_ref());
+        let zero = Lanes::splat(self.isa, 0.0);
+        (d, loads.map_or([zero; 3], |l| l.current_ned))
     }
 }
 
@@ -249,7 +244,7 @@ fn step_chunk<V: Vessel, M: Integrator, I: Isa>(isa: I, chunk: LaneChunk<'_, V, 
                 disturbed: disturbed.then_some((&model_refs, slots_now, &live)),
                 isa,
             };
-            if let Some(missing) = partial_history.take() {
+            if let Some(missing) = if M::MULTISTEP { partial_history.take() } else { None } {
                 // lanes without history (their state was set) start like a first step: with
                 // ẋ(t) as their previous derivative, Adams–Bashforth 2 is exactly forward Euler
                 let (f0, _) = rhs.eval(t, &x);

@@ -164,6 +164,8 @@ pub fn ab2_step<X: OdeVector>(
 /// trajectory's `memory` if the method is multistep. Implemented by every [`ButcherTableau`]
 /// (one generic explicit Runge–Kutta stepper) and by [`AdamsBashforth2`].
 pub trait Integrator: Copy + Send + Sync {
+    /// The method keeps history in [`IntegratorState`] (a multistep method).
+    const MULTISTEP: bool = false;
     /// One step.
     fn step<X: OdeVector, F: FnMut(f64, &X) -> X>(
         &self,
@@ -235,6 +237,7 @@ impl Integrator for ClassicRk4 {
 pub struct AdamsBashforth2;
 
 impl Integrator for AdamsBashforth2 {
+    const MULTISTEP: bool = true;
     #[inline(always)]
     fn step<X: OdeVector, F: FnMut(f64, &X) -> X>(
         &self,

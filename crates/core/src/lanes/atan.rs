@@ -7,8 +7,18 @@ use super::isa::Isa;
 use super::vector::Lanes;
 
 // atan(c) = HI + LO for c = ½, 1, 3/2, ∞
-const HI: [f64; 4] = [4.636_476_090_008_060_935_15e-1, 7.853_981_633_974_482_789_99e-1, 9.827_937_232_473_290_540_82e-1, 1.570_796_326_794_896_558_00];
-const LO: [f64; 4] = [2.269_877_745_296_168_709_24e-17, 3.061_616_997_868_383_017_93e-17, 1.390_331_103_123_099_845_16e-17, 6.123_233_995_736_766_035_87e-17];
+const HI: [f64; 4] = [
+    4.636_476_090_008_060_935_15e-1,
+    7.853_981_633_974_482_789_99e-1,
+    9.827_937_232_473_290_540_82e-1,
+    1.570_796_326_794_896_558_00,
+];
+const LO: [f64; 4] = [
+    2.269_877_745_296_168_709_24e-17,
+    3.061_616_997_868_383_017_93e-17,
+    1.390_331_103_123_099_845_16e-17,
+    6.123_233_995_736_766_035_87e-17,
+];
 const AT: [f64; 11] = [
     3.333_333_333_333_293_180_27e-1,
     -1.999_999_999_987_648_324_76e-1,
@@ -95,7 +105,8 @@ mod tests {
         let mut worst = 0.0f64;
         for (x, a) in xs.iter().zip(&base) {
             let want = x.atan();
-            let ulp = f64::from_bits(want.abs().max(f64::MIN_POSITIVE).to_bits() + 1) - want.abs().max(f64::MIN_POSITIVE);
+            let ulp =
+                f64::from_bits(want.abs().max(f64::MIN_POSITIVE).to_bits() + 1) - want.abs().max(f64::MIN_POSITIVE);
             worst = worst.max((a - want).abs() / ulp);
             assert_eq!(a.is_sign_negative(), want.is_sign_negative(), "atan({x}) sign");
         }

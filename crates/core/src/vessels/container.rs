@@ -4,9 +4,9 @@
 use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::CoreResult;
-use crate::params::{check_all, ANY, NON_NEGATIVE, POSITIVE};
 use crate::lane_form::{LaneForm, RealLoads};
 use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::params::{check_all, ANY, NON_NEGATIVE, POSITIVE};
 use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::SVector;
 use std::f64::consts::PI;
@@ -228,7 +228,94 @@ impl Default for Container {
 
 impl Container {
     fn build(c: ContainerParams) -> Self {
-        let k = ContainerCoef { L: c.L, m: c.m, mx: c.mx, my: c.my, Ix: c.Ix, alphay: c.alphay, lx: c.lx, ly: c.ly, Iz: c.Iz, Jx: c.Jx, Jz: c.Jz, g: c.g, nabla: c.nabla, AR: c.AR, Delta: c.Delta, D: c.D, rho: c.rho, t: c.t, Xuu: c.Xuu, Xvr: c.Xvr, Xrr: c.Xrr, Xphiphi: c.Xphiphi, Xvv: c.Xvv, Kv: c.Kv, Kr: c.Kr, Kp: c.Kp, Kphi: c.Kphi, Kvvv: c.Kvvv, Krrr: c.Krrr, Kvvr: c.Kvvr, Kvrr: c.Kvrr, Kvvphi: c.Kvvphi, Kvphiphi: c.Kvphiphi, Krrphi: c.Krrphi, Krphiphi: c.Krphiphi, Yv: c.Yv, Yr: c.Yr, Yp: c.Yp, Yphi: c.Yphi, Yvvv: c.Yvvv, Yrrr: c.Yrrr, Yvvr: c.Yvvr, Yvrr: c.Yvrr, Yvvphi: c.Yvvphi, Yvphiphi: c.Yvphiphi, Yrrphi: c.Yrrphi, Yrphiphi: c.Yrphiphi, Nv: c.Nv, Nr: c.Nr, Np: c.Np, Nphi: c.Nphi, Nvvv: c.Nvvv, Nrrr: c.Nrrr, Nvvr: c.Nvvr, Nvrr: c.Nvrr, Nvvphi: c.Nvvphi, Nvphiphi: c.Nvphiphi, Nrrphi: c.Nrrphi, Nrphiphi: c.Nrphiphi, kk: c.kk, epsilon: c.epsilon, xR: c.xR, wp: c.wp, tau: c.tau, xp: c.xp, cpv: c.cpv, cpr: c.cpr, ga: c.ga, cRr: c.cRr, cRrrr: c.cRrrr, cRrrv: c.cRrrv, cRX: c.cRX, aH: c.aH, zR: c.zR, xH: c.xH, GM: c.GM, KT0: c.KT0, KT1: c.KT1, delta_max: c.delta_max, ddelta_max: c.ddelta_max, n_max: c.n_max, Tm_n: c.Tm_n, Tm_slow: c.Tm_slow, n_Tm: c.n_Tm, n_nominal: c.n_nominal, D4: c.D.powi(4) };
+        let k = ContainerCoef {
+            L: c.L,
+            m: c.m,
+            mx: c.mx,
+            my: c.my,
+            Ix: c.Ix,
+            alphay: c.alphay,
+            lx: c.lx,
+            ly: c.ly,
+            Iz: c.Iz,
+            Jx: c.Jx,
+            Jz: c.Jz,
+            g: c.g,
+            nabla: c.nabla,
+            AR: c.AR,
+            Delta: c.Delta,
+            D: c.D,
+            rho: c.rho,
+            t: c.t,
+            Xuu: c.Xuu,
+            Xvr: c.Xvr,
+            Xrr: c.Xrr,
+            Xphiphi: c.Xphiphi,
+            Xvv: c.Xvv,
+            Kv: c.Kv,
+            Kr: c.Kr,
+            Kp: c.Kp,
+            Kphi: c.Kphi,
+            Kvvv: c.Kvvv,
+            Krrr: c.Krrr,
+            Kvvr: c.Kvvr,
+            Kvrr: c.Kvrr,
+            Kvvphi: c.Kvvphi,
+            Kvphiphi: c.Kvphiphi,
+            Krrphi: c.Krrphi,
+            Krphiphi: c.Krphiphi,
+            Yv: c.Yv,
+            Yr: c.Yr,
+            Yp: c.Yp,
+            Yphi: c.Yphi,
+            Yvvv: c.Yvvv,
+            Yrrr: c.Yrrr,
+            Yvvr: c.Yvvr,
+            Yvrr: c.Yvrr,
+            Yvvphi: c.Yvvphi,
+            Yvphiphi: c.Yvphiphi,
+            Yrrphi: c.Yrrphi,
+            Yrphiphi: c.Yrphiphi,
+            Nv: c.Nv,
+            Nr: c.Nr,
+            Np: c.Np,
+            Nphi: c.Nphi,
+            Nvvv: c.Nvvv,
+            Nrrr: c.Nrrr,
+            Nvvr: c.Nvvr,
+            Nvrr: c.Nvrr,
+            Nvvphi: c.Nvvphi,
+            Nvphiphi: c.Nvphiphi,
+            Nrrphi: c.Nrrphi,
+            Nrphiphi: c.Nrphiphi,
+            kk: c.kk,
+            epsilon: c.epsilon,
+            xR: c.xR,
+            wp: c.wp,
+            tau: c.tau,
+            xp: c.xp,
+            cpv: c.cpv,
+            cpr: c.cpr,
+            ga: c.ga,
+            cRr: c.cRr,
+            cRrrr: c.cRrrr,
+            cRrrv: c.cRrrv,
+            cRX: c.cRX,
+            aH: c.aH,
+            zR: c.zR,
+            xH: c.xH,
+            GM: c.GM,
+            KT0: c.KT0,
+            KT1: c.KT1,
+            delta_max: c.delta_max,
+            ddelta_max: c.ddelta_max,
+            n_max: c.n_max,
+            Tm_n: c.Tm_n,
+            Tm_slow: c.Tm_slow,
+            n_Tm: c.n_Tm,
+            n_nominal: c.n_nominal,
+            D4: c.D.powi(4),
+        };
         Container { c, k }
     }
 
@@ -311,7 +398,8 @@ impl LaneForm<Container> for Container {
         let kt = c.KT0 - c.KT1 * j;
         let u_r = u_p * c.epsilon * (c.kk * 8.0 * kt / (j * PI * j) + 1.0).sqrt();
         let alpha_r = delta + (v_r / u_r).atan();
-        let f_n = -((c.Delta * 6.13) / (c.Delta + 2.25)) * (c.AR / (l * l)) * (u_r * u_r + v_r * v_r) * alpha_r.sin_cos().0;
+        let f_n =
+            -((c.Delta * 6.13) / (c.Delta + 2.25)) * (c.AR / (l * l)) * (u_r * u_r + v_r * v_r) * alpha_r.sin_cos().0;
         let thrust = c.rho * 2.0 * c.D4 / (big_u * big_u * l * l * c.rho) * kt * n * n.abs();
 
         let (sd, cd) = delta.sin_cos();
@@ -462,7 +550,13 @@ impl Vessel for Container {
     #[inline(always)]
     fn derivative(&self, t: f64, x: &ContainerState, u: &ContainerInput, loads: &Loads) -> ContainerState {
         let l = RealLoads::of(loads);
-        ContainerState::from_real(&<Self as LaneForm<Self>>::derivative(&self.k, t, &x.to_real(), &u.to_real(), l.as_ref()))
+        ContainerState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.k,
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]

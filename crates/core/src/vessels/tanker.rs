@@ -4,9 +4,9 @@
 use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::{CoreError, CoreResult};
-use crate::params::{check_all, ANY, POSITIVE};
 use crate::lane_form::{LaneForm, RealLoads};
 use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::params::{check_all, ANY, POSITIVE};
 use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::SVector;
 
@@ -115,7 +115,60 @@ impl Tanker {
         let z = p.T / (p.depth - p.T);
         let yuvz = if z >= 0.8 { -0.85 * (1.0 - 0.8 / z) } else { 0.0 };
         let (m11z, m22z, m33z) = (p.m11 - p.Xudotz * z, p.m22 - p.Yvdotz * z, p.m33 - p.Nrdotz * z);
-        let c = TankerCoef { L: p.L, T: p.T, depth: p.depth, t: p.t, Tm: p.Tm, cun: p.cun, cnn: p.cnn, Tuu: p.Tuu, Tun: p.Tun, Tnn: p.Tnn, m11: p.m11, m22: p.m22, m33: p.m33, d11: p.d11, d22: p.d22, d33: p.d33, Xuuz: p.Xuuz, YT: p.YT, NT: p.NT, Xuu: p.Xuu, Yvv: p.Yvv, Nvr: p.Nvr, Xvv: p.Xvv, Yuv: p.Yuv, Nuv: p.Nuv, Xudotz: p.Xudotz, Yvdotz: p.Yvdotz, Nrdotz: p.Nrdotz, Yurz: p.Yurz, Nurz: p.Nurz, Xvrz: p.Xvrz, Yvvz: p.Yvvz, Nvrz: p.Nvrz, Xccdd: p.Xccdd, Nuvz: p.Nuvz, Xccbd: p.Xccbd, Yccd: p.Yccd, Nccd: p.Nccd, Xvvzz: p.Xvvzz, Yccbbd: p.Yccbbd, Nccbbd: p.Nccbbd, Yccbbdz: p.Yccbbdz, Nccbbdz: p.Nccbbdz, delta_max: p.delta_max, ddelta_max: p.ddelta_max, n_max: p.n_max, n_nominal: p.n_nominal, z, yuvz, m11z, m22z, m33z };
+        let c = TankerCoef {
+            L: p.L,
+            T: p.T,
+            depth: p.depth,
+            t: p.t,
+            Tm: p.Tm,
+            cun: p.cun,
+            cnn: p.cnn,
+            Tuu: p.Tuu,
+            Tun: p.Tun,
+            Tnn: p.Tnn,
+            m11: p.m11,
+            m22: p.m22,
+            m33: p.m33,
+            d11: p.d11,
+            d22: p.d22,
+            d33: p.d33,
+            Xuuz: p.Xuuz,
+            YT: p.YT,
+            NT: p.NT,
+            Xuu: p.Xuu,
+            Yvv: p.Yvv,
+            Nvr: p.Nvr,
+            Xvv: p.Xvv,
+            Yuv: p.Yuv,
+            Nuv: p.Nuv,
+            Xudotz: p.Xudotz,
+            Yvdotz: p.Yvdotz,
+            Nrdotz: p.Nrdotz,
+            Yurz: p.Yurz,
+            Nurz: p.Nurz,
+            Xvrz: p.Xvrz,
+            Yvvz: p.Yvvz,
+            Nvrz: p.Nvrz,
+            Xccdd: p.Xccdd,
+            Nuvz: p.Nuvz,
+            Xccbd: p.Xccbd,
+            Yccd: p.Yccd,
+            Nccd: p.Nccd,
+            Xvvzz: p.Xvvzz,
+            Yccbbd: p.Yccbbd,
+            Nccbbd: p.Nccbbd,
+            Yccbbdz: p.Yccbbdz,
+            Nccbbdz: p.Nccbbdz,
+            delta_max: p.delta_max,
+            ddelta_max: p.ddelta_max,
+            n_max: p.n_max,
+            n_nominal: p.n_nominal,
+            z,
+            yuvz,
+            m11z,
+            m22z,
+            m33z,
+        };
         Tanker { p, c }
     }
 
@@ -370,7 +423,13 @@ impl Vessel for Tanker {
     #[inline(always)]
     fn derivative(&self, t: f64, x: &TankerState, u: &TankerInput, loads: &Loads) -> TankerState {
         let l = RealLoads::of(loads);
-        TankerState::from_real(&<Self as LaneForm<Self>>::derivative(&self.c, t, &x.to_real(), &u.to_real(), l.as_ref()))
+        TankerState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.c,
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]
