@@ -9,9 +9,9 @@ use super::vector::Lanes;
 // atan(c) = HI + LO for c = ½, 1, 3/2, ∞
 const HI: [f64; 4] = [
     4.636_476_090_008_060_935_15e-1,
-    7.853_981_633_974_482_789_99e-1,
+    std::f64::consts::FRAC_PI_4,
     9.827_937_232_473_290_540_82e-1,
-    1.570_796_326_794_896_558_00,
+    std::f64::consts::FRAC_PI_2,
 ];
 const LO: [f64; 4] = [
     2.269_877_745_296_168_709_24e-17,
@@ -98,7 +98,7 @@ mod tests {
         xs.extend([0.0, 1e-310, 7.450580596923828e-9, 1e300, f64::MAX, f64::INFINITY]);
         let neg: Vec<f64> = xs.iter().map(|v| -v).collect();
         xs.extend(neg);
-        while xs.len() % 8 != 0 {
+        while !xs.len().is_multiple_of(8) {
             xs.push(0.25);
         }
         let base = dispatch_at(SimdLevel::Baseline, Atan(&xs));
