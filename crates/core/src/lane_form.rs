@@ -74,6 +74,21 @@ pub trait LaneForm<V: Vessel>: 'static {
     fn normalize<R: Real>(_c: &Self::Coef<R>, _x: &mut StateOf<V, R>) {}
 }
 
+/// m v for a 3×3 matrix `m` stored row by row: ((m₀v₀ + m₁v₁) + m₂v₂, …).
+#[inline(always)]
+pub fn mat3_vec<R: Real>(m: &[R; 9], v: [R; 3]) -> [R; 3] {
+    [
+        m[0] * v[0] + m[1] * v[1] + m[2] * v[2],
+        m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
+        m[6] * v[0] + m[7] * v[1] + m[8] * v[2],
+    ]
+}
+
+/// The rows of a 3×3 matrix, one after the other (the form [`mat3_vec`] reads).
+pub fn rows3(m: &nalgebra::Matrix3<f64>) -> [f64; 9] {
+    std::array::from_fn(|k| m[(k / 3, k % 3)])
+}
+
 /// The lane form of a model that has none yet: its fleets step vessel by vessel.
 #[derive(Clone, Copy, Debug)]
 pub struct NoLanes;

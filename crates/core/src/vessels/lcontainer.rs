@@ -4,7 +4,7 @@
 use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::{CoreError, CoreResult};
-use crate::lane_form::{LaneForm, RealLoads};
+use crate::lane_form::{mat3_vec, rows3, LaneForm, RealLoads};
 use crate::lanes::{Isa, Lanes, Real, RealVec};
 use crate::params::{check_all, ANY, POSITIVE};
 use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
@@ -80,15 +80,14 @@ impl Lcontainer {
 
     #[inline(always)]
     fn coef(&self) -> LcontainerCoef<f64> {
-        let rows = |m: &Matrix3<f64>| std::array::from_fn(|k| m[(k / 3, k % 3)]);
         LcontainerCoef {
             L: self.p.L,
             delta_max: self.p.delta_max,
             ddelta_max: self.p.ddelta_max,
             rho: self.p.rho,
-            minv: rows(&self.minv),
-            n: rows(&self.n),
-            g: rows(&self.g),
+            minv: rows3(&self.minv),
+            n: rows3(&self.n),
+            g: rows3(&self.g),
             b: [self.b[0], self.b[1], self.b[2]],
         }
     }
@@ -98,16 +97,6 @@ crate::lane_coefficients! {
     /// What the equations read: L (m), the rudder limits (rad, rad/s), ρ (kg/m³), and
     /// (TM'T⁻¹)⁻¹, TN'T⁻¹, TG'T⁻¹ (row by row) and Tb'.
     pub struct LcontainerCoef { L, delta_max, ddelta_max, rho; minv[9], n[9], g[9], b[3] }
-}
-
-/// m v for a 3×3 matrix stored row by row.
-#[inline(always)]
-fn mat3_vec<R: Real>(m: &[R; 9], v: [R; 3]) -> [R; 3] {
-    [
-        m[0] * v[0] + m[1] * v[1] + m[2] * v[2],
-        m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
-        m[6] * v[0] + m[7] * v[1] + m[8] * v[2],
-    ]
 }
 
 impl LaneForm<Lcontainer> for Lcontainer {

@@ -4,8 +4,10 @@
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::{CoreError, CoreResult};
 use crate::params::{check_all, ANY, POSITIVE};
-use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
-use nalgebra::{Matrix3, SVector, Vector3};
+use crate::lane_form::{mat3_vec, rows3, LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
+use nalgebra::{Matrix3, SVector};
 
 /// Supply state `[x y psi u v r]` (m, m, rad, m/s, m/s, rad/s) — the source's order, positions first.
 pub type SupplyState = SVector<f64, 6>;
@@ -87,9 +89,65 @@ impl Supply {
     }
 }
 
+crate::lane_coefficients! {
+    /// What the equations read: −M⁻¹D and M⁻¹, row by row.
+    pub struct SupplyCoef { ; a[9], minv[9] }
+}
+
+impl Supply {
+    #[inline(always)]
+    fn coef(&self) -> SupplyCoef<f64> {
+        SupplyCoef { a: rows3(&self.minus_minv_d), minv: rows3(&self.minv) }
+    }
+}
+
+impl LaneForm<Supply> for Supply {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = SupplyCoef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> SupplyCoef<Lanes<I>> {
+        let mut c = [models[0].coef(); 8];
+        for (ci, m) in c.iter_mut().zip(models) {
+            *ci = m.coef();
+        }
+        let refs: [&SupplyCoef<f64>; 8] = std::array::from_fn(|i| &c[i]);
+        SupplyCoef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    /// ν̇ = −M⁻¹D ν_r + M⁻¹(τ + τ_env) (+ ν̇_c), η̇ = R(ψ) ν.
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &SupplyCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 6>,
+        u: &RealVec<R, 3>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 6> {
+        let (spsi, cpsi) = x[2].sin_cos();
+        let zero = x[0].lit(0.0);
+        let (nu_r, tau, duc, dvc) = match loads {
+            None => ([x[3], x[4], x[5]], [u[0], u[1], u[2]], zero, zero),
+            Some(l) => {
+                let [uc, vc] = surface_current_body(spsi, cpsi, &l.current_ned);
+                let [duc, dvc] = surface_current_rate(x[5], [uc, vc]);
+                ([x[3] - uc, x[4] - vc, x[5]], [u[0] + l.tau[0], u[1] + l.tau[1], u[2] + l.tau[5]], duc, dvc)
+            }
+        };
+        let (ad, bt) = (mat3_vec(&c.a, nu_r), mat3_vec(&c.minv, tau));
+        RealVec([
+            cpsi * x[3] - spsi * x[4],
+            spsi * x[3] + cpsi * x[4],
+            x[5],
+            ad[0] + bt[0] + duc,
+            ad[1] + bt[1] + dvc,
+            ad[2] + bt[2],
+        ])
+    }
+}
+
 impl Vessel for Supply {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = SupplyState;
     type Input = SupplyInput;
@@ -126,21 +184,9 @@ impl Vessel for Supply {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &SupplyState, u: &SupplyInput, loads: &Loads) -> SupplyState {
-        let (spsi, cpsi) = x[2].sin_cos();
-        let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
-        let [duc, dvc] = surface_current_rate(x[5], [uc, vc]);
-        let nu_r = Vector3::new(x[3] - uc, x[4] - vc, x[5]);
-        let tau = Vector3::new(u[0] + loads.tau[0], u[1] + loads.tau[1], u[2] + loads.tau[5]);
-        let nu_dot = self.minus_minv_d * nu_r + self.minv * tau;
-        SupplyState::from([
-            cpsi * x[3] - spsi * x[4],
-            spsi * x[3] + cpsi * x[4],
-            x[5],
-            nu_dot[0] + duc,
-            nu_dot[1] + dvc,
-            nu_dot[2],
-        ])
+    fn derivative(&self, t: f64, x: &SupplyState, u: &SupplyInput, loads: &Loads) -> SupplyState {
+        let l = RealLoads::of(loads);
+        SupplyState::from_real(&<Self as LaneForm<Self>>::derivative(&self.coef(), t, &x.to_real(), &u.to_real(), l.as_ref()))
     }
 
     #[inline]
