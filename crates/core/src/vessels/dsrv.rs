@@ -1,9 +1,12 @@
 //! Deep Submergence Rescue Vehicle: linear heave–pitch (vertical-plane) model (Healey 1992;
 //! MSS `DSRV.m`; spec `dsrv.md`). L = 5 m, cruise speed 4.11 m/s (8 knots).
 
+use crate::angle::sat;
 use crate::error::{CoreError, CoreResult};
+use crate::lane_form::{LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
 use crate::params::{check_all, ANY, POSITIVE};
-use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
+use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::SVector;
 
 /// State `[w q x z theta]` (m/s, rad/s, m, m, rad): heave speed over ground, pitch rate, forward
@@ -63,9 +66,91 @@ impl Dsrv {
     }
 }
 
+crate::lane_coefficients! {
+    /// What the equations read: the parameters of [`DsrvParams`].
+    pub struct DsrvCoef { u0, Iy, m, Mqdot, Zqdot, Mwdot, Zwdot, Mq, Zq, Mw, Zw, Mdelta, Zdelta, Mtheta0, delta_max }
+}
+
+impl Dsrv {
+    #[inline(always)]
+    fn coef(&self) -> DsrvCoef<f64> {
+        let p = &self.p;
+        DsrvCoef {
+            u0: p.u0,
+            Iy: p.Iy,
+            m: p.m,
+            Mqdot: p.Mqdot,
+            Zqdot: p.Zqdot,
+            Mwdot: p.Mwdot,
+            Zwdot: p.Zwdot,
+            Mq: p.Mq,
+            Zq: p.Zq,
+            Mw: p.Mw,
+            Zw: p.Zw,
+            Mdelta: p.Mdelta,
+            Zdelta: p.Zdelta,
+            Mtheta0: p.Mtheta0,
+            delta_max: p.delta_max,
+        }
+    }
+}
+
+impl LaneForm<Dsrv> for Dsrv {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = DsrvCoef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> DsrvCoef<Lanes<I>> {
+        let mut c = [models[0].coef(); 8];
+        for (ci, m) in c.iter_mut().zip(models) {
+            *ci = m.coef();
+        }
+        let refs: [&DsrvCoef<f64>; 8] = std::array::from_fn(|i| &c[i]);
+        DsrvCoef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    #[inline(always)]
+    fn derivative<R: Real>(
+        p: &DsrvCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 5>,
+        u: &RealVec<R, 1>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 5> {
+        let delta_s = sat(u[0], p.delta_max);
+        let (sth, cth) = x[4].sin_cos();
+        let zero = x[0].lit(0.0);
+        let (uc, wc) = match loads {
+            None => (zero, zero),
+            Some(l) => {
+                let [cn, _, cd] = l.current_ned;
+                (cth * cn - sth * cd, sth * cn + cth * cd)
+            }
+        };
+        let w = x[0] - wc;
+        let q = x[1];
+        let big_u = (p.u0 * p.u0 + w * w).sqrt();
+        let m_theta = p.Mtheta0 / (big_u * big_u);
+        let m11 = p.m - p.Zwdot;
+        let m12 = -p.Zqdot;
+        let m21 = -p.Mwdot;
+        let m22 = p.Iy - p.Mqdot;
+        let det = m11 * m22 - m12 * m21;
+        let z = p.Zq * q + p.Zw * w + p.Zdelta * delta_s;
+        let m = p.Mq * q + p.Mw * w + m_theta * x[4] + p.Mdelta * delta_s;
+        let ug = p.u0 + uc;
+        RealVec([
+            (m22 * z - m12 * m) / det + q * uc,
+            (-m21 * z + m11 * m) / det,
+            cth * ug + sth * x[0],
+            -sth * ug + cth * x[0],
+            q,
+        ])
+    }
+}
+
 impl Vessel for Dsrv {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = DsrvState;
     type Input = DsrvInput;
@@ -115,31 +200,15 @@ impl Vessel for Dsrv {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &DsrvState, u: &DsrvInput, loads: &Loads) -> DsrvState {
-        let p = &self.p;
-        let delta_s = u[0].clamp(-p.delta_max, p.delta_max);
-        let (sth, cth) = x[4].sin_cos();
-        let [cn, _, cd] = loads.current_ned;
-        let (uc, wc) = (cth * cn - sth * cd, sth * cn + cth * cd);
-        let w = x[0] - wc;
-        let q = x[1];
-        let big_u = (p.u0 * p.u0 + w * w).sqrt();
-        let m_theta = p.Mtheta0 / (big_u * big_u);
-        let m11 = p.m - p.Zwdot;
-        let m12 = -p.Zqdot;
-        let m21 = -p.Mwdot;
-        let m22 = p.Iy - p.Mqdot;
-        let det = m11 * m22 - m12 * m21;
-        let z = p.Zq * q + p.Zw * w + p.Zdelta * delta_s;
-        let m = p.Mq * q + p.Mw * w + m_theta * x[4] + p.Mdelta * delta_s;
-        let ug = p.u0 + uc;
-        DsrvState::from([
-            (m22 * z - m12 * m) / det + q * uc,
-            (-m21 * z + m11 * m) / det,
-            cth * ug + sth * x[0],
-            -sth * ug + cth * x[0],
-            q,
-        ])
+    fn derivative(&self, t: f64, x: &DsrvState, u: &DsrvInput, loads: &Loads) -> DsrvState {
+        let l = RealLoads::of(loads);
+        DsrvState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef(),
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]

@@ -3,9 +3,9 @@
 
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::{CoreError, CoreResult};
-use crate::params::{check_all, ANY, POSITIVE};
 use crate::lane_form::{mat3_vec, rows3, LaneForm, RealLoads};
 use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::params::{check_all, ANY, POSITIVE};
 use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::{Matrix3, SVector};
 
@@ -186,7 +186,13 @@ impl Vessel for Supply {
     #[inline(always)]
     fn derivative(&self, t: f64, x: &SupplyState, u: &SupplyInput, loads: &Loads) -> SupplyState {
         let l = RealLoads::of(loads);
-        SupplyState::from_real(&<Self as LaneForm<Self>>::derivative(&self.coef(), t, &x.to_real(), &u.to_real(), l.as_ref()))
+        SupplyState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef(),
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]
