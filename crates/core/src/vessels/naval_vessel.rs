@@ -2,11 +2,14 @@
 //! modulus type (Blanke & Christensen 1993; MSS `navalvessel.m` by T. Perez; spec
 //! `navalvessel.md`). Lpp = 51.5 m, 357 m³.
 
+use crate::angle::sat;
 use crate::current::{surface_current_body, surface_current_rate};
 use crate::error::{CoreError, CoreResult};
+use crate::lane_form::{mat3_vec, rows3, LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
 use crate::params::{check_all, ANY, NON_NEGATIVE, POSITIVE};
-use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
-use nalgebra::{Matrix3, SVector, Vector3};
+use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
+use nalgebra::{Matrix3, SVector};
 
 /// State `[u v p r phi psi x y]` (m/s, m/s, rad/s, rad/s, rad, rad, m, m): the source's six states
 /// and the NED position (ẋ = u cos ψ − v sin ψ, ẏ = u sin ψ + v cos ψ, as the reference runs
@@ -155,9 +158,168 @@ impl NavalVessel {
     }
 }
 
+crate::lane_coefficients! {
+    /// What the hull's equations read: the parameters of [`NavalVesselParams`], m = ∇ρ, zG, m − Xudot
+    /// and the inverse of the sway–roll–yaw mass matrix (row by row).
+    pub struct NavalVesselCoef { rho, g, disp, Izz, Ixx, GM, xG, VCG, D, Xudot, Xuau, Xvr_m, Yvdot, Ypdot, Yrdot, Yauv, Yur, Yvav, Yvar, Yrav, Ybauv, Ybaur, Ybuu, Kvdot, Kpdot, Krdot, Kauv, Kur, Kvav, Kvar, Krav, Kbauv, Kbaur, Kbuu, Kaup, Kpap, Kp, Kbbb_mg, Nvdot, Npdot, Nrdot, Nauv, Naur, Nrar, Nrav, Nbauv, Nbuar, Nbuau, u_nominal, m, zg, m11; m3_inv[9] }
+}
+
+crate::lane_coefficients! {
+    /// What the rudder and steering machine read: the parameters of [`NavalRudderParams`] and the
+    /// hull's VCG.
+    pub struct NavalRudderCoef { delta_max, ddelta_max, T_delta, rho_rudder, A_rudder, AR_rudder, CD0_rudder, stall, CL_stall, s_p, LCG_rudder, u_nominal_rudder, VCG }
+}
+
+impl NavalVessel {
+    #[inline(always)]
+    fn coef(&self) -> NavalVesselCoef<f64> {
+        let c = &self.c;
+        NavalVesselCoef {
+            rho: c.rho,
+            g: c.g,
+            disp: c.disp,
+            Izz: c.Izz,
+            Ixx: c.Ixx,
+            GM: c.GM,
+            xG: c.xG,
+            VCG: c.VCG,
+            D: c.D,
+            Xudot: c.Xudot,
+            Xuau: c.Xuau,
+            Xvr_m: c.Xvr_m,
+            Yvdot: c.Yvdot,
+            Ypdot: c.Ypdot,
+            Yrdot: c.Yrdot,
+            Yauv: c.Yauv,
+            Yur: c.Yur,
+            Yvav: c.Yvav,
+            Yvar: c.Yvar,
+            Yrav: c.Yrav,
+            Ybauv: c.Ybauv,
+            Ybaur: c.Ybaur,
+            Ybuu: c.Ybuu,
+            Kvdot: c.Kvdot,
+            Kpdot: c.Kpdot,
+            Krdot: c.Krdot,
+            Kauv: c.Kauv,
+            Kur: c.Kur,
+            Kvav: c.Kvav,
+            Kvar: c.Kvar,
+            Krav: c.Krav,
+            Kbauv: c.Kbauv,
+            Kbaur: c.Kbaur,
+            Kbuu: c.Kbuu,
+            Kaup: c.Kaup,
+            Kpap: c.Kpap,
+            Kp: c.Kp,
+            Kbbb_mg: c.Kbbb_mg,
+            Nvdot: c.Nvdot,
+            Npdot: c.Npdot,
+            Nrdot: c.Nrdot,
+            Nauv: c.Nauv,
+            Naur: c.Naur,
+            Nrar: c.Nrar,
+            Nrav: c.Nrav,
+            Nbauv: c.Nbauv,
+            Nbuar: c.Nbuar,
+            Nbuau: c.Nbuau,
+            u_nominal: c.u_nominal,
+            m: self.m,
+            zg: self.zg,
+            m11: self.m11,
+            m3_inv: rows3(&self.m3_inv),
+        }
+    }
+}
+
+/// ẋ of the hull's [u v p r φ ψ x y] (the first 8 elements of `x`) under τ = [X Y K N].
+#[inline(always)]
+fn hull_derivative<R: Real>(c: &NavalVesselCoef<R>, x: &[R], tau: [R; 4], loads: Option<&RealLoads<R>>) -> [R; 8] {
+    let (spsi, cpsi) = x[5].sin_cos();
+    let zero = x[0].lit(0.0);
+    let (uc, vc, duc, dvc, env) = match loads {
+        None => (zero, zero, zero, zero, None),
+        Some(l) => {
+            let [uc, vc] = surface_current_body(spsi, cpsi, &l.current_ned);
+            let [duc, dvc] = surface_current_rate(x[3], [uc, vc]);
+            (uc, vc, duc, dvc, Some(l.tau))
+        }
+    };
+    let (u, v, p, r, phi) = (x[0] - uc, x[1] - vc, x[2], x[3], x[4]);
+    let (ua, va) = (x[0], x[1]);
+    let (m, zg) = (c.m, c.zg);
+
+    let xh = c.Xuau * u * u.abs() + (c.Xvr_m * m) * v * r;
+    let yh = c.Yauv * u.abs() * v
+        + c.Yur * u * r
+        + c.Yvav * v * v.abs()
+        + c.Yvar * v * r.abs()
+        + c.Yrav * r * v.abs()
+        + c.Ybauv * phi * (u * v).abs()
+        + c.Ybaur * phi * (u * r).abs()
+        + c.Ybuu * phi * u * u;
+    let kbbb = c.Kbbb_mg * m * c.g;
+    let kh = c.Kauv * u.abs() * v
+        + c.Kur * u * r
+        + c.Kvav * v * v.abs()
+        + c.Kvar * v * r.abs()
+        + c.Krav * r * v.abs()
+        + c.Kbauv * phi * (u * v).abs()
+        + c.Kbaur * phi * (u * r).abs()
+        + c.Kbuu * phi * u * u
+        + c.Kaup * u.abs() * p
+        + c.Kpap * p * p.abs()
+        + c.Kp * p
+        + kbbb * phi * phi * phi
+        - (c.rho * c.g * c.GM * c.disp) * phi;
+    let nh = c.Nauv * u.abs() * v
+        + c.Naur * u.abs() * r
+        + c.Nrar * r * r.abs()
+        + c.Nrav * r * v.abs()
+        + c.Nbauv * phi * (u * phi).abs()
+        + c.Nbuar * phi * u * r.abs()
+        + c.Nbuau * phi * u * u.abs();
+    let xc = m * (r * va + c.xG * r * r - zg * p * r);
+    let yc = -m * ua * r;
+    let kc = m * zg * ua * r;
+    let nc = -m * c.xG * ua * r;
+    let (mut f1, mut f) = (xh + xc + tau[0], [yh + yc + tau[1], kh + kc + tau[2], nh + nc + tau[3]]);
+    if let Some(e) = env {
+        f1 = f1 + e[0];
+        f = [f[0] + e[1], f[1] + e[3], f[2] + e[5]];
+    }
+    let vpr = mat3_vec(&c.m3_inv, f);
+    [f1 / c.m11 + duc, vpr[0] + dvc, vpr[1], vpr[2], p, r, cpsi * ua - spsi * va, spsi * ua + cpsi * va]
+}
+
+impl LaneForm<NavalVessel> for NavalVessel {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = NavalVesselCoef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> NavalVesselCoef<Lanes<I>> {
+        let mut c = [models[0].coef(); 8];
+        for (ci, m) in c.iter_mut().zip(models) {
+            *ci = m.coef();
+        }
+        let refs: [&NavalVesselCoef<f64>; 8] = std::array::from_fn(|i| &c[i]);
+        NavalVesselCoef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &NavalVesselCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 8>,
+        tau: &RealVec<R, 4>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 8> {
+        RealVec(hull_derivative(c, &x.0, tau.0, loads))
+    }
+}
+
 impl Vessel for NavalVessel {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = NavalVesselState;
     type Input = NavalVesselInput;
@@ -209,66 +371,15 @@ impl Vessel for NavalVessel {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &NavalVesselState, tau: &NavalVesselInput, loads: &Loads) -> NavalVesselState {
-        let (spsi, cpsi) = x[5].sin_cos();
-        let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
-        let [duc, dvc] = surface_current_rate(x[3], [uc, vc]);
-        let (u, v, p, r, phi) = (x[0] - uc, x[1] - vc, x[2], x[3], x[4]);
-        let (ua, va) = (x[0], x[1]);
-        let c = &self.c;
-        let (m, zg) = (self.m, self.zg);
-
-        let xh = c.Xuau * u * u.abs() + (c.Xvr_m * m) * v * r;
-        let yh = c.Yauv * u.abs() * v
-            + c.Yur * u * r
-            + c.Yvav * v * v.abs()
-            + c.Yvar * v * r.abs()
-            + c.Yrav * r * v.abs()
-            + c.Ybauv * phi * (u * v).abs()
-            + c.Ybaur * phi * (u * r).abs()
-            + c.Ybuu * phi * u * u;
-        let kbbb = c.Kbbb_mg * m * c.g;
-        let kh = c.Kauv * u.abs() * v
-            + c.Kur * u * r
-            + c.Kvav * v * v.abs()
-            + c.Kvar * v * r.abs()
-            + c.Krav * r * v.abs()
-            + c.Kbauv * phi * (u * v).abs()
-            + c.Kbaur * phi * (u * r).abs()
-            + c.Kbuu * phi * u * u
-            + c.Kaup * u.abs() * p
-            + c.Kpap * p * p.abs()
-            + c.Kp * p
-            + kbbb * phi * phi * phi
-            - (c.rho * c.g * c.GM * c.disp) * phi;
-        let nh = c.Nauv * u.abs() * v
-            + c.Naur * u.abs() * r
-            + c.Nrar * r * r.abs()
-            + c.Nrav * r * v.abs()
-            + c.Nbauv * phi * (u * phi).abs()
-            + c.Nbuar * phi * u * r.abs()
-            + c.Nbuau * phi * u * u.abs();
-        let xc = m * (r * va + c.xG * r * r - zg * p * r);
-        let yc = -m * ua * r;
-        let kc = m * zg * ua * r;
-        let nc = -m * c.xG * ua * r;
-        let f1 = xh + xc + tau[0] + loads.tau[0];
-        let f = Vector3::new(
-            yh + yc + tau[1] + loads.tau[1],
-            kh + kc + tau[2] + loads.tau[3],
-            nh + nc + tau[3] + loads.tau[5],
-        );
-        let vpr = self.m3_inv * f;
-        NavalVesselState::from([
-            f1 / self.m11 + duc,
-            vpr[0] + dvc,
-            vpr[1],
-            vpr[2],
-            p,
-            r,
-            cpsi * ua - spsi * va,
-            spsi * ua + cpsi * va,
-        ])
+    fn derivative(&self, t: f64, x: &NavalVesselState, tau: &NavalVesselInput, loads: &Loads) -> NavalVesselState {
+        let l = RealLoads::of(loads);
+        NavalVesselState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef(),
+            t,
+            &x.to_real(),
+            &tau.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]
@@ -342,13 +453,35 @@ pub fn naval_rudder_forces(alpha: f64, v: f64) -> [f64; 4] {
 /// (m): q = ½ρAV², C_L = dC_L sat(α, stall), τ = [−D, L, −(VCG − ½s_p)L, −LCG L] with
 /// dC_L = CL_stall/stall, C_D = C_L²/(0.9πAR) + C_D0.
 pub fn naval_rudder_forces_of(r: &NavalRudderParams, vcg: f64, alpha: f64, v: f64) -> [f64; 4] {
-    let stall = r.stall;
-    let (rho, a, ar, cd0, sp, lcg) = (r.rho_rudder, r.A_rudder, r.AR_rudder, r.CD0_rudder, r.s_p, r.LCG_rudder);
-    let q = 0.5 * rho * a * v * v;
-    let cl = r.CL_stall / stall * alpha.clamp(-stall, stall);
+    rudder_forces(&rudder_coef(r, vcg), alpha, v)
+}
+
+fn rudder_coef(r: &NavalRudderParams, vcg: f64) -> NavalRudderCoef<f64> {
+    NavalRudderCoef {
+        delta_max: r.delta_max,
+        ddelta_max: r.ddelta_max,
+        T_delta: r.T_delta,
+        rho_rudder: r.rho_rudder,
+        A_rudder: r.A_rudder,
+        AR_rudder: r.AR_rudder,
+        CD0_rudder: r.CD0_rudder,
+        stall: r.stall,
+        CL_stall: r.CL_stall,
+        s_p: r.s_p,
+        LCG_rudder: r.LCG_rudder,
+        u_nominal_rudder: r.u_nominal_rudder,
+        VCG: vcg,
+    }
+}
+
+/// [`naval_rudder_forces_of`] over [`Real`].
+#[inline(always)]
+fn rudder_forces<R: Real>(r: &NavalRudderCoef<R>, alpha: R, v: R) -> [R; 4] {
+    let q = r.rho_rudder * 0.5 * r.A_rudder * v * v;
+    let cl = r.CL_stall / r.stall * sat(alpha, r.stall);
     let lift = cl * q;
-    let drag = (cl * cl / (0.9 * std::f64::consts::PI * ar) + cd0) * q;
-    [-drag, lift, -(vcg - 0.5 * sp) * lift, -lcg * lift]
+    let drag = (cl * cl / (r.AR_rudder * (0.9 * std::f64::consts::PI)) + r.CD0_rudder) * q;
+    [-drag, lift, -(r.VCG - r.s_p * 0.5) * lift, -r.LCG_rudder * lift]
 }
 
 /// The naval vessel with its optional rudder and steering machine (MSS Simulink demo
@@ -363,9 +496,58 @@ pub struct NavalVesselRudder {
     hull: NavalVessel,
 }
 
+impl NavalVesselRudder {
+    #[inline(always)]
+    fn coef(&self) -> (NavalVesselCoef<f64>, NavalRudderCoef<f64>) {
+        (self.hull.coef(), rudder_coef(&self.p.rudder, self.p.hull.VCG))
+    }
+}
+
+impl LaneForm<NavalVesselRudder> for NavalVesselRudder {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = (NavalVesselCoef<R>, NavalRudderCoef<R>);
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> (NavalVesselCoef<Lanes<I>>, NavalRudderCoef<Lanes<I>>) {
+        let mut c = [models[0].coef(); 8];
+        for (ci, m) in c.iter_mut().zip(models) {
+            *ci = m.coef();
+        }
+        let n = models.len().min(8);
+        let hull: [&NavalVesselCoef<f64>; 8] = std::array::from_fn(|i| &c[i].0);
+        let rudder: [&NavalRudderCoef<f64>; 8] = std::array::from_fn(|i| &c[i].1);
+        (NavalVesselCoef::gather(isa, &hull[..n]), NavalRudderCoef::gather(isa, &rudder[..n]))
+    }
+
+    /// The hull under the rudder force at the speed through the water plus the surge thrust;
+    /// the steering machine δ̇ = sat((sat(δ_c, δ_max) − δ)/T_δ, δ̇_max) in the block's sign.
+    #[inline(always)]
+    fn derivative<R: Real>(
+        (hull, rd): &(NavalVesselCoef<R>, NavalRudderCoef<R>),
+        _t: f64,
+        x: &RealVec<R, 9>,
+        u: &RealVec<R, 2>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 9> {
+        let delta_src = -x[8];
+        let delta_c_src = -u[0];
+        let delta_dot_src = sat((sat(delta_c_src, rd.delta_max) - delta_src) / rd.T_delta, rd.ddelta_max);
+        let speed = match loads {
+            None => (x[0] * x[0] + x[1] * x[1]).sqrt(),
+            Some(l) => {
+                let (spsi, cpsi) = x[5].sin_cos();
+                let [uc, vc] = surface_current_body(spsi, cpsi, &l.current_ned);
+                ((x[0] - uc) * (x[0] - uc) + (x[1] - vc) * (x[1] - vc)).sqrt()
+            }
+        };
+        let f = rudder_forces(rd, delta_src, speed);
+        let dh = hull_derivative(hull, &x.0[..8], [f[0] + u[1], f[1], f[2], f[3]], loads);
+        RealVec([dh[0], dh[1], dh[2], dh[3], dh[4], dh[5], dh[6], dh[7], -delta_dot_src])
+    }
+}
+
 impl Vessel for NavalVesselRudder {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = NavalVesselRudderState;
     type Input = NavalVesselRudderInput;
@@ -405,7 +587,7 @@ impl Vessel for NavalVesselRudder {
         .with_ship(Some(51.5), Some(self.p.rudder.u_nominal_rudder))
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivative(
         &self,
         t: f64,
@@ -413,19 +595,14 @@ impl Vessel for NavalVesselRudder {
         u: &NavalVesselRudderInput,
         loads: &Loads,
     ) -> NavalVesselRudderState {
-        let rd = &self.p.rudder;
-        let delta_src = -x[8];
-        let delta_c_src = -u[0];
-        let delta_dot_src = ((delta_c_src.clamp(-rd.delta_max, rd.delta_max) - delta_src) / rd.T_delta)
-            .clamp(-rd.ddelta_max, rd.ddelta_max);
-        let (spsi, cpsi) = x[5].sin_cos();
-        let [uc, vc] = surface_current_body(spsi, cpsi, &loads.current_ned);
-        let speed = ((x[0] - uc) * (x[0] - uc) + (x[1] - vc) * (x[1] - vc)).sqrt();
-        let f = naval_rudder_forces_of(rd, self.p.hull.VCG, delta_src, speed);
-        let hull_x = NavalVesselState::from_fn(|i, _| x[i]);
-        let tau = NavalVesselInput::new(f[0] + u[1], f[1], f[2], f[3]);
-        let dh = self.hull.derivative(t, &hull_x, &tau, loads);
-        NavalVesselRudderState::from([dh[0], dh[1], dh[2], dh[3], dh[4], dh[5], dh[6], dh[7], -delta_dot_src])
+        let l = RealLoads::of(loads);
+        NavalVesselRudderState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef(),
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]
