@@ -4,6 +4,7 @@
 //! (ψ yaw, then θ pitch, then φ roll). Quaternions are scalar first, q = [η ε₁ ε₂ ε₃].
 
 use crate::error::{CoreError, CoreResult};
+use crate::lanes::Real;
 use nalgebra::{Matrix3, Matrix4x3, Matrix6, Vector3, Vector4};
 
 /// Tolerance on | |q| − 1 | accepted by [`rquat`].
@@ -27,10 +28,16 @@ pub fn vex(s: &Matrix3<f64>) -> Vector3<f64> {
 /// (Fossen 1994 eq. 2.18). Angles in rad.
 #[inline]
 pub fn rzyx(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
+    Matrix3::from_row_slice(&rzyx_rows(phi, theta, psi))
+}
+
+/// [`rzyx`] row by row, for one vessel or per lane.
+#[inline(always)]
+pub fn rzyx_rows<R: Real>(phi: R, theta: R, psi: R) -> [R; 9] {
     let (sphi, cphi) = phi.sin_cos();
     let (sth, cth) = theta.sin_cos();
     let (spsi, cpsi) = psi.sin_cos();
-    Matrix3::new(
+    [
         cpsi * cth,
         -spsi * cphi + cpsi * sth * sphi,
         spsi * sphi + cpsi * cphi * sth,
@@ -40,7 +47,7 @@ pub fn rzyx(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
         -sth,
         cth * sphi,
         cth * cphi,
-    )
+    ]
 }
 
 /// Euler-angle rate transform T(φ, θ): [φ̇ θ̇ ψ̇]ᵀ = T [p q r]ᵀ (Fossen 1994 eq. 2.26).
@@ -60,7 +67,7 @@ pub fn tzyx(phi: f64, theta: f64) -> CoreResult<Matrix3<f64>> {
 /// Euler-angle rates [φ̇ θ̇ ψ̇] = T(φ, θ) [p q r] (Fossen 1994 eq. 2.26) without the singularity
 /// check of [`tzyx`], for derivative functions whose models check the domain after each step.
 #[inline(always)]
-pub fn euler_rates(phi: f64, theta: f64, p: f64, q: f64, r: f64) -> [f64; 3] {
+pub fn euler_rates<R: Real>(phi: R, theta: R, p: R, q: R, r: R) -> [R; 3] {
     let (sphi, cphi) = phi.sin_cos();
     let (sth, cth) = theta.sin_cos();
     [p + (sphi * sth / cth) * q + (cphi * sth / cth) * r, cphi * q - sphi * r, (sphi / cth) * q + (cphi / cth) * r]

@@ -84,6 +84,21 @@ pub fn mat3_vec<R: Real>(m: &[R; 9], v: [R; 3]) -> [R; 3] {
     ]
 }
 
+/// m v for a 6×6 matrix `m` stored row by row (each row summed left to right).
+#[inline(always)]
+pub fn mat6_vec<R: Real>(m: &[R; 36], v: [R; 6]) -> [R; 6] {
+    let row = |i: usize| {
+        let r = &m[6 * i..6 * i + 6];
+        r[0] * v[0] + r[1] * v[1] + r[2] * v[2] + r[3] * v[3] + r[4] * v[4] + r[5] * v[5]
+    };
+    [row(0), row(1), row(2), row(3), row(4), row(5)]
+}
+
+/// The rows of a 6×6 matrix, one after the other (the form [`mat6_vec`] reads).
+pub fn rows6(m: &nalgebra::Matrix6<f64>) -> [f64; 36] {
+    std::array::from_fn(|k| m[(k / 6, k % 6)])
+}
+
 /// The rows of a 3×3 matrix, one after the other (the form [`mat3_vec`] reads).
 pub fn rows3(m: &nalgebra::Matrix3<f64>) -> [f64; 9] {
     std::array::from_fn(|k| m[(k / 3, k % 3)])

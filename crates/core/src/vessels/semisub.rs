@@ -2,9 +2,11 @@
 //! configuration program; MSS `rig.m`, `data_rig.m`, `SIMsemisub.m`; spec `rig.md`).
 
 use crate::error::{CoreError, CoreResult};
-use crate::kinematics::{euler_rates, hmtrx, rzyx};
+use crate::kinematics::{euler_rates, hmtrx, rzyx_rows};
+use crate::lane_form::{mat3_vec, mat6_vec, rows6, LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
 use crate::params::{check_all, ANY, NON_NEGATIVE, POSITIVE};
-use crate::vessel::{signals_6dof, Loads, Signal, Vessel, VesselInfo};
+use crate::vessel::{signals_6dof, Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::{Matrix2, Matrix4x2, Matrix6, SVector, Vector2, Vector3, Vector6};
 use std::f64::consts::PI;
 
@@ -280,9 +282,100 @@ impl Semisub {
     }
 }
 
+crate::lane_coefficients! {
+    /// What the equations read: M⁻¹, D and G, row by row.
+    pub struct SemisubCoef { ; minv[36], d[36], g[36] }
+}
+
+impl Semisub {
+    #[inline(always)]
+    fn coef(&self) -> SemisubCoef<f64> {
+        SemisubCoef { minv: rows6(&self.minv), d: rows6(&self.matrices.d), g: rows6(&self.matrices.g) }
+    }
+}
+
+impl LaneForm<Semisub> for Semisub {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = SemisubCoef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> SemisubCoef<Lanes<I>> {
+        let mut c = [models[0].coef(); 8];
+        for (ci, m) in c.iter_mut().zip(models) {
+            *ci = m.coef();
+        }
+        let refs: [&SemisubCoef<f64>; 8] = std::array::from_fn(|i| &c[i]);
+        SemisubCoef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    /// ν̇ = M⁻¹(τ + τ_env − D ν_r − G η) + ν̇_c, η̇ = J(η) ν.
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &SemisubCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 12>,
+        u: &RealVec<R, 6>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 12> {
+        let (phi, theta, psi) = (x[9], x[10], x[11]);
+        let r = rzyx_rows(phi, theta, psi);
+        let er = euler_rates(phi, theta, x[3], x[4], x[5]);
+        let zero = x[0].lit(0.0);
+        let (vc, dvc, tau) = match loads {
+            None => ([zero; 3], [zero; 3], [u[0], u[1], u[2], u[3], u[4], u[5]]),
+            Some(l) => {
+                let n = l.current_ned;
+                // v_c = Rᵀ vⁿ_c, ν̇_c = −ω × v_c
+                let vc = [
+                    r[0] * n[0] + r[3] * n[1] + r[6] * n[2],
+                    r[1] * n[0] + r[4] * n[1] + r[7] * n[2],
+                    r[2] * n[0] + r[5] * n[1] + r[8] * n[2],
+                ];
+                let (p, q, rr) = (x[3], x[4], x[5]);
+                let dvc = [-(q * vc[2] - rr * vc[1]), -(rr * vc[0] - p * vc[2]), -(p * vc[1] - q * vc[0])];
+                let t = l.tau;
+                (vc, dvc, [u[0] + t[0], u[1] + t[1], u[2] + t[2], u[3] + t[3], u[4] + t[4], u[5] + t[5]])
+            }
+        };
+        let nu_r = [x[0] - vc[0], x[1] - vc[1], x[2] - vc[2], x[3], x[4], x[5]];
+        let eta = [x[6], x[7], x[8], phi, theta, psi];
+        let (dn, ge) = (mat6_vec(&c.d, nu_r), mat6_vec(&c.g, eta));
+        let f = [
+            tau[0] - dn[0] - ge[0],
+            tau[1] - dn[1] - ge[1],
+            tau[2] - dn[2] - ge[2],
+            tau[3] - dn[3] - ge[3],
+            tau[4] - dn[4] - ge[4],
+            tau[5] - dn[5] - ge[5],
+        ];
+        let nu_dot = mat6_vec(&c.minv, f);
+        let pos = mat3_vec(&r, [x[0], x[1], x[2]]);
+        RealVec([
+            nu_dot[0] + dvc[0],
+            nu_dot[1] + dvc[1],
+            nu_dot[2] + dvc[2],
+            nu_dot[3],
+            nu_dot[4],
+            nu_dot[5],
+            pos[0],
+            pos[1],
+            pos[2],
+            er[0],
+            er[1],
+            er[2],
+        ])
+    }
+
+    /// |cos θ| > [`crate::vessel::PITCH_SINGULARITY_COS`].
+    #[inline(always)]
+    fn in_domain<R: Real>(_c: &SemisubCoef<R>, x: &RealVec<R, 12>, _current_ned: &[R; 3]) -> R::Mask {
+        let (_, cth) = x[10].sin_cos();
+        x[0].lit(crate::vessel::PITCH_SINGULARITY_COS).lt(cth.abs())
+    }
+}
+
 impl Vessel for Semisub {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = SemisubState;
     type Input = SemisubInput;
@@ -341,32 +434,15 @@ impl Vessel for Semisub {
     }
 
     #[inline(always)]
-    fn derivative(&self, _t: f64, x: &SemisubState, u: &SemisubInput, loads: &Loads) -> SemisubState {
-        let (phi, theta, psi) = (x[9], x[10], x[11]);
-        let r = rzyx(phi, theta, psi);
-        let er = euler_rates(phi, theta, x[3], x[4], x[5]);
-        let vc = r.transpose() * Vector3::from(loads.current_ned);
-        let w = Vector3::new(x[3], x[4], x[5]);
-        let dvc = -w.cross(&vc);
-        let nu_r = Vector6::new(x[0] - vc[0], x[1] - vc[1], x[2] - vc[2], x[3], x[4], x[5]);
-        let eta = Vector6::new(x[6], x[7], x[8], phi, theta, psi);
-        let tau = Vector6::from_fn(|i, _| u[i] + loads.tau[i]);
-        let nu_dot = self.minv * (tau - self.matrices.d * nu_r - self.matrices.g * eta);
-        let pos_dot = r * Vector3::new(x[0], x[1], x[2]);
-        SemisubState::from([
-            nu_dot[0] + dvc[0],
-            nu_dot[1] + dvc[1],
-            nu_dot[2] + dvc[2],
-            nu_dot[3],
-            nu_dot[4],
-            nu_dot[5],
-            pos_dot[0],
-            pos_dot[1],
-            pos_dot[2],
-            er[0],
-            er[1],
-            er[2],
-        ])
+    fn derivative(&self, t: f64, x: &SemisubState, u: &SemisubInput, loads: &Loads) -> SemisubState {
+        let l = RealLoads::of(loads);
+        SemisubState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef(),
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]
