@@ -138,7 +138,7 @@ fn check_path(level: SimdLevel) -> f64 {
     worst
 }
 
-/// Every registry model with a lane form: 5 vessels with distinct rudder commands (or yaw moments), 600 s in lanes
+/// Every registry model with a lane form: 5 vessels with distinct rudder commands (shaft speeds, or yaw moments), 600 s in lanes
 /// against the same fleet stepped vessel by vessel (its `f64` form). Returns (model, worst).
 fn every_lane_model(level: SimdLevel) -> Vec<(&'static str, f64)> {
     let mut out = Vec::new();
@@ -150,10 +150,14 @@ fn every_lane_model(level: SimdLevel) -> Vec<(&'static str, f64)> {
             let mut u = Vec::new();
             for i in 0..5 {
                 let mut ui = info.nominal_input.clone();
-                match info.rudder {
-                    Some(r) => ui[r.command] = (10.0 - 6.0 * i as f64) * DEG,
+                let last = info.inputs.len() - 1;
+                match (info.rudder, info.inputs[last].limits) {
+                    (Some(r), _) => ui[r.command] = (10.0 - 6.0 * i as f64) * DEG,
+                    // a craft steered by its shafts (otter: [n_left n_right]): the last one from
+                    // 10 % to 90 % of its range
+                    (None, Some([lo, hi])) => ui[last] = lo + (hi - lo) * (0.1 + 0.2 * i as f64),
                     // a craft commanded by forces (clarke83: [X Y N]): a yaw moment of its own
-                    None => *ui.last_mut().unwrap() += 1e6 * (i as f64 - 2.5),
+                    (None, None) => ui[last] += 1e6 * (i as f64 - 2.5),
                 }
                 u.extend(ui);
             }
@@ -198,7 +202,7 @@ fn lanes_equal_the_scalar_form_and_never_mix_on_every_path() {
         let worst = check_path(level);
         eprintln!("{level:?}: lanes vs the f64 form over 600 s, worst relative difference {worst:.2e}");
         let models = every_lane_model(level);
-        assert!(models.len() >= 16, "{models:?}");
+        assert!(models.len() >= 17, "{models:?}");
         for (name, worst) in models {
             eprintln!("{level:?}: {name} in lanes vs vessel by vessel over 600 s: {worst:.2e}");
         }

@@ -1,6 +1,7 @@
 //! Cross-flow drag by strip theory, with the Hoerner and cylinder 2-D coefficients
 //! (gnc_blocks.md §9; Fossen 2021 §6.7).
 
+use crate::lanes::Real;
 use nalgebra::Vector6;
 
 const HOERNER: [[f64; 2]; 20] = [
@@ -130,24 +131,33 @@ pub fn cross_flow_drag(l: f64, b: f64, t: f64, nu_r: &Vector6<f64>, model: Cross
 /// once for a hull of constant B/T).
 #[inline]
 pub fn cross_flow_drag_cd(l: f64, t: f64, cd: f64, nu_r: &Vector6<f64>) -> Vector6<f64> {
+    let f = cross_flow_drag_cd_real(l, t, cd, [nu_r[1], nu_r[2], nu_r[4], nu_r[5]]);
+    Vector6::new(0.0, f[0], f[1], 0.0, f[2], f[3])
+}
+
+/// [`cross_flow_drag_cd`] over [`Real`]: [Y, Z, M, N] of the strips from (v_r, w_r, q, r), with
+/// length `l` (m), draft `t` (m) and drag coefficient `cd` per lane.
+#[inline(always)]
+pub fn cross_flow_drag_cd_real<R: Real>(l: R, t: R, cd: R, vwqr: [R; 4]) -> [R; 4] {
     let rho = 1025.0;
     let n = 20;
     let dx = l / n as f64;
-    let (vr, wr, q, r) = (nu_r[1], nu_r[2], nu_r[4], nu_r[5]);
-    let k = 0.5 * rho * t * cd * dx;
-    let (mut yh, mut zh, mut mh, mut nh) = (0.0, 0.0, 0.0, 0.0);
+    let [vr, wr, q, r] = vwqr;
+    let k = t * (0.5 * rho) * cd * dx;
+    let zero = vr * 0.0;
+    let (mut yh, mut zh, mut mh, mut nh) = (zero, zero, zero, zero);
     for i in 0..=n {
-        let xl = -l / 2.0 + i as f64 * dx;
+        let xl = -(l * 0.5) + dx * i as f64;
         let vh = vr + xl * r;
         let vv = wr + xl * q;
         let uh = vh.abs() * vh;
         let uv = vv.abs() * vv;
-        yh -= k * uh;
-        zh -= k * uv;
-        mh -= k * xl * uv;
-        nh -= k * xl * uh;
+        yh = yh - k * uh;
+        zh = zh - k * uv;
+        mh = mh - k * xl * uv;
+        nh = nh - k * xl * uh;
     }
-    Vector6::new(0.0, yh, zh, 0.0, mh, nh)
+    [yh, zh, mh, nh]
 }
 
 #[cfg(test)]

@@ -16,6 +16,13 @@ pub trait Disturbance: Send + Sync {
     fn advance(&mut self, _t: f64, _dt: f64, _rng: &mut dyn RngCore) {}
     /// Add this disturbance's loads at time t for pose `eta` (in {n}) and velocity `nu` (in {b}).
     fn add_loads(&self, t: f64, eta: &[f64; 6], nu: &[f64; 6], loads: &mut Loads);
+    /// Whether [`Disturbance::add_loads`] changes within a step (with the stage's time, pose or
+    /// velocity). `false` promises the same loads at every integrator stage of a step — a
+    /// current held by its random process, for example — and the fleet then evaluates them once
+    /// per step, after [`Disturbance::advance`], instead of at every stage. Default `true`.
+    fn loads_vary_within_step(&self) -> bool {
+        true
+    }
     /// Add this disturbance's contribution to the *measured* pose seen by controllers, e.g.
     /// wave-frequency motion y = y_L + y_H (Fossen 1994 eq. 3.68). Default: none.
     fn add_measurement_offset(&self, _t: f64, _eta_offset: &mut [f64; 6]) {}

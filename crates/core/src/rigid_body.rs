@@ -1,6 +1,7 @@
 //! Rigid-body mass and Coriolis–centripetal matrices (gnc_blocks.md §6; Fossen 2021 §3.3).
 
 use crate::kinematics::{hmtrx, skew};
+use crate::lanes::Real;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// M_RB and C_RB(ν₂) about the body origin CO for mass `m` (kg), inertia `ig` about the CG
@@ -36,27 +37,61 @@ pub fn coriolis_rb_times(
     nu2: &Vector3<f64>,
     v: &Vector6<f64>,
 ) -> Vector6<f64> {
-    let v1 = Vector3::new(v[0], v[1], v[2]);
-    let v2 = Vector3::new(v[3], v[4], v[5]);
-    let w1 = nu2.cross(&(v1 + v2.cross(r_g))) * m;
-    let w2 = -(ig * nu2).cross(&v2);
-    let top = w1;
-    let bottom = r_g.cross(&w1) + w2;
-    Vector6::new(top[0], top[1], top[2], bottom[0], bottom[1], bottom[2])
+    let ig = crate::lane_form::rows3(ig);
+    Vector6::from(coriolis_rb_times_real(m, &ig, [r_g[0], r_g[1], r_g[2]], [nu2[0], nu2[1], nu2[2]], vec6(v)))
+}
+
+/// [`coriolis_rb_times`] over [`Real`], `ig` row by row.
+#[inline(always)]
+pub fn coriolis_rb_times_real<R: Real>(m: R, ig: &[R; 9], r_g: [R; 3], nu2: [R; 3], v: [R; 6]) -> [R; 6] {
+    let (v1, v2) = ([v[0], v[1], v[2]], [v[3], v[4], v[5]]);
+    let a = cross(v2, r_g);
+    let w1 = cross(nu2, [v1[0] + a[0], v1[1] + a[1], v1[2] + a[2]]);
+    let w1 = [w1[0] * m, w1[1] * m, w1[2] * m];
+    let ign = crate::lane_form::mat3_vec(ig, nu2);
+    let w2 = cross(ign, v2);
+    let b = cross(r_g, w1);
+    [w1[0], w1[1], w1[2], b[0] - w2[0], b[1] - w2[1], b[2] - w2[2]]
+}
+
+/// a × b.
+#[inline(always)]
+pub fn cross<R: Real>(a: [R; 3], b: [R; 3]) -> [R; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+#[inline(always)]
+fn vec6(v: &Vector6<f64>) -> [f64; 6] {
+    [v[0], v[1], v[2], v[3], v[4], v[5]]
 }
 
 /// C(ν) v for C = [`m2c`](M, ν), without forming the matrix: with a₁, a₂ of the symmetrised M,
 /// C(ν) v = [−a₁ × v₂; −a₁ × v₁ − a₂ × v₂].
 #[inline]
 pub fn m2c_times(m: &Matrix6<f64>, nu: &Vector6<f64>, v: &Vector6<f64>) -> Vector6<f64> {
-    let a = (m * nu + m.transpose() * nu) * 0.5;
-    let a1 = Vector3::new(a[0], a[1], a[2]);
-    let a2 = Vector3::new(a[3], a[4], a[5]);
-    let v1 = Vector3::new(v[0], v[1], v[2]);
-    let v2 = Vector3::new(v[3], v[4], v[5]);
-    let top = -a1.cross(&v2);
-    let bottom = -a1.cross(&v1) - a2.cross(&v2);
-    Vector6::new(top[0], top[1], top[2], bottom[0], bottom[1], bottom[2])
+    Vector6::from(m2c_times_real(&crate::lane_form::rows6(m), vec6(nu), vec6(v)))
+}
+
+/// [`m2c_times`] over [`Real`], `m` row by row: a = ½(M + Mᵀ) ν.
+#[inline(always)]
+pub fn m2c_times_real<R: Real>(m: &[R; 36], nu: [R; 6], v: [R; 6]) -> [R; 6] {
+    let mv = crate::lane_form::mat6_vec(m, nu);
+    let col = |i: usize| {
+        m[i] * nu[0] + m[6 + i] * nu[1] + m[12 + i] * nu[2] + m[18 + i] * nu[3] + m[24 + i] * nu[4] + m[30 + i] * nu[5]
+    };
+    let a: [R; 6] = [
+        (mv[0] + col(0)) * 0.5,
+        (mv[1] + col(1)) * 0.5,
+        (mv[2] + col(2)) * 0.5,
+        (mv[3] + col(3)) * 0.5,
+        (mv[4] + col(4)) * 0.5,
+        (mv[5] + col(5)) * 0.5,
+    ];
+    let (a1, a2) = ([a[0], a[1], a[2]], [a[3], a[4], a[5]]);
+    let (v1, v2) = ([v[0], v[1], v[2]], [v[3], v[4], v[5]]);
+    let top = cross(a1, v2);
+    let (b1, b2) = (cross(a1, v1), cross(a2, v2));
+    [-top[0], -top[1], -top[2], -b1[0] - b2[0], -b1[1] - b2[1], -b1[2] - b2[2]]
 }
 
 /// `rbody(m, R44, R55, R66, ν₂, r_g)`: I_g = m diag(R44², R55², R66²) (radii of gyration, m).

@@ -64,6 +64,11 @@ impl Disturbance for ConstantCurrent {
         loads.current_ned[2] += v[2];
     }
 
+    /// The current is constant in time and space, or held by its process over a step.
+    fn loads_vary_within_step(&self) -> bool {
+        false
+    }
+
     fn recorded(&self, _t: f64, _eta: &[f64; 6], out: &mut Vec<(String, f64)>) {
         out.push(("current.speed".into(), self.speed));
         out.push(("current.direction".into(), self.direction));
@@ -246,6 +251,11 @@ impl Disturbance for GaussMarkovCurrent {
     fn add_loads(&self, _t: f64, _eta: &[f64; 6], _nu: &[f64; 6], loads: &mut Loads) {
         loads.current_ned[0] += self.ned[0];
         loads.current_ned[1] += self.ned[1];
+    }
+
+    /// The current is constant in time and space, or held by its process over a step.
+    fn loads_vary_within_step(&self) -> bool {
+        false
     }
 
     fn recorded(&self, _t: f64, _eta: &[f64; 6], out: &mut Vec<(String, f64)>) {

@@ -285,6 +285,11 @@ impl vesselsim_core::disturbance::Disturbance for WaveFrequencyMotion {
 
     fn add_loads(&self, _t: f64, _eta: &[f64; 6], _nu: &[f64; 6], _loads: &mut vesselsim_core::vessel::Loads) {}
 
+    /// No loads (the motion is added to the measurement only).
+    fn loads_vary_within_step(&self) -> bool {
+        false
+    }
+
     fn add_measurement_offset(&self, _t: f64, eta_offset: &mut [f64; 6]) {
         let o = self.offsets();
         eta_offset[0] += o[0];

@@ -1,7 +1,7 @@
 //! Wind: relative wind, gust spectra, wind-load coefficients of Isherwood (1972) and
 //! Blendermann (1994), and a mean-wind disturbance (environment.md §6).
 
-use crate::cosine_sum::CosineSum;
+use crate::cosine_sum::{CosineSum, CosineSumTracker};
 use std::sync::Arc;
 use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::vessel::Loads;
@@ -314,6 +314,8 @@ pub struct Wind {
     /// Gust spectrum and number of components, if gusting.
     pub gust: Option<(GustSpectrum, usize)>,
     realisation: Option<Arc<(Gust, CosineSum)>>,
+    /// The gust's phasors, this vessel's own (followed from step to step).
+    gust_phasors: CosineSumTracker,
     isherwood: Option<IsherwoodTable>,
     current_speed: f64,
 }
@@ -325,7 +327,16 @@ impl Wind {
             WindCoefficients::Isherwood(s) => Some(IsherwoodTable::new(s)),
             WindCoefficients::Blendermann(_) => None,
         };
-        Wind { speed, direction, coefficients, gust: None, realisation: None, isherwood, current_speed: speed }
+        Wind {
+            speed,
+            direction,
+            coefficients,
+            gust: None,
+            realisation: None,
+            gust_phasors: CosineSumTracker::default(),
+            isherwood,
+            current_speed: speed,
+        }
     }
 
     /// A gusting wind.
@@ -386,7 +397,10 @@ impl Disturbance for Wind {
                 let sum = CosineSum::new(gust.components.iter().map(|&(a, f, p)| (a, two_pi * f, p)));
                 self.realisation = Some(Arc::new((gust, sum)));
             }
-            let g = self.realisation.as_ref().map(|r| r.1.value(t)).unwrap_or(0.0);
+            let g = match &self.realisation {
+                Some(r) => self.gust_phasors.value(&r.1, t),
+                None => 0.0,
+            };
             self.current_speed = (self.speed + g).max(0.0);
         }
     }

@@ -11,7 +11,9 @@
 //! never mix, so a vessel's result is independent of its lane and of its neighbours: bit-identical
 //! for any thread count, chunking or shard layout.
 
-use super::{check_stage, control_stage, domain_status, environment_loads, sample_metrics, VesselSlot, VesselStatus};
+use super::{
+    check_stage, control_stage, domain_status, environment_stage, sample_metrics, stage_loads, VesselSlot, VesselStatus,
+};
 use crate::integrator::{Integrator, IntegratorState};
 use crate::lane_form::{InputOf, LaneForm, RealLoads, StateOf};
 use crate::lanes::{Isa, LaneKernel, Lanes, Mask, Real, RealVector};
@@ -118,6 +120,9 @@ struct Rhs<'a, 'b, V: Vessel, I: Isa> {
     u: &'a InputOf<V, Lanes<I>>,
     /// The vessels' disturbances, if any acts on the chunk.
     disturbed: Option<ChunkVessels<'a, 'b, V>>,
+    /// The loads held over the step, and whether some lane's disturbances vary within it.
+    held: &'a RealLoads<Lanes<I>>,
+    varying: bool,
     isa: I,
 }
 
@@ -126,14 +131,38 @@ impl<V: Vessel, I: Isa> Rhs<'_, '_, V, I> {
     /// derivative, so it is inlined once per integrator stage).
     #[inline(always)]
     fn eval(&self, t: f64, x: &LaneState<V, I>) -> (LaneState<V, I>, [Lanes<I>; 3]) {
-        let loads = self.disturbed.map(|(models, slots, live)| lane_loads(self.isa, models, slots, live, t, x));
-        let d = <V::Lanes as LaneForm<V>>::derivative(self.coef, t, x, self.u, loads.as_ref());
+        let loads =
+            self.disturbed.map(
+                |(models, slots, live)| {
+                    if self.varying {
+                        lane_loads(self.isa, models, slots, live, t, x)
+                    } else {
+                        *self.held
+                    }
+                },
+            );
+        let d = lane_derivative::<V, I>(self.coef, t, x, self.u, loads.as_ref());
         let zero = Lanes::splat(self.isa, 0.0);
         (d, loads.map_or([zero; 3], |l| l.current_ned))
     }
 }
 
-/// The environmental loads of each live vessel at (t, its state in `x`), as lanes.
+/// The model's lane derivative: inlined into the chunk's kernel when optimised; a call of its own
+/// in debug builds, whose unoptimised frames (a stack slot per temporary of every inlined copy)
+/// would otherwise outgrow a 2 MiB thread stack for the 6-DOF models.
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline(never))]
+fn lane_derivative<V: Vessel, I: Isa>(
+    c: &<V::Lanes as LaneForm<V>>::Coef<Lanes<I>>,
+    t: f64,
+    x: &LaneState<V, I>,
+    u: &InputOf<V, Lanes<I>>,
+    loads: Option<&RealLoads<Lanes<I>>>,
+) -> LaneState<V, I> {
+    <V::Lanes as LaneForm<V>>::derivative(c, t, x, u, loads)
+}
+
+/// The environmental loads of each live vessel at the stage (t, its state in `x`), as lanes.
 #[inline(always)]
 fn lane_loads<V: Vessel, I: Isa>(
     isa: I,
@@ -149,7 +178,7 @@ fn lane_loads<V: Vessel, I: Isa>(
     let mut current = [[0.0; 8]; 3];
     for (i, slot) in slots.iter().enumerate() {
         if live[i] && !slot.disturbances.is_empty() {
-            let l = environment_loads(models[i], &slot.disturbances, t, &states[i]);
+            let l = stage_loads(models[i], &slot.disturbances, &slot.held, t, &states[i]);
             for (tj, v) in tau.iter_mut().zip(l.tau) {
                 tj[i] = v;
             }
@@ -158,12 +187,18 @@ fn lane_loads<V: Vessel, I: Isa>(
             }
         }
     }
+    loads_lanes(isa, &tau, &current)
+}
+
+/// Loads as lanes from their components lane by lane.
+#[inline(always)]
+fn loads_lanes<I: Isa>(isa: I, tau: &[[f64; 8]; 6], current: &[[f64; 8]; 3]) -> RealLoads<Lanes<I>> {
     let zero = Lanes::splat(isa, 0.0);
     let mut out = RealLoads { tau: [zero; 6], current_ned: [zero; 3] };
-    for (o, a) in out.tau.iter_mut().zip(&tau) {
+    for (o, a) in out.tau.iter_mut().zip(tau) {
         *o = Lanes::from_array(isa, a);
     }
-    for (o, a) in out.current_ned.iter_mut().zip(&current) {
+    for (o, a) in out.current_ned.iter_mut().zip(current) {
         *o = Lanes::from_array(isa, a);
     }
     out
@@ -213,6 +248,8 @@ fn step_chunk<V: Vessel, M: Integrator, I: Isa>(isa: I, chunk: LaneChunk<'_, V, 
     let controlled = (0..k).any(|i| live[i] && slots[i].controller.is_some());
     let disturbed = (0..k).any(|i| live[i] && !slots[i].disturbances.is_empty());
 
+    let zero = Lanes::splat(isa, 0.0);
+    let mut held = RealLoads { tau: [zero; 6], current_ned: [zero; 3] };
     for step in k0..k0 + n {
         let t = step as f64 * dt;
         if controlled {
@@ -227,14 +264,26 @@ fn step_chunk<V: Vessel, M: Integrator, I: Isa>(isa: I, chunk: LaneChunk<'_, V, 
             }
             u = gather::<I, V::Input>(isa, &inputs);
         }
+        let mut varying = false;
         if disturbed {
+            if !controlled {
+                scatter::<I, V::State>(&x, &mut states);
+            }
+            let mut tau = [[0.0; 8]; 6];
+            let mut current = [[0.0; 8]; 3];
             for (i, slot) in slots.iter_mut().enumerate() {
                 if live[i] {
-                    for d in slot.disturbances.iter_mut() {
-                        d.advance(t, dt, &mut slot.rng);
+                    environment_stage(model_refs[i], slot, t, dt, &states[i]);
+                    varying |= slot.held.varying;
+                    for (tj, v) in tau.iter_mut().zip(slot.held.loads.tau) {
+                        tj[i] = v;
+                    }
+                    for (cj, v) in current.iter_mut().zip(slot.held.loads.current_ned) {
+                        cj[i] = v;
                     }
                 }
             }
+            held = loads_lanes(isa, &tau, &current);
         }
         let (next, current) = {
             let slots_now: &[VesselSlot<V>] = slots;
@@ -242,6 +291,8 @@ fn step_chunk<V: Vessel, M: Integrator, I: Isa>(isa: I, chunk: LaneChunk<'_, V, 
                 coef: &coef,
                 u: &u,
                 disturbed: disturbed.then_some((&model_refs, slots_now, &live)),
+                held: &held,
+                varying,
                 isa,
             };
             if let Some(missing) = if M::MULTISTEP { partial_history.take() } else { None } {

@@ -73,6 +73,8 @@ struct VesselSlot<V: Vessel> {
     memory: IntegratorState<V::State>,
     controller: Option<Box<dyn Controller>>,
     disturbances: Vec<Box<dyn Disturbance>>,
+    /// The disturbances' loads that hold over the current step.
+    held: HeldLoads,
     rng: ChaCha8Rng,
     status: VesselStatus,
     metrics: Vec<MetricAcc>,
@@ -169,6 +171,7 @@ impl<V: Vessel> Fleet<V> {
                 memory: IntegratorState::default(),
                 controller: None,
                 disturbances: Vec::new(),
+                held: HeldLoads::NONE,
                 rng: vessel_rng(seed, 0, i as u64),
                 status: VesselStatus::Active,
                 metrics: Vec::new(),
@@ -591,7 +594,65 @@ pub struct RunReport {
     pub diverged: Vec<(usize, f64, String)>,
 }
 
-/// Sum the loads of a vessel's disturbances at (t, x).
+/// The loads of a vessel's disturbances that do not change within a step
+/// ([`Disturbance::loads_vary_within_step`] false), summed once per step after they advanced,
+/// and whether any of its disturbances must still be evaluated at every integrator stage.
+#[derive(Clone, Copy, Debug)]
+struct HeldLoads {
+    loads: Loads,
+    varying: bool,
+}
+
+impl HeldLoads {
+    /// Before the first step: nothing held, everything evaluated per stage.
+    const NONE: HeldLoads = HeldLoads { loads: Loads::ZERO, varying: true };
+}
+
+/// Environment: advance the disturbances' own state over [t, t + dt] with the vessel's RNG
+/// stream, then sum the loads of those that hold them over the step at (t, x).
+#[inline(always)]
+fn environment_stage<V: Vessel>(model: &V, slot: &mut VesselSlot<V>, t: f64, dt: f64, x: &V::State) {
+    if slot.disturbances.is_empty() {
+        return;
+    }
+    for d in slot.disturbances.iter_mut() {
+        d.advance(t, dt, &mut slot.rng);
+    }
+    let (eta, nu) = (model.eta(x), model.nu(x));
+    let mut held = HeldLoads { loads: Loads::ZERO, varying: false };
+    for d in &slot.disturbances {
+        if d.loads_vary_within_step() {
+            held.varying = true;
+        } else {
+            d.add_loads(t, &eta, &nu, &mut held.loads);
+        }
+    }
+    slot.held = held;
+}
+
+/// The loads at one integrator stage (t, x): the held ones plus those of the disturbances that
+/// vary within the step.
+#[inline(always)]
+fn stage_loads<V: Vessel>(
+    model: &V,
+    disturbances: &[Box<dyn Disturbance>],
+    held: &HeldLoads,
+    t: f64,
+    x: &V::State,
+) -> Loads {
+    let mut loads = held.loads;
+    if held.varying {
+        let (eta, nu) = (model.eta(x), model.nu(x));
+        for d in disturbances {
+            if d.loads_vary_within_step() {
+                d.add_loads(t, &eta, &nu, &mut loads);
+            }
+        }
+    }
+    loads
+}
+
+/// Sum the loads of all a vessel's disturbances at (t, x) (outside a step).
 #[inline(always)]
 pub(crate) fn environment_loads<V: Vessel>(
     model: &V,
@@ -635,10 +696,9 @@ fn advance_vessel<V: Vessel, I: Integrator>(
         if let Some(c) = slot.controller.as_mut() {
             control_stage(model, c.as_mut(), &slot.disturbances, t, dt, &x, &mut u);
         }
-        for d in slot.disturbances.iter_mut() {
-            d.advance(t, dt, &mut slot.rng);
-        }
-        let (mut next, current) = integrate_stage(model, method, &slot.disturbances, &mut slot.memory, t, dt, &x, &u);
+        environment_stage(model, slot, t, dt, &x);
+        let (mut next, current) =
+            integrate_stage(model, method, &slot.disturbances, &slot.held, &mut slot.memory, t, dt, &x, &u);
         model.normalize(&mut next);
         if let Err(status) = check_stage(model, &next, &current, (k + 1) as f64 * dt) {
             slot.status = status;
@@ -715,6 +775,7 @@ fn integrate_stage<V: Vessel, I: Integrator>(
     model: &V,
     method: &I,
     disturbances: &[Box<dyn Disturbance>],
+    held: &HeldLoads,
     memory: &mut IntegratorState<V::State>,
     t: f64,
     dt: f64,
@@ -740,7 +801,7 @@ fn integrate_stage<V: Vessel, I: Integrator>(
             dt,
             #[inline(always)]
             |ts, xs| {
-                let loads = environment_loads(model, disturbances, ts, xs);
+                let loads = stage_loads(model, disturbances, held, ts, xs);
                 current = loads.current_ned;
                 model.derivative(ts, xs, u, &loads)
             },

@@ -56,6 +56,12 @@ impl<I: Isa> Lanes<I> {
         out
     }
 
+    /// Store the lanes into `out[..W]` (panics if `out` is shorter).
+    #[inline(always)]
+    pub fn store(self, out: &mut [f64]) {
+        out[..I::W].copy_from_slice(&self.to_array()[..I::W]);
+    }
+
     /// Lanes from `a[..W]`.
     #[inline(always)]
     pub fn from_array(isa: I, a: &[f64; 8]) -> Self {

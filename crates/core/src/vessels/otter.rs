@@ -2,12 +2,14 @@
 //! propellers (MSS `otter.m`; spec `otter.md`; Fossen 2021). L = 2.0 m, hull 55 kg.
 
 use crate::added_mass::surge_added_mass_soding;
-use crate::crossflow::{cross_flow_drag_cd, hoerner};
+use crate::crossflow::{cross_flow_drag_cd_real, hoerner};
 use crate::error::{CoreError, CoreResult};
-use crate::kinematics::{euler_rates, hmtrx, rzyx, skew};
+use crate::kinematics::{euler_rates, hmtrx, rzyx_rows, skew};
+use crate::lane_form::{mat3_vec, mat6_vec, rows3, rows6, LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
 use crate::params::{check_all, ANY, FLAG, NON_NEGATIVE, POSITIVE};
-use crate::rigid_body::{coriolis_rb_times, m2c_times, rigid_body_matrices};
-use crate::vessel::{signals_6dof, Loads, Signal, Vessel, VesselInfo};
+use crate::rigid_body::{coriolis_rb_times_real, cross, m2c_times_real, rigid_body_matrices};
+use crate::vessel::{signals_6dof, Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
 /// State `[u v w p q r x y z phi theta psi]`: ν over ground (m/s, rad/s), then η in NED (m, rad).
@@ -88,6 +90,18 @@ pub struct Otter {
     /// Kinematics with the state's Euler angles J(η) instead of the source's trim-shifted
     /// J(η − η₀) (spec §8); off by default to match the source.
     corrected_kinematics: bool,
+    /// What the equations read (built with the model).
+    coef: OtterCoef<f64>,
+}
+
+crate::lane_coefficients! {
+    /// What the Otter's equations read: total mass, damping, propeller and pontoon data, the
+    /// payload's weight and position, and the matrices row by row; `corrected` is 1 for the
+    /// corrected kinematics, else 0.
+    pub struct OtterCoef {
+        mass, nrr, n_min, n_max, k_pos, k_neg, y_pont, length, draft, cd, payload_weight, corrected;
+        damping[6], ig[9], rg[3], payload_position[3], g345_inv[9], ma[36], minv[36], g[36]
+    }
 }
 
 impl Default for Otter {
@@ -174,7 +188,7 @@ impl Otter {
             -m[(5, 5)] / p.T_yaw,
         ];
         let minv = m.try_inverse().ok_or("singular mass matrix")?;
-        Ok(Otter {
+        let mut otter = Otter {
             payload_mass: mp,
             payload_position: rp,
             draft: t,
@@ -191,92 +205,199 @@ impl Otter {
             n_max: (0.5 * p.thrust_fwd_kgf * G / p.k_pos).sqrt(),
             corrected_kinematics: p.corrected_kinematics,
             p,
-        })
-    }
-
-    /// The derivative with the current given as speed and direction (the source's V_c, β_c).
-    fn derivative_with_current(
-        &self,
-        x: &OtterState,
-        n: &OtterInput,
-        uc: f64,
-        vc: f64,
-        tau_env: &[f64; 6],
-    ) -> OtterState {
-        let c = &self.p;
-        let nu = Vector6::from_fn(|i, _| x[i]);
-        let eta = Vector6::from_fn(|i, _| x[6 + i]);
-        let (p, q, r) = (x[3], x[4], x[5]);
-        let nu2 = Vector3::new(p, q, r);
-        let nu_c = Vector6::new(uc, vc, 0.0, 0.0, 0.0, 0.0);
-        let nu_r = nu - nu_c;
-        let nu_c_dot = Vector6::new(vc * r, -uc * r, uc * q - vc * p, 0.0, 0.0, 0.0);
-        // Coriolis
-        let c_nu = coriolis_rb_times(c.m_hull + self.payload_mass, &self.ig, &self.rg, &nu2, &nu_r)
-            + m2c_times(&self.ma, &nu_r, &nu_r);
-        // damping
-        let d = &self.damping;
-        let tau_damp = Vector6::new(
-            d[0] * nu_r[0],
-            d[1] * nu_r[1],
-            d[2] * nu_r[2],
-            d[3] * nu_r[3],
-            d[4] * nu_r[4],
-            d[5] * (1.0 + c.Nrr_factor * nu_r[5].abs()) * nu_r[5],
-        );
-        // propulsion
-        let thrust = |ni: f64| {
-            let ni = ni.clamp(self.n_min, self.n_max);
-            if ni > 0.0 {
-                c.k_pos * ni * ni.abs()
-            } else {
-                c.k_neg * ni * ni.abs()
-            }
+            coef: OtterCoef::default_zero(),
         };
-        let (t1, t2) = (thrust(n[0]), thrust(n[1]));
-        let (l1, l2) = (-c.y_pont, c.y_pont);
-        let tau = Vector6::new(
-            t1 + t2 + tau_env[0],
-            tau_env[1],
-            tau_env[2],
-            tau_env[3],
-            tau_env[4],
-            -l1 * t1 - l2 * t2 + tau_env[5],
-        );
-        let tau_cf = cross_flow_drag_cd(c.L, self.draft, self.cd_crossflow, &nu_r);
-        // payload trim
-        let rot = rzyx(eta[3], eta[4], eta[5]);
-        let f_pay = rot.transpose() * Vector3::new(0.0, 0.0, self.payload_mass * c.g);
-        let m_pay = skew(&self.payload_position) * f_pay;
-        let g0 = Vector3::new(f_pay[2], m_pay[0], m_pay[1]);
-        let e0 = self.g345_inv * g0;
-        let eta_s = Vector6::new(eta[0], eta[1], eta[2] - e0[0], eta[3] - e0[1], eta[4] - e0[2], eta[5]);
-        let nu_dot = nu_c_dot + self.minv * (tau + tau_damp + tau_cf - c_nu - self.g * eta_s);
-        // kinematics with the shifted angles (source quirk) or, corrected, the state's angles
-        let ang = if self.corrected_kinematics { [eta[3], eta[4], eta[5]] } else { [eta_s[3], eta_s[4], eta_s[5]] };
-        let rs = rzyx(ang[0], ang[1], ang[2]);
-        let pos_dot = rs * Vector3::new(x[0], x[1], x[2]);
-        let er = euler_rates(ang[0], ang[1], x[3], x[4], x[5]);
-        OtterState::from([
-            nu_dot[0], nu_dot[1], nu_dot[2], nu_dot[3], nu_dot[4], nu_dot[5], pos_dot[0], pos_dot[1], pos_dot[2],
-            er[0], er[1], er[2],
-        ])
+        otter.coef = otter.lane_coef();
+        Ok(otter)
     }
 
     /// The source function with its current arguments V_c (m/s) and β_c (rad).
     pub fn native_derivative(&self, x: &[f64; 12], n: [f64; 2], v_c: f64, beta_c: f64) -> [f64; 12] {
         let psi = x[11];
         let (uc, vc) = (v_c * (beta_c - psi).cos(), v_c * (beta_c - psi).sin());
-        let d = self.derivative_with_current(&OtterState::from(*x), &OtterInput::from(n), uc, vc, &[0.0; 6]);
+        let d = dynamics(&self.coef, &RealVec(*x), &RealVec(n), uc, vc, [0.0; 6]);
         let mut out = [0.0; 12];
-        out.copy_from_slice(d.as_slice());
+        out.copy_from_slice(&d.0);
         out
+    }
+
+    fn lane_coef(&self) -> OtterCoef<f64> {
+        let v3 = |v: &Vector3<f64>| [v[0], v[1], v[2]];
+        OtterCoef {
+            mass: self.p.m_hull + self.payload_mass,
+            nrr: self.p.Nrr_factor,
+            n_min: self.n_min,
+            n_max: self.n_max,
+            k_pos: self.p.k_pos,
+            k_neg: self.p.k_neg,
+            y_pont: self.p.y_pont,
+            length: self.p.L,
+            draft: self.draft,
+            cd: self.cd_crossflow,
+            payload_weight: self.payload_mass * self.p.g,
+            corrected: if self.corrected_kinematics { 1.0 } else { 0.0 },
+            damping: self.damping,
+            ig: rows3(&self.ig),
+            rg: v3(&self.rg),
+            payload_position: v3(&self.payload_position),
+            g345_inv: rows3(&self.g345_inv),
+            ma: rows6(&self.ma),
+            minv: rows6(&self.minv),
+            g: rows6(&self.g),
+        }
+    }
+}
+
+impl OtterCoef<f64> {
+    /// Placeholder until the model's own values are filled in.
+    fn default_zero() -> Self {
+        OtterCoef {
+            mass: 0.0,
+            nrr: 0.0,
+            n_min: 0.0,
+            n_max: 0.0,
+            k_pos: 0.0,
+            k_neg: 0.0,
+            y_pont: 0.0,
+            length: 0.0,
+            draft: 0.0,
+            cd: 0.0,
+            payload_weight: 0.0,
+            corrected: 0.0,
+            damping: [0.0; 6],
+            ig: [0.0; 9],
+            rg: [0.0; 3],
+            payload_position: [0.0; 3],
+            g345_inv: [0.0; 9],
+            ma: [0.0; 36],
+            minv: [0.0; 36],
+            g: [0.0; 36],
+        }
+    }
+}
+
+/// The Otter's ν̇ and η̇ (the equations of [`Otter`]) with the current (u_c, v_c) in {b} (m/s)
+/// and the environmental forces `te`, over [`Real`].
+#[inline(always)]
+fn dynamics<R: Real>(
+    c: &OtterCoef<R>,
+    x: &RealVec<R, 12>,
+    n: &RealVec<R, 2>,
+    uc: R,
+    vc: R,
+    te: [R; 6],
+) -> RealVec<R, 12> {
+    let (p, q, r) = (x[3], x[4], x[5]);
+    let nu_r = [x[0] - uc, x[1] - vc, x[2], p, q, r];
+    let nu_c_dot = [vc * r, -uc * r, uc * q - vc * p];
+    // Coriolis
+    let crb = coriolis_rb_times_real(c.mass, &c.ig, c.rg, [p, q, r], nu_r);
+    let ca = m2c_times_real(&c.ma, nu_r, nu_r);
+    // damping
+    let d = &c.damping;
+    let tau_damp = [
+        d[0] * nu_r[0],
+        d[1] * nu_r[1],
+        d[2] * nu_r[2],
+        d[3] * nu_r[3],
+        d[4] * nu_r[4],
+        d[5] * (c.nrr * nu_r[5].abs() + 1.0) * nu_r[5],
+    ];
+    let (t1, t2) = (thrust(c, n[0]), thrust(c, n[1]));
+    let tau = [t1 + t2 + te[0], te[1], te[2], te[3], te[4], c.y_pont * t1 - c.y_pont * t2 + te[5]];
+    let [cy, cz, cm, cn] = cross_flow_drag_cd_real(c.length, c.draft, c.cd, [nu_r[1], nu_r[2], nu_r[4], nu_r[5]]);
+    let zero = p.lit(0.0);
+    let tau_cf = [zero, cy, cz, zero, cm, cn];
+    // payload trim: f = Rᵀ [0 0 m_p g], m = r_p × f, η₀ = [0 0 G₃₋₅⁻¹ (f_z, m_x, m_y) 0]
+    let rot = rzyx_rows(x[9], x[10], x[11]);
+    let w = c.payload_weight;
+    let f_pay = [rot[6] * w, rot[7] * w, rot[8] * w];
+    let m_pay = cross(c.payload_position, f_pay);
+    let e0 = mat3_vec(&c.g345_inv, [f_pay[2], m_pay[0], m_pay[1]]);
+    let eta_s = [x[6], x[7], x[8] - e0[0], x[9] - e0[1], x[10] - e0[2], x[11]];
+    let ge = mat6_vec(&c.g, eta_s);
+    let mut f = [zero; 6];
+    for i in 0..6 {
+        f[i] = tau[i] + tau_damp[i] + tau_cf[i] - (crb[i] + ca[i]) - ge[i];
+    }
+    let acc = mat6_vec(&c.minv, f);
+    // kinematics with the shifted angles (source quirk) or, corrected, the state's angles
+    let corrected = zero.lit(0.5).lt(c.corrected);
+    let ang = [
+        R::select(corrected, x[9], eta_s[3]),
+        R::select(corrected, x[10], eta_s[4]),
+        R::select(corrected, x[11], eta_s[5]),
+    ];
+    let rs = rzyx_rows(ang[0], ang[1], ang[2]);
+    let pos = mat3_vec(&rs, [x[0], x[1], x[2]]);
+    let er = euler_rates(ang[0], ang[1], p, q, r);
+    RealVec([
+        nu_c_dot[0] + acc[0],
+        nu_c_dot[1] + acc[1],
+        nu_c_dot[2] + acc[2],
+        acc[3],
+        acc[4],
+        acc[5],
+        pos[0],
+        pos[1],
+        pos[2],
+        er[0],
+        er[1],
+        er[2],
+    ])
+}
+
+/// Propeller thrust k n|n| (N) of shaft speed n clipped to [n_min, n_max] (rad/s), k = k_pos for
+/// n > 0, else k_neg.
+#[inline(always)]
+fn thrust<R: Real>(c: &OtterCoef<R>, n: R) -> R {
+    let lo = R::select(n.lt(c.n_min), c.n_min, n);
+    let n = R::select(c.n_max.lt(lo), c.n_max, lo);
+    R::select(n.lit(0.0).lt(n), c.k_pos, c.k_neg) * n * n.abs()
+}
+
+impl LaneForm<Otter> for Otter {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = OtterCoef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> OtterCoef<Lanes<I>> {
+        let refs: [&OtterCoef<f64>; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].coef);
+        OtterCoef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    /// The current enters in {b}: (u_c, v_c) = (cos ψ v_N + sin ψ v_E, −sin ψ v_N + cos ψ v_E).
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &OtterCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 12>,
+        u: &RealVec<R, 2>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 12> {
+        match loads {
+            None => {
+                let zero = x[0].lit(0.0);
+                dynamics(c, x, u, zero, zero, [zero; 6])
+            }
+            Some(l) => {
+                let (spsi, cpsi) = x[11].sin_cos();
+                let [cn, ce, _] = l.current_ned;
+                dynamics(c, x, u, cpsi * cn + spsi * ce, -spsi * cn + cpsi * ce, l.tau)
+            }
+        }
+    }
+
+    /// |cos θ| > [`crate::vessel::PITCH_SINGULARITY_COS`].
+    #[inline(always)]
+    fn in_domain<R: Real>(_c: &OtterCoef<R>, x: &RealVec<R, 12>, _current_ned: &[R; 3]) -> R::Mask {
+        let (_, cth) = x[10].sin_cos();
+        x[0].lit(crate::vessel::PITCH_SINGULARITY_COS).lt(cth.abs())
     }
 }
 
 impl Vessel for Otter {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = OtterState;
     type Input = OtterInput;
@@ -308,11 +429,15 @@ impl Vessel for Otter {
     }
 
     #[inline]
-    fn derivative(&self, _t: f64, x: &OtterState, u: &OtterInput, loads: &Loads) -> OtterState {
-        let (spsi, cpsi) = x[11].sin_cos();
-        let [cn, ce, _] = loads.current_ned;
-        let (uc, vc) = (cpsi * cn + spsi * ce, -spsi * cn + cpsi * ce);
-        self.derivative_with_current(x, u, uc, vc, &loads.tau)
+    fn derivative(&self, t: f64, x: &OtterState, u: &OtterInput, loads: &Loads) -> OtterState {
+        let l = RealLoads::of(loads);
+        OtterState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef,
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]
@@ -337,6 +462,7 @@ impl Vessel for Otter {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kinematics::rzyx;
 
     fn check(o: &Otter, x: [f64; 12], n: [f64; 2], v_c: f64, beta_c: f64, e: [f64; 12]) {
         let d = o.native_derivative(&x, n, v_c, beta_c);
@@ -438,11 +564,11 @@ mod tests {
 
     #[test]
     fn corrected_kinematics_uses_the_state_angles() {
-        let mut o = Otter::default();
+        let o = Otter::default();
         let x = OtterState::from([1.5, 0.1, 0.02, 0.01, 0.02, 0.05, 0.0, 0.0, 0.04, 0.02, 0.01, 0.3]);
         let u = OtterInput::new(80.0, 60.0);
         let quirk = o.derivative(0.0, &x, &u, &Loads::ZERO);
-        o.corrected_kinematics = true;
+        let o = Otter::from_params(&OtterParams { corrected_kinematics: true, ..OtterParams::default() }).unwrap();
         let fixed = o.derivative(0.0, &x, &u, &Loads::ZERO);
         // dynamics identical; position rate = R(phi, theta, psi) nu1 with the state's angles
         for i in 0..6 {
