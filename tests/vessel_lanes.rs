@@ -156,8 +156,15 @@ fn every_lane_model(level: SimdLevel) -> Vec<(&'static str, f64)> {
                     // a craft steered by its shafts (otter: [n_left n_right]): the last one from
                     // 10 % to 90 % of its range
                     (None, Some([lo, hi])) => ui[last] = lo + (hi - lo) * (0.1 + 0.2 * i as f64),
-                    // a craft commanded by forces (clarke83: [X Y N]): a yaw moment of its own
-                    (None, None) => ui[last] += 1e6 * (i as f64 - 2.5),
+                    // a craft commanded by forces (clarke83: [X Y N], rigid_body: τ = B u): a
+                    // surge force and a yaw moment of its own, 1e5 N and 1e6 N·m for a 100 m
+                    // ship, 10 N and 1 N·m for a craft of unknown length (the 100 kg default
+                    // body runs at 1 m/s and turns at up to 2.5 rad/s)
+                    (None, None) => {
+                        let l = info.length.map_or(0.01, |l| l / 100.0);
+                        ui[0] += 1e5 * l * l;
+                        ui[last] += 1e6 * l * l * l * (i as f64 - 2.5);
+                    }
                 }
                 u.extend(ui);
             }
@@ -202,7 +209,7 @@ fn lanes_equal_the_scalar_form_and_never_mix_on_every_path() {
         let worst = check_path(level);
         eprintln!("{level:?}: lanes vs the f64 form over 600 s, worst relative difference {worst:.2e}");
         let models = every_lane_model(level);
-        assert!(models.len() >= 17, "{models:?}");
+        assert!(models.len() >= 18, "{models:?}");
         for (name, worst) in models {
             eprintln!("{level:?}: {name} in lanes vs vessel by vessel over 600 s: {worst:.2e}");
         }

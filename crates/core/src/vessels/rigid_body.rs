@@ -2,11 +2,12 @@
 //! M ν̇ + C(ν)ν + D(ν)ν + g(η) = τ, τ = B u.
 
 use crate::error::{CoreError, CoreResult};
-use crate::kinematics::{euler_rates, rzyx};
+use crate::kinematics::{euler_rates, rzyx_rows};
+use crate::lane_form::{mat3_vec, mat6_vec, rows6, LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
 use crate::params::{check_all, ANY, FLAG, NON_NEGATIVE, POSITIVE};
-use crate::restoring::g_rvect;
-use crate::rigid_body::m2c;
-use crate::vessel::{signals_6dof, Loads, Signal, Vessel, VesselInfo};
+use crate::rigid_body::{cross, m2c, m2c_times_real};
+use crate::vessel::{signals_6dof, Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
 /// State `[u v w p q r x y z phi theta psi]` (m/s, rad/s, m, rad).
@@ -70,6 +71,19 @@ pub struct RigidBodyCraft {
     restoring: Restoring,
     mrb: Matrix6<f64>,
     minv: Matrix6<f64>,
+    /// What the equations read (built with the model).
+    coef: RigidBodyCoef<f64>,
+}
+
+crate::lane_coefficients! {
+    /// What the craft's equations read. Both restoring models in one form: a submerged body has
+    /// its weight and buoyancy and a zero G, a floating one a zero weight and buoyancy and its G,
+    /// so g(η) = gRvect(W, B, R, r_g, r_b) + G η is either. `coriolis` is 1 or 0 (a factor on
+    /// C(ν_r) ν_r); matrices row by row.
+    pub struct RigidBodyCoef {
+        weight, buoyancy, coriolis;
+        r_g[3], r_b[3], dq[6], gm[36], mrb[36], ma[36], minv[36], dl[36], thrusters[36]
+    }
 }
 
 impl Default for RigidBodyCraft {
@@ -99,7 +113,27 @@ impl RigidBodyCraft {
             None => crate::rigid_body::rigid_body_matrices(params.mass, &ig, &params.r_g, &Vector3::zeros()).0,
         };
         let minv = (mrb + params.added_mass).try_inverse().ok_or("mass matrix M_RB + M_A is singular")?;
-        Ok(RigidBodyCraft { restoring: params.restoring(), params, mrb, minv })
+        let restoring = params.restoring();
+        let v3 = |v: &Vector3<f64>| [v[0], v[1], v[2]];
+        let (weight, buoyancy, gm) = match &restoring {
+            Restoring::Submerged { buoyancy } => (params.mass * params.g, *buoyancy, [0.0; 36]),
+            Restoring::Linear(g) => (0.0, 0.0, rows6(g)),
+        };
+        let coef = RigidBodyCoef {
+            weight,
+            buoyancy,
+            coriolis: if params.coriolis { 1.0 } else { 0.0 },
+            r_g: v3(&params.r_g),
+            r_b: v3(&params.r_b),
+            dq: std::array::from_fn(|i| params.damping_quadratic[i]),
+            gm,
+            mrb: rows6(&mrb),
+            ma: rows6(&params.added_mass),
+            minv: rows6(&minv),
+            dl: rows6(&params.damping_linear),
+            thrusters: rows6(&params.thrusters),
+        };
+        Ok(RigidBodyCraft { restoring, params, mrb, minv, coef })
     }
 
     /// Parameters.
@@ -123,9 +157,102 @@ impl RigidBodyCraft {
     }
 }
 
+impl LaneForm<RigidBodyCraft> for RigidBodyCraft {
+    const ACTIVE: bool = true;
+    type Coef<R: Real> = RigidBodyCoef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> RigidBodyCoef<Lanes<I>> {
+        let refs: [&RigidBodyCoef<f64>; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].coef);
+        RigidBodyCoef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    /// ν̇ = M⁻¹(B u + τ_env − D_L ν_r − D_q|ν_r|ν_r − C(ν_r)ν_r − g(η)) − ω × v_c, η̇ = J(η) ν, with
+    /// v_c = Rᵀ vⁿ_c and ν_r = ν − [v_c; 0].
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &RigidBodyCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 12>,
+        u: &RealVec<R, 6>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 12> {
+        let (phi, theta, psi) = (x[9], x[10], x[11]);
+        let r = rzyx_rows(phi, theta, psi);
+        let (p, q, rr) = (x[3], x[4], x[5]);
+        let zero = x[0].lit(0.0);
+        let bu = mat6_vec(&c.thrusters, [u[0], u[1], u[2], u[3], u[4], u[5]]);
+        let (vc, dvc, tau) = match loads {
+            None => ([zero; 3], [zero; 3], bu),
+            Some(l) => {
+                let n = l.current_ned;
+                let vc = [
+                    r[0] * n[0] + r[3] * n[1] + r[6] * n[2],
+                    r[1] * n[0] + r[4] * n[1] + r[7] * n[2],
+                    r[2] * n[0] + r[5] * n[1] + r[8] * n[2],
+                ];
+                let w = cross([p, q, rr], vc);
+                let t = l.tau;
+                (
+                    vc,
+                    [-w[0], -w[1], -w[2]],
+                    [bu[0] + t[0], bu[1] + t[1], bu[2] + t[2], bu[3] + t[3], bu[4] + t[4], bu[5] + t[5]],
+                )
+            }
+        };
+        let nu_r = [x[0] - vc[0], x[1] - vc[1], x[2] - vc[2], p, q, rr];
+        let eta = [x[6], x[7], x[8], phi, theta, psi];
+        let (w, b) = (c.weight, c.buoyancy);
+        let (xg, yg, zg) = (c.r_g[0], c.r_g[1], c.r_g[2]);
+        let (xb, yb, zb) = (c.r_b[0], c.r_b[1], c.r_b[2]);
+        let (r31, r32, r33) = (r[6], r[7], r[8]);
+        let ge = mat6_vec(&c.gm, eta);
+        // gRvect (gnc_blocks.md §11.2) plus G η
+        let g = [
+            -(w - b) * r31 + ge[0],
+            -(w - b) * r32 + ge[1],
+            -(w - b) * r33 + ge[2],
+            -(yg * w - yb * b) * r33 + (zg * w - zb * b) * r32 + ge[3],
+            -(zg * w - zb * b) * r31 + (xg * w - xb * b) * r33 + ge[4],
+            -(xg * w - xb * b) * r32 + (yg * w - yb * b) * r31 + ge[5],
+        ];
+        let dl = mat6_vec(&c.dl, nu_r);
+        let crb = m2c_times_real(&c.mrb, nu_r, nu_r);
+        let ca = m2c_times_real(&c.ma, nu_r, nu_r);
+        let mut f = [zero; 6];
+        for i in 0..6 {
+            let hydro = dl[i] + c.dq[i] * nu_r[i].abs() * nu_r[i] + (crb[i] + ca[i]) * c.coriolis;
+            f[i] = tau[i] - hydro - g[i];
+        }
+        let nu_dot = mat6_vec(&c.minv, f);
+        let pos = mat3_vec(&r, [x[0], x[1], x[2]]);
+        let er = euler_rates(phi, theta, p, q, rr);
+        RealVec([
+            nu_dot[0] + dvc[0],
+            nu_dot[1] + dvc[1],
+            nu_dot[2] + dvc[2],
+            nu_dot[3],
+            nu_dot[4],
+            nu_dot[5],
+            pos[0],
+            pos[1],
+            pos[2],
+            er[0],
+            er[1],
+            er[2],
+        ])
+    }
+
+    /// |cos θ| > [`crate::vessel::PITCH_SINGULARITY_COS`].
+    #[inline(always)]
+    fn in_domain<R: Real>(_c: &RigidBodyCoef<R>, x: &RealVec<R, 12>, _current_ned: &[R; 3]) -> R::Mask {
+        let (_, cth) = x[10].sin_cos();
+        x[0].lit(crate::vessel::PITCH_SINGULARITY_COS).lt(cth.abs())
+    }
+}
+
 impl Vessel for RigidBodyCraft {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = RigidBodyState;
     type Input = RigidBodyInput;
@@ -163,42 +290,15 @@ impl Vessel for RigidBodyCraft {
     }
 
     #[inline]
-    fn derivative(&self, _t: f64, x: &RigidBodyState, u: &RigidBodyInput, loads: &Loads) -> RigidBodyState {
-        let p = &self.params;
-        let (phi, theta, psi) = (x[9], x[10], x[11]);
-        let r = rzyx(phi, theta, psi);
-        let omega = Vector3::new(x[3], x[4], x[5]);
-        let vc = r.transpose() * Vector3::from(loads.current_ned);
-        let dvc = -omega.cross(&vc);
-        let nu = Vector6::from_fn(|i, _| x[i]);
-        let nu_r = nu - Vector6::new(vc[0], vc[1], vc[2], 0.0, 0.0, 0.0);
-        let eta = Vector6::from_fn(|i, _| x[6 + i]);
-        let g = match &self.restoring {
-            Restoring::Submerged { buoyancy } => g_rvect(p.mass * p.g, *buoyancy, &r, &p.r_g, &p.r_b),
-            Restoring::Linear(gm) => gm * eta,
-        };
-        let mut hydro = p.damping_linear * nu_r + p.damping_quadratic.component_mul(&nu_r.abs()).component_mul(&nu_r);
-        if p.coriolis {
-            hydro += self.coriolis(&nu_r) * nu_r;
-        }
-        let tau = p.thrusters * u + Vector6::from_column_slice(&loads.tau);
-        let nu_dot = self.minv * (tau - hydro - g);
-        let pos = r * Vector3::new(x[0], x[1], x[2]);
-        let er = euler_rates(phi, theta, x[3], x[4], x[5]);
-        RigidBodyState::from([
-            nu_dot[0] + dvc[0],
-            nu_dot[1] + dvc[1],
-            nu_dot[2] + dvc[2],
-            nu_dot[3],
-            nu_dot[4],
-            nu_dot[5],
-            pos[0],
-            pos[1],
-            pos[2],
-            er[0],
-            er[1],
-            er[2],
-        ])
+    fn derivative(&self, t: f64, x: &RigidBodyState, u: &RigidBodyInput, loads: &Loads) -> RigidBodyState {
+        let l = RealLoads::of(loads);
+        RigidBodyState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef,
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     fn eta(&self, x: &RigidBodyState) -> [f64; 6] {
