@@ -24,6 +24,10 @@ pub fn ssa(angle: f64) -> f64 {
 /// An angle in (−π, π] (environment.md §0): directions of waves, wind and currents.
 #[inline]
 pub fn wrap(a: f64) -> f64 {
+    // already inside (the formula below returns it unchanged there, bit for bit)
+    if a > -PI && a <= PI {
+        return a;
+    }
     let two_pi = 2.0 * PI;
     let r = a - two_pi * ((a + PI) / two_pi).floor();
     if r <= -PI {
@@ -73,6 +77,31 @@ mod tests {
         assert_eq!(wrap(PI), PI);
         assert_eq!(wrap(-PI), PI);
         assert!((wrap(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15 && (wrap(0.5) - 0.5).abs() < 1e-16);
+    }
+
+    #[test]
+    fn wrap_short_cut_is_the_formula_bit_for_bit() {
+        let formula = |a: f64| {
+            let two_pi = 2.0 * PI;
+            let r = a - two_pi * ((a + PI) / two_pi).floor();
+            if r <= -PI {
+                r + two_pi
+            } else {
+                r
+            }
+        };
+        let mut rng = crate::rng::vessel_rng(5, 0, 0);
+        let mut xs: Vec<f64> = (0..100_000).map(|_| crate::rng::symmetric_unit(&mut rng) * PI).collect();
+        for edge in [PI, -PI, 0.0, -0.0, 1e-300, -1e-300] {
+            let mut v = edge;
+            for _ in 0..50 {
+                xs.extend([v, -v]);
+                v = f64::from_bits(v.to_bits().wrapping_sub(1));
+            }
+        }
+        for a in xs.into_iter().filter(|a| *a > -PI && *a <= PI) {
+            assert_eq!(wrap(a).to_bits(), formula(a).to_bits(), "{a:e}");
+        }
     }
 
     /// The definition with its floored modulus, evaluated in full.

@@ -44,6 +44,12 @@ pub trait LaneForm<V: Vessel>: 'static {
     /// Whether the model has a lane form (false only for [`NoLanes`]).
     const ACTIVE: bool;
 
+    /// Whether a fleet's lane kernel inlines the derivative at every integrator stage (fastest
+    /// for small models) or calls one copy per instruction set ([`crate::lanes::Isa::outline`]:
+    /// for the large 6-DOF models, whose inlined copies would multiply the build time for a
+    /// call's few nanoseconds). Default: inline.
+    const INLINE: bool = true;
+
     /// The coefficients the equations read, over `R`.
     type Coef<R: Real>: Copy + Send + Sync;
 
@@ -131,8 +137,8 @@ impl<V: Vessel> LaneForm<V> for NoLanes {
 
 /// Declares a model's coefficient struct for its [`LaneForm`]: `pub struct Name<R> { pub a: R, …,
 /// pub m: [R; 9], … }` (scalar coefficients, then after a `;` fixed-size arrays such as matrices
-/// stored row by row) and `Name::<f64>::gather(isa, &[&Name<f64>])`, which makes lane i hold the
-/// i-th model's values (a short list padded with its last).
+/// stored row by row), `Name::<f64>::zeroed()` and `Name::<f64>::gather(isa, &[&Name<f64>])`,
+/// which makes lane i hold the i-th model's values (a short list padded with its last).
 #[macro_export]
 macro_rules! lane_coefficients {
     (
@@ -148,6 +154,14 @@ macro_rules! lane_coefficients {
         }
 
         impl $Name<f64> {
+            /// Every coefficient zero (a placeholder before a model fills in its own).
+            pub fn zeroed() -> Self {
+                $Name {
+                    $( $field: 0.0, )*
+                    $( $( $afield: [0.0; $n], )* )?
+                }
+            }
+
             /// The coefficients of `models` as lanes: lane i holds `models[i]`'s (1 to W models;
             /// the last fills the lanes beyond).
             #[inline(always)]

@@ -120,6 +120,18 @@ pub fn standard_normal(rng: &mut dyn vesselsim_core::rand_core::RngCore) -> f64 
     (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
 }
 
+/// Two independent standard normal samples from two uniforms of `rng` (both outputs of one
+/// Box–Muller transform: r (cos 2πu₂, sin 2πu₂), r = √(−2 ln u₁)).
+pub fn standard_normal_pair(rng: &mut dyn vesselsim_core::rand_core::RngCore) -> (f64, f64) {
+    let u = |r: &mut dyn vesselsim_core::rand_core::RngCore| {
+        ((r.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
+    };
+    let (u1, u2) = (u(rng), u(rng));
+    let r = (-2.0 * u1.ln()).sqrt();
+    let (s, c) = (2.0 * std::f64::consts::PI * u2).sin_cos();
+    (r * c, r * s)
+}
+
 /// What happens when a Gauss–Markov value would leave its limits (environment.md §7.4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Limiter {
@@ -238,11 +250,12 @@ impl Disturbance for GaussMarkovCurrent {
             self.step = dt;
         }
         let [(a, b), (ab, bb)] = self.coefficients;
+        let (n_speed, n_direction) = standard_normal_pair(rng);
         let x = self.speed - self.mean_speed;
-        let v_star = self.mean_speed + a * x + b * standard_normal(rng);
+        let v_star = self.mean_speed + a * x + b * n_speed;
         self.speed = limit(self.limiter, self.speed, v_star, self.limits[0], self.limits[1]);
         let xb = wrap(self.direction - self.mean_direction);
-        self.direction = wrap(self.mean_direction + ab * xb + bb * standard_normal(rng));
+        self.direction = wrap(self.mean_direction + ab * xb + bb * n_direction);
         let (s, c) = self.direction.sin_cos();
         self.ned = [self.speed * c, self.speed * s];
     }
@@ -272,6 +285,24 @@ impl Disturbance for GaussMarkovCurrent {
 mod gauss_markov_tests {
     use super::*;
     use vesselsim_core::rng::vessel_rng;
+
+    #[test]
+    fn a_normal_pair_is_two_independent_standard_normals() {
+        let mut rng = vessel_rng(11, 0, 0);
+        let n = 200_000;
+        let (mut sa, mut sb, mut saa, mut sbb, mut sab) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for _ in 0..n {
+            let (a, b) = standard_normal_pair(&mut rng);
+            (sa, sb, saa, sbb, sab) = (sa + a, sb + b, saa + a * a, sbb + b * b, sab + a * b);
+        }
+        let nf = n as f64;
+        // 5 standard errors: mean 1/√n, variance √(2/n), correlation 1/√n
+        let se = 1.0 / nf.sqrt();
+        for (mean, var) in [(sa / nf, saa / nf), (sb / nf, sbb / nf)] {
+            assert!(mean.abs() < 5.0 * se && (var - 1.0).abs() < 5.0 * 2f64.sqrt() * se, "{mean} {var}");
+        }
+        assert!((sab / nf).abs() < 5.0 * se, "correlation {}", sab / nf);
+    }
 
     #[test]
     fn discretisation_spot_values() {

@@ -91,7 +91,8 @@ const ISH_C: [[f64; 6]; 19] = [
 ];
 
 fn interp_row<const N: usize>(table: &[[f64; N]; 19], deg: f64) -> [f64; N] {
-    let k = ((deg / 10.0).floor() as usize).min(17);
+    // deg ≥ 0 (or NaN, giving row 0): truncation is the floor
+    let k = ((deg / 10.0) as usize).min(17);
     let t = (deg - ISH_DEG[k]) / 10.0;
     let mut out = [0.0; N];
     for i in 0..N {

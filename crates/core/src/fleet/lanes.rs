@@ -141,7 +141,14 @@ impl<V: Vessel, I: Isa> Rhs<'_, '_, V, I> {
                     }
                 },
             );
-        let d = lane_derivative::<V, I>(self.coef, t, x, self.u, loads.as_ref());
+        let d = if <V::Lanes as LaneForm<V>>::INLINE {
+            lane_derivative::<V, I>(self.coef, t, x, self.u, loads.as_ref())
+        } else {
+            self.isa.outline(
+                #[inline(always)]
+                |_| lane_derivative::<V, I>(self.coef, t, x, self.u, loads.as_ref()),
+            )
+        };
         let zero = Lanes::splat(self.isa, 0.0);
         (d, loads.map_or([zero; 3], |l| l.current_ned))
     }

@@ -615,15 +615,19 @@ fn environment_stage<V: Vessel>(model: &V, slot: &mut VesselSlot<V>, t: f64, dt:
     if slot.disturbances.is_empty() {
         return;
     }
+    let mut held = HeldLoads { loads: Loads::ZERO, varying: false };
+    let mut holding = false;
     for d in slot.disturbances.iter_mut() {
         d.advance(t, dt, &mut slot.rng);
-    }
-    let (eta, nu) = (model.eta(x), model.nu(x));
-    let mut held = HeldLoads { loads: Loads::ZERO, varying: false };
-    for d in &slot.disturbances {
         if d.loads_vary_within_step() {
             held.varying = true;
         } else {
+            holding = true;
+        }
+    }
+    if holding {
+        let (eta, nu) = (model.eta(x), model.nu(x));
+        for d in slot.disturbances.iter().filter(|d| !d.loads_vary_within_step()) {
             d.add_loads(t, &eta, &nu, &mut held.loads);
         }
     }

@@ -56,6 +56,11 @@ pub trait Isa: Copy + Send + Sync + std::fmt::Debug + 'static {
     /// From `y` = q + 1.5·2⁵² (an integer q held in the low mantissa bits): q odd, and the sign
     /// bits of sin and cos for quadrant q mod 4 (bit 1 of q; bit 1 xor bit 0).
     fn quadrant(self, y: Self::V) -> (Self::M, Self::V, Self::V);
+    /// `f(self)` as a call of its own, compiled for this instruction set (its `#[target_feature]`,
+    /// never inlined into the caller): a large computation used at several places of a kernel
+    /// (a 6-DOF model's derivative at every integrator stage) is then compiled once per
+    /// instruction set instead of once per place.
+    fn outline<R, F: FnOnce(Self) -> R>(self, f: F) -> R;
 }
 
 /// What every target has: 4 lanes as arrays in plain loops (autovectorised to the build's
@@ -87,6 +92,11 @@ impl Isa for Baseline {
     const FMA: bool = false;
     type V = [f64; 4];
     type M = [bool; 4];
+
+    #[inline(always)]
+    fn outline<R, F: FnOnce(Self) -> R>(self, f: F) -> R {
+        outlined(self, f)
+    }
 
     #[inline(always)]
     fn splat(self, v: f64) -> [f64; 4] {
@@ -177,10 +187,30 @@ impl Isa for Baseline {
 #[cfg(target_arch = "x86_64")]
 pub use x86::{Avx2, Avx512};
 
+/// [`Isa::outline`] of [`Baseline`].
+#[inline(never)]
+fn outlined<R, F: FnOnce(Baseline) -> R>(isa: Baseline, f: F) -> R {
+    f(isa)
+}
+
 #[cfg(target_arch = "x86_64")]
 mod x86 {
     use super::Isa;
     use std::arch::x86_64::*;
+
+    /// [`Isa::outline`] of [`Avx2`].
+    #[target_feature(enable = "avx2,fma")]
+    #[inline(never)]
+    unsafe fn outlined_avx2<R, F: FnOnce(Avx2) -> R>(isa: Avx2, f: F) -> R {
+        f(isa)
+    }
+
+    /// [`Isa::outline`] of [`Avx512`].
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    #[inline(never)]
+    unsafe fn outlined_avx512<R, F: FnOnce(Avx512) -> R>(isa: Avx512, f: F) -> R {
+        f(isa)
+    }
 
     /// AVX2 with FMA (x86-64-v3): 4 lanes in a `__m256d`.
     #[derive(Clone, Copy, Debug)]
@@ -198,6 +228,11 @@ mod x86 {
         const FMA: bool = true;
         type V = __m256d;
         type M = __m256d;
+
+        #[inline(always)]
+        fn outline<R, F: FnOnce(Self) -> R>(self, f: F) -> R {
+            unsafe { outlined_avx2(self, f) }
+        }
 
         #[inline(always)]
         fn splat(self, v: f64) -> __m256d {
@@ -297,6 +332,11 @@ mod x86 {
         const FMA: bool = true;
         type V = __m512d;
         type M = __mmask8;
+
+        #[inline(always)]
+        fn outline<R, F: FnOnce(Self) -> R>(self, f: F) -> R {
+            unsafe { outlined_avx512(self, f) }
+        }
 
         #[inline(always)]
         fn splat(self, v: f64) -> __m512d {

@@ -2,10 +2,11 @@
 //! states (Healey & Lienard 1993; MSS `npsauv.m`; spec `npsauv.md`). L = 5.3 m, 5443 kg.
 
 use crate::error::{CoreError, CoreResult};
-use crate::kinematics::{euler_rates, rzyx};
+use crate::kinematics::{euler_rates, rzyx_rows};
+use crate::lane_form::{mat3_vec, mat6_vec, rows6, LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
 use crate::params::{check_all, ANY, FLAG, NON_NEGATIVE, POSITIVE};
-use crate::restoring::gvect;
-use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
+use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
 /// State `[u v w p q r x y z phi theta psi delta_r delta_s delta_bp delta_bs n_rpm]`; δ_r
@@ -160,6 +161,29 @@ pub struct NpsAuv {
     /// Use the strip heave velocity w_r − x q also in the pitch-moment sum (the source writes
     /// w_r + x q there, inconsistent with its heave sum); off by default to match the source.
     corrected_crossflow: bool,
+    /// What the equations read (built with the model).
+    coef: NpsAuvCoef<f64>,
+}
+
+crate::lane_coefficients! {
+    /// What the NPS AUV's equations read: the parameters by their names, the scale factors
+    /// r_n = ρLⁿ/2, the mass W/g and m' = m/r₃, the thrust-loading denominator √(C_t1 + 1) − 1 + ε
+    /// and `corrected` (1: the corrected cross-flow pitch moment, else 0).
+    pub struct NpsAuvCoef {
+        B, Bx, Cd0, Cdy, Cdz, Ct_k, Hx, Ix, Ixy, Ixz,
+        Iy, Iyz, Iz, K_prop_n, Kdb2, Kp, Kpn, Kpq, Kprop, Kqr,
+        Kr, Kv, Kvq, Kvw, Kwp, Kwr, L, Mdb2, Mds, Mdsn,
+        Mpp, Mpr, Mqn, Mrr, Muq, Muw, Mvp, Mvr, Mvv, Mwn,
+        Ndr, Np, Npq, Nprop, Nqr, Nr, Nv, Nvq, Nvw, Nwp,
+        Nwr, T_act, W, Xdrdr, Xdsds, Xdsdsn, Xpp, Xpr, Xqdb2, Xqds,
+        Xqdsn, Xqq, Xrdr, Xrr, Xvdr, Xvp, Xvr, Xvv, Xwdb2, Xwds,
+        Xwdsn, Xwq, Xww, Ydr, Yp, Ypq, Yqr, Yr, Yv, Yvq,
+        Yvw, Ywp, Ywr, Zdb2, Zds, Zdsn, Zpp, Zpr, Zq, Zqn,
+        Zrr, Zvp, Zvr, Zvv, Zw, Zwn, delta_max, g, n_max, rho,
+        xG, yG, zG,
+        r2, r3, r4, r5, mass, mp, ct1_den, corrected;
+        minv[36]
+    }
 }
 
 impl Default for NpsAuv {
@@ -206,7 +230,15 @@ impl NpsAuv {
         let tinv = Matrix6::from_diagonal(&Vector6::new(1.0, 1.0, 1.0, c.L, c.L, c.L));
         let ma = -(tinv * a * tinv) * r_n(&c, 3);
         let m = mrb + ma;
-        Some(NpsAuv { minv: m.try_inverse()?, m, corrected_crossflow: c.corrected_crossflow, c })
+        let mut auv = NpsAuv {
+            minv: m.try_inverse()?,
+            m,
+            corrected_crossflow: c.corrected_crossflow,
+            c,
+            coef: NpsAuvCoef::zeroed(),
+        };
+        auv.coef = auv.lane_coef();
+        Some(auv)
     }
 
     /// Mass matrix M.
@@ -219,139 +251,350 @@ impl NpsAuv {
     pub fn native_derivative(&self, x: &[f64; 17], ui: [f64; 5], v_c: f64, beta_c: f64, w_c: f64) -> [f64; 17] {
         let psi = x[11];
         let cur = [v_c * (beta_c - psi).cos(), v_c * (beta_c - psi).sin(), w_c];
-        let xs = NpsAuvState::from(*x);
-        let d = self.native(&xs, &NpsAuvInput::from(ui), cur, &[0.0; 6]);
-        let mut out = [0.0; 17];
-        out.copy_from_slice(d.as_slice());
-        out
+        let d = native(&self.coef, &RealVec(*x), &RealVec(ui), cur, [0.0; 6]);
+        d.0
     }
 
-    fn native(&self, x: &NpsAuvState, ui: &NpsAuvInput, cur: [f64; 3], tau_env: &[f64; 6]) -> NpsAuvState {
+    fn lane_coef(&self) -> NpsAuvCoef<f64> {
         let c = &self.c;
-        let max_u = [c.delta_max, c.delta_max, c.delta_max, c.delta_max, c.n_max];
-        let (u, v, w, p, q, r) = (x[0], x[1], x[2], x[3], x[4], x[5]);
-        let (phi, theta, psi) = (x[9], x[10], x[11]);
-        let [uc, vc, wc] = cur;
-        let (ur, vr, wr) = (u - uc, v - vc, w - wc);
-        let dnu_c = Vector6::new(vc * r, -uc * r, 0.0, 0.0, 0.0, 0.0);
-        // actuators: clipped states, first-order lags
-        let mut ua = [0.0; 5];
-        let mut udot = [0.0; 5];
-        for i in 0..5 {
-            ua[i] = x[12 + i].clamp(-max_u[i], max_u[i]);
-            udot[i] = (ui[i] - ua[i]) / c.T_act;
-        }
-        let (dr, ds, dbp, dbs) = (ua[0], ua[1], ua[2], ua[3]);
-        let n_p = ua[4] / 60.0 * 2.0 * std::f64::consts::PI;
-        let (r2, r3, r4, r5) = (r_n(c, 2), r_n(c, 3), r_n(c, 4), r_n(c, 5));
-        let mass = c.W / c.g;
-        let mp = mass / r3;
-        // propulsion
         let eps_p = 1e-10;
-        let prop = c.K_prop_n * n_p / (u + eps_p);
-        let xprop = c.Cd0 * (prop.abs() * prop - 1.0);
-        let ct = c.Ct_k * c.L * c.L * prop.abs() * prop / 2.0;
         let ct1 = c.Ct_k * c.L * c.L / 2.0;
-        let sgn = |a: f64| {
-            if a > 0.0 {
-                1.0
-            } else if a < 0.0 {
-                -1.0
-            } else {
-                0.0
+        let mass = c.W / c.g;
+        NpsAuvCoef {
+            B: c.B,
+            Bx: c.Bx,
+            Cd0: c.Cd0,
+            Cdy: c.Cdy,
+            Cdz: c.Cdz,
+            Ct_k: c.Ct_k,
+            Hx: c.Hx,
+            Ix: c.Ix,
+            Ixy: c.Ixy,
+            Ixz: c.Ixz,
+            Iy: c.Iy,
+            Iyz: c.Iyz,
+            Iz: c.Iz,
+            K_prop_n: c.K_prop_n,
+            Kdb2: c.Kdb2,
+            Kp: c.Kp,
+            Kpn: c.Kpn,
+            Kpq: c.Kpq,
+            Kprop: c.Kprop,
+            Kqr: c.Kqr,
+            Kr: c.Kr,
+            Kv: c.Kv,
+            Kvq: c.Kvq,
+            Kvw: c.Kvw,
+            Kwp: c.Kwp,
+            Kwr: c.Kwr,
+            L: c.L,
+            Mdb2: c.Mdb2,
+            Mds: c.Mds,
+            Mdsn: c.Mdsn,
+            Mpp: c.Mpp,
+            Mpr: c.Mpr,
+            Mqn: c.Mqn,
+            Mrr: c.Mrr,
+            Muq: c.Muq,
+            Muw: c.Muw,
+            Mvp: c.Mvp,
+            Mvr: c.Mvr,
+            Mvv: c.Mvv,
+            Mwn: c.Mwn,
+            Ndr: c.Ndr,
+            Np: c.Np,
+            Npq: c.Npq,
+            Nprop: c.Nprop,
+            Nqr: c.Nqr,
+            Nr: c.Nr,
+            Nv: c.Nv,
+            Nvq: c.Nvq,
+            Nvw: c.Nvw,
+            Nwp: c.Nwp,
+            Nwr: c.Nwr,
+            T_act: c.T_act,
+            W: c.W,
+            Xdrdr: c.Xdrdr,
+            Xdsds: c.Xdsds,
+            Xdsdsn: c.Xdsdsn,
+            Xpp: c.Xpp,
+            Xpr: c.Xpr,
+            Xqdb2: c.Xqdb2,
+            Xqds: c.Xqds,
+            Xqdsn: c.Xqdsn,
+            Xqq: c.Xqq,
+            Xrdr: c.Xrdr,
+            Xrr: c.Xrr,
+            Xvdr: c.Xvdr,
+            Xvp: c.Xvp,
+            Xvr: c.Xvr,
+            Xvv: c.Xvv,
+            Xwdb2: c.Xwdb2,
+            Xwds: c.Xwds,
+            Xwdsn: c.Xwdsn,
+            Xwq: c.Xwq,
+            Xww: c.Xww,
+            Ydr: c.Ydr,
+            Yp: c.Yp,
+            Ypq: c.Ypq,
+            Yqr: c.Yqr,
+            Yr: c.Yr,
+            Yv: c.Yv,
+            Yvq: c.Yvq,
+            Yvw: c.Yvw,
+            Ywp: c.Ywp,
+            Ywr: c.Ywr,
+            Zdb2: c.Zdb2,
+            Zds: c.Zds,
+            Zdsn: c.Zdsn,
+            Zpp: c.Zpp,
+            Zpr: c.Zpr,
+            Zq: c.Zq,
+            Zqn: c.Zqn,
+            Zrr: c.Zrr,
+            Zvp: c.Zvp,
+            Zvr: c.Zvr,
+            Zvv: c.Zvv,
+            Zw: c.Zw,
+            Zwn: c.Zwn,
+            delta_max: c.delta_max,
+            g: c.g,
+            n_max: c.n_max,
+            rho: c.rho,
+            xG: c.xG,
+            yG: c.yG,
+            zG: c.zG,
+            r2: r_n(c, 2),
+            r3: r_n(c, 3),
+            r4: r_n(c, 4),
+            r5: r_n(c, 5),
+            mass,
+            mp: mass / r_n(c, 3),
+            ct1_den: (ct1 + 1.0).sqrt() - 1.0 + eps_p,
+            corrected: if self.corrected_crossflow { 1.0 } else { 0.0 },
+            minv: rows6(&self.minv),
+        }
+    }
+}
+
+/// The source function (native conventions: rudder positive to port) over [`Real`]: ν̇, η̇ and the
+/// actuator rates with the current (u_c, v_c, w_c) in {b} (m/s) and the environmental forces
+/// `tau_env` (spec §4).
+#[inline(always)]
+#[allow(non_snake_case)]
+fn native<R: Real>(
+    c: &NpsAuvCoef<R>,
+    x: &RealVec<R, 17>,
+    ui: &RealVec<R, 5>,
+    cur: [R; 3],
+    tau_env: [R; 6],
+) -> RealVec<R, 17> {
+    let max_u = [c.delta_max, c.delta_max, c.delta_max, c.delta_max, c.n_max];
+    let (u, v, w, p, q, r) = (x[0], x[1], x[2], x[3], x[4], x[5]);
+    let (phi, theta, psi) = (x[9], x[10], x[11]);
+    let [uc, vc, wc] = cur;
+    let (ur, vr, wr) = (u - uc, v - vc, w - wc);
+    let zero = u.lit(0.0);
+    // actuators: clipped states, first-order lags
+    let mut ua = [zero; 5];
+    let mut udot = [zero; 5];
+    for i in 0..5 {
+        let lo = R::select(x[12 + i].lt(-max_u[i]), -max_u[i], x[12 + i]);
+        ua[i] = R::select(max_u[i].lt(lo), max_u[i], lo);
+        udot[i] = (ui[i] - ua[i]) / c.T_act;
+    }
+    let (dr, ds, dbp, dbs) = (ua[0], ua[1], ua[2], ua[3]);
+    let n_p = ua[4] / 60.0 * 2.0 * std::f64::consts::PI;
+    let (r2, r3, r4, r5) = (c.r2, c.r3, c.r4, c.r5);
+    let (mass, mp) = (c.mass, c.mp);
+    // propulsion
+    let eps_p = 1e-10;
+    let prop = c.K_prop_n * n_p / (u + eps_p);
+    let xprop = c.Cd0 * (prop.abs() * prop - 1.0);
+    let ct = c.Ct_k * c.L * c.L * prop.abs() * prop / 2.0;
+    let eps = (sgn(n_p) / sgn(u + eps_p)) * ((ct + 1.0).max(zero).sqrt() - 1.0) / c.ct1_den - 1.0;
+    // control forces
+    let tau1 = r3 * (c.Xrdr * ur * r * dr + (c.Xqds * ds + c.Xqdb2 * dbp + c.Xqdb2 * dbs) * ur * q)
+        + r2 * (c.Xvdr * ur * vr * dr
+            + (c.Xwds * ds + c.Xwdb2 * dbs + c.Xwdb2 * dbp) * ur * wr
+            + (c.Xdsds * ds * ds + c.Xdrdr * dr * dr) * ur * ur)
+        + r3 * c.Xqdsn * ur * q * ds * eps
+        + r2 * (c.Xwdsn * ur * wr * ds + c.Xdsdsn * ur * ur * ds * ds) * eps
+        + r2 * ur * ur * xprop;
+    let tau2 = r2 * c.Ydr * ur * ur * dr;
+    let tau3 = r2 * ur * ur * (c.Zds * ds + c.Zdb2 * dbs + c.Zdb2 * dbp)
+        + r3 * c.Zqn * ur * q * eps
+        + r2 * (c.Zwn * ur * wr + c.Zdsn * ur * ur * ds) * eps;
+    let tau4 = r4 * c.Kpn * ur * p * eps + r3 * ur * ur * ur * c.Kprop + r3 * ur * ur * (c.Kdb2 * dbp + c.Kdb2 * dbs);
+    let tau5 = r4 * c.Mqn * ur * q * eps
+        + r3 * (c.Mwn * wr * ur + c.Mdsn * ur * ur * ds) * eps
+        + r3 * ur * ur * (c.Mds * ds + c.Mdb2 * dbp + c.Mdb2 * dbs);
+    let tau6 = r3 * ur * ur * c.Nprop + r3 * ur * ur * c.Ndr * dr;
+    // cross-flow drag (11 stations)
+    let dxl = c.L / 10.0;
+    let corrected = zero.lit(0.5).lt(c.corrected);
+    let (mut cy, mut cz, mut cm, mut cn) = (zero, zero, zero, zero);
+    for k in 0..=10 {
+        let xl = (-c.L) / 2.0 + dxl * k as f64;
+        let a = vr + xl * r;
+        let b = wr - xl * q;
+        let ucf = (a * a + b * b).sqrt() + 1e-6;
+        let d = c.Cdy * c.Hx * a * a + c.Cdz * c.Bx * b * b;
+        cy = cy + dxl * d * a / ucf;
+        cz = cz + dxl * d * b / ucf;
+        // the moment of the strip heave forces is M = -x Z: with Z ∝ -b this is Cm ∝ -b x
+        let w_pitch = R::select(corrected, -b, wr + xl * q);
+        cm = cm + dxl * d * w_pitch / ucf * xl;
+        cn = cn + dxl * d * a / ucf * xl;
+    }
+    let half_rho = c.rho / 2.0;
+    // restoring −g(η) (gvect with the CB at the origin)
+    let (sth, cth) = theta.sin_cos();
+    let (sphi, cphi) = phi.sin_cos();
+    let (wb, bb) = (c.W, c.B);
+    let (xg, yg, zg) = (c.xG, c.yG, c.zG);
+    let hs = [
+        -((wb - bb) * sth),
+        -(-(wb - bb) * cth * sphi),
+        -(-(wb - bb) * cth * cphi),
+        -(-(yg * wb) * cth * cphi + zg * wb * cth * sphi),
+        -(zg * wb * sth + xg * wb * cth * cphi),
+        -(-(xg * wb) * cth * sphi - yg * wb * sth),
+    ];
+    // hydrodynamic and rigid-body velocity terms
+    let xh = r2 * (c.Xvv * vr * vr + c.Xww * wr * wr)
+        + r3 * ((mp + c.Xvr) * vr * r + (c.Xwq - mp) * wr * q + c.Xvp * vr * p)
+        + r4 * ((mp * c.xG / c.L + c.Xqq) * q * q + (mp * c.xG / c.L + c.Xrr) * r * r - mp * c.yG / c.L * p * q
+            + (c.Xpr - mp * c.zG / c.L) * p * r
+            + c.Xpp * p * p);
+    let yh = r2 * (c.Yv * ur * vr + c.Yvw * vr * wr)
+        + r3 * (c.Yp * ur * p + c.Yr * ur * r + c.Yvq * vr * q + c.Ywp * wr * p + c.Ywr * wr * r)
+        + r4 * (c.Ypq * p * q + c.Yqr * q * r)
+        - mass * (ur * r - wr * p + c.xG * p * q - c.yG * (p * p + r * r) + c.zG * q * r);
+    let zh = r2 * (c.Zw * wr * ur + c.Zvv * vr * vr)
+        + r3 * (c.Zq * ur * q + c.Zvp * vr * p + c.Zvr * vr * r)
+        + r4 * (c.Zpp * p * p + c.Zpr * p * r + c.Zrr * r * r)
+        + mass * (vr * p - ur * q + c.xG * p * r + c.yG * q * r - c.zG * (p * p + q * q));
+    let kh = r3 * (c.Kv * ur * vr + c.Kvw * vr * wr)
+        + r4 * (c.Kp * ur * p + c.Kr * ur * r + c.Kvq * vr * q + c.Kwp * wr * p + c.Kwr * wr * r)
+        + r5 * (c.Kpq * p * q + c.Kqr * q * r)
+        + (c.Iy - c.Iz) * q * r
+        - c.Ixy * p * r
+        - (r * r - q * q) * c.Iyz
+        + c.Ixz * p * q
+        - mass * (c.yG * (vr * p - ur * q) - c.zG * (ur * r - wr * p));
+    let mh = r3 * (c.Muw * ur * wr + c.Mvv * vr * vr)
+        + r4 * (c.Muq * ur * q + c.Mvp * vr * p + c.Mvr * vr * r)
+        + r5 * (c.Mpp * p * p + c.Mpr * p * r + c.Mrr * r * r)
+        - (c.Iz - c.Ix) * p * r
+        + c.Ixy * q * r
+        - c.Iyz * p * q
+        - (p * p - r * r) * c.Ixz
+        + mass * (c.xG * (vr * p - ur * q) - c.zG * (wr * q - vr * r));
+    let nh = r3 * (c.Nv * ur * vr + c.Nvw * vr * wr)
+        + r4 * (c.Np * ur * p + c.Nr * ur * r + c.Nvq * vr * q + c.Nwp * wr * p + c.Nwr * wr * r)
+        + r5 * (c.Npq * p * q + c.Nqr * q * r)
+        + (c.Ix - c.Iy) * p * q
+        + (p * p - q * q) * c.Ixy
+        + c.Iyz * p * r
+        - c.Ixz * q * r
+        - mass * (c.xG * (ur * r - wr * p) - c.yG * (wr * q - vr * r));
+    let tc = [tau1, tau2, tau3, tau4, tau5, tau6];
+    let th = [xh, yh, zh, kh, mh, nh];
+    let tcf = [zero, -cy * half_rho, -cz * half_rho, zero, -cm * half_rho, -cn * half_rho];
+    let mut f = [zero; 6];
+    for i in 0..6 {
+        f[i] = tc[i] + th[i] + tcf[i] + hs[i] + tau_env[i];
+    }
+    let acc = mat6_vec(&c.minv, f);
+    let rot = rzyx_rows(phi, theta, psi);
+    let pos = mat3_vec(&rot, [u, v, w]);
+    let er = euler_rates(phi, theta, p, q, r);
+    RealVec([
+        vc * r + acc[0],
+        -uc * r + acc[1],
+        acc[2],
+        acc[3],
+        acc[4],
+        acc[5],
+        pos[0],
+        pos[1],
+        pos[2],
+        er[0],
+        er[1],
+        er[2],
+        udot[0],
+        udot[1],
+        udot[2],
+        udot[3],
+        udot[4],
+    ])
+}
+
+/// sgn a: 1, −1 or 0 (also for NaN).
+#[inline(always)]
+fn sgn<R: Real>(a: R) -> R {
+    let (one, zero) = (a.lit(1.0), a.lit(0.0));
+    R::select(zero.lt(a), one, R::select(a.lt(zero), -one, zero))
+}
+
+impl LaneForm<NpsAuv> for NpsAuv {
+    const ACTIVE: bool = true;
+    /// One copy of the derivative per instruction set (see [`LaneForm::INLINE`]).
+    const INLINE: bool = false;
+    type Coef<R: Real> = NpsAuvCoef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> NpsAuvCoef<Lanes<I>> {
+        let refs: [&NpsAuvCoef<f64>; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].coef);
+        NpsAuvCoef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    /// The public conventions around the source function: the rudder (state and command)
+    /// changes sign, the current enters in {b} ((u_c, v_c) rotated by ψ, w_c the NED vertical).
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &NpsAuvCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 17>,
+        u: &RealVec<R, 5>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 17> {
+        let mut xn = *x;
+        xn[12] = -x[12];
+        let mut un = *u;
+        un[0] = -u[0];
+        let zero = x[0].lit(0.0);
+        let (cur, tau) = match loads {
+            None => ([zero; 3], [zero; 6]),
+            Some(l) => {
+                let (spsi, cpsi) = x[11].sin_cos();
+                let [cn, ce, cd] = l.current_ned;
+                ([cpsi * cn + spsi * ce, -spsi * cn + cpsi * ce, cd], l.tau)
             }
         };
-        let eps = -1.0
-            + (sgn(n_p) / sgn(u + eps_p)) * ((ct + 1.0).max(0.0).sqrt() - 1.0) / ((ct1 + 1.0).sqrt() - 1.0 + eps_p);
-        // control forces
-        let tau1 = r3 * (c.Xrdr * ur * r * dr + (c.Xqds * ds + c.Xqdb2 * dbp + c.Xqdb2 * dbs) * ur * q)
-            + r2 * (c.Xvdr * ur * vr * dr
-                + (c.Xwds * ds + c.Xwdb2 * dbs + c.Xwdb2 * dbp) * ur * wr
-                + (c.Xdsds * ds * ds + c.Xdrdr * dr * dr) * ur * ur)
-            + r3 * c.Xqdsn * ur * q * ds * eps
-            + r2 * (c.Xwdsn * ur * wr * ds + c.Xdsdsn * ur * ur * ds * ds) * eps
-            + r2 * ur * ur * xprop;
-        let tau2 = r2 * c.Ydr * ur * ur * dr;
-        let tau3 = r2 * ur * ur * (c.Zds * ds + c.Zdb2 * dbs + c.Zdb2 * dbp)
-            + r3 * c.Zqn * ur * q * eps
-            + r2 * (c.Zwn * ur * wr + c.Zdsn * ur * ur * ds) * eps;
-        let tau4 =
-            r4 * c.Kpn * ur * p * eps + r3 * ur * ur * ur * c.Kprop + r3 * ur * ur * (c.Kdb2 * dbp + c.Kdb2 * dbs);
-        let tau5 = r4 * c.Mqn * ur * q * eps
-            + r3 * (c.Mwn * wr * ur + c.Mdsn * ur * ur * ds) * eps
-            + r3 * ur * ur * (c.Mds * ds + c.Mdb2 * dbp + c.Mdb2 * dbs);
-        let tau6 = r3 * ur * ur * c.Nprop + r3 * ur * ur * c.Ndr * dr;
-        let tau_control = Vector6::new(tau1, tau2, tau3, tau4, tau5, tau6);
-        // cross-flow drag (11 stations)
-        let dxl = c.L / 10.0;
-        let (mut cy, mut cz, mut cm, mut cn) = (0.0, 0.0, 0.0, 0.0);
-        for k in 0..=10 {
-            let xl = -c.L / 2.0 + k as f64 * dxl;
-            let a = vr + xl * r;
-            let b = wr - xl * q;
-            let ucf = (a * a + b * b).sqrt() + 1e-6;
-            let d = c.Cdy * c.Hx * a * a + c.Cdz * c.Bx * b * b;
-            cy += dxl * d * a / ucf;
-            cz += dxl * d * b / ucf;
-            // the moment of the strip heave forces is M = -x Z: with Z ∝ -b this is Cm ∝ -b x
-            let w_pitch = if self.corrected_crossflow { -b } else { wr + xl * q };
-            cm += dxl * d * w_pitch / ucf * xl;
-            cn += dxl * d * a / ucf * xl;
-        }
-        let tau_cf = Vector6::new(0.0, -cy, -cz, 0.0, -cm, -cn) * (c.rho / 2.0);
-        let tau_hs = -gvect(c.W, c.B, theta, phi, &Vector3::new(c.xG, c.yG, c.zG), &Vector3::zeros());
-        // hydrodynamic and rigid-body velocity terms
-        let xh = r2 * (c.Xvv * vr * vr + c.Xww * wr * wr)
-            + r3 * ((mp + c.Xvr) * vr * r + (c.Xwq - mp) * wr * q + c.Xvp * vr * p)
-            + r4 * ((mp * c.xG / c.L + c.Xqq) * q * q + (mp * c.xG / c.L + c.Xrr) * r * r - mp * c.yG / c.L * p * q
-                + (c.Xpr - mp * c.zG / c.L) * p * r
-                + c.Xpp * p * p);
-        let yh = r2 * (c.Yv * ur * vr + c.Yvw * vr * wr)
-            + r3 * (c.Yp * ur * p + c.Yr * ur * r + c.Yvq * vr * q + c.Ywp * wr * p + c.Ywr * wr * r)
-            + r4 * (c.Ypq * p * q + c.Yqr * q * r)
-            - mass * (ur * r - wr * p + c.xG * p * q - c.yG * (p * p + r * r) + c.zG * q * r);
-        let zh = r2 * (c.Zw * wr * ur + c.Zvv * vr * vr)
-            + r3 * (c.Zq * ur * q + c.Zvp * vr * p + c.Zvr * vr * r)
-            + r4 * (c.Zpp * p * p + c.Zpr * p * r + c.Zrr * r * r)
-            + mass * (vr * p - ur * q + c.xG * p * r + c.yG * q * r - c.zG * (p * p + q * q));
-        let kh = r3 * (c.Kv * ur * vr + c.Kvw * vr * wr)
-            + r4 * (c.Kp * ur * p + c.Kr * ur * r + c.Kvq * vr * q + c.Kwp * wr * p + c.Kwr * wr * r)
-            + r5 * (c.Kpq * p * q + c.Kqr * q * r)
-            + (c.Iy - c.Iz) * q * r
-            - c.Ixy * p * r
-            - (r * r - q * q) * c.Iyz
-            + c.Ixz * p * q
-            - mass * (c.yG * (vr * p - ur * q) - c.zG * (ur * r - wr * p));
-        let mh = r3 * (c.Muw * ur * wr + c.Mvv * vr * vr)
-            + r4 * (c.Muq * ur * q + c.Mvp * vr * p + c.Mvr * vr * r)
-            + r5 * (c.Mpp * p * p + c.Mpr * p * r + c.Mrr * r * r)
-            - (c.Iz - c.Ix) * p * r
-            + c.Ixy * q * r
-            - c.Iyz * p * q
-            - (p * p - r * r) * c.Ixz
-            + mass * (c.xG * (vr * p - ur * q) - c.zG * (wr * q - vr * r));
-        let nh = r3 * (c.Nv * ur * vr + c.Nvw * vr * wr)
-            + r4 * (c.Np * ur * p + c.Nr * ur * r + c.Nvq * vr * q + c.Nwp * wr * p + c.Nwr * wr * r)
-            + r5 * (c.Npq * p * q + c.Nqr * q * r)
-            + (c.Ix - c.Iy) * p * q
-            + (p * p - q * q) * c.Ixy
-            + c.Iyz * p * r
-            - c.Ixz * q * r
-            - mass * (c.xG * (ur * r - wr * p) - c.yG * (wr * q - vr * r));
-        let tau_h = Vector6::new(xh, yh, zh, kh, mh, nh);
-        let nu_dot = dnu_c + self.minv * (tau_control + tau_h + tau_cf + tau_hs + Vector6::from_column_slice(tau_env));
-        let pos = rzyx(phi, theta, psi) * Vector3::new(u, v, w);
-        let er = euler_rates(phi, theta, x[3], x[4], x[5]);
-        NpsAuvState::from([
-            nu_dot[0], nu_dot[1], nu_dot[2], nu_dot[3], nu_dot[4], nu_dot[5], pos[0], pos[1], pos[2], er[0], er[1],
-            er[2], udot[0], udot[1], udot[2], udot[3], udot[4],
-        ])
+        let mut d = native(c, &xn, &un, cur, tau);
+        d[12] = -d[12];
+        d
+    }
+
+    /// u > 0 (the propeller model divides by u), thrust loading C_t ≥ −1, and |cos θ| >
+    /// [`crate::vessel::PITCH_SINGULARITY_COS`] ([`Vessel::check_domain`] says which failed).
+    #[inline(always)]
+    fn in_domain<R: Real>(c: &NpsAuvCoef<R>, x: &RealVec<R, 17>, _current_ned: &[R; 3]) -> R::Mask {
+        let n = x[16];
+        let lo = R::select(n.lt(-c.n_max), -c.n_max, n);
+        let n = R::select(c.n_max.lt(lo), c.n_max, lo);
+        let n_p = n / 60.0 * 2.0 * std::f64::consts::PI;
+        let prop = c.K_prop_n * n_p / (x[0] + 1e-10);
+        let ct = c.Ct_k * c.L * c.L * prop.abs() * prop / 2.0;
+        let (_, cth) = x[10].sin_cos();
+        x[0].lit(0.0).lt(x[0]) & !ct.lt(x[0].lit(-1.0)) & x[0].lit(crate::vessel::PITCH_SINGULARITY_COS).lt(cth.abs())
     }
 }
 
 impl Vessel for NpsAuv {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = NpsAuvState;
     type Input = NpsAuvInput;
@@ -409,16 +652,15 @@ impl Vessel for NpsAuv {
     }
 
     #[inline]
-    fn derivative(&self, _t: f64, x: &NpsAuvState, u: &NpsAuvInput, loads: &Loads) -> NpsAuvState {
-        let mut xn = *x;
-        xn[12] = -x[12];
-        let mut un = *u;
-        un[0] = -u[0];
-        let (spsi, cpsi) = x[11].sin_cos();
-        let [cn, ce, cd] = loads.current_ned;
-        let mut d = self.native(&xn, &un, [cpsi * cn + spsi * ce, -spsi * cn + cpsi * ce, cd], &loads.tau);
-        d[12] = -d[12];
-        d
+    fn derivative(&self, t: f64, x: &NpsAuvState, u: &NpsAuvInput, loads: &Loads) -> NpsAuvState {
+        let l = RealLoads::of(loads);
+        NpsAuvState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef,
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]
@@ -572,14 +814,14 @@ mod tests {
     #[test]
     #[allow(non_snake_case)] // the spec's symbols
     fn corrected_crossflow_pitch_moment_is_the_moment_of_the_heave_strip_forces() {
-        let mut m = NpsAuv::new();
+        let m = NpsAuv::new();
         let mut x = m.nominal_state();
         x[2] = 0.3; // w
         x[4] = 0.05; // q
         x[5] = 0.02; // r
         let u = NpsAuvInput::new(0.0, 0.0, 0.0, 0.0, 1000.0);
         let source = m.derivative(0.0, &x, &u, &Loads::ZERO);
-        m.corrected_crossflow = true;
+        let m = NpsAuv::from_params(&NpsAuvParams { corrected_crossflow: true, ..NpsAuvParams::default() }).unwrap();
         let fixed = m.derivative(0.0, &x, &u, &Loads::ZERO);
         assert!((source[4] - fixed[4]).abs() > 1e-6, "the options differ in pitch");
         // independently: tau_M(corrected) - tau_M(source) from the strip sums

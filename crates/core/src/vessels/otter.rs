@@ -205,7 +205,7 @@ impl Otter {
             n_max: (0.5 * p.thrust_fwd_kgf * G / p.k_pos).sqrt(),
             corrected_kinematics: p.corrected_kinematics,
             p,
-            coef: OtterCoef::default_zero(),
+            coef: OtterCoef::zeroed(),
         };
         otter.coef = otter.lane_coef();
         Ok(otter)
@@ -244,34 +244,6 @@ impl Otter {
             ma: rows6(&self.ma),
             minv: rows6(&self.minv),
             g: rows6(&self.g),
-        }
-    }
-}
-
-impl OtterCoef<f64> {
-    /// Placeholder until the model's own values are filled in.
-    fn default_zero() -> Self {
-        OtterCoef {
-            mass: 0.0,
-            nrr: 0.0,
-            n_min: 0.0,
-            n_max: 0.0,
-            k_pos: 0.0,
-            k_neg: 0.0,
-            y_pont: 0.0,
-            length: 0.0,
-            draft: 0.0,
-            cd: 0.0,
-            payload_weight: 0.0,
-            corrected: 0.0,
-            damping: [0.0; 6],
-            ig: [0.0; 9],
-            rg: [0.0; 3],
-            payload_position: [0.0; 3],
-            g345_inv: [0.0; 9],
-            ma: [0.0; 36],
-            minv: [0.0; 36],
-            g: [0.0; 36],
         }
     }
 }
@@ -358,6 +330,8 @@ fn thrust<R: Real>(c: &OtterCoef<R>, n: R) -> R {
 
 impl LaneForm<Otter> for Otter {
     const ACTIVE: bool = true;
+    /// One copy of the derivative per instruction set (see [`LaneForm::INLINE`]).
+    const INLINE: bool = false;
     type Coef<R: Real> = OtterCoef<R>;
 
     #[inline(always)]

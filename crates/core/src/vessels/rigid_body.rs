@@ -159,6 +159,8 @@ impl RigidBodyCraft {
 
 impl LaneForm<RigidBodyCraft> for RigidBodyCraft {
     const ACTIVE: bool = true;
+    /// One copy of the derivative per instruction set (see [`LaneForm::INLINE`]).
+    const INLINE: bool = false;
     type Coef<R: Real> = RigidBodyCoef<R>;
 
     #[inline(always)]
