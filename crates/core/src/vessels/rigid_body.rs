@@ -79,10 +79,10 @@ crate::lane_coefficients! {
     /// What the craft's equations read. Both restoring models in one form: a submerged body has
     /// its weight and buoyancy and a zero G, a floating one a zero weight and buoyancy and its G,
     /// so g(η) = gRvect(W, B, R, r_g, r_b) + G η is either. `coriolis` is 1 or 0 (a factor on
-    /// C(ν_r) ν_r); matrices row by row.
+    /// C(ν_r) ν_r, with C = m2c(M_RB + M_A): m2c is linear in M); matrices row by row.
     pub struct RigidBodyCoef {
         weight, buoyancy, coriolis;
-        r_g[3], r_b[3], dq[6], gm[36], mrb[36], ma[36], minv[36], dl[36], thrusters[36]
+        r_g[3], r_b[3], dq[6], gm[36], m[36], minv[36], dl[36], thrusters[36]
     }
 }
 
@@ -127,8 +127,7 @@ impl RigidBodyCraft {
             r_b: v3(&params.r_b),
             dq: std::array::from_fn(|i| params.damping_quadratic[i]),
             gm,
-            mrb: rows6(&mrb),
-            ma: rows6(&params.added_mass),
+            m: rows6(&(mrb + params.added_mass)),
             minv: rows6(&minv),
             dl: rows6(&params.damping_linear),
             thrusters: rows6(&params.thrusters),
@@ -219,11 +218,10 @@ impl LaneForm<RigidBodyCraft> for RigidBodyCraft {
             -(xg * w - xb * b) * r32 + (yg * w - yb * b) * r31 + ge[5],
         ];
         let dl = mat6_vec(&c.dl, nu_r);
-        let crb = m2c_times_real(&c.mrb, nu_r, nu_r);
-        let ca = m2c_times_real(&c.ma, nu_r, nu_r);
+        let cnu = m2c_times_real(&c.m, nu_r, nu_r);
         let mut f = [zero; 6];
         for i in 0..6 {
-            let hydro = dl[i] + c.dq[i] * nu_r[i].abs() * nu_r[i] + (crb[i] + ca[i]) * c.coriolis;
+            let hydro = dl[i] + c.dq[i] * nu_r[i].abs() * nu_r[i] + cnu[i] * c.coriolis;
             f[i] = tau[i] - hydro - g[i];
         }
         let nu_dot = mat6_vec(&c.minv, f);
