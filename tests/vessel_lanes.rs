@@ -160,6 +160,17 @@ fn every_lane_model(level: SimdLevel) -> Vec<(&'static str, f64)> {
                     // surge force and a yaw moment of its own, 1e5 N and 1e6 N·m for a 100 m
                     // ship, 10 N and 1 N·m for a craft of unknown length (the 100 kg default
                     // body runs at 1 m/s and turns at up to 2.5 rad/s)
+                    // thrusters by speed and azimuth (osv: [n₁..n₄ rpm, α₁ α₂ rad]): 50–90 rpm
+                    // and azimuths of their own
+                    (None, None) if info.inputs.iter().any(|s| s.unit == "rpm") => {
+                        for (k, s) in info.inputs.iter().enumerate() {
+                            match s.unit {
+                                "rpm" => ui[k] = 50.0 + 10.0 * i as f64,
+                                "rad" => ui[k] = 0.1 * (i as f64 - 2.0),
+                                _ => {}
+                            }
+                        }
+                    }
                     (None, None) => {
                         let l = info.length.map_or(0.01, |l| l / 100.0);
                         ui[0] += 1e5 * l * l;
@@ -209,7 +220,7 @@ fn lanes_equal_the_scalar_form_and_never_mix_on_every_path() {
         let worst = check_path(level);
         eprintln!("{level:?}: lanes vs the f64 form over 600 s, worst relative difference {worst:.2e}");
         let models = every_lane_model(level);
-        assert!(models.len() >= 19, "{models:?}");
+        assert!(models.len() >= 20, "{models:?}");
         for (name, worst) in models {
             eprintln!("{level:?}: {name} in lanes vs vessel by vessel over 600 s: {worst:.2e}");
         }

@@ -56,6 +56,9 @@ pub trait Isa: Copy + Send + Sync + std::fmt::Debug + 'static {
     /// From `y` = q + 1.5·2⁵² (an integer q held in the low mantissa bits): q odd, and the sign
     /// bits of sin and cos for quadrant q mod 4 (bit 1 of q; bit 1 xor bit 0).
     fn quadrant(self, y: Self::V) -> (Self::M, Self::V, Self::V);
+    /// From `y` = q + 1.5·2⁵² (an integer q held in the low mantissa bits), q ∈ [−1022, 1023]:
+    /// 2^q exactly (its exponent field q + 1023 built from the low bits).
+    fn pow2(self, y: Self::V) -> Self::V;
     /// `f(self)` as a call of its own, compiled for this instruction set (its `#[target_feature]`,
     /// never inlined into the caller): a large computation used at several places of a kernel
     /// (a 6-DOF model's derivative at every integrator stage) is then compiled once per
@@ -182,7 +185,14 @@ impl Isa for Baseline {
         let c = each!(|i| f64::from_bits(((b[i] ^ (b[i] << 1)) & 2) << 62));
         (odd, s, c)
     }
+    #[inline(always)]
+    fn pow2(self, y: [f64; 4]) -> [f64; 4] {
+        each!(|i| f64::from_bits((y[i].to_bits() << 52).wrapping_add(POW2_BIAS)))
+    }
 }
+
+/// 1023 << 52: the exponent bias in place ([`Isa::pow2`]).
+const POW2_BIAS: u64 = 1023 << 52;
 
 #[cfg(target_arch = "x86_64")]
 pub use x86::{Avx2, Avx512};
@@ -325,6 +335,13 @@ mod x86 {
                 (odd, _mm256_castsi256_pd(s), _mm256_castsi256_pd(c))
             }
         }
+        #[inline(always)]
+        fn pow2(self, y: __m256d) -> __m256d {
+            unsafe {
+                let b = _mm256_slli_epi64::<52>(_mm256_castpd_si256(y));
+                _mm256_castsi256_pd(_mm256_add_epi64(b, _mm256_set1_epi64x(super::POW2_BIAS as i64)))
+            }
+        }
     }
 
     impl Isa for Avx512 {
@@ -428,6 +445,13 @@ mod x86 {
                 let s = _mm512_slli_epi64::<62>(_mm512_and_si512(b, two));
                 let c = _mm512_slli_epi64::<62>(_mm512_and_si512(_mm512_xor_si512(b, _mm512_slli_epi64::<1>(b)), two));
                 (odd, _mm512_castsi512_pd(s), _mm512_castsi512_pd(c))
+            }
+        }
+        #[inline(always)]
+        fn pow2(self, y: __m512d) -> __m512d {
+            unsafe {
+                let b = _mm512_slli_epi64::<52>(_mm512_castpd_si512(y));
+                _mm512_castsi512_pd(_mm512_add_epi64(b, _mm512_set1_epi64(super::POW2_BIAS as i64)))
             }
         }
     }

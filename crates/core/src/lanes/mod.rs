@@ -11,6 +11,7 @@
 
 mod atan;
 mod dispatch;
+mod exp;
 mod isa;
 mod real;
 mod trig;
@@ -18,6 +19,7 @@ mod vector;
 
 pub use atan::atan;
 pub use dispatch::{dispatch, dispatch_at, set_simd_level, simd_level, LaneKernel, SimdLevel};
+pub use exp::exp;
 #[cfg(target_arch = "x86_64")]
 pub use isa::{Avx2, Avx512};
 pub use isa::{Baseline, Isa};

@@ -46,6 +46,8 @@ pub trait Real:
     fn sin_cos(self) -> (Self, Self);
     /// arctan x (rad, in [−π/2, π/2]); fdlibm's in both forms (< 1 ulp, the same bits).
     fn atan(self) -> Self;
+    /// eˣ; fdlibm's in both forms (< 1 ulp, the same bits).
+    fn exp(self) -> Self;
     /// The larger of x and b; b if x is NaN, x if b is NaN (as `f64::max`).
     #[inline(always)]
     fn max(self, b: Self) -> Self {
@@ -100,6 +102,10 @@ impl Real for f64 {
         super::atan(Lanes::splat(super::Baseline(()), self)).to_array()[0]
     }
     #[inline(always)]
+    fn exp(self) -> f64 {
+        super::exp(Lanes::splat(super::Baseline(()), self)).to_array()[0]
+    }
+    #[inline(always)]
     fn copysign(self, sign: f64) -> f64 {
         f64::copysign(self, sign)
     }
@@ -151,6 +157,10 @@ impl<I: Isa> Real for Lanes<I> {
     #[inline(always)]
     fn atan(self) -> Self {
         super::atan(self)
+    }
+    #[inline(always)]
+    fn exp(self) -> Self {
+        super::exp(self)
     }
     #[inline(always)]
     fn copysign(self, sign: Self) -> Self {

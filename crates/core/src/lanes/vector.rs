@@ -134,6 +134,12 @@ impl<I: Isa> Lanes<I> {
         let (m, s, c) = self.isa.quadrant(self.v);
         (Mask { m, isa: self.isa }, Lanes::wrap(self.isa, s), Lanes::wrap(self.isa, c))
     }
+
+    /// See [`Isa::pow2`].
+    #[inline(always)]
+    pub(super) fn pow2(self) -> Self {
+        Lanes::wrap(self.isa, self.isa.pow2(self.v))
+    }
 }
 
 impl<I: Isa> Mask<I> {

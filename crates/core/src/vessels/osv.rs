@@ -2,15 +2,17 @@
 //! thrusters (Fossen 2021 eqs. 6.111–6.116, §11.2.1; MSS `osv.m`; spec `osv.md`). L = 83 m.
 
 use crate::added_mass::surge_added_mass_soding;
-use crate::crossflow::{cross_flow_drag, CrossFlowModel};
+use crate::crossflow::{cross_flow_drag_cd_real, hoerner};
 use crate::damping::damping_surface;
 use crate::error::{CoreError, CoreResult};
-use crate::kinematics::{euler_rates, rzyx};
+use crate::kinematics::{euler_rates, rzyx_rows};
+use crate::lane_form::{mat3_vec, mat6_vec, rows3, rows6, LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
 use crate::params::{check_all, ANY, FLAG, NON_NEGATIVE, POSITIVE};
 use crate::restoring::gmtrx;
-use crate::rigid_body::{coriolis_rb_times, m2c_times, rbody};
-use crate::vessel::{signals_6dof, Loads, Signal, Vessel, VesselInfo};
-use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector4, Vector6};
+use crate::rigid_body::{coriolis_rb_times_real, m2c_times_real, rbody};
+use crate::vessel::{signals_6dof, Loads, Signal, StateVector, Vessel, VesselInfo};
+use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector4};
 
 /// State `[u v w p q r x y z phi theta psi]` (m/s, rad/s, m, rad).
 pub type OsvState = SVector<f64, 12>;
@@ -84,6 +86,18 @@ pub struct Osv {
     /// Added-mass Coriolis C_A(ν_r) on the relative velocity instead of the source's C_A(ν)
     /// (spec §8); off by default to match the source.
     corrected_added_mass_coriolis: bool,
+    /// What the equations read (built with the model).
+    coef: OsvCoef<f64>,
+}
+
+crate::lane_coefficients! {
+    /// What the OSV's equations read: mass, surge drag X_u and X_uu, Hoerner's C_d of B/T, L and
+    /// T, `corrected` (1: C_A(ν_r), else the source's C_A(ν)), the thrusters' k = K_max/n_max²
+    /// and positions, and the matrices row by row.
+    pub struct OsvCoef {
+        mass, xu, xuu, cd, length, draft, corrected;
+        k[4], l_x[4], l_y[4], ig[9], r_bg[3], ma[36], minv[36], d[36], g[36]
+    }
 }
 
 impl Default for Osv {
@@ -123,7 +137,7 @@ impl Osv {
         d[(0, 0)] = 0.0;
         let a11 = surge_added_mass_soding(mass, L, RHO);
         let thrust_max = p.K_max[2] + p.K_max[3];
-        Some(Osv {
+        let mut osv = Osv {
             minv: m.try_inverse()?,
             m,
             ma,
@@ -136,7 +150,34 @@ impl Osv {
             xuu: -thrust_max / (p.U_max * p.U_max),
             corrected_added_mass_coriolis: p.corrected_added_mass_coriolis,
             p,
-        })
+            coef: OsvCoef::zeroed(),
+        };
+        osv.coef = osv.lane_coef();
+        Some(osv)
+    }
+
+    fn lane_coef(&self) -> OsvCoef<f64> {
+        let p = &self.p;
+        let [r44, r55, r66] = self.gyration;
+        let ig = Matrix3::from_diagonal(&Vector3::new(r44 * r44, r55 * r55, r66 * r66)) * self.mass;
+        OsvCoef {
+            mass: self.mass,
+            xu: self.xu,
+            xuu: self.xuu,
+            cd: hoerner(p.B, p.T),
+            length: p.L,
+            draft: p.T,
+            corrected: if self.corrected_added_mass_coriolis { 1.0 } else { 0.0 },
+            k: std::array::from_fn(|i| p.K_max[i] / (p.n_max[i] * p.n_max[i])),
+            l_x: std::array::from_fn(|i| p.l_x[i]),
+            l_y: std::array::from_fn(|i| p.l_y[i]),
+            ig: rows3(&ig),
+            r_bg: [self.r_bg[0], self.r_bg[1], self.r_bg[2]],
+            ma: rows6(&self.ma),
+            minv: rows6(&self.minv),
+            d: rows6(&self.d),
+            g: rows6(&self.g),
+        }
     }
 
     /// Mass matrix M = M_RB + M_A.
@@ -146,61 +187,133 @@ impl Osv {
 
     /// Body forces [X, Y, N] of the thrusters for speeds n (rpm) and azimuth angles (rad).
     pub fn thruster_forces(&self, u: &OsvInput) -> [f64; 3] {
-        let (s1, c1) = u[4].sin_cos();
-        let (s2, c2) = u[5].sin_cos();
-        let (k_max, n_max, l_x, l_y) = (&self.p.K_max, &self.p.n_max, &self.p.l_x, &self.p.l_y);
-        let k = |i: usize| k_max[i] / (n_max[i] * n_max[i]) * u[i].abs() * u[i];
-        let f = [k(0), k(1), k(2), k(3)];
-        [
-            c1 * f[2] + c2 * f[3],
-            f[0] + f[1] + s1 * f[2] + s2 * f[3],
-            l_x[0] * f[0] + l_x[1] * f[1] + (l_x[2] * s1 - l_y[2] * c1) * f[2] + (l_x[3] * s2 - l_y[3] * c2) * f[3],
-        ]
-    }
-
-    fn derivative_with_current(&self, x: &OsvState, u: &OsvInput, vc: [f64; 2], tau_env: &[f64; 6]) -> OsvState {
-        let nu = Vector6::from_fn(|i, _| x[i]);
-        let (p, q, r) = (x[3], x[4], x[5]);
-        let nu_c_dot = Vector6::new(vc[1] * r, -vc[0] * r, vc[0] * q - vc[1] * p, 0.0, 0.0, 0.0);
-        let nu_r = nu - Vector6::new(vc[0], vc[1], 0.0, 0.0, 0.0, 0.0);
-        // C_RB(ν₂) ν_r and C_A(ν or ν_r) ν_r without forming the matrices (rbody's I_g = m diag(R²))
-        let [r44, r55, r66] = self.gyration;
-        let ig = Matrix3::from_diagonal(&Vector3::new(r44 * r44, r55 * r55, r66 * r66)) * self.mass;
-        let crb_nu = coriolis_rb_times(self.mass, &ig, &self.r_bg, &Vector3::new(p, q, r), &nu_r);
-        let ca_nu = m2c_times(&self.ma, if self.corrected_added_mass_coriolis { &nu_r } else { &nu }, &nu_r);
-        let ur = nu_r[0];
-        let sigma = 1.0 - (ur / 2.0).tanh();
-        let x_s = sigma * self.xu * ur + (1.0 - sigma) * self.xuu * ur.abs() * ur;
-        let tau_drag = Vector6::new(x_s, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let tau_cf = cross_flow_drag(self.p.L, self.p.B, self.p.T, &nu_r, CrossFlowModel::Hoerner);
-        let [tx, ty, tn] = self.thruster_forces(u);
-        let tau_thr = Vector6::new(tx, ty, 0.0, 0.0, 0.0, tn) + Vector6::from_column_slice(tau_env);
-        let eta = Vector6::from_fn(|i, _| x[6 + i]);
-        let nu_dot =
-            nu_c_dot + self.minv * (tau_thr + tau_drag + tau_cf - crb_nu - ca_nu - self.d * nu_r - self.g * eta);
-        let (phi, theta, psi) = (x[9], x[10], x[11]);
-        let pos = rzyx(phi, theta, psi) * Vector3::new(x[0], x[1], x[2]);
-        let er = euler_rates(phi, theta, x[3], x[4], x[5]);
-        OsvState::from([
-            nu_dot[0], nu_dot[1], nu_dot[2], nu_dot[3], nu_dot[4], nu_dot[5], pos[0], pos[1], pos[2], er[0], er[1],
-            er[2],
-        ])
+        thruster_forces(&self.coef, &u.to_real())
     }
 
     /// The source function with its current arguments V_c (m/s), β_c (rad).
     pub fn native_derivative(&self, x: &[f64; 12], u: [f64; 6], v_c: f64, beta_c: f64) -> [f64; 12] {
         let psi = x[11];
         let vc = [v_c * (beta_c - psi).cos(), v_c * (beta_c - psi).sin()];
-        let d = self.derivative_with_current(&OsvState::from(*x), &OsvInput::from(u), vc, &[0.0; 6]);
-        let mut out = [0.0; 12];
-        out.copy_from_slice(d.as_slice());
-        out
+        dynamics(&self.coef, &RealVec(*x), &RealVec(u), vc, [0.0; 6]).0
+    }
+}
+
+/// [X, Y, N] (N, N·m) of the four thrusters: T_i = k_i |n_i| n_i, the azimuths α₁, α₂ turning
+/// thrusters 3 and 4 (`u` = [n₁ n₂ n₃ n₄ α₁ α₂], rpm and rad).
+#[inline(always)]
+fn thruster_forces<R: Real>(c: &OsvCoef<R>, u: &RealVec<R, 6>) -> [R; 3] {
+    let (s1, c1) = u[4].sin_cos();
+    let (s2, c2) = u[5].sin_cos();
+    let (l_x, l_y) = (&c.l_x, &c.l_y);
+    let f = [
+        c.k[0] * u[0].abs() * u[0],
+        c.k[1] * u[1].abs() * u[1],
+        c.k[2] * u[2].abs() * u[2],
+        c.k[3] * u[3].abs() * u[3],
+    ];
+    [
+        c1 * f[2] + c2 * f[3],
+        f[0] + f[1] + s1 * f[2] + s2 * f[3],
+        l_x[0] * f[0] + l_x[1] * f[1] + (l_x[2] * s1 - l_y[2] * c1) * f[2] + (l_x[3] * s2 - l_y[3] * c2) * f[3],
+    ]
+}
+
+/// The OSV's ν̇ and η̇ (the equations of [`Osv`]) with the current (u_c, v_c) in {b} (m/s) and
+/// the environmental forces `te`, over [`Real`]. The surge blend σ = 1 − tanh(u_r/2) is evaluated
+/// as 2/(e^{u_r} + 1) (the same function).
+#[inline(always)]
+fn dynamics<R: Real>(c: &OsvCoef<R>, x: &RealVec<R, 12>, u: &RealVec<R, 6>, vc: [R; 2], te: [R; 6]) -> RealVec<R, 12> {
+    let (p, q, r) = (x[3], x[4], x[5]);
+    let zero = p.lit(0.0);
+    let nu = [x[0], x[1], x[2], p, q, r];
+    let nu_r = [x[0] - vc[0], x[1] - vc[1], x[2], p, q, r];
+    let nu_c_dot = [vc[1] * r, -vc[0] * r, vc[0] * q - vc[1] * p];
+    // C_RB(ν₂) ν_r and C_A(ν or ν_r) ν_r without forming the matrices
+    let crb = coriolis_rb_times_real(c.mass, &c.ig, c.r_bg, [p, q, r], nu_r);
+    let corrected = zero.lit(0.5).lt(c.corrected);
+    let mut nu_a = nu;
+    for i in 0..2 {
+        nu_a[i] = R::select(corrected, nu_r[i], nu[i]);
+    }
+    let ca = m2c_times_real(&c.ma, nu_a, nu_r);
+    let ur = nu_r[0];
+    let sigma = ur.lit(2.0) / (ur.exp() + 1.0);
+    let x_s = sigma * c.xu * ur + (-sigma + 1.0) * c.xuu * ur.abs() * ur;
+    let [cy, cz, cm, cn] = cross_flow_drag_cd_real(c.length, c.draft, c.cd, [nu_r[1], nu_r[2], nu_r[4], nu_r[5]]);
+    let [tx, ty, tn] = thruster_forces(c, u);
+    let tau = [tx + te[0], ty + te[1], te[2], te[3], te[4], tn + te[5]];
+    let drag = [x_s, zero, zero, zero, zero, zero];
+    let cf = [zero, cy, cz, zero, cm, cn];
+    let eta = [x[6], x[7], x[8], x[9], x[10], x[11]];
+    let (dn, ge) = (mat6_vec(&c.d, nu_r), mat6_vec(&c.g, eta));
+    let mut f = [zero; 6];
+    for i in 0..6 {
+        f[i] = tau[i] + drag[i] + cf[i] - crb[i] - ca[i] - dn[i] - ge[i];
+    }
+    let acc = mat6_vec(&c.minv, f);
+    let rot = rzyx_rows(x[9], x[10], x[11]);
+    let pos = mat3_vec(&rot, [x[0], x[1], x[2]]);
+    let er = euler_rates(x[9], x[10], p, q, r);
+    RealVec([
+        nu_c_dot[0] + acc[0],
+        nu_c_dot[1] + acc[1],
+        nu_c_dot[2] + acc[2],
+        acc[3],
+        acc[4],
+        acc[5],
+        pos[0],
+        pos[1],
+        pos[2],
+        er[0],
+        er[1],
+        er[2],
+    ])
+}
+
+impl LaneForm<Osv> for Osv {
+    const ACTIVE: bool = true;
+    /// One copy of the derivative per instruction set (see [`LaneForm::INLINE`]).
+    const INLINE: bool = false;
+    type Coef<R: Real> = OsvCoef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> OsvCoef<Lanes<I>> {
+        let refs: [&OsvCoef<f64>; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].coef);
+        OsvCoef::gather(isa, &refs[..models.len().min(8)])
+    }
+
+    /// The current enters in {b}: (u_c, v_c) = (cos ψ v_N + sin ψ v_E, −sin ψ v_N + cos ψ v_E).
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &OsvCoef<R>,
+        _t: f64,
+        x: &RealVec<R, 12>,
+        u: &RealVec<R, 6>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 12> {
+        match loads {
+            None => {
+                let zero = x[0].lit(0.0);
+                dynamics(c, x, u, [zero; 2], [zero; 6])
+            }
+            Some(l) => {
+                let (spsi, cpsi) = x[11].sin_cos();
+                let [cn, ce, _] = l.current_ned;
+                dynamics(c, x, u, [cpsi * cn + spsi * ce, -spsi * cn + cpsi * ce], l.tau)
+            }
+        }
+    }
+
+    /// |cos θ| > [`crate::vessel::PITCH_SINGULARITY_COS`].
+    #[inline(always)]
+    fn in_domain<R: Real>(_c: &OsvCoef<R>, x: &RealVec<R, 12>, _current_ned: &[R; 3]) -> R::Mask {
+        let (_, cth) = x[10].sin_cos();
+        x[0].lit(crate::vessel::PITCH_SINGULARITY_COS).lt(cth.abs())
     }
 }
 
 impl Vessel for Osv {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = OsvState;
     type Input = OsvInput;
@@ -237,10 +350,15 @@ impl Vessel for Osv {
     }
 
     #[inline]
-    fn derivative(&self, _t: f64, x: &OsvState, u: &OsvInput, loads: &Loads) -> OsvState {
-        let (spsi, cpsi) = x[11].sin_cos();
-        let [cn, ce, _] = loads.current_ned;
-        self.derivative_with_current(x, u, [cpsi * cn + spsi * ce, -spsi * cn + cpsi * ce], &loads.tau)
+    fn derivative(&self, t: f64, x: &OsvState, u: &OsvInput, loads: &Loads) -> OsvState {
+        let l = RealLoads::of(loads);
+        OsvState::from_real(&<Self as LaneForm<Self>>::derivative(
+            &self.coef,
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]
@@ -299,14 +417,14 @@ mod tests {
 
     #[test]
     fn corrected_added_mass_coriolis_uses_the_relative_velocity() {
-        let mut o = Osv::new();
+        let o = Osv::new();
         let x = OsvState::from([3.0, 0.5, 0.1, 0.01, -0.005, 0.02, 10.0, -5.0, 0.2, 0.05, -0.02, 0.7]);
         let u = OsvInput::from([100.0, -80.0, 120.0, 150.0, 0.3, -0.2]);
         let still = Loads::ZERO;
         let current = Loads { tau: [0.0; 6], current_ned: [0.4, 0.3, 0.0] };
         let q0 = o.derivative(0.0, &x, &u, &still);
         let q1 = o.derivative(0.0, &x, &u, &current);
-        o.corrected_added_mass_coriolis = true;
+        let o = Osv::from_params(&OsvParams { corrected_added_mass_coriolis: true, ..OsvParams::default() }).unwrap();
         // without current nu_r = nu: both forms agree exactly
         assert_eq!(q0, o.derivative(0.0, &x, &u, &still));
         let c1 = o.derivative(0.0, &x, &u, &current);
