@@ -80,6 +80,14 @@ pub trait LaneForm<V: Vessel>: 'static {
     fn normalize<R: Real>(_c: &Self::Coef<R>, _x: &mut StateOf<V, R>) {}
 }
 
+/// Per lane: |cos θ| > [`crate::vessel::PITCH_SINGULARITY_COS`], the Euler-angle models' domain
+/// (as [`crate::vessel::check_pitch`]).
+#[inline(always)]
+pub fn pitch_in_domain<R: Real>(theta: R) -> R::Mask {
+    let (_, cth) = theta.sin_cos();
+    theta.lit(crate::vessel::PITCH_SINGULARITY_COS).lt(cth.abs())
+}
+
 /// m v for a 3×3 matrix `m` stored row by row: ((m₀v₀ + m₁v₁) + m₂v₂, …).
 #[inline(always)]
 pub fn mat3_vec<R: Real>(m: &[R; 9], v: [R; 3]) -> [R; 3] {

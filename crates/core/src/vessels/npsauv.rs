@@ -588,8 +588,7 @@ impl LaneForm<NpsAuv> for NpsAuv {
         let n_p = n / 60.0 * 2.0 * std::f64::consts::PI;
         let prop = c.K_prop_n * n_p / (x[0] + 1e-10);
         let ct = c.Ct_k * c.L * c.L * prop.abs() * prop / 2.0;
-        let (_, cth) = x[10].sin_cos();
-        x[0].lit(0.0).lt(x[0]) & !ct.lt(x[0].lit(-1.0)) & x[0].lit(crate::vessel::PITCH_SINGULARITY_COS).lt(cth.abs())
+        x[0].lit(0.0).lt(x[0]) & !ct.lt(x[0].lit(-1.0)) & crate::lane_form::pitch_in_domain(x[10])
     }
 }
 

@@ -246,8 +246,7 @@ impl LaneForm<RigidBodyCraft> for RigidBodyCraft {
     /// |cos θ| > [`crate::vessel::PITCH_SINGULARITY_COS`].
     #[inline(always)]
     fn in_domain<R: Real>(_c: &RigidBodyCoef<R>, x: &RealVec<R, 12>, _current_ned: &[R; 3]) -> R::Mask {
-        let (_, cth) = x[10].sin_cos();
-        x[0].lit(crate::vessel::PITCH_SINGULARITY_COS).lt(cth.abs())
+        crate::lane_form::pitch_in_domain(x[10])
     }
 }
 
