@@ -96,11 +96,47 @@ fn clamped(table: &[[f64; 2]], x: f64) -> f64 {
 /// (DNV-RP-C205), with Re = U_cf L 10⁶ (the source uses L, not the diameter) and the aspect-ratio
 /// factor κ(L/B) of the sub- or super-critical regime.
 pub fn cylinder_drag(l: f64, b: f64, nu_r: &Vector6<f64>) -> f64 {
-    let u_cf = (nu_r[1] * nu_r[1] + nu_r[2] * nu_r[2]).sqrt();
+    let (sub, sup) = cylinder_kappa(l, b);
+    cylinder_drag_real(l, sub, sup, nu_r[1], nu_r[2])
+}
+
+/// The aspect-ratio factors κ(L/B) of a cylinder of length `l` and diameter `b` (m) in the sub-
+/// and the super-critical regime (DNV-RP-C205), constant for a hull.
+pub fn cylinder_kappa(l: f64, b: f64) -> (f64, f64) {
+    (clamped(&KAPPA_SUB, l / b), clamped(&KAPPA_SUPER, l / b))
+}
+
+/// [`cylinder_drag`] over [`Real`] from the relative sway and heave speeds (m/s), with the hull's
+/// κ of [`cylinder_kappa`]: C_d(Re) κ(Re < 2·10⁵), Re = √(v_r² + w_r²) L 10⁶.
+#[inline(always)]
+pub fn cylinder_drag_real<R: Real>(l: R, kappa_sub: R, kappa_super: R, vr: R, wr: R) -> R {
+    let u_cf = (vr * vr + wr * wr).sqrt();
     let re = u_cf * l * 1e6;
-    let cd = clamped(&CYL_RE_CD, re);
-    let kappa = clamped(if re < 2e5 { &KAPPA_SUB } else { &KAPPA_SUPER }, l / b);
-    cd * kappa
+    let cd = clamped_real(&CYL_RE_CD, re);
+    cd * R::select(re.lt(re.lit(2e5)), kappa_sub, kappa_super)
+}
+
+/// [`clamped`] over [`Real`]: each lane's segment chosen by selects, then the same operations as
+/// [`interp`] (so the same bits as the scalar form).
+#[inline(always)]
+fn clamped_real<R: Real>(table: &[[f64; 2]], x: R) -> R {
+    let n = table.len();
+    let segment = |k: usize| {
+        let (a, b) = (table[k], table[k + 1]);
+        [x.lit(a[0]), x.lit(a[1]), x.lit(b[1] - a[1]), x.lit(b[0] - a[0])]
+    };
+    let mut s = segment(0);
+    for k in 1..n - 1 {
+        let later = x.lit(table[k][0]).lt(x);
+        let t = segment(k);
+        for (sj, tj) in s.iter_mut().zip(t) {
+            *sj = R::select(later, tj, *sj);
+        }
+    }
+    let [x0, y0, dy, dx] = s;
+    let v = y0 + (x - x0) * dy / dx;
+    let v = R::select(x.le(x.lit(table[0][0])), x.lit(table[0][1]), v);
+    R::select(x.ge(x.lit(table[n - 1][0])), x.lit(table[n - 1][1]), v)
 }
 
 /// Which 2-D coefficient a strip uses.
@@ -212,6 +248,38 @@ mod tests {
         let e = [0.0, -1.3378984190256082, 0.33985526798971305, 0.0, -0.061493294094982491, 0.18447988228494744];
         for i in [1, 2, 4, 5] {
             assert!(rel(c[i], e[i]) < 1e-12, "cylinder [{i}] {} vs {}", c[i], e[i]);
+        }
+    }
+
+    /// The lanes' table lookup picks each lane's own segment: the same bits as the scalar
+    /// interpolation over the whole table, at every breakpoint, next to it and beyond both ends.
+    struct Lookup<'a>(&'a [f64]);
+    impl crate::lanes::LaneKernel for Lookup<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn run<I: crate::lanes::Isa>(self, isa: I) {
+            for c in self.0.chunks_exact(I::W) {
+                let got = clamped_real(&CYL_RE_CD, crate::lanes::Lanes::load(isa, c)).lanes();
+                for i in 0..I::W {
+                    assert_eq!(got[i].to_bits(), clamped(&CYL_RE_CD, c[i]).to_bits(), "Re {}", c[i]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn per_lane_table_lookup_equals_the_scalar_one() {
+        use crate::lanes::{dispatch_at, SimdLevel};
+        let mut re: Vec<f64> = (0..4000).map(|k| 10f64.powf(3.5 + 3.5 * k as f64 / 4000.0)).collect();
+        for row in CYL_RE_CD {
+            re.extend([row[0], f64::from_bits(row[0].to_bits() - 1), f64::from_bits(row[0].to_bits() + 1)]);
+        }
+        re.extend([0.0, -1.0, 1e12, f64::INFINITY]);
+        while re.len() % 8 != 0 {
+            re.push(1e5);
+        }
+        for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
+            dispatch_at(level, Lookup(&re));
         }
     }
 }

@@ -2,6 +2,7 @@
 //! (gnc_blocks.md §11), and WGS-84 gravity (§14).
 
 use crate::kinematics::hmtrx;
+use crate::lanes::Real;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// g(η) of a submerged body with weight W and buoyancy B (N), CG r_g and CB r_b from CO (m), at
@@ -23,17 +24,30 @@ pub fn gvect(w: f64, b: f64, theta: f64, phi: f64, r_g: &Vector3<f64>, r_b: &Vec
 
 /// g from the rotation matrix R (third row R₃₁, R₃₂, R₃₃), valid for any attitude (quaternions).
 pub fn g_rvect(w: f64, b: f64, r: &Matrix3<f64>, r_g: &Vector3<f64>, r_b: &Vector3<f64>) -> Vector6<f64> {
-    let (r31, r32, r33) = (r[(2, 0)], r[(2, 1)], r[(2, 2)]);
-    let (xg, yg, zg) = (r_g[0], r_g[1], r_g[2]);
-    let (xb, yb, zb) = (r_b[0], r_b[1], r_b[2]);
-    Vector6::new(
+    Vector6::from(g_rvect_real(
+        w,
+        b,
+        [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
+        [r_g[0], r_g[1], r_g[2]],
+        [r_b[0], r_b[1], r_b[2]],
+    ))
+}
+
+/// [`g_rvect`] over [`Real`] from R's third row `r3` = [R₃₁, R₃₂, R₃₃]: weight `w` and buoyancy
+/// `b` (N) at the CG `r_g` and the CB `r_b` (m, {b}).
+#[inline(always)]
+pub fn g_rvect_real<R: Real>(w: R, b: R, r3: [R; 3], r_g: [R; 3], r_b: [R; 3]) -> [R; 6] {
+    let [r31, r32, r33] = r3;
+    let [xg, yg, zg] = r_g;
+    let [xb, yb, zb] = r_b;
+    [
         -(w - b) * r31,
         -(w - b) * r32,
         -(w - b) * r33,
         -(yg * w - yb * b) * r33 + (zg * w - zb * b) * r32,
         -(zg * w - zb * b) * r31 + (xg * w - xb * b) * r33,
         -(xg * w - xb * b) * r32 + (yg * w - yb * b) * r31,
-    )
+    ]
 }
 
 /// Linear restoring matrix of a floating vessel (`Gmtrx`): G_CF = diag(0, 0, ρgA_wp, ρg∇GM_T,

@@ -48,6 +48,23 @@ pub trait Real:
     fn atan(self) -> Self;
     /// eˣ; fdlibm's in both forms (< 1 ulp, the same bits).
     fn exp(self) -> Self;
+    /// atan2(y = self, x) (rad, in [−π, π]): [`Real::atan`] of y/x, plus π with the sign of y
+    /// where x < 0; ±π/2 (the sign of y) where x = ±0; IEEE's signed zeros and ±π for y = ±0.
+    /// The same bits in both forms; within 2 ulp of libm for finite arguments (the ratio is
+    /// rounded once). Pairs of infinities give NaN.
+    #[inline(always)]
+    fn atan2(self, x: Self) -> Self {
+        let (y, zero) = (self, self.lit(0.0));
+        let pi = y.lit(std::f64::consts::PI).copysign(y);
+        let a = (y / x).atan();
+        let a = Self::select(x.lt(zero), a + pi, a);
+        let x_zero = x.eq(zero);
+        let a = Self::select(x_zero, y.lit(std::f64::consts::FRAC_PI_2).copysign(y), a);
+        // y = ±0 on x = ±0: ±0 for +0, ±π for −0
+        let x_negative_zero = x_zero & x.lit(1.0).copysign(x).lt(zero);
+        let on_zero = Self::select(x_negative_zero, pi, zero.copysign(y));
+        Self::select(x_zero & y.eq(zero), on_zero, a)
+    }
     /// The larger of x and b; b if x is NaN, x if b is NaN (as `f64::max`).
     #[inline(always)]
     fn max(self, b: Self) -> Self {
@@ -298,6 +315,57 @@ mod tests {
             }
             let v = RealVec([x, y]) * 0.5 + RealVec::filled(x.lit(1.0));
             assert_eq!(v[1].lanes()[0], -0.5);
+        }
+    }
+
+    /// atan2 of every lane against libm's over all four quadrants, both axes, signed zeros and
+    /// tiny and huge ratios: within 2 ulp, exact on the axes, and the same bits in lanes and f64.
+    struct Atan2(Vec<(f64, f64)>);
+    impl LaneKernel for Atan2 {
+        type Output = f64;
+        #[inline(always)]
+        fn run<I: Isa>(self, isa: I) -> f64 {
+            let mut worst = 0.0f64;
+            for c in self.0.chunks_exact(I::W) {
+                let (ys, xs): (Vec<f64>, Vec<f64>) = c.iter().copied().unzip();
+                let got = Real::atan2(Lanes::load(isa, &ys), Lanes::load(isa, &xs)).lanes();
+                for i in 0..I::W {
+                    let (y, x) = c[i];
+                    let want = y.atan2(x);
+                    assert_eq!(got[i].to_bits(), Real::atan2(y, x).to_bits(), "atan2({y}, {x}): lanes vs f64");
+                    assert_eq!(got[i].is_sign_negative(), want.is_sign_negative(), "atan2({y}, {x}) sign");
+                    if y == 0.0 || x == 0.0 {
+                        assert_eq!(got[i], want, "atan2({y}, {x}) on an axis");
+                    }
+                    let ulp = want.abs().max(f64::MIN_POSITIVE) * f64::EPSILON;
+                    worst = worst.max((got[i] - want).abs() / ulp);
+                }
+            }
+            worst
+        }
+    }
+
+    #[test]
+    fn atan2_within_two_ulp_of_libm_in_every_quadrant() {
+        let mut pairs = Vec::new();
+        for k in 0..2000 {
+            let a = (k as f64 + 0.5) / 2000.0 * 2.0 * std::f64::consts::PI - std::f64::consts::PI;
+            for r in [1e-200, 1e-3, 1.0, 1.7e5, 1e250] {
+                pairs.push((r * a.sin(), r * a.cos()));
+            }
+            pairs.push((a, 1e-9 * a.cos()));
+        }
+        for y in [0.0, -0.0, 1.0, -2.5, 1e-310] {
+            for x in [0.0, -0.0, 3.0, -3.0, 1e-310, -1e-310] {
+                pairs.push((y, x));
+            }
+        }
+        while pairs.len() % 8 != 0 {
+            pairs.push((1.0, 1.0));
+        }
+        for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
+            let worst = dispatch_at(level, Atan2(pairs.clone()));
+            assert!(worst <= 2.0, "{level:?}: worst {worst} ulp");
         }
     }
 

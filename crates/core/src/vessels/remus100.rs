@@ -2,16 +2,19 @@
 //! Fossen 2027 ch. 8; MSS `remus100.m`; spec `remus100.md`). L = 1.6 m, D = 0.19 m, 31.9 kg.
 
 use crate::added_mass::imlay61;
-use crate::crossflow::{cross_flow_drag, CrossFlowModel};
+use crate::angle::sat;
+use crate::crossflow::{cross_flow_drag_cd_real, cylinder_drag_real, cylinder_kappa};
 use crate::damping::damping_submerged;
 use crate::error::{CoreError, CoreResult};
-use crate::kinematics::{euler_rates, quat_yaw, rzyx, skew};
-use crate::lift_drag::force_lift_drag;
+use crate::kinematics::{euler_rates, rzyx_rows};
+use crate::lane_form::{mat3_vec, mat6_vec, rows3, rows6, LaneForm, RealLoads};
+use crate::lanes::{Isa, Lanes, Real, RealVec};
+use crate::lift_drag::{force_lift_drag_real, lift_drag_constants};
 use crate::params::{check_all, ANY, FLAG, NON_NEGATIVE, POSITIVE};
-use crate::restoring::{g_rvect, gravity_wgs84};
-use crate::rigid_body::{coriolis_rb_times, m2c, spheroid};
-use crate::vessel::{Loads, Signal, Vessel, VesselInfo};
-use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector4, Vector6};
+use crate::restoring::{g_rvect_real, gravity_wgs84};
+use crate::rigid_body::{coriolis_rb_times_real, spheroid};
+use crate::vessel::{Loads, Signal, StateVector, Vessel, VesselInfo};
+use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector4};
 
 /// Euler variant state `[u v w p q r x y z phi theta psi]` (m/s, rad/s, m, rad).
 pub type Remus100State = SVector<f64, 12>;
@@ -66,20 +69,24 @@ crate::model_params! {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Remus100Dynamics {
     p: Remus100Params,
-    /// S = S_factor L D, a and b of the spheroid, z_G.
-    s: f64,
-    a: f64,
-    b: f64,
-    /// Use the intended surge-damping fade U_g = √(u² + v²) instead of the source's √(u + v²).
-    corrected_surge_fade: bool,
     mrb: Matrix6<f64>,
     ma: Matrix6<f64>,
-    minv: Matrix6<f64>,
-    d: Matrix6<f64>,
-    m: f64,
-    ig: Matrix3<f64>,
-    w: f64,
-    cd_0: f64,
+    /// What the equations read (built with the model).
+    coef: Remus100Coef<f64>,
+}
+
+crate::lane_coefficients! {
+    /// What the REMUS equations read: the parameters by their names; the spheroid's semi-axis a,
+    /// mass m and weight W (= B); S = S_factor L D and C_D0 of the lift-drag model with its
+    /// C_Lα and π e AR; ρD⁴, ρD⁵ of the propeller and its K_T, K_Q slopes (K_max − K_0)/J_max;
+    /// the cross-flow κ of both regimes; `corrected` (1: the corrected surge fade, else 0); I_g,
+    /// the symmetrised M_A, M⁻¹ and the linear damping D, row by row.
+    pub struct Remus100Coef {
+        rho, D_auv, L_auv, z_G, a, s, m, w, cd_0, cl_alpha, induced,
+        D_prop, rho_d4, rho_d5, Va_factor, KT_0, KQ_0, kt_slope, kq_slope, t_prop, K_prop_div,
+        S_fin, CL_delta_r, CL_delta_s, fade, delta_max, n_max, kappa_sub, kappa_super, corrected;
+        ig[9], ma_sym[36], minv[36], d[36]
+    }
 }
 
 impl Remus100Dynamics {
@@ -101,21 +108,46 @@ impl Remus100Dynamics {
         ));
         let w = m * gravity_wgs84(p.latitude);
         let d = damping_submerged([p.T_surge, p.T_sway, p.T_yaw], [p.zeta_roll, p.zeta_pitch], &m_tot, w, zg, 0.0);
-        Ok(Remus100Dynamics {
-            corrected_surge_fade: p.corrected_surge_fade,
-            mrb,
-            ma,
-            minv: m_tot.try_inverse().ok_or("the mass matrix is singular")?,
-            d,
+        let minv = m_tot.try_inverse().ok_or("the mass matrix is singular")?;
+        let (cl_alpha, induced) = lift_drag_constants(p.D_auv, s);
+        let (kappa_sub, kappa_super) = cylinder_kappa(p.L_auv, p.D_auv);
+        let coef = Remus100Coef {
+            rho: p.rho,
+            D_auv: p.D_auv,
+            L_auv: p.L_auv,
+            z_G: zg,
+            a,
+            s,
             m,
-            ig,
             w,
             cd_0: p.Cd * std::f64::consts::PI * b * b / s,
-            s,
-            a,
-            b,
-            p: p.clone(),
-        })
+            cl_alpha,
+            induced,
+            D_prop: p.D_prop,
+            rho_d4: p.rho * p.D_prop.powi(4),
+            rho_d5: p.rho * p.D_prop.powi(5),
+            Va_factor: p.Va_factor,
+            KT_0: p.KT_0,
+            KQ_0: p.KQ_0,
+            kt_slope: (p.KT_max - p.KT_0) / p.Ja_max,
+            kq_slope: (p.KQ_max - p.KQ_0) / p.Ja_max,
+            t_prop: p.t_prop,
+            K_prop_div: p.K_prop_div,
+            S_fin: p.S_fin,
+            CL_delta_r: p.CL_delta_r,
+            CL_delta_s: p.CL_delta_s,
+            fade: p.fade,
+            delta_max: p.delta_max,
+            n_max: p.n_max,
+            kappa_sub,
+            kappa_super,
+            corrected: if p.corrected_surge_fade { 1.0 } else { 0.0 },
+            ig: rows3(&ig),
+            ma_sym: rows6(&((ma + ma.transpose()) * 0.5)),
+            minv: rows6(&minv),
+            d: rows6(&d),
+        };
+        Ok(Remus100Dynamics { mrb, ma, coef, p: p.clone() })
     }
 
     /// Mass matrix M = M_RB + M_A.
@@ -123,83 +155,16 @@ impl Remus100Dynamics {
         self.mrb + self.ma
     }
 
-    /// ν̇ for velocity ν (over ground), rotation R (body → NED), heading ψ, inputs, current
-    /// [u_c, v_c, w_c] in the source's truncated form, and environmental τ (spec §4).
-    #[inline]
-    #[allow(non_snake_case)] // the source's symbols
-    fn nu_dot(
-        &self,
-        nu: &Vector6<f64>,
-        r: &Matrix3<f64>,
-        ui: &Remus100Input,
-        cur: [f64; 3],
-        tau_env: &[f64; 6],
-    ) -> Vector6<f64> {
-        let c = &self.p;
-        let (RHO, D_PROP, ZG, A) = (c.rho, c.D_prop, c.z_G, self.a);
-        let (DELTA_MAX, N_MAX) = (c.delta_max, c.n_max);
-        let delta_r = ui[0].clamp(-DELTA_MAX, DELTA_MAX);
-        let delta_s = ui[1].clamp(-DELTA_MAX, DELTA_MAX);
-        let n_p = ui[2].clamp(-N_MAX, N_MAX) / 60.0;
-        let [uc, vc, wc] = cur;
-        let rr = nu[5];
-        let dnu_c = Vector6::new(rr * vc, -rr * uc, 0.0, 0.0, 0.0, 0.0);
-        let nu_r = nu - Vector6::new(uc, vc, wc, 0.0, 0.0, 0.0);
-        let alpha = nu_r[2].atan2(nu_r[0]);
-        let u_r = (nu_r[0] * nu_r[0] + nu_r[1] * nu_r[1] + nu_r[2] * nu_r[2]).sqrt();
-        let u = (nu[0] * nu[0] + nu[1] * nu[1] + nu[2] * nu[2]).sqrt();
-        // propeller: linearised Wageningen KT(J), KQ(J), advance speed from the absolute speed
-        let va = c.Va_factor * u;
-        let (x_prop, k_prop) = if n_p > 0.0 {
-            (
-                RHO * D_PROP.powi(4)
-                    * (c.KT_0 * n_p.abs() * n_p + (c.KT_max - c.KT_0) / c.Ja_max * (va / D_PROP) * n_p.abs()),
-                RHO * D_PROP.powi(5)
-                    * (c.KQ_0 * n_p.abs() * n_p + (c.KQ_max - c.KQ_0) / c.Ja_max * (va / D_PROP) * n_p.abs()),
-            )
-        } else {
-            (RHO * D_PROP.powi(4) * c.KT_0 * n_p.abs() * n_p, RHO * D_PROP.powi(5) * c.KQ_0 * n_p.abs() * n_p)
-        };
-        // Coriolis: C_RB(ν₂) of the spheroid, C_A(ν_r) with the source's zeroed entries
-        let nu2 = Vector3::new(nu[3], nu[4], nu[5]);
-        let crb_nu = coriolis_rb_times(self.m, &self.ig, &Vector3::new(0.0, 0.0, ZG), &nu2, &nu_r);
-        let mut ca = m2c(&self.ma, &nu_r);
-        for (i, j) in [(4, 2), (2, 4), (4, 0), (0, 4), (5, 0), (0, 5), (5, 1), (1, 5)] {
-            ca[(i, j)] = 0.0;
-        }
-        let c_nu = crb_nu + ca * nu_r;
-        // damping with the surge fade
-        let ug2 = if self.corrected_surge_fade { nu[0] * nu[0] + nu[1] * nu[1] } else { nu[0] + nu[1] * nu[1] };
-        let u_g = ug2.max(0.0).sqrt();
-        let mut d = self.d;
-        d[(0, 0)] *= (-c.fade * u_g).exp();
-        let tau_ld = force_lift_drag(c.D_auv, self.s, self.cd_0, alpha, u_r);
-        let tau_cf = cross_flow_drag(c.L_auv, c.D_auv, c.D_auv, &nu_r, CrossFlowModel::Cylinder);
-        let g = g_rvect(self.w, self.w, r, &Vector3::new(0.0, 0.0, ZG), &Vector3::zeros());
-        // control surfaces
-        let u_rh2 = nu_r[0] * nu_r[0] + nu_r[1] * nu_r[1];
-        let u_rv2 = nu_r[0] * nu_r[0] + nu_r[2] * nu_r[2];
-        let a_r = 2.0 * c.S_fin;
-        let a_s = 2.0 * c.S_fin;
-        let (x_r, x_s) = (-A, -A);
-        let xr = -0.5 * RHO * u_rh2 * a_r * c.CL_delta_r * delta_r * delta_r;
-        let xs = -0.5 * RHO * u_rv2 * a_s * c.CL_delta_s * delta_s * delta_s;
-        let yr = -0.5 * RHO * u_rh2 * a_r * c.CL_delta_r * delta_r;
-        let zs = -0.5 * RHO * u_rv2 * a_s * c.CL_delta_s * delta_s;
-        let tau = Vector6::new(
-            (1.0 - c.t_prop) * x_prop + xr + xs + tau_env[0],
-            yr + tau_env[1],
-            zs + tau_env[2],
-            k_prop / c.K_prop_div + tau_env[3],
-            -x_s * zs + tau_env[4],
-            x_r * yr + tau_env[5],
-        );
-        dnu_c + self.minv * (tau + tau_ld + tau_cf - c_nu - d * nu_r - g)
+    /// The coefficients of `models`' dynamics as lanes.
+    #[inline(always)]
+    fn gather<I: Isa>(isa: I, models: &[&Remus100Dynamics]) -> Remus100Coef<Lanes<I>> {
+        let refs: [&Remus100Coef<f64>; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].coef);
+        Remus100Coef::gather(isa, &refs[..models.len().min(8)])
     }
 
     /// Domain: the source's surge fade √(u + v²) is complex for u < −v².
     fn check(&self, u: f64, v: f64) -> Result<(), String> {
-        if !self.corrected_surge_fade && u + v * v < 0.0 {
+        if !fade_in_domain(&self.coef, u, v) {
             return Err(format!(
                 "u = {u} m/s < -v^2: the source's surge damping fade sqrt(u + v^2) is complex (set corrected_surge_fade for sqrt(u^2 + v^2))"
             ));
@@ -208,12 +173,105 @@ impl Remus100Dynamics {
     }
 }
 
-/// The source's truncated current: [u_c, v_c] = V_c[cos(β_c − ψ), sin(β_c − ψ)], w_c the NED
-/// vertical component taken as body heave.
-#[inline]
-fn current_body(psi: f64, c: &[f64; 3]) -> [f64; 3] {
-    let (s, co) = psi.sin_cos();
-    [co * c[0] + s * c[1], -s * c[0] + co * c[1], c[2]]
+/// Per lane: the surge fade is real (the corrected fade always is; the source's √(u + v²) needs
+/// u ≥ −v²).
+#[inline(always)]
+fn fade_in_domain<R: Real>(c: &Remus100Coef<R>, u: R, v: R) -> R::Mask {
+    u.lit(0.5).lt(c.corrected) | !(u + v * v).lt(u.lit(0.0))
+}
+
+/// ν̇ for velocity ν (over ground), the third row `r3` = [R₃₁, R₃₂, R₃₃] of the rotation body →
+/// NED, inputs [δ_r, δ_s, n (rpm)], the current [u_c, v_c, w_c] in the source's truncated form
+/// and environmental τ (spec §4): ν̇ = [r v_c, −r u_c, 0, 0, 0, 0] + M⁻¹(τ + τ_LD + τ_cf − C(ν_r)ν_r
+/// − D(ν_r)ν_r − g(R)), with C = C_RB(ν₂) + C_A(ν_r) (the source's zeroed C_A entries, §8).
+#[inline(always)]
+#[allow(non_snake_case)] // the source's symbols
+fn nu_dot<R: Real>(c: &Remus100Coef<R>, nu: [R; 6], r3: [R; 3], ui: [R; 3], cur: [R; 3], tau_env: [R; 6]) -> [R; 6] {
+    let zero = nu[0].lit(0.0);
+    let delta_r = sat(ui[0], c.delta_max);
+    let delta_s = sat(ui[1], c.delta_max);
+    let n_p = sat(ui[2], c.n_max) / 60.0;
+    let [uc, vc, wc] = cur;
+    let rr = nu[5];
+    let nu_r = [nu[0] - uc, nu[1] - vc, nu[2] - wc, nu[3], nu[4], nu[5]];
+    let alpha = nu_r[2].atan2(nu_r[0]);
+    let u_r = (nu_r[0] * nu_r[0] + nu_r[1] * nu_r[1] + nu_r[2] * nu_r[2]).sqrt();
+    let u = (nu[0] * nu[0] + nu[1] * nu[1] + nu[2] * nu[2]).sqrt();
+    // propeller: linearised Wageningen KT(J), KQ(J) ahead, advance speed from the absolute speed
+    let va = c.Va_factor * u;
+    let n_abs = n_p.abs();
+    let ahead = zero.lt(n_p);
+    let (kt, kq) = (c.KT_0 * n_abs * n_p, c.KQ_0 * n_abs * n_p);
+    let x_prop = c.rho_d4 * R::select(ahead, kt + c.kt_slope * (va / c.D_prop) * n_abs, kt);
+    let k_prop = c.rho_d5 * R::select(ahead, kq + c.kq_slope * (va / c.D_prop) * n_abs, kq);
+    // Coriolis: C_RB(ν₂) of the spheroid, C_A(ν_r) = [0 −S(a₁); −S(a₁) −S(a₂)], a = M_A ν_r, with
+    // the source's zeroed entries (4,2), (2,4), (4,0), (0,4), (5,0), (0,5), (5,1), (1,5): what
+    // remains of C_A ν_r
+    let crb = coriolis_rb_times_real(c.m, &c.ig, [zero, zero, c.z_G], [nu[3], nu[4], nu[5]], nu_r);
+    let am = mat6_vec(&c.ma_sym, nu_r);
+    let [_, v1, v2, v3, v4, v5] = nu_r;
+    let ca = [
+        zero,
+        -am[2] * v3,
+        am[1] * v3,
+        am[2] * v1 - am[1] * v2 + am[5] * v4 - am[4] * v5,
+        -am[5] * v3 + am[3] * v5,
+        am[4] * v3 - am[3] * v4,
+    ];
+    // damping with the surge fade exp(−fade U_g)
+    let ug2 = R::select(zero.lit(0.5).lt(c.corrected), nu[0] * nu[0] + nu[1] * nu[1], nu[0] + nu[1] * nu[1]);
+    let u_g = ug2.max(zero).sqrt();
+    let mut d = c.d;
+    d[0] = d[0] * (-(c.fade * u_g)).exp();
+    let dn = mat6_vec(&d, nu_r);
+    let [x_ld, z_ld] = force_lift_drag_real(c.cl_alpha, c.induced, c.s, c.cd_0, alpha, u_r);
+    let cd = cylinder_drag_real(c.L_auv, c.kappa_sub, c.kappa_super, nu_r[1], nu_r[2]);
+    let [y_cf, z_cf, m_cf, n_cf] = cross_flow_drag_cd_real(c.L_auv, c.D_auv, cd, [nu_r[1], nu_r[2], nu_r[4], nu_r[5]]);
+    let g = g_rvect_real(c.w, c.w, r3, [zero, zero, c.z_G], [zero; 3]);
+    // control surfaces at x = −a
+    let u_rh2 = nu_r[0] * nu_r[0] + nu_r[1] * nu_r[1];
+    let u_rv2 = nu_r[0] * nu_r[0] + nu_r[2] * nu_r[2];
+    let (a_r, a_s) = (c.S_fin * 2.0, c.S_fin * 2.0);
+    let (x_r, x_s) = (-c.a, -c.a);
+    let xr = -(c.rho * 0.5) * u_rh2 * a_r * c.CL_delta_r * delta_r * delta_r;
+    let xs = -(c.rho * 0.5) * u_rv2 * a_s * c.CL_delta_s * delta_s * delta_s;
+    let yr = -(c.rho * 0.5) * u_rh2 * a_r * c.CL_delta_r * delta_r;
+    let zs = -(c.rho * 0.5) * u_rv2 * a_s * c.CL_delta_s * delta_s;
+    let tau = [
+        (-c.t_prop + 1.0) * x_prop + xr + xs + tau_env[0],
+        yr + tau_env[1],
+        zs + tau_env[2],
+        k_prop / c.K_prop_div + tau_env[3],
+        -x_s * zs + tau_env[4],
+        x_r * yr + tau_env[5],
+    ];
+    let tau_ld = [x_ld, zero, z_ld, zero, zero, zero];
+    let tau_cf = [zero, y_cf, z_cf, zero, m_cf, n_cf];
+    let mut f = [zero; 6];
+    for i in 0..6 {
+        f[i] = tau[i] + tau_ld[i] + tau_cf[i] - (crb[i] + ca[i]) - dn[i] - g[i];
+    }
+    let acc = mat6_vec(&c.minv, f);
+    [rr * vc + acc[0], -(rr * uc) + acc[1], acc[2], acc[3], acc[4], acc[5]]
+}
+
+/// The source's truncated current: [u_c, v_c] = V_c[cos(β_c − ψ), sin(β_c − ψ)] from the NED
+/// current and (sin ψ, cos ψ), w_c the NED vertical component taken as body heave.
+#[inline(always)]
+fn current_body<R: Real>(spsi: R, cpsi: R, c: &[R; 3]) -> [R; 3] {
+    [cpsi * c[0] + spsi * c[1], -spsi * c[0] + cpsi * c[1], c[2]]
+}
+
+/// The current in {b} and τ_env of `loads` (zero without loads), with ψ from `psi`.
+#[inline(always)]
+fn current_and_tau<R: Real>(loads: Option<&RealLoads<R>>, psi: impl FnOnce() -> R, zero: R) -> ([R; 3], [R; 6]) {
+    match loads {
+        None => ([zero; 3], [zero; 6]),
+        Some(l) => {
+            let (spsi, cpsi) = psi().sin_cos();
+            (current_body(spsi, cpsi, &l.current_ned), l.tau)
+        }
+    }
 }
 
 fn signals(attitude: &[(&'static str, &'static str)]) -> Vec<Signal> {
@@ -292,9 +350,46 @@ impl Remus100 {
     }
 }
 
+impl LaneForm<Remus100> for Remus100 {
+    const ACTIVE: bool = true;
+    /// One copy of the derivative per instruction set (see [`LaneForm::INLINE`]).
+    const INLINE: bool = false;
+    type Coef<R: Real> = Remus100Coef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> Remus100Coef<Lanes<I>> {
+        let d: [&Remus100Dynamics; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].dynamics);
+        Remus100Dynamics::gather(isa, &d[..models.len().min(8)])
+    }
+
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &Remus100Coef<R>,
+        _t: f64,
+        x: &RealVec<R, 12>,
+        u: &RealVec<R, 3>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 12> {
+        let zero = x[0].lit(0.0);
+        let (phi, theta, psi) = (x[9], x[10], x[11]);
+        let r = rzyx_rows(phi, theta, psi);
+        let (cur, tau) = current_and_tau(loads, || psi, zero);
+        let nu = [x[0], x[1], x[2], x[3], x[4], x[5]];
+        let nd = nu_dot(c, nu, [r[6], r[7], r[8]], [u[0], u[1], u[2]], cur, tau);
+        let p = mat3_vec(&r, [x[0], x[1], x[2]]);
+        let er = euler_rates(phi, theta, x[3], x[4], x[5]);
+        RealVec([nd[0], nd[1], nd[2], nd[3], nd[4], nd[5], p[0], p[1], p[2], er[0], er[1], er[2]])
+    }
+
+    /// |cos θ| > [`crate::vessel::PITCH_SINGULARITY_COS`] and a real surge fade.
+    #[inline(always)]
+    fn in_domain<R: Real>(c: &Remus100Coef<R>, x: &RealVec<R, 12>, _current_ned: &[R; 3]) -> R::Mask {
+        crate::lane_form::pitch_in_domain(x[10]) & fade_in_domain(c, x[0], x[1])
+    }
+}
+
 impl Vessel for Remus100 {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = Remus100State;
     type Input = Remus100Input;
@@ -324,14 +419,10 @@ impl Vessel for Remus100 {
     }
 
     #[inline]
-    fn derivative(&self, _t: f64, x: &Remus100State, u: &Remus100Input, loads: &Loads) -> Remus100State {
-        let nu = Vector6::from_fn(|i, _| x[i]);
-        let (phi, theta, psi) = (x[9], x[10], x[11]);
-        let r = rzyx(phi, theta, psi);
-        let nd = self.dynamics.nu_dot(&nu, &r, u, current_body(psi, &loads.current_ned), &loads.tau);
-        let p = r * Vector3::new(x[0], x[1], x[2]);
-        let er = euler_rates(phi, theta, x[3], x[4], x[5]);
-        Remus100State::from([nd[0], nd[1], nd[2], nd[3], nd[4], nd[5], p[0], p[1], p[2], er[0], er[1], er[2]])
+    fn derivative(&self, t: f64, x: &Remus100State, u: &Remus100Input, loads: &Loads) -> Remus100State {
+        let l = RealLoads::of(loads);
+        let c = &self.dynamics.coef;
+        Remus100State::from_real(&<Self as LaneForm<Self>>::derivative(c, t, &x.to_real(), &u.to_real(), l.as_ref()))
     }
 
     #[inline]
@@ -381,9 +472,91 @@ impl Remus100Quat {
     }
 }
 
+impl LaneForm<Remus100Quat> for Remus100Quat {
+    const ACTIVE: bool = true;
+    /// One copy of the derivative per instruction set (see [`LaneForm::INLINE`]).
+    const INLINE: bool = false;
+    type Coef<R: Real> = Remus100Coef<R>;
+
+    #[inline(always)]
+    fn coef<I: Isa>(isa: I, models: &[&Self]) -> Remus100Coef<Lanes<I>> {
+        let d: [&Remus100Dynamics; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].dynamics);
+        Remus100Dynamics::gather(isa, &d[..models.len().min(8)])
+    }
+
+    /// R(q) = I + 2η S(ε) + 2 S(ε)² and q̇ = T(q) ω (Fossen 2021 eqs. 2.72, 2.86); ψ of the
+    /// quaternion (for the current) as `quat_yaw`.
+    #[inline(always)]
+    fn derivative<R: Real>(
+        c: &Remus100Coef<R>,
+        _t: f64,
+        x: &RealVec<R, 13>,
+        u: &RealVec<R, 3>,
+        loads: Option<&RealLoads<R>>,
+    ) -> RealVec<R, 13> {
+        let zero = x[0].lit(0.0);
+        let (eta, e1, e2, e3) = (x[9], x[10], x[11], x[12]);
+        let (two_eta, two_e1, two_e2) = (eta * 2.0, e1 * 2.0, e2 * 2.0);
+        let r = [
+            -((e2 * e2 + e3 * e3) * 2.0) + 1.0,
+            two_e1 * e2 - two_eta * e3,
+            two_e1 * e3 + two_eta * e2,
+            two_e1 * e2 + two_eta * e3,
+            -((e1 * e1 + e3 * e3) * 2.0) + 1.0,
+            two_e2 * e3 - two_eta * e1,
+            two_e1 * e3 - two_eta * e2,
+            two_e2 * e3 + two_eta * e1,
+            -((e1 * e1 + e2 * e2) * 2.0) + 1.0,
+        ];
+        let psi = || ((eta * e3 + e1 * e2) * 2.0).atan2(-((e2 * e2 + e3 * e3) * 2.0) + 1.0);
+        let (cur, tau) = current_and_tau(loads, psi, zero);
+        let nu = [x[0], x[1], x[2], x[3], x[4], x[5]];
+        let nd = nu_dot(c, nu, [r[6], r[7], r[8]], [u[0], u[1], u[2]], cur, tau);
+        let p = mat3_vec(&r, [x[0], x[1], x[2]]);
+        let (wp, wq, wr) = (x[3] * 0.5, x[4] * 0.5, x[5] * 0.5);
+        RealVec([
+            nd[0],
+            nd[1],
+            nd[2],
+            nd[3],
+            nd[4],
+            nd[5],
+            p[0],
+            p[1],
+            p[2],
+            -e1 * wp - e2 * wq - e3 * wr,
+            eta * wp - e3 * wq + e2 * wr,
+            e3 * wp + eta * wq - e1 * wr,
+            -e2 * wp + e1 * wq + eta * wr,
+        ])
+    }
+
+    /// ‖q‖ within 10⁻⁶ of 1 and a real surge fade.
+    #[inline(always)]
+    fn in_domain<R: Real>(c: &Remus100Coef<R>, x: &RealVec<R, 13>, _current_ned: &[R; 3]) -> R::Mask {
+        let n = quat_norm(x);
+        !n.lit(1e-6).lt((n - 1.0).abs()) & fade_in_domain(c, x[0], x[1])
+    }
+
+    /// q / ‖q‖ (a zero quaternion is left as it is, and fails the domain check).
+    #[inline(always)]
+    fn normalize<R: Real>(_c: &Remus100Coef<R>, x: &mut RealVec<R, 13>) {
+        let n = quat_norm(x);
+        let positive = n.lit(0.0).lt(n);
+        for i in 9..13 {
+            x[i] = R::select(positive, x[i] / n, x[i]);
+        }
+    }
+}
+
+/// ‖q‖ of the state's quaternion.
+#[inline(always)]
+fn quat_norm<R: Real>(x: &RealVec<R, 13>) -> R {
+    (x[9] * x[9] + x[10] * x[10] + x[11] * x[11] + x[12] * x[12]).sqrt()
+}
+
 impl Vessel for Remus100Quat {
-    /// No lane form yet: fleets step this model vessel by vessel.
-    type Lanes = crate::lane_form::NoLanes;
+    type Lanes = Self;
 
     type State = Remus100QuatState;
     type Input = Remus100Input;
@@ -413,19 +586,16 @@ impl Vessel for Remus100Quat {
     }
 
     #[inline]
-    fn derivative(&self, _t: f64, x: &Remus100QuatState, u: &Remus100Input, loads: &Loads) -> Remus100QuatState {
-        let nu = Vector6::from_fn(|i, _| x[i]);
-        let q = Vector4::new(x[9], x[10], x[11], x[12]);
-        let e = Vector3::new(q[1], q[2], q[3]);
-        let se = skew(&e);
-        let r = Matrix3::identity() + se * (2.0 * q[0]) + se * se * 2.0;
-        let psi = quat_yaw(&q);
-        let nd = self.dynamics.nu_dot(&nu, &r, u, current_body(psi, &loads.current_ned), &loads.tau);
-        let p = r * Vector3::new(x[0], x[1], x[2]);
-        let qd = crate::kinematics::tquat(&q) * Vector3::new(x[3], x[4], x[5]);
-        Remus100QuatState::from([
-            nd[0], nd[1], nd[2], nd[3], nd[4], nd[5], p[0], p[1], p[2], qd[0], qd[1], qd[2], qd[3],
-        ])
+    fn derivative(&self, t: f64, x: &Remus100QuatState, u: &Remus100Input, loads: &Loads) -> Remus100QuatState {
+        let l = RealLoads::of(loads);
+        let c = &self.dynamics.coef;
+        Remus100QuatState::from_real(&<Self as LaneForm<Self>>::derivative(
+            c,
+            t,
+            &x.to_real(),
+            &u.to_real(),
+            l.as_ref(),
+        ))
     }
 
     #[inline]
@@ -456,12 +626,9 @@ impl Vessel for Remus100Quat {
 
     #[inline]
     fn normalize(&self, x: &mut Remus100QuatState) {
-        let n = (x[9] * x[9] + x[10] * x[10] + x[11] * x[11] + x[12] * x[12]).sqrt();
-        if n > 0.0 {
-            for i in 9..13 {
-                x[i] /= n;
-            }
-        }
+        let mut r = x.to_real();
+        <Self as LaneForm<Self>>::normalize(&self.dynamics.coef, &mut r);
+        *x = Remus100QuatState::from_real(&r);
     }
 
     fn check_domain(&self, x: &Remus100QuatState, _current_ned: &[f64; 3]) -> Result<(), String> {

@@ -6,6 +6,7 @@ use crate::kinematics::{euler_rates, rzyx_rows};
 use crate::lane_form::{mat3_vec, mat6_vec, rows6, LaneForm, RealLoads};
 use crate::lanes::{Isa, Lanes, Real, RealVec};
 use crate::params::{check_all, ANY, FLAG, NON_NEGATIVE, POSITIVE};
+use crate::restoring::g_rvect_real;
 use crate::rigid_body::{cross, m2c, m2c_times_real};
 use crate::vessel::{signals_6dof, Loads, Signal, StateVector, Vessel, VesselInfo};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
@@ -203,20 +204,10 @@ impl LaneForm<RigidBodyCraft> for RigidBodyCraft {
         };
         let nu_r = [x[0] - vc[0], x[1] - vc[1], x[2] - vc[2], p, q, rr];
         let eta = [x[6], x[7], x[8], phi, theta, psi];
-        let (w, b) = (c.weight, c.buoyancy);
-        let (xg, yg, zg) = (c.r_g[0], c.r_g[1], c.r_g[2]);
-        let (xb, yb, zb) = (c.r_b[0], c.r_b[1], c.r_b[2]);
-        let (r31, r32, r33) = (r[6], r[7], r[8]);
         let ge = mat6_vec(&c.gm, eta);
         // gRvect (gnc_blocks.md §11.2) plus G η
-        let g = [
-            -(w - b) * r31 + ge[0],
-            -(w - b) * r32 + ge[1],
-            -(w - b) * r33 + ge[2],
-            -(yg * w - yb * b) * r33 + (zg * w - zb * b) * r32 + ge[3],
-            -(zg * w - zb * b) * r31 + (xg * w - xb * b) * r33 + ge[4],
-            -(xg * w - xb * b) * r32 + (yg * w - yb * b) * r31 + ge[5],
-        ];
+        let gr = g_rvect_real(c.weight, c.buoyancy, [r[6], r[7], r[8]], c.r_g, c.r_b);
+        let g = [gr[0] + ge[0], gr[1] + ge[1], gr[2] + ge[2], gr[3] + ge[3], gr[4] + ge[4], gr[5] + ge[5]];
         let dl = mat6_vec(&c.dl, nu_r);
         let cnu = m2c_times_real(&c.m, nu_r, nu_r);
         let mut f = [zero; 6];
