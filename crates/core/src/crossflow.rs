@@ -126,8 +126,8 @@ fn clamped_real<R: Real>(table: &[[f64; 2]], x: R) -> R {
         [x.lit(a[0]), x.lit(a[1]), x.lit(b[1] - a[1]), x.lit(b[0] - a[0])]
     };
     let mut s = segment(0);
-    for k in 1..n - 1 {
-        let later = x.lit(table[k][0]).lt(x);
+    for (k, row) in table.iter().enumerate().take(n - 1).skip(1) {
+        let later = x.lit(row[0]).lt(x);
         let t = segment(k);
         for (sj, tj) in s.iter_mut().zip(t) {
             *sj = R::select(later, tj, *sj);
@@ -275,7 +275,7 @@ mod tests {
             re.extend([row[0], f64::from_bits(row[0].to_bits() - 1), f64::from_bits(row[0].to_bits() + 1)]);
         }
         re.extend([0.0, -1.0, 1e12, f64::INFINITY]);
-        while re.len() % 8 != 0 {
+        while !re.len().is_multiple_of(8) {
             re.push(1e5);
         }
         for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {

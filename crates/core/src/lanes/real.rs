@@ -360,7 +360,7 @@ mod tests {
                 pairs.push((y, x));
             }
         }
-        while pairs.len() % 8 != 0 {
+        while !pairs.len().is_multiple_of(8) {
             pairs.push((1.0, 1.0));
         }
         for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
