@@ -615,23 +615,30 @@ fn environment_stage<V: Vessel>(model: &V, slot: &mut VesselSlot<V>, t: f64, dt:
     if slot.disturbances.is_empty() {
         return;
     }
-    let mut held = HeldLoads { loads: Loads::ZERO, varying: false };
-    let mut holding = false;
-    for d in slot.disturbances.iter_mut() {
+    // summed in place (a local copied into the slot costs store-forwarding stalls: the dynamic
+    // calls write it 8 bytes at a time, the copy reads it 32 at a time)
+    let held = &mut slot.held;
+    held.loads = Loads::ZERO;
+    held.varying = false;
+    // bit i < 63: disturbance i holds its loads; bit 63: one of the others does (asked again)
+    let mut holding = 0u64;
+    for (i, d) in slot.disturbances.iter_mut().enumerate() {
         d.advance(t, dt, &mut slot.rng);
         if d.loads_vary_within_step() {
             held.varying = true;
         } else {
-            holding = true;
+            holding |= 1 << i.min(63);
         }
     }
-    if holding {
+    if holding != 0 {
         let (eta, nu) = (model.eta(x), model.nu(x));
-        for d in slot.disturbances.iter().filter(|d| !d.loads_vary_within_step()) {
-            d.add_loads(t, &eta, &nu, &mut held.loads);
+        for (i, d) in slot.disturbances.iter().enumerate() {
+            let holds = if i < 63 { holding & (1 << i) != 0 } else { !d.loads_vary_within_step() };
+            if holds {
+                d.add_loads(t, &eta, &nu, &mut held.loads);
+            }
         }
     }
-    slot.held = held;
 }
 
 /// The loads at one integrator stage (t, x): the held ones plus those of the disturbances that
