@@ -379,3 +379,88 @@ fn several_parameters_set_at_once_equal_one_after_another() {
     assert!(e.contains("Nr[vessel 120]"), "{e}");
     assert_eq!(a.model_of(7).unwrap().params(), b.model_of(7).unwrap().params());
 }
+
+/// Wind loads evaluated in the lanes (flow loads) equal the vessel-by-vessel path within 1e-12
+/// relative over 600 s, for a gusting wind on ships of their own size, in a chunk that mixes
+/// vessels with a wind, without one, with a wind beside a current (held) and with two winds
+/// (not a single flow load: that chunk is evaluated vessel by vessel, as is a Blendermann wind).
+#[test]
+fn wind_in_lanes_equals_the_vessel_by_vessel_path() {
+    use vesselsim::env::wind::{BlendermannShip, GustSpectrum, IsherwoodShip, Wind, WindCoefficients};
+    let ship = |l: f64| IsherwoodShip {
+        loa: l,
+        beam: l / 6.0,
+        a_lateral: l * l / 10.0,
+        a_transverse: l * l / 40.0,
+        a_superstructure: l * l / 50.0,
+        perimeter: 1.2 * l,
+        centroid: l / 2.0,
+        masts: 2.0,
+    };
+    let gusting = |l: f64, beta: f64| {
+        Box::new(Wind::gusting(18.0, beta, WindCoefficients::Isherwood(ship(l)), GustSpectrum::Harris, 40))
+            as Box<dyn Disturbance>
+    };
+    let make = |lanes: bool| {
+        let mut f = Fleet::new(Mariner::default(), 11, StepConfig { dt: 0.1, method: Method::Rk4 }, 5).unwrap();
+        for i in 0..11 {
+            f.set_input(i, vesselsim::core::vessels::MarinerInput::from([(5.0 - i as f64) * DEG])).unwrap();
+            match i {
+                3 => {}
+                5 => {
+                    f.add_disturbance(i, gusting(160.0, 1.0)).unwrap();
+                    f.add_disturbance(i, Box::new(ConstantCurrent::new(0.5, 2.0).unwrap())).unwrap();
+                }
+                9 => {
+                    f.add_disturbance(i, gusting(160.0, 1.0)).unwrap();
+                    f.add_disturbance(i, gusting(100.0, -2.0)).unwrap();
+                }
+                10 => {
+                    let s = BlendermannShip {
+                        ship_type: 1,
+                        a_frontal: 400.0,
+                        a_lateral: 1600.0,
+                        loa: 160.0,
+                        s_l: 2.0,
+                        s_h: 8.0,
+                    };
+                    f.add_disturbance(i, Box::new(Wind::new(15.0, 0.5, WindCoefficients::Blendermann(s)))).unwrap();
+                }
+                _ => f.add_disturbance(i, gusting(100.0 + 10.0 * i as f64, 0.4 * i as f64)).unwrap(),
+            }
+        }
+        f.set_lanes(lanes);
+        f
+    };
+    let (mut lanes, mut scalar) = (make(true), make(false));
+    assert!(lanes.in_lanes() && !scalar.in_lanes());
+    lanes.step(6000);
+    scalar.step(6000);
+    let nx = lanes.nx();
+    let (mut a, mut b) = (vec![0.0; 11 * nx], vec![0.0; 11 * nx]);
+    lanes.states_into(&mut a).unwrap();
+    scalar.states_into(&mut b).unwrap();
+    let calm = {
+        let mut f = make(false);
+        for i in 0..11 {
+            f.clear_disturbances(i).unwrap();
+        }
+        f.step(6000);
+        let mut c = vec![0.0; 11 * nx];
+        f.states_into(&mut c).unwrap();
+        c
+    };
+    let mut worst = 0.0f64;
+    for i in 0..11 {
+        let (ra, rb) = (&a[i * nx..(i + 1) * nx], &b[i * nx..(i + 1) * nx]);
+        let scale = rb.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        for k in 0..nx {
+            worst = worst.max((ra[k] - rb[k]).abs() / rb[k].abs().max(1e-3 * scale));
+        }
+        // the wind acts (vessel 3 has none)
+        let moved = (0..nx).map(|k| (rb[k] - calm[i * nx + k]).abs()).fold(0.0, f64::max);
+        assert_eq!(moved > 1.0, i != 3, "vessel {i}: {moved} from the calm run");
+    }
+    assert!(worst <= 1e-12, "lanes vs vessel by vessel: worst relative difference {worst:e}");
+    eprintln!("wind in lanes vs vessel by vessel over 600 s: worst relative difference {worst:.2e}");
+}

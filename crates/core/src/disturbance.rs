@@ -1,5 +1,6 @@
 //! The `Disturbance` trait: an environmental load on one vessel (waves, wind, current).
 
+use crate::flow_load::FlowLoad;
 use crate::vessel::Loads;
 use rand_core::RngCore;
 
@@ -22,6 +23,14 @@ pub trait Disturbance: Send + Sync {
     /// per step, after [`Disturbance::advance`], instead of at every stage. Default `true`.
     fn loads_vary_within_step(&self) -> bool {
         true
+    }
+    /// This step's loads as a [`FlowLoad`] — data held over the step, the loads a function of
+    /// the stage's heading and velocity only — if they are one (a wind on tabulated
+    /// coefficients). `Some` promises that [`Disturbance::add_loads`] adds
+    /// [`FlowLoad::loads`]`(ψ, u, v)` at every stage, so the fleet may evaluate it itself, in
+    /// SIMD lanes. Asked after [`Disturbance::advance`]. Default: `None`.
+    fn flow_load(&self) -> Option<FlowLoad<'_>> {
+        None
     }
     /// Add this disturbance's contribution to the *measured* pose seen by controllers, e.g.
     /// wave-frequency motion y = y_L + y_H (Fossen 1994 eq. 3.68). Default: none.

@@ -75,6 +75,16 @@ pub trait LaneForm<V: Vessel>: 'static {
         zero.eq(zero)
     }
 
+    /// (ψ, u, v) of every lane: the heading (rad) and the surge and sway velocity (m/s), as
+    /// [`Vessel::eta`]`[5]`, [`Vessel::nu`]`[0]` and `[1]` give them — what a
+    /// [`crate::flow_load::FlowLoad`] reads, so the fleet evaluates such loads (wind) in lanes.
+    /// `None` (the default) if the state does not hold them; such loads are then evaluated vessel
+    /// by vessel.
+    #[inline(always)]
+    fn heading_and_velocity<R: Real>(_x: &StateOf<V, R>) -> Option<[R; 3]> {
+        None
+    }
+
     /// Projection after each step, as [`Vessel::normalize`] (default: none).
     #[inline(always)]
     fn normalize<R: Real>(_c: &Self::Coef<R>, _x: &mut StateOf<V, R>) {}

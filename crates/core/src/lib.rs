@@ -17,6 +17,7 @@ pub mod damping;
 pub mod disturbance;
 pub mod error;
 pub mod fleet;
+pub mod flow_load;
 pub mod integrator;
 pub mod kinematics;
 pub mod lane_form;

@@ -4,6 +4,7 @@
 use crate::cosine_sum::{CosineSum, CosineSumTracker};
 use std::sync::Arc;
 use vesselsim_core::disturbance::Disturbance;
+use vesselsim_core::flow_load::FlowLoad;
 use vesselsim_core::vessel::Loads;
 
 /// Air density (kg/m³), the value used by MSS.
@@ -358,15 +359,15 @@ impl Wind {
 
     /// Body loads [X Y Z K M N] for heading ψ and body velocity (u, v) at the current wind speed.
     pub fn loads(&self, psi: f64, u: f64, v: f64) -> [f64; 6] {
+        if let Some(f) = self.flow_load() {
+            return f.loads(psi, u, v);
+        }
         let (_, _, vrw, g) = relative_wind(self.current_speed, self.direction, psi, u, v);
         let q = 0.5 * RHO_AIR * vrw * vrw;
         match self.coefficients {
+            // `coefficients` (a public field) changed since the table was built
             WindCoefficients::Isherwood(s) => {
-                // the table of the ship it was built for (`coefficients` is a public field)
-                let (cx, cy, cn) = match &self.isherwood {
-                    Some(table) if table.ship == s => table.coefficients(g),
-                    _ => isherwood(&s, g),
-                };
+                let (cx, cy, cn) = isherwood(&s, g);
                 [q * cx * s.a_transverse, q * cy * s.a_lateral, 0.0, 0.0, 0.0, q * cn * s.a_lateral * s.loa]
             }
             WindCoefficients::Blendermann(s) => {
@@ -403,6 +404,21 @@ impl Disturbance for Wind {
                 None => 0.0,
             };
             self.current_speed = (self.speed + g).max(0.0);
+        }
+    }
+
+    /// Isherwood's coefficients on the table of the ship the wind was built for: a flow load
+    /// of the speed now (mean plus gust) along β_w, A = [A_T, A_L, A_L L_oa].
+    fn flow_load(&self) -> Option<FlowLoad<'_>> {
+        match (&self.coefficients, &self.isherwood) {
+            (WindCoefficients::Isherwood(s), Some(table)) if table.ship == *s => Some(FlowLoad {
+                speed: self.current_speed,
+                direction: self.direction,
+                rho: RHO_AIR,
+                areas: [s.a_transverse, s.a_lateral, s.a_lateral * s.loa],
+                nodes: &table.nodes,
+            }),
+            _ => None,
         }
     }
 

@@ -3,8 +3,10 @@
 //!
 //! The stages are those of the vessel-by-vessel path. Control (sample and hold), the
 //! disturbances' own state and metrics stay per vessel: their trait objects see each vessel's
-//! state, taken out of the lanes. The loads of every integrator stage are gathered per vessel
-//! into lanes; the derivative, the integrator and the checks run in lanes. A vessel that diverges
+//! state, taken out of the lanes. Loads held over a step are gathered into lanes once per step;
+//! loads that vary within it are evaluated in the lanes where they are flow loads (a wind on
+//! tabulated coefficients, [`crate::flow_load`]) and else gathered per vessel at every
+//! integrator stage. The derivative, the integrator and the checks run in lanes. A vessel that diverges
 //! is frozen inside its lane (a masked select keeps its last valid state) while the others go on.
 //!
 //! A short last chunk is padded with copies of its last vessel, computed and discarded. Lanes
@@ -14,6 +16,7 @@
 use super::{
     check_stage, control_stage, domain_status, environment_stage, sample_metrics, stage_loads, VesselSlot, VesselStatus,
 };
+use crate::flow_load::{FlowLanes, FlowLoad};
 use crate::integrator::{Integrator, IntegratorState};
 use crate::lane_form::{InputOf, LaneForm, RealLoads, StateOf};
 use crate::lanes::{Isa, LaneKernel, Lanes, Mask, Real, RealVector};
@@ -123,6 +126,8 @@ struct Rhs<'a, 'b, V: Vessel, I: Isa> {
     /// The loads held over the step, and whether some lane's disturbances vary within it.
     held: &'a RealLoads<Lanes<I>>,
     varying: bool,
+    /// The varying loads as flow loads of the lanes, if they all are (evaluated here, in lanes).
+    flow: Option<FlowLanes<'a, Lanes<I>>>,
     isa: I,
 }
 
@@ -131,16 +136,11 @@ impl<V: Vessel, I: Isa> Rhs<'_, '_, V, I> {
     /// derivative, so it is inlined once per integrator stage).
     #[inline(always)]
     fn eval(&self, t: f64, x: &LaneState<V, I>) -> (LaneState<V, I>, [Lanes<I>; 3]) {
-        let loads =
-            self.disturbed.map(
-                |(models, slots, live)| {
-                    if self.varying {
-                        lane_loads(self.isa, models, slots, live, t, x)
-                    } else {
-                        *self.held
-                    }
-                },
-            );
+        let loads = self.disturbed.map(|(models, slots, live)| match &self.flow {
+            Some(f) => with_flow::<V, I>(self.held, f, x),
+            None if self.varying => lane_loads(self.isa, models, slots, live, t, x),
+            None => *self.held,
+        });
         let d = if <V::Lanes as LaneForm<V>>::INLINE {
             lane_derivative::<V, I>(self.coef, t, x, self.u, loads.as_ref())
         } else {
@@ -167,6 +167,53 @@ fn lane_derivative<V: Vessel, I: Isa>(
     loads: Option<&RealLoads<Lanes<I>>>,
 ) -> LaneState<V, I> {
     <V::Lanes as LaneForm<V>>::derivative(c, t, x, u, loads)
+}
+
+/// The held loads plus the lanes' flow loads at the stage's state `x`.
+#[inline(always)]
+fn with_flow<V: Vessel, I: Isa>(
+    held: &RealLoads<Lanes<I>>,
+    flow: &FlowLanes<'_, Lanes<I>>,
+    x: &LaneState<V, I>,
+) -> RealLoads<Lanes<I>> {
+    let mut l = *held;
+    if let Some([psi, u, v]) = <V::Lanes as LaneForm<V>>::heading_and_velocity(x) {
+        let [fx, fy, fn_] = flow.loads(psi, u, v);
+        l.tau[0] = l.tau[0] + fx;
+        l.tau[1] = l.tau[1] + fy;
+        l.tau[5] = l.tau[5] + fn_;
+    }
+    l
+}
+
+/// The loads that vary within this step as flow loads of the lanes: `Some` if the model says
+/// its heading and velocity and every such disturbance of a live vessel is a flow load, at most
+/// one per vessel (the lanes of dead vessels and of vessels without one load nothing).
+#[inline(always)]
+fn flow_lanes<'s, V: Vessel, I: Isa>(
+    isa: I,
+    slots: &'s [VesselSlot<V>],
+    live: &[bool; 8],
+) -> Option<FlowLanes<'s, Lanes<I>>> {
+    let zero = StateOf::<V, f64>::filled(0.0);
+    <V::Lanes as LaneForm<V>>::heading_and_velocity(&zero)?;
+    let mut loads = [FlowLoad::NONE; 8];
+    for (i, slot) in slots.iter().enumerate() {
+        if !live[i] {
+            continue;
+        }
+        let mut found = false;
+        for d in slot.disturbances.iter().filter(|d| d.loads_vary_within_step()) {
+            match d.flow_load() {
+                Some(f) if !found => {
+                    loads[i] = f;
+                    found = true;
+                }
+                _ => return None,
+            }
+        }
+    }
+    Some(FlowLanes::gather(isa, &loads[..slots.len()]))
 }
 
 /// The environmental loads of each live vessel at the stage (t, its state in `x`), as lanes.
@@ -300,6 +347,7 @@ fn step_chunk<V: Vessel, M: Integrator, I: Isa>(isa: I, chunk: LaneChunk<'_, V, 
                 disturbed: disturbed.then_some((&model_refs, slots_now, &live)),
                 held: &held,
                 varying,
+                flow: if varying { flow_lanes(isa, slots_now, &live) } else { None },
                 isa,
             };
             if let Some(missing) = if M::MULTISTEP { partial_history.take() } else { None } {

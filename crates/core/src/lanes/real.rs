@@ -92,6 +92,11 @@ pub trait Real:
     fn any(m: Self::Mask) -> bool;
     /// The lanes as f64 values, in `[..W]`.
     fn lanes(self) -> [f64; 8];
+    /// Values per vector: 1 for `f64`, W for lanes.
+    const LANES: usize;
+    /// A vector of the kind of `self` holding `a[..LANES]` (the inverse of [`Real::lanes`]): the
+    /// way back from per-lane scalar work, such as a lookup in each lane's own table.
+    fn from_lanes(self, a: &[f64; 8]) -> Self;
 }
 
 impl Real for f64 {
@@ -150,6 +155,11 @@ impl Real for f64 {
     fn lanes(self) -> [f64; 8] {
         [self; 8]
     }
+    const LANES: usize = 1;
+    #[inline(always)]
+    fn from_lanes(self, a: &[f64; 8]) -> f64 {
+        a[0]
+    }
 }
 
 impl<I: Isa> Real for Lanes<I> {
@@ -204,6 +214,11 @@ impl<I: Isa> Real for Lanes<I> {
     #[inline(always)]
     fn lanes(self) -> [f64; 8] {
         self.to_array()
+    }
+    const LANES: usize = I::W;
+    #[inline(always)]
+    fn from_lanes(self, a: &[f64; 8]) -> Self {
+        Lanes::from_array(self.isa(), a)
     }
 }
 

@@ -197,6 +197,12 @@ impl LaneForm<Clarke83> for Clarke83 {
     const ACTIVE: bool = true;
     type Coef<R: Real> = Clarke83Coef<R>;
 
+    /// ψ = x[5], u = x[0], v = x[1].
+    #[inline(always)]
+    fn heading_and_velocity<R: Real>(x: &crate::lane_form::StateOf<Self, R>) -> Option<[R; 3]> {
+        Some([x[5], x[0], x[1]])
+    }
+
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> Clarke83Coef<Lanes<I>> {
         let mut c = [models[0].coef(); 8];

@@ -333,6 +333,12 @@ impl LaneForm<Container> for Container {
     const ACTIVE: bool = true;
     type Coef<R: Real> = ContainerCoef<R>;
 
+    /// ψ = x[5], u = x[0], v = x[1].
+    #[inline(always)]
+    fn heading_and_velocity<R: Real>(x: &crate::lane_form::StateOf<Self, R>) -> Option<[R; 3]> {
+        Some([x[5], x[0], x[1]])
+    }
+
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> ContainerCoef<Lanes<I>> {
         let mut k = [&models[0].k; 8];

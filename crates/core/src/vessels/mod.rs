@@ -48,3 +48,41 @@ pub use nomoto_ship::{Bech, LinearNomoto1, LinearNomoto2, Nomoto1, Nomoto2, Norr
 pub mod rigid_body;
 
 pub use rigid_body::RigidBodyCraft;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lane_form::LaneForm;
+    use crate::vessel::{StateVector, Vessel};
+
+    /// A model's (ψ, u, v) role is what its `eta` and `nu` say, on its nominal state with every
+    /// element perturbed differently (so a wrong index cannot agree by accident).
+    fn check<V: Vessel<Lanes = V> + LaneForm<V> + Default>(name: &str) {
+        let m = V::default();
+        let mut x = m.nominal_state();
+        for (k, v) in x.as_mut_slice().iter_mut().enumerate() {
+            *v += 0.1 + 0.37 * k as f64;
+        }
+        let got = <V as LaneForm<V>>::heading_and_velocity(&x.to_real()).unwrap_or_else(|| panic!("{name}: none"));
+        let (eta, nu) = (m.eta(&x), m.nu(&x));
+        assert_eq!(got, [eta[5], nu[0], nu[1]], "{name}");
+    }
+
+    #[test]
+    fn heading_and_velocity_are_eta_and_nu() {
+        check::<Mariner>("mariner");
+        check::<Container>("container");
+        check::<Lcontainer>("lcontainer");
+        check::<Tanker>("tanker");
+        check::<Supply>("supply");
+        check::<Clarke83>("clarke83");
+        check::<NavalVessel>("naval_vessel");
+        check::<NavalVesselRudder>("naval_vessel_rudder");
+        check::<Semisub>("semisub");
+        check::<Otter>("otter");
+        check::<Osv>("osv");
+        check::<NpsAuv>("nps_auv");
+        check::<Remus100>("remus100");
+        check::<RigidBodyCraft>("rigid_body");
+    }
+}

@@ -296,6 +296,12 @@ impl LaneForm<NavalVessel> for NavalVessel {
     const ACTIVE: bool = true;
     type Coef<R: Real> = NavalVesselCoef<R>;
 
+    /// ψ = x[5], u = x[0], v = x[1].
+    #[inline(always)]
+    fn heading_and_velocity<R: Real>(x: &crate::lane_form::StateOf<Self, R>) -> Option<[R; 3]> {
+        Some([x[5], x[0], x[1]])
+    }
+
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> NavalVesselCoef<Lanes<I>> {
         let mut c = [models[0].coef(); 8];
@@ -506,6 +512,12 @@ impl NavalVesselRudder {
 impl LaneForm<NavalVesselRudder> for NavalVesselRudder {
     const ACTIVE: bool = true;
     type Coef<R: Real> = (NavalVesselCoef<R>, NavalRudderCoef<R>);
+
+    /// ψ = x[5], u = x[0], v = x[1].
+    #[inline(always)]
+    fn heading_and_velocity<R: Real>(x: &crate::lane_form::StateOf<Self, R>) -> Option<[R; 3]> {
+        Some([x[5], x[0], x[1]])
+    }
 
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> (NavalVesselCoef<Lanes<I>>, NavalRudderCoef<Lanes<I>>) {

@@ -276,6 +276,12 @@ impl LaneForm<Osv> for Osv {
     const INLINE: bool = false;
     type Coef<R: Real> = OsvCoef<R>;
 
+    /// ψ = x[11], u = x[0], v = x[1].
+    #[inline(always)]
+    fn heading_and_velocity<R: Real>(x: &crate::lane_form::StateOf<Self, R>) -> Option<[R; 3]> {
+        Some([x[11], x[0], x[1]])
+    }
+
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> OsvCoef<Lanes<I>> {
         let refs: [&OsvCoef<f64>; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].coef);

@@ -163,6 +163,12 @@ impl LaneForm<RigidBodyCraft> for RigidBodyCraft {
     const INLINE: bool = false;
     type Coef<R: Real> = RigidBodyCoef<R>;
 
+    /// ψ = x[11], u = x[0], v = x[1].
+    #[inline(always)]
+    fn heading_and_velocity<R: Real>(x: &crate::lane_form::StateOf<Self, R>) -> Option<[R; 3]> {
+        Some([x[11], x[0], x[1]])
+    }
+
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> RigidBodyCoef<Lanes<I>> {
         let refs: [&RigidBodyCoef<f64>; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].coef);

@@ -298,6 +298,12 @@ impl LaneForm<Semisub> for Semisub {
     const ACTIVE: bool = true;
     type Coef<R: Real> = SemisubCoef<R>;
 
+    /// ψ = x[11], u = x[0], v = x[1].
+    #[inline(always)]
+    fn heading_and_velocity<R: Real>(x: &crate::lane_form::StateOf<Self, R>) -> Option<[R; 3]> {
+        Some([x[11], x[0], x[1]])
+    }
+
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> SemisubCoef<Lanes<I>> {
         let mut c = [models[0].coef(); 8];

@@ -105,6 +105,12 @@ impl LaneForm<Supply> for Supply {
     const ACTIVE: bool = true;
     type Coef<R: Real> = SupplyCoef<R>;
 
+    /// ψ = x[2], u = x[3], v = x[4].
+    #[inline(always)]
+    fn heading_and_velocity<R: Real>(x: &crate::lane_form::StateOf<Self, R>) -> Option<[R; 3]> {
+        Some([x[2], x[3], x[4]])
+    }
+
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> SupplyCoef<Lanes<I>> {
         let mut c = [models[0].coef(); 8];

@@ -260,6 +260,12 @@ impl LaneForm<Tanker> for Tanker {
     const ACTIVE: bool = true;
     type Coef<R: Real> = TankerCoef<R>;
 
+    /// ψ = x[5], u = x[0], v = x[1].
+    #[inline(always)]
+    fn heading_and_velocity<R: Real>(x: &crate::lane_form::StateOf<Self, R>) -> Option<[R; 3]> {
+        Some([x[5], x[0], x[1]])
+    }
+
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> TankerCoef<Lanes<I>> {
         let mut c = [&models[0].c; 8];
