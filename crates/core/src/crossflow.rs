@@ -121,17 +121,16 @@ pub fn cylinder_drag_real<R: Real>(l: R, kappa_sub: R, kappa_super: R, vr: R, wr
 #[inline(always)]
 fn clamped_real<R: Real>(table: &[[f64; 2]], x: R) -> R {
     let n = table.len();
-    let segment = |k: usize| {
+    // [x₀, y₀, y₁ − y₀, x₁ − x₀] of each lane's segment (no closure: see fleet::lanes)
+    let mut s =
+        [x.lit(table[0][0]), x.lit(table[0][1]), x.lit(table[1][1] - table[0][1]), x.lit(table[1][0] - table[0][0])];
+    for k in 1..n - 1 {
         let (a, b) = (table[k], table[k + 1]);
-        [x.lit(a[0]), x.lit(a[1]), x.lit(b[1] - a[1]), x.lit(b[0] - a[0])]
-    };
-    let mut s = segment(0);
-    for (k, row) in table.iter().enumerate().take(n - 1).skip(1) {
-        let later = x.lit(row[0]).lt(x);
-        let t = segment(k);
-        for (sj, tj) in s.iter_mut().zip(t) {
-            *sj = R::select(later, tj, *sj);
-        }
+        let later = x.lit(a[0]).lt(x);
+        s[0] = R::select(later, x.lit(a[0]), s[0]);
+        s[1] = R::select(later, x.lit(a[1]), s[1]);
+        s[2] = R::select(later, x.lit(b[1] - a[1]), s[2]);
+        s[3] = R::select(later, x.lit(b[0] - a[0]), s[3]);
     }
     let [x0, y0, dy, dx] = s;
     let v = y0 + (x - x0) * dy / dx;

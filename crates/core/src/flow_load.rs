@@ -68,19 +68,21 @@ impl<'a, I: Isa> FlowLanes<'a, Lanes<I>> {
     #[inline(always)]
     pub fn gather(isa: I, loads: &[FlowLoad<'a>]) -> Self {
         let n = loads.len().min(8);
-        let field = |f: &dyn Fn(&FlowLoad) -> f64| {
-            let mut a = [0.0; 8];
-            for (ai, l) in a.iter_mut().zip(loads) {
-                *ai = f(l);
+        let mut a = [[0.0; 8]; 6];
+        let mut nodes = [loads[n - 1].nodes; 8];
+        for (i, l) in loads.iter().take(n).enumerate() {
+            let v = [l.speed, l.direction, l.rho, l.areas[0], l.areas[1], l.areas[2]];
+            for j in 0..6 {
+                a[j][i] = v[j];
             }
-            Lanes::gather(isa, &a[..n])
-        };
+            nodes[i] = l.nodes;
+        }
         FlowLanes {
-            speed: field(&|l| l.speed),
-            direction: field(&|l| l.direction),
-            rho: field(&|l| l.rho),
-            areas: [field(&|l| l.areas[0]), field(&|l| l.areas[1]), field(&|l| l.areas[2])],
-            nodes: std::array::from_fn(|i| loads[i.min(n - 1)].nodes),
+            speed: Lanes::gather(isa, &a[0][..n]),
+            direction: Lanes::gather(isa, &a[1][..n]),
+            rho: Lanes::gather(isa, &a[2][..n]),
+            areas: [Lanes::gather(isa, &a[3][..n]), Lanes::gather(isa, &a[4][..n]), Lanes::gather(isa, &a[5][..n])],
+            nodes,
         }
     }
 }

@@ -136,11 +136,16 @@ impl<V: Vessel, I: Isa> Rhs<'_, '_, V, I> {
     /// derivative, so it is inlined once per integrator stage).
     #[inline(always)]
     fn eval(&self, t: f64, x: &LaneState<V, I>) -> (LaneState<V, I>, [Lanes<I>; 3]) {
-        let loads = self.disturbed.map(|(models, slots, live)| match &self.flow {
-            Some(f) => with_flow::<V, I>(self.held, f, x),
-            None if self.varying => lane_loads(self.isa, models, slots, live, t, x),
-            None => *self.held,
-        });
+        // no closure here: a closure is compiled without the instruction set's target features
+        // once it is too large to inline, and every intrinsic in it becomes a call
+        let loads = match (&self.disturbed, &self.flow) {
+            (None, _) => None,
+            (Some(_), Some(f)) => Some(with_flow::<V, I>(self.held, f, x)),
+            (Some((models, slots, live)), None) if self.varying => {
+                Some(lane_loads(self.isa, models, slots, live, t, x))
+            }
+            (Some(_), None) => Some(*self.held),
+        };
         let d = if <V::Lanes as LaneForm<V>>::INLINE {
             lane_derivative::<V, I>(self.coef, t, x, self.u, loads.as_ref())
         } else {
@@ -179,9 +184,9 @@ fn with_flow<V: Vessel, I: Isa>(
     let mut l = *held;
     if let Some([psi, u, v]) = <V::Lanes as LaneForm<V>>::heading_and_velocity(x) {
         let [fx, fy, fn_] = flow.loads(psi, u, v);
-        l.tau[0] = l.tau[0] + fx;
-        l.tau[1] = l.tau[1] + fy;
-        l.tau[5] = l.tau[5] + fn_;
+        l.tau[0] += fx;
+        l.tau[1] += fy;
+        l.tau[5] += fn_;
     }
     l
 }

@@ -262,18 +262,6 @@ fn current_body<R: Real>(spsi: R, cpsi: R, c: &[R; 3]) -> [R; 3] {
     [cpsi * c[0] + spsi * c[1], -spsi * c[0] + cpsi * c[1], c[2]]
 }
 
-/// The current in {b} and τ_env of `loads` (zero without loads), with ψ from `psi`.
-#[inline(always)]
-fn current_and_tau<R: Real>(loads: Option<&RealLoads<R>>, psi: impl FnOnce() -> R, zero: R) -> ([R; 3], [R; 6]) {
-    match loads {
-        None => ([zero; 3], [zero; 6]),
-        Some(l) => {
-            let (spsi, cpsi) = psi().sin_cos();
-            (current_body(spsi, cpsi, &l.current_ned), l.tau)
-        }
-    }
-}
-
 fn signals(attitude: &[(&'static str, &'static str)]) -> Vec<Signal> {
     let s = |name, unit, description| Signal { name, unit, description, limits: None };
     let mut v = vec![
@@ -379,7 +367,13 @@ impl LaneForm<Remus100> for Remus100 {
         let zero = x[0].lit(0.0);
         let (phi, theta, psi) = (x[9], x[10], x[11]);
         let r = rzyx_rows(phi, theta, psi);
-        let (cur, tau) = current_and_tau(loads, || psi, zero);
+        let (cur, tau) = match loads {
+            None => ([zero; 3], [zero; 6]),
+            Some(l) => {
+                let (spsi, cpsi) = psi.sin_cos();
+                (current_body(spsi, cpsi, &l.current_ned), l.tau)
+            }
+        };
         let nu = [x[0], x[1], x[2], x[3], x[4], x[5]];
         let nd = nu_dot(c, nu, [r[6], r[7], r[8]], [u[0], u[1], u[2]], cur, tau);
         let p = mat3_vec(&r, [x[0], x[1], x[2]]);
@@ -514,8 +508,15 @@ impl LaneForm<Remus100Quat> for Remus100Quat {
             two_e2 * e3 + two_eta * e1,
             -((e1 * e1 + e2 * e2) * 2.0) + 1.0,
         ];
-        let psi = || ((eta * e3 + e1 * e2) * 2.0).atan2(-((e2 * e2 + e3 * e3) * 2.0) + 1.0);
-        let (cur, tau) = current_and_tau(loads, psi, zero);
+        let (cur, tau) = match loads {
+            None => ([zero; 3], [zero; 6]),
+            Some(l) => {
+                // ψ of the quaternion (as `quat_yaw`)
+                let psi = ((eta * e3 + e1 * e2) * 2.0).atan2(-((e2 * e2 + e3 * e3) * 2.0) + 1.0);
+                let (spsi, cpsi) = psi.sin_cos();
+                (current_body(spsi, cpsi, &l.current_ned), l.tau)
+            }
+        };
         let nu = [x[0], x[1], x[2], x[3], x[4], x[5]];
         let nd = nu_dot(c, nu, [r[6], r[7], r[8]], [u[0], u[1], u[2]], cur, tau);
         let p = mat3_vec(&r, [x[0], x[1], x[2]]);
