@@ -121,7 +121,7 @@ impl<R: Real> FlowLanes<'_, R> {
                 out[j][i] = a[j] + t * (b[j] - a[j]);
             }
         }
-        [deg.from_lanes(&out[0]), deg.from_lanes(&out[1]), deg.from_lanes(&out[2])]
+        [deg.with_lanes(&out[0]), deg.with_lanes(&out[1]), deg.with_lanes(&out[2])]
     }
 }
 

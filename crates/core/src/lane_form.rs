@@ -180,6 +180,19 @@ macro_rules! lane_coefficients {
                 }
             }
 
+            /// [`Self::gather`] of the coefficients `coef` finds in each of `models` (1 to W
+            /// models, e.g. a model's cached coefficients: `|m| &m.coef`).
+            #[inline(always)]
+            pub fn gather_of<I: $crate::lanes::Isa, M>(
+                isa: I,
+                models: &[&M],
+                coef: impl Fn(&M) -> &$Name<f64>,
+            ) -> $Name<$crate::lanes::Lanes<I>> {
+                let n = models.len().min(8);
+                let refs: [&$Name<f64>; 8] = std::array::from_fn(|i| coef(models[i.min(n - 1)]));
+                Self::gather(isa, &refs[..n])
+            }
+
             /// The coefficients of `models` as lanes: lane i holds `models[i]`'s (1 to W models;
             /// the last fills the lanes beyond).
             #[inline(always)]

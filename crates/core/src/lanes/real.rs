@@ -96,7 +96,7 @@ pub trait Real:
     const LANES: usize;
     /// A vector of the kind of `self` holding `a[..LANES]` (the inverse of [`Real::lanes`]): the
     /// way back from per-lane scalar work, such as a lookup in each lane's own table.
-    fn from_lanes(self, a: &[f64; 8]) -> Self;
+    fn with_lanes(self, a: &[f64; 8]) -> Self;
 }
 
 impl Real for f64 {
@@ -157,7 +157,7 @@ impl Real for f64 {
     }
     const LANES: usize = 1;
     #[inline(always)]
-    fn from_lanes(self, a: &[f64; 8]) -> f64 {
+    fn with_lanes(self, a: &[f64; 8]) -> f64 {
         a[0]
     }
 }
@@ -217,7 +217,7 @@ impl<I: Isa> Real for Lanes<I> {
     }
     const LANES: usize = I::W;
     #[inline(always)]
-    fn from_lanes(self, a: &[f64; 8]) -> Self {
+    fn with_lanes(self, a: &[f64; 8]) -> Self {
         Lanes::from_array(self.isa(), a)
     }
 }

@@ -552,8 +552,7 @@ impl LaneForm<NpsAuv> for NpsAuv {
 
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> NpsAuvCoef<Lanes<I>> {
-        let refs: [&NpsAuvCoef<f64>; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].coef);
-        NpsAuvCoef::gather(isa, &refs[..models.len().min(8)])
+        NpsAuvCoef::gather_of(isa, models, |m| &m.coef)
     }
 
     /// The public conventions around the source function: the rudder (state and command)

@@ -284,8 +284,7 @@ impl LaneForm<Osv> for Osv {
 
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> OsvCoef<Lanes<I>> {
-        let refs: [&OsvCoef<f64>; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].coef);
-        OsvCoef::gather(isa, &refs[..models.len().min(8)])
+        OsvCoef::gather_of(isa, models, |m| &m.coef)
     }
 
     /// The current enters in {b}: (u_c, v_c) = (cos ψ v_N + sin ψ v_E, −sin ψ v_N + cos ψ v_E).

@@ -342,8 +342,7 @@ impl LaneForm<Otter> for Otter {
 
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> OtterCoef<Lanes<I>> {
-        let refs: [&OtterCoef<f64>; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].coef);
-        OtterCoef::gather(isa, &refs[..models.len().min(8)])
+        OtterCoef::gather_of(isa, models, |m| &m.coef)
     }
 
     /// The current enters in {b}: (u_c, v_c) = (cos ψ v_N + sin ψ v_E, −sin ψ v_N + cos ψ v_E).

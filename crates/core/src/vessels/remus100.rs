@@ -155,13 +155,6 @@ impl Remus100Dynamics {
         self.mrb + self.ma
     }
 
-    /// The coefficients of `models`' dynamics as lanes.
-    #[inline(always)]
-    fn gather<I: Isa>(isa: I, models: &[&Remus100Dynamics]) -> Remus100Coef<Lanes<I>> {
-        let refs: [&Remus100Coef<f64>; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].coef);
-        Remus100Coef::gather(isa, &refs[..models.len().min(8)])
-    }
-
     /// Domain: the source's surge fade √(u + v²) is complex for u < −v².
     fn check(&self, u: f64, v: f64) -> Result<(), String> {
         if !fade_in_domain(&self.coef, u, v) {
@@ -352,8 +345,7 @@ impl LaneForm<Remus100> for Remus100 {
 
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> Remus100Coef<Lanes<I>> {
-        let d: [&Remus100Dynamics; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].dynamics);
-        Remus100Dynamics::gather(isa, &d[..models.len().min(8)])
+        Remus100Coef::gather_of(isa, models, |m| &m.dynamics.coef)
     }
 
     #[inline(always)]
@@ -480,8 +472,7 @@ impl LaneForm<Remus100Quat> for Remus100Quat {
 
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> Remus100Coef<Lanes<I>> {
-        let d: [&Remus100Dynamics; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].dynamics);
-        Remus100Dynamics::gather(isa, &d[..models.len().min(8)])
+        Remus100Coef::gather_of(isa, models, |m| &m.dynamics.coef)
     }
 
     /// R(q) = I + 2η S(ε) + 2 S(ε)² and q̇ = T(q) ω (Fossen 2021 eqs. 2.72, 2.86); ψ of the

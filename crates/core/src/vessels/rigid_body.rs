@@ -171,8 +171,7 @@ impl LaneForm<RigidBodyCraft> for RigidBodyCraft {
 
     #[inline(always)]
     fn coef<I: Isa>(isa: I, models: &[&Self]) -> RigidBodyCoef<Lanes<I>> {
-        let refs: [&RigidBodyCoef<f64>; 8] = std::array::from_fn(|i| &models[i.min(models.len() - 1)].coef);
-        RigidBodyCoef::gather(isa, &refs[..models.len().min(8)])
+        RigidBodyCoef::gather_of(isa, models, |m| &m.coef)
     }
 
     /// ν̇ = M⁻¹(B u + τ_env − D_L ν_r − D_q|ν_r|ν_r − C(ν_r)ν_r − g(η)) − ω × v_c, η̇ = J(η) ν, with
