@@ -121,14 +121,15 @@ pub fn standard_normal(rng: &mut dyn vesselsim_core::rand_core::RngCore) -> f64 
 }
 
 /// Two independent standard normal samples from two uniforms of `rng` (both outputs of one
-/// Box–Muller transform: r (cos 2πu₂, sin 2πu₂), r = √(−2 ln u₁)).
+/// Box–Muller transform: r (cos 2πu₂, sin 2πu₂), r = √(−2 ln u₁); sin and cos by the lanes' kernel,
+/// within 2 ulp).
 pub fn standard_normal_pair(rng: &mut dyn vesselsim_core::rand_core::RngCore) -> (f64, f64) {
     let u = |r: &mut dyn vesselsim_core::rand_core::RngCore| {
         ((r.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
     };
     let (u1, u2) = (u(rng), u(rng));
     let r = (-2.0 * u1.ln()).sqrt();
-    let (s, c) = (2.0 * std::f64::consts::PI * u2).sin_cos();
+    let (s, c) = vesselsim_core::lanes::sin_cos_one(2.0 * std::f64::consts::PI * u2);
     (r * c, r * s)
 }
 
@@ -256,7 +257,7 @@ impl Disturbance for GaussMarkovCurrent {
         self.speed = limit(self.limiter, self.speed, v_star, self.limits[0], self.limits[1]);
         let xb = wrap(self.direction - self.mean_direction);
         self.direction = wrap(self.mean_direction + ab * xb + bb * n_direction);
-        let (s, c) = self.direction.sin_cos();
+        let (s, c) = vesselsim_core::lanes::sin_cos_one(self.direction);
         self.ned = [self.speed * c, self.speed * s];
     }
 

@@ -24,5 +24,5 @@ pub use exp::exp;
 pub use isa::{Avx2, Avx512};
 pub use isa::{Baseline, Isa};
 pub use real::{Real, RealVec, RealVector};
-pub use trig::{sin_cos, sin_cos_n, SIN_COS_REDUCTION_LIMIT};
+pub use trig::{sin_cos, sin_cos_n, sin_cos_one, SIN_COS_REDUCTION_LIMIT};
 pub use vector::{Lanes, Mask};
