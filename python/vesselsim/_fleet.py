@@ -2,13 +2,45 @@
 
 from __future__ import annotations
 
+import operator
 from typing import Any, Optional, Sequence, Union
 
 import numpy as np
 
 from vesselsim import _native, env
+from vesselsim.exceptions import ParameterError
 
 ArrayLike = Union[np.ndarray, Sequence[float], Sequence[Sequence[float]], float]
+
+
+def _whole(name: str, value: object, minimum: int = 0) -> int:
+    """``value`` as an int >= ``minimum`` (Python and numpy integers; not bool, float or str).
+
+    Raises ``TypeError`` naming ``name`` for a non-integer and ``ParameterError`` (a ``ValueError``)
+    for a value below ``minimum``; nothing is truncated.
+
+    >>> _whole("steps", 3)
+    3
+    >>> _whole("steps", 2.7)
+    Traceback (most recent call last):
+    ...
+    TypeError: steps: expected an integer, got float 2.7
+    >>> _whole("n", -1, 1)
+    Traceback (most recent call last):
+    ...
+    vesselsim.exceptions.ParameterError: n = -1 is out of range: >= 1
+    """
+    if isinstance(value, (bool, np.bool_)) or not hasattr(type(value), "__index__"):
+        raise TypeError(f"{name}: expected an integer, got {type(value).__name__} {value!r}")
+    v = operator.index(value)  # type: ignore[arg-type]
+    if v < minimum:
+        raise ParameterError(f"{name} = {v} is out of range: >= {minimum}")
+    return v
+
+
+def _index(value: Optional[int]) -> Optional[int]:
+    """A vessel index (>= 0) or None."""
+    return None if value is None else _whole("index", value)
 
 
 class Fleet:
@@ -65,7 +97,9 @@ class Fleet:
         params: Optional[dict] = None,
         threads: Optional[int] = None,
     ) -> None:
-        self._inner = _native.Fleet(vessel, int(n), float(dt), integrator, int(seed), params, threads)
+        n, seed = _whole("n", n, 1), _whole("seed", seed)
+        threads = None if threads is None else _whole("threads", threads, 1)
+        self._inner = _native.Fleet(vessel, n, float(dt), integrator, seed, params, threads)
 
     # -- description ---------------------------------------------------------------------------
     @property
@@ -176,10 +210,9 @@ class Fleet:
         ValueError
             Wrong shape or non-finite commands.
         """
-        if steps < 0:
-            raise ValueError(f"steps: must be >= 0, got {steps}")
+        steps = _whole("steps", steps)
         arr = None if u is None else np.ascontiguousarray(np.atleast_1d(np.asarray(u, dtype=np.float64)))
-        self._inner.step(arr, int(steps))
+        self._inner.step(arr, steps)
 
     def set_controller(self, kind: str, index: Optional[int] = None, **params: Any) -> None:
         """Give vessel ``index`` (None: every vessel) a controller.
@@ -200,11 +233,11 @@ class Fleet:
         >>> f = Fleet("mariner", n=1)
         >>> f.set_controller("heading_pid", heading_deg=30.0)
         """
-        self._inner.set_controller(kind, index, **params)
+        self._inner.set_controller(kind, _index(index), **params)
 
     def remove_controller(self, index: Optional[int] = None) -> None:
         """Remove the controller of vessel ``index`` (None: all); commands are then held."""
-        self._inner.remove_controller(index)
+        self._inner.remove_controller(_index(index))
 
     def add_disturbance(
         self, kind: Union[str, "env.Disturbance"], index: Optional[int] = None, **params: Any
@@ -231,13 +264,13 @@ class Fleet:
         if isinstance(kind, env.Disturbance):
             if params:
                 raise ValueError("give parameters in the Disturbance, not also as keywords")
-            self._inner.add_disturbance(kind.kind, index, **kind.params)
+            self._inner.add_disturbance(kind.kind, _index(index), **kind.params)
         else:
-            self._inner.add_disturbance(kind, index, **params)
+            self._inner.add_disturbance(kind, _index(index), **params)
 
     def clear_disturbances(self, index: Optional[int] = None) -> None:
         """Remove the disturbances of vessel ``index`` (None: all)."""
-        self._inner.clear_disturbances(index)
+        self._inner.clear_disturbances(_index(index))
 
     def __repr__(self) -> str:
         return repr(self._inner)

@@ -75,7 +75,7 @@ def test_bad_input_raises_value_error():
         vesselsim.Fleet("mariner", n=1, integrator="rk45")
     with pytest.raises(ValueError, match="dt"):
         vesselsim.Fleet("mariner", n=1, dt=0.0)
-    with pytest.raises(ValueError, match="at least 1"):
+    with pytest.raises(ValueError, match=r"n = 0 is out of range: >= 1"):
         vesselsim.Fleet("mariner", n=0)
     with pytest.raises(ValueError, match="unknown controller"):
         f.set_controller("lqr")
@@ -85,6 +85,43 @@ def test_bad_input_raises_value_error():
         f.add_disturbance("current", speed=1.0, heading=3.0)
     with pytest.raises(ValueError, match="index 5 out of range"):
         f.add_disturbance("current", index=5, speed=1.0)
+
+
+def test_integer_arguments_are_checked_not_truncated():
+    with pytest.raises(TypeError, match="n: expected an integer, got float 2.5"):
+        vesselsim.Fleet("mariner", n=2.5)
+    with pytest.raises(vesselsim.ParameterError, match=r"n = -1 is out of range: >= 1"):
+        vesselsim.Fleet("mariner", n=-1)
+    with pytest.raises(vesselsim.ParameterError, match=r"seed = -3 is out of range: >= 0"):
+        vesselsim.Fleet("mariner", n=1, seed=-3)
+    with pytest.raises(TypeError, match="seed: expected an integer, got str '3'"):
+        vesselsim.Fleet("mariner", n=1, seed="3")
+    with pytest.raises(vesselsim.ParameterError, match=r"threads = 0 is out of range: >= 1"):
+        vesselsim.Fleet("mariner", n=1, threads=0)
+    f = vesselsim.Fleet("mariner", n=np.int64(2), seed=np.uint32(4))  # numpy integers are integers
+    with pytest.raises(TypeError, match="steps: expected an integer, got float 2.7"):
+        f.step(steps=2.7)
+    with pytest.raises(TypeError, match="steps: expected an integer, got str '3'"):
+        f.step(steps="3")
+    with pytest.raises(TypeError, match="steps: expected an integer, got bool True"):
+        f.step(steps=True)
+    with pytest.raises(vesselsim.ParameterError, match=r"index = -1 is out of range: >= 0"):
+        f.add_disturbance("current", index=-1, speed=1.0)
+    with pytest.raises(TypeError, match="index: expected an integer, got float 1.0"):
+        f.set_controller("heading_pid", index=1.0)
+    f.step(steps=np.int64(3))
+    assert f.t == pytest.approx(0.3)
+
+
+def test_one_exception_tree():
+    for e in (vesselsim.ParameterError, vesselsim.ScenarioError):
+        assert issubclass(e, vesselsim.VesselsimError) and issubclass(e, ValueError)
+    # raised by the engine, caught as the package's own error and as a ValueError
+    with pytest.raises(vesselsim.VesselsimError, match="integrator"):
+        vesselsim.Fleet("mariner", n=1, integrator="rk45")
+    with pytest.raises(vesselsim.ParameterError) as info:
+        vesselsim.Fleet("mariner", n=1, dt=0.0)
+    assert isinstance(info.value, ValueError) and type(info.value).__module__ == "vesselsim.exceptions"
 
 
 def test_set_state_round_trip():

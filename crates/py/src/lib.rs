@@ -8,7 +8,7 @@ mod fleet;
 mod trial;
 
 use crate::convert::{info_dict, params_from_dict};
-use crate::errors::{ParameterError, PyVsError, ScenarioError, VesselsimError};
+use crate::errors::{exception_types, scenario_error, PyVsError, VesselsimError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
@@ -209,9 +209,9 @@ fn clopper_pearson(k: u64, n: u64, level: f64) -> PyResult<(f64, f64)> {
 #[pyfunction]
 fn scenario_json_to_toml(json: &str) -> PyResult<String> {
     let v: serde_json::Value =
-        serde_json::from_str(json).map_err(|e| ScenarioError::new_err(format!("<dict>: {e}")))?;
-    let t = toml::Value::try_from(v).map_err(|e| ScenarioError::new_err(format!("<dict>: {e}")))?;
-    toml::to_string(&t).map_err(|e| ScenarioError::new_err(format!("<dict>: {e}")))
+        serde_json::from_str(json).map_err(|e| scenario_error(format!("<dict>: {e}")))?;
+    let t = toml::Value::try_from(v).map_err(|e| scenario_error(format!("<dict>: {e}")))?;
+    toml::to_string(&t).map_err(|e| scenario_error(format!("<dict>: {e}")))
 }
 
 /// The built-in demo scenario's TOML text.
@@ -251,8 +251,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("__version__", vesselsim::VERSION)?;
     m.add("VesselsimError", py.get_type::<VesselsimError>())?;
-    m.add("ScenarioError", py.get_type::<ScenarioError>())?;
-    m.add("ParameterError", py.get_type::<ParameterError>())?;
+    let (scenario, parameter) = exception_types(py)?;
+    m.add("ScenarioError", scenario)?;
+    m.add("ParameterError", parameter)?;
     m.add_class::<fleet::PyFleet>()?;
     m.add_function(wrap_pyfunction!(vessels, m)?)?;
     m.add_function(wrap_pyfunction!(describe, m)?)?;
