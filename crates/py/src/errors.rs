@@ -31,7 +31,11 @@ pub fn exception_types(py: Python<'_>) -> PyResult<(Bound<'_, PyType>, Bound<'_,
     let scenario = match SCENARIO_ERROR.get(py) {
         Some(t) => t.bind(py).clone(),
         None => {
-            let t = value_error_type(py, "ScenarioError", "A scenario file or dict is invalid (names file, line and key).")?;
+            let t = value_error_type(
+                py,
+                "ScenarioError",
+                "A scenario file or dict is invalid (names file, line and key).",
+            )?;
             SCENARIO_ERROR.get_or_init(py, || t).bind(py).clone()
         }
     };

@@ -208,8 +208,7 @@ fn clopper_pearson(k: u64, n: u64, level: f64) -> PyResult<(f64, f64)> {
 /// Convert a scenario given as JSON text (from a Python dict) to TOML text.
 #[pyfunction]
 fn scenario_json_to_toml(json: &str) -> PyResult<String> {
-    let v: serde_json::Value =
-        serde_json::from_str(json).map_err(|e| scenario_error(format!("<dict>: {e}")))?;
+    let v: serde_json::Value = serde_json::from_str(json).map_err(|e| scenario_error(format!("<dict>: {e}")))?;
     let t = toml::Value::try_from(v).map_err(|e| scenario_error(format!("<dict>: {e}")))?;
     toml::to_string(&t).map_err(|e| scenario_error(format!("<dict>: {e}")))
 }
