@@ -93,7 +93,6 @@ impl<R: Real> FlowLanes<'_, R> {
     pub fn loads(&self, psi: R, u: R, v: R) -> [R; 3] {
         let (s, c) = (self.direction - psi).sin_cos();
         let (urw, vrw) = (u - self.speed * c, v - self.speed * s);
-        let vr = (urw * urw + vrw * vrw).sqrt();
         // wrap to (−π, π]: −atan2 is in [−π, π], and −π is +π (from astern)
         let g = -(vrw.atan2(urw));
         let g = R::select(g.le(g.lit(-PI)), g + 2.0 * PI, g);
@@ -102,7 +101,7 @@ impl<R: Real> FlowLanes<'_, R> {
         let deg = g.abs() * 1f64.to_degrees();
         let deg = R::select(deg.le(deg.lit(180.0)), deg, deg.lit(180.0));
         let [cx, cy, cn] = self.coefficients(deg);
-        let q = self.rho * 0.5 * vr * vr;
+        let q = self.rho * 0.5 * (urw * urw + vrw * vrw);
         [q * cx * self.areas[0], q * (sign * cy) * self.areas[1], q * (sign * cn) * self.areas[2]]
     }
 

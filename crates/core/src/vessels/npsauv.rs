@@ -574,8 +574,8 @@ impl LaneForm<NpsAuv> for NpsAuv {
             None => ([zero; 3], [zero; 6]),
             Some(l) => {
                 let (spsi, cpsi) = x[11].sin_cos();
-                let [cn, ce, cd] = l.current_ned;
-                ([cpsi * cn + spsi * ce, -spsi * cn + cpsi * ce, cd], l.tau)
+                let [uc, vc] = crate::current::surface_current_body(spsi, cpsi, &l.current_ned);
+                ([uc, vc, l.current_ned[2]], l.tau)
             }
         };
         let mut d = native(c, &xn, &un, cur, tau);

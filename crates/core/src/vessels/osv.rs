@@ -303,8 +303,7 @@ impl LaneForm<Osv> for Osv {
             }
             Some(l) => {
                 let (spsi, cpsi) = x[11].sin_cos();
-                let [cn, ce, _] = l.current_ned;
-                dynamics(c, x, u, [cpsi * cn + spsi * ce, -spsi * cn + cpsi * ce], l.tau)
+                dynamics(c, x, u, crate::current::surface_current_body(spsi, cpsi, &l.current_ned), l.tau)
             }
         }
     }

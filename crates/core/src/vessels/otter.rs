@@ -361,8 +361,8 @@ impl LaneForm<Otter> for Otter {
             }
             Some(l) => {
                 let (spsi, cpsi) = x[11].sin_cos();
-                let [cn, ce, _] = l.current_ned;
-                dynamics(c, x, u, cpsi * cn + spsi * ce, -spsi * cn + cpsi * ce, l.tau)
+                let [uc, vc] = crate::current::surface_current_body(spsi, cpsi, &l.current_ned);
+                dynamics(c, x, u, uc, vc, l.tau)
             }
         }
     }

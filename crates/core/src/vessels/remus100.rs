@@ -4,6 +4,7 @@
 use crate::added_mass::imlay61;
 use crate::angle::sat;
 use crate::crossflow::{cross_flow_drag_cd_real, cylinder_drag_real, cylinder_kappa};
+use crate::current::surface_current_body;
 use crate::damping::damping_submerged;
 use crate::error::{CoreError, CoreResult};
 use crate::kinematics::{euler_rates, rzyx_rows};
@@ -248,11 +249,13 @@ fn nu_dot<R: Real>(c: &Remus100Coef<R>, nu: [R; 6], r3: [R; 3], ui: [R; 3], cur:
     [rr * vc + acc[0], -(rr * uc) + acc[1], acc[2], acc[3], acc[4], acc[5]]
 }
 
-/// The source's truncated current: [u_c, v_c] = V_c[cos(β_c − ψ), sin(β_c − ψ)] from the NED
-/// current and (sin ψ, cos ψ), w_c the NED vertical component taken as body heave.
+/// The source's truncated current in {b} and τ_env of `loads` at heading ψ: [u_c, v_c] =
+/// V_c[cos(β_c − ψ), sin(β_c − ψ)], w_c the NED vertical component taken as body heave.
 #[inline(always)]
-fn current_body<R: Real>(spsi: R, cpsi: R, c: &[R; 3]) -> [R; 3] {
-    [cpsi * c[0] + spsi * c[1], -spsi * c[0] + cpsi * c[1], c[2]]
+fn current_and_tau<R: Real>(l: &RealLoads<R>, psi: R) -> ([R; 3], [R; 6]) {
+    let (spsi, cpsi) = psi.sin_cos();
+    let [uc, vc] = surface_current_body(spsi, cpsi, &l.current_ned);
+    ([uc, vc, l.current_ned[2]], l.tau)
 }
 
 fn signals(attitude: &[(&'static str, &'static str)]) -> Vec<Signal> {
@@ -361,10 +364,7 @@ impl LaneForm<Remus100> for Remus100 {
         let r = rzyx_rows(phi, theta, psi);
         let (cur, tau) = match loads {
             None => ([zero; 3], [zero; 6]),
-            Some(l) => {
-                let (spsi, cpsi) = psi.sin_cos();
-                (current_body(spsi, cpsi, &l.current_ned), l.tau)
-            }
+            Some(l) => current_and_tau(l, psi),
         };
         let nu = [x[0], x[1], x[2], x[3], x[4], x[5]];
         let nd = nu_dot(c, nu, [r[6], r[7], r[8]], [u[0], u[1], u[2]], cur, tau);
@@ -501,12 +501,8 @@ impl LaneForm<Remus100Quat> for Remus100Quat {
         ];
         let (cur, tau) = match loads {
             None => ([zero; 3], [zero; 6]),
-            Some(l) => {
-                // ψ of the quaternion (as `quat_yaw`)
-                let psi = ((eta * e3 + e1 * e2) * 2.0).atan2(-((e2 * e2 + e3 * e3) * 2.0) + 1.0);
-                let (spsi, cpsi) = psi.sin_cos();
-                (current_body(spsi, cpsi, &l.current_ned), l.tau)
-            }
+            // ψ of the quaternion (as `quat_yaw`)
+            Some(l) => current_and_tau(l, ((eta * e3 + e1 * e2) * 2.0).atan2(-((e2 * e2 + e3 * e3) * 2.0) + 1.0)),
         };
         let nu = [x[0], x[1], x[2], x[3], x[4], x[5]];
         let nd = nu_dot(c, nu, [r[6], r[7], r[8]], [u[0], u[1], u[2]], cur, tau);
