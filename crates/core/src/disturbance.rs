@@ -15,6 +15,12 @@ pub trait Disturbance: Send + Sync {
     fn name(&self) -> &'static str;
     /// Advance the disturbance's own state over [t, t + dt].
     fn advance(&mut self, _t: f64, _dt: f64, _rng: &mut dyn RngCore) {}
+    /// Called once per step, after [`Disturbance::advance`], with the vessel's pose `eta` (in
+    /// {n}) and velocity `nu` (in {b}) at the step's start t: a disturbance whose loads depend on
+    /// the pose may prepare data for this step's stages here (the waves keep their hull phasors
+    /// at a nearby heading, so a stage rotates them instead of evaluating them afresh). What it
+    /// prepares may change [`Disturbance::add_loads`] only at round-off, never beyond it.
+    fn begin_step(&mut self, _t: f64, _eta: &[f64; 6], _nu: &[f64; 6]) {}
     /// Add this disturbance's loads at time t for pose `eta` (in {n}) and velocity `nu` (in {b}).
     fn add_loads(&self, t: f64, eta: &[f64; 6], nu: &[f64; 6], loads: &mut Loads);
     /// Whether [`Disturbance::add_loads`] changes within a step (with the stage's time, pose or

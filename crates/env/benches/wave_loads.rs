@@ -1,14 +1,16 @@
 //! Micro-benchmarks of vesselsim-env: the first-order Froude–Krylov box loads of a 100-component
 //! JONSWAP sea on a 160 m × 23 m × 8 m box (one evaluation = one integrator stage) on every SIMD
-//! path this CPU has against the scalar component-by-component sum, the wave elevation of the
+//! path this CPU has against the scalar component-by-component sum, with the hull phasors rotated
+//! from a nearby heading (`near_anchor`, the fleet's path), the wave elevation of the
 //! same sea, and Isherwood wind loads. `cargo bench -p vesselsim-env`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::lanes::{set_simd_level, SimdLevel};
+use vesselsim_env::froude_krylov_sum::{FroudeKrylovTable, HullPhasors};
 use vesselsim_env::spectra::{Jonswap, JonswapNormalisation};
-use vesselsim_env::wave_loads::froude_krylov_box;
+use vesselsim_env::wave_loads::{froude_krylov_box, BoxHull};
 use vesselsim_env::waves::WaveElevation;
 
 fn box_loads(c: &mut Criterion) {
@@ -27,6 +29,15 @@ fn box_loads(c: &mut Criterion) {
     }
     set_simd_level(SimdLevel::detect());
     let field = w.field().unwrap().clone();
+    // a stage's loads with the hull phasors rotated from the step's anchor 2e-4 rad away (a
+    // vessel yawing at 2e-3 rad/s over a 0.1 s step): one lane sin/cos per component
+    let hull = BoxHull { length: 160.0, beam: 23.0, draft: 8.0, depth: None, rho: 1025.0, g: 9.81 };
+    let table = FroudeKrylovTable::new(&field, &hull);
+    let mut anchor = HullPhasors::default();
+    table.anchor_at(0.3 - 2e-4, &mut anchor);
+    c.bench_function("froude_krylov_box_loads_100_components/near_anchor", |b| {
+        b.iter(|| table.loads_near(&anchor, black_box(3600.0), black_box(25_000.0), black_box(1_000.0), black_box(0.3)))
+    });
     // the scalar sum, component by component, over the one-off coefficients
     c.bench_function("froude_krylov_box_loads_100_components/scalar", |b| {
         b.iter(|| {

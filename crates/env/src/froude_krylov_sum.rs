@@ -1,7 +1,9 @@
 //! The first-order Froude–Krylov loads of a whole realised sea on a box hull (environment.md §5.1),
 //! summed over its components in SIMD lanes: everything that does not depend on the vessel's pose
 //! is computed once per realisation and hull; each evaluation (one integrator stage) costs three
-//! lane sin/cos per component and no other transcendental.
+//! lane sin/cos per component and no other transcendental — or one, where the hull's phasors at
+//! a nearby heading are at hand ([`HullPhasors`]): those two are then rotated to the stage's
+//! heading by short polynomials, exactly to round-off.
 
 use crate::wave_loads::BoxHull;
 use crate::waves::WaveField;
@@ -26,9 +28,9 @@ struct Block {
     /// k L/2 and k B/2: u_x = k L/2 cos χ, u_y = k B/2 sin χ.
     k_half_l: [f64; BLOCK],
     k_half_b: [f64; BLOCK],
-    /// A ρ g Z₀, A ρ g Z₁, A ρ g Λ(T) (the depth factors of [`BoxHull::depth_factors`]).
-    a_z0: [f64; BLOCK],
-    a_z1: [f64; BLOCK],
+    /// 2 A ρ g Z₀, 2 A ρ g Z₁, A ρ g Λ(T) (the depth factors of [`BoxHull::depth_factors`]).
+    two_a_z0: [f64; BLOCK],
+    two_a_z1: [f64; BLOCK],
     a_zt: [f64; BLOCK],
 }
 
@@ -44,7 +46,47 @@ pub struct FroudeKrylovTable {
     beam: f64,
     half_l_sq: f64,
     half_b_sq: f64,
+    /// 2 (L/2)², 2 (B/2)² (m²).
+    half_l_sq_2: f64,
+    half_b_sq_2: f64,
+    /// The largest k L/2 or k B/2 (rad): |Δu| ≤ it · |Δψ| for a change of heading Δψ.
+    max_k_half: f64,
 }
+
+/// The hull arguments of every component at one heading ψ_a (an anchor): u_x = k L/2 cos χ,
+/// u_y = k B/2 sin χ with χ = μ − ψ_a, and their sines and cosines. At a heading ψ near ψ_a
+/// ([`FroudeKrylovTable::loads_near`]) each phasor is the anchor's rotated by Δu = u(ψ) − u(ψ_a):
+/// sin(u_a + Δu) = sin u_a + (sin u_a (cos Δu − 1) + cos u_a sin Δu), and likewise the cosine,
+/// with Taylor polynomials of sin Δu and cos Δu − 1 for |Δu| ≤ [`ROTATION_LIMIT`] — a block of
+/// components with a larger Δu is evaluated afresh.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HullPhasors {
+    /// ψ_a (rad).
+    psi: f64,
+    blocks: Vec<PhasorBlock>,
+}
+
+impl HullPhasors {
+    /// The anchor's heading ψ_a (rad).
+    pub fn heading(&self) -> f64 {
+        self.psi
+    }
+}
+
+/// Eight components' hull arguments (rad) and their sines and cosines at the anchor.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct PhasorBlock {
+    ux: [f64; BLOCK],
+    sx: [f64; BLOCK],
+    cx: [f64; BLOCK],
+    uy: [f64; BLOCK],
+    sy: [f64; BLOCK],
+    cy: [f64; BLOCK],
+}
+
+/// The largest |Δu| (rad) a hull phasor is rotated by: the Taylor polynomials of
+/// [`rotate`] truncate below 3·10⁻¹⁷ relative there.
+pub const ROTATION_LIMIT: f64 = 0.125;
 
 impl FroudeKrylovTable {
     /// The table of `field` on `hull`.
@@ -59,11 +101,12 @@ impl FroudeKrylovTable {
             sin_mu: [0.0; BLOCK],
             k_half_l: [1.0; BLOCK],
             k_half_b: [1.0; BLOCK],
-            a_z0: [0.0; BLOCK],
-            a_z1: [0.0; BLOCK],
+            two_a_z0: [0.0; BLOCK],
+            two_a_z1: [0.0; BLOCK],
             a_zt: [0.0; BLOCK],
         };
         let rg = hull.rho * hull.g;
+        let mut max_k_half = 0.0f64;
         let mut blocks = vec![pad; field.components.len().div_ceil(BLOCK)];
         for (i, c) in field.components.iter().enumerate() {
             let (b, j) = (&mut blocks[i / BLOCK], i % BLOCK);
@@ -78,8 +121,9 @@ impl FroudeKrylovTable {
             b.sin_mu[j] = sin_mu;
             b.k_half_l[j] = c.wave_number * hull.length / 2.0;
             b.k_half_b[j] = c.wave_number * hull.beam / 2.0;
-            b.a_z0[j] = c.amplitude * rg * f.z0();
-            b.a_z1[j] = c.amplitude * rg * f.z1();
+            max_k_half = max_k_half.max(b.k_half_l[j]).max(b.k_half_b[j]);
+            b.two_a_z0[j] = 2.0 * (c.amplitude * rg * f.z0());
+            b.two_a_z1[j] = 2.0 * (c.amplitude * rg * f.z1());
             b.a_zt[j] = c.amplitude * rg * f.zt();
         }
         FroudeKrylovTable {
@@ -88,13 +132,46 @@ impl FroudeKrylovTable {
             beam: hull.beam,
             half_l_sq: hull.length * hull.length / 4.0,
             half_b_sq: hull.beam * hull.beam / 4.0,
+            half_l_sq_2: 2.0 * (hull.length * hull.length / 4.0),
+            half_b_sq_2: 2.0 * (hull.beam * hull.beam / 4.0),
+            max_k_half,
         }
+    }
+
+    /// Whether `anchor` (if any) is too far from heading ψ (rad) to serve a step that starts
+    /// there: its largest rotation would pass half [`ROTATION_LIMIT`], leaving less than half for
+    /// the heading's change over the step.
+    pub fn needs_anchor(&self, anchor: Option<&HullPhasors>, psi: f64) -> bool {
+        match anchor {
+            Some(a) => {
+                let within = self.max_k_half * (psi - a.psi).abs() <= 0.5 * ROTATION_LIMIT;
+                !within || a.blocks.len() != self.blocks.len()
+            }
+            None => true,
+        }
+    }
+
+    /// Set `anchor` to this table's hull phasors at heading ψ (rad), reusing its storage.
+    pub fn anchor_at(&self, psi: f64, anchor: &mut HullPhasors) {
+        anchor.psi = psi;
+        anchor.blocks.resize(self.blocks.len(), PhasorBlock::default());
+        let (sin_psi, cos_psi) = psi.sin_cos();
+        dispatch(AnchorKernel { table: self, cos_psi, sin_psi, out: &mut anchor.blocks })
     }
 
     /// Loads [X Y Z K M N] (N, N·m) at time t (s) on the hull at NED (x, y) (m) with heading ψ (rad).
     pub fn loads(&self, t: f64, x: f64, y: f64, psi: f64) -> [f64; 6] {
         let (sin_psi, cos_psi) = psi.sin_cos();
-        dispatch(LoadsKernel { table: self, t, x, y, cos_psi, sin_psi })
+        dispatch(LoadsKernel { table: self, anchor: None, t, x, y, cos_psi, sin_psi })
+    }
+
+    /// [`FroudeKrylovTable::loads`] with the hull phasors rotated from `anchor` (a heading near
+    /// ψ; see [`HullPhasors`]): the same loads to round-off, two of the three sin/cos per
+    /// component replaced by short polynomials.
+    pub fn loads_near(&self, anchor: &HullPhasors, t: f64, x: f64, y: f64, psi: f64) -> [f64; 6] {
+        let (sin_psi, cos_psi) = psi.sin_cos();
+        let anchor = (anchor.blocks.len() == self.blocks.len()).then_some(anchor);
+        dispatch(LoadsKernel { table: self, anchor, t, x, y, cos_psi, sin_psi })
     }
 
     /// Elevation ζ = Σ A cos θ (m) at time t (s) and NED (x, y) (m).
@@ -109,6 +186,35 @@ fn phase<I: Isa>(isa: I, b: &Block, o: usize, t: f64, x: f64, y: f64) -> Lanes<I
     let l = |a: &[f64; BLOCK]| Lanes::load(isa, &a[o..]);
     let (t, x, y) = (Lanes::splat(isa, t), Lanes::splat(isa, x), Lanes::splat(isa, y));
     l(&b.omega).mul_add(t, l(&b.phase)) - l(&b.k_north).mul_add(x, l(&b.k_east) * y)
+}
+
+/// The hull arguments u_x = k L/2 cos χ, u_y = k B/2 sin χ (χ = μ − ψ by the difference
+/// formulas) of lanes `o..o + W` of block `b`.
+#[inline(always)]
+fn hull_arguments<I: Isa>(isa: I, b: &Block, o: usize, cos_psi: Lanes<I>, sin_psi: Lanes<I>) -> (Lanes<I>, Lanes<I>) {
+    let l = |a: &[f64; BLOCK]| Lanes::load(isa, &a[o..]);
+    let (cos_mu, sin_mu) = (l(&b.cos_mu), l(&b.sin_mu));
+    let cos_chi = cos_mu.mul_add(cos_psi, sin_mu * sin_psi);
+    let sin_chi = sin_mu.mul_add(cos_psi, -(cos_mu * sin_psi));
+    (l(&b.k_half_l) * cos_chi, l(&b.k_half_b) * sin_chi)
+}
+
+/// (sin(u_a + d), cos(u_a + d)) from s = sin u_a, c = cos u_a and |d| ≤ [`ROTATION_LIMIT`]:
+/// sin d = d − d³/3! + … + d⁹/9! and cos d − 1 = −d²/2! + … − d¹⁰/10! (Taylor; the first term
+/// left out is below 3·10⁻¹⁷ relative at the limit), then the angle-sum formulas with the
+/// small parts added last.
+#[inline(always)]
+fn rotate<I: Isa>(s: Lanes<I>, c: Lanes<I>, d: Lanes<I>) -> (Lanes<I>, Lanes<I>) {
+    let l = |v: f64| d.splat_like(v);
+    let z = d * d;
+    let ps = z.mul_add(z.mul_add(z.mul_add(l(1.0 / 362_880.0), l(-1.0 / 5040.0)), l(1.0 / 120.0)), l(-1.0 / 6.0));
+    let sin_d = (d * z).mul_add(ps, d);
+    let pc = z.mul_add(
+        z.mul_add(z.mul_add(z.mul_add(l(-1.0 / 3_628_800.0), l(1.0 / 40_320.0)), l(-1.0 / 720.0)), l(1.0 / 24.0)),
+        l(-0.5),
+    );
+    let cos_d_minus_1 = z * pc;
+    (s + s.mul_add(cos_d_minus_1, c * sin_d), c + c.mul_add(cos_d_minus_1, -(s * sin_d)))
 }
 
 /// E = 2c sin u / u and G = 2c² (sin u − u cos u)/u² of u = a c (§5.1's E(a, c) and G(a, c)),
@@ -130,12 +236,22 @@ fn e_and_g<I: Isa>(u: Lanes<I>, s: Lanes<I>, co: Lanes<I>, two_c: f64, c_sq: f64
 
 struct LoadsKernel<'a> {
     table: &'a FroudeKrylovTable,
+    anchor: Option<&'a HullPhasors>,
     t: f64,
     x: f64,
     y: f64,
     cos_psi: f64,
     sin_psi: f64,
 }
+
+/// Blocks per chunk of [`LoadsKernel`]: the hull coefficients of 16 components are made in one
+/// pass and summed with the phases in a second, each pass with few enough live values to stay
+/// in registers.
+const CHUNK: usize = 2;
+
+/// One block's hull coefficients at a stage's heading, [X_s, Y_s, K_s, M_s, Z_c, N_c]: the
+/// block's loads are X = Σ X_s sin θ, Z = Σ Z_c cos θ, and so on (§5.1).
+type HullCoefficients = [[f64; BLOCK]; 6];
 
 impl LaneKernel for LoadsKernel<'_> {
     type Output = [f64; 6];
@@ -144,34 +260,140 @@ impl LaneKernel for LoadsKernel<'_> {
     fn run<I: Isa>(self, isa: I) -> [f64; 6] {
         let tb = self.table;
         let zero = Lanes::splat(isa, 0.0);
-        let mut acc = [zero; 6];
+        // the sums in six locals (an array of them is kept in memory, its updates chained
+        // through store forwarding)
+        let (mut ax, mut ay, mut az, mut ak, mut am, mut an) = (zero, zero, zero, zero, zero, zero);
         let (cos_psi, sin_psi) = (Lanes::splat(isa, self.cos_psi), Lanes::splat(isa, self.sin_psi));
-        for b in &tb.blocks {
+        let mut coefficients = [[[0.0; BLOCK]; 6]; CHUNK];
+        for (ci, blocks) in tb.blocks.chunks(CHUNK).enumerate() {
+            // pass 1: the hull coefficients (the heading's part)
+            for (j, b) in blocks.iter().enumerate() {
+                let anchor = self.anchor.map(|a| &a.blocks[ci * CHUNK + j]);
+                let mut o = 0;
+                while o < BLOCK {
+                    hull_coefficients(isa, tb, b, anchor, o, cos_psi, sin_psi, &mut coefficients[j]);
+                    o += I::W;
+                }
+            }
+            // pass 2: the phases (the time's and the position's part) and the sums, two lane
+            // vectors at a time (one sin/cos alone is bound by its latency)
+            let slots = blocks.len() * BLOCK / I::W;
+            let mut v = 0;
+            while v < slots {
+                let pair = v + 1 < slots;
+                let (j0, o0) = (v * I::W / BLOCK, v * I::W % BLOCK);
+                let (j1, o1) = if pair { ((v + 1) * I::W / BLOCK, (v + 1) * I::W % BLOCK) } else { (j0, o0) };
+                let th0 = phase(isa, &blocks[j0], o0, self.t, self.x, self.y);
+                let th1 = phase(isa, &blocks[j1], o1, self.t, self.x, self.y);
+                let [(s0, c0), (s1, c1)] = sin_cos_n([th0, th1]);
+                let (k0, k1) = (&coefficients[j0], &coefficients[j1]);
+                let l0 = |i: usize| Lanes::load(isa, &k0[i][o0..]);
+                let l1 = |i: usize| Lanes::load(isa, &k1[i][o1..]);
+                ax = l0(0).mul_add(s0, ax);
+                ay = l0(1).mul_add(s0, ay);
+                ak = l0(2).mul_add(s0, ak);
+                am = l0(3).mul_add(s0, am);
+                az = l0(4).mul_add(c0, az);
+                an = l0(5).mul_add(c0, an);
+                if pair {
+                    ax = l1(0).mul_add(s1, ax);
+                    ay = l1(1).mul_add(s1, ay);
+                    ak = l1(2).mul_add(s1, ak);
+                    am = l1(3).mul_add(s1, am);
+                    az = l1(4).mul_add(c1, az);
+                    an = l1(5).mul_add(c1, an);
+                }
+                v += 2;
+            }
+        }
+        [ax.reduce_sum(), ay.reduce_sum(), az.reduce_sum(), ak.reduce_sum(), am.reduce_sum(), an.reduce_sum()]
+    }
+}
+
+/// The hull coefficients (see [`HullCoefficients`]) of lanes `o..o + W` of block `b` at the
+/// heading (cos ψ, sin ψ) into `out`: the phasors of u_x and u_y rotated from `anchor` where
+/// every lane is within [`ROTATION_LIMIT`] of it, else evaluated afresh; E and G with one
+/// division where no |u| is below 10⁻⁴, else by [`e_and_g`] with its series.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn hull_coefficients<I: Isa>(
+    isa: I,
+    tb: &FroudeKrylovTable,
+    b: &Block,
+    anchor: Option<&PhasorBlock>,
+    o: usize,
+    cos_psi: Lanes<I>,
+    sin_psi: Lanes<I>,
+    out: &mut HullCoefficients,
+) {
+    // no closure around lane arithmetic here (see vesselsim_core::fleet::lanes)
+    let l = |a: &[f64; BLOCK]| Lanes::load(isa, &a[o..]);
+    let (ux, uy) = hull_arguments(isa, b, o, cos_psi, sin_psi);
+    let mut near = None;
+    if let Some(a) = anchor {
+        let (dx, dy) = (ux - l(&a.ux), uy - l(&a.uy));
+        let limit = Lanes::splat(isa, ROTATION_LIMIT);
+        if !(!dx.abs().le(limit) | !dy.abs().le(limit)).any() {
+            near = Some((a, dx, dy));
+        }
+    }
+    let [(sx, cx), (sy, cy)] = if let Some((a, dx, dy)) = near {
+        [rotate(l(&a.sx), l(&a.cx), dx), rotate(l(&a.sy), l(&a.cy), dy)]
+    } else {
+        sin_cos_n([ux, uy])
+    };
+    let small = Lanes::splat(isa, 1e-4);
+    let (ex, gx, ey, gy) = if (!small.le(ux.abs()) | !small.le(uy.abs())).any() {
+        let (ex, gx) = e_and_g(ux, sx, cx, tb.length, tb.half_l_sq);
+        let (ey, gy) = e_and_g(uy, sy, cy, tb.beam, tb.half_b_sq);
+        (ex, gx, ey, gy)
+    } else {
+        // 1/u_x and 1/u_y from one division
+        let p = Lanes::splat(isa, 1.0) / (ux * uy);
+        let (ix, iy) = (uy * p, ux * p);
+        let ex = sx * ix * tb.length;
+        let gx = (sx - ux * cx) * ix * ix * tb.half_l_sq_2;
+        let ey = sy * iy * tb.beam;
+        let gy = (sy - uy * cy) * iy * iy * tb.half_b_sq_2;
+        (ex, gx, ey, gy)
+    };
+    let (two_a0, two_a1, at) = (l(&b.two_a_z0), l(&b.two_a_z1), l(&b.a_zt));
+    (-(two_a0 * ey * sx)).store(&mut out[0][o..]);
+    (-(two_a0 * ex * sy)).store(&mut out[1][o..]);
+    (ex * two_a1.mul_add(sy, -(at * gy))).store(&mut out[2][o..]);
+    (ey * at.mul_add(gx, -(two_a1 * sx))).store(&mut out[3][o..]);
+    (-(at * ex * ey)).store(&mut out[4][o..]);
+    (two_a0 * sy.mul_add(gx, -(sx * gy))).store(&mut out[5][o..]);
+}
+
+/// Fills the anchor's blocks at one heading ([`FroudeKrylovTable::anchor_at`]).
+struct AnchorKernel<'a> {
+    table: &'a FroudeKrylovTable,
+    cos_psi: f64,
+    sin_psi: f64,
+    out: &'a mut [PhasorBlock],
+}
+
+impl LaneKernel for AnchorKernel<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<I: Isa>(self, isa: I) {
+        let (cos_psi, sin_psi) = (Lanes::splat(isa, self.cos_psi), Lanes::splat(isa, self.sin_psi));
+        for (b, a) in self.table.blocks.iter().zip(self.out.iter_mut()) {
             let mut o = 0;
             while o < BLOCK {
-                let l = |a: &[f64; BLOCK]| Lanes::load(isa, &a[o..]);
-                let theta = phase(isa, b, o, self.t, self.x, self.y);
-                // χ = μ − ψ by the difference formulas
-                let (cos_mu, sin_mu) = (l(&b.cos_mu), l(&b.sin_mu));
-                let cos_chi = cos_mu.mul_add(cos_psi, sin_mu * sin_psi);
-                let sin_chi = sin_mu.mul_add(cos_psi, -(cos_mu * sin_psi));
-                let (ux, uy) = (l(&b.k_half_l) * cos_chi, l(&b.k_half_b) * sin_chi);
-                let [(st, ct), (sx, cx), (sy, cy)] = sin_cos_n([theta, ux, uy]);
-                let (ex, gx) = e_and_g(ux, sx, cx, tb.length, tb.half_l_sq);
-                let (ey, gy) = e_and_g(uy, sy, cy, tb.beam, tb.half_b_sq);
-                let (a0, a1, at) = (l(&b.a_z0), l(&b.a_z1), l(&b.a_zt));
-                let two_a0 = a0 * 2.0;
-                let two_a1 = a1 * 2.0;
-                acc[0] -= two_a0 * ey * sx * st;
-                acc[1] -= two_a0 * ex * sy * st;
-                acc[2] -= at * ex * ey * ct;
-                acc[3] += ex * two_a1.mul_add(sy, -(at * gy)) * st;
-                acc[4] += ey * at.mul_add(gx, -(two_a1 * sx)) * st;
-                acc[5] += two_a0 * sy.mul_add(gx, -(sx * gy)) * ct;
+                let (ux, uy) = hull_arguments(isa, b, o, cos_psi, sin_psi);
+                let [(sx, cx), (sy, cy)] = sin_cos_n([ux, uy]);
+                ux.store(&mut a.ux[o..]);
+                sx.store(&mut a.sx[o..]);
+                cx.store(&mut a.cx[o..]);
+                uy.store(&mut a.uy[o..]);
+                sy.store(&mut a.sy[o..]);
+                cy.store(&mut a.cy[o..]);
                 o += I::W;
             }
         }
-        acc.map(|a| a.reduce_sum())
     }
 }
 
@@ -263,8 +485,10 @@ mod tests {
             ] {
                 let (e, tol) = reference(&f, &h, t, x, y, psi);
                 for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
-                    let got =
-                        dispatch_at(level, LoadsKernel { table: &tb, t, x, y, cos_psi: psi.cos(), sin_psi: psi.sin() });
+                    let got = dispatch_at(
+                        level,
+                        LoadsKernel { table: &tb, anchor: None, t, x, y, cos_psi: psi.cos(), sin_psi: psi.sin() },
+                    );
                     for i in 0..6 {
                         assert!(
                             (got[i] - e[i]).abs() <= tol[i],
@@ -285,6 +509,84 @@ mod tests {
                     })
                     .sum();
                 assert!((tb.elevation(t, x, y) - z).abs() <= tol_z, "elevation {} vs {z}", tb.elevation(t, x, y));
+            }
+        }
+    }
+
+    #[test]
+    fn a_rotated_phasor_is_the_phasor_of_the_sum() {
+        // sin/cos(u + d) by rotation against libm at u + d, over |d| up to the limit
+        struct Rot<'a>(&'a [f64], &'a [f64]);
+        impl LaneKernel for Rot<'_> {
+            type Output = f64;
+            #[inline(always)]
+            fn run<I: Isa>(self, isa: I) -> f64 {
+                let mut worst = 0.0f64;
+                for (u, d) in self.0.chunks_exact(I::W).zip(self.1.chunks_exact(I::W)) {
+                    let (s0, c0) = sin_cos_n([Lanes::load(isa, u)])[0];
+                    let (s, c) = rotate(s0, c0, Lanes::load(isa, d));
+                    let (s, c) = (s.to_array(), c.to_array());
+                    for i in 0..I::W {
+                        let (es, ec) = (u[i] + d[i]).sin_cos();
+                        worst = worst.max((s[i] - es).abs()).max((c[i] - ec).abs());
+                    }
+                }
+                worst
+            }
+        }
+        let mut us = Vec::new();
+        let mut ds = Vec::new();
+        for i in 0..4000 {
+            // multiples of 2⁻¹⁰ below 128: u + d is exact
+            us.push(-100.0 + 0.078_125 * i as f64 + 3.0 / 1024.0);
+            ds.push(ROTATION_LIMIT * ((i % 257) as f64 / 128.0 - 1.0));
+        }
+        for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
+            let w = dispatch_at(level, Rot(&us, &ds));
+            // the anchor's 2 ulp and the rotation's rounding: a few ε absolute
+            assert!(w <= 4.0 * f64::EPSILON, "{level:?}: worst {w:e}");
+        }
+    }
+
+    #[test]
+    fn the_loads_near_an_anchor_are_the_loads() {
+        let hull = BoxHull { length: 160.0, beam: 23.0, draft: 8.0, depth: None, rho: 1025.0, g: 9.81 };
+        for f in [sea(37, 1), sea(20, 5)] {
+            let tb = FroudeKrylovTable::new(&f, &hull);
+            let mut anchor = HullPhasors::default();
+            for (t, x, y, psi) in
+                [(3600.0, 25_000.0, 1_000.0, 0.3), (12.5, 30.0, -10.0, 0.4 - std::f64::consts::FRAC_PI_2)]
+            {
+                let (e, tol) = reference(&f, &hull, t, x, y, psi);
+                // anchors 0, 1e-4 (every block rotated: |Δu| ≤ 0.1 · 1e-4 · 80 ≪ the limit),
+                // 2e-3 (some blocks rotated, some afresh) and 0.5 rad (all afresh) away
+                for d_psi in [0.0, 1e-4, -2e-3, 0.5] {
+                    tb.anchor_at(psi - d_psi, &mut anchor);
+                    assert_eq!(tb.needs_anchor(Some(&anchor), psi), tb.max_k_half * d_psi.abs() > 0.5 * ROTATION_LIMIT);
+                    for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
+                        let got = dispatch_at(
+                            level,
+                            LoadsKernel {
+                                table: &tb,
+                                anchor: Some(&anchor),
+                                t,
+                                x,
+                                y,
+                                cos_psi: psi.cos(),
+                                sin_psi: psi.sin(),
+                            },
+                        );
+                        for i in 0..6 {
+                            assert!(
+                                (got[i] - e[i]).abs() <= tol[i],
+                                "{level:?} Δψ {d_psi} [{i}]: {} vs {} (tolerance {})",
+                                got[i],
+                                e[i],
+                                tol[i]
+                            );
+                        }
+                    }
+                }
             }
         }
     }

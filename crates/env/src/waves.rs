@@ -2,7 +2,7 @@
 //! frequencies and phases, and the elevation at a (moving) point (environment.md §3).
 
 use crate::current::standard_normal;
-use crate::froude_krylov_sum::FroudeKrylovTable;
+use crate::froude_krylov_sum::{FroudeKrylovTable, HullPhasors};
 use crate::quadrature::integrate;
 use std::sync::Arc;
 use vesselsim_core::disturbance::Disturbance;
@@ -207,6 +207,9 @@ pub struct WaveElevation {
     drift: Option<(Arc<Vec<[f64; 3]>>, f64)>,
     /// The drift's unit-variance Gauss–Markov states ξ_j (d̃_j = D_j ξ_j), this vessel's own.
     xi: [f64; 3],
+    /// This vessel's hull phasors at a recent step's heading (set by `begin_step`), so the
+    /// stages rotate them rather than evaluate them afresh.
+    anchor: Option<HullPhasors>,
 }
 
 impl WaveElevation {
@@ -227,6 +230,7 @@ impl WaveElevation {
             fk: None,
             drift: None,
             xi: [0.0; 3],
+            anchor: None,
         }
     }
 
@@ -273,6 +277,7 @@ impl WaveElevation {
         self.hull =
             Some(crate::wave_loads::BoxHull { length, beam, draft, depth: None, rho: 1025.0, g: crate::spectra::G });
         self.fk = self.fk_table();
+        self.anchor = None;
         self
     }
 
@@ -307,6 +312,7 @@ impl WaveElevation {
             rng,
         )));
         self.fk = self.fk_table();
+        self.anchor = None;
     }
 
     /// The realisation, once drawn.
@@ -338,9 +344,20 @@ impl Disturbance for WaveElevation {
         true
     }
 
+    fn begin_step(&mut self, _t: f64, eta: &[f64; 6], _nu: &[f64; 6]) {
+        if let Some(table) = &self.fk {
+            if table.needs_anchor(self.anchor.as_ref(), eta[5]) {
+                table.anchor_at(eta[5], self.anchor.get_or_insert_with(HullPhasors::default));
+            }
+        }
+    }
+
     fn add_loads(&self, t: f64, eta: &[f64; 6], _nu: &[f64; 6], loads: &mut Loads) {
         if self.hull.is_some() {
-            let tau = self.box_loads(t, eta[0], eta[1], eta[5]);
+            let tau = match (&self.fk, &self.anchor) {
+                (Some(table), Some(a)) => table.loads_near(a, t, eta[0], eta[1], eta[5]),
+                _ => self.box_loads(t, eta[0], eta[1], eta[5]),
+            };
             for (l, v) in loads.tau.iter_mut().zip(tau) {
                 *l += v;
             }
@@ -476,6 +493,38 @@ mod tests {
         let mut loads = Loads::ZERO;
         plain.add_loads(t, &[x, y, 0.0, 0.0, 0.0, psi], &[0.0; 6], &mut loads);
         assert_eq!(loads, Loads::ZERO);
+    }
+
+    #[test]
+    fn a_step_begun_nearby_gives_the_same_loads() {
+        // begin_step at one heading, then stages at nearby headings and far away: the loads are
+        // box_loads' to round-off, the anchor kept while it serves and moved when it does not
+        let j = Jonswap::new(3.0, 9.0, 3.3, JonswapNormalisation::Exact).unwrap();
+        let mut w = WaveElevation::new(j, 50, 0.4, 1.0, 1).with_box_hull(160.0, 23.0, 8.0);
+        w.advance(0.0, 0.1, &mut vesselsim_core::rng::vessel_rng(1, 0, 0));
+        let eta = [30.0, -10.0, 0.0, 0.0, 0.0, 0.2];
+        w.begin_step(0.0, &eta, &[0.0; 6]);
+        let first = w.anchor.as_ref().unwrap().heading();
+        for d_psi in [0.0, 1e-4, 5e-4, -1e-3, 0.3] {
+            let pose = [eta[0], eta[1], 0.0, 0.0, 0.0, eta[5] + d_psi];
+            let mut loads = Loads::ZERO;
+            w.add_loads(12.5, &pose, &[0.0; 6], &mut loads);
+            let want = w.box_loads(12.5, pose[0], pose[1], pose[5]);
+            let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for i in 0..6 {
+                assert!(
+                    (loads.tau[i] - want[i]).abs() <= 1e-12 * scale,
+                    "Δψ {d_psi} [{i}]: {} vs {}",
+                    loads.tau[i],
+                    want[i]
+                );
+            }
+        }
+        // a step begun 1e-5 rad on keeps the anchor; one begun 0.3 rad on moves it there
+        w.begin_step(0.1, &[eta[0], eta[1], 0.0, 0.0, 0.0, eta[5] + 1e-5], &[0.0; 6]);
+        assert_eq!(w.anchor.as_ref().unwrap().heading(), first);
+        w.begin_step(0.2, &[eta[0], eta[1], 0.0, 0.0, 0.0, eta[5] + 0.3], &[0.0; 6]);
+        assert_eq!(w.anchor.as_ref().unwrap().heading(), eta[5] + 0.3);
     }
 
     #[test]

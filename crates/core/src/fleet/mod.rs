@@ -609,7 +609,8 @@ impl HeldLoads {
 }
 
 /// Environment: advance the disturbances' own state over [t, t + dt] with the vessel's RNG
-/// stream, then sum the loads of those that hold them over the step at (t, x).
+/// stream, show them the step's starting pose ([`Disturbance::begin_step`]), then sum the
+/// loads of those that hold them over the step at (t, x).
 #[inline(always)]
 fn environment_stage<V: Vessel>(model: &V, slot: &mut VesselSlot<V>, t: f64, dt: f64, x: &V::State) {
     if slot.disturbances.is_empty() {
@@ -622,8 +623,10 @@ fn environment_stage<V: Vessel>(model: &V, slot: &mut VesselSlot<V>, t: f64, dt:
     held.varying = false;
     // bit i < 63: disturbance i holds its loads; bit 63: one of the others does (asked again)
     let mut holding = 0u64;
+    let (eta, nu) = (model.eta(x), model.nu(x));
     for (i, d) in slot.disturbances.iter_mut().enumerate() {
         d.advance(t, dt, &mut slot.rng);
+        d.begin_step(t, &eta, &nu);
         if d.loads_vary_within_step() {
             held.varying = true;
         } else {
@@ -631,7 +634,6 @@ fn environment_stage<V: Vessel>(model: &V, slot: &mut VesselSlot<V>, t: f64, dt:
         }
     }
     if holding != 0 {
-        let (eta, nu) = (model.eta(x), model.nu(x));
         for (i, d) in slot.disturbances.iter().enumerate() {
             let holds = if i < 63 { holding & (1 << i) != 0 } else { !d.loads_vary_within_step() };
             if holds {
