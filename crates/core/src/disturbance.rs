@@ -21,6 +21,11 @@ pub trait Disturbance: Send + Sync {
     /// at a nearby heading, so a stage rotates them instead of evaluating them afresh). What it
     /// prepares may change [`Disturbance::add_loads`] only at round-off, never beyond it.
     fn begin_step(&mut self, _t: f64, _eta: &[f64; 6], _nu: &[f64; 6]) {}
+    /// Whether [`Disturbance::begin_step`] does anything (the fleet then works out the pose at
+    /// the step's start for it). Default `false`.
+    fn uses_begin_step(&self) -> bool {
+        false
+    }
     /// Add this disturbance's loads at time t for pose `eta` (in {n}) and velocity `nu` (in {b}).
     fn add_loads(&self, t: f64, eta: &[f64; 6], nu: &[f64; 6], loads: &mut Loads);
     /// Whether [`Disturbance::add_loads`] changes within a step (with the stage's time, pose or

@@ -20,14 +20,10 @@ struct Block {
     /// ω (rad/s) and φ (rad): θ = ω t + φ − (k cos μ · x + k sin μ · y).
     omega: [f64; BLOCK],
     phase: [f64; BLOCK],
-    /// k cos μ, k sin μ (rad/m).
+    /// k cos μ, k sin μ (rad/m); also the hull arguments' u_x = k L/2 cos χ =
+    /// L/2 (k cos μ cos ψ + k sin μ sin ψ) and u_y = k B/2 sin χ = B/2 (k sin μ cos ψ − k cos μ sin ψ).
     k_north: [f64; BLOCK],
     k_east: [f64; BLOCK],
-    cos_mu: [f64; BLOCK],
-    sin_mu: [f64; BLOCK],
-    /// k L/2 and k B/2: u_x = k L/2 cos χ, u_y = k B/2 sin χ.
-    k_half_l: [f64; BLOCK],
-    k_half_b: [f64; BLOCK],
     /// 2 A ρ g Z₀, 2 A ρ g Z₁, A ρ g Λ(T) (the depth factors of [`BoxHull::depth_factors`]).
     two_a_z0: [f64; BLOCK],
     two_a_z1: [f64; BLOCK],
@@ -36,14 +32,16 @@ struct Block {
 
 /// A realised sea's components prepared for one box hull: the loads at any (t, x, y, ψ) are
 /// Σ_i A_i (c_s,i sin θ_i + c_c,i cos θ_i) (§5.1), θ_i = ω_i t − k_i (x cos μ_i + y sin μ_i) + φ_i,
-/// χ_i = μ_i − ψ, in N and N·m about the waterplane centre. Padding components have zero
-/// amplitude and contribute exactly nothing.
+/// χ_i = μ_i − ψ, in N and N·m about the waterplane centre. Padding components repeat the last
+/// component with zero amplitude and contribute exactly nothing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FroudeKrylovTable {
     blocks: Vec<Block>,
-    /// L, B, (L/2)², (B/2)² (m, m²).
+    /// L, B, L/2, B/2, (L/2)², (B/2)² (m, m²).
     length: f64,
     beam: f64,
+    half_l: f64,
+    half_b: f64,
     half_l_sq: f64,
     half_b_sq: f64,
     /// 2 (L/2)², 2 (B/2)² (m²).
@@ -91,45 +89,45 @@ pub const ROTATION_LIMIT: f64 = 0.125;
 impl FroudeKrylovTable {
     /// The table of `field` on `hull`.
     pub fn new(field: &WaveField, hull: &BoxHull) -> Self {
-        let pad = Block {
-            amplitude: [0.0; BLOCK],
-            omega: [0.0; BLOCK],
-            phase: [0.0; BLOCK],
-            k_north: [0.0; BLOCK],
-            k_east: [0.0; BLOCK],
-            cos_mu: [1.0; BLOCK],
-            sin_mu: [0.0; BLOCK],
-            k_half_l: [1.0; BLOCK],
-            k_half_b: [1.0; BLOCK],
-            two_a_z0: [0.0; BLOCK],
-            two_a_z1: [0.0; BLOCK],
-            a_zt: [0.0; BLOCK],
+        let zero = [0.0; BLOCK];
+        let empty = Block {
+            amplitude: zero,
+            omega: zero,
+            phase: zero,
+            k_north: zero,
+            k_east: zero,
+            two_a_z0: zero,
+            two_a_z1: zero,
+            a_zt: zero,
         };
         let rg = hull.rho * hull.g;
         let mut max_k_half = 0.0f64;
-        let mut blocks = vec![pad; field.components.len().div_ceil(BLOCK)];
-        for (i, c) in field.components.iter().enumerate() {
+        let n = field.components.len();
+        let mut blocks = vec![empty; n.div_ceil(BLOCK)];
+        // the padding after the last component repeats it (its hull arguments, so the padded
+        // lanes take the same branches as it does) with zero amplitude
+        for i in 0..blocks.len() * BLOCK {
+            let c = &field.components[i.min(n - 1)];
+            let a = if i < n { c.amplitude } else { 0.0 };
             let (b, j) = (&mut blocks[i / BLOCK], i % BLOCK);
             let (sin_mu, cos_mu) = c.direction.sin_cos();
             let f = hull.depth_factors(c.wave_number);
-            b.amplitude[j] = c.amplitude;
+            b.amplitude[j] = a;
             b.omega[j] = c.frequency;
             b.phase[j] = c.phase;
             b.k_north[j] = c.wave_number * cos_mu;
             b.k_east[j] = c.wave_number * sin_mu;
-            b.cos_mu[j] = cos_mu;
-            b.sin_mu[j] = sin_mu;
-            b.k_half_l[j] = c.wave_number * hull.length / 2.0;
-            b.k_half_b[j] = c.wave_number * hull.beam / 2.0;
-            max_k_half = max_k_half.max(b.k_half_l[j]).max(b.k_half_b[j]);
-            b.two_a_z0[j] = 2.0 * (c.amplitude * rg * f.z0());
-            b.two_a_z1[j] = 2.0 * (c.amplitude * rg * f.z1());
-            b.a_zt[j] = c.amplitude * rg * f.zt();
+            b.two_a_z0[j] = 2.0 * (a * rg * f.z0());
+            b.two_a_z1[j] = 2.0 * (a * rg * f.z1());
+            b.a_zt[j] = a * rg * f.zt();
+            max_k_half = max_k_half.max(c.wave_number * hull.length.max(hull.beam) / 2.0);
         }
         FroudeKrylovTable {
             blocks,
             length: hull.length,
             beam: hull.beam,
+            half_l: hull.length / 2.0,
+            half_b: hull.beam / 2.0,
             half_l_sq: hull.length * hull.length / 4.0,
             half_b_sq: hull.beam * hull.beam / 4.0,
             half_l_sq_2: 2.0 * (hull.length * hull.length / 4.0),
@@ -138,17 +136,17 @@ impl FroudeKrylovTable {
         }
     }
 
-    /// Whether `anchor` (if any) is too far from heading ψ (rad) to serve a step that starts
-    /// there: its largest rotation would pass half [`ROTATION_LIMIT`], leaving less than half for
-    /// the heading's change over the step.
-    pub fn needs_anchor(&self, anchor: Option<&HullPhasors>, psi: f64) -> bool {
-        match anchor {
-            Some(a) => {
-                let within = self.max_k_half * (psi - a.psi).abs() <= 0.5 * ROTATION_LIMIT;
-                !within || a.blocks.len() != self.blocks.len()
-            }
-            None => true,
-        }
+    /// max(k L/2, k B/2) over the components (rad).
+    pub fn max_k_half(&self) -> f64 {
+        self.max_k_half
+    }
+
+    /// The largest hull rotation (rad) a stage at a heading within `turn` (rad) of ψ (rad) needs
+    /// from `anchor`: max(k L/2, k B/2) (|ψ − ψ_a| + turn) bounds every |Δu|. A stage within
+    /// [`ROTATION_LIMIT`] of the anchor everywhere rotates every component; beyond it, blocks
+    /// past the limit are evaluated afresh.
+    pub fn rotation_bound(&self, anchor: &HullPhasors, psi: f64, turn: f64) -> f64 {
+        self.max_k_half * ((psi - anchor.psi).abs() + turn)
     }
 
     /// Set `anchor` to this table's hull phasors at heading ψ (rad), reusing its storage.
@@ -162,7 +160,7 @@ impl FroudeKrylovTable {
     /// Loads [X Y Z K M N] (N, N·m) at time t (s) on the hull at NED (x, y) (m) with heading ψ (rad).
     pub fn loads(&self, t: f64, x: f64, y: f64, psi: f64) -> [f64; 6] {
         let (sin_psi, cos_psi) = psi.sin_cos();
-        dispatch(LoadsKernel { table: self, anchor: None, t, x, y, cos_psi, sin_psi })
+        dispatch(LoadsKernel { table: self, anchor: None, at_anchor: false, t, x, y, cos_psi, sin_psi })
     }
 
     /// [`FroudeKrylovTable::loads`] with the hull phasors rotated from `anchor` (a heading near
@@ -170,8 +168,9 @@ impl FroudeKrylovTable {
     /// component replaced by short polynomials.
     pub fn loads_near(&self, anchor: &HullPhasors, t: f64, x: f64, y: f64, psi: f64) -> [f64; 6] {
         let (sin_psi, cos_psi) = psi.sin_cos();
+        let at_anchor = psi == anchor.psi;
         let anchor = (anchor.blocks.len() == self.blocks.len()).then_some(anchor);
-        dispatch(LoadsKernel { table: self, anchor, t, x, y, cos_psi, sin_psi })
+        dispatch(LoadsKernel { table: self, anchor, at_anchor, t, x, y, cos_psi, sin_psi })
     }
 
     /// Elevation ζ = Σ A cos θ (m) at time t (s) and NED (x, y) (m).
@@ -188,15 +187,33 @@ fn phase<I: Isa>(isa: I, b: &Block, o: usize, t: f64, x: f64, y: f64) -> Lanes<I
     l(&b.omega).mul_add(t, l(&b.phase)) - l(&b.k_north).mul_add(x, l(&b.k_east) * y)
 }
 
-/// The hull arguments u_x = k L/2 cos χ, u_y = k B/2 sin χ (χ = μ − ψ by the difference
-/// formulas) of lanes `o..o + W` of block `b`.
+/// (L/2 cos ψ, L/2 sin ψ, B/2 cos ψ, B/2 sin ψ) of a stage's heading ψ in every lane.
+#[derive(Clone, Copy)]
+struct Heading<I: Isa> {
+    lc: Lanes<I>,
+    ls: Lanes<I>,
+    bc: Lanes<I>,
+    bs: Lanes<I>,
+}
+
+impl<I: Isa> Heading<I> {
+    #[inline(always)]
+    fn new(isa: I, tb: &FroudeKrylovTable, cos_psi: f64, sin_psi: f64) -> Self {
+        Heading {
+            lc: Lanes::splat(isa, tb.half_l * cos_psi),
+            ls: Lanes::splat(isa, tb.half_l * sin_psi),
+            bc: Lanes::splat(isa, tb.half_b * cos_psi),
+            bs: Lanes::splat(isa, tb.half_b * sin_psi),
+        }
+    }
+}
+
+/// The hull arguments u_x = L/2 (k_N cos ψ + k_E sin ψ) = k L/2 cos χ and
+/// u_y = B/2 (k_E cos ψ − k_N sin ψ) = k B/2 sin χ (χ = μ − ψ) of lanes `o..o + W` of block `b`.
 #[inline(always)]
-fn hull_arguments<I: Isa>(isa: I, b: &Block, o: usize, cos_psi: Lanes<I>, sin_psi: Lanes<I>) -> (Lanes<I>, Lanes<I>) {
-    let l = |a: &[f64; BLOCK]| Lanes::load(isa, &a[o..]);
-    let (cos_mu, sin_mu) = (l(&b.cos_mu), l(&b.sin_mu));
-    let cos_chi = cos_mu.mul_add(cos_psi, sin_mu * sin_psi);
-    let sin_chi = sin_mu.mul_add(cos_psi, -(cos_mu * sin_psi));
-    (l(&b.k_half_l) * cos_chi, l(&b.k_half_b) * sin_chi)
+fn hull_arguments<I: Isa>(isa: I, b: &Block, o: usize, h: Heading<I>) -> (Lanes<I>, Lanes<I>) {
+    let (kn, ke) = (Lanes::load(isa, &b.k_north[o..]), Lanes::load(isa, &b.k_east[o..]));
+    (kn.mul_add(h.lc, ke * h.ls), ke.mul_add(h.bc, -(kn * h.bs)))
 }
 
 /// (sin(u_a + d), cos(u_a + d)) from s = sin u_a, c = cos u_a and |d| ≤ [`ROTATION_LIMIT`]:
@@ -237,6 +254,8 @@ fn e_and_g<I: Isa>(u: Lanes<I>, s: Lanes<I>, co: Lanes<I>, two_c: f64, c_sq: f64
 struct LoadsKernel<'a> {
     table: &'a FroudeKrylovTable,
     anchor: Option<&'a HullPhasors>,
+    /// ψ is the anchor's heading: its phasors are the stage's, as they are.
+    at_anchor: bool,
     t: f64,
     x: f64,
     y: f64,
@@ -263,7 +282,7 @@ impl LaneKernel for LoadsKernel<'_> {
         // the sums in six locals (an array of them is kept in memory, its updates chained
         // through store forwarding)
         let (mut ax, mut ay, mut az, mut ak, mut am, mut an) = (zero, zero, zero, zero, zero, zero);
-        let (cos_psi, sin_psi) = (Lanes::splat(isa, self.cos_psi), Lanes::splat(isa, self.sin_psi));
+        let heading = Heading::new(isa, tb, self.cos_psi, self.sin_psi);
         let mut coefficients = [[[0.0; BLOCK]; 6]; CHUNK];
         for (ci, blocks) in tb.blocks.chunks(CHUNK).enumerate() {
             // pass 1: the hull coefficients (the heading's part)
@@ -271,7 +290,7 @@ impl LaneKernel for LoadsKernel<'_> {
                 let anchor = self.anchor.map(|a| &a.blocks[ci * CHUNK + j]);
                 let mut o = 0;
                 while o < BLOCK {
-                    hull_coefficients(isa, tb, b, anchor, o, cos_psi, sin_psi, &mut coefficients[j]);
+                    hull_coefficients(isa, tb, b, anchor, self.at_anchor, o, heading, &mut coefficients[j]);
                     o += I::W;
                 }
             }
@@ -311,8 +330,9 @@ impl LaneKernel for LoadsKernel<'_> {
 }
 
 /// The hull coefficients (see [`HullCoefficients`]) of lanes `o..o + W` of block `b` at the
-/// heading (cos ψ, sin ψ) into `out`: the phasors of u_x and u_y rotated from `anchor` where
-/// every lane is within [`ROTATION_LIMIT`] of it, else evaluated afresh; E and G with one
+/// stage's `heading` into `out`: the phasors of u_x and u_y the anchor's at its heading
+/// (`at_anchor`), rotated from it where every lane is within [`ROTATION_LIMIT`] of it, else
+/// evaluated afresh; E and G with one
 /// division where no |u| is below 10⁻⁴, else by [`e_and_g`] with its series.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
@@ -321,26 +341,32 @@ fn hull_coefficients<I: Isa>(
     tb: &FroudeKrylovTable,
     b: &Block,
     anchor: Option<&PhasorBlock>,
+    at_anchor: bool,
     o: usize,
-    cos_psi: Lanes<I>,
-    sin_psi: Lanes<I>,
+    heading: Heading<I>,
     out: &mut HullCoefficients,
 ) {
     // no closure around lane arithmetic here (see vesselsim_core::fleet::lanes)
     let l = |a: &[f64; BLOCK]| Lanes::load(isa, &a[o..]);
-    let (ux, uy) = hull_arguments(isa, b, o, cos_psi, sin_psi);
-    let mut near = None;
-    if let Some(a) = anchor {
-        let (dx, dy) = (ux - l(&a.ux), uy - l(&a.uy));
-        let limit = Lanes::splat(isa, ROTATION_LIMIT);
-        if !(!dx.abs().le(limit) | !dy.abs().le(limit)).any() {
-            near = Some((a, dx, dy));
+    let (ux, sx, cx, uy, sy, cy) = match anchor {
+        Some(a) if at_anchor => (l(&a.ux), l(&a.sx), l(&a.cx), l(&a.uy), l(&a.sy), l(&a.cy)),
+        _ => {
+            let (ux, uy) = hull_arguments(isa, b, o, heading);
+            let mut near = None;
+            if let Some(a) = anchor {
+                let (dx, dy) = (ux - l(&a.ux), uy - l(&a.uy));
+                let limit = Lanes::splat(isa, ROTATION_LIMIT);
+                if !(!dx.abs().le(limit) | !dy.abs().le(limit)).any() {
+                    near = Some((a, dx, dy));
+                }
+            }
+            let [(sx, cx), (sy, cy)] = if let Some((a, dx, dy)) = near {
+                [rotate(l(&a.sx), l(&a.cx), dx), rotate(l(&a.sy), l(&a.cy), dy)]
+            } else {
+                sin_cos_n([ux, uy])
+            };
+            (ux, sx, cx, uy, sy, cy)
         }
-    }
-    let [(sx, cx), (sy, cy)] = if let Some((a, dx, dy)) = near {
-        [rotate(l(&a.sx), l(&a.cx), dx), rotate(l(&a.sy), l(&a.cy), dy)]
-    } else {
-        sin_cos_n([ux, uy])
     };
     let small = Lanes::splat(isa, 1e-4);
     let (ex, gx, ey, gy) = if (!small.le(ux.abs()) | !small.le(uy.abs())).any() {
@@ -379,11 +405,11 @@ impl LaneKernel for AnchorKernel<'_> {
 
     #[inline(always)]
     fn run<I: Isa>(self, isa: I) {
-        let (cos_psi, sin_psi) = (Lanes::splat(isa, self.cos_psi), Lanes::splat(isa, self.sin_psi));
+        let heading = Heading::new(isa, self.table, self.cos_psi, self.sin_psi);
         for (b, a) in self.table.blocks.iter().zip(self.out.iter_mut()) {
             let mut o = 0;
             while o < BLOCK {
-                let (ux, uy) = hull_arguments(isa, b, o, cos_psi, sin_psi);
+                let (ux, uy) = hull_arguments(isa, b, o, heading);
                 let [(sx, cx), (sy, cy)] = sin_cos_n([ux, uy]);
                 ux.store(&mut a.ux[o..]);
                 sx.store(&mut a.sx[o..]);
@@ -487,7 +513,16 @@ mod tests {
                 for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
                     let got = dispatch_at(
                         level,
-                        LoadsKernel { table: &tb, anchor: None, t, x, y, cos_psi: psi.cos(), sin_psi: psi.sin() },
+                        LoadsKernel {
+                            table: &tb,
+                            anchor: None,
+                            at_anchor: false,
+                            t,
+                            x,
+                            y,
+                            cos_psi: psi.cos(),
+                            sin_psi: psi.sin(),
+                        },
                     );
                     for i in 0..6 {
                         assert!(
@@ -562,13 +597,15 @@ mod tests {
                 // 2e-3 (some blocks rotated, some afresh) and 0.5 rad (all afresh) away
                 for d_psi in [0.0, 1e-4, -2e-3, 0.5] {
                     tb.anchor_at(psi - d_psi, &mut anchor);
-                    assert_eq!(tb.needs_anchor(Some(&anchor), psi), tb.max_k_half * d_psi.abs() > 0.5 * ROTATION_LIMIT);
+                    let bound = tb.rotation_bound(&anchor, psi, 1e-3);
+                    assert!((bound - tb.max_k_half * (d_psi.abs() + 1e-3)).abs() <= 1e-12 * bound);
                     for level in [SimdLevel::Baseline, SimdLevel::Avx2Fma, SimdLevel::Avx512] {
                         let got = dispatch_at(
                             level,
                             LoadsKernel {
                                 table: &tb,
                                 anchor: Some(&anchor),
+                                at_anchor: d_psi == 0.0,
                                 t,
                                 x,
                                 y,

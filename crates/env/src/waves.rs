@@ -2,7 +2,7 @@
 //! frequencies and phases, and the elevation at a (moving) point (environment.md §3).
 
 use crate::current::standard_normal;
-use crate::froude_krylov_sum::{FroudeKrylovTable, HullPhasors};
+use crate::froude_krylov_sum::{FroudeKrylovTable, HullPhasors, ROTATION_LIMIT};
 use crate::quadrature::integrate;
 use std::sync::Arc;
 use vesselsim_core::disturbance::Disturbance;
@@ -208,8 +208,12 @@ pub struct WaveElevation {
     /// The drift's unit-variance Gauss–Markov states ξ_j (d̃_j = D_j ξ_j), this vessel's own.
     xi: [f64; 3],
     /// This vessel's hull phasors at a recent step's heading (set by `begin_step`), so the
-    /// stages rotate them rather than evaluate them afresh.
+    /// stages rotate them rather than evaluate them afresh, and whether this step uses them
+    /// (not while the vessel turns too fast for the rotations).
     anchor: Option<HullPhasors>,
+    use_anchor: bool,
+    /// The step (s), from `advance`.
+    dt: f64,
 }
 
 impl WaveElevation {
@@ -231,6 +235,8 @@ impl WaveElevation {
             drift: None,
             xi: [0.0; 3],
             anchor: None,
+            use_anchor: false,
+            dt: 0.0,
         }
     }
 
@@ -278,6 +284,7 @@ impl WaveElevation {
             Some(crate::wave_loads::BoxHull { length, beam, draft, depth: None, rho: 1025.0, g: crate::spectra::G });
         self.fk = self.fk_table();
         self.anchor = None;
+        self.use_anchor = false;
         self
     }
 
@@ -313,6 +320,7 @@ impl WaveElevation {
         )));
         self.fk = self.fk_table();
         self.anchor = None;
+        self.use_anchor = false;
     }
 
     /// The realisation, once drawn.
@@ -327,6 +335,7 @@ impl Disturbance for WaveElevation {
     }
 
     fn advance(&mut self, _t: f64, dt: f64, rng: &mut dyn RngCore) {
+        self.dt = dt;
         if self.field.is_none() {
             self.realise(rng);
         }
@@ -344,18 +353,27 @@ impl Disturbance for WaveElevation {
         true
     }
 
-    fn begin_step(&mut self, _t: f64, eta: &[f64; 6], _nu: &[f64; 6]) {
-        if let Some(table) = &self.fk {
-            if table.needs_anchor(self.anchor.as_ref(), eta[5]) {
-                table.anchor_at(eta[5], self.anchor.get_or_insert_with(HullPhasors::default));
-            }
+    fn uses_begin_step(&self) -> bool {
+        self.hull.is_some()
+    }
+
+    /// Keep the anchor while this step's stages stay within the rotation limit of it (heading
+    /// change over the step taken as |r| dt); else move it to this heading if the step's turn
+    /// uses at most half the limit; else evaluate this step's hull phasors afresh.
+    fn begin_step(&mut self, _t: f64, eta: &[f64; 6], nu: &[f64; 6]) {
+        let Some(table) = &self.fk else { return };
+        let (psi, turn) = (eta[5], nu[5].abs() * self.dt);
+        let keep = self.anchor.as_ref().is_some_and(|a| table.rotation_bound(a, psi, turn) <= ROTATION_LIMIT);
+        self.use_anchor = keep || table.max_k_half() * turn <= 0.5 * ROTATION_LIMIT;
+        if !keep && self.use_anchor {
+            table.anchor_at(psi, self.anchor.get_or_insert_with(HullPhasors::default));
         }
     }
 
     fn add_loads(&self, t: f64, eta: &[f64; 6], _nu: &[f64; 6], loads: &mut Loads) {
         if self.hull.is_some() {
             let tau = match (&self.fk, &self.anchor) {
-                (Some(table), Some(a)) => table.loads_near(a, t, eta[0], eta[1], eta[5]),
+                (Some(table), Some(a)) if self.use_anchor => table.loads_near(a, t, eta[0], eta[1], eta[5]),
                 _ => self.box_loads(t, eta[0], eta[1], eta[5]),
             };
             for (l, v) in loads.tau.iter_mut().zip(tau) {
@@ -523,8 +541,16 @@ mod tests {
         // a step begun 1e-5 rad on keeps the anchor; one begun 0.3 rad on moves it there
         w.begin_step(0.1, &[eta[0], eta[1], 0.0, 0.0, 0.0, eta[5] + 1e-5], &[0.0; 6]);
         assert_eq!(w.anchor.as_ref().unwrap().heading(), first);
+        assert!(w.use_anchor);
         w.begin_step(0.2, &[eta[0], eta[1], 0.0, 0.0, 0.0, eta[5] + 0.3], &[0.0; 6]);
         assert_eq!(w.anchor.as_ref().unwrap().heading(), eta[5] + 0.3);
+        // turning at 0.5 rad/s (0.05 rad a step, past the limit): afresh, exactly box_loads
+        let pose = [eta[0], eta[1], 0.0, 0.0, 0.0, eta[5] + 0.3];
+        w.begin_step(0.3, &pose, &[0.0, 0.0, 0.0, 0.0, 0.0, 0.5]);
+        assert!(!w.use_anchor);
+        let mut loads = Loads::ZERO;
+        w.add_loads(12.5, &pose, &[0.0; 6], &mut loads);
+        assert_eq!(loads.tau, w.box_loads(12.5, pose[0], pose[1], pose[5]));
     }
 
     #[test]

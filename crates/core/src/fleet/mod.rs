@@ -623,10 +623,13 @@ fn environment_stage<V: Vessel>(model: &V, slot: &mut VesselSlot<V>, t: f64, dt:
     held.varying = false;
     // bit i < 63: disturbance i holds its loads; bit 63: one of the others does (asked again)
     let mut holding = 0u64;
-    let (eta, nu) = (model.eta(x), model.nu(x));
+    let mut pose = None;
     for (i, d) in slot.disturbances.iter_mut().enumerate() {
         d.advance(t, dt, &mut slot.rng);
-        d.begin_step(t, &eta, &nu);
+        if d.uses_begin_step() {
+            let (eta, nu) = *pose.get_or_insert_with(|| (model.eta(x), model.nu(x)));
+            d.begin_step(t, &eta, &nu);
+        }
         if d.loads_vary_within_step() {
             held.varying = true;
         } else {
@@ -634,6 +637,7 @@ fn environment_stage<V: Vessel>(model: &V, slot: &mut VesselSlot<V>, t: f64, dt:
         }
     }
     if holding != 0 {
+        let (eta, nu) = pose.unwrap_or_else(|| (model.eta(x), model.nu(x)));
         for (i, d) in slot.disturbances.iter().enumerate() {
             let holds = if i < 63 { holding & (1 << i) != 0 } else { !d.loads_vary_within_step() };
             if holds {
