@@ -101,6 +101,9 @@ struct TrialArgs {
     /// Print the metrics as JSON.
     #[arg(long)]
     json: bool,
+    /// imo: exit with status 1 unless every criterion was judged and passed.
+    #[arg(long)]
+    check: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -201,7 +204,7 @@ pub fn main_with_args(args: Vec<String>) -> i32 {
         }
     };
     match dispatch(cli.command) {
-        Ok(()) => 0,
+        Ok(code) => code,
         Err(e) => {
             eprintln!("vesselsim: error: {e}");
             match e {
@@ -212,11 +215,13 @@ pub fn main_with_args(args: Vec<String>) -> i32 {
     }
 }
 
-fn dispatch(cmd: Command) -> Result<(), Error> {
+/// Run one command; Ok(exit code): 0, or 1 where `trial imo --check` found a criterion failed
+/// or not assessed.
+fn dispatch(cmd: Command) -> Result<i32, Error> {
     match cmd {
         Command::List { json } => {
             list(json);
-            Ok(())
+            Ok(0)
         }
         Command::Run { scenario, out, threads, seed, results, only, shard, no_record, force, json, quiet } => {
             let (sc, out) = match scenario {
@@ -230,7 +235,7 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
             } else {
                 print_summary(&sc, &summary);
             }
-            Ok(())
+            Ok(0)
         }
         Command::Trial(args) => {
             let TrialArgs {
@@ -254,6 +259,7 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
                 csv,
                 force,
                 json,
+                check,
             } = *args;
             let method: Method = integrator
                 .parse()
@@ -262,6 +268,9 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
                 return Err(Error::Param(crate::params::ParamError::new("dt", format!("value {dt} must be > 0"))));
             }
             let kind: crate::trial::TrialKind = kind.parse().map_err(Error::from)?;
+            if check && kind != crate::trial::TrialKind::Imo {
+                return Err(Error::Param(crate::params::ParamError::new("check", "only for the imo trial")));
+            }
             let model = crate::trial::TrialModel::new(&vessel, &parse_params(&params)?)?;
             let mut req = crate::trial::TrialRequest::new(kind);
             req.base.config = StepConfig { dt, method };
@@ -304,7 +313,17 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
                     out!("  trajectory   {}", path.display());
                 }
             }
-            Ok(())
+            match &outcome.report {
+                crate::trial::TrialReport::Imo(r) if check && !r.passes() => {
+                    let failed = r.criteria.iter().filter(|c| !c.pass).count();
+                    eprintln!(
+                        "vesselsim: imo --check: {failed} criteria failed, {} not assessed",
+                        r.not_assessed.len()
+                    );
+                    Ok(1)
+                }
+                _ => Ok(0),
+            }
         }
         Command::Bench {
             scenario,
@@ -347,7 +366,7 @@ fn dispatch(cmd: Command) -> Result<(), Error> {
                 }
             };
             print_bench(&r, json);
-            Ok(())
+            Ok(0)
         }
     }
 }
@@ -518,6 +537,9 @@ fn print_trial(vessel: &str, req: &crate::trial::TrialRequest, report: &crate::t
                     c.unit,
                     if c.pass { "pass" } else { "FAIL" }
                 );
+            }
+            for n in &r.not_assessed {
+                out!("  {:<62} {:>10} {:>17}  n/a: {}", n.criterion, "-", "", n.reason);
             }
         }
     }

@@ -28,6 +28,21 @@ impl ParamValue {
     }
 }
 
+/// The value as a user wrote it: `3.5`, `[1, 2]`, `"karman"`, `true` (for error messages).
+impl std::fmt::Display for ParamValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ParamValue::Number(x) => write!(f, "{x}"),
+            ParamValue::List(v) => {
+                let items: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+                write!(f, "[{}]", items.join(", "))
+            }
+            ParamValue::Text(t) => write!(f, "{t:?}"),
+            ParamValue::Bool(b) => write!(f, "{b}"),
+        }
+    }
+}
+
 /// Parameters by name.
 pub type ParamMap = BTreeMap<String, ParamValue>;
 

@@ -159,6 +159,30 @@ fn mariner_imo_verdict() {
         assert_eq!(c.pass, !c.name.contains("tactical"), "{c:?}");
     }
     assert_eq!(r.criteria.len(), 6);
+    // the stop is not judged, and the report says why
+    assert_eq!(r.not_assessed.len(), 1);
+    assert_eq!(r.not_assessed[0].criterion, "stopping ability: track reach");
+    assert_eq!(r.not_assessed[0].reason, "'mariner' has no shaft command: no stopping test");
+    assert!(!r.passes());
+}
+
+#[test]
+fn imo_for_a_ship_without_astern_reports_the_crash_stop_not_applicable() {
+    // the container model needs the shaft turning ahead (n > 0): its shaft command goes from 0,
+    // so the crash stop (full astern) is not run — it used to command -160 rpm and diverge
+    let r = trial::imo(
+        &ship("container").maker(),
+        &TrialSpec::new(Manoeuvre::Turn { rudder: 0.0 }, 1.0),
+        None,
+        1200.0,
+        600.0,
+    )
+    .unwrap();
+    assert!(r.stopping.is_none());
+    assert_eq!(r.criteria.len(), 6, "{:?}", r.criteria);
+    let na = &r.not_assessed;
+    assert_eq!(na.len(), 1, "{na:?}");
+    assert!(na[0].reason.contains("no astern propulsion (n_c_rpm: its lower limit is 0)"), "{na:?}");
 }
 
 #[test]
@@ -291,6 +315,8 @@ fn imo_for_a_ship_with_a_shaft_includes_the_stopping_test() {
     assert_eq!(stop.limit, 15.0 * 304.8);
     assert!(stop.pass && r.stopping.unwrap().track_reach == Some(stop.value));
     assert_eq!(r.criteria.len(), 7);
+    assert!(r.not_assessed.is_empty(), "{:?}", r.not_assessed);
+    assert_eq!(r.passes(), r.criteria.iter().all(|c| c.pass));
 }
 
 /// The tanker's trials as the spec runs them (in [`tanker_200m`]): from the design speed 8.23 m/s.

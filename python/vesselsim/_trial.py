@@ -79,7 +79,8 @@ def trial(
         ``head_reach``, ``lateral_deviation``; pullout: ``starboard`` and ``port`` {rudder_deg,
         r_release_deg_s, r_end_deg_s}, ``residual_difference_deg_s``; spiral: ``points``
         [{rudder_deg, r_deg_s, r_dot_deg_s2}]; imo: ``criteria`` [{name, unit, value, limit,
-        pass}] and the trials), and for turn, zigzag and stop ``trajectory``: numpy arrays ``t``,
+        pass}], ``not_assessed`` [{criterion, reason}] (a trial the craft cannot perform, or a
+        value not reached) and the trials), and for turn, zigzag and stop ``trajectory``: numpy arrays ``t``,
         ``x``, ``y``, ``psi``, ``u``, ``v``, ``r``, ``rudder_command``, ``rudder`` (SI, rad).
 
     Examples
@@ -90,8 +91,11 @@ def trial(
     >>> zz = trial("zigzag", rudder_deg=20.0)
     >>> round(zz["first_overshoot_deg"], 3)
     7.785
-    >>> [c["pass"] for c in trial("imo")["criteria"]]
+    >>> imo = trial("imo")
+    >>> [c["pass"] for c in imo["criteria"]]
     [True, False, True, True, True, True]
+    >>> imo["not_assessed"][0]["reason"]
+    "'mariner' has no shaft command: no stopping test"
     """
     text, trajectory = _native.run_trial(
         kind, vessel, rudder_deg, switch_deg, duration, float(dt), integrator, params, initial, inputs, length,

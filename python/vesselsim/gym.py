@@ -170,8 +170,12 @@ class HeadingEnv(VectorEnv):
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """Hold each rudder command for one control interval and advance every ship."""
         a = np.asarray(actions, dtype=np.float64)
-        if a.size != self.num_envs or not np.all(np.isfinite(a)):
-            raise ValueError(f"actions: expected finite values of shape ({self.num_envs}, 1), got {np.shape(actions)}")
+        if a.size != self.num_envs:
+            raise ValueError(f"actions: expected shape ({self.num_envs}, 1), got {np.shape(actions)}")
+        bad = np.flatnonzero(~np.isfinite(a.reshape(-1)))
+        if bad.size:
+            i = int(bad[0])
+            raise ValueError(f"actions[{i}] = {a.reshape(-1)[i]}: must be finite ({bad.size} non-finite in all)")
         a = np.clip(a.reshape(self.num_envs), -1.0, 1.0)
         u = self.fleet.inputs
         u[:, self._channel] = a * self._rudder_max

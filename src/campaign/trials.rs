@@ -124,11 +124,14 @@ pub fn run_trials(
     };
     let rows = match threads {
         Some(t) => rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
+            .num_threads(vesselsim_core::threads::check_threads("threads", t)?)
             .build()
             .map_err(|e| Error::Param(ParamError::new("threads", e.to_string())))?
             .install(run),
-        None => run(),
+        None => {
+            vesselsim_core::threads::check_rayon_num_threads()?;
+            run()
+        }
     };
     rows.into_iter().collect()
 }

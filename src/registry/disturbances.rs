@@ -137,7 +137,7 @@ fn build_gm_current(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
         None => Limiter::Reflect,
         Some(crate::params::ParamValue::Text(t)) if t == "reflect" => Limiter::Reflect,
         Some(crate::params::ParamValue::Text(t)) if t == "clamp" => Limiter::Clamp,
-        Some(other) => return Err(ParamError::new("limiter", format!("{other:?}: allowed \"reflect\", \"clamp\""))),
+        Some(other) => return Err(ParamError::new("limiter", format!("{other}: allowed \"reflect\", \"clamp\""))),
     };
     let v = |name: &str| number_of(p, spec_named(GM_CURRENT_PARAMS, name));
     GaussMarkovCurrent::new(
@@ -328,7 +328,7 @@ fn build_wind(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
             })
         }
         Some(other) => {
-            return Err(ParamError::new("coefficients", format!("{other:?}: allowed \"isherwood\", \"blendermann\"")))
+            return Err(ParamError::new("coefficients", format!("{other}: allowed \"isherwood\", \"blendermann\"")))
         }
     };
     let gust = match p.get("gust") {
@@ -337,7 +337,7 @@ fn build_wind(p: &ParamMap) -> Result<Box<dyn Disturbance>, ParamError> {
         Some(crate::params::ParamValue::Text(t)) if t == "davenport" => Some(GustSpectrum::Davenport),
         Some(crate::params::ParamValue::Text(t)) if t == "norsok" => Some(GustSpectrum::Norsok),
         Some(other) => {
-            return Err(ParamError::new("gust", format!("{other:?}: allowed \"harris\", \"davenport\", \"norsok\"")))
+            return Err(ParamError::new("gust", format!("{other}: allowed \"harris\", \"davenport\", \"norsok\"")))
         }
     };
     let (speed, direction) = (v("speed")?, v("direction_deg")? * DEG);
@@ -406,7 +406,7 @@ pub fn is_shared(params: &ParamMap) -> Result<bool, ParamError> {
     match params.get("shared") {
         None => Ok(false),
         Some(crate::params::ParamValue::Bool(b)) => Ok(*b),
-        Some(other) => Err(ParamError::new("shared", format!("{other:?}: must be true or false"))),
+        Some(other) => Err(ParamError::new("shared", format!("{other}: must be true or false"))),
     }
 }
 

@@ -147,6 +147,21 @@ mod tests {
     }
 
     #[test]
+    fn a_wrong_choice_is_named_as_the_user_wrote_it() {
+        use crate::params::ParamValue::{Bool, Number as N, Text};
+        let msg = |kv: &[(&str, crate::params::ParamValue)]| match disturbance("wind", &pm(kv)) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("{kv:?} accepted"),
+        };
+        assert_eq!(
+            msg(&[("speed", N(10.0)), ("gust", Text("karman".into()))]),
+            "gust: \"karman\": allowed \"harris\", \"davenport\", \"norsok\""
+        );
+        assert!(msg(&[("speed", N(10.0)), ("gust", N(2.5))]).starts_with("gust: 2.5: allowed"));
+        assert!(msg(&[("speed", N(10.0)), ("coefficients", Bool(true))]).starts_with("coefficients: true: allowed"));
+    }
+
+    #[test]
     fn current_profiles_are_averaged_over_the_draft() {
         use crate::params::ParamValue::{Number as N, Text};
         // environment.md §8.7: 1/7 law v0 = 1, d = 100, T = 10 -> 0.992643007151215;

@@ -353,13 +353,17 @@ impl Scenario {
         };
         let threads = match &sim.threads {
             None => None,
-            Some(s) if (1..=1024).contains(s.get_ref()) => Some(*s.get_ref() as usize),
             Some(s) => {
-                return Err(ctx.err(
-                    s.span(),
-                    "simulation.threads",
-                    format!("value {} out of range [1, 1024]", s.get_ref()),
-                ))
+                let max = vesselsim_core::threads::max_threads();
+                let n = *s.get_ref();
+                if !(1..=max as i64).contains(&n) {
+                    return Err(ctx.err(
+                        s.span(),
+                        "simulation.threads",
+                        format!("value {n} out of range [1, {max}] (4 per logical CPU of this machine, at least 8)"),
+                    ));
+                }
+                Some(n as usize)
             }
         };
         if file.fleet.is_empty() {
@@ -721,7 +725,7 @@ fn overrides(
                 return Err(ctx.param_err(
                     &t.span(),
                     prefix,
-                    ParamError::new(k.clone(), format!("expected a finite number, found {other:?}")),
+                    ParamError::new(k.clone(), format!("expected a finite number, found {other}")),
                 ))
             }
         }

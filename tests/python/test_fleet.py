@@ -252,6 +252,20 @@ def test_env_spectra_over_numpy_arrays():
         env.jonswap(w, 3.0, 9.0, normalisation="approx")
 
 
+def test_env_functions_reject_what_no_sea_has():
+    from vesselsim import env
+
+    # ω = 0 in finite depth is k = 0 (was 0/0 = NaN); a non-finite ω is named by its index
+    np.testing.assert_allclose(env.wave_number([0.0, 0.5], depth=10.0), [0.0, 0.0527289030928361], rtol=1e-12)
+    with pytest.raises(vesselsim.ParameterError, match=r"omega\[1\] = nan: must be finite"):
+        env.wave_number([0.5, float("nan")])
+    # a peak period of 1e300 s used to run the quadratures to their interval budget (seconds,
+    # uninterruptible); now it is refused at once, naming the allowed range
+    for call in (lambda: env.jonswap_moment(3.0, 1e300, 3.3, 0), lambda: env.wave_filter_lambda(1e300, 9.0)):
+        with pytest.raises(vesselsim.ParameterError, match="allowed"):
+            call()
+
+
 def test_waves_record_the_elevation(tmp_path):
     sc = {
         "simulation": {"dt": 0.5, "duration": 100.0, "seed": 2},
@@ -412,3 +426,28 @@ def test_a_new_fleet_holds_the_nominal_actuators():
     assert vesselsim.Fleet("remus100", n=1).inputs[0, 2] == 1000.0
     d = vesselsim.describe("tanker")
     assert d["shaft"] == {"command": "n_c_rpm", "state": "n_rpm"} and d["nominal_input"] == [0.0, 80.0]
+
+
+def test_thread_counts_are_checked():
+    import subprocess
+    import sys
+
+    # a thousand-fold count is refused before any thread is spawned, naming the limit
+    with pytest.raises(vesselsim.ParameterError, match=r"threads = 100000 is out of range: 1\.\.="):
+        vesselsim.Fleet("mariner", n=2, threads=100_000)
+    assert vesselsim.Fleet("mariner", n=2, threads=2).n == 2
+    # RAYON_NUM_THREADS, which rayon ignores when it is not a number, is checked (in a child
+    # process: the variable is read once per process)
+    code = "import vesselsim\ntry:\n    vesselsim.Fleet('mariner', n=1)\nexcept vesselsim.ParameterError as e:\n    print(e)\n"
+    for value, expected in [("abc", "RAYON_NUM_THREADS: \"abc\" is not a thread count"), ("2", "")]:
+        env = {**__import__("os").environ, "RAYON_NUM_THREADS": value}
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+        assert out.stdout.strip().startswith(expected) and (expected or out.stdout.strip() == ""), out
+
+
+def test_a_state_outside_the_model_says_why():
+    f = vesselsim.Fleet("mariner", n=2)
+    x = f.state.copy()
+    x[1, 0] = 0.0  # u = 0: the prime-system Mariner divides by U
+    with pytest.raises(vesselsim.ParameterError, match=r"state of vessel 1: speed through the water U = 0"):
+        f.set_state(x)

@@ -277,9 +277,26 @@ pub struct ImoTrials {
     pub track_reach: Option<f64>,
 }
 
+/// The names of the IMO criteria whose trial value is missing in `trials`, in the order of
+/// [`imo_criteria`].
+pub fn imo_missing(trials: &ImoTrials) -> Vec<&'static str> {
+    imo_rows(1.0, 1.0, trials).iter().filter(|r| r.2.is_none()).map(|r| r.0).collect()
+}
+
 /// The IMO MSC.137(76) criteria (§12.3) for ship length `length` (m) at test speed `speed`
-/// (m/s), each with its value, limit and pass/fail; criteria whose trial is missing are left out.
+/// (m/s), each with its value, limit and pass/fail; criteria whose trial is missing are left out
+/// (see [`imo_missing`]).
 pub fn imo_criteria(length: f64, speed: f64, trials: &ImoTrials) -> Vec<Criterion> {
+    imo_rows(length, speed, trials)
+        .iter()
+        .filter_map(|&(name, unit, value, limit)| {
+            value.map(|v| Criterion { name, unit, value: v, limit, pass: v <= limit })
+        })
+        .collect()
+}
+
+/// (name, unit, value, limit) of every IMO criterion.
+fn imo_rows(length: f64, speed: f64, trials: &ImoTrials) -> [(&'static str, &'static str, Option<f64>, f64); 7] {
     let lv = length / speed;
     let (first10, second10) = if lv < 10.0 {
         (10.0, 25.0)
@@ -288,7 +305,7 @@ pub fn imo_criteria(length: f64, speed: f64, trials: &ImoTrials) -> Vec<Criterio
     } else {
         (20.0, 40.0)
     };
-    let rows = [
+    [
         ("turning ability: advance", "m", trials.advance, 4.5 * length),
         ("turning ability: tactical diameter", "m", trials.tactical_diameter, 5.0 * length),
         (
@@ -301,12 +318,7 @@ pub fn imo_criteria(length: f64, speed: f64, trials: &ImoTrials) -> Vec<Criterio
         ("yaw checking: 10/10 second overshoot", "deg", trials.zz10_overshoots_deg.1, second10),
         ("yaw checking: 20/20 first overshoot", "deg", trials.zz20_first_overshoot_deg, 25.0),
         ("stopping ability: track reach", "m", trials.track_reach, 15.0 * length),
-    ];
-    rows.iter()
-        .filter_map(|&(name, unit, value, limit)| {
-            value.map(|v| Criterion { name, unit, value: v, limit, pass: v <= limit })
-        })
-        .collect()
+    ]
 }
 
 /// Norrbin's measure of manoeuvrability P = K'(1 − T' + T' e^{−1/T'}) with K' = K L/U, T' = T U/L

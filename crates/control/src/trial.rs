@@ -396,16 +396,37 @@ pub struct ImoReport {
     pub zigzag_10_10: ZigZagMetrics,
     /// 20°/20° zig-zag.
     pub zigzag_20_20: ZigZagMetrics,
-    /// Full-astern stopping test, for a model with a shaft command.
+    /// Full-astern stopping test, for a model with astern propulsion (a shaft command whose
+    /// lower limit is negative).
     pub stopping: Option<manoeuvres::Stopping>,
     /// Each criterion with value, limit and pass/fail.
     pub criteria: Vec<manoeuvres::Criterion>,
+    /// The criteria that could not be judged, each with the reason (a trial the model cannot
+    /// perform, or a value the trial did not reach).
+    pub not_assessed: Vec<NotAssessed>,
+}
+
+/// An IMO criterion left unjudged, and why.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct NotAssessed {
+    /// The criterion's name (as in [`manoeuvres::Criterion::name`]).
+    pub criterion: &'static str,
+    /// Why it was not judged.
+    pub reason: String,
+}
+
+impl ImoReport {
+    /// True if every criterion was judged and passed.
+    pub fn passes(&self) -> bool {
+        self.not_assessed.is_empty() && self.criteria.iter().all(|c| c.pass)
+    }
 }
 
 /// Run the IMO set on `base` (vessel, parameters, step, initial state and inputs; its manoeuvre
 /// and duration are replaced): a 35° turn for `turn_duration` s, the 10/10 and 20/20 zig-zags
-/// for `zigzag_duration` s and, for a model with a shaft command, a full-astern stopping test
-/// (u ≤ 0.05 m/s, at most 3600 s); `length` (m) defaults to the model's length.
+/// for `zigzag_duration` s and, for a model with astern propulsion, a full-astern stopping test
+/// (u ≤ 0.05 m/s, at most 3600 s); `length` (m) defaults to the model's length. Criteria that
+/// cannot be judged are listed in [`ImoReport::not_assessed`] with the reason.
 pub fn imo(
     maker: FleetMaker,
     base: &TrialSpec,
@@ -426,22 +447,49 @@ pub fn imo(
     let (_, zz10) = zigzag(maker, &zz(10.0))?;
     let (_, zz20) = zigzag(maker, &zz(20.0))?;
     let speed = run.samples[0].speed();
-    let stop = match info.shaft {
-        Some(_) => Some(stopping(maker, &with(Manoeuvre::Stop { shaft: None }, 3600.0), 0.05)?.1),
-        None => None,
+    // the full-astern stop, where the model has astern propulsion
+    let (stop, no_stop) = match shaft_channel(&info) {
+        Ok((_, Some(lo))) if lo < 0.0 => {
+            (Some(stopping(maker, &with(Manoeuvre::Stop { shaft: None }, 3600.0), 0.05)?.1), None)
+        }
+        Ok((k, lo)) => {
+            let limits = lo.map_or("no lower limit".to_string(), |l| format!("its lower limit is {l}"));
+            (
+                None,
+                Some(format!(
+                    "'{}' has no astern propulsion ({}: {limits}): a crash stop does not apply",
+                    info.name, info.inputs[k].name
+                )),
+            )
+        }
+        Err(_) => (None, Some(format!("'{}' has no shaft command: no stopping test", info.name))),
     };
-    let criteria = manoeuvres::imo_criteria(
-        length,
-        speed,
-        &ImoTrials {
-            advance: turn.advance,
-            tactical_diameter: turn.tactical_diameter,
-            initial_turning_distance: zz10.distance_to_switch,
-            zz10_overshoots_deg: (zz10.first_overshoot_deg, zz10.second_overshoot_deg),
-            zz20_first_overshoot_deg: zz20.first_overshoot_deg,
-            track_reach: stop.and_then(|m| m.track_reach),
-        },
-    );
+    let trials = ImoTrials {
+        advance: turn.advance,
+        tactical_diameter: turn.tactical_diameter,
+        initial_turning_distance: zz10.distance_to_switch,
+        zz10_overshoots_deg: (zz10.first_overshoot_deg, zz10.second_overshoot_deg),
+        zz20_first_overshoot_deg: zz20.first_overshoot_deg,
+        track_reach: stop.and_then(|m| m.track_reach),
+    };
+    let criteria = manoeuvres::imo_criteria(length, speed, &trials);
+    let not_assessed = manoeuvres::imo_missing(&trials)
+        .into_iter()
+        .map(|criterion| {
+            let reason = match criterion {
+                c if c.starts_with("stopping") => match &no_stop {
+                    Some(why) => why.clone(),
+                    None => "the ship did not slow to 0.05 m/s within 3600 s".to_string(),
+                },
+                c if c.starts_with("turning") => format!("the 35 deg turn did not reach it within {turn_duration} s"),
+                c if c.starts_with("initial") => {
+                    format!("the 10/10 zig-zag did not reach it within {zigzag_duration} s")
+                }
+                _ => format!("the zig-zag did not reach it within {zigzag_duration} s"),
+            };
+            NotAssessed { criterion, reason }
+        })
+        .collect();
     Ok(ImoReport {
         length,
         speed,
@@ -450,5 +498,6 @@ pub fn imo(
         zigzag_20_20: zz20,
         stopping: stop,
         criteria,
+        not_assessed,
     })
 }

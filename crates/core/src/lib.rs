@@ -32,6 +32,7 @@ pub mod rigid_body;
 pub mod rng;
 pub mod test_models;
 pub mod test_support;
+pub mod threads;
 pub mod vessel;
 pub mod vessels;
 

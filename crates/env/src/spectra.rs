@@ -117,6 +117,14 @@ pub fn dnv_gamma(hs: f64, tp: f64) -> f64 {
     }
 }
 
+/// The largest H_s (m) a [`Jonswap`] accepts: beyond any sea (the highest measured are about
+/// 30 m), and the spectrum's integrals stay far from overflow.
+pub const JONSWAP_HS_MAX: f64 = 100.0;
+/// The T_p (s) a [`Jonswap`] accepts: from a model basin's ripples to beyond the longest swell,
+/// where the spectrum's integrals (moments, band energies, fits) are well scaled; a T_p of
+/// 10³⁰⁰ s would put ω_p in the subnormal range and no integral could meet its tolerance.
+pub const JONSWAP_TP_RANGE: [f64; 2] = [0.1, 1000.0];
+
 /// A JONSWAP spectrum (§2.5) with its normalisation evaluated once.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Jonswap {
@@ -132,11 +140,12 @@ pub struct Jonswap {
 impl Jonswap {
     /// JONSWAP(H_s, Tp, γ) with `normalisation`; errors unless H_s > 0, Tp > 0 and 1 ≤ γ ≤ 20.
     pub fn new(hs: f64, tp: f64, gamma: f64, normalisation: JonswapNormalisation) -> EnvResult<Self> {
-        if !(hs > 0.0 && hs.is_finite()) {
-            return Err(EnvError::param("hs", format!("hs = {hs}: must be > 0")));
+        if !(hs > 0.0 && hs <= JONSWAP_HS_MAX) {
+            return Err(EnvError::param("hs", format!("hs = {hs}: allowed (0, {JONSWAP_HS_MAX}] m")));
         }
-        if !(tp > 0.0 && tp.is_finite()) {
-            return Err(EnvError::param("tp", format!("tp = {tp}: must be > 0")));
+        if !(JONSWAP_TP_RANGE[0]..=JONSWAP_TP_RANGE[1]).contains(&tp) {
+            let [lo, hi] = JONSWAP_TP_RANGE;
+            return Err(EnvError::param("tp", format!("tp = {tp}: allowed [{lo}, {hi}] s")));
         }
         if !(1.0..=20.0).contains(&gamma) {
             return Err(EnvError::param("gamma", format!("gamma = {gamma}: allowed [1, 20]")));
@@ -299,6 +308,22 @@ mod tests {
     use super::*;
 
     use vesselsim_core::test_support::rel_err as rel;
+
+    #[test]
+    fn jonswap_rejects_seas_outside_its_range() {
+        for (hs, tp) in
+            [(0.0, 9.0), (-1.0, 9.0), (f64::NAN, 9.0), (101.0, 9.0), (3.0, 1e300), (3.0, 0.05), (3.0, f64::INFINITY)]
+        {
+            let e = Jonswap::new(hs, tp, 3.3, JonswapNormalisation::Exact).unwrap_err().to_string();
+            assert!(e.contains("allowed"), "{hs} {tp}: {e}");
+        }
+        for (hs, tp) in [(100.0, 9.0), (0.01, 0.1), (3.0, 1000.0)] {
+            let j = Jonswap::new(hs, tp, 3.3, JonswapNormalisation::Exact).unwrap();
+            // the range's ends are well scaled: m0 = Hs²/16
+            let m0 = spectral_moment(&|w| j.density(w), 0, j.peak_frequency());
+            assert!(rel(m0, hs * hs / 16.0) < 1e-9, "{hs} {tp}: m0 {m0}");
+        }
+    }
 
     #[test]
     fn pierson_moskowitz_spot_values() {

@@ -10,10 +10,15 @@ use vesselsim_core::rand_core::RngCore;
 use vesselsim_core::vessel::Loads;
 
 /// Wave number k (rad/m) of circular frequency ω (rad/s) in water of depth h (m; `None` = deep):
-/// k = ω²/g in deep water, else Newton on ω² = g k tanh(kh) from k₀/√tanh(k₀h) (§3.4).
+/// k = ω²/g in deep water, else Newton on ω² = g k tanh(kh) from k₀/√tanh(k₀h) (§3.4);
+/// the shallow-water k = |ω|/√(g h) where k h < 10⁻⁸ (the series' next term, (k h)²/6, is then
+/// below round-off), so k = 0 at ω = 0 and tiny ω do not underflow into 0/0.
 pub fn wave_number(w: f64, depth: Option<f64>, g: f64) -> f64 {
     let k0 = w * w / g;
     let Some(h) = depth else { return k0 };
+    if k0 * h < 1e-16 {
+        return w.abs() / (g * h).sqrt();
+    }
     let mut k = k0 / (k0 * h).tanh().sqrt();
     for _ in 0..50 {
         let th = (k * h).tanh();
@@ -414,6 +419,13 @@ mod tests {
         assert!(rel(wave_number(0.8, Some(20.0), g), 0.0727553226430102) < 1e-12);
         assert!(rel(wave_number(0.4, Some(20.0), g), 0.0302053901650181) < 1e-12);
         assert!(rel(wave_number(1.2, Some(50.0), g), 0.14678911463503) < 1e-12);
+        // ω = 0 and frequencies whose ω² underflows: the shallow-water limit, not 0/0
+        assert_eq!(wave_number(0.0, Some(10.0), g), 0.0);
+        assert_eq!(wave_number(1e-200, Some(10.0), g), 1e-200 / (g * 10.0f64).sqrt());
+        // the limit joins the Newton solution: at k h = 1e-6 (ω ≈ 9.9e-7) they agree to round-off
+        let w = 1e-6 * (g * 10.0f64).sqrt() / 10.0;
+        let k = wave_number(w, Some(10.0), g);
+        assert!(rel(k, w / (g * 10.0f64).sqrt()) < 1e-12, "{k}");
         let k = wave_number(0.8, None, g);
         let d = std::f64::consts::PI / 180.0;
         for (b, e) in [

@@ -22,6 +22,9 @@ fn map<'py>(
     f: impl Fn(f64) -> f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let w = w.as_slice().map_err(|_| param_error("omega: array must be contiguous"))?;
+    if let Some((i, x)) = w.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(param_error(format!("omega[{i}] = {x}: must be finite")));
+    }
     let out: Vec<f64> = w.iter().map(|&x| f(x)).collect();
     Ok(PyArray1::from_vec(py, out))
 }

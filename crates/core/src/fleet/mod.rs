@@ -292,19 +292,22 @@ impl<V: Vessel> Fleet<V> {
         self.steps_done
     }
 
-    /// Step on a dedicated pool of `threads` threads (None: rayon's global pool, which honours
-    /// `RAYON_NUM_THREADS`).
+    /// Step on a dedicated pool of `threads` threads, 1 ..= [`crate::threads::max_threads`]
+    /// (None: rayon's global pool, which honours `RAYON_NUM_THREADS`, checked here).
     pub fn set_threads(&mut self, threads: Option<usize>) -> CoreResult<()> {
-        self.pool =
-            match threads {
-                None => None,
-                Some(0) => {
-                    return Err(CoreError::OutOfRange { name: "threads".into(), value: 0.0, allowed: ">= 1".into() })
-                }
-                Some(n) => Some(Arc::new(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| {
-                    CoreError::Io { context: "building the thread pool".into(), message: e.to_string() }
-                })?)),
-            };
+        self.pool = match threads {
+            None => {
+                crate::threads::check_rayon_num_threads()?;
+                None
+            }
+            Some(n) => {
+                let n = crate::threads::check_threads("threads", n)?;
+                Some(Arc::new(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| CoreError::Io {
+                    context: "building the thread pool".into(),
+                    message: e.to_string(),
+                })?))
+            }
+        };
         Ok(())
     }
 
@@ -334,7 +337,7 @@ impl<V: Vessel> Fleet<V> {
         }
         let current = environment_loads(model, &self.slots[i].disturbances, self.t(), x).current_ned;
         if let Err(reason) = model.check_domain(x, &current) {
-            return Err(CoreError::OutOfRange { name: format!("state[{i}]"), value: f64::NAN, allowed: reason });
+            return Err(CoreError::Parameter { key: format!("state of vessel {i}"), message: reason });
         }
         Ok(())
     }

@@ -543,8 +543,8 @@ impl Vessel for Container {
                 Signal {
                     name: "n_c_rpm",
                     unit: "rpm",
-                    description: "commanded shaft speed (limited to n_max)",
-                    limits: Some([-nmax, nmax]),
+                    description: "commanded shaft speed, 0 to n_max (the model has no astern: the shaft must turn ahead)",
+                    limits: Some([0.0, nmax]),
                 },
             ],
         )
