@@ -518,6 +518,14 @@ fn print_trial(vessel: &str, req: &crate::trial::TrialRequest, report: &crate::t
         R::Stop(s) => {
             let m = &s.metrics;
             show("stop criterion u <=", Some(m.u_stop), "m/s");
+            if m.time_to_stop.is_none() {
+                out!(
+                    "  {:<26} not reached: u = {:.4} m/s after {} s (a longer --duration, or a higher --u-stop)",
+                    "stop",
+                    m.u_end,
+                    m.duration
+                );
+            }
             show("time to stop", m.time_to_stop, "s");
             show("track reach", m.track_reach, "m");
             if let Some(l) = s.track_reach_lengths {

@@ -257,7 +257,7 @@ def test_env_functions_reject_what_no_sea_has():
 
     # ω = 0 in finite depth is k = 0 (was 0/0 = NaN); a non-finite ω is named by its index
     np.testing.assert_allclose(env.wave_number([0.0, 0.5], depth=10.0), [0.0, 0.0527289030928361], rtol=1e-12)
-    with pytest.raises(vesselsim.ParameterError, match=r"omega\[1\] = nan: must be finite"):
+    with pytest.raises(vesselsim.ParameterError, match=r"omega\[1\] = NaN: must be finite"):
         env.wave_number([0.5, float("nan")])
     # a peak period of 1e300 s used to run the quadratures to their interval budget (seconds,
     # uninterruptible); now it is refused at once, naming the allowed range

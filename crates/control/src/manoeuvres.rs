@@ -213,6 +213,11 @@ pub struct Stopping {
     pub head_reach: Option<f64>,
     /// Lateral deviation at the stop (m, positive to starboard of the original course).
     pub lateral_deviation: Option<f64>,
+    /// The run's length (s).
+    pub duration: f64,
+    /// The surge speed at the run's end (m/s): where the stop was not reached, how far from it
+    /// the run ended.
+    pub u_end: f64,
 }
 
 /// Analyse a crash or inertia stop from `samples` with the stop criterion u ≤ `u_stop` (m/s).
@@ -241,6 +246,8 @@ pub fn stopping(samples: &[TrialSample], u_stop: f64) -> ControlResult<Stopping>
         track_reach: pick(&|k| path[k]),
         head_reach: pick(&|k| (samples[k].x - first.x) * c + (samples[k].y - first.y) * s),
         lateral_deviation: pick(&|k| -(samples[k].x - first.x) * s + (samples[k].y - first.y) * c),
+        duration: samples[samples.len() - 1].t - first.t,
+        u_end: samples[samples.len() - 1].u,
     })
 }
 
