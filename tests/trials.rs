@@ -630,3 +630,195 @@ fn mras_autopilot_follows_its_reference_model_on_the_mariner() {
         .rudder_deg;
     assert!((psi - 30.0 - (-d0 / kp)).abs() < 0.01, "heading {psi} deg, expected {}", 30.0 - d0 / kp);
 }
+
+/// abkowitz_esso_osaka.md §9.2: the Esso Osaka's 35° turning circles, RK4 at 0.1 s for 3000 s
+/// from 8 kn at n = 0.68 rev/s, the rudder executed at t = 0. Public +35° is the source's −35°
+/// (a starboard turn). The spec quotes 15 digits from a numpy run; this run agrees to about
+/// 1e-14 relative (the worst is printed), checked at 1e-12. The general `abkowitz` model with its
+/// default (Esso Osaka) coefficients, written in the prime form, gives the same figures.
+#[test]
+fn esso_osaka_turning_circles_match_the_spec() {
+    use vesselsim::core::test_support::rel_err;
+    // (public rudder deg, [advance, transfer, tactical, t90, t180, D, U ratio, r_ss deg/s, drift deg],
+    //  [u v r x y psi] at 3000 s, checkpoints (t, [u v r x y psi]))
+    #[allow(clippy::type_complexity)]
+    let cases: [(f64, [f64; 9], [f64; 6], &[(usize, [f64; 6])]); 2] = [
+        (
+            35.0,
+            [
+                713.120129955804,
+                403.632714584384,
+                891.649925020556,
+                222.298054597032,
+                397.922255926365,
+                802.09369781866,
+                0.852549649130619,
+                0.501231262759099,
+                -8.89551476830215,
+            ],
+            [
+                3.46621304080911,
+                -0.542516484084418,
+                0.00874813584907512,
+                538.917880483731,
+                166.83175100125,
+                25.9306585591328,
+            ],
+            &[
+                (
+                    1000,
+                    [
+                        4.08639336709278,
+                        -0.570953090211363,
+                        0.00789540619351418,
+                        407.907631133143,
+                        45.8335583256355,
+                        0.508588028424448,
+                    ],
+                ),
+                (
+                    10000,
+                    [
+                        3.4745467894656,
+                        -0.54515065073709,
+                        0.00875432633975218,
+                        664.710863255837,
+                        652.643643625276,
+                        8.43313317483633,
+                    ],
+                ),
+            ],
+        ),
+        (
+            -35.0,
+            [
+                694.751093327396,
+                403.666468088006,
+                900.400415522246,
+                214.962722869021,
+                384.723284254426,
+                834.690824142709,
+                0.928802384469416,
+                -0.524736479656516,
+                9.00960437342431,
+            ],
+            [
+                3.77504957278684,
+                0.598557809072916,
+                -0.00915837927533045,
+                675.669119294714,
+                -585.408767125167,
+                -27.107023665186,
+            ],
+            &[
+                (
+                    1000,
+                    [
+                        4.12868828770131,
+                        0.573431597021208,
+                        -0.0082637292809534,
+                        408.115402038893,
+                        -51.2816893267255,
+                        -0.540315833791361,
+                    ],
+                ),
+                (
+                    3000,
+                    [
+                        3.93069881242989,
+                        0.649647880860224,
+                        -0.00925937778167796,
+                        619.433035575123,
+                        -728.341081374691,
+                        -2.35834105839491,
+                    ],
+                ),
+                (
+                    10000,
+                    [
+                        3.77923676634848,
+                        0.599994066174695,
+                        -0.00916125416384042,
+                        568.363624664528,
+                        -776.745727631878,
+                        -8.78970978095857,
+                    ],
+                ),
+            ],
+        ),
+    ];
+    let mut worst: f64 = 0.0;
+    let mut check = |what: &str, got: f64, spec: f64| {
+        let e = rel_err(got, spec);
+        assert!(e < 1e-12, "{what}: {got} vs spec {spec} (relative {e:e})");
+        worst = worst.max(e);
+    };
+    for (rudder, figures, end, checkpoints) in cases {
+        let (run, c) = trial::turning_circle(
+            &ship("esso_osaka").maker(),
+            &spec(Manoeuvre::Turn { rudder: rudder * DEG }, 3000.0, Method::Rk4),
+        )
+        .unwrap();
+        let got = [
+            c.advance.unwrap(),
+            c.transfer.unwrap(),
+            c.tactical_diameter.unwrap(),
+            c.t90.unwrap(),
+            c.t180.unwrap(),
+            c.steady_diameter,
+            c.speed_ratio,
+            c.r_ss_deg_s,
+            c.drift_angle_deg,
+        ];
+        for (k, (g, e)) in got.iter().zip(figures).enumerate() {
+            check(&format!("{rudder} deg, figure {k}"), *g, e);
+        }
+        let (_, a) = trial::turning_circle(
+            &ship("abkowitz").maker(),
+            &spec(Manoeuvre::Turn { rudder: rudder * DEG }, 3000.0, Method::Rk4),
+        )
+        .unwrap();
+        let general =
+            [a.advance.unwrap(), a.tactical_diameter.unwrap(), a.t90.unwrap(), a.steady_diameter, a.r_ss_deg_s];
+        for (k, (g, e)) in general.iter().zip([got[0], got[2], got[3], got[5], got[7]]).enumerate() {
+            check(&format!("{rudder} deg, abkowitz figure {k}"), *g, e);
+        }
+        assert_eq!(c.direction, rudder.signum());
+        let state = |s: &vesselsim::control::manoeuvres::TrialSample| [s.u, s.v, s.r, s.x, s.y, s.psi];
+        let last = run.samples.last().unwrap();
+        assert!((last.t - 3000.0).abs() < 1e-9, "{}", last.t);
+        for (g, e) in state(last).iter().zip(end) {
+            check(&format!("{rudder} deg, state at 3000 s"), *g, e);
+        }
+        for (k, row) in checkpoints {
+            for (g, e) in state(&run.samples[*k]).iter().zip(row) {
+                check(&format!("{rudder} deg, state at step {k}"), *g, *e);
+            }
+        }
+    }
+    eprintln!("Esso Osaka turning circles: worst relative difference to the spec {worst:.2e}");
+}
+
+#[test]
+fn esso_osaka_imo_report_judges_the_turning_and_zigzags_and_says_why_not_the_stop() {
+    // the shaft is applied directly and saturated to [0, n_max]: no astern, so no crash stop
+    let r = trial::imo(
+        &ship("esso_osaka").maker(),
+        &TrialSpec::new(Manoeuvre::Turn { rudder: 0.0 }, 1.0),
+        None,
+        3000.0,
+        1500.0,
+    )
+    .unwrap();
+    assert_eq!(r.length, 325.0);
+    assert!(r.stopping.is_none());
+    assert_eq!(r.criteria.len(), 6, "{:?}", r.criteria);
+    let na = &r.not_assessed;
+    assert_eq!(na.len(), 1, "{na:?}");
+    assert!(na[0].reason.contains("no astern"), "{na:?}");
+    let by = |name: &str| r.criteria.iter().find(|c| c.name.contains(name)).unwrap().clone();
+    // the IMO turn is to starboard: the spec's public +35° advance and tactical diameter
+    let rel_err = vesselsim::core::test_support::rel_err;
+    assert!(rel_err(by("advance").value, 713.120129955804) < 1e-12, "{:?}", by("advance"));
+    assert!(rel_err(by("tactical").value, 891.649925020556) < 1e-12, "{:?}", by("tactical"));
+}

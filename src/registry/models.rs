@@ -8,9 +8,9 @@ use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::params::{param_table, ParamDecl, ParamEntry, ParamSet, ParamShape};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::{
-    Bech, Clarke83, Container, Dsrv, Frigate, Lcontainer, LinearNomoto1, LinearNomoto2, Mariner, NavalVessel,
-    NavalVesselRudder, Norrbin, NpsAuv, Osv, Otter, Remus100, Remus100Quat, RigidBodyCraft, Semisub, Supply, Tanker,
-    Zeefakkel,
+    Abkowitz, Bech, Clarke83, Container, Dsrv, EssoOsaka, Frigate, Lcontainer, LinearNomoto1, LinearNomoto2, Mariner,
+    NavalVessel, NavalVesselRudder, Norrbin, NpsAuv, Osv, Otter, Remus100, Remus100Quat, RigidBodyCraft, Semisub,
+    Supply, Tanker, Zeefakkel,
 };
 
 /// One parameter given per vessel: a parameter or element name (`Nr`, `M_A[1,1]`) and its
@@ -173,10 +173,12 @@ fn configure<V: Vessel>(params: &ParamMap) -> Result<Box<dyn ModelFactory>, Para
 /// Every model, by name.
 pub static MODELS: &[ModelEntry] = &[
     entry::<Mariner>("mariner"),
+    entry::<Abkowitz>("abkowitz"),
     entry::<Clarke83>("clarke83"),
     entry::<Container>("container"),
     entry::<Lcontainer>("container_linear"),
     entry::<Dsrv>("dsrv"),
+    entry::<EssoOsaka>("esso_osaka"),
     entry::<Frigate>("frigate"),
     entry::<Bech>("bech"),
     entry::<LinearNomoto1>("nomoto1"),

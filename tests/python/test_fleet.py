@@ -192,7 +192,7 @@ def test_model_library_from_python():
     names = vesselsim.vessels()
     for name in ["tanker", "container", "container_linear", "dsrv", "nps_auv", "remus100", "remus100_quat", "otter",
                  "supply", "frigate", "zeefakkel", "naval_vessel", "clarke83", "osv", "semisub",
-                 "nomoto1", "nomoto2", "norrbin", "bech"]:
+                 "nomoto1", "nomoto2", "norrbin", "bech", "esso_osaka", "abkowitz"]:
         assert name in names
         d = vesselsim.describe(name)
         f = vesselsim.Fleet(name, n=2, dt=0.05)
@@ -206,6 +206,24 @@ def test_model_library_from_python():
     assert heavy.describe()["parameters"]["payload_mass"]["value"] == 40.0
     with pytest.raises(ValueError, match="depth"):
         vesselsim.Fleet("tanker", n=1, params={"depth": 10.0})
+
+
+def test_abkowitz_coefficients_are_data_per_vessel():
+    # the general Abkowitz model: the Esso Osaka set by default, any Taylor coefficient by name,
+    # one value per vessel; vessel 0 keeps the default and runs as esso_osaka does
+    n = 3
+    general = vesselsim.Fleet("abkowitz", n=n, dt=0.1, params={"Nrrr": np.array([0.0, 0.02, -0.02])})
+    esso = vesselsim.Fleet("esso_osaka", n=1, dt=0.1)
+    assert general.describe()["parameters"]["Yvvv"]["value"] == 0.0
+    assert esso.describe()["shaft"]["command"] == "n_rps"
+    u = [np.radians(20.0), 0.68]
+    general.step(u=np.tile(u, (n, 1)), steps=2000)
+    esso.step(u=[u], steps=2000)
+    np.testing.assert_allclose(general.eta[0], esso.eta[0], rtol=1e-12, atol=1e-9)
+    r = general.nu[:, 5]
+    assert r[0] > 0.0 and r[1] != r[0] and r[2] != r[0]  # a starboard turn, changed by Nrrr
+    with pytest.raises(ValueError, match="w"):
+        vesselsim.Fleet("abkowitz", n=1, params={"w": 2.0})
 
 
 def test_tanker_positive_rudder_turns_to_starboard():

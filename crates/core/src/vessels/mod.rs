@@ -15,6 +15,11 @@ pub use container::Container;
 pub mod tanker;
 
 pub use tanker::Tanker;
+pub mod abkowitz;
+pub mod esso_osaka;
+
+pub use abkowitz::Abkowitz;
+pub use esso_osaka::EssoOsaka;
 pub mod dsrv;
 
 pub use dsrv::Dsrv;
@@ -74,6 +79,8 @@ mod tests {
         check::<Container>("container");
         check::<Lcontainer>("lcontainer");
         check::<Tanker>("tanker");
+        check::<EssoOsaka>("esso_osaka");
+        check::<Abkowitz>("abkowitz");
         check::<Supply>("supply");
         check::<Clarke83>("clarke83");
         check::<NavalVessel>("naval_vessel");
