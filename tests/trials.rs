@@ -822,3 +822,25 @@ fn esso_osaka_imo_report_judges_the_turning_and_zigzags_and_says_why_not_the_sto
     assert!(rel_err(by("advance").value, 713.120129955804) < 1e-12, "{:?}", by("advance"));
     assert!(rel_err(by("tactical").value, 891.649925020556) < 1e-12, "{:?}", by("tactical"));
 }
+
+#[test]
+fn esso_osaka_linearises_at_its_surge_equilibrium() {
+    use vesselsim::control::linearise::sway_yaw;
+    use vesselsim::core::test_support::rel_err;
+    // spec §9.1: the straight-line surge equilibrium at 0.68 rev/s is u = 4.34430096702863 m/s
+    let e = sway_yaw(fleet_of("esso_osaka", &ParamMap::new()).as_ref(), None).unwrap();
+    assert!(rel_err(e.u0, 4.34430096702863) < 1e-9, "{}", e.u0);
+    // a starboard rudder starts a starboard turn: the high-frequency gain is positive
+    assert!(e.b[1] > 0.0 && e.k * e.t3 / (e.t1.unwrap() * e.t2.unwrap()) > 0.0, "{e:?}");
+    // the general form with the same coefficient set linearises to the same model
+    let a = sway_yaw(fleet_of("abkowitz", &ParamMap::new()).as_ref(), None).unwrap();
+    assert!(rel_err(a.u0, e.u0) < 1e-12);
+    for (i, j) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+        assert!(rel_err(a.a[i][j], e.a[i][j]) < 1e-6, "A[{i}][{j}]: {} vs {}", a.a[i][j], e.a[i][j]);
+    }
+    assert!(rel_err(a.k, e.k) < 1e-6 && a.stable == e.stable);
+    eprintln!(
+        "esso_osaka at u0 = {:.6} m/s: A = {:?}, b = {:?}, stable = {}, K = {:.6}",
+        e.u0, e.a, e.b, e.stable, e.k
+    );
+}
