@@ -8,9 +8,9 @@ use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::params::{param_table, ParamDecl, ParamEntry, ParamSet, ParamShape};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::{
-    Abkowitz, Bech, Clarke83, Container, Dsrv, EssoOsaka, Frigate, Lcontainer, LinearNomoto1, LinearNomoto2, Mariner,
-    NavalVessel, NavalVesselRudder, Norrbin, NpsAuv, Osv, Otter, Remus100, Remus100Quat, RigidBodyCraft, Semisub,
-    Supply, Tanker, Zeefakkel,
+    Abkowitz, Bech, Clarke83, Container, Dsrv, EssoOsaka, FoilCraft, Frigate, Lcontainer, LinearNomoto1, LinearNomoto2,
+    Mariner, NavalVessel, NavalVesselRudder, Norrbin, NpsAuv, Osv, Otter, Remus100, Remus100Quat, RigidBodyCraft,
+    Semisub, Supply, Tanker, Zeefakkel,
 };
 
 /// One parameter given per vessel: a parameter or element name (`Nr`, `M_A[1,1]`) and its
@@ -179,6 +179,7 @@ pub static MODELS: &[ModelEntry] = &[
     entry::<Lcontainer>("container_linear"),
     entry::<Dsrv>("dsrv"),
     entry::<EssoOsaka>("esso_osaka"),
+    entry::<FoilCraft>("foil_craft"),
     entry::<Frigate>("frigate"),
     entry::<Bech>("bech"),
     entry::<LinearNomoto1>("nomoto1"),

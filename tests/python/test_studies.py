@@ -1,5 +1,5 @@
-"""The studies the shipped campaign files run, end to end: the Mariner autopilot in a seaway and the
-supply vessel's DP capability grid."""
+"""The studies the shipped campaign files run, end to end: the Mariner autopilot in a seaway, the
+supply vessel's DP capability grid and the Esso Osaka's sensitivity to its estimated coefficients."""
 
 import itertools
 import os
@@ -111,3 +111,28 @@ def test_dispersed_tanker_turning_circles(tmp_path):
     one = vesselsim.trial("turn", vessel="tanker", rudder_deg=35.0, duration=1200.0,
                           params={k[len("params."):]: float(df[k][deep]) for k in df.columns if k.startswith("params.")})
     assert one["tactical_diameter"] == df["tactical_diameter"][deep]
+
+
+def test_esso_osaka_estimated_coefficients(tmp_path):
+    s = vesselsim.run_scenario(shipped("esso_osaka_estimated_coefficients.toml"), record=False,
+                               results=tmp_path / "esso.parquet")
+    df = s.results
+    assert len(df) == 400 and (df["status"] == "ok").all()
+    guesses = ["params.KT", "params.k", "params.CR", "params.w"]
+    nominal = {"params.KT": 0.59, "params.k": 0.95, "params.CR": 0.00226, "params.w": 0.2}
+    for p in guesses:
+        assert df[p].between(0.8 * nominal[p], 1.2 * nominal[p]).all(), p
+    # the nominal ship's tactical diameter is 891.65 m (abkowitz_esso_osaka.md §9.2); the guesses
+    # spread it by more than +-5 % around that
+    td = df["tactical_diameter"]
+    assert abs(td.median() / 891.649925020556 - 1.0) < 0.03
+    assert td.quantile(0.95) / td.quantile(0.05) > 1.2
+    # the race factor k (how much of the propeller race reaches the rudder) drives the turn: the
+    # more flow over the rudder, the tighter the circle; the thrust coefficient next; the
+    # resistance and the wake fraction matter little
+    corr = {p: rank_correlation(df[p], td) for p in guesses}
+    assert corr["params.k"] < -0.7, corr
+    assert corr["params.k"] < corr["params.KT"] < -0.3, corr
+    assert abs(corr["params.CR"]) < 0.25 and abs(corr["params.w"]) < 0.25, corr
+    # every ship turns well inside the IMO limits (tactical diameter < 5 L, advance < 4.5 L)
+    assert df["imo_tactical_diameter"].all() and df["imo_advance"].all()

@@ -20,6 +20,9 @@ pub mod esso_osaka;
 
 pub use abkowitz::Abkowitz;
 pub use esso_osaka::EssoOsaka;
+pub mod foil_craft;
+
+pub use foil_craft::FoilCraft;
 pub mod dsrv;
 
 pub use dsrv::Dsrv;
