@@ -26,6 +26,11 @@ impl<'a> VesselContext<'a> {
         VesselContext { info: fleet.info(), fleet: Some(fleet), nomoto: Default::default() }
     }
 
+    /// The fleet the context describes (vessel 0), if it has one.
+    pub fn fleet(&self) -> Option<&'a dyn AnyFleet> {
+        self.fleet
+    }
+
     /// A context from a description alone (no linearisation: Nomoto constants only if the model
     /// states them).
     pub fn from_info(info: VesselInfo) -> VesselContext<'static> {
@@ -625,12 +630,122 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         build: build_dp,
     },
     ControllerEntry {
+        name: "foil_height",
+        description: "flying height and level attitude of a foil-borne craft (book 7.2): LQ with integral action on heave, roll and pitch, designed on the craft's linearisation at its nominal flight (Bryson weights), through all its inputs (the foils' servos)",
+        params: FOIL_HEIGHT_PARAMS,
+        build: build_foil_height,
+    },
+    ControllerEntry {
         name: "los",
         description: "waypoint following: lookahead or integral LOS guidance with circle-of-acceptance switching, and the heading_pid as a course autopilot (its gain keys apply)",
         params: LOS_PARAMS,
         build: build_los,
     },
 ];
+
+const FOIL_HEIGHT_PARAMS: &[ParamSpec] = &[
+    ParamSpec {
+        name: "height",
+        unit: "m",
+        default: None,
+        range: [-10.0, 10.0],
+        description: "flying height of the CG above the mean free surface (default: the vessel's nominal height, -z)",
+    },
+    ParamSpec {
+        name: "roll_deg",
+        unit: "deg",
+        default: Some(0.0),
+        range: [-30.0, 30.0],
+        description: "roll angle held",
+    },
+    ParamSpec {
+        name: "pitch_deg",
+        unit: "deg",
+        default: Some(0.0),
+        range: [-30.0, 30.0],
+        description: "pitch angle held",
+    },
+    ParamSpec {
+        name: "height_tolerance",
+        unit: "m",
+        default: Some(0.01),
+        range: [1e-6, 10.0],
+        description: "Bryson weight of the height error: Q = 1/tolerance^2",
+    },
+    ParamSpec {
+        name: "angle_tolerance_deg",
+        unit: "deg",
+        default: Some(1.0),
+        range: [1e-6, 90.0],
+        description: "Bryson weight of the roll and pitch errors",
+    },
+    ParamSpec {
+        name: "servo_tolerance_deg",
+        unit: "deg",
+        default: Some(5.0),
+        range: [1e-6, 90.0],
+        description: "Bryson weight of each input's excursion: R = 1/tolerance^2",
+    },
+    ParamSpec {
+        name: "integral_time",
+        unit: "s",
+        default: Some(1.0),
+        range: [1e-3, 1e4],
+        description: "integral action: each error's integral weighted as the error over this time",
+    },
+];
+
+/// The state components that are the pose's heave, roll and pitch (η[2], η[3], η[4]): the one
+/// state whose unit change moves exactly that pose element by one, found through the model's
+/// own `eta`.
+fn pose_states(fleet: &dyn AnyFleet, x0: &[f64]) -> Result<[usize; 3], ParamError> {
+    let (eta0, _) = fleet.pose_of(0, x0).map_err(|e| ParamError::new("type", e.to_string()))?;
+    let mut found = [None; 3];
+    for j in 0..x0.len() {
+        let mut x = x0.to_vec();
+        x[j] += 1e-3;
+        let (eta, _) = fleet.pose_of(0, &x).map_err(|e| ParamError::new("type", e.to_string()))?;
+        for (slot, k) in found.iter_mut().zip([2, 3, 4]) {
+            let moved =
+                (0..6).all(|e| if e == k { (eta[e] - eta0[e] - 1e-3).abs() < 1e-12 } else { eta[e] == eta0[e] });
+            if moved && slot.is_none() {
+                *slot = Some(j);
+            }
+        }
+    }
+    match found {
+        [Some(z), Some(phi), Some(theta)] => Ok([z, phi, theta]),
+        _ => Err(ParamError::new("type", "foil_height needs a model whose state holds its heave z, roll and pitch")),
+    }
+}
+
+fn build_foil_height(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    use vesselsim_control::lqi::{Lqi, LqiWeights};
+    check_keys_of(p, FOIL_HEIGHT_PARAMS, &[])?;
+    let spec = |n: &str| spec_named(FOIL_HEIGHT_PARAMS, n);
+    let fleet = vessel
+        .fleet()
+        .ok_or_else(|| ParamError::new("type", "foil_height linearises its vessel: build it for a fleet"))?;
+    let info = &vessel.info;
+    let (x0, u0) = (info.nominal_state.clone(), info.nominal_input.clone());
+    let states = pose_states(fleet, &x0)?;
+    let height = match number(p, "height", spec("height").range)? {
+        Some(h) => h,
+        None => -x0[states[0]],
+    };
+    let refs = [-height, number_of(p, spec("roll_deg"))? * DEG, number_of(p, spec("pitch_deg"))? * DEG];
+    let angle = number_of(p, spec("angle_tolerance_deg"))? * DEG;
+    let weights = LqiWeights {
+        output_tolerance: vec![number_of(p, spec("height_tolerance"))?, angle, angle],
+        integral_time: number_of(p, spec("integral_time"))?,
+        input_tolerance: number_of(p, spec("servo_tolerance_deg"))? * DEG,
+    };
+    let (a, b) = vesselsim_control::linearise::jacobians(fleet, &x0, &u0).map_err(from_control)?;
+    let c = Lqi::design("foil_height", (&a, &b), (&x0, &u0), &states, &refs, &weights).map_err(|e| {
+        ParamError::new("type", format!("foil_height: no stabilising LQ design for '{}': {e}", info.name))
+    })?;
+    Ok(Box::new(c.labelled(&["z", "phi", "theta"])))
+}
 
 /// The controller `kind` for a model described by `info`, with parameters `params`.
 pub fn controller(kind: &str, params: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {

@@ -11,6 +11,7 @@ pub mod guidance;
 pub mod heading_pid;
 pub mod linearise;
 pub mod lq;
+pub mod lqi;
 pub mod manoeuvres;
 pub mod observers;
 pub mod reference;
