@@ -192,7 +192,7 @@ def test_model_library_from_python():
     names = vesselsim.vessels()
     for name in ["tanker", "container", "container_linear", "dsrv", "nps_auv", "remus100", "remus100_quat", "otter",
                  "supply", "frigate", "zeefakkel", "naval_vessel", "clarke83", "osv", "semisub",
-                 "nomoto1", "nomoto2", "norrbin", "bech", "esso_osaka", "abkowitz"]:
+                 "nomoto1", "nomoto2", "norrbin", "bech", "esso_osaka", "abkowitz", "foil_craft"]:
         assert name in names
         d = vesselsim.describe(name)
         f = vesselsim.Fleet(name, n=2, dt=0.05)
@@ -224,6 +224,23 @@ def test_abkowitz_coefficients_are_data_per_vessel():
     assert r[0] > 0.0 and r[1] != r[0] and r[2] != r[0]  # a starboard turn, changed by Nrrr
     with pytest.raises(ValueError, match="w"):
         vesselsim.Fleet("abkowitz", n=1, params={"w": 2.0})
+
+
+def test_foil_craft_flies_level_under_foil_height():
+    # calm water and a 5 cm head sea side by side; the controller holds 0.25 m above the surface
+    f = vesselsim.Fleet("foil_craft", n=2, dt=0.01, params={"wave_amplitude": np.array([0.0, 0.05])})
+    assert f.describe()["input_names"] == ["delta_f_c", "delta_ap_c", "delta_as_c"]
+    f.set_controller("foil_height")
+    f.step(steps=2000)
+    assert not f.diverged.any(), f.divergence
+    np.testing.assert_allclose(f.eta[0, 2:5], [-0.25, 0.0, 0.0], atol=1e-9)
+    assert abs(f.eta[1, 2] + 0.25) < 0.03 and abs(f.eta[1, 2] + 0.25) > 0.0
+    # without control the craft in waves leaves the water
+    g = vesselsim.Fleet("foil_craft", n=1, dt=0.01, params={"wave_amplitude": 0.05})
+    g.step(steps=2000)
+    assert g.diverged.all() and "left the water" in g.divergence[0][1]
+    with pytest.raises(ValueError, match="foil_height needs a model"):
+        vesselsim.Fleet("mariner", n=1).set_controller("foil_height")
 
 
 def test_tanker_positive_rudder_turns_to_starboard():
