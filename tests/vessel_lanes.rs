@@ -220,7 +220,7 @@ fn lanes_equal_the_scalar_form_and_never_mix_on_every_path() {
         let worst = check_path(level);
         eprintln!("{level:?}: lanes vs the f64 form over 600 s, worst relative difference {worst:.2e}");
         let models = every_lane_model(level);
-        assert!(models.len() >= 25, "{models:?}");
+        assert!(models.len() >= 26, "{models:?}");
         for (name, worst) in models {
             eprintln!("{level:?}: {name} in lanes vs vessel by vessel over 600 s: {worst:.2e}");
         }

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from vesselsim import _native, distributed, env, plot
 from vesselsim._fleet import Fleet
+from vesselsim._history import History
 from vesselsim._results import RunSummary, read_results, summarise
 from vesselsim._scenario import demo_scenario, run_scenario
 from vesselsim._trial import identify_nomoto, trial
@@ -29,6 +30,7 @@ __version__: str = _native.__version__
 
 __all__ = [
     "Fleet",
+    "History",
     "ParameterError",
     "RunSummary",
     "ScenarioError",

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import operator
-from typing import Any, Optional, Sequence, Union
+from typing import Any, Optional, Sequence, Union, overload
 
 import numpy as np
 
 from vesselsim import _native, env
+from vesselsim._history import History
 from vesselsim.exceptions import ParameterError
 
 ArrayLike = Union[np.ndarray, Sequence[float], Sequence[Sequence[float]], float]
@@ -193,7 +194,15 @@ class Fleet:
         return self._inner.divergence
 
     # -- stepping ------------------------------------------------------------------------------
-    def step(self, u: Optional[ArrayLike] = None, steps: int = 1) -> None:
+    @overload
+    def step(self, u: Optional[ArrayLike] = None, steps: int = 1, record_every: None = None) -> None: ...
+
+    @overload
+    def step(self, u: Optional[ArrayLike] = None, steps: int = 1, *, record_every: int) -> History: ...
+
+    def step(
+        self, u: Optional[ArrayLike] = None, steps: int = 1, record_every: Optional[int] = None
+    ) -> Optional[History]:
         """Advance ``steps`` steps, with commands ``u`` held over them.
 
         Parameters
@@ -204,15 +213,51 @@ class Fleet:
         steps : int, default 1
             Number of steps. The GIL is released while stepping; Ctrl-C raises
             KeyboardInterrupt between chunks.
+        record_every : int, optional
+            Also return the trajectory in memory: a :class:`History` sampled at the start and
+            after every ``record_every`` steps (``steps // record_every + 1`` samples; the fleet
+            still advances all ``steps``). Omitted: return None.
 
         Raises
         ------
         ValueError
-            Wrong shape or non-finite commands.
+            Wrong shape or non-finite commands, or ``record_every`` < 1.
+        MemoryError
+            The history's arrays do not fit (numpy names their size).
+
+        Examples
+        --------
+        >>> f = Fleet("mariner", n=1, dt=0.1)
+        >>> h = f.step(u=[0.1], steps=600, record_every=100)
+        >>> [round(float(t), 1) for t in h.t]
+        [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0]
         """
         steps = _whole("steps", steps)
         arr = None if u is None else np.ascontiguousarray(np.atleast_1d(np.asarray(u, dtype=np.float64)))
-        self._inner.step(arr, steps)
+        if record_every is None:
+            self._inner.step(arr, steps)
+            return None
+        every = _whole("record_every", record_every, 1)
+        rows = steps // every + 1
+        n, nx, nu = self.n, len(self.state_names), len(self.input_names)
+        t = np.empty(rows)
+        state, inputs = np.empty((rows, n, nx)), np.empty((rows, n, nu))
+        eta, vel = np.empty((rows, n, 6)), np.empty((rows, n, 6))
+
+        def sample(k: int) -> None:
+            t[k], state[k], inputs[k], eta[k], vel[k] = self.t, self.state, self.inputs, self.eta, self.nu
+
+        # the commands are set once (validated, held) before the first sample, exactly as one
+        # step(u, steps) call: the samples do not change the run
+        if arr is not None:
+            self._inner.step(arr, 0)
+        sample(0)
+        for k in range(1, rows):
+            self._inner.step(None, every)
+            sample(k)
+        if steps % every:
+            self._inner.step(None, steps % every)
+        return History(t, state, eta, vel, inputs, self.state_names, self.input_names)
 
     def set_controller(self, kind: str, index: Optional[int] = None, **params: Any) -> None:
         """Give vessel ``index`` (None: every vessel) a controller.

@@ -194,6 +194,7 @@ pub static MODELS: &[ModelEntry] = &[
     entry::<Remus100Quat>("remus100_quat"),
     entry::<RigidBodyCraft>("rigid_body"),
     entry::<Semisub>("semisub"),
+    entry::<Ses>("ses"),
     entry::<Supply>("supply"),
     entry::<Tanker>("tanker"),
     entry::<Zeefakkel>("zeefakkel"),

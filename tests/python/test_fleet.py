@@ -486,3 +486,40 @@ def test_a_state_outside_the_model_says_why():
     x[1, 0] = 0.0  # u = 0: the prime-system Mariner divides by U
     with pytest.raises(vesselsim.ParameterError, match=r"state of vessel 1: speed through the water U = 0"):
         f.set_state(x)
+
+
+def test_history_in_memory_without_mcap():
+    # a trajectory as numpy arrays, sampled every k steps from the start, and the run is the
+    # same as stepping without recording
+    f = vesselsim.Fleet("mariner", n=3, dt=0.1)
+    g = vesselsim.Fleet("mariner", n=3, dt=0.1)
+    f.set_controller("heading_pid", heading_deg=20.0)
+    g.set_controller("heading_pid", heading_deg=20.0)
+    h = f.step(steps=1005, record_every=50)
+    assert g.step(steps=1005) is None
+    assert isinstance(h, vesselsim.History) and len(h) == 21
+    np.testing.assert_array_equal(f.state, g.state)
+    np.testing.assert_allclose(h.t, np.arange(21) * 5.0, rtol=1e-12)
+    assert h.state.shape == (21, 3, 7) and h.eta.shape == (21, 3, 6) and h.inputs.shape == (21, 3, 1)
+    assert h.state[0, 0, 0] == h.nu[0, 0, 0] and np.all(h.eta[0, :, 5] == 0.0)
+    # the heading rises towards the set-point, and the sample at 50 s is the state a plain run has there
+    assert np.all(np.diff(h.eta[:8, 0, 5]) > 0.0)
+    k = vesselsim.Fleet("mariner", n=3, dt=0.1)
+    k.set_controller("heading_pid", heading_deg=20.0)
+    k.step(steps=500)
+    np.testing.assert_array_equal(h.state[10], k.state)
+    df = h.to_dataframe(1)
+    assert list(df.columns) == ["t", *h.state_names, "delta_c"] and len(df) == 21
+    # commands given to a recording step are held as by a plain step
+    a = vesselsim.Fleet("mariner", n=1, dt=0.1)
+    b = vesselsim.Fleet("mariner", n=1, dt=0.1)
+    ha = a.step(u=[0.1], steps=300, record_every=7)
+    b.step(u=[0.1], steps=300)
+    np.testing.assert_array_equal(a.state, b.state)
+    assert np.all(ha.inputs[:, 0, 0] == 0.1) and len(ha) == 300 // 7 + 1
+    with pytest.raises(ValueError, match="record_every"):
+        a.step(steps=10, record_every=0)
+    with pytest.raises(TypeError, match="record_every"):
+        a.step(steps=10, record_every=2.5)
+    with pytest.raises(IndexError, match="vessel 3"):
+        h.to_dataframe(3)

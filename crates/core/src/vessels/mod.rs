@@ -23,6 +23,10 @@ pub use esso_osaka::EssoOsaka;
 pub mod foil_craft;
 
 pub use foil_craft::FoilCraft;
+pub mod ses;
+pub mod ses_veres;
+
+pub use ses::Ses;
 pub mod dsrv;
 
 pub use dsrv::Dsrv;
