@@ -636,6 +636,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         build: build_foil_height,
     },
     ControllerEntry {
+        name: "ses_ride",
+        description: "ride control of a surface effect ship through its vent valve (book 7.1): method \"passive\" (collocated cushion-pressure feedback dA_v = gain mu_u, as Sorensen used) or \"lq\" (state feedback weighing the heave acceleration against the vent), within the vent's travel",
+        params: SES_RIDE_PARAMS,
+        build: build_ses_ride,
+    },
+    ControllerEntry {
         name: "los",
         description: "waypoint following: lookahead or integral LOS guidance with circle-of-acceptance switching, and the heading_pid as a course autopilot (its gain keys apply)",
         params: LOS_PARAMS,
@@ -745,6 +751,113 @@ fn build_foil_height(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Con
         ParamError::new("type", format!("foil_height: no stabilising LQ design for '{}': {e}", info.name))
     })?;
     Ok(Box::new(c.labelled(&["z", "phi", "theta"])))
+}
+
+const SES_RIDE_PARAMS: &[ParamSpec] = &[
+    ParamSpec {
+        name: "gain",
+        unit: "m^2",
+        default: Some(1.0),
+        range: [0.0, 1e3],
+        description: "passive: vent area change per unit of cushion pressure perturbation mu_u (dA_v = gain mu_u)",
+    },
+    ParamSpec {
+        name: "acceleration_tolerance",
+        unit: "m/s^2",
+        default: Some(0.1),
+        range: [1e-6, 100.0],
+        description: "lq: Bryson weight of the heave acceleration",
+    },
+    ParamSpec {
+        name: "vent_tolerance",
+        unit: "m^2",
+        default: Some(0.2),
+        range: [1e-6, 100.0],
+        description: "lq: Bryson weight of the vent area change",
+    },
+    ParamSpec {
+        name: "vent_area",
+        unit: "m^2",
+        default: Some(1.0),
+        range: [0.0, 1e3],
+        description: "mean vent opening A_v0: the vent closes at dA_v = -vent_area",
+    },
+    ParamSpec {
+        name: "vent_area_max",
+        unit: "m^2",
+        default: Some(2.0),
+        range: [0.0, 1e3],
+        description: "largest vent opening: dA_v <= vent_area_max - vent_area",
+    },
+];
+
+fn build_ses_ride(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    use vesselsim_control::ride_control::RideControl;
+    check_keys_of(p, SES_RIDE_PARAMS, &["method"])?;
+    let spec = |n: &str| spec_named(SES_RIDE_PARAMS, n);
+    let info = &vessel.info;
+    let cushion = info.cushion.ok_or_else(|| {
+        ParamError::new(
+            "type",
+            format!("ses_ride needs a model with an air cushion and a vent; '{}' has none", info.name),
+        )
+    })?;
+    let (mean, max) = (number_of(p, spec("vent_area"))?, number_of(p, spec("vent_area_max"))?);
+    if max < mean {
+        return Err(ParamError::new(
+            "vent_area_max",
+            format!("value {max}: below the mean opening vent_area = {mean}"),
+        ));
+    }
+    let limits = [-mean, max - mean];
+    let nx = info.states.len();
+    let method = match p.get("method") {
+        None => "passive",
+        Some(crate::params::ParamValue::Text(t)) => t.as_str(),
+        Some(other) => {
+            return Err(ParamError::new("method", format!("expected a string, found a {}", other.type_name())))
+        }
+    };
+    let c = match method {
+        "passive" => {
+            for k in ["acceleration_tolerance", "vent_tolerance"] {
+                if p.contains_key(k) {
+                    return Err(ParamError::new(k, "only with method = \"lq\""));
+                }
+            }
+            RideControl::passive(number_of(p, spec("gain"))?, nx, cushion.vent, cushion.pressure, cushion.p_0, limits)
+        }
+        "lq" => {
+            if p.contains_key("gain") {
+                return Err(ParamError::new("gain", "only with method = \"passive\" (lq computes its gains)"));
+            }
+            let fleet = vessel
+                .fleet()
+                .ok_or_else(|| ParamError::new("type", "ses_ride lq linearises its vessel: build it for a fleet"))?;
+            let (a, b) = vesselsim_control::linearise::jacobians(fleet, &info.nominal_state, &info.nominal_input)
+                .map_err(from_control)?;
+            // the heave acceleration the state produces: the row of the heave rate's derivative
+            let heave = (0..nx)
+                .find(|&j| {
+                    let mut x = info.nominal_state.clone();
+                    x[j] += 1.0;
+                    matches!(fleet.pose_of(0, &x), Ok((_, nu)) if nu[2] != 0.0)
+                })
+                .ok_or_else(|| {
+                    ParamError::new("type", "ses_ride lq needs a model whose state holds its heave velocity")
+                })?;
+            let row: Vec<f64> = (0..nx).map(|j| a[(heave, j)]).collect();
+            let (a_rows, b_rows): (Vec<f64>, Vec<f64>) = (
+                (0..nx * nx).map(|k| a[(k / nx, k % nx)]).collect(),
+                (0..nx * b.ncols()).map(|k| b[(k / b.ncols(), k % b.ncols())]).collect(),
+            );
+            let tol = (number_of(p, spec("acceleration_tolerance"))?, number_of(p, spec("vent_tolerance"))?);
+            RideControl::lq(&a_rows, &b_rows, nx, cushion.vent, cushion.pressure, cushion.p_0, &row, tol, limits)
+        }
+        other => return Err(ParamError::new("method", format!("\"{other}\": allowed \"passive\", \"lq\""))),
+    }
+    .map_err(from_control)?;
+    Ok(Box::new(c))
 }
 
 /// The controller `kind` for a model described by `info`, with parameters `params`.

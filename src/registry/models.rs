@@ -10,7 +10,7 @@ use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::{
     Abkowitz, Bech, Clarke83, Container, Dsrv, EssoOsaka, FoilCraft, Frigate, Lcontainer, LinearNomoto1, LinearNomoto2,
     Mariner, NavalVessel, NavalVesselRudder, Norrbin, NpsAuv, Osv, Otter, Remus100, Remus100Quat, RigidBodyCraft,
-    Semisub, Supply, Tanker, Zeefakkel,
+    Semisub, Ses, Supply, Tanker, Zeefakkel,
 };
 
 /// One parameter given per vessel: a parameter or element name (`Nr`, `M_A[1,1]`) and its

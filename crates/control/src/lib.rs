@@ -15,6 +15,7 @@ pub mod lqi;
 pub mod manoeuvres;
 pub mod observers;
 pub mod reference;
+pub mod ride_control;
 pub mod rudder_schedule;
 pub mod sliding_mode;
 pub mod trial;

@@ -155,6 +155,18 @@ pub struct Actuator {
     pub state: Option<usize>,
 }
 
+/// The air cushion of a surface effect ship: which input is its vent valve and which state its
+/// pressure (the typed roles a ride controller needs).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Cushion {
+    /// Index of the vent command (area change, m², positive opens) among the inputs.
+    pub vent: usize,
+    /// Index of the cushion pressure state μ_u (p_c = p_0 (1 + μ_u)) among the states.
+    pub pressure: usize,
+    /// Mean cushion excess pressure p_0 (Pa).
+    pub p_0: f64,
+}
+
 /// Everything a model says about itself (for `vesselsim list`, `describe`, recorders, and the
 /// tools that need typed roles: trials, linearisation, autopilots, gym environments).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -176,6 +188,8 @@ pub struct VesselInfo {
     pub rudder: Option<Actuator>,
     /// The propeller shaft (command in the unit its name says), if the model has one.
     pub shaft: Option<Actuator>,
+    /// The air cushion (vent and pressure), if the model has one.
+    pub cushion: Option<Cushion>,
     /// Length between perpendiculars L (m), for the IMO criteria and non-dimensional figures.
     pub length: Option<f64>,
     /// Nominal (service) speed (m/s).
@@ -206,6 +220,7 @@ impl VesselInfo {
             nominal_input: model.nominal_input().as_slice().to_vec(),
             rudder: None,
             shaft: None,
+            cushion: None,
             length: None,
             nominal_speed: None,
             nomoto: None,
@@ -222,6 +237,12 @@ impl VesselInfo {
     /// With the shaft commanded by input `command`, its speed in state `state`.
     pub fn with_shaft(mut self, command: usize, state: Option<usize>) -> Self {
         self.shaft = Some(Actuator { command, state });
+        self
+    }
+
+    /// With an air cushion vented by input `vent`, its pressure in state `pressure` (mean p_0, Pa).
+    pub fn with_cushion(mut self, vent: usize, pressure: usize, p_0: f64) -> Self {
+        self.cushion = Some(Cushion { vent, pressure, p_0 });
         self
     }
 

@@ -75,6 +75,17 @@ pub fn info_dict<'py>(py: Python<'py>, info: &VesselInfo) -> PyResult<Bound<'py,
     };
     d.set_item("rudder", actuator(info.rudder)?)?;
     d.set_item("shaft", actuator(info.shaft)?)?;
+    let cushion = info
+        .cushion
+        .map(|c| -> PyResult<Bound<'py, PyDict>> {
+            let cd = PyDict::new(py);
+            cd.set_item("vent", info.inputs[c.vent].name)?;
+            cd.set_item("pressure", info.states[c.pressure].name)?;
+            cd.set_item("p_0", c.p_0)?;
+            Ok(cd)
+        })
+        .transpose()?;
+    d.set_item("cushion", cushion)?;
     d.set_item("length", info.length)?;
     d.set_item("nominal_speed", info.nominal_speed)?;
     let params = PyDict::new(py);

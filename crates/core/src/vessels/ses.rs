@@ -458,6 +458,7 @@ impl Vessel for Ses {
             ],
         )
         .with_ship(Some(self.p.Lpp), Some(self.p.U))
+        .with_cushion(0, 4, self.p.p_0)
     }
 
     #[inline(always)]
