@@ -162,6 +162,18 @@ fn every_lane_model(level: SimdLevel) -> Vec<(&'static str, f64)> {
                     // body runs at 1 m/s and turns at up to 2.5 rad/s)
                     // thrusters by speed and azimuth (osv: [n₁..n₄ rpm, α₁ α₂ rad]): 50–90 rpm
                     // and azimuths of their own
+                    // a surface effect ship: its vent opened and closed by up to 0.1 m²
+                    (None, None) if info.cushion.is_some() => {
+                        ui[info.cushion.unwrap().vent] = 0.05 * (i as f64 - 2.0);
+                    }
+                    // a foil craft's servos (every input an angle, no rudder): the craft is
+                    // neutrally stable in height and attitude, so 1e-9 rad off its equilibrium
+                    // keeps it flying for the 600 s
+                    (None, None) if info.inputs.iter().all(|s| s.unit == "rad") => {
+                        for (k, v) in ui.iter_mut().enumerate() {
+                            *v += 1e-9 * (i as f64 - 2.0) * (1.0 + k as f64);
+                        }
+                    }
                     (None, None) if info.inputs.iter().any(|s| s.unit == "rpm") => {
                         for (k, s) in info.inputs.iter().enumerate() {
                             match s.unit {
