@@ -17,6 +17,8 @@ use vesselsim::core::lanes::{set_simd_level, SimdLevel};
 use vesselsim::core::prelude::*;
 use vesselsim::core::vessels::mariner::MarinerParams;
 use vesselsim::core::vessels::{MarinerInput, MarinerState};
+use vesselsim::params::ParamValue;
+use vesselsim::registry::{controller, VesselContext};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const DT: f64 = 0.1;
@@ -144,8 +146,21 @@ fn every_lane_model(level: SimdLevel) -> Vec<(&'static str, f64)> {
     let mut out = Vec::new();
     for name in vesselsim::registry::model_names() {
         let factory = vesselsim::registry::model(name, &Default::default()).unwrap();
+        // a craft on servo-pitched foils (one foil_height flies) has a heave mode at -30.6 1/s
+        // (foilcat.md §9.3): RK4 is stable to |lambda| dt = 2.78, so it steps at 0.02 s (for
+        // the same 600 s)
+        let probe = factory.fleet(1, StepConfig { dt: DT, method: Method::Rk4 }, 1).unwrap();
+        let servo_craft = controller("foil_height", &Default::default(), &VesselContext::of(probe.as_ref())).is_ok();
+        let (dt, steps) = if servo_craft { (DT / 5.0, 30_000) } else { (DT, 6000) };
+        // and in a regular 3 cm sea, so its rates are not zero (round-off) at the end
+        let factory = if servo_craft {
+            let sea = [("wave_amplitude".to_string(), ParamValue::Number(0.03))].into();
+            vesselsim::registry::model(name, &sea).unwrap()
+        } else {
+            factory
+        };
         let make = || {
-            let mut f = factory.fleet(5, StepConfig { dt: DT, method: Method::Rk4 }, 1).unwrap();
+            let mut f = factory.fleet(5, StepConfig { dt, method: Method::Rk4 }, 1).unwrap();
             let info = f.info();
             let mut u = Vec::new();
             for i in 0..5 {
@@ -166,14 +181,10 @@ fn every_lane_model(level: SimdLevel) -> Vec<(&'static str, f64)> {
                     (None, None) if info.cushion.is_some() => {
                         ui[info.cushion.unwrap().vent] = 0.05 * (i as f64 - 2.0);
                     }
-                    // a foil craft's servos (every input an angle, no rudder): the craft is
-                    // neutrally stable in height and attitude, so 1e-9 rad off its equilibrium
-                    // keeps it flying for the 600 s
-                    (None, None) if info.inputs.iter().all(|s| s.unit == "rad") => {
-                        for (k, v) in ui.iter_mut().enumerate() {
-                            *v += 1e-9 * (i as f64 - 2.0) * (1.0 + k as f64);
-                        }
-                    }
+                    // a foil craft's servos: open loop it is neutrally stable in height and
+                    // attitude, so each vessel flies under foil_height to a height of its own
+                    // (below)
+                    (None, None) if servo_craft => {}
                     (None, None) if info.inputs.iter().any(|s| s.unit == "rpm") => {
                         for (k, s) in info.inputs.iter().enumerate() {
                             match s.unit {
@@ -192,6 +203,13 @@ fn every_lane_model(level: SimdLevel) -> Vec<(&'static str, f64)> {
                 u.extend(ui);
             }
             f.set_inputs(&u).unwrap();
+            if servo_craft {
+                for i in 0..5 {
+                    let height = [("height".to_string(), ParamValue::Number(0.23 + 0.01 * i as f64))].into();
+                    let c = controller("foil_height", &height, &VesselContext::of(f.as_ref())).unwrap();
+                    f.set_controller(i, Some(c)).unwrap();
+                }
+            }
             f
         };
         let mut lanes = make();
@@ -200,8 +218,8 @@ fn every_lane_model(level: SimdLevel) -> Vec<(&'static str, f64)> {
         }
         let mut scalar = make();
         scalar.set_lanes(false);
-        lanes.step(6000);
-        scalar.step(6000);
+        lanes.step(steps);
+        scalar.step(steps);
         let nx = lanes.nx();
         let (mut a, mut b) = (vec![0.0; 5 * nx], vec![0.0; 5 * nx]);
         lanes.states_into(&mut a).unwrap();
