@@ -757,14 +757,14 @@ const SES_RIDE_PARAMS: &[ParamSpec] = &[
     ParamSpec {
         name: "gain",
         unit: "m^2",
-        default: Some(1.0),
+        default: Some(3.0),
         range: [0.0, 1e3],
         description: "passive: vent area change per unit of cushion pressure perturbation mu_u (dA_v = gain mu_u)",
     },
     ParamSpec {
         name: "acceleration_tolerance",
         unit: "m/s^2",
-        default: Some(0.1),
+        default: Some(0.3),
         range: [1e-6, 100.0],
         description: "lq: Bryson weight of the heave acceleration",
     },
