@@ -192,7 +192,7 @@ def test_model_library_from_python():
     names = vesselsim.vessels()
     for name in ["tanker", "container", "container_linear", "dsrv", "nps_auv", "remus100", "remus100_quat", "otter",
                  "supply", "frigate", "zeefakkel", "naval_vessel", "clarke83", "osv", "semisub",
-                 "nomoto1", "nomoto2", "norrbin", "bech", "esso_osaka", "abkowitz", "foil_craft"]:
+                 "nomoto1", "nomoto2", "norrbin", "bech", "esso_osaka", "abkowitz", "foil_craft", "ses"]:
         assert name in names
         d = vesselsim.describe(name)
         f = vesselsim.Fleet(name, n=2, dt=0.05)
@@ -241,6 +241,24 @@ def test_foil_craft_flies_level_under_foil_height():
     assert g.diverged.all() and "left the water" in g.divergence[0][1]
     with pytest.raises(ValueError, match="foil_height needs a model"):
         vesselsim.Fleet("mariner", n=1).set_controller("foil_height")
+
+
+def test_ses_ride_control_calms_the_cushion():
+    # a regular 5 cm head wave at VERES row 43 (omega_e = 21.7 rad/s, the ride band); vessel 1
+    # under passive ride control through its vent, vessel 0 with the vent held
+    amp = np.zeros(49)
+    amp[42] = 0.05
+    f = vesselsim.Fleet("ses", n=2, dt=0.005, params={"wave_amplitudes": amp})
+    d = f.describe()
+    assert d["cushion"] == {"vent": "dA_v", "pressure": "mu_u", "p_0": 3500.0}
+    f.set_controller("ses_ride", index=1)
+    h = f.step(steps=4000, record_every=1)
+    mu = h.state[2000:, :, 4]
+    rms = np.sqrt((mu ** 2).mean(axis=0))
+    assert rms[1] < 0.5 * rms[0], rms
+    assert not f.diverged.any()
+    with pytest.raises(ValueError, match="air cushion"):
+        vesselsim.Fleet("mariner", n=1).set_controller("ses_ride")
 
 
 def test_tanker_positive_rudder_turns_to_starboard():
