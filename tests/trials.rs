@@ -35,6 +35,21 @@ fn fleet_of(vessel: &str, params: &ParamMap) -> Box<dyn AnyFleet> {
     TrialModel::new(vessel, params).unwrap().fleet(StepConfig::default()).unwrap()
 }
 
+/// (advance, transfer, tactical, t90, t180, steady D, U ratio, r_ss, drift angle) of a turn.
+fn figures(c: &vesselsim::control::manoeuvres::TurningCircle) -> [f64; 9] {
+    [
+        c.advance.unwrap(),
+        c.transfer.unwrap(),
+        c.tactical_diameter.unwrap(),
+        c.t90.unwrap(),
+        c.t180.unwrap(),
+        c.steady_diameter,
+        c.speed_ratio,
+        c.r_ss_deg_s,
+        c.drift_angle_deg,
+    ]
+}
+
 #[test]
 fn mariner_turning_circles_match_the_spec_table() {
     // §12.1, ±35 deg command, 1200 s: (advance, transfer, tactical, t90, t180, steady D, U ratio, r_ss, beta)
@@ -64,17 +79,7 @@ fn mariner_turning_circles_match_the_spec_table() {
         let (_, c) =
             trial::turning_circle(&mariner().maker(), &spec(Manoeuvre::Turn { rudder: rudder * DEG }, 1200.0, method))
                 .unwrap();
-        let got = [
-            c.advance.unwrap(),
-            c.transfer.unwrap(),
-            c.tactical_diameter.unwrap(),
-            c.t90.unwrap(),
-            c.t180.unwrap(),
-            c.steady_diameter,
-            c.speed_ratio,
-            c.r_ss_deg_s,
-            c.drift_angle_deg,
-        ];
+        let got = figures(&c);
         for (g, q) in got.iter().zip(e) {
             quoted(*g, q);
         }
@@ -759,17 +764,7 @@ fn esso_osaka_turning_circles_match_the_spec() {
             &spec(Manoeuvre::Turn { rudder: rudder * DEG }, 3000.0, Method::Rk4),
         )
         .unwrap();
-        let got = [
-            c.advance.unwrap(),
-            c.transfer.unwrap(),
-            c.tactical_diameter.unwrap(),
-            c.t90.unwrap(),
-            c.t180.unwrap(),
-            c.steady_diameter,
-            c.speed_ratio,
-            c.r_ss_deg_s,
-            c.drift_angle_deg,
-        ];
+        let got = figures(&c);
         for (k, (g, e)) in got.iter().zip(figures).enumerate() {
             check(&format!("{rudder} deg, figure {k}"), *g, e);
         }

@@ -62,3 +62,18 @@ def test_a_pd_autopilot_earns_more_than_holding_the_rudder_still():
 
     idle = episode(lambda o: np.zeros((16, 1), dtype=np.float32))
     assert episode(pd) > 0.5 * idle, "the reward rewards steering to the set-point"
+
+
+def test_the_new_craft_where_heading_control_makes_sense():
+    # the Esso Osaka (a rudder, applied directly) steers in the environment: a full starboard
+    # rudder for 60 s turns it to starboard, and the observation's rudder column is the command
+    env = HeadingEnv(num_envs=2, vessel="esso_osaka", seed=0, heading_range_deg=10.0)
+    obs, _ = env.reset(seed=0)
+    for _ in range(60):
+        obs, _, term, _, _ = env.step(np.ones((2, 1), dtype=np.float32))
+    assert not term.any()
+    assert np.all(obs[:, 2] > 0.0) and np.allclose(obs[:, 3], 1.0)
+    # the foil craft and the SES have no rudder: a clear error, not a wrong environment
+    for vessel in ("foil_craft", "ses"):
+        with pytest.raises(ValueError, match="no rudder command"):
+            HeadingEnv(vessel=vessel)

@@ -351,15 +351,40 @@ impl LaneForm<Abkowitz> for Abkowitz {
     /// 0 < u_r ≤ U_max.
     #[inline(always)]
     fn in_domain<R: Real>(p: &AbkowitzCoef<R>, x: &RealVec<R, 6>, current_ned: &[R; 3]) -> R::Mask {
-        let (spsi, cpsi) = x[5].sin_cos();
-        let [uc, _] = surface_current_body(spsi, cpsi, current_ned);
-        let u = x[0] - uc;
-        u.lit(0.0).lt(u) & u.le(p.Umax)
+        in_identified_range(p.Umax, x, current_ned)
     }
 }
 
-/// The identified range 0 < u_r ≤ U_max (spec §6) as a message, or `Ok`.
-pub(crate) fn check_identified_range(u: f64, umax: f64) -> Result<(), String> {
+/// The rudder area must exceed the propeller disk area π d²/4 (the inflow c weights
+/// (A_r − A_p)/A_r): a parameter error naming `Ar` otherwise.
+pub(crate) fn check_rudder_area(ar: f64, d: f64) -> CoreResult<()> {
+    let ap = std::f64::consts::PI * (d / 2.0) * (d / 2.0);
+    if ar > ap {
+        return Ok(());
+    }
+    Err(crate::error::CoreError::Parameter {
+        key: "Ar".into(),
+        message: format!(
+            "value {ar} m^2: must be larger than the propeller disk area pi d^2/4 = {ap} m^2 (the inflow weights (Ar - Ap)/Ar)"
+        ),
+    })
+}
+
+/// Per lane: 0 < u_r ≤ U_max for the state `x` = [u v r x y ψ] in the current `current_ned`.
+#[inline(always)]
+pub(crate) fn in_identified_range<R: Real>(umax: R, x: &RealVec<R, 6>, current_ned: &[R; 3]) -> R::Mask {
+    let (spsi, cpsi) = x[5].sin_cos();
+    let [uc, _] = surface_current_body(spsi, cpsi, current_ned);
+    let u = x[0] - uc;
+    u.lit(0.0).lt(u) & u.le(umax)
+}
+
+/// The identified range 0 < u_r ≤ U_max (spec §6) of the state `x` = [u v r x y ψ] in the
+/// current `current_ned` as a message, or `Ok`.
+pub(crate) fn check_identified_range(x: &AbkowitzState, current_ned: &[f64; 3], umax: f64) -> Result<(), String> {
+    let (spsi, cpsi) = x[5].sin_cos();
+    let [uc, _] = surface_current_body(spsi, cpsi, current_ned);
+    let u = x[0] - uc;
     if u > 0.0 && u <= umax {
         Ok(())
     } else {
@@ -367,6 +392,12 @@ pub(crate) fn check_identified_range(u: f64, umax: f64) -> Result<(), String> {
             "surge speed through the water u_r = {u} m/s outside (0, Umax = {umax} m/s]: the model divides by U and c, and was identified for 0 < u <= Umax"
         ))
     }
+}
+
+/// η = [x, y, 0, 0, 0, ψ] and ν = [u, v, 0, 0, 0, r] of the state [u v r x y ψ].
+#[inline]
+pub(crate) fn pose(x: &AbkowitzState) -> ([f64; 6], [f64; 6]) {
+    ([x[3], x[4], 0.0, 0.0, 0.0, x[5]], [x[0], x[1], 0.0, 0.0, 0.0, x[2]])
 }
 
 /// The state signals of the Abkowitz-type models.
@@ -408,16 +439,7 @@ impl Vessel for Abkowitz {
 
     fn from_params(p: &AbkowitzParams) -> CoreResult<Self> {
         check_all(p)?;
-        let ap = std::f64::consts::PI * (p.d / 2.0) * (p.d / 2.0);
-        if p.Ar <= ap {
-            return Err(crate::error::CoreError::Parameter {
-                key: "Ar".into(),
-                message: format!(
-                    "value {} m^2: must be larger than the propeller disk area pi d^2/4 = {ap} m^2 (the inflow weights (Ar - Ap)/Ar)",
-                    p.Ar
-                ),
-            });
-        }
+        check_rudder_area(p.Ar, p.d)?;
         Ok(Abkowitz::build(p.clone()))
     }
 
@@ -452,12 +474,12 @@ impl Vessel for Abkowitz {
 
     #[inline]
     fn eta(&self, x: &AbkowitzState) -> [f64; 6] {
-        [x[3], x[4], 0.0, 0.0, 0.0, x[5]]
+        pose(x).0
     }
 
     #[inline]
     fn nu(&self, x: &AbkowitzState) -> [f64; 6] {
-        [x[0], x[1], 0.0, 0.0, 0.0, x[2]]
+        pose(x).1
     }
 
     /// Straight ahead at the approach speed u0 (8 kn for the Esso Osaka).
@@ -472,9 +494,7 @@ impl Vessel for Abkowitz {
 
     #[inline]
     fn check_domain(&self, x: &AbkowitzState, current_ned: &[f64; 3]) -> Result<(), String> {
-        let (spsi, cpsi) = x[5].sin_cos();
-        let [uc, _] = surface_current_body(spsi, cpsi, current_ned);
-        check_identified_range(x[0] - uc, self.p.Umax)
+        check_identified_range(x, current_ned, self.p.Umax)
     }
 }
 

@@ -4,12 +4,12 @@
 //! ship in the general coefficient-set form is [`super::Abkowitz`].
 
 use super::abkowitz::{
-    abkowitz_inputs, abkowitz_states, check_identified_range, effective_rudder_angle, limit_ahead, propeller_race,
-    rudder_inflow, AbkowitzInput, AbkowitzState, KNOT,
+    abkowitz_inputs, abkowitz_states, check_identified_range, check_rudder_area, effective_rudder_angle,
+    in_identified_range, limit_ahead, pose, propeller_race, rudder_inflow, AbkowitzInput, AbkowitzState, KNOT,
 };
 use crate::angle::ship_limit;
 use crate::current::{surface_current_body, surface_current_rate};
-use crate::error::{CoreError, CoreResult};
+use crate::error::CoreResult;
 use crate::lane_form::{LaneForm, RealLoads};
 use crate::lanes::{Isa, Lanes, Real, RealVec};
 use crate::params::{check_all, ANY, NON_NEGATIVE, POSITIVE};
@@ -281,10 +281,7 @@ impl LaneForm<EssoOsaka> for EssoOsaka {
     /// 0 < u_r ≤ U_max.
     #[inline(always)]
     fn in_domain<R: Real>(p: &EssoCoef<R>, x: &RealVec<R, 6>, current_ned: &[R; 3]) -> R::Mask {
-        let (spsi, cpsi) = x[5].sin_cos();
-        let [uc, _] = surface_current_body(spsi, cpsi, current_ned);
-        let u = x[0] - uc;
-        u.lit(0.0).lt(u) & u.le(p.Umax)
+        in_identified_range(p.Umax, x, current_ned)
     }
 }
 
@@ -296,16 +293,7 @@ impl Vessel for EssoOsaka {
 
     fn from_params(p: &EssoOsakaParams) -> CoreResult<Self> {
         check_all(p)?;
-        let ap = std::f64::consts::PI * (p.d / 2.0) * (p.d / 2.0);
-        if p.Ar <= ap {
-            return Err(CoreError::Parameter {
-                key: "Ar".into(),
-                message: format!(
-                    "value {} m^2: must be larger than the propeller disk area pi d^2/4 = {ap} m^2 (the inflow weights (Ar - Ap)/Ar)",
-                    p.Ar
-                ),
-            });
-        }
+        check_rudder_area(p.Ar, p.d)?;
         Ok(EssoOsaka::build(p.clone()))
     }
 
@@ -340,12 +328,12 @@ impl Vessel for EssoOsaka {
 
     #[inline]
     fn eta(&self, x: &AbkowitzState) -> [f64; 6] {
-        [x[3], x[4], 0.0, 0.0, 0.0, x[5]]
+        pose(x).0
     }
 
     #[inline]
     fn nu(&self, x: &AbkowitzState) -> [f64; 6] {
-        [x[0], x[1], 0.0, 0.0, 0.0, x[2]]
+        pose(x).1
     }
 
     /// The trials' start: 8 kn straight ahead (not an equilibrium: at 0.68 rev/s the ship
@@ -361,9 +349,7 @@ impl Vessel for EssoOsaka {
 
     #[inline]
     fn check_domain(&self, x: &AbkowitzState, current_ned: &[f64; 3]) -> Result<(), String> {
-        let (spsi, cpsi) = x[5].sin_cos();
-        let [uc, _] = surface_current_body(spsi, cpsi, current_ned);
-        check_identified_range(x[0] - uc, self.p.Umax)
+        check_identified_range(x, current_ned, self.p.Umax)
     }
 }
 
@@ -472,13 +458,7 @@ mod tests {
         ),
     ];
 
-    fn rel(a: f64, b: f64) -> f64 {
-        if b == 0.0 {
-            a.abs()
-        } else {
-            ((a - b) / b).abs()
-        }
-    }
+    use crate::test_support::rel_err as rel;
 
     #[test]
     fn spot_values_of_the_spec() {

@@ -424,13 +424,7 @@ mod tests {
     use super::*;
     use crate::integrator::{step, IntegratorState, Method};
 
-    fn rel(a: f64, b: f64) -> f64 {
-        if b == 0.0 {
-            a.abs()
-        } else {
-            ((a - b) / b).abs()
-        }
-    }
+    use crate::test_support::rel_err as rel;
 
     /// Spec §9.1: the equilibrium servo angles and, per foil, l_x, l_z, h, α_e, F_L, F_D.
     #[test]

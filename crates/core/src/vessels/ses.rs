@@ -506,13 +506,7 @@ mod tests {
     use super::*;
     use crate::integrator::{step, IntegratorState, Method};
 
-    fn rel(a: f64, b: f64) -> f64 {
-        if b == 0.0 {
-            a.abs()
-        } else {
-            ((a - b) / b).abs()
-        }
-    }
+    use crate::test_support::rel_err as rel;
 
     fn close(what: &str, got: f64, spec: f64, tol: f64) {
         assert!(rel(got, spec) < tol, "{what}: {got:e} vs spec {spec:e} (relative {:e})", rel(got, spec));
