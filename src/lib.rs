@@ -33,6 +33,7 @@ pub mod params;
 pub mod registry;
 pub mod run;
 pub mod scenario;
+pub mod seas;
 pub mod trial;
 
 pub use error::{Error, Result};

@@ -5,30 +5,14 @@
 
 use vesselsim::core::fleet::{AnyFleet, StepConfig};
 use vesselsim::core::integrator::Method;
-use vesselsim::core::vessels::ses_veres::VERES_22KN;
-use vesselsim::env::spectra::{Jonswap, JonswapNormalisation};
 use vesselsim::params::{ParamMap, ParamValue};
 use vesselsim::registry::{self, VesselContext};
 
 const DT: f64 = 0.005;
 
-/// A JONSWAP head sea on the VERES rows 1–49: ζ_i = √(2 S(ω_i) Δω_i) with trapezoid bins, phases
-/// from the golden-ratio sequence (deterministic).
+/// A JONSWAP head sea (γ 3.3) on the VERES rows, its phases from seed 1.
 fn sea(hs: f64, tp: f64) -> ParamMap {
-    let s = Jonswap::new(hs, tp, 3.3, JonswapNormalisation::Exact).unwrap();
-    let w: Vec<f64> = VERES_22KN.iter().map(|r| r.omega0).collect();
-    let n = w.len();
-    let amp: Vec<f64> = (0..n)
-        .map(|i| {
-            let (lo, hi) = (w[i.saturating_sub(1)], w[(i + 1).min(n - 1)]);
-            let dw = (hi - lo) / 2.0;
-            (2.0 * s.density(w[i]) * dw).sqrt()
-        })
-        .collect();
-    let phase: Vec<f64> =
-        (0..n).map(|i| 2.0 * std::f64::consts::PI * ((i as f64 * 0.618_033_988_749_895) % 1.0)).collect();
-    [("wave_amplitudes".to_string(), ParamValue::List(amp)), ("wave_phases".to_string(), ParamValue::List(phase))]
-        .into()
+    vesselsim::seas::ses_head_sea(hs, tp, 3.3, 1).unwrap()
 }
 
 /// RMS of the heave acceleration (m/s²) and of the pressure perturbation over 20–120 s.
