@@ -758,14 +758,14 @@ fn esso_osaka_turning_circles_match_the_spec() {
         assert!(e < 1e-12, "{what}: {got} vs spec {spec} (relative {e:e})");
         worst = worst.max(e);
     };
-    for (rudder, figures, end, checkpoints) in cases {
+    for (rudder, quoted_figures, end, checkpoints) in cases {
         let (run, c) = trial::turning_circle(
             &ship("esso_osaka").maker(),
             &spec(Manoeuvre::Turn { rudder: rudder * DEG }, 3000.0, Method::Rk4),
         )
         .unwrap();
         let got = figures(&c);
-        for (k, (g, e)) in got.iter().zip(figures).enumerate() {
+        for (k, (g, e)) in got.iter().zip(quoted_figures).enumerate() {
             check(&format!("{rudder} deg, figure {k}"), *g, e);
         }
         let (_, a) = trial::turning_circle(
