@@ -3,7 +3,7 @@
 //! cushion-pressure feedback and its LQ alternative (the achieved reductions are printed and
 //! asserted).
 
-use vesselsim::core::fleet::{AnyFleet, StepConfig};
+use vesselsim::core::fleet::StepConfig;
 use vesselsim::core::integrator::Method;
 use vesselsim::params::{ParamMap, ParamValue};
 use vesselsim::registry::{self, VesselContext};
@@ -59,7 +59,7 @@ fn ride_control_reduces_the_heave_acceleration_in_head_seas() {
         cut(passive),
         cut(lq_acc)
     );
-    // measured: open 0.740 m/s^2; passive (gain 3) 0.156 (-78.9 %); lq (0.3 m/s^2, 0.2 m^2) 0.139 (-81.3 %)
+    // measured: open 0.739 m/s^2; passive (gain 3) 0.156 (-78.9 %); lq (0.3 m/s^2, 0.2 m^2) 0.139 (-81.2 %)
     assert!(cut(passive) > 70.0 && cut(lq_acc) > 70.0, "{open} {passive} {lq_acc}");
     assert!(mu_passive < 0.3 * mu_open && mu_lq < 0.3 * mu_open);
     // well inside the vent's travel (+-1 m^2 about a 1 m^2 mean opening)

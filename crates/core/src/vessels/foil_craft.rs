@@ -189,8 +189,8 @@ impl FoilCraft {
             wave_amp: [0.0; 3],
         };
         if let Some(d0) = delta0 {
-            for i in 0..FOILS {
-                let alpha_s = -(c.ls_hh * d0[i]);
+            for (i, d) in d0.iter().enumerate() {
+                let alpha_s = -(c.ls_hh * d);
                 let l_x = c.l_xj[i] + c.l_c * (c.gamma0 + alpha_s).sin();
                 let h = p.z_n0 + c.l_zj[i] + c.l_c * (c.gamma0 + alpha_s).cos();
                 c.wave_phase[i] = k * l_x;
@@ -408,7 +408,7 @@ impl Vessel for FoilCraft {
 
     fn check_domain(&self, x: &FoilState, _current_ned: &[f64; 3]) -> Result<(), String> {
         let h = submergence(&self.c, &x.to_real());
-        match h.iter().position(|v| !(*v > 0.0)) {
+        match h.iter().position(|v| v.is_nan() || *v <= 0.0) {
             None => Ok(()),
             Some(i) => Err(format!(
                 "the {} foil left the water (its centre of pressure {:.4} m below the mean surface): the model holds only while every foil is submerged",
@@ -480,7 +480,9 @@ mod tests {
         // 1: the equilibrium, zero to round-off
         let (d, _) = f.native(&[-0.25, 0.0, 0.0, 0.0, 0.0, 0.0], d0, [0.0; 6]);
         assert!(d.iter().all(|v| v.abs() < 1e-12), "{d:?}");
-        let cases: [([f64; 6], [f64; 3], [f64; 6], [f64; 6]); 3] = [
+        // (state, servo angles, wave velocities, spec derivative)
+        type Case = ([f64; 6], [f64; 3], [f64; 6], [f64; 6]);
+        let cases: [Case; 3] = [
             (
                 [-0.25, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [d0[0] + 0.05, d0[1], d0[2]],

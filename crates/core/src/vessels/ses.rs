@@ -415,12 +415,11 @@ impl Vessel for Ses {
         }
         let ses = Ses { p: p.clone(), d, c };
         let mut k = 0;
-        for i in 0..SES_ROWS {
+        for (i, r) in VERES_22KN.iter().enumerate() {
             let zeta = p.wave_amplitudes[i];
             if zeta == 0.0 {
                 continue;
             }
-            let r = &VERES_22KN[i];
             let f7 = ses.wave_pumping(i + 1);
             c.w_e[k] = ses.encounter_frequency(i + 1);
             c.phase[k] = p.wave_phases[i];
@@ -485,13 +484,13 @@ impl Vessel for Ses {
     }
 
     fn check_domain(&self, x: &SesState, _current_ned: &[f64; 3]) -> Result<(), String> {
-        if !(x[4] > -1.0) {
+        if x[4].is_nan() || x[4] <= -1.0 {
             return Err(format!(
                 "cushion pressure p_c = p_0 (1 + mu_u) <= 0 (mu_u = {}): the cushion has collapsed",
                 x[4]
             ));
         }
-        if !(x[0].abs() < self.p.h_0) {
+        if x[0].is_nan() || x[0].abs() >= self.p.h_0 {
             return Err(format!(
                 "heave eta3 = {} m beyond the cushion height h_0 = {} m: outside the linear model",
                 x[0], self.p.h_0

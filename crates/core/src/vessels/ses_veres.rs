@@ -3,6 +3,9 @@
 //! ω₀ ≤ 6.283 rad/s (above it the VERES data turn non-physical, spec §6). Values as in the
 //! files, SI; the encounter frequency and the wave pumping are computed, not tabulated.
 
+// the table's frequencies as VERES printed them (1.570796, 3.141593, …), not π/2, π
+#![allow(clippy::approx_constant)]
+
 /// One frequency of the table: ω₀ (rad/s); A33, A35, A53, A55 (kg, kg m, kg m, kg m²);
 /// B33, B35, B53, B55 (N s/m, N s, N s, N m s); F̂3 (N/m) and F̂5 (N m/m) as [re, im] per metre
 /// of wave amplitude (time factor e^{iω_e t}).
