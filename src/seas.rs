@@ -8,6 +8,21 @@ use vesselsim_core::rng::{stream, unit, Purpose};
 use vesselsim_core::vessels::ses_veres::VERES_22KN;
 use vesselsim_env::spectra::{Jonswap, JonswapNormalisation};
 
+/// A sea-state builder: (H_s m, T_p s, γ, seed) to the model's wave parameters.
+pub type SeaBuilder = fn(f64, f64, f64, u64) -> crate::Result<ParamMap>;
+
+/// The models whose waves are parameters, which a scenario's `sea = { hs, tp, gamma, seed }`
+/// and Python's `vesselsim.env.ses_head_sea` fill in.
+pub const SEA_MODELS: &[&str] = &["ses"];
+
+/// The sea-state builder of a registry model, if its waves are parameters.
+pub fn sea_builder(model: &str) -> Option<SeaBuilder> {
+    match model {
+        "ses" => Some(ses_head_sea),
+        _ => None,
+    }
+}
+
 /// A JONSWAP head sea (H_s m, T_p s, peak enhancement γ) on the SES's VERES rows 1–49:
 /// ζ_i = √(2 S(ω₀,i) Δω_i) with trapezoid bins Δω_i = (ω₀,i+1 − ω₀,i−1)/2 (half bins at the
 /// ends), phases uniform in [0, 2π) from `seed` (a stream of its own, `Purpose::Shared`). The

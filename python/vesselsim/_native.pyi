@@ -33,6 +33,7 @@ __all__ = [
     "run_scenario_text",
     "scenario_json_to_toml",
     "scenario_rows",
+    "ses_head_sea",
     "identify_nomoto",
     "run_trial",
     "torsethaugen_spectrum",
@@ -201,6 +202,7 @@ def wave_filter(
     omega0: float, s_max: float, lam: float, h: float, scaling: str = "fossen", m0: Optional[float] = None
 ) -> dict[str, Any]: ...
 def wave_filter_lambda(hs: float, tp: float, gamma: float) -> float: ...
+def ses_head_sea(hs: float, tp: float, gamma: float, seed: int) -> dict[str, npt.NDArray[np.float64]]: ...
 def run_trial(
     kind: str,
     vessel: str = "mariner",

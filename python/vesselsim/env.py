@@ -43,6 +43,7 @@ __all__ = [
     "gauss_markov_current",
     "gust_spectrum",
     "isherwood_coefficients",
+    "ses_head_sea",
     "wave_filter",
     "wave_filter_lambda",
     "wave_frequency_motion",
@@ -219,6 +220,29 @@ def wave_filter(
 def wave_filter_lambda(hs: float, tp: float, gamma: float = 3.3) -> float:
     """λ of the wave filter fitted to JONSWAP(H_s, T_p, γ) at ω₀ = 2π/T_p (continuous L2 fit)."""
     return _native.wave_filter_lambda(float(hs), float(tp), float(gamma))
+
+
+def ses_head_sea(hs: float, tp: float, gamma: float = 3.3, seed: int = 0) -> dict[str, np.ndarray]:
+    """A JONSWAP head sea (H_s m, T_p s, peak enhancement γ) for the ``ses`` model, whose waves
+    are parameters: returns ``{"wave_amplitudes": ζ_i (m), "wave_phases": φ_i (rad)}`` on its 49
+    VERES rows (ω₀ = 1.08–6.28 rad/s, trapezoid bins; the energy outside is cut), phases uniform
+    from ``seed``. Pass it as ``params`` (the scenario key is a fleet's
+    ``sea = { hs, tp, gamma, seed }``).
+
+    Examples
+    --------
+    >>> import vesselsim
+    >>> sea = ses_head_sea(0.3, 2.0, seed=1)
+    >>> sea["wave_amplitudes"].shape
+    (49,)
+    >>> fleet = vesselsim.Fleet("ses", n=2, dt=0.01, params=sea)
+    >>> fleet.step(steps=100)
+    >>> bool(abs(fleet.state[0, 0]) > 0.0)   # the sea heaves the craft
+    True
+    """
+    from vesselsim._fleet import _whole
+
+    return _native.ses_head_sea(float(hs), float(tp), float(gamma), _whole("seed", seed))
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,8 @@
 //!                                          # see `crate::campaign`)
 //! controller = { type = "heading_pid", heading_deg = 45.0, omega_n = 0.05, zeta = 1.0 }
 //! disturbances = [ { type = "current", speed = 0.5, direction_deg = 90.0 } ]
+//! # sea = { hs = 0.3, tp = 2.0, gamma = 3.3, seed = 1 }   # a JONSWAP head sea for the `ses`,
+//! #   whose waves are parameters (`wave_amplitudes`, `wave_phases`); seed: default the simulation's
 //!
 //! [record]
 //! path = "out.mcap"   # optional; the CLI's -o wins
@@ -33,6 +35,7 @@
 //! (see [`crate::campaign`]).
 
 mod campaign;
+mod sea;
 
 use crate::campaign::{CampaignSpec, Dispersion, Target};
 use crate::error::{Error, Result};
@@ -86,6 +89,7 @@ struct FleetToml {
     controller: Option<Spanned<toml::Table>>,
     #[serde(default)]
     disturbances: Vec<Spanned<toml::Table>>,
+    sea: Option<Spanned<sea::SeaToml>>,
 }
 
 #[derive(Deserialize)]
@@ -376,7 +380,7 @@ impl Scenario {
         }
         let mut fleets = Vec::with_capacity(file.fleet.len());
         for (g, f) in file.fleet.iter().enumerate() {
-            let mut spec = parse_fleet(&ctx, g, f, &fleets)?;
+            let mut spec = parse_fleet(&ctx, g, f, &fleets, seed)?;
             spec.row_offset = fleets.iter().map(|f: &FleetSpec| f.count).sum();
             fleets.push(spec);
         }
@@ -751,14 +755,23 @@ fn state_overrides(
     overrides(ctx, t, prefix, &info.states, "state")
 }
 
-fn parse_fleet(ctx: &Ctx, g: usize, f: &Spanned<FleetToml>, previous: &[FleetSpec]) -> Result<FleetSpec> {
+fn parse_fleet(
+    ctx: &Ctx,
+    g: usize,
+    f: &Spanned<FleetToml>,
+    previous: &[FleetSpec],
+    simulation_seed: u64,
+) -> Result<FleetSpec> {
     let prefix = format!("fleet[{g}]");
     let fl = f.get_ref();
     let vessel = fl.vessel.get_ref().clone();
-    let params = match &fl.params {
+    let mut params = match &fl.params {
         None => ParamMap::new(),
         Some(t) => ctx.table_to_params(t, &format!("{prefix}.params"), &[])?,
     };
+    if let Some(sea) = &fl.sea {
+        params.extend(sea::parse_sea(ctx, &prefix, &vessel, sea, &params, simulation_seed)?);
+    }
     let count = match &fl.count {
         None => 1,
         Some(c) if (1..=MAX_VESSELS).contains(c.get_ref()) => *c.get_ref() as usize,

@@ -203,3 +203,32 @@ fn groups_draw_from_their_own_streams() {
     again[1].step(100);
     assert_eq!(states(a[1].as_ref()), states(again[1].as_ref()));
 }
+
+/// `sea` fills in the SES's wave parameters exactly as `seas::ses_head_sea` does (the seed
+/// defaulting to the simulation's), and is refused on models whose waves are not parameters,
+/// beside the parameters written out, and with a bad spectrum or H_s.
+#[test]
+fn a_fleet_sea_gives_the_ses_its_waves() {
+    let src = "[simulation]\ndt = 0.01\nduration = 1.0\nseed = 4\n[[fleet]]\nvessel = \"ses\"\n";
+    let s = Scenario::from_toml_str(&format!("{src}sea = {{ hs = 0.3, tp = 2.0 }}\n"), "s.toml").unwrap();
+    let expected = crate::seas::ses_head_sea(0.3, 2.0, 3.3, 4).unwrap();
+    for (k, v) in &expected {
+        assert_eq!(s.fleets[0].params.get(k), Some(v), "{k}");
+    }
+    let s = Scenario::from_toml_str(&format!("{src}sea = {{ hs = 0.3, tp = 2.0, gamma = 1.0, seed = 9 }}\n"), "s.toml")
+        .unwrap();
+    let expected = crate::seas::ses_head_sea(0.3, 2.0, 1.0, 9).unwrap();
+    assert_eq!(s.fleets[0].params.get("wave_phases"), expected.get("wave_phases"));
+    assert_eq!(s.fleets[0].params.get("wave_amplitudes"), expected.get("wave_amplitudes"));
+    let e = err_of(&format!("{HEAD}[[fleet]]\nvessel = \"mariner\"\nsea = {{ hs = 0.3, tp = 2.0 }}\n"));
+    assert!(e.contains("s.toml:6: fleet[0].sea") && e.contains("does not take its waves") && e.contains("ses"), "{e}");
+    let e = err_of(&format!("{src}sea = {{ hs = -1.0, tp = 2.0 }}\n"));
+    assert!(e.contains("fleet[0].sea") && e.contains("allowed"), "{e}");
+    let e = err_of(&format!("{src}sea = {{ hs = 0.3, tp = 2.0, spectrum = \"pm\" }}\n"));
+    assert!(e.contains("fleet[0].sea.spectrum") && e.contains("jonswap"), "{e}");
+    let e = err_of(&format!(
+        "{src}params = {{ wave_phases = [{}] }}\nsea = {{ hs = 0.3, tp = 2.0 }}\n",
+        vec!["0.0"; 49].join(", ")
+    ));
+    assert!(e.contains("fleet[0].sea") && e.contains("wave_phases") && e.contains("choose one"), "{e}");
+}

@@ -261,6 +261,34 @@ def test_ses_ride_control_calms_the_cushion():
         vesselsim.Fleet("mariner", n=1).set_controller("ses_ride")
 
 
+def test_ses_head_sea_from_python_and_from_a_scenario_key(tmp_path):
+    from vesselsim import env
+
+    sea = env.ses_head_sea(0.3, 2.0, gamma=3.3, seed=5)
+    assert set(sea) == {"wave_amplitudes", "wave_phases"} and sea["wave_phases"].shape == (49,)
+    m0 = float((sea["wave_amplitudes"] ** 2 / 2).sum())
+    assert 0.94 * 0.3 ** 2 / 16 < m0 < 0.97 * 0.3 ** 2 / 16  # the band of rows carries 95 %
+    f = vesselsim.Fleet("ses", n=1, dt=0.005, params=sea)
+    h = f.step(steps=400, record_every=400)
+    text = (
+        "[simulation]\ndt = 0.005\nduration = 2.0\nseed = 5\n"
+        "[[fleet]]\nvessel = \"ses\"\nsea = { hs = 0.3, tp = 2.0 }\n"
+    )
+    metric = '[[metrics]]\nname = "heave"\nsignal = "eta3"\nreduce = "final"\n'
+    path = tmp_path / "ses.toml"
+    path.write_text(text + metric)
+    s = vesselsim.run_scenario(path)
+    assert s.results["heave"][0] == h.state[-1, 0, 0]
+    assert abs(h.state[-1, 0, 0]) > 0.0
+    with pytest.raises(vesselsim.ParameterError, match="allowed"):
+        env.ses_head_sea(-1.0, 2.0)
+    with pytest.raises(ValueError, match="seed"):
+        env.ses_head_sea(0.3, 2.0, seed=-1)
+    path.write_text(text.replace('"ses"', '"mariner"'))
+    with pytest.raises(vesselsim.ScenarioError, match=r"ses.toml:7: fleet\[0\]\.sea.*does not take its waves"):
+        vesselsim.run_scenario(path)
+
+
 def test_tanker_positive_rudder_turns_to_starboard():
     f = vesselsim.Fleet("tanker", n=1, dt=0.1, params={"depth": 100.0})
     f.step(u=[np.radians(10.0), 80.0], steps=3000)

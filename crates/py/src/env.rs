@@ -383,3 +383,23 @@ pub fn wave_filter_lambda(hs: f64, tp: f64, gamma: f64) -> PyResult<f64> {
         .map_err(param_error)?;
     Ok(vesselsim::env::wave_filter::fit_lambda(&|w| j.density(w), j.peak_frequency()))
 }
+
+/// A JONSWAP head sea on the SES's VERES rows: `ses`'s `wave_amplitudes` (m) and
+/// `wave_phases` (rad) as a dict of arrays (`vesselsim::seas::ses_head_sea`).
+#[pyfunction]
+pub fn ses_head_sea<'py>(
+    py: Python<'py>,
+    hs: f64,
+    tp: f64,
+    gamma: f64,
+    seed: u64,
+) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    let p = vesselsim::seas::ses_head_sea(hs, tp, gamma, seed).map_err(crate::errors::PyVsError::from)?;
+    let d = pyo3::types::PyDict::new(py);
+    for (k, v) in p {
+        if let vesselsim::params::ParamValue::List(x) = v {
+            d.set_item(k, PyArray1::from_vec(py, x))?;
+        }
+    }
+    Ok(d)
+}

@@ -283,5 +283,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(env::froude_krylov_box, m)?)?;
     m.add_function(wrap_pyfunction!(env::wave_filter, m)?)?;
     m.add_function(wrap_pyfunction!(env::wave_filter_lambda, m)?)?;
+    m.add_function(wrap_pyfunction!(env::ses_head_sea, m)?)?;
     Ok(())
 }
