@@ -2,6 +2,7 @@
 //! allocation, and manoeuvring trials (running them over any fleet, analysing them, typed
 //! reports) with linearisation.
 
+pub mod actuation;
 pub mod adaptive;
 pub mod allocation;
 pub mod constant;
@@ -14,10 +15,12 @@ pub mod lq;
 pub mod lqi;
 pub mod manoeuvres;
 pub mod observers;
+pub mod pid6;
 pub mod reference;
 pub mod ride_control;
 pub mod rudder_schedule;
 pub mod sliding_mode;
+pub mod speed;
 pub mod trial;
 pub mod trial_request;
 pub mod zigzag;

@@ -15,6 +15,7 @@ pub mod crossflow;
 pub mod current;
 pub mod damping;
 pub mod disturbance;
+pub mod dynamics;
 pub mod error;
 pub mod fleet;
 pub mod flow_load;

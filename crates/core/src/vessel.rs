@@ -190,6 +190,9 @@ pub struct VesselInfo {
     pub shaft: Option<Actuator>,
     /// The air cushion (vent and pressure), if the model has one.
     pub cushion: Option<Cushion>,
+    /// The 6-DOF terms and actuators model-based controllers design on (`pid6`, `joystick`),
+    /// if the model states them.
+    pub dynamics: Option<crate::dynamics::Dynamics6>,
     /// Length between perpendiculars L (m), for the IMO criteria and non-dimensional figures.
     pub length: Option<f64>,
     /// Nominal (service) speed (m/s).
@@ -221,6 +224,7 @@ impl VesselInfo {
             rudder: None,
             shaft: None,
             cushion: None,
+            dynamics: None,
             length: None,
             nominal_speed: None,
             nomoto: None,
@@ -243,6 +247,12 @@ impl VesselInfo {
     /// With an air cushion vented by input `vent`, its pressure in state `pressure` (mean p_0, Pa).
     pub fn with_cushion(mut self, vent: usize, pressure: usize, p_0: f64) -> Self {
         self.cushion = Some(Cushion { vent, pressure, p_0 });
+        self
+    }
+
+    /// With the 6-DOF terms and actuators a model-based controller designs on.
+    pub fn with_dynamics(mut self, dynamics: crate::dynamics::Dynamics6) -> Self {
+        self.dynamics = Some(dynamics);
         self
     }
 

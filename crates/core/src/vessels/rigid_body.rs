@@ -151,6 +151,25 @@ impl RigidBodyCraft {
         m2c(&self.mrb, nu) + m2c(&self.params.added_mass, nu)
     }
 
+    /// The terms a model-based controller designs on: M, D_L, g(η) and the thruster columns.
+    pub fn dynamics(&self) -> crate::dynamics::Dynamics6 {
+        let rows = |m: &Matrix6<f64>| std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
+        let c = &self.coef;
+        crate::dynamics::Dynamics6 {
+            mass: rows(&self.mass_matrix()),
+            damping: rows(&self.params.damping_linear),
+            restoring: crate::dynamics::Restoring6 {
+                weight: c.weight,
+                buoyancy: c.buoyancy,
+                r_g: c.r_g,
+                r_b: c.r_b,
+                g_matrix: std::array::from_fn(|i| std::array::from_fn(|j| c.gm[6 * i + j])),
+            },
+            actuators: (0..6).map(|j| std::array::from_fn(|i| self.params.thrusters[(i, j)])).collect(),
+            inputs: (0..6).collect(),
+        }
+    }
+
     /// Kinetic energy ½ νᵀ M ν (J).
     pub fn kinetic_energy(&self, nu: &Vector6<f64>) -> f64 {
         0.5 * (nu.transpose() * self.mass_matrix() * nu)[0]
@@ -282,6 +301,7 @@ impl Vessel for RigidBodyCraft {
                 })
                 .collect(),
         )
+        .with_dynamics(self.dynamics())
     }
 
     #[inline]

@@ -1,0 +1,329 @@
+//! Controllers of particular craft: dynamic positioning (`dp`), the foil-borne craft's
+//! flying height (`foil_height`) and the surface effect ship's ride control (`ses_ride`).
+
+use super::VesselContext;
+use crate::params::{check_keys_of, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
+use crate::registry::{from_control, spec, spec_named};
+use vesselsim_core::controller::Controller;
+use vesselsim_core::fleet::AnyFleet;
+
+pub(super) const DP_PARAMS: &[ParamSpec] = &[
+    spec!("x", "m", 0.0, -1e9, 1e9, "set-point north"),
+    spec!("y", "m", 0.0, -1e9, 1e9, "set-point east"),
+    spec!("heading_deg", "deg", 0.0, -360.0, 360.0, "set-point heading"),
+    ParamSpec {
+        name: "omega",
+        unit: "rad/s",
+        default: None,
+        range: [1e-4, 10.0],
+        description: "closed-loop natural frequencies [surge, sway, yaw] (default [0.3, 0.3, 0.1])",
+    },
+    spec!("zeta", "-", 1.0, 0.05, 10.0, "relative damping (all DOFs)"),
+    spec!("t_n", "s", 1.0, 0.01, 100.0, "thruster shaft time constant"),
+    ParamSpec {
+        name: "b",
+        unit: "N/rpm^2",
+        default: None,
+        range: [-1e12, 1e12],
+        description: "thrust matrix B (3 x r, row-major), tau = B |n|n (default: the supply vessel's 4 thrusters)",
+    },
+    ParamSpec {
+        name: "n_max",
+        unit: "rpm",
+        default: None,
+        range: [1e-6, 1e6],
+        description: "shaft limits, one per thruster (default [250, 250, 160, 160])",
+    },
+    ParamSpec {
+        name: "mass_diag",
+        unit: "kg, kg, kg m^2",
+        default: None,
+        range: [1e-9, 1e15],
+        description: "diag(M) for the gains (default: the supply vessel's)",
+    },
+    ParamSpec {
+        name: "damping_diag",
+        unit: "N s/m, N s/m, N m s",
+        default: None,
+        range: [0.0, 1e15],
+        description: "diag(D) for the gains (default: the supply vessel's)",
+    },
+];
+
+pub(super) fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    let info = &vessel.info;
+    use vesselsim_control::dp::{DpController, DpGains};
+    use vesselsim_core::nalgebra::{DMatrix, DVector, Vector3};
+    check_keys_of(p, DP_PARAMS, &[])?;
+    let names: Vec<&str> = info.inputs.iter().map(|s| s.name).collect();
+    if names != ["tau_x", "tau_y", "tau_n"] {
+        return Err(ParamError::new(
+            "type",
+            format!("dp needs a model whose inputs are tau_x, tau_y, tau_n; '{}' has {}", info.name, names.join(", ")),
+        ));
+    }
+    let vec3 = |key: &str, default: Option<[f64; 3]>| -> Result<Vector3<f64>, ParamError> {
+        match list(p, key)? {
+            Some(v) if v.len() == 3 => {
+                let spec = spec_named(DP_PARAMS, key);
+                if let Some(bad) = v.iter().find(|x| !(x.is_finite() && **x >= spec.range[0] && **x <= spec.range[1])) {
+                    return Err(ParamError::new(
+                        key,
+                        format!("value {bad} out of range [{}, {}]", spec.range[0], spec.range[1]),
+                    ));
+                }
+                Ok(Vector3::new(v[0], v[1], v[2]))
+            }
+            Some(v) => Err(ParamError::new(key, format!("{} numbers: give 3 (surge, sway, yaw)", v.len()))),
+            None => default
+                .map(Vector3::from)
+                .ok_or_else(|| ParamError::new(key, format!("required for the model '{}'", info.name))),
+        }
+    };
+    let supply = vesselsim_core::vessels::Supply::new();
+    let is_supply = info.name == "supply";
+    let m_default = is_supply.then(|| supply.mass_matrix().diagonal().into());
+    let d_default = is_supply.then(|| supply.damping_matrix().diagonal().into());
+    let omega = vec3("omega", Some([0.3, 0.3, 0.1]))?;
+    let zeta = number_of(p, spec_named(DP_PARAMS, "zeta"))?;
+    let gains = DpGains::pole_placement(
+        vec3("mass_diag", m_default)?,
+        vec3("damping_diag", d_default)?,
+        omega,
+        Vector3::repeat(zeta),
+    );
+    let (b, n_max) = match (list(p, "b")?, list(p, "n_max")?) {
+        (None, None) => {
+            let t = [0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 30.0, 22.0, -38.1, 38.1];
+            let k = [2.4, 2.4, 17.6, 17.6];
+            (DMatrix::from_fn(3, 4, |i, j| t[4 * i + j] * k[j]), DVector::from_vec(vec![250.0, 250.0, 160.0, 160.0]))
+        }
+        (Some(b), Some(n)) => {
+            if b.len() != 3 * n.len() || n.is_empty() {
+                return Err(ParamError::new(
+                    "b",
+                    format!("{} numbers for {} thrusters: give 3 x r row-major", b.len(), n.len()),
+                ));
+            }
+            (DMatrix::from_row_slice(3, n.len(), &b), DVector::from_vec(n))
+        }
+        _ => return Err(ParamError::new("b", "give both b and n_max, or neither (the supply vessel's thrusters)")),
+    };
+    let v = |n: &str| number_of(p, spec_named(DP_PARAMS, n));
+    let eta_ref = Vector3::new(v("x")?, v("y")?, v("heading_deg")? * DEG);
+    let t_n = number_of(p, spec_named(DP_PARAMS, "t_n"))?;
+    DpController::new(gains, b, n_max, t_n, omega.map(|w| 5.0 / w), eta_ref)
+        .map(|c| Box::new(c) as Box<dyn Controller>)
+        .map_err(from_control)
+}
+
+pub(super) const FOIL_HEIGHT_PARAMS: &[ParamSpec] = &[
+    ParamSpec {
+        name: "height",
+        unit: "m",
+        default: None,
+        range: [-10.0, 10.0],
+        description: "flying height of the CG above the mean free surface (default: the vessel's nominal height, -z)",
+    },
+    ParamSpec {
+        name: "roll_deg",
+        unit: "deg",
+        default: Some(0.0),
+        range: [-30.0, 30.0],
+        description: "roll angle held",
+    },
+    ParamSpec {
+        name: "pitch_deg",
+        unit: "deg",
+        default: Some(0.0),
+        range: [-30.0, 30.0],
+        description: "pitch angle held",
+    },
+    ParamSpec {
+        name: "height_tolerance",
+        unit: "m",
+        default: Some(0.01),
+        range: [1e-6, 10.0],
+        description: "Bryson weight of the height error: Q = 1/tolerance^2",
+    },
+    ParamSpec {
+        name: "angle_tolerance_deg",
+        unit: "deg",
+        default: Some(1.0),
+        range: [1e-6, 90.0],
+        description: "Bryson weight of the roll and pitch errors",
+    },
+    ParamSpec {
+        name: "servo_tolerance_deg",
+        unit: "deg",
+        default: Some(5.0),
+        range: [1e-6, 90.0],
+        description: "Bryson weight of each input's excursion: R = 1/tolerance^2",
+    },
+    ParamSpec {
+        name: "integral_time",
+        unit: "s",
+        default: Some(1.0),
+        range: [1e-3, 1e4],
+        description: "integral action: each error's integral weighted as the error over this time",
+    },
+];
+
+/// The state components that are the pose's heave, roll and pitch (η[2], η[3], η[4]): the one
+/// state whose unit change moves exactly that pose element by one, found through the model's
+/// own `eta`.
+fn pose_states(fleet: &dyn AnyFleet, x0: &[f64]) -> Result<[usize; 3], ParamError> {
+    let (eta0, _) = fleet.pose_of(0, x0).map_err(|e| ParamError::new("type", e.to_string()))?;
+    let mut found = [None; 3];
+    for j in 0..x0.len() {
+        let mut x = x0.to_vec();
+        x[j] += 1e-3;
+        let (eta, _) = fleet.pose_of(0, &x).map_err(|e| ParamError::new("type", e.to_string()))?;
+        for (slot, k) in found.iter_mut().zip([2, 3, 4]) {
+            let moved =
+                (0..6).all(|e| if e == k { (eta[e] - eta0[e] - 1e-3).abs() < 1e-12 } else { eta[e] == eta0[e] });
+            if moved && slot.is_none() {
+                *slot = Some(j);
+            }
+        }
+    }
+    match found {
+        [Some(z), Some(phi), Some(theta)] => Ok([z, phi, theta]),
+        _ => Err(ParamError::new("type", "foil_height needs a model whose state holds its heave z, roll and pitch")),
+    }
+}
+
+pub(super) fn build_foil_height(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    use vesselsim_control::lqi::{Lqi, LqiWeights};
+    check_keys_of(p, FOIL_HEIGHT_PARAMS, &[])?;
+    let spec = |n: &str| spec_named(FOIL_HEIGHT_PARAMS, n);
+    let fleet = vessel
+        .fleet()
+        .ok_or_else(|| ParamError::new("type", "foil_height linearises its vessel: build it for a fleet"))?;
+    let info = &vessel.info;
+    let (x0, u0) = (info.nominal_state.clone(), info.nominal_input.clone());
+    let states = pose_states(fleet, &x0)?;
+    let height = match number(p, "height", spec("height").range)? {
+        Some(h) => h,
+        None => -x0[states[0]],
+    };
+    let refs = [-height, number_of(p, spec("roll_deg"))? * DEG, number_of(p, spec("pitch_deg"))? * DEG];
+    let angle = number_of(p, spec("angle_tolerance_deg"))? * DEG;
+    let weights = LqiWeights {
+        output_tolerance: vec![number_of(p, spec("height_tolerance"))?, angle, angle],
+        integral_time: number_of(p, spec("integral_time"))?,
+        input_tolerance: number_of(p, spec("servo_tolerance_deg"))? * DEG,
+    };
+    let (a, b) = vesselsim_control::linearise::jacobians(fleet, &x0, &u0).map_err(from_control)?;
+    let c = Lqi::design("foil_height", (&a, &b), (&x0, &u0), &states, &refs, &weights).map_err(|e| {
+        ParamError::new("type", format!("foil_height: no stabilising LQ design for '{}': {e}", info.name))
+    })?;
+    Ok(Box::new(c.labelled(&["z", "phi", "theta"])))
+}
+
+pub(super) const SES_RIDE_PARAMS: &[ParamSpec] = &[
+    ParamSpec {
+        name: "gain",
+        unit: "m^2",
+        default: Some(3.0),
+        range: [0.0, 1e3],
+        description: "passive: vent area change per unit of cushion pressure perturbation mu_u (dA_v = gain mu_u)",
+    },
+    ParamSpec {
+        name: "acceleration_tolerance",
+        unit: "m/s^2",
+        default: Some(0.3),
+        range: [1e-6, 100.0],
+        description: "lq: Bryson weight of the heave acceleration",
+    },
+    ParamSpec {
+        name: "vent_tolerance",
+        unit: "m^2",
+        default: Some(0.2),
+        range: [1e-6, 100.0],
+        description: "lq: Bryson weight of the vent area change",
+    },
+    ParamSpec {
+        name: "vent_area",
+        unit: "m^2",
+        default: Some(1.0),
+        range: [0.0, 1e3],
+        description: "mean vent opening A_v0: the vent closes at dA_v = -vent_area",
+    },
+    ParamSpec {
+        name: "vent_area_max",
+        unit: "m^2",
+        default: Some(2.0),
+        range: [0.0, 1e3],
+        description: "largest vent opening: dA_v <= vent_area_max - vent_area",
+    },
+];
+
+pub(super) fn build_ses_ride(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    use vesselsim_control::ride_control::RideControl;
+    check_keys_of(p, SES_RIDE_PARAMS, &["method"])?;
+    let spec = |n: &str| spec_named(SES_RIDE_PARAMS, n);
+    let info = &vessel.info;
+    let cushion = info.cushion.ok_or_else(|| {
+        ParamError::new(
+            "type",
+            format!("ses_ride needs a model with an air cushion and a vent; '{}' has none", info.name),
+        )
+    })?;
+    let (mean, max) = (number_of(p, spec("vent_area"))?, number_of(p, spec("vent_area_max"))?);
+    if max < mean {
+        return Err(ParamError::new(
+            "vent_area_max",
+            format!("value {max}: below the mean opening vent_area = {mean}"),
+        ));
+    }
+    let limits = [-mean, max - mean];
+    let nx = info.states.len();
+    let method = match p.get("method") {
+        None => "passive",
+        Some(crate::params::ParamValue::Text(t)) => t.as_str(),
+        Some(other) => {
+            return Err(ParamError::new("method", format!("expected a string, found a {}", other.type_name())))
+        }
+    };
+    let c = match method {
+        "passive" => {
+            for k in ["acceleration_tolerance", "vent_tolerance"] {
+                if p.contains_key(k) {
+                    return Err(ParamError::new(k, "only with method = \"lq\""));
+                }
+            }
+            RideControl::passive(number_of(p, spec("gain"))?, nx, cushion.vent, cushion.pressure, cushion.p_0, limits)
+        }
+        "lq" => {
+            if p.contains_key("gain") {
+                return Err(ParamError::new("gain", "only with method = \"passive\" (lq computes its gains)"));
+            }
+            let fleet = vessel
+                .fleet()
+                .ok_or_else(|| ParamError::new("type", "ses_ride lq linearises its vessel: build it for a fleet"))?;
+            let (a, b) = vesselsim_control::linearise::jacobians(fleet, &info.nominal_state, &info.nominal_input)
+                .map_err(from_control)?;
+            // the heave acceleration the state produces: the row of the heave rate's derivative
+            let heave = (0..nx)
+                .find(|&j| {
+                    let mut x = info.nominal_state.clone();
+                    x[j] += 1.0;
+                    matches!(fleet.pose_of(0, &x), Ok((_, nu)) if nu[2] != 0.0)
+                })
+                .ok_or_else(|| {
+                    ParamError::new("type", "ses_ride lq needs a model whose state holds its heave velocity")
+                })?;
+            let row: Vec<f64> = (0..nx).map(|j| a[(heave, j)]).collect();
+            let (a_rows, b_rows): (Vec<f64>, Vec<f64>) = (
+                (0..nx * nx).map(|k| a[(k / nx, k % nx)]).collect(),
+                (0..nx * b.ncols()).map(|k| b[(k / b.ncols(), k % b.ncols())]).collect(),
+            );
+            let tol = (number_of(p, spec("acceleration_tolerance"))?, number_of(p, spec("vent_tolerance"))?);
+            RideControl::lq(&a_rows, &b_rows, nx, cushion.vent, cushion.pressure, cushion.p_0, &row, tol, limits)
+        }
+        other => return Err(ParamError::new("method", format!("\"{other}\": allowed \"passive\", \"lq\""))),
+    }
+    .map_err(from_control)?;
+    Ok(Box::new(c))
+}

@@ -1,0 +1,246 @@
+//! Controllers by name (vesselsim-control), with their parameter tables. A controller is built
+//! for a model from its description: the typed roles (which input is the rudder, which the
+//! shaft; the 6-DOF dynamics) come from [`VesselInfo`]. One file per family: [`heading`]
+//! (autopilots, guidance, zig-zag), [`craft`] (DP, foil and SES), [`six_dof`] (`pid6`,
+//! `joystick`), [`speed`].
+
+mod craft;
+mod heading;
+mod six_dof;
+mod speed;
+
+use super::spec_named;
+use crate::params::{check_keys, list, number, ParamError, ParamMap, ParamSpec, DEG};
+use craft::{build_dp, build_foil_height, build_ses_ride, DP_PARAMS, FOIL_HEIGHT_PARAMS, SES_RIDE_PARAMS};
+use heading::{
+    build_heading_kf, build_heading_lq, build_heading_mras, build_heading_pid, build_heading_smc, build_los,
+    build_zigzag, HEADING_KF_PARAMS, HEADING_LQ_PARAMS, HEADING_MRAS_PARAMS, HEADING_PID_PARAMS, HEADING_SMC_PARAMS,
+    LOS_PARAMS, ZIGZAG_PARAMS,
+};
+use six_dof::{build_joystick, build_pid6, JOYSTICK_PARAMS, PID6_PARAMS};
+use speed::{build_speed, SPEED_PARAMS};
+use vesselsim_control::ConstantCommand;
+use vesselsim_core::controller::Controller;
+use vesselsim_core::fleet::AnyFleet;
+use vesselsim_core::vessel::VesselInfo;
+
+/// What a controller is built for: the model's description and, on demand, its first-order
+/// Nomoto constants K, T — the model's own (a Nomoto-type model), or from its linearisation
+/// about straight running (K = b0/a0, T = T1 + T2 − T3 with T1 + T2 = −tr A/det A, control.md
+/// §12.10) — from which the autopilots take their default gains.
+pub struct VesselContext<'a> {
+    /// The model's description.
+    pub info: VesselInfo,
+    fleet: Option<&'a dyn AnyFleet>,
+    nomoto: std::cell::OnceCell<Option<[f64; 2]>>,
+}
+
+impl<'a> VesselContext<'a> {
+    /// The context of vessel 0 of `fleet`.
+    pub fn of(fleet: &'a dyn AnyFleet) -> Self {
+        VesselContext { info: fleet.info(), fleet: Some(fleet), nomoto: Default::default() }
+    }
+
+    /// The fleet the context describes (vessel 0), if it has one.
+    pub fn fleet(&self) -> Option<&'a dyn AnyFleet> {
+        self.fleet
+    }
+
+    /// A context from a description alone (no linearisation: Nomoto constants only if the model
+    /// states them).
+    pub fn from_info(info: VesselInfo) -> VesselContext<'static> {
+        VesselContext { info, fleet: None, nomoto: Default::default() }
+    }
+
+    /// First-order Nomoto [K (1/s), T (s)] of the vessel, if it has a rudder and they exist.
+    pub fn nomoto(&self) -> Option<[f64; 2]> {
+        *self.nomoto.get_or_init(|| {
+            self.info.nomoto.or_else(|| {
+                let s = vesselsim_control::linearise::sway_yaw(self.fleet?, None).ok()?;
+                let (tr, det) = (s.a[0][0] + s.a[1][1], s.a[0][0] * s.a[1][1] - s.a[0][1] * s.a[1][0]);
+                let t = -tr / det - s.t3;
+                (s.k.is_finite() && t.is_finite()).then_some([s.k, t])
+            })
+        })
+    }
+
+    /// The Nomoto constants under `keys` (both or neither), else the vessel's.
+    pub(super) fn nomoto_from(
+        &self,
+        p: &ParamMap,
+        keys: [&str; 2],
+        table: &'static [ParamSpec],
+    ) -> Result<[f64; 2], ParamError> {
+        let get = |k: &str| number(p, k, spec_named(table, k).range);
+        match (get(keys[0])?, get(keys[1])?) {
+            (Some(k), Some(t)) => Ok([k, t]),
+            (None, None) => self.nomoto().ok_or_else(|| {
+                ParamError::new(
+                    keys[0],
+                    format!("required: '{}' has no Nomoto constants; give {} and {}", self.info.name, keys[0], keys[1]),
+                )
+            }),
+            (Some(_), None) => Err(ParamError::new(keys[1], format!("give it with {}, or neither", keys[0]))),
+            (None, Some(_)) => Err(ParamError::new(keys[0], format!("give it with {}, or neither", keys[1]))),
+        }
+    }
+}
+
+/// The rudder command of a model, from its typed role.
+pub(super) fn rudder_channel(info: &VesselInfo) -> Result<usize, ParamError> {
+    info.rudder.map(|a| a.command).ok_or_else(|| {
+        ParamError::new("type", format!("'{}' has no rudder command (inputs {})", info.name, input_names(info)))
+    })
+}
+
+/// Builds a controller from its parameters for a model.
+type ControllerBuilder = fn(&ParamMap, &VesselContext) -> Result<Box<dyn Controller>, ParamError>;
+
+/// A controller kind.
+pub struct ControllerEntry {
+    /// Registry name (`type` in scenarios).
+    pub name: &'static str,
+    /// One line.
+    pub description: &'static str,
+    /// Parameters (for `constant`, also every input name, and `<input>_deg` for angles).
+    pub params: &'static [ParamSpec],
+    build: ControllerBuilder,
+}
+
+pub(super) const BIG: f64 = 1e12;
+
+const CONSTANT_PARAMS: &[ParamSpec] = &[ParamSpec {
+    name: "u",
+    unit: "model units",
+    default: None,
+    range: [-BIG, BIG],
+    description:
+        "all commands as a list in the model's input order; or give each input by name (e.g. delta_c, or delta_c_deg); inputs not given hold their nominal commands",
+}];
+
+fn build_constant(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    let info = &vessel.info;
+    let mut allowed: Vec<String> = vec!["u".into()];
+    for s in &info.inputs {
+        allowed.push(s.name.to_string());
+        if s.unit == "rad" {
+            allowed.push(format!("{}_deg", s.name));
+        }
+    }
+    let allowed_ref: Vec<&str> = allowed.iter().map(|s| s.as_str()).collect();
+    check_keys(p, &allowed_ref)?;
+    let nu = info.inputs.len();
+    // commands not given hold the model's nominal actuators (a tanker's shaft stays at 80 rpm)
+    let mut u = info.nominal_input.clone();
+    if let Some(v) = list(p, "u")? {
+        if v.len() != nu {
+            return Err(ParamError::new(
+                "u",
+                format!("expected {nu} commands ({}), found {}", input_names(info), v.len()),
+            ));
+        }
+        u = v;
+    }
+    for (k, s) in info.inputs.iter().enumerate() {
+        if let Some(v) = number(p, s.name, [-BIG, BIG])? {
+            u[k] = v;
+        }
+        let deg_key = format!("{}_deg", s.name);
+        if let Some(v) = number(p, &deg_key, [-BIG, BIG])? {
+            u[k] = v * DEG;
+        }
+    }
+    // commands beyond an actuator limit are saturated inside the model, as in MSS
+    Ok(Box::new(ConstantCommand { u }))
+}
+
+pub(super) fn input_names(info: &VesselInfo) -> String {
+    info.inputs.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
+}
+
+/// Every controller kind.
+pub static CONTROLLERS: &[ControllerEntry] = &[
+    ControllerEntry { name: "constant", description: "constant actuator commands", params: CONSTANT_PARAMS, build: build_constant },
+    ControllerEntry {
+        name: "heading_pid",
+        description: "PID heading autopilot: smallest-signed-angle error, derivative on yaw rate, back-calculation anti-windup at the rudder limit",
+        params: HEADING_PID_PARAMS,
+        build: build_heading_pid,
+    },
+    ControllerEntry { name: "zigzag", description: "zig-zag manoeuvre delta/psi_sw (Kempf)", params: ZIGZAG_PARAMS, build: build_zigzag },
+    ControllerEntry {
+        name: "heading_kf",
+        description: "heading_pid acting on the low-frequency heading and yaw rate of a Kalman wave filter (Fossen 1994 §6.1.4): the rudder does not chase first-order wave motion",
+        params: HEADING_KF_PARAMS,
+        build: build_heading_kf,
+    },
+    ControllerEntry {
+        name: "heading_smc",
+        description: "integral sliding-mode heading autopilot (MSS integralSMCheading, Fossen 2021 eq. 16.479) with a third-order reference model (default estimates: the Mariner's)",
+        params: HEADING_SMC_PARAMS,
+        build: build_heading_smc,
+    },
+    ControllerEntry {
+        name: "heading_mras",
+        description: "model-reference adaptive heading autopilot (Van Amerongen 1982): PD gains adapted by Lyapunov laws to follow a second-order reference model",
+        params: HEADING_MRAS_PARAMS,
+        build: build_heading_mras,
+    },
+    ControllerEntry {
+        name: "heading_lq",
+        description: "LQ heading autopilot on the Nomoto model (Fossen 1994 §6.3.3): delta = -Kp e - Kd r from the CARE's closed form for lambda, q22 (default: the Mariner's K, T)",
+        params: HEADING_LQ_PARAMS,
+        build: build_heading_lq,
+    },
+    ControllerEntry {
+        name: "dp",
+        description: "dynamic positioning of a tau_x/tau_y/tau_n model: MIMO PID (R^T form, pole placement, set-point filter 5/omega), generalised-inverse allocation to thrusters with first-order saturated shafts (default: the supply vessel's 4)",
+        params: DP_PARAMS,
+        build: build_dp,
+    },
+    ControllerEntry {
+        name: "foil_height",
+        description: "flying height and level attitude of a foil-borne craft (book 7.2): LQ with integral action on heave, roll and pitch, designed on the craft's linearisation at its nominal flight (Bryson weights), through all its inputs (the foils' servos)",
+        params: FOIL_HEIGHT_PARAMS,
+        build: build_foil_height,
+    },
+    ControllerEntry {
+        name: "ses_ride",
+        description: "ride control of a surface effect ship through its vent valve (book 7.1): method \"passive\" (collocated cushion-pressure feedback dA_v = gain mu_u, as Sorensen used) or \"lq\" (state feedback weighing the heave acceleration against the vent), within the vent's travel",
+        params: SES_RIDE_PARAMS,
+        build: build_ses_ride,
+    },
+    ControllerEntry {
+        name: "pid6",
+        description: "6-DOF PID with kinematics and restoring compensation (Fossen 1994 eqs. 4.64-4.69): tau = J^T(eta)[Kp e + Ki int e] + Kd(nu_d - nu) + g(eta), pole placement on the craft's M, optional reference model, conditional-integration anti-windup, weighted generalised-inverse allocation to its actuators with clip, scale or redistribute at the limits",
+        params: PID6_PARAMS,
+        build: build_pid6,
+    },
+    ControllerEntry {
+        name: "joystick",
+        description: "joystick mode (Fossen 1994 4.3.1): an operator's body force [X Y Z K M N] from a schedule, optionally with g(eta) added, through the same allocation as pid6",
+        params: JOYSTICK_PARAMS,
+        build: build_joystick,
+    },
+    ControllerEntry {
+        name: "speed",
+        description: "surge-speed control on the shaft command (control.md 7.1-7.2): \"pi\" with propeller feed-forward or \"smc\" sliding mode, on the surge model identified from the craft at the desired speed",
+        params: SPEED_PARAMS,
+        build: build_speed,
+    },
+    ControllerEntry {
+        name: "los",
+        description: "waypoint following: lookahead or integral LOS guidance with circle-of-acceptance switching, and the heading_pid as a course autopilot (its gain keys apply)",
+        params: LOS_PARAMS,
+        build: build_los,
+    },
+];
+
+/// The controller `kind` for a model described by `info`, with parameters `params`.
+pub fn controller(kind: &str, params: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    let entry = CONTROLLERS.iter().find(|d| d.name == kind).ok_or_else(|| {
+        let names: Vec<_> = CONTROLLERS.iter().map(|d| d.name).collect();
+        ParamError::new("type", format!("unknown controller '{kind}'; allowed: {}", names.join(", ")))
+    })?;
+    (entry.build)(params, vessel)
+}

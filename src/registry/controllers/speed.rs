@@ -1,0 +1,117 @@
+//! `speed`: surge-speed control on the shaft command of any craft that has one (control.md
+//! §7.1–7.2), designed on the surge model identified from the craft at the desired speed.
+
+use super::VesselContext;
+use crate::params::{check_keys_of, number, number_of, ParamError, ParamMap, ParamSpec, ParamValue};
+use crate::registry::{from_control, spec, spec_named};
+use vesselsim_control::speed::{identify_surge, SpeedController, SpeedLaw};
+use vesselsim_core::controller::Controller;
+
+pub(super) const SPEED_PARAMS: &[ParamSpec] = &[
+    ParamSpec {
+        name: "speed",
+        unit: "m/s",
+        default: None,
+        range: [1e-3, 100.0],
+        description: "desired surge speed U_d (default: the vessel's nominal speed)",
+    },
+    ParamSpec {
+        name: "method",
+        unit: "-",
+        default: None,
+        range: [0.0, 0.0],
+        description:
+            "\"pi\" (default: PI with propeller feed-forward, section 7.2) or \"smc\" (sliding mode, Example 4.6)",
+    },
+    ParamSpec {
+        name: "omega_n",
+        unit: "rad/s",
+        default: None,
+        range: [1e-5, 10.0],
+        description: "pi: closed-loop natural frequency (default: 4 |a|, four times the open-loop surge pole at U_d)",
+    },
+    spec!("zeta", "-", 1.0, 0.05, 10.0, "pi: closed-loop relative damping"),
+    ParamSpec {
+        name: "kp",
+        unit: "command/(m/s)",
+        default: None,
+        range: [0.0, 1e9],
+        description: "pi: proportional gain (default: (2 zeta omega_n + a)/b from the identified surge model)",
+    },
+    ParamSpec {
+        name: "ki",
+        unit: "command/m",
+        default: None,
+        range: [0.0, 1e9],
+        description: "pi: integral gain (default: omega_n^2/b)",
+    },
+    spec!("eta", "m/s^2", 0.1, 1e-9, 100.0, "smc: convergence rate of the sliding surface u - u_d"),
+    spec!("phi", "m/s", 0.1, 1e-9, 100.0, "smc: boundary layer of tanh"),
+    spec!(
+        "reference_omega",
+        "rad/s",
+        0.0,
+        0.0,
+        100.0,
+        "first-order reference from the first measured speed to U_d (0: none, a step to U_d)"
+    ),
+];
+
+pub(super) fn build_speed(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    check_keys_of(p, SPEED_PARAMS, &[])?;
+    let info = &vessel.info;
+    let spec = |n: &str| spec_named(SPEED_PARAMS, n);
+    let shaft = info.shaft.ok_or_else(|| {
+        ParamError::new("type", format!("speed needs a model with a shaft command; '{}' has none", info.name))
+    })?;
+    let fleet = vessel
+        .fleet()
+        .ok_or_else(|| ParamError::new("type", "speed identifies its vessel's surge: build it for a fleet"))?;
+    let speed = match number(p, "speed", spec("speed").range)? {
+        Some(s) => s,
+        None => info
+            .nominal_speed
+            .ok_or_else(|| ParamError::new("speed", format!("required: '{}' states no nominal speed", info.name)))?,
+    };
+    let limits = info.inputs[shaft.command].limits.unwrap_or([-f64::INFINITY, f64::INFINITY]);
+    if !limits[1].is_finite() {
+        return Err(ParamError::new(
+            "type",
+            format!("speed needs the shaft command's upper limit; '{}' states none", info.name),
+        ));
+    }
+    let model = identify_surge(fleet, speed, limits[1]).map_err(from_control)?;
+    let method = match p.get("method") {
+        None => "pi",
+        Some(ParamValue::Text(t)) => t.as_str(),
+        Some(other) => {
+            return Err(ParamError::new("method", format!("expected a string, found a {}", other.type_name())))
+        }
+    };
+    let only = |keys: &[&str], m: &str| -> Result<(), ParamError> {
+        match keys.iter().find(|k| p.contains_key(**k)) {
+            Some(k) => Err(ParamError::new(*k, format!("only with method = \"{m}\""))),
+            None => Ok(()),
+        }
+    };
+    let law = match method {
+        "pi" => {
+            only(&["eta", "phi"], "smc")?;
+            let omega = number(p, "omega_n", spec("omega_n").range)?.unwrap_or(4.0 * model.a.abs());
+            let zeta = number_of(p, spec("zeta"))?;
+            let kp = number(p, "kp", spec("kp").range)?.unwrap_or(((2.0 * zeta * omega + model.a) / model.b).max(0.0));
+            let ki = number(p, "ki", spec("ki").range)?.unwrap_or(omega * omega / model.b);
+            SpeedLaw::Pi { kp, ki }
+        }
+        "smc" => {
+            only(&["omega_n", "zeta", "kp", "ki"], "pi")?;
+            SpeedLaw::SlidingMode { eta: number_of(p, spec("eta"))?, phi: number_of(p, spec("phi"))? }
+        }
+        other => return Err(ParamError::new("method", format!("\"{other}\": allowed \"pi\", \"smc\""))),
+    };
+    let omega_ref = match number_of(p, spec("reference_omega"))? {
+        w if w > 0.0 => w,
+        _ => f64::INFINITY,
+    };
+    Ok(Box::new(SpeedController::new(model, law, shaft.command, limits, omega_ref)))
+}

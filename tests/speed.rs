@@ -1,0 +1,84 @@
+//! `speed` on the craft with a shaft command (control.md §7.1–7.2): the identified
+//! feed-forward holds the surge equilibrium the linearisation finds, and PI and sliding-mode
+//! laws take the Esso Osaka, the container ship and REMUS 100 to a new speed and hold it.
+
+use vesselsim::control::speed::identify_surge;
+use vesselsim::core::fleet::{AnyFleet, StepConfig};
+use vesselsim::core::integrator::Method;
+use vesselsim::core::recorder::Snapshot;
+use vesselsim::params::{ParamMap, ParamValue};
+use vesselsim::registry::{self, VesselContext};
+
+fn fleet(model: &str, dt: f64) -> Box<dyn AnyFleet> {
+    registry::fleet(model, &ParamMap::new(), 1, StepConfig { dt, method: Method::Rk4 }, 0).unwrap().0
+}
+
+/// The Esso Osaka at n = 0.68 rev/s settles at u = 4.34430096702863 m/s
+/// (abkowitz_esso_osaka.md, the surge equilibrium `sway_yaw` uses): the feed-forward the
+/// speed law identifies there is that shaft speed.
+#[test]
+fn the_feed_forward_is_the_surge_equilibrium() {
+    let f = fleet("esso_osaka", 0.1);
+    let m = identify_surge(f.as_ref(), 4.34430096702863, 1.288).unwrap();
+    assert!((m.n_ff / 0.68 - 1.0).abs() < 1e-9, "n_ff = {}", m.n_ff);
+    assert!(m.a < 0.0 && m.b > 0.0, "{m:?}");
+    let e = identify_surge(f.as_ref(), 20.0, 1.288).unwrap_err().to_string();
+    assert!(e.starts_with("speed: value 20 m/s: the shaft cannot hold it"), "{e}");
+    let e = identify_surge(fleet("mariner", 0.1).as_ref(), 5.0, 1.0).unwrap_err().to_string();
+    assert!(e.contains("no shaft command"), "{e}");
+}
+
+/// From the nominal speed to 1.2 times it (and the container ship down to 0.8 times), with the
+/// rudder midships (the course-unstable tanker needs a heading autopilot beside): the laws
+/// settle and keep the shaft inside its limits; the time to 90 % of the change is printed.
+#[test]
+fn pi_and_sliding_mode_reach_and_hold_a_new_speed() {
+    let craft = [
+        ("esso_osaka", 1.2, 0.5, 4000.0),
+        ("container", 1.2, 0.1, 1500.0),
+        ("container", 0.8, 0.1, 1500.0),
+        ("remus100", 1.2, 0.05, 300.0),
+    ];
+    for (model, ratio, dt, seconds) in craft {
+        for method in ["pi", "smc"] {
+            let mut f = fleet(model, dt);
+            let info = f.info();
+            let shaft = info.shaft.unwrap().command;
+            let u0 = info.nominal_speed.unwrap();
+            let target = ratio * u0;
+            let p: ParamMap = [
+                ("speed".to_string(), ParamValue::Number(target)),
+                ("method".to_string(), ParamValue::Text(method.into())),
+            ]
+            .into();
+            let c = registry::controller("speed", &p, &VesselContext::of(f.as_ref())).unwrap();
+            f.set_controller(0, Some(c)).unwrap();
+            let mut snap = Snapshot::default();
+            let mut t90 = None;
+            let limit = info.inputs[shaft].limits.unwrap();
+            let mut cmd = vec![0.0; info.inputs.len()];
+            for _ in 0..(seconds / dt) as usize {
+                f.step(1);
+                f.snapshot(&mut snap);
+                f.inputs_into(&mut cmd).unwrap();
+                assert!(cmd[shaft] >= limit[0] && cmd[shaft] <= limit[1], "{model} {method}: {}", cmd[shaft]);
+                if t90.is_none() && (snap.nu[0][0] - u0) / (target - u0) >= 0.9 {
+                    t90 = Some(snap.t);
+                }
+            }
+            assert_eq!(f.n_diverged(), 0, "{model} {method}");
+            let u = snap.nu[0][0];
+            eprintln!(
+                "{model} {method}: {u0:.3} -> {target:.3} m/s, 90 % at {} s, final {u:.9} (v {:.3e})",
+                t90.map_or("-".into(), |t| format!("{t:.1}")),
+                snap.nu[0][1]
+            );
+            // PI: integral action, exact; the sliding-mode law has none and keeps the error its
+            // model mismatch leaves (−φ artanh(Δ/η), §7.1): the surge model is identified in
+            // straight running, and with the rudder midships the single-screw Esso Osaka drifts
+            // (v = 0.056 m/s), which changes its surge balance (measured 3.9e-6 relative)
+            let tolerance = if method == "pi" { 1e-6 } else { 1e-5 };
+            assert!((u / target - 1.0).abs() < tolerance, "{model} {method}: u = {u} vs {target}");
+        }
+    }
+}
