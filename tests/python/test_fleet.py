@@ -569,3 +569,25 @@ def test_history_in_memory_without_mcap():
         a.step(steps=10, record_every=2.5)
     with pytest.raises(IndexError, match="vessel 3"):
         h.to_dataframe(3)
+
+
+def test_pid6_joystick_and_speed_from_python():
+    rov = vesselsim.Fleet("rigid_body", n=2, dt=0.05, params={"r_g": [0.0, 0.0, 0.05]})
+    dyn = rov.describe()["dynamics"]
+    assert dyn["mass"].shape == (6, 6) and dyn["actuators"].shape == (6, 6)
+    assert dyn["inputs"] == ["u1", "u2", "u3", "u4", "u5", "u6"]
+    rov.set_controller("pid6", index=0, x=2.0, z=1.0, heading_deg=30.0, saturation="redistribute")
+    rov.set_controller("joystick", index=1, tau=[5.0, 0, 0, 0, 0, 0])
+    rov.step(steps=4000)
+    np.testing.assert_allclose(rov.eta[0], [2.0, 0.0, 1.0, 0.0, 0.0, np.radians(30.0)], atol=1e-6)
+    assert rov.nu[1, 0] > 0.4  # 5 N against 10 N s/m of surge damping: 0.5 m/s
+    with pytest.raises(ValueError, match="saturation"):
+        rov.set_controller("pid6", saturation="squash")
+    with pytest.raises(ValueError, match="kp: 2 numbers"):
+        rov.set_controller("pid6", kp=[1.0, 2.0])
+    ship = vesselsim.Fleet("container", n=1, dt=0.1)
+    ship.set_controller("speed", speed=8.0)
+    ship.step(steps=6000)
+    assert abs(ship.nu[0, 0] - 8.0) < 1e-6
+    with pytest.raises(ValueError, match="speed needs a model with a shaft command"):
+        vesselsim.Fleet("mariner", n=1).set_controller("speed", speed=8.0)

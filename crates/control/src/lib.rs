@@ -6,6 +6,7 @@ pub mod actuation;
 pub mod adaptive;
 pub mod allocation;
 pub mod constant;
+pub mod depth;
 pub mod dp;
 pub mod error;
 pub mod guidance;

@@ -188,6 +188,9 @@ pub struct VesselInfo {
     pub rudder: Option<Actuator>,
     /// The propeller shaft (command in the unit its name says), if the model has one.
     pub shaft: Option<Actuator>,
+    /// The stern (dive) plane of a submerged craft (command in rad), if the model has one: its
+    /// sign is the model's, and depth laws take it from their design, never from its name.
+    pub stern_plane: Option<Actuator>,
     /// The air cushion (vent and pressure), if the model has one.
     pub cushion: Option<Cushion>,
     /// The 6-DOF terms and actuators model-based controllers design on (`pid6`, `joystick`),
@@ -223,6 +226,7 @@ impl VesselInfo {
             nominal_input: model.nominal_input().as_slice().to_vec(),
             rudder: None,
             shaft: None,
+            stern_plane: None,
             cushion: None,
             dynamics: None,
             length: None,
@@ -241,6 +245,12 @@ impl VesselInfo {
     /// With the shaft commanded by input `command`, its speed in state `state`.
     pub fn with_shaft(mut self, command: usize, state: Option<usize>) -> Self {
         self.shaft = Some(Actuator { command, state });
+        self
+    }
+
+    /// With the stern plane commanded by input `command`, its angle in state `state`.
+    pub fn with_stern_plane(mut self, command: usize, state: Option<usize>) -> Self {
+        self.stern_plane = Some(Actuator { command, state });
         self
     }
 

@@ -1,7 +1,7 @@
 //! Conversions between Python values and vesselsim's parameter maps.
 
 use crate::errors::param_error;
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};
 use vesselsim::core::params::{ParamKind, ParamShape};
@@ -86,6 +86,30 @@ pub fn info_dict<'py>(py: Python<'py>, info: &VesselInfo) -> PyResult<Bound<'py,
         })
         .transpose()?;
     d.set_item("cushion", cushion)?;
+    let dynamics = info
+        .dynamics
+        .as_ref()
+        .map(|dy| -> PyResult<Bound<'py, PyDict>> {
+            let dd = PyDict::new(py);
+            let rows = |m: &[[f64; 6]; 6]| m.iter().map(|r| r.to_vec()).collect::<Vec<_>>();
+            dd.set_item("mass", PyArray2::from_vec2(py, &rows(&dy.mass))?)?;
+            dd.set_item("damping", PyArray2::from_vec2(py, &rows(&dy.damping))?)?;
+            let b: Vec<Vec<f64>> = (0..6).map(|i| dy.actuators.iter().map(|c| c[i]).collect()).collect();
+            dd.set_item("actuators", PyArray2::from_vec2(py, &b)?)?;
+            let names: Vec<&str> = dy.inputs.iter().map(|&k| info.inputs[k].name).collect();
+            dd.set_item("inputs", names)?;
+            let r = &dy.restoring;
+            let rd = PyDict::new(py);
+            rd.set_item("weight", r.weight)?;
+            rd.set_item("buoyancy", r.buoyancy)?;
+            rd.set_item("r_g", r.r_g.to_vec())?;
+            rd.set_item("r_b", r.r_b.to_vec())?;
+            rd.set_item("g_matrix", PyArray2::from_vec2(py, &rows(&r.g_matrix))?)?;
+            dd.set_item("restoring", rd)?;
+            Ok(dd)
+        })
+        .transpose()?;
+    d.set_item("dynamics", dynamics)?;
     d.set_item("length", info.length)?;
     d.set_item("nominal_speed", info.nominal_speed)?;
     let params = PyDict::new(py);

@@ -1,11 +1,10 @@
 //! Controllers of particular craft: dynamic positioning (`dp`), the foil-borne craft's
 //! flying height (`foil_height`) and the surface effect ship's ride control (`ses_ride`).
 
-use super::VesselContext;
+use super::{pose_states, VesselContext};
 use crate::params::{check_keys_of, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use crate::registry::{from_control, spec, spec_named};
 use vesselsim_core::controller::Controller;
-use vesselsim_core::fleet::AnyFleet;
 
 pub(super) const DP_PARAMS: &[ParamSpec] = &[
     spec!("x", "m", 0.0, -1e9, 1e9, "set-point north"),
@@ -169,30 +168,6 @@ pub(super) const FOIL_HEIGHT_PARAMS: &[ParamSpec] = &[
     },
 ];
 
-/// The state components that are the pose's heave, roll and pitch (η[2], η[3], η[4]): the one
-/// state whose unit change moves exactly that pose element by one, found through the model's
-/// own `eta`.
-fn pose_states(fleet: &dyn AnyFleet, x0: &[f64]) -> Result<[usize; 3], ParamError> {
-    let (eta0, _) = fleet.pose_of(0, x0).map_err(|e| ParamError::new("type", e.to_string()))?;
-    let mut found = [None; 3];
-    for j in 0..x0.len() {
-        let mut x = x0.to_vec();
-        x[j] += 1e-3;
-        let (eta, _) = fleet.pose_of(0, &x).map_err(|e| ParamError::new("type", e.to_string()))?;
-        for (slot, k) in found.iter_mut().zip([2, 3, 4]) {
-            let moved =
-                (0..6).all(|e| if e == k { (eta[e] - eta0[e] - 1e-3).abs() < 1e-12 } else { eta[e] == eta0[e] });
-            if moved && slot.is_none() {
-                *slot = Some(j);
-            }
-        }
-    }
-    match found {
-        [Some(z), Some(phi), Some(theta)] => Ok([z, phi, theta]),
-        _ => Err(ParamError::new("type", "foil_height needs a model whose state holds its heave z, roll and pitch")),
-    }
-}
-
 pub(super) fn build_foil_height(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
     use vesselsim_control::lqi::{Lqi, LqiWeights};
     check_keys_of(p, FOIL_HEIGHT_PARAMS, &[])?;
@@ -202,7 +177,7 @@ pub(super) fn build_foil_height(p: &ParamMap, vessel: &VesselContext) -> Result<
         .ok_or_else(|| ParamError::new("type", "foil_height linearises its vessel: build it for a fleet"))?;
     let info = &vessel.info;
     let (x0, u0) = (info.nominal_state.clone(), info.nominal_input.clone());
-    let states = pose_states(fleet, &x0)?;
+    let states = pose_states(fleet, &x0, [2, 3, 4], "foil_height", "heave z, roll and pitch")?;
     let height = match number(p, "height", spec("height").range)? {
         Some(h) => h,
         None => -x0[states[0]],

@@ -2,9 +2,10 @@
 //! for a model from its description: the typed roles (which input is the rudder, which the
 //! shaft; the 6-DOF dynamics) come from [`VesselInfo`]. One file per family: [`heading`]
 //! (autopilots, guidance, zig-zag), [`craft`] (DP, foil and SES), [`six_dof`] (`pid6`,
-//! `joystick`), [`speed`].
+//! `joystick`), [`speed`], [`depth`].
 
 mod craft;
+mod depth;
 mod heading;
 mod six_dof;
 mod speed;
@@ -12,6 +13,7 @@ mod speed;
 use super::spec_named;
 use crate::params::{check_keys, list, number, ParamError, ParamMap, ParamSpec, DEG};
 use craft::{build_dp, build_foil_height, build_ses_ride, DP_PARAMS, FOIL_HEIGHT_PARAMS, SES_RIDE_PARAMS};
+use depth::{build_depth, DEPTH_PARAMS};
 use heading::{
     build_heading_kf, build_heading_lq, build_heading_mras, build_heading_pid, build_heading_smc, build_los,
     build_zigzag, HEADING_KF_PARAMS, HEADING_LQ_PARAMS, HEADING_MRAS_PARAMS, HEADING_PID_PARAMS, HEADING_SMC_PARAMS,
@@ -91,6 +93,40 @@ pub(super) fn rudder_channel(info: &VesselInfo) -> Result<usize, ParamError> {
     info.rudder.map(|a| a.command).ok_or_else(|| {
         ParamError::new("type", format!("'{}' has no rudder command (inputs {})", info.name, input_names(info)))
     })
+}
+
+/// The state components that are the pose and velocity elements `elements` (0..5: η, 6..11:
+/// ν): for each, the one state whose unit change moves exactly that element by one, found
+/// through the model's own `eta` and `nu`. `who` and `what` name the controller and the
+/// elements in the error.
+pub(super) fn pose_states<const N: usize>(
+    fleet: &dyn AnyFleet,
+    x0: &[f64],
+    elements: [usize; N],
+    who: &str,
+    what: &str,
+) -> Result<[usize; N], ParamError> {
+    let pose = |x: &[f64]| -> Result<[f64; 12], ParamError> {
+        let (eta, nu) = fleet.pose_of(0, x).map_err(|e| ParamError::new("type", e.to_string()))?;
+        Ok(std::array::from_fn(|k| if k < 6 { eta[k] } else { nu[k - 6] }))
+    };
+    let p0 = pose(x0)?;
+    let mut found = [None; N];
+    for j in 0..x0.len() {
+        let mut x = x0.to_vec();
+        x[j] += 1e-3;
+        let p = pose(&x)?;
+        for (slot, &k) in found.iter_mut().zip(elements.iter()) {
+            let moved = (0..12).all(|e| if e == k { (p[e] - p0[e] - 1e-3).abs() < 1e-12 } else { p[e] == p0[e] });
+            if moved && slot.is_none() {
+                *slot = Some(j);
+            }
+        }
+    }
+    if found.iter().any(|f| f.is_none()) {
+        return Err(ParamError::new("type", format!("{who} needs a model whose state holds its {what}")));
+    }
+    Ok(std::array::from_fn(|i| found[i].unwrap_or_default()))
 }
 
 /// Builds a controller from its parameters for a model.
@@ -221,6 +257,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         description: "joystick mode (Fossen 1994 4.3.1): an operator's body force [X Y Z K M N] from a schedule, optionally with g(eta) added, through the same allocation as pid6",
         params: JOYSTICK_PARAMS,
         build: build_joystick,
+    },
+    ControllerEntry {
+        name: "depth",
+        description: "depth of a submerged craft through its stern plane (Fossen 1994 4.4.3, Example 4.8): SIMS sliding mode (Healey-Lienard) designed on the craft's own pitch/depth linearisation [q, theta, z], with a consistent third-order depth reference",
+        params: DEPTH_PARAMS,
+        build: build_depth,
     },
     ControllerEntry {
         name: "speed",

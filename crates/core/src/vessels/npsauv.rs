@@ -651,6 +651,7 @@ impl Vessel for NpsAuv {
             ],
         )
         .with_rudder(0, Some(12))
+        .with_stern_plane(1, Some(13))
         .with_shaft(4, Some(16))
         .with_ship(Some(self.c.L), Some(self.c.u_nominal))
     }

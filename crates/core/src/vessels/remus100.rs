@@ -406,6 +406,7 @@ impl Vessel for Remus100 {
             inputs(p),
         )
         .with_rudder(0, None)
+        .with_stern_plane(1, None)
         .with_shaft(2, None)
         .with_ship(Some(p.L_auv), Some(p.u_nominal))
     }
@@ -575,6 +576,7 @@ impl Vessel for Remus100Quat {
             inputs(p),
         )
         .with_rudder(0, None)
+        .with_stern_plane(1, None)
         .with_shaft(2, None)
         .with_ship(Some(p.L_auv), Some(p.u_nominal))
     }

@@ -1,0 +1,182 @@
+//! Depth control of an AUV through its stern plane (Fossen 1994 §4.4.3, Example 4.8; control.md
+//! §5.2): SIMS sliding mode on the pitch/depth model [q, θ, z], with a consistent reference from
+//! a third-order depth model.
+
+use crate::reference::ThirdOrderReference;
+use crate::sliding_mode::{sims_control, sims_design, Switching};
+use crate::ControlResult;
+use vesselsim_core::controller::{Controller, Observation};
+use vesselsim_core::nalgebra::{Matrix3, Vector3};
+
+/// SIMS depth control (Healey & Lienard 1993; control.md §5.2): on ẋ = Ax + bδ_s with
+/// x = [q, θ, z] (ż ≈ −U₀θ), the gain k places eig(A − bkᵀ) at {0, p₂, p₃}, h spans the left
+/// null space, and δ_s = −kᵀx + (hᵀb)⁻¹[hᵀẋ_d − η tanh(σ/φ)], σ = hᵀ(x − x_d), limited to
+/// ±δ_max. The reference is consistent with the kinematics: z_d from
+/// z_d/z_c = ω³/((s + ω)(s² + 2ζωs + ω²)) (exact ZOH, from the first measured depth), θ_d =
+/// −ż_d/U₀, q_d = −z̈_d/U₀, q̇_d = −z⃛_d/U₀. The state is read from the pose and velocity
+/// (q = ν₅, θ = η₅, z = η₃), so the law is the same on the linear model and the nonlinear craft.
+#[derive(Clone, Debug)]
+pub struct SimsDepth {
+    k: Vector3<f64>,
+    h: Vector3<f64>,
+    hb: f64,
+    eta: f64,
+    phi: f64,
+    u0: f64,
+    reference: ThirdOrderReference,
+    started: bool,
+    depth: f64,
+    limit: f64,
+    channel: usize,
+    sigma: f64,
+    command: f64,
+}
+
+impl SimsDepth {
+    /// The law for (A, b) at speed `u0` (m/s) with poles `p` (rad/s, < 0), switching gain η
+    /// (1/s), boundary layer φ, reference (ω, ζ), depth set-point z_c (m, down), stern-plane
+    /// limit (rad) on input `channel`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        a: &Matrix3<f64>,
+        b: &Vector3<f64>,
+        u0: f64,
+        p: [f64; 2],
+        eta: f64,
+        phi: f64,
+        reference: (f64, f64),
+        depth: f64,
+        limit: f64,
+        channel: usize,
+    ) -> ControlResult<Self> {
+        let (k, h, hb) = sims_design(a, b, p[0], p[1])?;
+        Ok(SimsDepth {
+            k,
+            h,
+            hb,
+            eta,
+            phi,
+            u0,
+            reference: ThirdOrderReference { omega: reference.0, zeta: reference.1, v_max: None, state: [0.0; 3] },
+            started: false,
+            depth,
+            limit,
+            channel,
+            sigma: 0.0,
+            command: 0.0,
+        })
+    }
+
+    /// The desired [z_d, ż_d, z̈_d] now.
+    pub fn desired(&self) -> [f64; 3] {
+        self.reference.state
+    }
+
+    /// The design (k, h, hᵀb).
+    pub fn design(&self) -> (Vector3<f64>, Vector3<f64>, f64) {
+        (self.k, self.h, self.hb)
+    }
+
+    /// δ_s for the state x = [q, θ, z] (before the reference advances by `dt`).
+    pub fn command(&mut self, x: &Vector3<f64>, dt: f64) -> f64 {
+        if !self.started {
+            self.reference.state = [x[2], 0.0, 0.0];
+            self.started = true;
+        }
+        let [z, zd, zdd] = self.reference.state;
+        let (w, c) = (self.reference.omega, 2.0 * self.reference.zeta + 1.0);
+        let jerk = w * w * w * (self.depth - z) - c * w * w * zd - c * w * zdd;
+        let u0 = self.u0;
+        let xd = Vector3::new(-zdd / u0, -zd / u0, z);
+        let xd_dot = Vector3::new(-jerk / u0, -zdd / u0, zd);
+        let (u, sigma) = sims_control(
+            &self.k,
+            &self.h,
+            self.hb,
+            x,
+            &xd,
+            &xd_dot,
+            &Vector3::zeros(),
+            self.eta,
+            Switching::Tanh(self.phi),
+        );
+        self.sigma = sigma;
+        self.command = u.clamp(-self.limit, self.limit);
+        self.reference.step_exact(self.depth, dt);
+        self.command
+    }
+}
+
+impl Controller for SimsDepth {
+    fn name(&self) -> &'static str {
+        "depth"
+    }
+
+    fn control(&mut self, _t: f64, dt: f64, obs: &Observation, u: &mut [f64]) {
+        let x = Vector3::new(obs.nu[4], obs.eta[4], obs.eta[2]);
+        u[self.channel] = self.command(&x, dt);
+    }
+
+    fn recorded(&self, out: &mut Vec<(String, f64)>) {
+        out.push(("depth.z_d".into(), self.reference.state[0]));
+        out.push(("depth.sigma".into(), self.sigma));
+        out.push(("depth.delta_s".into(), self.command));
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// control.md §5.2, Example 4.8 setting: the NPS AUV's pitch/depth model at U₀ = 1.83 m/s,
+    /// poles {0, −0.5, −0.6}, η = 0.05, φ = 0.1, tanh, |δ_s| ≤ 20°, reference ω = 0.1, ζ = 1 to
+    /// z_c = 10 m, RK4 h = 0.1 with the command held: z(50, 100, 200) = 8.75354, 9.97231,
+    /// 10.0000 m, max|z − z_d| = 7.9e-4 m, max|δ_s| = 4.475°, max|θ| = 8.475°.
+    #[test]
+    fn the_example_4_8_depth_run() {
+        let d = std::f64::consts::PI / 180.0;
+        let a = Matrix3::new(-1.00599, -0.065119, 0.0, 1.0, 0.0, 0.0, 0.0, -1.83, 0.0);
+        let b = Vector3::new(-0.209432, 0.0, 0.0);
+        let mut c = SimsDepth::new(&a, &b, 1.83, [-0.5, -0.6], 0.05, 0.1, (0.1, 1.0), 10.0, 20.0 * d, 0).unwrap();
+        let (dt, mut x) = (0.1, Vector3::<f64>::zeros());
+        let (mut max_err, mut max_delta, mut max_theta) = (0.0f64, 0.0f64, 0.0f64);
+        let mut at = std::collections::BTreeMap::<usize, f64>::new();
+        for n in 1..=2000 {
+            let z_d = c.desired()[0];
+            max_err = max_err.max((x[2] - z_d).abs());
+            let delta = c.command(&x, dt);
+            max_delta = max_delta.max(delta.abs());
+            let f = |x: Vector3<f64>| a * x + b * delta;
+            let k1 = f(x);
+            let k2 = f(x + k1 * (dt / 2.0));
+            let k3 = f(x + k2 * (dt / 2.0));
+            let k4 = f(x + k3 * dt);
+            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
+            max_theta = max_theta.max(x[1].abs());
+            at.insert(n, x[2]);
+        }
+        eprintln!(
+            "z(50, 100, 200) = {:.6}, {:.6}, {:.6}; max|z - z_d| {max_err:.3e}, max|delta| {:.4} deg, max|theta| {:.4} deg",
+            at[&500],
+            at[&1000],
+            at[&2000],
+            max_delta / d,
+            max_theta / d
+        );
+        let quoted = vesselsim_core::test_support::quoted;
+        for (v, q) in [
+            (at[&500], "8.75354"),
+            (at[&1000], "9.97231"),
+            (at[&2000], "10.0000"),
+            (max_err, "7.9e-4"),
+            (max_delta / d, "4.475"),
+            (max_theta / d, "8.475"),
+        ] {
+            quoted(v, q);
+        }
+    }
+}

@@ -1,0 +1,57 @@
+//! `depth` on the nonlinear AUVs (Fossen 1994 §4.4.3, Example 4.8): SIMS sliding mode designed
+//! on each craft's own pitch/depth linearisation takes the NPS AUV II and REMUS 100 from the
+//! surface to 10 m on a consistent reference and holds them there; the spec's linear-model
+//! run is `vesselsim_control::depth`'s test.
+
+use vesselsim::core::fleet::StepConfig;
+use vesselsim::core::integrator::Method;
+use vesselsim::core::recorder::Snapshot;
+use vesselsim::params::{ParamMap, ParamValue};
+use vesselsim::registry::{self, VesselContext};
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+#[test]
+fn the_auvs_dive_to_a_depth_and_hold_it() {
+    for (model, dt) in [("nps_auv", 0.05), ("remus100", 0.05)] {
+        let (mut f, _) =
+            registry::fleet(model, &ParamMap::new(), 1, StepConfig { dt, method: Method::Rk4 }, 0).unwrap();
+        let p: ParamMap = [("depth".to_string(), ParamValue::Number(10.0))].into();
+        let c = registry::controller("depth", &p, &VesselContext::of(f.as_ref())).unwrap();
+        f.set_controller(0, Some(c)).unwrap();
+        let info = f.info();
+        let plane = info.stern_plane.unwrap().command;
+        let limit = info.inputs[plane].limits.unwrap()[1];
+        let mut snap = Snapshot::default();
+        let (mut max_theta, mut max_plane, mut worst_late) = (0.0f64, 0.0f64, 0.0f64);
+        let mut cmd = vec![0.0; info.inputs.len()];
+        let mut rec = Vec::new();
+        for k in 0..(300.0 / dt) as usize {
+            f.step(1);
+            f.snapshot(&mut snap);
+            f.inputs_into(&mut cmd).unwrap();
+            max_plane = max_plane.max(cmd[plane].abs());
+            max_theta = max_theta.max(snap.eta[0][4].abs());
+            rec.clear();
+            f.controller_of(0).unwrap().unwrap().recorded(&mut rec);
+            let z_d = rec.iter().find(|(n, _)| n == "depth.z_d").unwrap().1;
+            if k as f64 * dt >= 200.0 {
+                worst_late = worst_late.max((snap.eta[0][2] - z_d).abs());
+            }
+        }
+        assert_eq!(f.n_diverged(), 0, "{model}");
+        let z = snap.eta[0][2];
+        eprintln!(
+            "{model}: z(300) = {z:.4} m, |z - z_d| after 200 s <= {worst_late:.2e} m, max|theta| {:.2} deg, max|delta_s| {:.2} deg",
+            max_theta / DEG,
+            max_plane / DEG
+        );
+        // measured: within 9.5e-7 m (NPS AUV) and 6.2e-8 m (REMUS) of z_d after 200 s
+        assert!((z - 10.0).abs() < 1e-4 && worst_late < 1e-5, "{model}: z = {z}, {worst_late}");
+        assert!(max_plane <= limit && max_theta < 30.0 * DEG, "{model}");
+    }
+    let (m, _) = registry::fleet("mariner", &ParamMap::new(), 1, StepConfig::default(), 0).unwrap();
+    let p: ParamMap = [("depth".to_string(), ParamValue::Number(10.0))].into();
+    let e = registry::controller("depth", &p, &VesselContext::of(m.as_ref())).err().unwrap();
+    assert!(e.to_string().contains("depth needs a model with a stern plane"), "{e}");
+}
