@@ -13,10 +13,13 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 
 #[test]
 fn the_auvs_dive_to_a_depth_and_hold_it() {
-    for (model, dt) in [("nps_auv", 0.05), ("remus100", 0.05)] {
+    for (model, method) in [("nps_auv", "sims"), ("remus100", "sims"), ("nps_auv", "pid"), ("remus100", "pid")] {
+        let dt = 0.05;
         let (mut f, _) =
             registry::fleet(model, &ParamMap::new(), 1, StepConfig { dt, method: Method::Rk4 }, 0).unwrap();
-        let p: ParamMap = [("depth".to_string(), ParamValue::Number(10.0))].into();
+        let p: ParamMap =
+            [("depth".to_string(), ParamValue::Number(10.0)), ("method".to_string(), ParamValue::Text(method.into()))]
+                .into();
         let c = registry::controller("depth", &p, &VesselContext::of(f.as_ref())).unwrap();
         f.set_controller(0, Some(c)).unwrap();
         let info = f.info();
@@ -42,11 +45,12 @@ fn the_auvs_dive_to_a_depth_and_hold_it() {
         assert_eq!(f.n_diverged(), 0, "{model}");
         let z = snap.eta[0][2];
         eprintln!(
-            "{model}: z(300) = {z:.4} m, |z - z_d| after 200 s <= {worst_late:.2e} m, max|theta| {:.2} deg, max|delta_s| {:.2} deg",
+            "{model} {method}: z(300) = {z:.4} m, |z - z_d| after 200 s <= {worst_late:.2e} m, max|theta| {:.2} deg, max|delta_s| {:.2} deg",
             max_theta / DEG,
             max_plane / DEG
         );
-        // measured: within 9.5e-7 m (NPS AUV) and 6.2e-8 m (REMUS) of z_d after 200 s
+        // measured: within 9.5e-7 m / 6.2e-7 m (NPS AUV, sims / pid) and 6.2e-8 m / 1.9e-6 m
+        // (REMUS) of z_d after 200 s
         assert!((z - 10.0).abs() < 1e-4 && worst_late < 1e-5, "{model}: z = {z}, {worst_late}");
         assert!(max_plane <= limit && max_theta < 30.0 * DEG, "{model}");
     }

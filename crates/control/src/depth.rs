@@ -1,12 +1,12 @@
 //! Depth control of an AUV through its stern plane (Fossen 1994 §4.4.3, Example 4.8; control.md
-//! §5.2): SIMS sliding mode on the pitch/depth model [q, θ, z], with a consistent reference from
-//! a third-order depth model.
+//! §5.2): SIMS sliding mode on the pitch/depth model [q, θ, z], or PID on the depth with pitch
+//! and pitch-rate feedback, both with a consistent reference from a third-order depth model.
 
 use crate::reference::ThirdOrderReference;
 use crate::sliding_mode::{sims_control, sims_design, Switching};
 use crate::ControlResult;
 use vesselsim_core::controller::{Controller, Observation};
-use vesselsim_core::nalgebra::{Matrix3, Vector3};
+use vesselsim_core::nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 
 /// SIMS depth control (Healey & Lienard 1993; control.md §5.2): on ẋ = Ax + bδ_s with
 /// x = [q, θ, z] (ż ≈ −U₀θ), the gain k places eig(A − bkᵀ) at {0, p₂, p₃}, h spans the left
@@ -83,12 +83,7 @@ impl SimsDepth {
             self.reference.state = [x[2], 0.0, 0.0];
             self.started = true;
         }
-        let [z, zd, zdd] = self.reference.state;
-        let (w, c) = (self.reference.omega, 2.0 * self.reference.zeta + 1.0);
-        let jerk = w * w * w * (self.depth - z) - c * w * w * zd - c * w * zdd;
-        let u0 = self.u0;
-        let xd = Vector3::new(-zdd / u0, -zd / u0, z);
-        let xd_dot = Vector3::new(-jerk / u0, -zdd / u0, zd);
+        let (xd, xd_dot) = consistent(&self.reference, self.depth, self.u0);
         let (u, sigma) = sims_control(
             &self.k,
             &self.h,
@@ -120,6 +115,119 @@ impl Controller for SimsDepth {
     fn recorded(&self, out: &mut Vec<(String, f64)>) {
         out.push(("depth.z_d".into(), self.reference.state[0]));
         out.push(("depth.sigma".into(), self.sigma));
+        out.push(("depth.delta_s".into(), self.command));
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+}
+
+/// The consistent reference of a third-order depth model (control.md §5.2): x_d = [q_d, θ_d,
+/// z_d] = [−z̈_d/U₀, −ż_d/U₀, z_d] and its rate, from the state [z_d, ż_d, z̈_d].
+fn consistent(r: &ThirdOrderReference, depth: f64, u0: f64) -> (Vector3<f64>, Vector3<f64>) {
+    let [z, zd, zdd] = r.state;
+    let (w, c) = (r.omega, 2.0 * r.zeta + 1.0);
+    let jerk = w * w * w * (depth - z) - c * w * w * zd - c * w * zdd;
+    (Vector3::new(-zdd / u0, -zd / u0, z), Vector3::new(-jerk / u0, -zdd / u0, zd))
+}
+
+/// PID depth control (Fossen 1994 §4.4.3): with z̃ = z − z_d and ż̃ ≈ −U₀(θ − θ_d), a PID on
+/// depth is state feedback on the pitch/depth model with its integral,
+/// δ_s = −k_q (q − q_d) − k_θ (θ − θ_d) − k_z z̃ − k_i ∫z̃, the gains placing the four poles of
+/// [A 0; e_zᵀ 0] − [b; 0] kᵀ (Ackermann) where the user asks; the same consistent reference as
+/// [`SimsDepth`]; anti-windup by conditional integration (the integral holds while the plane is
+/// at its limit and z̃ would drive it further).
+#[derive(Clone, Debug)]
+pub struct PidDepth {
+    k: Vector4<f64>,
+    u0: f64,
+    reference: ThirdOrderReference,
+    started: bool,
+    depth: f64,
+    limit: f64,
+    channel: usize,
+    integral: f64,
+    command: f64,
+}
+
+impl PidDepth {
+    /// The law for (A, b) at speed `u0` (m/s) with the four closed-loop poles `poles` (rad/s,
+    /// real, < 0, distinct), reference (ω, ζ), depth z_c (m), plane limit (rad) on `channel`.
+    /// Errors if the augmented model is not controllable.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        a: &Matrix3<f64>,
+        b: &Vector3<f64>,
+        u0: f64,
+        poles: [f64; 4],
+        reference: (f64, f64),
+        depth: f64,
+        limit: f64,
+        channel: usize,
+    ) -> ControlResult<Self> {
+        let mut a4 = Matrix4::zeros();
+        a4.fixed_view_mut::<3, 3>(0, 0).copy_from(a);
+        a4[(3, 2)] = 1.0;
+        let b4 = Vector4::new(b[0], b[1], b[2], 0.0);
+        // φ(A) = Π (A − p_i I)
+        let phi = poles.iter().fold(Matrix4::identity(), |m, p| m * (a4 - Matrix4::identity() * *p));
+        let ctrb = Matrix4::from_columns(&[b4, a4 * b4, a4 * a4 * b4, a4 * a4 * a4 * b4]);
+        let ci = ctrb.try_inverse().ok_or_else(|| {
+            crate::ControlError::param("poles", "the pitch/depth model with its integral is not controllable")
+        })?;
+        let k = (Vector4::new(0.0, 0.0, 0.0, 1.0).transpose() * ci * phi).transpose();
+        Ok(PidDepth {
+            k,
+            u0,
+            reference: ThirdOrderReference { omega: reference.0, zeta: reference.1, v_max: None, state: [0.0; 3] },
+            started: false,
+            depth,
+            limit,
+            channel,
+            integral: 0.0,
+            command: 0.0,
+        })
+    }
+
+    /// The gains [k_q, k_θ, k_z, k_i].
+    pub fn gains(&self) -> Vector4<f64> {
+        self.k
+    }
+
+    /// δ_s for x = [q, θ, z] (then the integral and the reference advance by `dt`).
+    pub fn command(&mut self, x: &Vector3<f64>, dt: f64) -> f64 {
+        if !self.started {
+            self.reference.state = [x[2], 0.0, 0.0];
+            self.started = true;
+        }
+        let (xd, _) = consistent(&self.reference, self.depth, self.u0);
+        let e = x - xd;
+        let k = self.k;
+        let unsat = -(k[0] * e[0] + k[1] * e[1] + k[2] * e[2] + k[3] * self.integral);
+        self.command = unsat.clamp(-self.limit, self.limit);
+        let winding = unsat != self.command && (-k[3] * e[2]).signum() == unsat.signum();
+        if !winding {
+            self.integral += dt * e[2];
+        }
+        self.reference.step_exact(self.depth, dt);
+        self.command
+    }
+}
+
+impl Controller for PidDepth {
+    fn name(&self) -> &'static str {
+        "depth"
+    }
+
+    fn control(&mut self, _t: f64, dt: f64, obs: &Observation, u: &mut [f64]) {
+        let x = Vector3::new(obs.nu[4], obs.eta[4], obs.eta[2]);
+        u[self.channel] = self.command(&x, dt);
+    }
+
+    fn recorded(&self, out: &mut Vec<(String, f64)>) {
+        out.push(("depth.z_d".into(), self.reference.state[0]));
+        out.push(("depth.integral".into(), self.integral));
         out.push(("depth.delta_s".into(), self.command));
     }
 
@@ -178,5 +286,36 @@ mod tests {
         ] {
             quoted(v, q);
         }
+    }
+
+    /// The PID's gains place the four poles exactly: eig([A 0; e_zᵀ 0] − [b; 0]kᵀ) = the
+    /// requested ones; on the same linear model it reaches 10 m and holds it.
+    #[test]
+    fn pid_depth_places_its_poles_and_dives() {
+        let d = std::f64::consts::PI / 180.0;
+        let a = Matrix3::new(-1.00599, -0.065119, 0.0, 1.0, 0.0, 0.0, 0.0, -1.83, 0.0);
+        let b = Vector3::new(-0.209432, 0.0, 0.0);
+        let poles = [-0.3, -0.4, -0.5, -0.6];
+        let mut c = PidDepth::new(&a, &b, 1.83, poles, (0.1, 1.0), 10.0, 20.0 * d, 0).unwrap();
+        let k = c.gains();
+        let mut a4 = Matrix4::zeros();
+        a4.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
+        a4[(3, 2)] = 1.0;
+        let acl = a4 - Vector4::new(b[0], 0.0, 0.0, 0.0) * k.transpose();
+        let mut eig: Vec<f64> = acl.complex_eigenvalues().iter().map(|e| e.re).collect();
+        eig.sort_by(|x, y| x.total_cmp(y));
+        for (e, p) in eig.iter().zip([-0.6, -0.5, -0.4, -0.3]) {
+            assert!((e - p).abs() < 1e-9, "{eig:?}");
+        }
+        let mut x = Vector3::<f64>::zeros();
+        for _ in 0..3000 {
+            let delta = c.command(&x, 0.1);
+            let f = |x: Vector3<f64>| a * x + b * delta;
+            let (k1, k2) = (f(x), f(x + f(x) * 0.05));
+            let k3 = f(x + k2 * 0.05);
+            let k4 = f(x + k3 * 0.1);
+            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (0.1 / 6.0);
+        }
+        assert!((x[2] - 10.0).abs() < 1e-6, "z = {}", x[2]);
     }
 }

@@ -4,7 +4,7 @@
 use super::{pose_states, VesselContext};
 use crate::params::{check_keys_of, list, number, number_of, ParamError, ParamMap, ParamSpec, ParamValue, DEG};
 use crate::registry::{from_control, spec, spec_named};
-use vesselsim_control::depth::SimsDepth;
+use vesselsim_control::depth::{PidDepth, SimsDepth};
 use vesselsim_core::controller::Controller;
 use vesselsim_core::nalgebra::{Matrix3, Vector3};
 
@@ -21,17 +21,17 @@ pub(super) const DEPTH_PARAMS: &[ParamSpec] = &[
         unit: "-",
         default: None,
         range: [0.0, 0.0],
-        description: "\"sims\" (default): SIMS sliding mode on [q, theta, z]",
+        description: "\"sims\" (default): SIMS sliding mode on [q, theta, z]; \"pid\": PID on the depth with pitch and pitch-rate feedback (integral action)",
     },
     ParamSpec {
         name: "poles",
         unit: "rad/s",
         default: None,
         range: [-100.0, -1e-4],
-        description: "the two nonzero poles p2, p3 of A - b k^T (default [-0.5, -0.6], control.md 5.2)",
+        description: "sims: the two nonzero poles p2, p3 of A - b k^T (default [-0.5, -0.6], control.md 5.2); pid: the four closed-loop poles with the integral (default [-0.3, -0.4, -0.5, -0.6])",
     },
-    spec!("eta", "1/s", 0.05, 1e-9, 100.0, "switching gain eta"),
-    spec!("phi", "-", 0.1, 1e-9, 100.0, "boundary layer of tanh(sigma/phi)"),
+    spec!("eta", "1/s", 0.05, 1e-9, 100.0, "sims: switching gain eta"),
+    spec!("phi", "-", 0.1, 1e-9, 100.0, "sims: boundary layer of tanh(sigma/phi)"),
     spec!("omega_n", "rad/s", 0.1, 1e-4, 10.0, "third-order depth reference: natural frequency"),
     spec!("zeta", "-", 1.0, 0.05, 10.0, "third-order depth reference: relative damping"),
     ParamSpec {
@@ -50,21 +50,40 @@ pub(super) fn build_depth(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dy
     let plane = info.stern_plane.ok_or_else(|| {
         ParamError::new("type", format!("depth needs a model with a stern plane; '{}' has none", info.name))
     })?;
-    match p.get("method") {
-        None => {}
-        Some(ParamValue::Text(t)) if t == "sims" => {}
-        Some(ParamValue::Text(t)) => return Err(ParamError::new("method", format!("\"{t}\": allowed \"sims\""))),
+    let pid = match p.get("method") {
+        None => false,
+        Some(ParamValue::Text(t)) if t == "sims" => false,
+        Some(ParamValue::Text(t)) if t == "pid" => true,
+        Some(ParamValue::Text(t)) => {
+            return Err(ParamError::new("method", format!("\"{t}\": allowed \"sims\", \"pid\"")))
+        }
         Some(other) => {
             return Err(ParamError::new("method", format!("expected a string, found a {}", other.type_name())))
+        }
+    };
+    if pid {
+        if let Some(k) = ["eta", "phi"].iter().find(|k| p.contains_key(**k)) {
+            return Err(ParamError::new(*k, "only with method = \"sims\""));
         }
     }
     let depth =
         number(p, "depth", spec("depth").range)?.ok_or_else(|| ParamError::new("depth", "required key is missing"))?;
+    let n_poles = if pid { 4 } else { 2 };
     let poles = match list(p, "poles")? {
-        None => [-0.5, -0.6],
-        Some(v) if v.len() == 2 && v.iter().all(|x| (-100.0..=-1e-4).contains(x)) && v[0] != v[1] => [v[0], v[1]],
+        None if pid => vec![-0.3, -0.4, -0.5, -0.6],
+        None => vec![-0.5, -0.6],
+        Some(v)
+            if v.len() == n_poles
+                && v.iter().all(|x| (-100.0..=-1e-4).contains(x))
+                && v.iter().enumerate().all(|(i, x)| v[..i].iter().all(|y| y != x)) =>
+        {
+            v
+        }
         Some(v) => {
-            return Err(ParamError::new("poles", format!("{v:?}: give two distinct numbers in [-100, -1e-4] rad/s")))
+            return Err(ParamError::new(
+                "poles",
+                format!("{v:?}: give {n_poles} distinct numbers in [-100, -1e-4] rad/s"),
+            ))
         }
     };
     let fleet =
@@ -88,18 +107,23 @@ pub(super) fn build_depth(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dy
             None => return Err(ParamError::new("stern_limit_deg", "required: the model's stern plane has no limit")),
         },
     };
-    let c = SimsDepth::new(
-        &am,
-        &bv,
-        nu[0],
-        poles,
-        number_of(p, spec("eta"))?,
-        number_of(p, spec("phi"))?,
-        (number_of(p, spec("omega_n"))?, number_of(p, spec("zeta"))?),
-        depth,
-        limit,
-        plane.command,
-    )
-    .map_err(from_control)?;
+    let reference = (number_of(p, spec("omega_n"))?, number_of(p, spec("zeta"))?);
+    if pid {
+        let c = PidDepth::new(
+            &am,
+            &bv,
+            nu[0],
+            [poles[0], poles[1], poles[2], poles[3]],
+            reference,
+            depth,
+            limit,
+            plane.command,
+        )
+        .map_err(from_control)?;
+        return Ok(Box::new(c));
+    }
+    let (eta, phi) = (number_of(p, spec("eta"))?, number_of(p, spec("phi"))?);
+    let c = SimsDepth::new(&am, &bv, nu[0], [poles[0], poles[1]], eta, phi, reference, depth, limit, plane.command)
+        .map_err(from_control)?;
     Ok(Box::new(c))
 }
