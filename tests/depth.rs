@@ -59,3 +59,29 @@ fn the_auvs_dive_to_a_depth_and_hold_it() {
     let e = registry::controller("depth", &p, &VesselContext::of(m.as_ref())).err().unwrap();
     assert!(e.to_string().contains("depth needs a model with a stern plane"), "{e}");
 }
+
+/// `auv_autopilot` on REMUS 100: heading 45°, depth 15 m and 1.8 m/s at once, each law on its
+/// own actuator; all three are held after 300 s.
+#[test]
+fn remus_holds_heading_depth_and_speed_at_once() {
+    let (mut f, _) =
+        registry::fleet("remus100", &ParamMap::new(), 1, StepConfig { dt: 0.05, method: Method::Rk4 }, 0).unwrap();
+    let p: ParamMap = [
+        ("heading_deg".to_string(), ParamValue::Number(45.0)),
+        ("depth".to_string(), ParamValue::Number(15.0)),
+        ("speed".to_string(), ParamValue::Number(1.8)),
+    ]
+    .into();
+    let c = registry::controller("auv_autopilot", &p, &VesselContext::of(f.as_ref())).unwrap();
+    f.set_controller(0, Some(c)).unwrap();
+    f.step(6000);
+    let mut snap = Snapshot::default();
+    f.snapshot(&mut snap);
+    let (eta, nu) = (snap.eta[0], snap.nu[0]);
+    eprintln!("REMUS after 300 s: psi {:.4} deg, z {:.4} m, u {:.5} m/s", eta[5] / DEG, eta[2], nu[0]);
+    assert!((eta[5] - 45.0 * DEG).abs() < 0.01 * DEG, "psi {}", eta[5] / DEG);
+    assert!((eta[2] - 15.0).abs() < 1e-3, "z {}", eta[2]);
+    assert!((nu[0] - 1.8).abs() < 1e-4, "u {}", nu[0]);
+    let e = registry::controller("auv_autopilot", &ParamMap::new(), &VesselContext::of(f.as_ref())).err().unwrap();
+    assert!(e.to_string().starts_with("depth: required"), "{e}");
+}

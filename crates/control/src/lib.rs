@@ -22,6 +22,7 @@ pub mod ride_control;
 pub mod rudder_schedule;
 pub mod sliding_mode;
 pub mod speed;
+pub mod stack;
 pub mod trial;
 pub mod trial_request;
 pub mod zigzag;

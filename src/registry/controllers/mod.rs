@@ -2,8 +2,9 @@
 //! for a model from its description: the typed roles (which input is the rudder, which the
 //! shaft; the 6-DOF dynamics) come from [`VesselInfo`]. One file per family: [`heading`]
 //! (autopilots, guidance, zig-zag), [`craft`] (DP, foil and SES), [`six_dof`] (`pid6`,
-//! `joystick`), [`speed`], [`depth`].
+//! `joystick`), [`speed`], [`depth`], [`auv`] (`auv_autopilot`).
 
+mod auv;
 mod craft;
 mod depth;
 mod heading;
@@ -12,6 +13,7 @@ mod speed;
 
 use super::spec_named;
 use crate::params::{check_keys, list, number, ParamError, ParamMap, ParamSpec, DEG};
+use auv::{build_auv_autopilot, AUV_AUTOPILOT_PARAMS};
 use craft::{build_dp, build_foil_height, build_ses_ride, DP_PARAMS, FOIL_HEIGHT_PARAMS, SES_RIDE_PARAMS};
 use depth::{build_depth, DEPTH_PARAMS};
 use heading::{
@@ -263,6 +265,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         description: "depth of a submerged craft through its stern plane (Fossen 1994 4.4.3, Example 4.8): SIMS sliding mode (Healey-Lienard) designed on the craft's own pitch/depth linearisation [q, theta, z], with a consistent third-order depth reference",
         params: DEPTH_PARAMS,
         build: build_depth,
+    },
+    ControllerEntry {
+        name: "auv_autopilot",
+        description: "heading, depth and speed of a torpedo AUV at once: heading_pid on the rudder, depth on the stern plane, speed on the shaft, each designed on the craft",
+        params: AUV_AUTOPILOT_PARAMS,
+        build: build_auv_autopilot,
     },
     ControllerEntry {
         name: "speed",
