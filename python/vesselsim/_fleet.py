@@ -267,7 +267,9 @@ class Fleet:
         kind : str
             ``"constant"``, ``"heading_pid"``, ``"heading_kf"``, ``"heading_lq"``,
             ``"heading_smc"``, ``"heading_mras"``, ``"zigzag"``, ``"los"``, ``"dp"``,
-            ``"foil_height"`` or ``"ses_ride"`` (``vesselsim list`` shows each one's parameters).
+            ``"pid6"``, ``"joystick"``, ``"speed"``, ``"depth"``, ``"auv_autopilot"``,
+            ``"foil_height"`` or ``"ses_ride"``
+            (``vesselsim list`` shows each one's parameters).
         index : int, optional
             Vessel index; None for all.
         **params

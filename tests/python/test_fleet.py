@@ -591,3 +591,18 @@ def test_pid6_joystick_and_speed_from_python():
     assert abs(ship.nu[0, 0] - 8.0) < 1e-6
     with pytest.raises(ValueError, match="speed needs a model with a shaft command"):
         vesselsim.Fleet("mariner", n=1).set_controller("speed", speed=8.0)
+
+
+def test_depth_and_auv_autopilot_from_python():
+    auv = vesselsim.Fleet("remus100", n=2, dt=0.05)
+    assert auv.describe()["stern_plane"] == {"command": "delta_s", "state": None}
+    auv.set_controller("depth", index=0, depth=5.0, method="pid")
+    auv.set_controller("auv_autopilot", index=1, depth=8.0, heading_deg=-30.0, speed=1.5)
+    h = auv.step(steps=4000, record_every=4000)
+    assert abs(auv.eta[0, 2] - 5.0) < 1e-3
+    np.testing.assert_allclose([auv.eta[1, 2], np.degrees(auv.eta[1, 5]), auv.nu[1, 0]], [8.0, -30.0, 1.5], atol=1e-3)
+    assert h.t[-1] == pytest.approx(200.0)
+    with pytest.raises(ValueError, match="depth: required"):
+        auv.set_controller("depth")
+    with pytest.raises(ValueError, match="stern plane"):
+        vesselsim.Fleet("otter", n=1).set_controller("depth", depth=2.0)

@@ -75,6 +75,7 @@ pub fn info_dict<'py>(py: Python<'py>, info: &VesselInfo) -> PyResult<Bound<'py,
     };
     d.set_item("rudder", actuator(info.rudder)?)?;
     d.set_item("shaft", actuator(info.shaft)?)?;
+    d.set_item("stern_plane", actuator(info.stern_plane)?)?;
     let cushion = info
         .cushion
         .map(|c| -> PyResult<Bound<'py, PyDict>> {
