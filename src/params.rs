@@ -138,6 +138,19 @@ pub fn list(params: &ParamMap, key: &str) -> Result<Option<Vec<f64>>, ParamError
     }
 }
 
+/// The string option `key`, one of `allowed` (the first when absent); anything else is an
+/// error naming the key and the choices.
+pub fn choice<'a>(params: &ParamMap, key: &str, allowed: &[&'a str]) -> Result<&'a str, ParamError> {
+    match params.get(key) {
+        None => Ok(allowed[0]),
+        Some(ParamValue::Text(t)) => allowed.iter().copied().find(|a| a == t).ok_or_else(|| {
+            let quoted: Vec<String> = allowed.iter().map(|a| format!("{a:?}")).collect();
+            ParamError::new(key, format!("{t:?}: allowed {}", quoted.join(", ")))
+        }),
+        Some(other) => Err(ParamError::new(key, format!("expected a string, found a {}", other.type_name()))),
+    }
+}
+
 /// Degrees to radians.
 pub const DEG: f64 = std::f64::consts::PI / 180.0;
 

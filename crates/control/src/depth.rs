@@ -8,36 +8,62 @@ use crate::ControlResult;
 use vesselsim_core::controller::{Controller, Observation};
 use vesselsim_core::nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 
-/// SIMS depth control (Healey & Lienard 1993; control.md §5.2): on ẋ = Ax + bδ_s with
-/// x = [q, θ, z] (ż ≈ −U₀θ), the gain k places eig(A − bkᵀ) at {0, p₂, p₃}, h spans the left
-/// null space, and δ_s = −kᵀx + (hᵀb)⁻¹[hᵀẋ_d − η tanh(σ/φ)], σ = hᵀ(x − x_d), limited to
-/// ±δ_max. The reference is consistent with the kinematics: z_d from
-/// z_d/z_c = ω³/((s + ω)(s² + 2ζωs + ω²)) (exact ZOH, from the first measured depth), θ_d =
-/// −ż_d/U₀, q_d = −z̈_d/U₀, q̇_d = −z⃛_d/U₀. The state is read from the pose and velocity
-/// (q = ν₅, θ = η₅, z = η₃), so the law is the same on the linear model and the nonlinear craft.
+/// The law of a [`DepthController`] on x = [q, θ, z] and the consistent reference x_d.
 #[derive(Clone, Debug)]
-pub struct SimsDepth {
-    k: Vector3<f64>,
-    h: Vector3<f64>,
-    hb: f64,
-    eta: f64,
-    phi: f64,
+pub enum DepthLaw {
+    /// SIMS (Healey & Lienard 1993; control.md §5.2): on ẋ = Ax + bδ_s (ż ≈ −U₀θ), k places
+    /// eig(A − bkᵀ) at {0, p₂, p₃}, h spans the left null space, and
+    /// δ_s = −kᵀx + (hᵀb)⁻¹[hᵀẋ_d − η tanh(σ/φ)], σ = hᵀ(x − x_d).
+    Sims {
+        /// Gain k.
+        k: Vector3<f64>,
+        /// Surface h (unit).
+        h: Vector3<f64>,
+        /// hᵀb.
+        hb: f64,
+        /// Switching gain η (1/s).
+        eta: f64,
+        /// Boundary layer φ.
+        phi: f64,
+        /// σ of the last step.
+        sigma: f64,
+    },
+    /// PID on the depth (Fossen 1994 §4.4.3): with z̃ = z − z_d and ż̃ ≈ −U₀(θ − θ_d), state
+    /// feedback with the integral, δ_s = −k_q (q − q_d) − k_θ (θ − θ_d) − k_z z̃ − k_i ∫z̃, the
+    /// gains placing the four poles of [A 0; e_zᵀ 0] − [b; 0]kᵀ (Ackermann); conditional
+    /// integration: the integral holds while the plane is at its limit and z̃ drives it further.
+    Pid {
+        /// [k_q, k_θ, k_z, k_i].
+        k: Vector4<f64>,
+        /// ∫z̃ (m s).
+        integral: f64,
+    },
+}
+
+/// Depth control through the stern plane with a reference consistent with the kinematics:
+/// z_d from z_d/z_c = ω³/((s + ω)(s² + 2ζωs + ω²)) (exact ZOH, from the first measured depth),
+/// θ_d = −ż_d/U₀, q_d = −z̈_d/U₀, q̇_d = −z⃛_d/U₀. The state is read from the pose and velocity
+/// (q = ν₅, θ = η₅, z = η₃), so the law is the same on the linear model and the nonlinear
+/// craft; the command is limited to ±δ_max on input `channel`. Euler in the MSS order: the
+/// command from the values at k, then the integral and the reference advance.
+#[derive(Clone, Debug)]
+pub struct DepthController {
+    law: DepthLaw,
     u0: f64,
     reference: ThirdOrderReference,
     started: bool,
     depth: f64,
     limit: f64,
     channel: usize,
-    sigma: f64,
     command: f64,
 }
 
-impl SimsDepth {
-    /// The law for (A, b) at speed `u0` (m/s) with poles `p` (rad/s, < 0), switching gain η
-    /// (1/s), boundary layer φ, reference (ω, ζ), depth set-point z_c (m, down), stern-plane
-    /// limit (rad) on input `channel`.
+impl DepthController {
+    /// SIMS for (A, b) at speed `u0` (m/s) with poles `p` (rad/s, < 0), switching gain η,
+    /// boundary layer φ, reference (ω, ζ), depth set-point z_c (m, down), stern-plane limit
+    /// (rad) on input `channel`.
     #[allow(clippy::too_many_arguments)]
-    pub fn new(
+    pub fn sims(
         a: &Matrix3<f64>,
         b: &Vector3<f64>,
         u0: f64,
@@ -50,113 +76,14 @@ impl SimsDepth {
         channel: usize,
     ) -> ControlResult<Self> {
         let (k, h, hb) = sims_design(a, b, p[0], p[1])?;
-        Ok(SimsDepth {
-            k,
-            h,
-            hb,
-            eta,
-            phi,
-            u0,
-            reference: ThirdOrderReference { omega: reference.0, zeta: reference.1, v_max: None, state: [0.0; 3] },
-            started: false,
-            depth,
-            limit,
-            channel,
-            sigma: 0.0,
-            command: 0.0,
-        })
+        Ok(Self::with(DepthLaw::Sims { k, h, hb, eta, phi, sigma: 0.0 }, u0, reference, depth, limit, channel))
     }
 
-    /// The desired [z_d, ż_d, z̈_d] now.
-    pub fn desired(&self) -> [f64; 3] {
-        self.reference.state
-    }
-
-    /// The design (k, h, hᵀb).
-    pub fn design(&self) -> (Vector3<f64>, Vector3<f64>, f64) {
-        (self.k, self.h, self.hb)
-    }
-
-    /// δ_s for the state x = [q, θ, z] (before the reference advances by `dt`).
-    pub fn command(&mut self, x: &Vector3<f64>, dt: f64) -> f64 {
-        if !self.started {
-            self.reference.state = [x[2], 0.0, 0.0];
-            self.started = true;
-        }
-        let (xd, xd_dot) = consistent(&self.reference, self.depth, self.u0);
-        let (u, sigma) = sims_control(
-            &self.k,
-            &self.h,
-            self.hb,
-            x,
-            &xd,
-            &xd_dot,
-            &Vector3::zeros(),
-            self.eta,
-            Switching::Tanh(self.phi),
-        );
-        self.sigma = sigma;
-        self.command = u.clamp(-self.limit, self.limit);
-        self.reference.step_exact(self.depth, dt);
-        self.command
-    }
-}
-
-impl Controller for SimsDepth {
-    fn name(&self) -> &'static str {
-        "depth"
-    }
-
-    fn control(&mut self, _t: f64, dt: f64, obs: &Observation, u: &mut [f64]) {
-        let x = Vector3::new(obs.nu[4], obs.eta[4], obs.eta[2]);
-        u[self.channel] = self.command(&x, dt);
-    }
-
-    fn recorded(&self, out: &mut Vec<(String, f64)>) {
-        out.push(("depth.z_d".into(), self.reference.state[0]));
-        out.push(("depth.sigma".into(), self.sigma));
-        out.push(("depth.delta_s".into(), self.command));
-    }
-
-    fn boxed_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
-    }
-}
-
-/// The consistent reference of a third-order depth model (control.md §5.2): x_d = [q_d, θ_d,
-/// z_d] = [−z̈_d/U₀, −ż_d/U₀, z_d] and its rate, from the state [z_d, ż_d, z̈_d].
-fn consistent(r: &ThirdOrderReference, depth: f64, u0: f64) -> (Vector3<f64>, Vector3<f64>) {
-    let [z, zd, zdd] = r.state;
-    let (w, c) = (r.omega, 2.0 * r.zeta + 1.0);
-    let jerk = w * w * w * (depth - z) - c * w * w * zd - c * w * zdd;
-    (Vector3::new(-zdd / u0, -zd / u0, z), Vector3::new(-jerk / u0, -zdd / u0, zd))
-}
-
-/// PID depth control (Fossen 1994 §4.4.3): with z̃ = z − z_d and ż̃ ≈ −U₀(θ − θ_d), a PID on
-/// depth is state feedback on the pitch/depth model with its integral,
-/// δ_s = −k_q (q − q_d) − k_θ (θ − θ_d) − k_z z̃ − k_i ∫z̃, the gains placing the four poles of
-/// [A 0; e_zᵀ 0] − [b; 0] kᵀ (Ackermann) where the user asks; the same consistent reference as
-/// [`SimsDepth`]; anti-windup by conditional integration (the integral holds while the plane is
-/// at its limit and z̃ would drive it further).
-#[derive(Clone, Debug)]
-pub struct PidDepth {
-    k: Vector4<f64>,
-    u0: f64,
-    reference: ThirdOrderReference,
-    started: bool,
-    depth: f64,
-    limit: f64,
-    channel: usize,
-    integral: f64,
-    command: f64,
-}
-
-impl PidDepth {
-    /// The law for (A, b) at speed `u0` (m/s) with the four closed-loop poles `poles` (rad/s,
-    /// real, < 0, distinct), reference (ω, ζ), depth z_c (m), plane limit (rad) on `channel`.
-    /// Errors if the augmented model is not controllable.
+    /// PID for (A, b) with the four closed-loop poles `poles` (rad/s, real, < 0, distinct);
+    /// the other arguments as [`DepthController::sims`]. Errors if the augmented model is not
+    /// controllable.
     #[allow(clippy::too_many_arguments)]
-    pub fn new(
+    pub fn pid(
         a: &Matrix3<f64>,
         b: &Vector3<f64>,
         u0: f64,
@@ -170,52 +97,78 @@ impl PidDepth {
         a4.fixed_view_mut::<3, 3>(0, 0).copy_from(a);
         a4[(3, 2)] = 1.0;
         let b4 = Vector4::new(b[0], b[1], b[2], 0.0);
-        // φ(A) = Π (A − p_i I)
+        // Ackermann: kᵀ = e₄ᵀ C⁻¹ φ(A), φ(A) = Π (A − p_i I)
         let phi = poles.iter().fold(Matrix4::identity(), |m, p| m * (a4 - Matrix4::identity() * *p));
         let ctrb = Matrix4::from_columns(&[b4, a4 * b4, a4 * a4 * b4, a4 * a4 * a4 * b4]);
         let ci = ctrb.try_inverse().ok_or_else(|| {
             crate::ControlError::param("poles", "the pitch/depth model with its integral is not controllable")
         })?;
         let k = (Vector4::new(0.0, 0.0, 0.0, 1.0).transpose() * ci * phi).transpose();
-        Ok(PidDepth {
-            k,
+        Ok(Self::with(DepthLaw::Pid { k, integral: 0.0 }, u0, reference, depth, limit, channel))
+    }
+
+    fn with(law: DepthLaw, u0: f64, reference: (f64, f64), depth: f64, limit: f64, channel: usize) -> Self {
+        DepthController {
+            law,
             u0,
             reference: ThirdOrderReference { omega: reference.0, zeta: reference.1, v_max: None, state: [0.0; 3] },
             started: false,
             depth,
             limit,
             channel,
-            integral: 0.0,
             command: 0.0,
-        })
+        }
     }
 
-    /// The gains [k_q, k_θ, k_z, k_i].
-    pub fn gains(&self) -> Vector4<f64> {
-        self.k
+    /// The law (its design and state).
+    pub fn law(&self) -> &DepthLaw {
+        &self.law
     }
 
-    /// δ_s for x = [q, θ, z] (then the integral and the reference advance by `dt`).
+    /// The desired [z_d, ż_d, z̈_d] now.
+    pub fn desired(&self) -> [f64; 3] {
+        self.reference.state
+    }
+
+    /// The consistent x_d = [q_d, θ_d, z_d] and ẋ_d now.
+    fn consistent(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let [z, zd, zdd] = self.reference.state;
+        let (w, c, u0) = (self.reference.omega, 2.0 * self.reference.zeta + 1.0, self.u0);
+        let jerk = w * w * w * (self.depth - z) - c * w * w * zd - c * w * zdd;
+        (Vector3::new(-zdd / u0, -zd / u0, z), Vector3::new(-jerk / u0, -zdd / u0, zd))
+    }
+
+    /// δ_s for the state x = [q, θ, z]; then the integral and the reference advance by `dt`.
     pub fn command(&mut self, x: &Vector3<f64>, dt: f64) -> f64 {
         if !self.started {
             self.reference.state = [x[2], 0.0, 0.0];
             self.started = true;
         }
-        let (xd, _) = consistent(&self.reference, self.depth, self.u0);
-        let e = x - xd;
-        let k = self.k;
-        let unsat = -(k[0] * e[0] + k[1] * e[1] + k[2] * e[2] + k[3] * self.integral);
-        self.command = unsat.clamp(-self.limit, self.limit);
-        let winding = unsat != self.command && (-k[3] * e[2]).signum() == unsat.signum();
-        if !winding {
-            self.integral += dt * e[2];
-        }
+        let (xd, xd_dot) = self.consistent();
+        let limit = self.limit;
+        self.command = match &mut self.law {
+            DepthLaw::Sims { k, h, hb, eta, phi, sigma } => {
+                let (u, s) = sims_control(k, h, *hb, x, &xd, &xd_dot, &Vector3::zeros(), *eta, Switching::Tanh(*phi));
+                *sigma = s;
+                u.clamp(-limit, limit)
+            }
+            DepthLaw::Pid { k, integral } => {
+                let e = x - xd;
+                let unsat = -(k[0] * e[0] + k[1] * e[1] + k[2] * e[2] + k[3] * *integral);
+                let u = unsat.clamp(-limit, limit);
+                let winding = unsat != u && (-k[3] * e[2]).signum() == unsat.signum();
+                if !winding {
+                    *integral += dt * e[2];
+                }
+                u
+            }
+        };
         self.reference.step_exact(self.depth, dt);
         self.command
     }
 }
 
-impl Controller for PidDepth {
+impl Controller for DepthController {
     fn name(&self) -> &'static str {
         "depth"
     }
@@ -227,8 +180,11 @@ impl Controller for PidDepth {
 
     fn recorded(&self, out: &mut Vec<(String, f64)>) {
         out.push(("depth.z_d".into(), self.reference.state[0]));
-        out.push(("depth.integral".into(), self.integral));
         out.push(("depth.delta_s".into(), self.command));
+        match self.law {
+            DepthLaw::Sims { sigma, .. } => out.push(("depth.sigma".into(), sigma)),
+            DepthLaw::Pid { integral, .. } => out.push(("depth.integral".into(), integral)),
+        }
     }
 
     fn boxed_clone(&self) -> Box<dyn Controller> {
@@ -249,7 +205,8 @@ mod tests {
         let d = std::f64::consts::PI / 180.0;
         let a = Matrix3::new(-1.00599, -0.065119, 0.0, 1.0, 0.0, 0.0, 0.0, -1.83, 0.0);
         let b = Vector3::new(-0.209432, 0.0, 0.0);
-        let mut c = SimsDepth::new(&a, &b, 1.83, [-0.5, -0.6], 0.05, 0.1, (0.1, 1.0), 10.0, 20.0 * d, 0).unwrap();
+        let mut c =
+            DepthController::sims(&a, &b, 1.83, [-0.5, -0.6], 0.05, 0.1, (0.1, 1.0), 10.0, 20.0 * d, 0).unwrap();
         let (dt, mut x) = (0.1, Vector3::<f64>::zeros());
         let (mut max_err, mut max_delta, mut max_theta) = (0.0f64, 0.0f64, 0.0f64);
         let mut at = std::collections::BTreeMap::<usize, f64>::new();
@@ -296,8 +253,8 @@ mod tests {
         let a = Matrix3::new(-1.00599, -0.065119, 0.0, 1.0, 0.0, 0.0, 0.0, -1.83, 0.0);
         let b = Vector3::new(-0.209432, 0.0, 0.0);
         let poles = [-0.3, -0.4, -0.5, -0.6];
-        let mut c = PidDepth::new(&a, &b, 1.83, poles, (0.1, 1.0), 10.0, 20.0 * d, 0).unwrap();
-        let k = c.gains();
+        let mut c = DepthController::pid(&a, &b, 1.83, poles, (0.1, 1.0), 10.0, 20.0 * d, 0).unwrap();
+        let DepthLaw::Pid { k, .. } = *c.law() else { panic!() };
         let mut a4 = Matrix4::zeros();
         a4.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
         a4[(3, 2)] = 1.0;

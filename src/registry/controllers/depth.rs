@@ -2,9 +2,9 @@
 //! designed on the craft's own pitch/depth linearisation.
 
 use super::{pose_states, VesselContext};
-use crate::params::{check_keys_of, list, number, number_of, ParamError, ParamMap, ParamSpec, ParamValue, DEG};
+use crate::params::{check_keys_of, choice, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use crate::registry::{from_control, spec, spec_named};
-use vesselsim_control::depth::{PidDepth, SimsDepth};
+use vesselsim_control::depth::DepthController;
 use vesselsim_core::controller::Controller;
 use vesselsim_core::nalgebra::{Matrix3, Vector3};
 
@@ -50,17 +50,7 @@ pub(super) fn build_depth(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dy
     let plane = info.stern_plane.ok_or_else(|| {
         ParamError::new("type", format!("depth needs a model with a stern plane; '{}' has none", info.name))
     })?;
-    let pid = match p.get("method") {
-        None => false,
-        Some(ParamValue::Text(t)) if t == "sims" => false,
-        Some(ParamValue::Text(t)) if t == "pid" => true,
-        Some(ParamValue::Text(t)) => {
-            return Err(ParamError::new("method", format!("\"{t}\": allowed \"sims\", \"pid\"")))
-        }
-        Some(other) => {
-            return Err(ParamError::new("method", format!("expected a string, found a {}", other.type_name())))
-        }
-    };
+    let pid = choice(p, "method", &["sims", "pid"])? == "pid";
     if pid {
         if let Some(k) = ["eta", "phi"].iter().find(|k| p.contains_key(**k)) {
             return Err(ParamError::new(*k, "only with method = \"sims\""));
@@ -109,7 +99,7 @@ pub(super) fn build_depth(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dy
     };
     let reference = (number_of(p, spec("omega_n"))?, number_of(p, spec("zeta"))?);
     if pid {
-        let c = PidDepth::new(
+        let c = DepthController::pid(
             &am,
             &bv,
             nu[0],
@@ -123,7 +113,8 @@ pub(super) fn build_depth(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dy
         return Ok(Box::new(c));
     }
     let (eta, phi) = (number_of(p, spec("eta"))?, number_of(p, spec("phi"))?);
-    let c = SimsDepth::new(&am, &bv, nu[0], [poles[0], poles[1]], eta, phi, reference, depth, limit, plane.command)
-        .map_err(from_control)?;
+    let c =
+        DepthController::sims(&am, &bv, nu[0], [poles[0], poles[1]], eta, phi, reference, depth, limit, plane.command)
+            .map_err(from_control)?;
     Ok(Box::new(c))
 }

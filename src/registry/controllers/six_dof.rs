@@ -3,7 +3,7 @@
 //! allocation of control.md §3.
 
 use super::{input_names, VesselContext, BIG};
-use crate::params::{check_keys_of, flag, list, number_of, ParamError, ParamMap, ParamSpec, ParamValue, DEG};
+use crate::params::{check_keys_of, choice, flag, list, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use crate::registry::{from_control, spec, spec_named};
 use vesselsim_control::actuation::{saturation_named, Actuation};
 use vesselsim_control::pid6::{Joystick, Pid6, Pid6Gains};
@@ -84,15 +84,8 @@ fn actuation(p: &ParamMap, vessel: &VesselContext, dyn6: &Dynamics6) -> Result<A
             limits.iter().any(|l| l.is_some()).then(|| limits.iter().map(|l| l.unwrap_or(f64::INFINITY)).collect())
         }
     };
-    let saturation = match p.get("saturation") {
-        None => vesselsim_control::allocation::Saturation::Scale,
-        Some(ParamValue::Text(t)) => saturation_named(t).ok_or_else(|| {
-            ParamError::new("saturation", format!("{t:?}: allowed \"scale\", \"clip\", \"redistribute\""))
-        })?,
-        Some(other) => {
-            return Err(ParamError::new("saturation", format!("expected a string, found a {}", other.type_name())))
-        }
-    };
+    let saturation = saturation_named(choice(p, "saturation", &["scale", "clip", "redistribute"])?)
+        .unwrap_or(vesselsim_control::allocation::Saturation::Scale);
     Actuation::new(dyn6, &dofs, per_actuator("weights")?, u_max, saturation).map_err(from_control)
 }
 

@@ -2,7 +2,7 @@
 //! §7.1–7.2), designed on the surge model identified from the craft at the desired speed.
 
 use super::VesselContext;
-use crate::params::{check_keys_of, number, number_of, ParamError, ParamMap, ParamSpec, ParamValue};
+use crate::params::{check_keys_of, choice, number, number_of, ParamError, ParamMap, ParamSpec};
 use crate::registry::{from_control, spec, spec_named};
 use vesselsim_control::speed::{identify_surge, SpeedController, SpeedLaw};
 use vesselsim_core::controller::Controller;
@@ -81,13 +81,7 @@ pub(super) fn build_speed(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dy
         ));
     }
     let model = identify_surge(fleet, speed, limits[1]).map_err(from_control)?;
-    let method = match p.get("method") {
-        None => "pi",
-        Some(ParamValue::Text(t)) => t.as_str(),
-        Some(other) => {
-            return Err(ParamError::new("method", format!("expected a string, found a {}", other.type_name())))
-        }
-    };
+    let method = choice(p, "method", &["pi", "smc"])?;
     let only = |keys: &[&str], m: &str| -> Result<(), ParamError> {
         match keys.iter().find(|k| p.contains_key(**k)) {
             Some(k) => Err(ParamError::new(*k, format!("only with method = \"{m}\""))),
@@ -95,7 +89,11 @@ pub(super) fn build_speed(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dy
         }
     };
     let law = match method {
-        "pi" => {
+        "smc" => {
+            only(&["omega_n", "zeta", "kp", "ki"], "pi")?;
+            SpeedLaw::SlidingMode { eta: number_of(p, spec("eta"))?, phi: number_of(p, spec("phi"))? }
+        }
+        _ => {
             only(&["eta", "phi"], "smc")?;
             let omega = number(p, "omega_n", spec("omega_n").range)?.unwrap_or(4.0 * model.a.abs());
             let zeta = number_of(p, spec("zeta"))?;
@@ -103,11 +101,6 @@ pub(super) fn build_speed(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dy
             let ki = number(p, "ki", spec("ki").range)?.unwrap_or(omega * omega / model.b);
             SpeedLaw::Pi { kp, ki }
         }
-        "smc" => {
-            only(&["omega_n", "zeta", "kp", "ki"], "pi")?;
-            SpeedLaw::SlidingMode { eta: number_of(p, spec("eta"))?, phi: number_of(p, spec("phi"))? }
-        }
-        other => return Err(ParamError::new("method", format!("\"{other}\": allowed \"pi\", \"smc\""))),
     };
     let omega_ref = match number_of(p, spec("reference_omega"))? {
         w if w > 0.0 => w,
