@@ -205,6 +205,45 @@ mod tests {
         }
     }
 
+    /// §2.2: the supply vessel under the MSS-form PID (ω_n = 0.1, ζ = 1), linearised at ψ = 0
+    /// with states [z, η, ν]: ż = η, η̇ = ν, M ν̇ = −D ν − K_p η − K_i z − K_d ν. Every
+    /// eigenvalue has a negative real part, at the spec's figures.
+    #[test]
+    fn the_supply_vessels_closed_loop_eigenvalues() {
+        use vesselsim_core::nalgebra::{Matrix3, SMatrix};
+        let supply = vesselsim_core::vessels::Supply::new();
+        let (m, d) = (supply.mass_matrix(), supply.damping_matrix());
+        let g = DpGains::pole_placement(m.diagonal(), Vector3::zeros(), Vector3::repeat(0.1), Vector3::repeat(1.0));
+        let minv = m.try_inverse().unwrap();
+        let mut a = SMatrix::<f64, 9, 9>::zeros();
+        a.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
+        a.fixed_view_mut::<3, 3>(3, 6).copy_from(&Matrix3::identity());
+        a.fixed_view_mut::<3, 3>(6, 0).copy_from(&(-minv * Matrix3::from_diagonal(&g.ki)));
+        a.fixed_view_mut::<3, 3>(6, 3).copy_from(&(-minv * Matrix3::from_diagonal(&g.kp)));
+        a.fixed_view_mut::<3, 3>(6, 6).copy_from(&(-minv * (d + Matrix3::from_diagonal(&g.kd))));
+        let mut eig: Vec<(f64, f64)> = a.complex_eigenvalues().iter().map(|e| (e.re, e.im.abs())).collect();
+        eig.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
+        let expected = [
+            (-0.264758, 0.0),
+            (-0.158872, 0.0),
+            (-0.148645, 0.0),
+            (-0.0490264, 0.0),
+            (-0.0424139, 0.0),
+            (-0.0193794, 0.0053479),
+            (-0.0193794, 0.0053479),
+            (-0.014194, 0.0),
+            (-0.0137221, 0.0),
+        ];
+        for ((re, im), (er, ei)) in eig.iter().zip(expected) {
+            qs(*re, er, 6);
+            if ei == 0.0 {
+                assert!(im.abs() < 1e-12, "{eig:?}");
+            } else {
+                qs(*im, ei, 5);
+            }
+        }
+    }
+
     #[test]
     fn the_kinematic_transform_points_back_to_the_set_point() {
         // §2.2: heading east, 10 m north of the set-point, K_p = I: τ = [0, 10, 0] (a starboard force)

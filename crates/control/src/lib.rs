@@ -16,6 +16,7 @@ pub mod lq;
 pub mod lqi;
 pub mod manoeuvres;
 pub mod observers;
+pub mod passive_pid;
 pub mod pid6;
 pub mod reference;
 pub mod ride_control;
