@@ -82,3 +82,43 @@ fn pi_and_sliding_mode_reach_and_hold_a_new_speed() {
         }
     }
 }
+
+/// Speed-scheduled heading gains (control.md §7.3): the Mariner started at half its design
+/// speed gets K_p = 5.79546 and K_d = 221.007 from its own K, T rescaled to U/U0 = 0.5, and the
+/// gains follow the speed as the ship accelerates back to U0 (K_p → 1.44887).
+#[test]
+fn heading_gains_follow_the_measured_speed() {
+    let mut f = fleet("mariner", 0.1);
+    let info = f.info();
+    let u0 = info.nominal_speed.unwrap();
+    let mut x = info.nominal_state.clone();
+    x[0] = 0.5 * u0;
+    f.set_states(&x).unwrap();
+    let p: ParamMap = [
+        ("heading_deg".to_string(), ParamValue::Number(10.0)),
+        ("speed_scheduling".to_string(), ParamValue::Number(1.0)),
+    ]
+    .into();
+    let c = registry::controller("heading_pid", &p, &VesselContext::of(f.as_ref())).unwrap();
+    f.set_controller(0, Some(c)).unwrap();
+    let gains = |f: &dyn AnyFleet| {
+        let mut rec = Vec::new();
+        f.controller_of(0).unwrap().unwrap().recorded(&mut rec);
+        let get = |k: &str| rec.iter().find(|(n, _)| n == k).unwrap().1;
+        (get("heading_pid.kp"), get("heading_pid.kd"))
+    };
+    f.step(1);
+    let (kp, kd) = gains(f.as_ref());
+    assert!((kp / 5.79546 - 1.0).abs() < 1e-4 && (kd / 221.007 - 1.0).abs() < 1e-4, "{kp} {kd}");
+    f.step(20_000);
+    let (kp, _) = gains(f.as_ref());
+    let mut snap = Snapshot::default();
+    f.snapshot(&mut snap);
+    assert!((snap.nu[0][0] / u0 - 1.0).abs() < 1e-3, "u = {}", snap.nu[0][0]);
+    assert!((kp / 1.44887 - 1.0).abs() < 2e-3, "{kp}");
+    assert!((snap.eta[0][5].to_degrees() - 10.0).abs() < 0.01, "psi {}", snap.eta[0][5].to_degrees());
+    let mut bad = p.clone();
+    bad.insert("kp".into(), ParamValue::Number(1.0));
+    let e = registry::controller("heading_pid", &bad, &VesselContext::of(f.as_ref())).err().unwrap().to_string();
+    assert!(e.starts_with("kp:") || e.starts_with("speed_scheduling:"), "{e}");
+}

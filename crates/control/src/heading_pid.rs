@@ -61,6 +61,34 @@ impl HeadingPidGains {
     }
 }
 
+/// Speed-scheduled gains (Fossen 1994 §6.3.2; control.md §7.3): the Nomoto constants scale as
+/// K = K₀ U/U₀, T = T₀ U₀/U, and the pole-placement gains are recomputed from K(U), T(U) at the
+/// measured speed U = √(u² + v²), guarded by U ≥ U_min (K_d is kept ≥ 0 where 2ζω_nT < 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GainSchedule {
+    /// K₀ (1/s) and T₀ (s) at the design speed.
+    pub nomoto: [f64; 2],
+    /// Design speed U₀ (m/s).
+    pub speed: f64,
+    /// Smallest speed the gains are scheduled for (m/s).
+    pub min_speed: f64,
+    /// ω_n (rad/s) and ζ of the pole placement.
+    pub omega_n: f64,
+    /// ζ.
+    pub zeta: f64,
+}
+
+impl GainSchedule {
+    /// The gains at speed `u` (m/s).
+    pub fn gains(&self, u: f64) -> HeadingPidGains {
+        let ratio = u.max(self.min_speed) / self.speed;
+        let (k, t) = (self.nomoto[0] * ratio, self.nomoto[1] / ratio);
+        let (w, z) = (self.omega_n, self.zeta);
+        let kp = t * w * w / k;
+        HeadingPidGains { kp, kd: ((2.0 * z * w * t - 1.0) / k).max(0.0), ki: w / 10.0 * kp }
+    }
+}
+
 /// Heading autopilot: δ_c = sat(−K_p ψ̃ − K_d r − K_i z, δ_max) with ψ̃ = ssa(ψ − ψ_d) (smallest
 /// signed angle), derivative action on the measured yaw rate (r_d = 0), and an integral z with
 /// back-calculation anti-windup at the rudder limit (control.md §2.3 option 1):
@@ -76,6 +104,8 @@ pub struct HeadingPid {
     pub delta_max: f64,
     /// Input index of the rudder command.
     pub channel: usize,
+    /// Speed-scheduled gains, recomputed every step (None: fixed gains).
+    pub schedule: Option<GainSchedule>,
     z: f64,
     last_error: f64,
 }
@@ -98,7 +128,7 @@ impl HeadingPid {
         if !psi_d.is_finite() {
             return Err(CoreError::OutOfRange { name: "psi_d".into(), value: psi_d, allowed: "finite".into() });
         }
-        Ok(HeadingPid { gains, psi_d, delta_max, channel: 0, z: 0.0, last_error: 0.0 })
+        Ok(HeadingPid { gains, psi_d, delta_max, channel: 0, schedule: None, z: 0.0, last_error: 0.0 })
     }
 
     /// The integral state z (rad·s).
@@ -113,6 +143,9 @@ impl Controller for HeadingPid {
     }
 
     fn control(&mut self, _t: f64, dt: f64, obs: &Observation, u: &mut [f64]) {
+        if let Some(s) = &self.schedule {
+            self.gains = s.gains(obs.nu[0].hypot(obs.nu[1]));
+        }
         let g = self.gains;
         let e = ssa(obs.eta[5] - self.psi_d);
         let r = obs.nu[5];
@@ -133,6 +166,10 @@ impl Controller for HeadingPid {
         out.push(("heading_pid.psi_d".into(), self.psi_d));
         out.push(("heading_pid.error".into(), self.last_error));
         out.push(("heading_pid.integral".into(), self.z));
+        if self.schedule.is_some() {
+            out.push(("heading_pid.kp".into(), self.gains.kp));
+            out.push(("heading_pid.kd".into(), self.gains.kd));
+        }
     }
 
     fn reference(&self) -> vesselsim_core::metric::Reference {
@@ -158,6 +195,9 @@ mod tests {
             let g = HeadingPidGains::from_nomoto(k0 * ratio, t0 / ratio, 0.05, 1.0).unwrap();
             assert!((g.kp / kp - 1.0).abs() < 1e-5 && (g.kd / kd - 1.0).abs() < 1e-5, "{ratio}: {g:?}");
             assert!((g.kp / (kp0 / (ratio * ratio)) - 1.0).abs() < 1e-12, "K_p(U) = K_p(U0)(U0/U)²");
+            // at run time, from the measured speed
+            let s = GainSchedule { nomoto: [k0, t0], speed: 7.7175, min_speed: 1.0, omega_n: 0.05, zeta: 1.0 };
+            assert!((s.gains(7.7175 * ratio).kp / g.kp - 1.0).abs() < 1e-12);
         }
     }
 

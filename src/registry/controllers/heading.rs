@@ -3,8 +3,9 @@
 //! states.
 
 use super::{input_names, rudder_channel, VesselContext, BIG};
-use crate::params::{check_keys_of, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
+use crate::params::{check_keys_of, flag, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use crate::registry::{from_control, spec, spec_named};
+use vesselsim_control::heading_pid::GainSchedule;
 use vesselsim_control::{HeadingPid, HeadingPidGains, LosAutopilot, LosLaw, ZigZag};
 use vesselsim_core::controller::Controller;
 
@@ -67,6 +68,28 @@ pub(super) const HEADING_PID_PARAMS: &[ParamSpec] = &[
         range: [0.0, 64.0],
         description: "index of the steered command among the inputs (default: the model's rudder command)",
     },
+    spec!(
+        "speed_scheduling",
+        "0/1",
+        0.0,
+        0.0,
+        1.0,
+        "recompute the pole-placement gains every step from K = K0 U/U0, T = T0 U0/U at the measured speed (Fossen 1994 6.3.2)"
+    ),
+    ParamSpec {
+        name: "design_speed",
+        unit: "m/s",
+        default: None,
+        range: [1e-3, 100.0],
+        description: "speed_scheduling: U0, the speed of the Nomoto constants (default: the vessel's nominal speed)",
+    },
+    ParamSpec {
+        name: "min_speed",
+        unit: "m/s",
+        default: None,
+        range: [1e-3, 100.0],
+        description: "speed_scheduling: the gains hold below this speed (default: U0 / 4)",
+    },
 ];
 
 pub(super) fn build_heading_pid(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
@@ -118,6 +141,26 @@ fn heading_pid(p: &ParamMap, vessel: &VesselContext) -> Result<HeadingPid, Param
     let psi_d = number_of(p, spec("heading_deg"))? * DEG;
     let mut c = HeadingPid::new(gains, psi_d, limit).map_err(|e| ParamError::new("kp", e.to_string()))?;
     c.channel = channel;
+    if flag(p, spec("speed_scheduling"))? {
+        if p.contains_key("kp") {
+            return Err(ParamError::new(
+                "speed_scheduling",
+                "schedules the pole placement: give omega_n, zeta, not kp, kd, ki",
+            ));
+        }
+        let [k, t] = vessel.nomoto_from(p, ["nomoto_k", "nomoto_t"], HEADING_PID_PARAMS)?;
+        let speed = match number(p, "design_speed", spec("design_speed").range)? {
+            Some(u) => u,
+            None => info.nominal_speed.ok_or_else(|| {
+                ParamError::new("design_speed", format!("required: '{}' states no nominal speed", info.name))
+            })?,
+        };
+        let min_speed = number(p, "min_speed", spec("min_speed").range)?.unwrap_or(speed / 4.0);
+        let (omega_n, zeta) = (number_of(p, spec("omega_n"))?, number_of(p, spec("zeta"))?);
+        c.schedule = Some(GainSchedule { nomoto: [k, t], speed, min_speed, omega_n, zeta });
+    } else if let Some(k) = ["design_speed", "min_speed"].iter().find(|k| p.contains_key(**k)) {
+        return Err(ParamError::new(*k, "only with speed_scheduling = 1"));
+    }
     Ok(c)
 }
 
