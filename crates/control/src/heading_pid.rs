@@ -90,7 +90,7 @@ impl GainSchedule {
 }
 
 /// Heading autopilot: δ_c = sat(−K_p ψ̃ − K_d r − K_i z, δ_max) with ψ̃ = ssa(ψ − ψ_d) (smallest
-/// signed angle), derivative action on the measured yaw rate (r_d = 0), and an integral z with
+/// signed angle; ψ and r as the optional [`crate::heading_filter::HeadingFilter`] passes them), derivative action on the measured yaw rate (r_d = 0), and an integral z with
 /// back-calculation anti-windup at the rudder limit (control.md §2.3 option 1):
 /// z ← z + h ψ̃, and if the command saturated, z ← z − (h/K_i)(δ − δ_unsat).
 /// Euler (MSS form): the output uses z_k, then z is propagated. Positive δ turns to starboard.
@@ -106,6 +106,8 @@ pub struct HeadingPid {
     pub channel: usize,
     /// Speed-scheduled gains, recomputed every step (None: fixed gains).
     pub schedule: Option<GainSchedule>,
+    /// What the law sees of the measured heading and yaw rate (dead-band, notch + low-pass).
+    pub filter: crate::heading_filter::HeadingFilter,
     z: f64,
     last_error: f64,
 }
@@ -128,7 +130,16 @@ impl HeadingPid {
         if !psi_d.is_finite() {
             return Err(CoreError::OutOfRange { name: "psi_d".into(), value: psi_d, allowed: "finite".into() });
         }
-        Ok(HeadingPid { gains, psi_d, delta_max, channel: 0, schedule: None, z: 0.0, last_error: 0.0 })
+        Ok(HeadingPid {
+            gains,
+            psi_d,
+            delta_max,
+            channel: 0,
+            schedule: None,
+            filter: crate::heading_filter::HeadingFilter::None,
+            z: 0.0,
+            last_error: 0.0,
+        })
     }
 
     /// The integral state z (rad·s).
@@ -147,8 +158,8 @@ impl Controller for HeadingPid {
             self.gains = s.gains(obs.nu[0].hypot(obs.nu[1]));
         }
         let g = self.gains;
-        let e = ssa(obs.eta[5] - self.psi_d);
-        let r = obs.nu[5];
+        let (psi, r) = self.filter.apply(obs.eta[5], obs.nu[5], self.psi_d);
+        let e = ssa(psi - self.psi_d);
         let unsat = -(g.kp * e + g.kd * r + g.ki * self.z);
         let delta = sat(unsat, self.delta_max);
         // propagate the integral (Euler), with back-calculation while saturated

@@ -10,6 +10,7 @@ pub mod depth;
 pub mod dp;
 pub mod error;
 pub mod guidance;
+pub mod heading_filter;
 pub mod heading_pid;
 pub mod linearise;
 pub mod lq;

@@ -3,8 +3,9 @@
 //! states.
 
 use super::{input_names, rudder_channel, VesselContext, BIG};
-use crate::params::{check_keys_of, flag, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
+use crate::params::{check_keys_of, choice, flag, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use crate::registry::{from_control, spec, spec_named};
+use vesselsim_control::heading_filter::{HeadingFilter, NotchLowPassFilter};
 use vesselsim_control::heading_pid::GainSchedule;
 use vesselsim_control::{HeadingPid, HeadingPidGains, LosAutopilot, LosLaw, ZigZag};
 use vesselsim_core::controller::Controller;
@@ -84,6 +85,23 @@ pub(super) const HEADING_PID_PARAMS: &[ParamSpec] = &[
         description: "speed_scheduling: U0, the speed of the Nomoto constants (default: the vessel's nominal speed)",
     },
     ParamSpec {
+        name: "wave_filter",
+        unit: "-",
+        default: None,
+        range: [0.0, 0.0],
+        description: "in front of the law (Fossen 1994 6.1.1-6.1.2): \"none\" (default), \"deadband\" on the heading error, or \"notch\" (notch + low-pass on heading and yaw rate)",
+    },
+    spec!("deadband_deg", "deg", 1.0, 0.0, 45.0, "wave_filter = \"deadband\": the dead-band"),
+    spec!("notch_omega", "rad/s", 0.8, 1e-3, 100.0, "wave_filter = \"notch\": notch frequency omega_0 (the encounter peak)"),
+    spec!("notch_zeta", "-", 0.1, 1e-3, 0.999, "wave_filter = \"notch\": notch depth |h_n(j omega_0)| = zeta"),
+    ParamSpec {
+        name: "lowpass_omega",
+        unit: "rad/s",
+        default: None,
+        range: [1e-4, 100.0],
+        description: "wave_filter = \"notch\": low-pass corner omega_f (default omega_0 / 2)",
+    },
+    ParamSpec {
         name: "min_speed",
         unit: "m/s",
         default: None,
@@ -161,6 +179,35 @@ fn heading_pid(p: &ParamMap, vessel: &VesselContext) -> Result<HeadingPid, Param
     } else if let Some(k) = ["design_speed", "min_speed"].iter().find(|k| p.contains_key(**k)) {
         return Err(ParamError::new(*k, "only with speed_scheduling = 1"));
     }
+    let filter_keys = ["deadband_deg", "notch_omega", "notch_zeta", "lowpass_omega"];
+    let only =
+        |allowed: &[&str], what: &str| match filter_keys.iter().find(|k| p.contains_key(**k) && !allowed.contains(k)) {
+            Some(k) => Err(ParamError::new(*k, format!("not with wave_filter = \"{what}\""))),
+            None => Ok(()),
+        };
+    c.filter = match choice(p, "wave_filter", &["none", "deadband", "notch"])? {
+        "deadband" => {
+            only(&["deadband_deg"], "deadband")?;
+            HeadingFilter::DeadBand(number_of(p, spec("deadband_deg"))? * DEG)
+        }
+        "notch" => {
+            only(&["notch_omega", "notch_zeta", "lowpass_omega"], "notch")?;
+            let (w0, z) = (number_of(p, spec("notch_omega"))?, number_of(p, spec("notch_zeta"))?);
+            let wf = number(p, "lowpass_omega", spec("lowpass_omega").range)?.unwrap_or(w0 / 2.0);
+            let dt = vessel.fleet().map(|f| f.config().dt).ok_or_else(|| {
+                ParamError::new("wave_filter", "the notch is discretised at the fleet's step: build it for a fleet")
+            })?;
+            HeadingFilter::NotchLowPass {
+                heading: NotchLowPassFilter::new(w0, z, wf, dt),
+                rate: NotchLowPassFilter::new(w0, z, wf, dt),
+                unwrap: None,
+            }
+        }
+        _ => {
+            only(&[], "none")?;
+            HeadingFilter::None
+        }
+    };
     Ok(c)
 }
 
