@@ -124,7 +124,7 @@ impl Controller for SpeedController {
     }
 
     fn recorded(&self, out: &mut Vec<(String, f64)>) {
-        out.push(("speed.u_d".into(), self.u_d.unwrap_or(f64::NAN)));
+        out.push(("speed.u_d".into(), self.u_d.unwrap_or(self.model.speed)));
         out.push(("speed.n_c".into(), self.n));
         out.push(("speed.n_ff".into(), self.model.n_ff));
     }
