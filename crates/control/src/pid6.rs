@@ -124,7 +124,11 @@ impl Controller for Pid6 {
         let j = eulerang(eta).ok();
         let g = self.gains;
         let earth = Vector6::from_fn(|i, _| g.kp[i] * e[i] + g.ki[i] * self.z[i]);
-        let nu_d = j.and_then(|j| j.try_inverse()).map(|ji| ji * Vector6::from_column_slice(&eta_d_dot));
+        // ν_d = J⁻¹ η̇_d: only a reference model moves the set-point (a fixed one has ν_d = 0)
+        let nu_d = match self.reference {
+            Some(_) => j.and_then(|j| j.try_inverse()).map(|ji| ji * Vector6::from_column_slice(&eta_d_dot)),
+            None => None,
+        };
         let mut tau = j.map(|j| j.transpose() * earth).unwrap_or(earth);
         for i in 0..6 {
             tau[i] += g.kd[i] * (nu_d.map(|v| v[i]).unwrap_or(0.0) - nu[i]);

@@ -125,10 +125,11 @@ pub(super) fn pose_states<const N: usize>(
             }
         }
     }
-    if found.iter().any(|f| f.is_none()) {
-        return Err(ParamError::new("type", format!("{who} needs a model whose state holds its {what}")));
+    let mut out = [0; N];
+    for (o, f) in out.iter_mut().zip(found) {
+        *o = f.ok_or_else(|| ParamError::new("type", format!("{who} needs a model whose state holds its {what}")))?;
     }
-    Ok(std::array::from_fn(|i| found[i].unwrap_or_default()))
+    Ok(out)
 }
 
 /// Builds a controller from its parameters for a model.
