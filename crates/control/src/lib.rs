@@ -27,6 +27,7 @@ pub mod speed;
 pub mod stack;
 pub mod trial;
 pub mod trial_request;
+pub mod turning;
 pub mod zigzag;
 
 pub use constant::ConstantCommand;

@@ -2,7 +2,7 @@
 //! for a model from its description: the typed roles (which input is the rudder, which the
 //! shaft; the 6-DOF dynamics) come from [`VesselInfo`]. One file per family: [`heading`]
 //! (autopilots, guidance, zig-zag), [`craft`] (DP, foil and SES), [`six_dof`] (`pid6`,
-//! `joystick`), [`speed`], [`depth`], [`auv`] (`auv_autopilot`).
+//! `joystick`), [`speed`], [`depth`], [`auv`] (`auv_autopilot`), [`turning`].
 
 mod auv;
 mod craft;
@@ -10,6 +10,7 @@ mod depth;
 mod heading;
 mod six_dof;
 mod speed;
+mod turning;
 
 use super::spec_named;
 use crate::params::{check_keys, list, number, ParamError, ParamMap, ParamSpec, DEG};
@@ -23,6 +24,7 @@ use heading::{
 };
 use six_dof::{build_joystick, build_pid6, JOYSTICK_PARAMS, PID6_PARAMS};
 use speed::{build_speed, SPEED_PARAMS};
+use turning::{build_turning, TURNING_PARAMS};
 use vesselsim_control::ConstantCommand;
 use vesselsim_core::controller::Controller;
 use vesselsim_core::fleet::AnyFleet;
@@ -278,6 +280,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         description: "surge-speed control on the shaft command (control.md 7.1-7.2): \"pi\" with propeller feed-forward or \"smc\" sliding mode, on the surge model identified from the craft at the desired speed",
         params: SPEED_PARAMS,
         build: build_speed,
+    },
+    ControllerEntry {
+        name: "turning",
+        description: "turning controllers (Fossen 1994 6.4): a yaw-rate reference (a steady turn, or a rate-limited turn to a heading) followed by \"lq\" LQ + feed-forward, \"pid\" PID + feed-forward, \"fl\" feedback linearisation of T r' + n3 r^3 + n1 r = K delta, or \"adaptive_fl\" with Slotine-Li estimates of [T/K, n1/K, n3/K] and optional sigma-modification",
+        params: TURNING_PARAMS,
+        build: build_turning,
     },
     ControllerEntry {
         name: "los",
