@@ -4,6 +4,7 @@
 
 pub mod actuation;
 pub mod adaptive;
+pub mod adaptive_lq;
 pub mod allocation;
 pub mod constant;
 pub mod depth;

@@ -2,8 +2,10 @@
 //! for a model from its description: the typed roles (which input is the rudder, which the
 //! shaft; the 6-DOF dynamics) come from [`VesselInfo`]. One file per family: [`heading`]
 //! (autopilots, guidance, zig-zag), [`craft`] (DP, foil and SES), [`six_dof`] (`pid6`,
-//! `joystick`), [`speed`], [`depth`], [`auv`] (`auv_autopilot`), [`turning`].
+//! `joystick`), [`speed`], [`depth`], [`auv`] (`auv_autopilot`), [`turning`],
+//! [`adaptive_lq`].
 
+mod adaptive_lq;
 mod auv;
 mod craft;
 mod depth;
@@ -14,6 +16,7 @@ mod turning;
 
 use super::spec_named;
 use crate::params::{check_keys, list, number, ParamError, ParamMap, ParamSpec, DEG};
+use adaptive_lq::{build_adaptive_lq, ADAPTIVE_LQ_PARAMS};
 use auv::{build_auv_autopilot, AUV_AUTOPILOT_PARAMS};
 use craft::{build_dp, build_foil_height, build_ses_ride, DP_PARAMS, FOIL_HEIGHT_PARAMS, SES_RIDE_PARAMS};
 use depth::{build_depth, DEPTH_PARAMS};
@@ -280,6 +283,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         description: "surge-speed control on the shaft command (control.md 7.1-7.2): \"pi\" with propeller feed-forward or \"smc\" sliding mode, on the surge model identified from the craft at the desired speed",
         params: SPEED_PARAMS,
         build: build_speed,
+    },
+    ControllerEntry {
+        name: "adaptive_lq",
+        description: "adaptive LQ heading autopilot (Fossen 1994 6.3.4): the LQ gains of the Nomoto model recomputed every step from a recursive least-squares fit of r[k+1] = a r[k] + b delta[k] + c (forgetting factor, covariance kept from winding up), with integral action in course keeping",
+        params: ADAPTIVE_LQ_PARAMS,
+        build: build_adaptive_lq,
     },
     ControllerEntry {
         name: "turning",
