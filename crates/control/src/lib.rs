@@ -22,6 +22,7 @@ pub mod passive_pid;
 pub mod pid6;
 pub mod reference;
 pub mod ride_control;
+pub mod rrs;
 pub mod rudder_schedule;
 pub mod sliding_mode;
 pub mod speed;

@@ -3,13 +3,14 @@
 //! shaft; the 6-DOF dynamics) come from [`VesselInfo`]. One file per family: [`heading`]
 //! (autopilots, guidance, zig-zag), [`craft`] (DP, foil and SES), [`six_dof`] (`pid6`,
 //! `joystick`), [`speed`], [`depth`], [`auv`] (`auv_autopilot`), [`turning`],
-//! [`adaptive_lq`].
+//! [`adaptive_lq`], [`rrs`].
 
 mod adaptive_lq;
 mod auv;
 mod craft;
 mod depth;
 mod heading;
+mod rrs;
 mod six_dof;
 mod speed;
 mod turning;
@@ -25,6 +26,7 @@ use heading::{
     build_zigzag, HEADING_KF_PARAMS, HEADING_LQ_PARAMS, HEADING_MRAS_PARAMS, HEADING_PID_PARAMS, HEADING_SMC_PARAMS,
     LOS_PARAMS, ZIGZAG_PARAMS,
 };
+use rrs::{build_rrs, RRS_PARAMS};
 use six_dof::{build_joystick, build_pid6, JOYSTICK_PARAMS, PID6_PARAMS};
 use speed::{build_speed, SPEED_PARAMS};
 use turning::{build_turning, TURNING_PARAMS};
@@ -289,6 +291,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         description: "adaptive LQ heading autopilot (Fossen 1994 6.3.4): the LQ gains of the Nomoto model recomputed every step from a recursive least-squares fit of r[k+1] = a r[k] + b delta[k] + c (forgetting factor, covariance kept from winding up), with integral action in course keeping",
         params: ADAPTIVE_LQ_PARAMS,
         build: build_adaptive_lq,
+    },
+    ControllerEntry {
+        name: "rrs",
+        description: "rudder-roll stabilisation (Fossen 1994 6.7, control.md 11): the LQ tracker on the sway-roll-yaw block [v p r phi psi] of the craft's own linearisation, yaw feedback low-pass and roll feedback high-pass filtered; roll_damping = 0 for course changing",
+        params: RRS_PARAMS,
+        build: build_rrs,
     },
     ControllerEntry {
         name: "turning",
