@@ -84,8 +84,9 @@ def describe(name: str, **params: float) -> dict:
         ``nominal_state``, ``nominal_input`` (the commands a new fleet holds), ``rudder``,
         ``shaft`` and ``stern_plane`` (``{"command": input, "state": state or None}`` or None),
         ``cushion`` (an SES's vent and pressure), ``dynamics`` (for a model that states them,
-        e.g. ``rigid_body``: ``mass``, ``damping``, ``actuators`` (6 x m), ``inputs`` and
-        ``restoring``, what ``pid6`` and ``joystick`` design on), ``length`` (m),
+        e.g. ``rigid_body``: ``mass``, ``damping``, ``quadratic_damping``, ``coriolis``,
+        ``actuators`` (6 x m), ``inputs`` and ``restoring``, what ``pid6``, ``joystick`` and the
+        model-based laws design on), ``length`` (m),
         ``nominal_speed`` (m/s) and ``parameters`` (``{name: {"value", "unit", "range",
         "shape", "optional", "description"}}``; a vector or matrix value is an array).
 

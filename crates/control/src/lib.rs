@@ -17,6 +17,7 @@ pub mod linearise;
 pub mod lq;
 pub mod lqi;
 pub mod manoeuvres;
+pub mod model_based;
 pub mod observers;
 pub mod passive_pid;
 pub mod pid6;

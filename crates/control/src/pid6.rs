@@ -255,6 +255,8 @@ mod tests {
         Dynamics6 {
             mass: std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 2.0 } else { 0.0 })),
             damping: [[0.0; 6]; 6],
+            quadratic_damping: [0.0; 6],
+            coriolis: false,
             restoring: Restoring6 { weight: 0.0, buoyancy: 0.0, r_g: [0.0; 3], r_b: [0.0; 3], g_matrix: [[0.0; 6]; 6] },
             actuators,
             inputs: (0..6).collect(),

@@ -40,6 +40,10 @@ pub struct Dynamics6 {
     pub mass: [[f64; 6]; 6],
     /// Linear damping D (N s/m, N m s), rows.
     pub damping: [[f64; 6]; 6],
+    /// Quadratic damping, diagonal: D(ν) = D + diag(`quadratic_damping`) |ν| (N s²/m², N m s²).
+    pub quadratic_damping: [f64; 6],
+    /// Whether the craft has the Coriolis–centripetal forces C(ν)ν of its M (`m2c`, skew-symmetric).
+    pub coriolis: bool,
     /// g(η).
     pub restoring: Restoring6,
     /// τ per unit command of each actuator: the columns of the configuration matrix B.
@@ -57,6 +61,20 @@ impl Dynamics6 {
     /// D as a matrix.
     pub fn damping_matrix(&self) -> Matrix6<f64> {
         Matrix6::from_fn(|i, j| self.damping[i][j])
+    }
+
+    /// C(ν) v with C = m2c(M, ν) (zero without `coriolis`).
+    pub fn coriolis_times(&self, nu: &Vector6<f64>, v: &Vector6<f64>) -> Vector6<f64> {
+        if self.coriolis {
+            crate::rigid_body::m2c_times(&self.mass_matrix(), nu, v)
+        } else {
+            Vector6::zeros()
+        }
+    }
+
+    /// D(ν) v = D v + diag(d_q) |ν| v.
+    pub fn damping_times(&self, nu: &Vector6<f64>, v: &Vector6<f64>) -> Vector6<f64> {
+        self.damping_matrix() * v + Vector6::from_fn(|i, _| self.quadratic_damping[i] * nu[i].abs() * v[i])
     }
 
     /// The DOFs some actuator acts in (a nonzero row of B).

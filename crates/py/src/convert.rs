@@ -95,6 +95,8 @@ pub fn info_dict<'py>(py: Python<'py>, info: &VesselInfo) -> PyResult<Bound<'py,
             let rows = |m: &[[f64; 6]; 6]| m.iter().map(|r| r.to_vec()).collect::<Vec<_>>();
             dd.set_item("mass", PyArray2::from_vec2(py, &rows(&dy.mass))?)?;
             dd.set_item("damping", PyArray2::from_vec2(py, &rows(&dy.damping))?)?;
+            dd.set_item("quadratic_damping", PyArray1::from_vec(py, dy.quadratic_damping.to_vec()))?;
+            dd.set_item("coriolis", dy.coriolis)?;
             let b: Vec<Vec<f64>> = (0..6).map(|i| dy.actuators.iter().map(|c| c[i]).collect()).collect();
             dd.set_item("actuators", PyArray2::from_vec2(py, &b)?)?;
             let names: Vec<&str> = dy.inputs.iter().map(|&k| info.inputs[k].name).collect();

@@ -3,13 +3,14 @@
 //! shaft; the 6-DOF dynamics) come from [`VesselInfo`]. One file per family: [`heading`]
 //! (autopilots, guidance, zig-zag), [`craft`] (DP, foil and SES), [`six_dof`] (`pid6`,
 //! `joystick`), [`speed`], [`depth`], [`auv`] (`auv_autopilot`), [`turning`],
-//! [`adaptive_lq`], [`rrs`].
+//! [`adaptive_lq`], [`rrs`], [`model_based`] (`fl`, `adaptive_fl`, `slotine_li`, `sadegh_horowitz`).
 
 mod adaptive_lq;
 mod auv;
 mod craft;
 mod depth;
 mod heading;
+mod model_based;
 mod rrs;
 mod six_dof;
 mod speed;
@@ -26,6 +27,7 @@ use heading::{
     build_zigzag, HEADING_KF_PARAMS, HEADING_LQ_PARAMS, HEADING_MRAS_PARAMS, HEADING_PID_PARAMS, HEADING_SMC_PARAMS,
     LOS_PARAMS, ZIGZAG_PARAMS,
 };
+use model_based::{build_adaptive_fl, build_fl, build_sadegh_horowitz, build_slotine_li, MODEL_BASED_PARAMS};
 use rrs::{build_rrs, RRS_PARAMS};
 use six_dof::{build_joystick, build_pid6, JOYSTICK_PARAMS, PID6_PARAMS};
 use speed::{build_speed, SPEED_PARAMS};
@@ -267,6 +269,30 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         description: "joystick mode (Fossen 1994 4.3.1): an operator's body force [X Y Z K M N] from a schedule, optionally with g(eta) added, through the same allocation as pid6",
         params: JOYSTICK_PARAMS,
         build: build_joystick,
+    },
+    ControllerEntry {
+        name: "fl",
+        description: "6-DOF feedback linearisation (Fossen 1994 4.5.2): tau = M a_nu + C(nu)nu + D(nu)nu + g(eta) with a_nu = J^-1(a_eta - J' nu), a_eta = eta_d'' - Kd eta~' - Kp eta~ - Ki int eta~, on the craft's own M, D, D_q, g; reference model; pid6's allocation",
+        params: MODEL_BASED_PARAMS,
+        build: build_fl,
+    },
+    ControllerEntry {
+        name: "adaptive_fl",
+        description: "6-DOF adaptive feedback linearisation (Fossen 1994 4.5.3): the fl law with estimates of the diagonals of M, D, D_q and of W - B, W r_g - B r_b, updated from the measured acceleration through the error's Lyapunov matrix; M projected above m_min; sigma-modification",
+        params: MODEL_BASED_PARAMS,
+        build: build_adaptive_fl,
+    },
+    ControllerEntry {
+        name: "slotine_li",
+        description: "6-DOF Slotine-Li adaptive tracking (Fossen 1994 4.5.4): tau = Phi(nu_r', nu_r, nu, eta) theta^ - J^T Kd s, theta^' = -Gamma Phi^T J^-1 s, no acceleration measurement; sigma-modification",
+        params: MODEL_BASED_PARAMS,
+        build: build_slotine_li,
+    },
+    ControllerEntry {
+        name: "sadegh_horowitz",
+        description: "6-DOF Sadegh-Horowitz desired-compensation adaptation (Fossen 1994 4.5.5): the regressor on the desired trajectory, tau = Phi_d theta^ - J^T(Kp eta~ + Kd s + ka |eta~|^2 s); sigma-modification",
+        params: MODEL_BASED_PARAMS,
+        build: build_sadegh_horowitz,
     },
     ControllerEntry {
         name: "depth",

@@ -11,28 +11,28 @@ use vesselsim_core::controller::Controller;
 use vesselsim_core::dynamics::Dynamics6;
 
 /// The allocation keys every 6-DOF law takes (each law's table lists them).
-const DOFS: ParamSpec = ParamSpec {
+pub(super) const DOFS: ParamSpec = ParamSpec {
     name: "dofs",
     unit: "-",
     default: None,
     range: [0.0, 5.0],
     description: "DOFs steered, as indices 0..5 of [x y z phi theta psi] (default: every DOF an actuator acts in)",
 };
-const WEIGHTS: ParamSpec = ParamSpec {
+pub(super) const WEIGHTS: ParamSpec = ParamSpec {
     name: "weights",
     unit: "-",
     default: None,
     range: [1e-12, 1e12],
     description: "allocation weights W, one per actuator (default 1): u = W^-1 B^T (B W^-1 B^T)^-1 tau",
 };
-const U_MAX: ParamSpec = ParamSpec {
+pub(super) const U_MAX: ParamSpec = ParamSpec {
     name: "u_max",
     unit: "model units",
     default: None,
     range: [1e-12, BIG],
     description: "actuator limits |u_j| <= u_max_j, one per actuator (default: the model's input limits, else none)",
 };
-const SATURATION: ParamSpec = ParamSpec {
+pub(super) const SATURATION: ParamSpec = ParamSpec {
     name: "saturation",
     unit: "-",
     default: None,
@@ -40,7 +40,7 @@ const SATURATION: ParamSpec = ParamSpec {
     description: "how limits are met: \"scale\" (default; keeps the force direction), \"clip\" or \"redistribute\"",
 };
 
-fn dynamics(vessel: &VesselContext, kind: &str) -> Result<Dynamics6, ParamError> {
+pub(super) fn dynamics(vessel: &VesselContext, kind: &str) -> Result<Dynamics6, ParamError> {
     vessel.info.dynamics.clone().ok_or_else(|| {
         ParamError::new(
             "type",
@@ -54,7 +54,7 @@ fn dynamics(vessel: &VesselContext, kind: &str) -> Result<Dynamics6, ParamError>
 }
 
 /// The allocation of `p`'s keys for `dyn6`.
-fn actuation(p: &ParamMap, vessel: &VesselContext, dyn6: &Dynamics6) -> Result<Actuation, ParamError> {
+pub(super) fn actuation(p: &ParamMap, vessel: &VesselContext, dyn6: &Dynamics6) -> Result<Actuation, ParamError> {
     let dofs = match list(p, "dofs")? {
         None => dyn6.actuated_dofs(),
         Some(v) => {
@@ -141,7 +141,12 @@ pub(super) const PID6_PARAMS: &[ParamSpec] = &[
     SATURATION,
 ];
 
-fn six(p: &ParamMap, key: &str, table: &'static [ParamSpec], default: [f64; 6]) -> Result<[f64; 6], ParamError> {
+pub(super) fn six(
+    p: &ParamMap,
+    key: &str,
+    table: &'static [ParamSpec],
+    default: [f64; 6],
+) -> Result<[f64; 6], ParamError> {
     let range = spec_named(table, key).range;
     match list(p, key)? {
         None => Ok(default),

@@ -158,6 +158,8 @@ impl RigidBodyCraft {
         crate::dynamics::Dynamics6 {
             mass: rows(&self.mass_matrix()),
             damping: rows(&self.params.damping_linear),
+            quadratic_damping: std::array::from_fn(|i| self.params.damping_quadratic[i]),
+            coriolis: self.params.coriolis,
             restoring: crate::dynamics::Restoring6 {
                 weight: c.weight,
                 buoyancy: c.buoyancy,
