@@ -125,6 +125,16 @@ impl DepthController {
         &self.law
     }
 
+    /// Moves the depth set-point z_c (m, down); the reference carries on from where it is.
+    pub fn set_depth(&mut self, depth: f64) {
+        self.depth = depth;
+    }
+
+    /// The depth set-point z_c (m).
+    pub fn depth(&self) -> f64 {
+        self.depth
+    }
+
     /// The desired [z_d, ż_d, z̈_d] now.
     pub fn desired(&self) -> [f64; 3] {
         self.reference.state

@@ -6,6 +6,7 @@ pub mod actuation;
 pub mod adaptive;
 pub mod adaptive_lq;
 pub mod allocation;
+pub mod auv_guidance;
 pub mod constant;
 pub mod depth;
 pub mod dp;

@@ -44,6 +44,11 @@ pub(super) const DEPTH_PARAMS: &[ParamSpec] = &[
 ];
 
 pub(super) fn build_depth(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    Ok(Box::new(depth_controller(p, vessel)?))
+}
+
+/// The depth law of `p` for the vessel.
+pub(super) fn depth_controller(p: &ParamMap, vessel: &VesselContext) -> Result<DepthController, ParamError> {
     check_keys_of(p, DEPTH_PARAMS, &[])?;
     let info = &vessel.info;
     let spec = |n: &str| spec_named(DEPTH_PARAMS, n);
@@ -110,11 +115,11 @@ pub(super) fn build_depth(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dy
             plane.command,
         )
         .map_err(from_control)?;
-        return Ok(Box::new(c));
+        return Ok(c);
     }
     let (eta, phi) = (number_of(p, spec("eta"))?, number_of(p, spec("phi"))?);
     let c =
         DepthController::sims(&am, &bv, nu[0], [poles[0], poles[1]], eta, phi, reference, depth, limit, plane.command)
             .map_err(from_control)?;
-    Ok(Box::new(c))
+    Ok(c)
 }

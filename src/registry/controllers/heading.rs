@@ -116,7 +116,7 @@ pub(super) fn build_heading_pid(p: &ParamMap, vessel: &VesselContext) -> Result<
 }
 
 /// The heading PID of `p` (keys already checked by the caller).
-fn heading_pid(p: &ParamMap, vessel: &VesselContext) -> Result<HeadingPid, ParamError> {
+pub(super) fn heading_pid(p: &ParamMap, vessel: &VesselContext) -> Result<HeadingPid, ParamError> {
     let info = &vessel.info;
     let spec = |n: &str| spec_named(HEADING_PID_PARAMS, n);
     let gains = match (
