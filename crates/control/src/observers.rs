@@ -595,13 +595,64 @@ mod passive_observer_tests {
 /// heading into wave-frequency and low-frequency parts and the PID acts on the low-frequency
 /// estimates ψ̂, r̂ only, so the rudder does not chase the waves. The filter is discretised at
 /// the fleet's step on the first call; its predictor takes the commanded rudder.
+///
+/// With a [`WaveTracking`] the wave model's ω₀ follows the encounter frequency (Fossen 1994
+/// §6.1.5): the [`WaveFrequencyTracker`] runs on the measured heading high-passed by
+/// s/(s + ω_hp) (exact first-order recursion, the sample held over the step) and divided by its
+/// running RMS (a first-order mean of y² over 20 s) — the tracker's adaptation rate goes with
+/// the square of its input, and the spec tunes it (K_f = 1) on a unit sine where waves give a
+/// degree of yaw — and when its ω̂_e
+/// has moved more than `retune` (relative) from the filter's ω₀, the filter is rediscretised at
+/// ω₀ = ω̂_e with its estimate and covariance kept.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FilteredHeadingAutopilot {
     /// The inner autopilot.
     pub pid: crate::heading_pid::HeadingPid,
     /// (K, T, ω₀, λ, K_w, Q_c, R_d) of [`KalmanWaveFilter::new`].
     pub design: (f64, f64, f64, f64, f64, [f64; 3], f64),
+    /// The wave-frequency tracking, if on.
+    pub tracking: Option<WaveTracking>,
     filter: Option<KalmanWaveFilter>,
+}
+
+/// The tracker that re-tunes a [`FilteredHeadingAutopilot`], with its high-pass filter's state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WaveTracking {
+    /// The tracker.
+    pub tracker: WaveFrequencyTracker,
+    /// ω_hp (rad/s) of the high-pass in front of it.
+    pub omega_hp: f64,
+    /// The relative change of ω̂_e that rediscretises the filter.
+    pub retune: f64,
+    /// The low-pass part of the unwrapped heading (rad) and the unwrapped heading itself.
+    low: Option<(f64, f64)>,
+    /// The running mean of y² (rad²).
+    power: f64,
+}
+
+impl WaveTracking {
+    /// Tracking with `tracker` behind a high-pass at `omega_hp`, re-tuning past `retune`.
+    pub fn new(tracker: WaveFrequencyTracker, omega_hp: f64, retune: f64) -> Self {
+        WaveTracking { tracker, omega_hp, retune, low: None, power: 0.0 }
+    }
+
+    /// Feeds the measured heading ψ (rad) over a step h at time t; returns ω̂_e (rad/s).
+    fn feed(&mut self, t: f64, h: f64, psi: f64) -> f64 {
+        let (low, unwrapped) = match self.low {
+            None => (psi, psi),
+            Some((low, last)) => {
+                let u = last + ssa(psi - last);
+                (u + (low - u) * (-self.omega_hp * h).exp(), u)
+            }
+        };
+        self.low = Some((low, unwrapped));
+        let y = unwrapped - low;
+        let a = (-h / 20.0).exp();
+        self.power = y * y + (self.power - y * y) * a;
+        let yn = if self.power > 0.0 { y / self.power.sqrt() } else { 0.0 };
+        self.tracker.step(t, h, |_| yn);
+        self.tracker.frequency()
+    }
 }
 
 impl FilteredHeadingAutopilot {
@@ -613,7 +664,7 @@ impl FilteredHeadingAutopilot {
     ) -> ControlResult<Self> {
         let (k, t, w0, l, kw, qc, rd) = design;
         KalmanWaveFilter::new(k, t, w0, l, kw, qc, rd, 0.1)?;
-        Ok(FilteredHeadingAutopilot { pid, design, filter: None })
+        Ok(FilteredHeadingAutopilot { pid, design, tracking: None, filter: None })
     }
 }
 
@@ -640,6 +691,17 @@ impl vesselsim_core::controller::Controller for FilteredHeadingAutopilot {
             self.pid.control(t, dt, obs, u);
             return;
         };
+        if let Some(tr) = self.tracking.as_mut() {
+            let w = tr.feed(t, dt, obs.eta[5]);
+            let (k, tt, w0, l, kw, qc, rd) = self.design;
+            if (w / w0 - 1.0).abs() > tr.retune {
+                if let Ok(mut f) = KalmanWaveFilter::new(k, tt, w, l, kw, qc, rd, dt) {
+                    (f.x, f.p) = (kf.x, kf.p);
+                    *kf = f;
+                    self.design.2 = w;
+                }
+            }
+        }
         kf.correct(obs.eta[5]);
         let (psi, r) = kf.low_frequency();
         let mut eta = *obs.eta;
@@ -658,6 +720,10 @@ impl vesselsim_core::controller::Controller for FilteredHeadingAutopilot {
             out.push(("heading_kf.r_hat".into(), f.x[3]));
             out.push(("heading_kf.psi_wave".into(), f.x[1]));
             out.push(("heading_kf.bias".into(), f.x[4]));
+        }
+        if let Some(tr) = &self.tracking {
+            out.push(("heading_kf.omega0".into(), self.design.2));
+            out.push(("heading_kf.omega_e".into(), tr.tracker.frequency()));
         }
         self.pid.recorded(out);
     }

@@ -219,6 +219,33 @@ pub(super) const HEADING_KF_PARAMS: &[ParamSpec] = &[
     spec!("q_wave", "-", 1.0, 0.0, 1e9, "Kalman wave filter: wave process-noise intensity"),
     spec!("q_r", "rad^2/s^3", 1e-8, 0.0, 1e9, "Kalman wave filter: yaw-rate process-noise intensity"),
     spec!("q_bias", "rad^2/s", 1e-10, 0.0, 1e9, "Kalman wave filter: rudder-bias process-noise intensity"),
+    spec!(
+        "wave_tracking",
+        "0/1",
+        0.0,
+        0.0,
+        1.0,
+        "1: the wave-frequency tracker (control.md 9.4) re-tunes wave_omega0 to the encounter frequency"
+    ),
+    spec!("tracker_omega_hp", "rad/s", 0.3, 1e-4, 10.0, "wave_tracking: high-pass in front of the tracker"),
+    spec!(
+        "tracker_omega_f",
+        "rad/s",
+        4.0,
+        0.01,
+        100.0,
+        "wave_tracking: the tracker's filter frequency (above the waves)"
+    ),
+    spec!("tracker_gain", "-", 1.0, 1e-6, 1e6, "wave_tracking: the tracker's adaptation gain K_f"),
+    spec!("tracker_omega_min", "rad/s", 0.4, 1e-3, 10.0, "wave_tracking: lower bound of the tracked frequency"),
+    spec!(
+        "retune",
+        "-",
+        0.01,
+        0.0,
+        1.0,
+        "wave_tracking: relative change of the tracked frequency that rediscretises the filter"
+    ),
 ];
 
 pub(super) fn build_heading_kf(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
@@ -232,9 +259,23 @@ pub(super) fn build_heading_kf(p: &ParamMap, vessel: &VesselContext) -> Result<B
     }
     let q = [v("q_wave")?, v("q_r")?, v("q_bias")?];
     let design = (k, t, v("wave_omega0")?, v("wave_lambda")?, v("wave_gain")?, q, (v("sigma_deg")? * DEG).powi(2));
-    vesselsim_control::observers::FilteredHeadingAutopilot::new(heading_pid(&pid, vessel)?, design)
-        .map(|c| Box::new(c) as Box<dyn Controller>)
-        .map_err(from_control)
+    let mut c = vesselsim_control::observers::FilteredHeadingAutopilot::new(heading_pid(&pid, vessel)?, design)
+        .map_err(from_control)?;
+    let tracking = flag(p, spec_named(HEADING_KF_PARAMS, "wave_tracking"))?;
+    let tracker_keys = ["tracker_omega_hp", "tracker_omega_f", "tracker_gain", "tracker_omega_min", "retune"];
+    if tracking {
+        use vesselsim_control::observers::{WaveFrequencyTracker, WaveTracking};
+        let tracker = WaveFrequencyTracker {
+            omega_f: v("tracker_omega_f")?,
+            k_f: v("tracker_gain")?,
+            omega_min: v("tracker_omega_min")?,
+            ..WaveFrequencyTracker::default()
+        };
+        c.tracking = Some(WaveTracking::new(tracker, v("tracker_omega_hp")?, v("retune")?));
+    } else if let Some(k) = tracker_keys.iter().find(|k| p.contains_key(**k)) {
+        return Err(ParamError::new(*k, "only with wave_tracking = 1"));
+    }
+    Ok(Box::new(c))
 }
 
 pub(super) const HEADING_SMC_PARAMS: &[ParamSpec] = &[
