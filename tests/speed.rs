@@ -122,3 +122,58 @@ fn heading_gains_follow_the_measured_speed() {
     let e = registry::controller("heading_pid", &bad, &VesselContext::of(f.as_ref())).err().unwrap().to_string();
     assert!(e.starts_with("kp:") || e.starts_with("speed_scheduling:"), "{e}");
 }
+
+/// (shaft command std (rpm), mean speed − U_d (m/s), speed std (m/s)) of the container ship
+/// under `speed` with `method` in a head sea (H_s 3 m, T_p 9 s), over 1500 s after 500 s.
+fn head_sea(method: &str) -> (f64, f64, f64) {
+    let mut f = fleet("container", 0.1);
+    let sea: ParamMap = [
+        ("hs", 3.0),
+        ("tp", 9.0),
+        ("direction_deg", 180.0),
+        ("components", 100.0),
+        ("length", 175.0),
+        ("beam", 25.4),
+        ("draft", 8.5),
+    ]
+    .iter()
+    .map(|(k, v)| (k.to_string(), ParamValue::Number(*v)))
+    .collect();
+    f.add_disturbance(0, registry::disturbance("waves", &sea).unwrap()).unwrap();
+    let u0 = f.info().nominal_speed.unwrap();
+    let p: ParamMap = [("method".to_string(), ParamValue::Text(method.into()))].into();
+    let c = registry::controller("speed", &p, &VesselContext::of(f.as_ref())).unwrap();
+    f.set_controller(0, Some(c)).unwrap();
+    f.step(5000);
+    let shaft = f.info().shaft.unwrap().command;
+    let mut cmd = vec![0.0; f.info().inputs.len()];
+    let mut snap = Snapshot::default();
+    let (mut n1, mut n2, mut u1, mut u2, mut k) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for _ in 0..15_000 {
+        f.step(1);
+        f.inputs_into(&mut cmd).unwrap();
+        f.snapshot(&mut snap);
+        let (n, u) = (cmd[shaft], snap.nu[0][0]);
+        (n1, n2, u1, u2, k) = (n1 + n, n2 + n * n, u1 + u, u2 + u * u, k + 1.0);
+    }
+    assert_eq!(f.n_diverged(), 0, "{method}");
+    let sd = |s1: f64, s2: f64| (s2 / k - (s1 / k).powi(2)).max(0.0).sqrt();
+    (sd(n1, n2), u1 / k - u0, sd(u1, u2))
+}
+
+/// Cruising (Fossen 1994 §6.2.3) in a head sea: the shaft no longer works against the
+/// wave-frequency surge — its command varies less than a tenth as much as under the PI law
+/// (measured 5.06 rpm → 0.012 rpm RMS), which does not steady the speed anyway (0.076 and 0.075
+/// m/s RMS) — while the mean speed stays within 0.5 % of U_d (−0.001 m/s).
+#[test]
+fn cruising_calms_the_shaft_in_a_head_sea() {
+    let (pi_n, pi_du, pi_su) = head_sea("pi");
+    let (cr_n, cr_du, cr_su) = head_sea("cruise");
+    let u0 = fleet("container", 0.1).info().nominal_speed.unwrap();
+    eprintln!(
+        "head sea: shaft std pi {pi_n:.3} rpm, cruise {cr_n:.3} rpm; mean speed error {pi_du:.4} / {cr_du:.4} m/s; \
+         speed std {pi_su:.4} / {cr_su:.4} m/s"
+    );
+    assert!(cr_n < 0.1 * pi_n, "shaft std {pi_n} -> {cr_n}");
+    assert!(cr_du.abs() < 0.005 * u0 && pi_du.abs() < 0.005 * u0, "{pi_du} {cr_du}");
+}

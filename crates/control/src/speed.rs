@@ -1,6 +1,7 @@
 //! Ship speed control through the shaft command (control.md §7; Fossen 1994 §4.4.1, §6.2.2–
-//! 6.2.3): PI on the surge speed with propeller feed-forward, or the sliding-mode law of
-//! Example 4.6, both on a surge model the registry identifies from the craft itself.
+//! 6.2.3): PI on the surge speed with propeller feed-forward, the sliding-mode law of Example
+//! 4.6, or cruising on a slow integral of the mean speed, all on a surge model the registry
+//! identifies from the craft itself.
 
 use crate::error::{ControlError, ControlResult};
 use crate::linearise::held_commands;
@@ -59,6 +60,17 @@ pub enum SpeedLaw {
         /// Boundary layer φ (m/s).
         phi: f64,
     },
+    /// Speed control for cruising (Fossen 1994 §6.2.3; control.md §7.2): the shaft is held at
+    /// n = n_ff(U_d) + K_i ∫(u_d − ū) dt, ū the speed low-passed by τ (exact first-order
+    /// recursion), so the shaft does not work against the wave-frequency surge; the slow integral
+    /// takes the mean speed to U_d. The default K_i = a²/(4b) makes the integral loop on the
+    /// linearised surge critically damped at ω = |a|/2, and τ = 1/|a|.
+    Cruise {
+        /// K_i (command per m).
+        ki: f64,
+        /// τ (s) of the speed's low-pass.
+        tau: f64,
+    },
 }
 
 /// Speed control on the shaft command: the desired speed u_d follows U_d through a first-order
@@ -74,13 +86,14 @@ pub struct SpeedController {
     u_d: Option<f64>,
     z: f64,
     n: f64,
+    filtered: Option<f64>,
 }
 
 impl SpeedController {
     /// The controller on input `channel` with shaft limits `limits` and reference bandwidth
     /// `omega_ref` (rad/s; infinite: a step to U_d).
     pub fn new(model: SurgeModel, law: SpeedLaw, channel: usize, limits: [f64; 2], omega_ref: f64) -> Self {
-        SpeedController { model, law, channel, limits, omega_ref, u_d: None, z: 0.0, n: model.n_ff }
+        SpeedController { model, law, channel, limits, omega_ref, u_d: None, z: 0.0, n: model.n_ff, filtered: None }
     }
 
     /// The surge model.
@@ -117,6 +130,20 @@ impl Controller for SpeedController {
                 let m = &self.model;
                 speed_smc_shaft(1.0, m.drag_per_mass(), m.x_nn_per_mass(), eta, phi, speed, u_d, u_d_dot).clamp(lo, hi)
             }
+            SpeedLaw::Cruise { ki, tau } => {
+                let mean = match self.filtered {
+                    None => speed,
+                    Some(f) => speed + (f - speed) * (-dt / tau).exp(),
+                };
+                self.filtered = Some(mean);
+                let unsat = self.model.n_ff * u_d / target + ki * self.z;
+                let n = unsat.clamp(lo, hi);
+                self.z += dt * (u_d - mean);
+                if n != unsat && ki > 0.0 {
+                    self.z -= dt / ki * (unsat - n);
+                }
+                n
+            }
         };
         u[self.channel] = n;
         self.n = n;
@@ -127,6 +154,9 @@ impl Controller for SpeedController {
         out.push(("speed.u_d".into(), self.u_d.unwrap_or(self.model.speed)));
         out.push(("speed.n_c".into(), self.n));
         out.push(("speed.n_ff".into(), self.model.n_ff));
+        if let Some(f) = self.filtered {
+            out.push(("speed.u_mean".into(), f));
+        }
     }
 
     fn boxed_clone(&self) -> Box<dyn Controller> {

@@ -21,7 +21,7 @@ pub(super) const SPEED_PARAMS: &[ParamSpec] = &[
         default: None,
         range: [0.0, 0.0],
         description:
-            "\"pi\" (default: PI with propeller feed-forward, section 7.2) or \"smc\" (sliding mode, Example 4.6)",
+            "\"pi\" (default: PI with propeller feed-forward, section 7.2), \"smc\" (sliding mode, Example 4.6) or \"cruise\" (the shaft held at its feed-forward, a slow integral of the low-passed speed: cruising, 6.2.3)",
     },
     ParamSpec {
         name: "omega_n",
@@ -43,7 +43,14 @@ pub(super) const SPEED_PARAMS: &[ParamSpec] = &[
         unit: "command/m",
         default: None,
         range: [0.0, 1e9],
-        description: "pi: integral gain (default: omega_n^2/b)",
+        description: "pi: integral gain (default: omega_n^2/b); cruise: (default a^2/(4b), the critically damped integral loop)",
+    },
+    ParamSpec {
+        name: "cruise_time_constant",
+        unit: "s",
+        default: None,
+        range: [1e-3, 1e5],
+        description: "cruise: time constant of the speed's low-pass (default 1/|a|, the open-loop surge's)",
     },
     spec!("eta", "m/s^2", 0.1, 1e-9, 100.0, "smc: convergence rate of the sliding surface u - u_d"),
     spec!("phi", "m/s", 0.1, 1e-9, 100.0, "smc: boundary layer of tanh"),
@@ -81,7 +88,7 @@ pub(super) fn build_speed(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dy
         ));
     }
     let model = identify_surge(fleet, speed, limits[1]).map_err(from_control)?;
-    let method = choice(p, "method", &["pi", "smc"])?;
+    let method = choice(p, "method", &["pi", "smc", "cruise"])?;
     let only = |keys: &[&str], m: &str| -> Result<(), ParamError> {
         match keys.iter().find(|k| p.contains_key(**k)) {
             Some(k) => Err(ParamError::new(*k, format!("only with method = \"{m}\""))),
@@ -90,11 +97,20 @@ pub(super) fn build_speed(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dy
     };
     let law = match method {
         "smc" => {
-            only(&["omega_n", "zeta", "kp", "ki"], "pi")?;
+            only(&["omega_n", "zeta", "kp", "ki", "cruise_time_constant"], "pi")?;
             SpeedLaw::SlidingMode { eta: number_of(p, spec("eta"))?, phi: number_of(p, spec("phi"))? }
+        }
+        "cruise" => {
+            only(&["eta", "phi"], "smc")?;
+            only(&["omega_n", "zeta", "kp"], "pi")?;
+            let ki = number(p, "ki", spec("ki").range)?.unwrap_or(model.a * model.a / (4.0 * model.b));
+            let tau =
+                number(p, "cruise_time_constant", spec("cruise_time_constant").range)?.unwrap_or(1.0 / model.a.abs());
+            SpeedLaw::Cruise { ki, tau }
         }
         _ => {
             only(&["eta", "phi"], "smc")?;
+            only(&["cruise_time_constant"], "cruise")?;
             let omega = number(p, "omega_n", spec("omega_n").range)?.unwrap_or(4.0 * model.a.abs());
             let zeta = number_of(p, spec("zeta"))?;
             let kp = number(p, "kp", spec("kp").range)?.unwrap_or(((2.0 * zeta * omega + model.a) / model.b).max(0.0));
