@@ -320,13 +320,13 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
     },
     ControllerEntry {
         name: "rrs",
-        description: "rudder-roll stabilisation (Fossen 1994 6.7, control.md 11): the LQ tracker on the sway-roll-yaw block [v p r phi psi] of the craft's own linearisation, yaw feedback low-pass and roll feedback high-pass filtered; roll_damping = 0 for course changing",
+        description: "rudder-roll stabilisation (Fossen 1994 6.7, control.md 11): the LQ tracker on the sway-roll-yaw block [v p r phi psi] of the craft's own linearisation, optionally with low-pass filtered yaw and high-pass filtered roll feedback (refused where the filters destabilise the loop); roll_damping = 0 for course changing",
         params: RRS_PARAMS,
         build: build_rrs,
     },
     ControllerEntry {
         name: "turning",
-        description: "turning controllers (Fossen 1994 6.4): a yaw-rate reference (a steady turn, or a rate-limited turn to a heading) followed by \"lq\" LQ + feed-forward, \"pid\" PID + feed-forward, \"fl\" feedback linearisation of T r' + n3 r^3 + n1 r = K delta, or \"adaptive_fl\" with Slotine-Li estimates of [T/K, n1/K, n3/K] and optional sigma-modification",
+        description: "turning controllers (Fossen 1994 6.4): a yaw-rate reference (a steady turn, or a rate-limited turn to a heading) followed by \"lq\" LQ + feed-forward, \"pid\" PID + feed-forward, \"fl\" feedback linearisation of T r' + n3 r^3 + n1 r = K delta, or \"adaptive_fl\" with Slotine-Li estimates of [T/K, n1/K, n3/K, n0/K] and optional sigma-modification",
         params: TURNING_PARAMS,
         build: build_turning,
     },
