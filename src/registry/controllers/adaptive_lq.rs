@@ -2,8 +2,8 @@
 //! recomputed every step from a recursive least-squares Nomoto model of the ship (control.md
 //! §12.9), with integral action in course keeping.
 
-use super::{rudder_channel, VesselContext};
-use crate::params::{check_keys_of, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
+use super::{rudder_and_limit, steering_nomoto, VesselContext, RUDDER_LIMIT};
+use crate::params::{check_keys_of, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use crate::registry::{spec, spec_named};
 use vesselsim_control::adaptive_lq::{AdaptiveLq, NomotoRls};
 use vesselsim_core::controller::Controller;
@@ -37,31 +37,15 @@ pub(super) const ADAPTIVE_LQ_PARAMS: &[ParamSpec] = &[
         range: [-1e5, 1e5],
         description: "initial Nomoto time constant T0 (default: the vessel's)",
     },
-    ParamSpec {
-        name: "rudder_limit_deg",
-        unit: "deg",
-        default: None,
-        range: [0.1, 90.0],
-        description: "rudder command limit (default: the model's)",
-    },
+    RUDDER_LIMIT,
 ];
 
 pub(super) fn build_adaptive_lq(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
     check_keys_of(p, ADAPTIVE_LQ_PARAMS, &[])?;
     let info = &vessel.info;
     let spec = |n: &str| spec_named(ADAPTIVE_LQ_PARAMS, n);
-    let channel = rudder_channel(info)?;
-    let delta_max = match number(p, "rudder_limit_deg", spec("rudder_limit_deg").range)? {
-        Some(d) => d * DEG,
-        None => match info.inputs[channel].limits {
-            Some([lo, hi]) => hi.min(-lo),
-            None => return Err(ParamError::new("rudder_limit_deg", "required: the model's rudder has no limit")),
-        },
-    };
-    let [k, t] = vessel.nomoto_from(p, ["nomoto_k", "nomoto_t"], ADAPTIVE_LQ_PARAMS)?;
-    if k * t <= 0.0 || (k * t).is_nan() {
-        return Err(ParamError::new("nomoto_k", format!("K = {k} and T = {t} must have one sign (K/T > 0)")));
-    }
+    let (channel, delta_max) = rudder_and_limit(p, info)?;
+    let [k, t] = steering_nomoto(vessel, p, ADAPTIVE_LQ_PARAMS)?;
     let h = vessel.fleet().map(|f| f.config().dt).ok_or_else(|| {
         ParamError::new("type", "adaptive_lq identifies the ship at the fleet's step: build it for a fleet")
     })?;

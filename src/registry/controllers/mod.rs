@@ -106,6 +106,43 @@ pub(super) fn rudder_channel(info: &VesselInfo) -> Result<usize, ParamError> {
     })
 }
 
+/// The `rudder_limit_deg` key every rudder law takes (default: the model's limit).
+pub(super) const RUDDER_LIMIT: ParamSpec = ParamSpec {
+    name: "rudder_limit_deg",
+    unit: "deg",
+    default: None,
+    range: [0.1, 90.0],
+    description: "rudder command limit (default: the model's)",
+};
+
+/// The rudder command's input index and its limit δ_max (rad): `rudder_limit_deg` if given,
+/// else the model's input limit.
+pub(super) fn rudder_and_limit(p: &ParamMap, info: &VesselInfo) -> Result<(usize, f64), ParamError> {
+    let channel = rudder_channel(info)?;
+    let limit = match number(p, RUDDER_LIMIT.name, RUDDER_LIMIT.range)? {
+        Some(d) => d * DEG,
+        None => match info.inputs[channel].limits {
+            Some([lo, hi]) => hi.min(-lo),
+            None => return Err(ParamError::new(RUDDER_LIMIT.name, "required: the model's rudder has no limit")),
+        },
+    };
+    Ok((channel, limit))
+}
+
+/// The Nomoto constants of a design (see [`VesselContext::nomoto_from`]), which must share a
+/// sign (K/T > 0: a rudder starts a turn its way).
+pub(super) fn steering_nomoto(
+    vessel: &VesselContext,
+    p: &ParamMap,
+    table: &'static [ParamSpec],
+) -> Result<[f64; 2], ParamError> {
+    let [k, t] = vessel.nomoto_from(p, ["nomoto_k", "nomoto_t"], table)?;
+    if k * t <= 0.0 || (k * t).is_nan() {
+        return Err(ParamError::new("nomoto_k", format!("K = {k} and T = {t} must have one sign (K/T > 0)")));
+    }
+    Ok([k, t])
+}
+
 /// The state components that are the pose and velocity elements `elements` (0..5: η, 6..11:
 /// ν): for each, the one state whose unit change moves exactly that element by one, found
 /// through the model's own `eta` and `nu`. `who` and `what` name the controller and the

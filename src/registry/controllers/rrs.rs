@@ -3,8 +3,8 @@
 //! optionally with low-pass filtered yaw feedback and high-pass filtered roll feedback — refused
 //! where the filters would make the linear closed loop unstable.
 
-use super::{pose_states, rudder_channel, VesselContext};
-use crate::params::{check_keys_of, flag, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
+use super::{pose_states, rudder_and_limit, VesselContext, RUDDER_LIMIT};
+use crate::params::{check_keys_of, flag, list, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use crate::registry::{from_control, spec, spec_named};
 use vesselsim_control::rrs::{closed_loop, rrs_gains, spectral_abscissa, Rrs};
 use vesselsim_core::controller::Controller;
@@ -43,29 +43,16 @@ pub(super) const RRS_PARAMS: &[ParamSpec] = &[
         1.0,
         "1: course keeping with roll damping; 0: the roll gains off (course changing)"
     ),
-    ParamSpec {
-        name: "rudder_limit_deg",
-        unit: "deg",
-        default: None,
-        range: [0.1, 90.0],
-        description: "rudder command limit (default: the model's)",
-    },
+    RUDDER_LIMIT,
 ];
 
 pub(super) fn build_rrs(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
     check_keys_of(p, RRS_PARAMS, &[])?;
     let info = &vessel.info;
     let spec = |n: &str| spec_named(RRS_PARAMS, n);
-    let channel = rudder_channel(info)?;
+    let (channel, delta_max) = rudder_and_limit(p, info)?;
     let fleet =
         vessel.fleet().ok_or_else(|| ParamError::new("type", "rrs linearises its vessel: build it for a fleet"))?;
-    let delta_max = match number(p, "rudder_limit_deg", spec("rudder_limit_deg").range)? {
-        Some(d) => d * DEG,
-        None => match info.inputs[channel].limits {
-            Some([lo, hi]) => hi.min(-lo),
-            None => return Err(ParamError::new("rudder_limit_deg", "required: the model's rudder has no limit")),
-        },
-    };
     let q = match list(p, "weights")? {
         Some(w) if w.len() == 4 && w.iter().all(|v| v.is_finite() && *v >= 0.0) => [w[0], w[1], w[2], w[3]],
         Some(w) => return Err(ParamError::new("weights", format!("{w:?}: four weights >= 0 of [p, r, phi, psi]"))),

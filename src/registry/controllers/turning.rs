@@ -4,7 +4,7 @@
 //! default except the adaptive one, which learns the bias n₀ instead: a single-screw ship (the
 //! Mariner holds −1.1° of rudder to run straight) otherwise settles off its heading.
 
-use super::{rudder_channel, VesselContext};
+use super::{rudder_and_limit, steering_nomoto, VesselContext, RUDDER_LIMIT};
 use crate::params::{check_keys_of, choice, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use crate::registry::{spec, spec_named};
 use vesselsim_control::turning::{SteeringModel, TurnLaw, TurnReference, Turning};
@@ -110,31 +110,15 @@ pub(super) const TURNING_PARAMS: &[ParamSpec] = &[
     spec!("n1_hat", "-", 1.0, -1e3, 1e3, "H_N(r) = n3 r^3 + n1 r: linear term of the design"),
     spec!("n3_hat", "s^2", 0.0, 0.0, 1e9, "H_N cubic term of the design (0: linear Nomoto)"),
     spec!("n0_hat", "rad/s", 0.0, -1.0, 1.0, "H_N bias of the design"),
-    ParamSpec {
-        name: "rudder_limit_deg",
-        unit: "deg",
-        default: None,
-        range: [0.1, 90.0],
-        description: "rudder command limit (default: the model's)",
-    },
+    RUDDER_LIMIT,
 ];
 
 pub(super) fn build_turning(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
     check_keys_of(p, TURNING_PARAMS, &[])?;
     let info = &vessel.info;
     let spec = |n: &str| spec_named(TURNING_PARAMS, n);
-    let channel = rudder_channel(info)?;
-    let delta_max = match number(p, "rudder_limit_deg", spec("rudder_limit_deg").range)? {
-        Some(d) => d * DEG,
-        None => match info.inputs[channel].limits {
-            Some([lo, hi]) => hi.min(-lo),
-            None => return Err(ParamError::new("rudder_limit_deg", "required: the model's rudder has no limit")),
-        },
-    };
-    let [k, t] = vessel.nomoto_from(p, ["nomoto_k", "nomoto_t"], TURNING_PARAMS)?;
-    if k * t <= 0.0 || (k * t).is_nan() {
-        return Err(ParamError::new("nomoto_k", format!("K = {k} and T = {t} must have one sign (K/T > 0)")));
-    }
+    let (channel, delta_max) = rudder_and_limit(p, info)?;
+    let [k, t] = steering_nomoto(vessel, p, TURNING_PARAMS)?;
     let model = SteeringModel {
         k,
         t,
