@@ -66,3 +66,53 @@ fn supply_vessel_dp_reaches_the_set_point() {
         assert!(within(*v, e), "final rpm {n:?}");
     }
 }
+
+/// The allocation's weights (control.md §3.3) from a scenario's point of view: `dp` by name on
+/// the supply vessel holding a pose in a 0.5 m/s current, with the mains weighted 10 × the
+/// tunnels. At the settled state the thrusters' |n|n is the weighted generalised inverse of the
+/// force they deliver, W⁻¹Bᵀ(BW⁻¹Bᵀ)⁻¹(B|n|n) — not the unweighted one — and the mains run
+/// slower than with W = I (measured 30.15, −50.86 → 30.10, −50.82 rpm: the tunnels already carry
+/// most of the load), while the pose is held.
+#[test]
+fn dp_allocation_weights_spare_the_weighted_thrusters() {
+    use vesselsim::params::{ParamMap, ParamValue};
+    use vesselsim::registry::{self, VesselContext};
+    let run = |weights: Option<Vec<f64>>| {
+        let (mut f, _) =
+            registry::fleet("supply", &ParamMap::new(), 1, StepConfig { dt: 0.02, method: Method::Euler }, 0).unwrap();
+        let mut p: ParamMap = [("x", 5.0), ("y", 5.0), ("heading_deg", 20.0)]
+            .iter()
+            .map(|(k, v)| (k.to_string(), ParamValue::Number(*v)))
+            .collect();
+        if let Some(w) = weights {
+            p.insert("weights".into(), ParamValue::List(w));
+        }
+        let c = registry::controller("dp", &p, &VesselContext::of(f.as_ref())).unwrap();
+        f.set_controller(0, Some(c)).unwrap();
+        f.add_disturbance(0, Box::new(ConstantCurrent::new(0.5, -20.0 * DEG).unwrap())).unwrap();
+        f.step(40_000);
+        let mut snap = Snapshot::default();
+        f.snapshot(&mut snap);
+        let n: Vec<f64> =
+            (1..=4).map(|i| snap.extras[0].iter().find(|(k, _)| *k == format!("dp.n{i}")).unwrap().1).collect();
+        (snap.eta[0], n)
+    };
+    let (eta1, n1) = run(None);
+    let w = vec![1.0, 1.0, 10.0, 10.0];
+    let (eta_w, n_w) = run(Some(w.clone()));
+    let t = DMatrix::from_row_slice(3, 4, &[0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 30.0, 22.0, -38.1, 38.1]);
+    let k = [2.4, 2.4, 17.6, 17.6];
+    let b = DMatrix::from_fn(3, 4, |i, j| t[(i, j)] * k[j]);
+    let u = DVector::from_iterator(4, n_w.iter().map(|n| n.abs() * n));
+    let wi = DMatrix::from_diagonal(&DVector::from_iterator(4, w.iter().map(|x| 1.0 / x)));
+    let tau = &b * &u;
+    let optimal = &wi * b.transpose() * (&b * &wi * b.transpose()).try_inverse().unwrap() * &tau;
+    let unweighted = b.transpose() * (&b * b.transpose()).try_inverse().unwrap() * &tau;
+    eprintln!("n with W = I {n1:?}, weighted {n_w:?}");
+    assert!((&u - &optimal).norm() < 1e-6 * u.norm(), "{u} vs {optimal}");
+    assert!((&u - &unweighted).norm() > 1e-2 * u.norm(), "the weights matter: {u} vs {unweighted}");
+    assert!(n_w[2].abs() < n1[2].abs() && n_w[3].abs() < n1[3].abs(), "mains spared: {n1:?} -> {n_w:?}");
+    for (e, target) in [(eta1, 5.0), (eta_w, 5.0)] {
+        assert!((e[0] - target).abs() < 0.01 && (e[1] - target).abs() < 0.01, "{e:?}");
+    }
+}

@@ -96,6 +96,19 @@ impl DpController {
         })
     }
 
+    /// The allocation weighted by W = diag(`weights`) (one per thruster, > 0; default W = I):
+    /// |n|n = W⁻¹Bᵀ(BW⁻¹Bᵀ)⁻¹τ_c minimises Σ w_j (|n_j|n_j)² (control.md §3.3), so a heavily
+    /// weighted thruster is spared.
+    pub fn with_weights(mut self, weights: DVector<f64>) -> ControlResult<Self> {
+        self.allocator = Allocator::new(self.allocator.b.clone(), Some(weights))?;
+        Ok(self)
+    }
+
+    /// The allocator (B and W).
+    pub fn allocator(&self) -> &Allocator {
+        &self.allocator
+    }
+
     /// Actual shaft speeds n.
     pub fn shaft_speeds(&self) -> &DVector<f64> {
         &self.n

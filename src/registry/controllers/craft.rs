@@ -47,6 +47,13 @@ pub(super) const DP_PARAMS: &[ParamSpec] = &[
         range: [0.0, 1e15],
         description: "diag(D) for the gains (default: the supply vessel's)",
     },
+    ParamSpec {
+        name: "weights",
+        unit: "-",
+        default: None,
+        range: [1e-12, 1e12],
+        description: "allocation weights W, one per thruster (default 1): |n|n = W^-1 B^T (B W^-1 B^T)^-1 tau spares a heavily weighted thruster",
+    },
 ];
 
 pub(super) fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
@@ -111,9 +118,19 @@ pub(super) fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn C
     let v = |n: &str| number_of(p, spec_named(DP_PARAMS, n));
     let eta_ref = Vector3::new(v("x")?, v("y")?, v("heading_deg")? * DEG);
     let t_n = number_of(p, spec_named(DP_PARAMS, "t_n"))?;
-    DpController::new(gains, b, n_max, t_n, omega.map(|w| 5.0 / w), eta_ref)
-        .map(|c| Box::new(c) as Box<dyn Controller>)
-        .map_err(from_control)
+    let mut c = DpController::new(gains, b, n_max, t_n, omega.map(|w| 5.0 / w), eta_ref).map_err(from_control)?;
+    if let Some(w) = list(p, "weights")? {
+        let r = c.n_max.len();
+        if w.len() != r {
+            return Err(ParamError::new("weights", format!("{} numbers: give one per thruster ({r})", w.len())));
+        }
+        let range = spec_named(DP_PARAMS, "weights").range;
+        if let Some(bad) = w.iter().find(|x| !(**x >= range[0] && **x <= range[1])) {
+            return Err(ParamError::new("weights", format!("element {bad} out of range [{}, {}]", range[0], range[1])));
+        }
+        c = c.with_weights(DVector::from_vec(w)).map_err(from_control)?;
+    }
+    Ok(Box::new(c))
 }
 
 pub(super) const FOIL_HEIGHT_PARAMS: &[ParamSpec] = &[
