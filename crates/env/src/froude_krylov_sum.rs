@@ -218,17 +218,19 @@ fn hull_arguments<I: Isa>(isa: I, b: &Block, o: usize, h: Heading<I>) -> (Lanes<
 
 /// (sin(u_a + d), cos(u_a + d)) from s = sin u_a, c = cos u_a and |d| ≤ [`ROTATION_LIMIT`]:
 /// sin d = d − d³/3! + … + d⁹/9! and cos d − 1 = −d²/2! + … − d¹⁰/10! (Taylor; the first term
-/// left out is below 3·10⁻¹⁷ relative at the limit), then the angle-sum formulas with the
-/// small parts added last.
+/// left out is below 3·10⁻¹⁷ relative at the limit; the polynomials in z = d² by Estrin's scheme,
+/// depth 2 and 3 where Horner's is 4 and 5 — the rotation is latency-bound, 4 % of a stage), then
+/// the angle-sum formulas with the small parts added last.
 #[inline(always)]
 fn rotate<I: Isa>(s: Lanes<I>, c: Lanes<I>, d: Lanes<I>) -> (Lanes<I>, Lanes<I>) {
     let l = |v: f64| d.splat_like(v);
     let z = d * d;
-    let ps = z.mul_add(z.mul_add(z.mul_add(l(1.0 / 362_880.0), l(-1.0 / 5040.0)), l(1.0 / 120.0)), l(-1.0 / 6.0));
+    let z2 = z * z;
+    let ps = z2.mul_add(z.mul_add(l(1.0 / 362_880.0), l(-1.0 / 5040.0)), z.mul_add(l(1.0 / 120.0), l(-1.0 / 6.0)));
     let sin_d = (d * z).mul_add(ps, d);
-    let pc = z.mul_add(
-        z.mul_add(z.mul_add(z.mul_add(l(-1.0 / 3_628_800.0), l(1.0 / 40_320.0)), l(-1.0 / 720.0)), l(1.0 / 24.0)),
-        l(-0.5),
+    let pc = z2.mul_add(
+        z2.mul_add(l(-1.0 / 3_628_800.0), z.mul_add(l(1.0 / 40_320.0), l(-1.0 / 720.0))),
+        z.mul_add(l(1.0 / 24.0), l(-0.5)),
     );
     let cos_d_minus_1 = z * pc;
     (s + s.mul_add(cos_d_minus_1, c * sin_d), c + c.mul_add(cos_d_minus_1, -(s * sin_d)))
