@@ -48,7 +48,7 @@ fn fly(f: &mut dyn AnyFleet, c: &mut AdaptiveLq, steps: usize) -> Snapshot {
     for _ in 0..steps {
         f.snapshot(&mut snap);
         f.states_into(&mut x).unwrap();
-        let obs = Observation { t: f.t(), eta: &snap.eta[0], nu: &snap.nu[0], state: &x };
+        let obs = Observation { t: f.t(), eta: &snap.eta[0], nu: &snap.nu[0], state: &x, wind: None };
         c.control(f.t(), dt, &obs, &mut u);
         f.set_inputs(&u).unwrap();
         f.step(1);

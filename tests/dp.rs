@@ -116,3 +116,182 @@ fn dp_allocation_weights_spare_the_weighted_thrusters() {
         assert!((e[0] - target).abs() < 0.01 && (e[1] - target).abs() < 0.01, "{e:?}");
     }
 }
+
+/// A `dp` on the supply vessel from the registry with `params` (numbers and strings), in the
+/// §10 current plus `extra` disturbances, stepped `steps` times at `dt` (RK4), calling `each` with
+/// every step's snapshot.
+fn registry_dp_run(
+    params: &[(&str, vesselsim::params::ParamValue)],
+    extra: Vec<Box<dyn vesselsim::core::disturbance::Disturbance>>,
+    dt: f64,
+    steps: usize,
+    mut each: impl FnMut(&Snapshot),
+) {
+    use vesselsim::params::ParamMap;
+    use vesselsim::registry::{self, VesselContext};
+    let (mut f, _) = registry::fleet("supply", &ParamMap::new(), 1, StepConfig { dt, method: Method::Rk4 }, 7).unwrap();
+    let p: ParamMap = params.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
+    let c = registry::controller("dp", &p, &VesselContext::of(f.as_ref())).unwrap();
+    f.set_controller(0, Some(c)).unwrap();
+    f.add_disturbance(0, Box::new(ConstantCurrent::new(0.5, -20.0 * DEG).unwrap())).unwrap();
+    for d in extra {
+        f.add_disturbance(0, d).unwrap();
+    }
+    let mut snap = Snapshot::default();
+    for _ in 0..steps {
+        f.step(1);
+        f.snapshot(&mut snap);
+        each(&snap);
+    }
+}
+
+fn extra(snap: &Snapshot, key: &str) -> f64 {
+    snap.extras[0].iter().find(|(k, _)| *k == key).unwrap_or_else(|| panic!("{key} not recorded")).1
+}
+
+/// §3.4's strategies as the `dp` parameter `saturation`: the §10 run (set-point (5 m, 5 m, 20°)
+/// from rest in the current) commands up to 468 rpm of the 250 rpm bow tunnels when the
+/// allocation is left to the shafts' limit (`none`, §10's form); every strategy keeps the
+/// commands within n_max (measured maxima 250, 250, 148.6, 135.8 rpm for clip) and every one
+/// reaches the set-point.
+#[test]
+fn dp_saturation_strategies_keep_the_commands_within_the_limits() {
+    use vesselsim::params::ParamValue::{Number as N, Text as T};
+    let n_max = [250.0, 250.0, 160.0, 160.0];
+    for s in ["none", "clip", "scale", "redistribute"] {
+        let mut max_nc = [0.0f64; 4];
+        let mut last = [0.0; 6];
+        let p = [("x", N(5.0)), ("y", N(5.0)), ("heading_deg", N(20.0)), ("saturation", T(s.into()))];
+        registry_dp_run(&p, vec![], 0.05, 8000, |sn| {
+            for (i, m) in max_nc.iter_mut().enumerate() {
+                *m = m.max(extra(sn, &format!("dp.n_c{}", i + 1)).abs());
+            }
+            last = sn.eta[0];
+        });
+        if s == "none" {
+            assert!(max_nc[0] > 400.0 && max_nc[1] > 400.0, "{s}: {max_nc:?}");
+        } else {
+            for (m, lim) in max_nc.iter().zip(n_max) {
+                assert!(*m <= lim * (1.0 + 1e-12), "{s}: {max_nc:?}");
+            }
+        }
+        assert!((last[0] - 5.0).abs() < 0.01 && (last[1] - 5.0).abs() < 0.01, "{s}: {last:?}");
+        assert!((last[5] - 20.0 * DEG).abs() < 0.5 * DEG, "{s}: {last:?}");
+    }
+}
+
+/// The passive observer in the loop (§9.5, §10 "in practice"): the supply vessel holds (0, 0, 0°)
+/// in the current while its measured pose carries wave-frequency motion of 1 m RMS north and east
+/// and 2° in yaw at ω₀ = 0.8976 rad/s (7 s waves). Over the last 400 s of 600 s (RK4, 0.05 s):
+/// fed from the measurement, the PID chases the waves; fed from the observer's η̂, ν̂ the true
+/// position error falls from 0.265 to 0.141 m RMS, the estimate is within 0.231 m of the true
+/// low-frequency position (the measurement is 1.41 m off), and the mains' thrust |n|n varies 60 %
+/// less (measured).
+#[test]
+fn dp_on_the_passive_observer_filters_the_wave_frequency_motion() {
+    use vesselsim::params::ParamValue::Text as T;
+    let run = |obs: &str| {
+        let wf = vesselsim::env::wave_filter::WaveFrequencyMotion::new(0.8976, 0.1, [1.0, 1.0, 2.0 * DEG]).unwrap();
+        let (mut se, mut k, mut s1, mut s2, mut est) = (0.0, 0, [0.0f64; 4], [0.0f64; 4], 0.0);
+        registry_dp_run(&[("observer", T(obs.into()))], vec![Box::new(wf)], 0.05, 12_000, |sn| {
+            k += 1;
+            if k > 4000 {
+                let e = sn.eta[0];
+                se += e[0] * e[0] + e[1] * e[1];
+                for i in 0..4 {
+                    let n = extra(sn, &format!("dp.n{}", i + 1));
+                    s1[i] += n.abs() * n;
+                    s2[i] += (n * n).powi(2);
+                }
+                if obs == "passive" {
+                    est += (extra(sn, "dp.x_hat") - e[0]).powi(2) + (extra(sn, "dp.y_hat") - e[1]).powi(2);
+                }
+            }
+        });
+        let m = (k - 4000) as f64;
+        let sd: Vec<f64> = (0..4).map(|i| (s2[i] / m - (s1[i] / m).powi(2)).sqrt()).collect();
+        ((se / m).sqrt(), sd, (est / m).sqrt())
+    };
+    let (raw, raw_sd, _) = run("none");
+    let (filtered, sd, est) = run("passive");
+    eprintln!(
+        "position error RMS {raw:.4} -> {filtered:.4} m, estimate error {est:.4} m, |n|n std {raw_sd:?} -> {sd:?}"
+    );
+    assert!(filtered < 0.6 * raw, "{raw} -> {filtered}");
+    assert!(est < 0.3, "estimate error {est} (the measurement is 1.41 m off)");
+    for i in 2..4 {
+        assert!(sd[i] < 0.5 * raw_sd[i], "main {i}: {raw_sd:?} -> {sd:?}");
+    }
+}
+
+/// Wind feed-forward (§10): a 15 m/s Harris-gusting wind from 060° on the supply
+/// vessel (Isherwood, L_oa 76.2 m) holding (0, 0, 0°) in the current; the feed-forward takes the
+/// wind loads the craft's anemometer and wind model estimate (`dp.wind_*`), which are those the
+/// wind applies. Over the last 400 s of 600 s the position error falls from 0.0144 to 0.0019 m
+/// RMS and the largest heading error from 0.230° to 0.040° (measured).
+#[test]
+fn dp_wind_feedforward_takes_out_the_gusts() {
+    use vesselsim::env::wind::{GustSpectrum, IsherwoodShip, Wind, WindCoefficients};
+    use vesselsim::params::ParamValue::Number as N;
+    let ship = IsherwoodShip {
+        loa: 76.2,
+        beam: 18.8,
+        a_lateral: 600.0,
+        a_transverse: 250.0,
+        a_superstructure: 150.0,
+        perimeter: 180.0,
+        centroid: 35.0,
+        masts: 1.0,
+    };
+    let run = |ff: f64| {
+        // from 060°: the air moves towards 240°
+        let towards = 240.0 * DEG;
+        let w = Wind::gusting(15.0, towards, WindCoefficients::Isherwood(ship), GustSpectrum::Harris, 100);
+        let (mut se, mut k, mut psi_max, mut wind_x) = (0.0, 0, 0.0f64, 0.0f64);
+        registry_dp_run(&[("wind_feedforward", N(ff))], vec![Box::new(w)], 0.05, 12_000, |sn| {
+            k += 1;
+            if k > 4000 {
+                let e = sn.eta[0];
+                se += e[0] * e[0] + e[1] * e[1];
+                psi_max = psi_max.max(e[5].abs());
+                if ff == 1.0 {
+                    wind_x = wind_x.max(extra(sn, "dp.wind_x").abs());
+                }
+            }
+        });
+        ((se / (k - 4000) as f64).sqrt(), psi_max / DEG, wind_x)
+    };
+    let (e0, psi0, _) = run(0.0);
+    let (e1, psi1, wind_x) = run(1.0);
+    eprintln!("position error RMS {e0:.4} -> {e1:.4} m, max heading error {psi0:.4} -> {psi1:.4} deg, max |X_wind| {wind_x:.0} N");
+    assert!(wind_x > 1e4, "the feed-forward sees the wind: {wind_x} N");
+    assert!(e1 < 0.2 * e0 && psi1 < 0.5 * psi0, "{e0} -> {e1}, {psi0} -> {psi1}");
+}
+
+/// The new `dp` keys are checked: a strategy or observer not in the list, observer keys without
+/// the observer, a notch no wider than the wave model, a wind switch that is neither 0 nor 1.
+#[test]
+fn dp_rejects_bad_saturation_observer_and_wind_keys() {
+    use vesselsim::params::{ParamMap, ParamValue};
+    use vesselsim::registry::{self, VesselContext};
+    let (f, _) =
+        registry::fleet("supply", &ParamMap::new(), 1, StepConfig { dt: 0.1, method: Method::Rk4 }, 0).unwrap();
+    let bad = |pairs: &[(&str, ParamValue)]| {
+        let p: ParamMap = pairs.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
+        match registry::controller("dp", &p, &VesselContext::of(f.as_ref())) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("{pairs:?} accepted"),
+        }
+    };
+    let text = |s: &str| ParamValue::Text(s.into());
+    let e = bad(&[("saturation", text("prioritise"))]);
+    assert!(e.contains("saturation") && e.contains("\"scale\""), "{e}");
+    let e = bad(&[("observer", text("kalman"))]);
+    assert!(e.contains("observer") && e.contains("\"passive\""), "{e}");
+    let e = bad(&[("observer_t_b", ParamValue::Number(100.0))]);
+    assert!(e.contains("observer_t_b") && e.contains("only with observer"), "{e}");
+    let e = bad(&[("observer", text("passive")), ("observer_zeta_n", ParamValue::Number(0.1))]);
+    assert!(e.contains("observer_zeta_n") && e.contains("must exceed"), "{e}");
+    let e = bad(&[("wind_feedforward", ParamValue::Number(0.5))]);
+    assert!(e.contains("wind_feedforward") && e.contains("0 or 1"), "{e}");
+}

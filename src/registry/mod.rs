@@ -321,7 +321,7 @@ mod tests {
             controller("constant", &pm(&[("delta_c_deg", N(5.0))]), &VesselContext::of(fleet.as_ref())).unwrap();
         let mut u = [0.0, 0.0];
         let (eta, nu) = ([0.0; 6], [0.0; 6]);
-        let obs = vesselsim_core::controller::Observation { t: 0.0, eta: &eta, nu: &nu, state: &[0.0; 8] };
+        let obs = vesselsim_core::controller::Observation { t: 0.0, eta: &eta, nu: &nu, state: &[0.0; 8], wind: None };
         c.control(0.0, 0.1, &obs, &mut u);
         assert_eq!(u, [5f64.to_radians(), 80.0]);
     }

@@ -1,10 +1,12 @@
 //! Dynamic positioning (control.md §2.2, §10): the nonlinear MIMO PID of MSS / Python Vehicle
-//! Simulator with a set-point filter, allocation to thrusters by the generalised inverse, and
-//! the thrusters' first-order shaft dynamics with saturation, for a 3-DOF craft whose input is
-//! τ = [X, Y, N].
+//! Simulator with a set-point filter, allocation to thrusters by the generalised inverse (with
+//! the §3.4 saturation strategies), and the thrusters' first-order shaft dynamics with
+//! saturation, for a 3-DOF craft whose input is τ = [X, Y, N]; optionally fed from the passive
+//! observer (§9.5) instead of the measured pose, and with wind feed-forward (§10).
 
-use crate::allocation::{shaft_speed, Allocator};
+use crate::allocation::{shaft_speed, Allocator, Saturation};
 use crate::error::{ControlError, ControlResult};
+use crate::observers::PassiveDpObserver;
 use vesselsim_core::angle::ssa;
 use vesselsim_core::controller::{Controller, Observation};
 use vesselsim_core::nalgebra::{DMatrix, DVector, Vector3};
@@ -31,11 +33,18 @@ impl DpGains {
     }
 }
 
-/// The DP controller (§10): η̃ = η − η_d (yaw by ssa), τ = −Rᵀ(ψ)(K_p η̃ + K_i z) − K_d ν,
-/// allocated as u = B†τ in the |n|n domain, n_c = sgn(u)√|u|; the thrusters follow
+/// The DP controller (§10): η̃ = η − η_d (yaw by ssa), τ = −Rᵀ(ψ)(K_p η̃ + K_i z) − K_d ν − τ̂_w,
+/// allocated as u = B†τ in the |n|n domain — limited to |u_i| ≤ n_max,i² by a §3.4 strategy if
+/// one is set, else left to the shafts' own limit — and n_c = sgn(u)√|u|; the thrusters follow
 /// ṅ = (n_c − n)/T_n with |n| ≤ n_max and deliver τ = B(|n|n) to the craft. Each step (Euler, h):
 /// the output comes from (η_k, ν_k, z_k, η_d,k, n_k), then z, η_d (η̇_d = (η_ref − η_d)/T_f) and n
 /// are propagated.
+///
+/// With the passive observer ([`DpController::with_observer`]) η and ν are its low-frequency
+/// estimates η̂, ν̂ (the wave-frequency motion filtered out of the measured pose), and the
+/// observer takes one RK4 step per step with the measured [x, y, ψ] and the delivered τ. With wind
+/// feed-forward ([`DpController::with_wind_feedforward`]) τ̂_w = [X, Y, N] of
+/// [`Observation::wind`]; without it τ̂_w = 0 and the integral takes up the mean wind.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DpController {
     /// Gains.
@@ -54,6 +63,11 @@ pub struct DpController {
     n: DVector<f64>,
     n_c: DVector<f64>,
     last_tau: Vector3<f64>,
+    saturation: Option<Saturation>,
+    observer: Option<PassiveDpObserver>,
+    observer_started: bool,
+    wind_feedforward: bool,
+    last_wind: Vector3<f64>,
 }
 
 impl DpController {
@@ -93,7 +107,38 @@ impl DpController {
             n: DVector::zeros(r),
             last_tau: Vector3::zeros(),
             n_c: DVector::zeros(r),
+            saturation: None,
+            observer: None,
+            observer_started: false,
+            wind_feedforward: false,
+            last_wind: Vector3::zeros(),
         })
+    }
+
+    /// Limit the allocation to |u_i| ≤ n_max,i² (u = |n|n) by `strategy` (§3.4: clip, scale
+    /// keeping the force's direction, or redistribute to the free thrusters) before the shaft
+    /// commands; default none (the shafts' limit alone, as in §10).
+    pub fn with_saturation(mut self, strategy: Saturation) -> Self {
+        self.saturation = Some(strategy);
+        self
+    }
+
+    /// Feed the PID from `observer` (§9.5): its η̂ and ν̂ replace the measured pose and velocity;
+    /// it starts at the first step with η̂ = the measured pose and every other state zero.
+    pub fn with_observer(mut self, observer: PassiveDpObserver) -> Self {
+        self.observer = Some(observer);
+        self
+    }
+
+    /// Subtract the estimated wind loads [X, Y, N] of [`Observation::wind`] from τ.
+    pub fn with_wind_feedforward(mut self) -> Self {
+        self.wind_feedforward = true;
+        self
+    }
+
+    /// The observer in the loop, if any.
+    pub fn observer(&self) -> Option<&PassiveDpObserver> {
+        self.observer.as_ref()
     }
 
     /// The allocation weighted by W = diag(`weights`) (one per thruster, > 0; default W = I):
@@ -121,16 +166,38 @@ impl Controller for DpController {
     }
 
     fn control(&mut self, _t: f64, dt: f64, obs: &Observation, u: &mut [f64]) {
-        let eta = Vector3::new(obs.eta[0], obs.eta[1], obs.eta[5]);
-        let nu = Vector3::new(obs.nu[0], obs.nu[1], obs.nu[5]);
+        let y = [obs.eta[0], obs.eta[1], obs.eta[5]];
+        let (eta, nu) = match &mut self.observer {
+            Some(o) => {
+                if !self.observer_started {
+                    o.state = [0.0; 15];
+                    o.state[6..9].copy_from_slice(&y);
+                    self.observer_started = true;
+                }
+                let (e, n) = o.estimate();
+                (Vector3::from(e), Vector3::from(n))
+            }
+            None => (Vector3::from(y), Vector3::new(obs.nu[0], obs.nu[1], obs.nu[5])),
+        };
         let eta_d = *self.eta_d.get_or_insert(eta);
         let e = Vector3::new(eta[0] - eta_d[0], eta[1] - eta_d[1], ssa(eta[2] - eta_d[2]));
         let (s, c) = eta[2].sin_cos();
         // Rᵀ(ψ) w for the horizontal components
         let rt = |w: Vector3<f64>| Vector3::new(c * w[0] + s * w[1], -s * w[0] + c * w[1], w[2]);
         let g = self.gains;
-        let tau_c = -rt(g.kp.component_mul(&e) + g.ki.component_mul(&self.z)) - g.kd.component_mul(&nu);
-        let cmd = self.allocator.allocate(&DVector::from_column_slice(tau_c.as_slice()));
+        let mut tau_c = -rt(g.kp.component_mul(&e) + g.ki.component_mul(&self.z)) - g.kd.component_mul(&nu);
+        if self.wind_feedforward {
+            self.last_wind = obs.wind.map_or(Vector3::zeros(), |w| Vector3::new(w[0], w[1], w[5]));
+            tau_c -= self.last_wind;
+        }
+        let tau_c = DVector::from_column_slice(tau_c.as_slice());
+        let cmd = match self.saturation {
+            Some(strategy) => {
+                let u_max = self.n_max.map(|n| n * n);
+                self.allocator.allocate_limited(&tau_c, &u_max, strategy).0
+            }
+            None => self.allocator.allocate(&tau_c),
+        };
         // the thrusters deliver B |n|n from their present speeds
         let nn = self.n.map(|n| n.abs() * n);
         let tau = &self.allocator.b * nn;
@@ -138,6 +205,9 @@ impl Controller for DpController {
             *o = *v;
         }
         self.last_tau = Vector3::new(tau[0], tau[1], tau[2]);
+        if let Some(o) = &mut self.observer {
+            o.step(dt, y, [tau[0], tau[1], tau[2]]);
+        }
         // propagate: shafts (Euler, then the limit), integrator, set-point filter
         for i in 0..self.n.len() {
             let nc = shaft_speed(cmd[i]);
@@ -165,6 +235,24 @@ impl Controller for DpController {
             out.push(("dp.y_d".into(), d[1]));
             out.push(("dp.psi_d".into(), d[2]));
         }
+        if let Some(o) = &self.observer {
+            let s = &o.state;
+            for (name, v) in ["x_hat", "y_hat", "psi_hat", "bias_x", "bias_y", "bias_n", "u_hat", "v_hat", "r_hat"]
+                .iter()
+                .zip(s[6..15].iter())
+            {
+                out.push((format!("dp.{name}"), *v));
+            }
+        }
+        if self.wind_feedforward {
+            out.push(("dp.wind_x".into(), self.last_wind[0]));
+            out.push(("dp.wind_y".into(), self.last_wind[1]));
+            out.push(("dp.wind_n".into(), self.last_wind[2]));
+        }
+    }
+
+    fn uses_wind(&self) -> bool {
+        self.wind_feedforward
     }
 
     fn reference(&self) -> vesselsim_core::metric::Reference {
@@ -274,7 +362,7 @@ mod tests {
         // η̃ = η − η_d = [10, 0, 0]: same heading as the set-point
         c.eta_d = Some(Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2));
         let eta = [10.0, 0.0, 0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2];
-        let obs = Observation { t: 0.0, eta: &eta, nu: &[0.0; 6], state: &[0.0; 6] };
+        let obs = Observation { t: 0.0, eta: &eta, nu: &[0.0; 6], state: &[0.0; 6], wind: None };
         let mut u = [0.0; 3];
         // with h = T_n the Euler shaft reaches its command in one step: the second step delivers it
         c.control(0.0, 1.0, &obs, &mut u);

@@ -235,7 +235,7 @@ mod tests {
         let mut c = HeadingPid::new(g, 1.0, 0.1).unwrap();
         let eta = [0.0; 6];
         let nu = [0.0; 6];
-        let obs = Observation { t: 0.0, eta: &eta, nu: &nu, state: &[] };
+        let obs = Observation { t: 0.0, eta: &eta, nu: &nu, state: &[], wind: None };
         let mut u = [0.0];
         for _ in 0..10_000 {
             c.control(0.0, 0.1, &obs, &mut u);

@@ -181,7 +181,7 @@ mod tests {
         let mut u = [0.0];
         for k in 0..6000 {
             let state = [x, v];
-            let obs = Observation { t: k as f64 * dt, eta: &[0.0; 6], nu: &[0.0; 6], state: &state };
+            let obs = Observation { t: k as f64 * dt, eta: &[0.0; 6], nu: &[0.0; 6], state: &state, wind: None };
             c.control(obs.t, dt, &obs, &mut u);
             v += (u[0] + d) * dt;
             x += v * dt;

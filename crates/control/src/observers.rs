@@ -708,7 +708,8 @@ impl vesselsim_core::controller::Controller for FilteredHeadingAutopilot {
         let mut nu = *obs.nu;
         eta[5] = psi;
         nu[5] = r;
-        let filtered = vesselsim_core::controller::Observation { t: obs.t, eta: &eta, nu: &nu, state: obs.state };
+        let filtered =
+            vesselsim_core::controller::Observation { t: obs.t, eta: &eta, nu: &nu, state: obs.state, wind: obs.wind };
         self.pid.control(t, dt, &filtered, u);
         let delta = u.get(self.pid.channel).copied().unwrap_or(0.0);
         kf.predict(delta);

@@ -273,7 +273,7 @@ mod tests {
         let mut pid = Pid6::new(gains, [0.0, 0.0, 0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2], None, None, a);
         let eta = [10.0, 0.0, 0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2];
         let mut u = [0.0; 6];
-        pid.control(0.0, 0.1, &Observation { t: 0.0, eta: &eta, nu: &[0.0; 6], state: &[] }, &mut u);
+        pid.control(0.0, 0.1, &Observation { t: 0.0, eta: &eta, nu: &[0.0; 6], state: &[], wind: None }, &mut u);
         for (x, e) in u.iter().zip([0.0, 10.0, 0.0, 0.0, 0.0, 0.0]) {
             assert!((x - e).abs() < 1e-12, "{u:?}");
         }
@@ -307,7 +307,7 @@ mod tests {
             (1.0, [10.0, 0.0, -10.0, 0.0, 0.0, 0.0]),
             (7.0, [0.0, 0.0, -10.0, 0.0, 0.0, 2.0]),
         ] {
-            j.control(t, 0.1, &Observation { t, eta: &[0.0; 6], nu: &[0.0; 6], state: &[] }, &mut u);
+            j.control(t, 0.1, &Observation { t, eta: &[0.0; 6], nu: &[0.0; 6], state: &[], wind: None }, &mut u);
             assert_eq!(u, e, "t = {t}");
         }
     }

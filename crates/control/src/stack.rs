@@ -48,6 +48,10 @@ impl Controller for ControllerStack {
         r
     }
 
+    fn uses_wind(&self) -> bool {
+        self.parts.iter().any(|p| p.uses_wind())
+    }
+
     fn boxed_clone(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
     }

@@ -269,7 +269,7 @@ mod tests {
         let mut u = [0.0];
         for i in 0..n {
             let (eta, nu) = ([0.0, 0.0, 0.0, 0.0, 0.0, x[0]], [0.0, 0.0, 0.0, 0.0, 0.0, x[1]]);
-            let obs = Observation { t: i as f64 * h, eta: &eta, nu: &nu, state: &[] };
+            let obs = Observation { t: i as f64 * h, eta: &eta, nu: &nu, state: &[], wind: None };
             c.control(i as f64 * h, h, &obs, &mut u);
             x = plant_step(m, x, u[0], h);
             each((i + 1) as f64 * h, x, c, u[0]);

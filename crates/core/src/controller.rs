@@ -11,6 +11,12 @@ pub struct Observation<'a> {
     pub nu: &'a [f64; 6],
     /// The model's full state vector (model order, see `VesselInfo::states`).
     pub state: &'a [f64],
+    /// The wind loads [X Y Z K M N] in {b} (N, N·m) that the craft's anemometer and wind model
+    /// estimate at the step's start, for feed-forward (Fossen 2021 §11.2.1: τ_wind from the
+    /// measured relative wind and the craft's wind coefficients; here the wind disturbances'
+    /// own model, so the estimate is exact). `Some` only for a controller that asks for it
+    /// ([`Controller::uses_wind`]) on a vessel with a wind disturbance.
+    pub wind: Option<[f64; 6]>,
 }
 
 /// A controller. It is called once per step with the observation at the step's start and writes
@@ -27,6 +33,11 @@ pub trait Controller: Send + Sync {
     /// cross-track error, position error). Default: none.
     fn reference(&self) -> crate::metric::Reference {
         crate::metric::Reference::default()
+    }
+    /// Whether the controller reads [`Observation::wind`] (the fleet then estimates the wind
+    /// loads once per step for it). Default `false`.
+    fn uses_wind(&self) -> bool {
+        false
     }
     /// A boxed copy.
     fn boxed_clone(&self) -> Box<dyn Controller>;

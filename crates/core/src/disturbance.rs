@@ -46,6 +46,12 @@ pub trait Disturbance: Send + Sync {
     /// Add this disturbance's contribution to the *measured* pose seen by controllers, e.g.
     /// wave-frequency motion y = y_L + y_H (Fossen 1994 eq. 3.68). Default: none.
     fn add_measurement_offset(&self, _t: f64, _eta_offset: &mut [f64; 6]) {}
+    /// The wind loads [X Y Z K M N] in {b} (N, N·m) a wind sensor on the craft and its wind
+    /// model estimate at time t for pose `eta` and velocity `nu` (a controller's feed-forward,
+    /// [`crate::controller::Observation::wind`]); `None` for a disturbance that is not wind.
+    fn wind_loads(&self, _t: f64, _eta: &[f64; 6], _nu: &[f64; 6]) -> Option<[f64; 6]> {
+        None
+    }
 
     /// Draw this disturbance's random realisation (e.g. a sea's wave components) now, from
     /// `rng`, so that every clone made afterwards shares it: one sea for a whole group, as in a

@@ -430,6 +430,10 @@ impl Disturbance for Wind {
         }
     }
 
+    fn wind_loads(&self, _t: f64, eta: &[f64; 6], nu: &[f64; 6]) -> Option<[f64; 6]> {
+        Some(self.loads(eta[5], nu[0], nu[1]))
+    }
+
     fn recorded(&self, _t: f64, _eta: &[f64; 6], out: &mut Vec<(String, f64)>) {
         out.push(("wind.speed".into(), self.current_speed));
         out.push(("wind.direction".into(), self.direction));

@@ -2,7 +2,7 @@
 //! flying height (`foil_height`) and the surface effect ship's ride control (`ses_ride`).
 
 use super::{pose_states, VesselContext};
-use crate::params::{check_keys_of, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
+use crate::params::{check_keys_of, choice, list, number, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use crate::registry::{from_control, spec, spec_named};
 use vesselsim_core::controller::Controller;
 
@@ -54,6 +54,33 @@ pub(super) const DP_PARAMS: &[ParamSpec] = &[
         range: [1e-12, 1e12],
         description: "allocation weights W, one per thruster (default 1): |n|n = W^-1 B^T (B W^-1 B^T)^-1 tau spares a heavily weighted thruster",
     },
+    ParamSpec {
+        name: "saturation",
+        unit: "-",
+        default: None,
+        range: [0.0, 0.0],
+        description: "\"none\" (default: the shafts' own limit, control.md 10), \"clip\", \"scale\" (keeps the force's direction) or \"redistribute\" (to the free thrusters): the allocation limited to |n|n <= n_max^2 (3.4)",
+    },
+    ParamSpec {
+        name: "observer",
+        unit: "-",
+        default: None,
+        range: [0.0, 0.0],
+        description: "\"none\" (default: the measured pose) or \"passive\": the PID on the passive observer's low-frequency estimates (9.5), wave-frequency motion filtered out",
+    },
+    spec!("observer_omega0", "rad/s", 0.8976, 0.01, 10.0, "observer: wave peak frequency omega_0 (all DOFs; default 7 s waves)"),
+    spec!("observer_lambda", "-", 0.1, 0.01, 1.0, "observer: relative damping lambda of the wave model"),
+    spec!("observer_zeta_n", "-", 1.0, 0.1, 10.0, "observer: notch damping zeta_n (> lambda)"),
+    spec!("observer_omega_c_ratio", "-", 1.1, 1.0001, 100.0, "observer: cut-off omega_c / omega_0 (> 1)"),
+    spec!("observer_t_b", "s", 1000.0, 1.0, 1e6, "observer: bias time constant T_b"),
+    ParamSpec {
+        name: "observer_k4",
+        unit: "kg/s, kg/s, kg m^2/s",
+        default: None,
+        range: [0.0, 1e15],
+        description: "observer: K_4 diagonal [surge, sway, yaw], K_3 = 0.1 K_4 (default: diag(M) diag(0.1, 0.1, 0.01))",
+    },
+    spec!("wind_feedforward", "-", 0.0, 0.0, 1.0, "1: subtract the wind loads the craft's anemometer and wind model estimate (a wind disturbance's) from tau"),
 ];
 
 pub(super) fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
@@ -61,6 +88,11 @@ pub(super) fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn C
     use vesselsim_control::dp::{DpController, DpGains};
     use vesselsim_core::nalgebra::{DMatrix, DVector, Vector3};
     check_keys_of(p, DP_PARAMS, &[])?;
+    if let Some(w) = crate::params::number(p, "wind_feedforward", [0.0, 1.0])? {
+        if w != 0.0 && w != 1.0 {
+            return Err(ParamError::new("wind_feedforward", format!("value {w}: 0 or 1")));
+        }
+    }
     let names: Vec<&str> = info.inputs.iter().map(|s| s.name).collect();
     if names != ["tau_x", "tau_y", "tau_n"] {
         return Err(ParamError::new(
@@ -129,6 +161,61 @@ pub(super) fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn C
             return Err(ParamError::new("weights", format!("element {bad} out of range [{}, {}]", range[0], range[1])));
         }
         c = c.with_weights(DVector::from_vec(w)).map_err(from_control)?;
+    }
+    use vesselsim_control::allocation::Saturation;
+    match choice(p, "saturation", &["none", "clip", "scale", "redistribute"])? {
+        "clip" => c = c.with_saturation(Saturation::Clip),
+        "scale" => c = c.with_saturation(Saturation::Scale),
+        "redistribute" => c = c.with_saturation(Saturation::Redistribute),
+        _ => {}
+    }
+    let observer_keys = [
+        "observer_omega0",
+        "observer_lambda",
+        "observer_zeta_n",
+        "observer_omega_c_ratio",
+        "observer_t_b",
+        "observer_k4",
+    ];
+    if choice(p, "observer", &["none", "passive"])? == "passive" {
+        // M and D: the supply vessel's own (3 x 3), else the diagonals the gains use
+        let (m, d) = if is_supply {
+            let dm = |a: &vesselsim_core::nalgebra::Matrix3<f64>| DMatrix::from_fn(3, 3, |i, j| a[(i, j)]);
+            (dm(supply.mass_matrix()), dm(supply.damping_matrix()))
+        } else {
+            (
+                DMatrix::from_diagonal(&DVector::from_column_slice(vec3("mass_diag", None)?.as_slice())),
+                DMatrix::from_diagonal(&DVector::from_column_slice(vec3("damping_diag", None)?.as_slice())),
+            )
+        };
+        let k4 = match list(p, "observer_k4")? {
+            Some(_) => vec3("observer_k4", None)?,
+            None => Vector3::new(m[(0, 0)] * 0.1, m[(1, 1)] * 0.1, m[(2, 2)] * 0.01),
+        };
+        let (lambda, zeta_n) = (v("observer_lambda")?, v("observer_zeta_n")?);
+        if zeta_n <= lambda {
+            return Err(ParamError::new(
+                "observer_zeta_n",
+                format!("value {zeta_n}: must exceed observer_lambda = {lambda} (the notch, 9.5)"),
+            ));
+        }
+        let observer = vesselsim_control::observers::PassiveDpObserver::new(
+            &m,
+            &d,
+            [v("observer_omega0")?; 3],
+            [lambda; 3],
+            zeta_n,
+            v("observer_omega_c_ratio")?,
+            v("observer_t_b")?,
+            k4.into(),
+        )
+        .map_err(from_control)?;
+        c = c.with_observer(observer);
+    } else if let Some(k) = observer_keys.iter().find(|k| p.contains_key(**k)) {
+        return Err(ParamError::new(*k, "only with observer = \"passive\""));
+    }
+    if v("wind_feedforward")? != 0.0 {
+        c = c.with_wind_feedforward();
     }
     Ok(Box::new(c))
 }

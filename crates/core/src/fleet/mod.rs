@@ -782,7 +782,18 @@ fn control_stage<V: Vessel>(
         }
     }
     let nu = model.nu(x);
-    let obs = Observation { t, eta: &eta, nu: &nu, state: x.as_slice() };
+    let mut wind = None;
+    if c.uses_wind() {
+        // the sensor on the craft: the true pose and velocity, not the measured pose
+        let pose = model.eta(x);
+        for w in disturbances.iter().filter_map(|d| d.wind_loads(t, &pose, &nu)) {
+            let sum = wind.get_or_insert([0.0; 6]);
+            for (s, v) in sum.iter_mut().zip(w) {
+                *s += v;
+            }
+        }
+    }
+    let obs = Observation { t, eta: &eta, nu: &nu, state: x.as_slice(), wind };
     c.control(t, dt, &obs, u.as_mut_slice());
 }
 
