@@ -295,3 +295,43 @@ fn dp_rejects_bad_saturation_observer_and_wind_keys() {
     let e = bad(&[("wind_feedforward", ParamValue::Number(0.5))]);
     assert!(e.contains("wind_feedforward") && e.contains("0 or 1"), "{e}");
 }
+
+/// `dp` on the `osv` commands the craft's own thrusters (its `Thrusters`: two bow tunnels, two
+/// azimuths) through the extended thrust vector, with the gains from the craft's horizontal M
+/// and D. From rest in a 0.5 m/s current it takes the set-point (10 m, 5 m, 30°) and holds it
+/// (measured at 600 s: 10.0000, 5.0000, 30.013°), the azimuths pointing aft into the current;
+/// asked to hold 1 m/s of current 40 m away, it saturates (clip) with every speed within its
+/// rating and reaches the set-point.
+#[test]
+fn dp_on_the_osv_commands_its_thrusters() {
+    use vesselsim::params::{ParamMap, ParamValue, ParamValue::Number as N};
+    use vesselsim::registry::{self, VesselContext};
+    let run = |p: &[(&str, ParamValue)], current: f64, steps: usize| {
+        let cfg = StepConfig { dt: 0.05, method: Method::Rk4 };
+        let (mut f, _) = registry::fleet("osv", &ParamMap::new(), 1, cfg, 0).unwrap();
+        let p: ParamMap = p.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
+        let c = registry::controller("dp", &p, &VesselContext::of(f.as_ref())).unwrap();
+        f.set_controller(0, Some(c)).unwrap();
+        f.add_disturbance(0, Box::new(ConstantCurrent::new(current, -20.0 * DEG).unwrap())).unwrap();
+        let mut snap = Snapshot::default();
+        let mut max_n = [0.0f64; 4];
+        for _ in 0..steps {
+            f.step(1);
+            f.snapshot(&mut snap);
+            for (i, m) in max_n.iter_mut().enumerate() {
+                *m = m.max(extra(&snap, &format!("dp.n{}", i + 1)).abs());
+            }
+        }
+        (snap.eta[0], max_n, extra(&snap, "dp.alpha3"))
+    };
+    let (eta, max_n, alpha3) = run(&[("x", N(10.0)), ("y", N(5.0)), ("heading_deg", N(30.0))], 0.5, 12_000);
+    assert!((eta[0] - 10.0).abs() < 1e-3 && (eta[1] - 5.0).abs() < 1e-3, "{eta:?}");
+    assert!((eta[5] / DEG - 30.0).abs() < 0.05, "{eta:?}");
+    assert!(max_n.iter().all(|n| *n < 140.0) && alpha3.abs() > 90.0 * DEG, "{max_n:?} {alpha3}");
+    let rating = [140.0, 140.0, 150.0, 200.0];
+    let (eta, max_n, _) = run(&[("y", N(40.0))], 1.0, 12_000);
+    eprintln!("osv saturated: eta {eta:?}, max n {max_n:?}");
+    assert!(max_n.iter().zip(rating).all(|(n, r)| *n <= r * (1.0 + 1e-12)), "{max_n:?}");
+    assert!(max_n.iter().zip(rating).any(|(n, r)| *n >= r * (1.0 - 1e-12)), "saturated: {max_n:?}");
+    assert!((eta[0]).abs() < 0.01 && (eta[1] - 40.0).abs() < 0.01, "{eta:?}");
+}

@@ -47,3 +47,21 @@ def test_rrs_and_auv_waypoints():
     assert auv.eta[0, 1] > 150.0 and abs(auv.eta[0, 0] - 250.0) < 1.0
     with pytest.raises(ValueError, match="only with waypoints"):
         auv.set_controller("auv_autopilot", depth=3.0, lookahead=30.0)
+
+
+def test_dp_on_the_osv_thrusters_and_the_supply_observer():
+    osv = vesselsim.Fleet("osv", n=1, dt=0.05)
+    units = osv.describe()["thrusters"]["units"]
+    assert [u["azimuth"] for u in units] == [None, None, "alpha1", "alpha2"]
+    osv.set_controller("dp", x=10.0, y=5.0, heading_deg=30.0)
+    osv.step(steps=12000)
+    np.testing.assert_allclose(osv.eta[0, [0, 1]], [10.0, 5.0], atol=1e-3)
+    assert abs(np.degrees(osv.eta[0, 5]) - 30.0) < 0.05
+    with pytest.raises(ValueError, match="own thrusters"):
+        osv.set_controller("dp", t_n=2.0)
+    supply = vesselsim.Fleet("supply", n=1, dt=0.05)
+    supply.set_controller("dp", x=5.0, observer="passive", saturation="scale", wind_feedforward=1)
+    supply.step(steps=8000)
+    assert abs(supply.eta[0, 0] - 5.0) < 0.01
+    with pytest.raises(ValueError, match="only with observer"):
+        supply.set_controller("dp", observer_t_b=10.0)

@@ -10,6 +10,7 @@ use crate::observers::PassiveDpObserver;
 use vesselsim_core::angle::ssa;
 use vesselsim_core::controller::{Controller, Observation};
 use vesselsim_core::nalgebra::{DMatrix, DVector, Vector3};
+use vesselsim_core::vessel::Thruster;
 
 /// PID gains (diagonals, surge/sway/yaw).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,6 +69,118 @@ pub struct DpController {
     observer_started: bool,
     wind_feedforward: bool,
     last_wind: Vector3<f64>,
+    on_thrusters: Option<OnThrusters>,
+}
+
+/// The craft's own thrusters as the output ([`DpController::on_thrusters`]): the extended thrust
+/// vector (§3.3) — one force per fixed thruster, (f_x, f_y) per azimuth — in N, W = I.
+#[derive(Clone, Debug, PartialEq)]
+struct OnThrusters {
+    units: Vec<Thruster>,
+    /// Per thruster its first column in the extended vector (an azimuth has two).
+    column: Vec<usize>,
+    /// Commanded n (rpm) and α (rad) per thruster (α of a fixed thruster: its direction).
+    n: Vec<f64>,
+    alpha: Vec<f64>,
+}
+
+impl OnThrusters {
+    /// T of the extended thrust vector: [cos β, sin β, l_x sin β − l_y cos β] per fixed
+    /// thruster, [1, 0, −l_y] and [0, 1, l_x] per azimuth.
+    fn configuration(units: &[Thruster]) -> (DMatrix<f64>, Vec<usize>) {
+        let mut cols: Vec<[f64; 3]> = Vec::new();
+        let mut column = Vec::new();
+        for t in units {
+            column.push(cols.len());
+            let [lx, ly] = t.position;
+            match t.azimuth {
+                Some(_) => {
+                    cols.push([1.0, 0.0, -ly]);
+                    cols.push([0.0, 1.0, lx]);
+                }
+                None => {
+                    let (s, c) = t.direction.sin_cos();
+                    cols.push([c, s, lx * s - ly * c]);
+                }
+            }
+        }
+        (DMatrix::from_fn(3, cols.len(), |i, j| cols[j][i]), column)
+    }
+
+    /// Each thruster's force (f_x, f_y) in {b} (N) from the extended solution `f`.
+    fn forces(&self, f: &DVector<f64>) -> Vec<[f64; 2]> {
+        self.units
+            .iter()
+            .zip(&self.column)
+            .map(|(t, &j)| match t.azimuth {
+                Some(_) => [f[j], f[j + 1]],
+                None => {
+                    let (s, c) = t.direction.sin_cos();
+                    [f[j] * c, f[j] * s]
+                }
+            })
+            .collect()
+    }
+
+    /// Commands n (and α) for the forces `f` (N, in {b}), each thruster's thrust within
+    /// k n_max² by `strategy` (clip each, or scale all by one factor; `None`: unlimited). An
+    /// azimuth takes α = atan2(f_y, f_x) with n ≥ 0, or α − π with n ≤ 0, whichever is nearer
+    /// its last angle, so the pod never swings round for a reversed force.
+    fn command(&mut self, mut f: Vec<[f64; 2]>, strategy: Option<Saturation>) {
+        let magnitude = |v: &[f64; 2]| v[0].hypot(v[1]);
+        let limit = |t: &Thruster| t.k * t.n_max * t.n_max;
+        match strategy {
+            Some(Saturation::Scale) => {
+                let c = self.units.iter().zip(&f).map(|(t, v)| (limit(t) / magnitude(v)).min(1.0)).fold(1.0, f64::min);
+                for v in f.iter_mut() {
+                    *v = [v[0] * c, v[1] * c];
+                }
+            }
+            Some(_) => {
+                for (t, v) in self.units.iter().zip(f.iter_mut()) {
+                    let c = (limit(t) / magnitude(v)).min(1.0);
+                    *v = [v[0] * c, v[1] * c];
+                }
+            }
+            None => {}
+        }
+        for (i, (t, v)) in self.units.iter().zip(&f).enumerate() {
+            let thrust = magnitude(v);
+            let n = (thrust / t.k).sqrt();
+            match t.azimuth {
+                Some(_) => {
+                    if thrust == 0.0 {
+                        self.n[i] = 0.0;
+                        continue;
+                    }
+                    let a = v[1].atan2(v[0]);
+                    let reversed = ssa(a - std::f64::consts::PI);
+                    let last = self.alpha[i];
+                    if ssa(a - last).abs() <= ssa(reversed - last).abs() {
+                        (self.n[i], self.alpha[i]) = (n, a);
+                    } else {
+                        (self.n[i], self.alpha[i]) = (-n, reversed);
+                    }
+                }
+                None => {
+                    let (s, c) = t.direction.sin_cos();
+                    self.n[i] = n.copysign(v[0] * c + v[1] * s);
+                }
+            }
+        }
+    }
+
+    /// τ = [X, Y, N] (N, N·m) the commanded thrusters deliver: Σ k |n| n (cos α, sin α) at (l_x, l_y).
+    fn delivered(&self) -> Vector3<f64> {
+        let mut tau = Vector3::zeros();
+        for (i, t) in self.units.iter().enumerate() {
+            let thrust = t.k * self.n[i].abs() * self.n[i];
+            let (s, c) = self.alpha[i].sin_cos();
+            let [lx, ly] = t.position;
+            tau += Vector3::new(c, s, lx * s - ly * c) * thrust;
+        }
+        tau
+    }
 }
 
 impl DpController {
@@ -112,7 +225,42 @@ impl DpController {
             observer_started: false,
             wind_feedforward: false,
             last_wind: Vector3::zeros(),
+            on_thrusters: None,
         })
+    }
+
+    /// The controller for a craft whose inputs command its own thrusters (`units`: speeds and
+    /// azimuth angles, [`vesselsim_core::vessel::Thrusters`]): the same PID, allocated in the
+    /// extended thrust vector (forces, W = I, §3.3), each thruster's thrust limited to k n_max²
+    /// (clip; [`DpController::with_saturation`] `Scale` keeps the force's direction), and
+    /// written to the model's inputs — no shaft dynamics here, the model has its thrusters.
+    /// `n_max` and `shaft_speeds` are the thrusters' ratings and commanded speeds.
+    pub fn on_thrusters(
+        gains: DpGains,
+        units: Vec<Thruster>,
+        t_f: Vector3<f64>,
+        eta_ref: Vector3<f64>,
+    ) -> ControlResult<Self> {
+        if units.is_empty() {
+            return Err(ControlError::param("thrusters", "no thrusters"));
+        }
+        if let Some(t) = units.iter().find(|t| !(t.k > 0.0 && t.k.is_finite() && t.n_max > 0.0 && t.n_max.is_finite()))
+        {
+            return Err(ControlError::param(
+                "thrusters",
+                format!("thruster on input {}: k = {}, n_max = {}: need > 0", t.speed, t.k, t.n_max),
+            ));
+        }
+        let (b, column) = OnThrusters::configuration(&units);
+        let n_max = DVector::from_iterator(units.len(), units.iter().map(|t| t.n_max));
+        let mut c = DpController::new(gains, b.clone(), DVector::from_element(b.ncols(), 1.0), 1.0, t_f, eta_ref)?;
+        c.n_max = n_max;
+        c.n = DVector::zeros(units.len());
+        c.n_c = DVector::zeros(units.len());
+        c.saturation = Some(Saturation::Clip);
+        let alpha = units.iter().map(|t| t.direction).collect();
+        c.on_thrusters = Some(OnThrusters { n: vec![0.0; units.len()], alpha, column, units });
+        Ok(c)
     }
 
     /// Limit the allocation to |u_i| ≤ n_max,i² (u = |n|n) by `strategy` (§3.4: clip, scale
@@ -121,6 +269,11 @@ impl DpController {
     pub fn with_saturation(mut self, strategy: Saturation) -> Self {
         self.saturation = Some(strategy);
         self
+    }
+
+    /// No limit on the allocation (the shafts' own alone, or none on a model's thrusters).
+    pub fn clear_saturation(&mut self) {
+        self.saturation = None;
     }
 
     /// Feed the PID from `observer` (§9.5): its η̂ and ν̂ replace the measured pose and velocity;
@@ -145,6 +298,17 @@ impl DpController {
     /// |n|n = W⁻¹Bᵀ(BW⁻¹Bᵀ)⁻¹τ_c minimises Σ w_j (|n_j|n_j)² (control.md §3.3), so a heavily
     /// weighted thruster is spared.
     pub fn with_weights(mut self, weights: DVector<f64>) -> ControlResult<Self> {
+        let weights = match &self.on_thrusters {
+            // an azimuth's weight on both its columns
+            Some(th) if weights.len() == th.units.len() => DVector::from_iterator(
+                self.allocator.b.ncols(),
+                th.units
+                    .iter()
+                    .zip(weights.iter())
+                    .flat_map(|(t, w)| std::iter::repeat_n(*w, 1 + t.azimuth.is_some() as usize)),
+            ),
+            _ => weights,
+        };
         self.allocator = Allocator::new(self.allocator.b.clone(), Some(weights))?;
         Ok(self)
     }
@@ -157,6 +321,17 @@ impl DpController {
     /// Actual shaft speeds n.
     pub fn shaft_speeds(&self) -> &DVector<f64> {
         &self.n
+    }
+
+    /// The integrator and the set-point filter over one step (Euler).
+    fn propagate(&mut self, dt: f64, e: Vector3<f64>, eta_d: Vector3<f64>) {
+        self.z += e * dt;
+        let mut next = eta_d;
+        for i in 0..3 {
+            let err = if i == 2 { ssa(self.eta_ref[2] - eta_d[2]) } else { self.eta_ref[i] - eta_d[i] };
+            next[i] += dt * err / self.t_f[i];
+        }
+        self.eta_d = Some(next);
     }
 }
 
@@ -191,6 +366,31 @@ impl Controller for DpController {
             tau_c -= self.last_wind;
         }
         let tau_c = DVector::from_column_slice(tau_c.as_slice());
+        if let Some(th) = &mut self.on_thrusters {
+            // u holds the model's last commands: the azimuths continue from them
+            for (i, t) in th.units.iter().enumerate() {
+                if let Some(a) = t.azimuth {
+                    th.alpha[i] = u[a];
+                }
+            }
+            let f = th.forces(&self.allocator.allocate(&tau_c));
+            th.command(f, self.saturation);
+            for (i, t) in th.units.iter().enumerate() {
+                u[t.speed] = th.n[i];
+                if let Some(a) = t.azimuth {
+                    u[a] = th.alpha[i];
+                }
+                self.n[i] = th.n[i];
+                self.n_c[i] = th.n[i];
+            }
+            let tau = th.delivered();
+            self.last_tau = tau;
+            if let Some(o) = &mut self.observer {
+                o.step(dt, y, [tau[0], tau[1], tau[2]]);
+            }
+            self.propagate(dt, e, eta_d);
+            return;
+        }
         let cmd = match self.saturation {
             Some(strategy) => {
                 let u_max = self.n_max.map(|n| n * n);
@@ -214,13 +414,7 @@ impl Controller for DpController {
             self.n_c[i] = nc;
             self.n[i] = (self.n[i] + dt * (nc - self.n[i]) / self.t_n).clamp(-self.n_max[i], self.n_max[i]);
         }
-        self.z += e * dt;
-        let mut next = eta_d;
-        for i in 0..3 {
-            let err = if i == 2 { ssa(self.eta_ref[2] - eta_d[2]) } else { self.eta_ref[i] - eta_d[i] };
-            next[i] += dt * err / self.t_f[i];
-        }
-        self.eta_d = Some(next);
+        self.propagate(dt, e, eta_d);
     }
 
     fn recorded(&self, out: &mut Vec<(String, f64)>) {
@@ -229,6 +423,13 @@ impl Controller for DpController {
         }
         for (i, n) in self.n_c.iter().enumerate() {
             out.push((format!("dp.n_c{}", i + 1), *n));
+        }
+        if let Some(th) = &self.on_thrusters {
+            for (i, t) in th.units.iter().enumerate() {
+                if t.azimuth.is_some() {
+                    out.push((format!("dp.alpha{}", i + 1), th.alpha[i]));
+                }
+            }
         }
         if let Some(d) = self.eta_d {
             out.push(("dp.x_d".into(), d[0]));
@@ -271,6 +472,7 @@ impl Controller for DpController {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use vesselsim_core::test_support::quoted as q;
 
     fn qs(v: f64, e: f64, sig: i32) {
         let unit = 10f64.powi(e.abs().log10().floor() as i32 - (sig - 1));
@@ -343,6 +545,36 @@ mod tests {
                 qs(*im, ei, 5);
             }
         }
+    }
+
+    /// §3.3's extended thrust vector: a tunnel at l_x = 30 m and a free azimuth at (−30, 0) for
+    /// τ = [10⁵, 5·10⁴, 0] N: f_t = f_y = 2.5·10⁴ N, the azimuth's f = 103078 N at α =
+    /// 14.0362° (exact); from a last angle of 180° the pod keeps its angle and reverses instead.
+    #[test]
+    fn extended_thrust_allocation_of_an_azimuth() {
+        let t =
+            |speed, azimuth, direction, position| Thruster { speed, azimuth, direction, position, k: 2.0, n_max: 1e6 };
+        let units = vec![t(0, None, std::f64::consts::FRAC_PI_2, [30.0, 0.0]), t(1, Some(2), 0.0, [-30.0, 0.0])];
+        let gains = DpGains { kp: Vector3::zeros(), kd: Vector3::zeros(), ki: Vector3::zeros() };
+        let c = DpController::on_thrusters(gains, units, Vector3::repeat(1.0), Vector3::zeros()).unwrap();
+        let mut th = c.on_thrusters.clone().unwrap();
+        let tau = DVector::from_vec(vec![1e5, 5e4, 0.0]);
+        let f = th.forces(&c.allocator.allocate(&tau));
+        assert!((f[0][1] - 2.5e4).abs() < 1e-8 && f[0][0].abs() < 1e-9, "{f:?}");
+        th.command(f.clone(), None);
+        q(th.n[1] * th.n[1] * 2.0, "103078");
+        q(th.alpha[1] / (std::f64::consts::PI / 180.0), "14.0362");
+        assert!((th.n[0] - (2.5e4f64 / 2.0).sqrt()).abs() < 1e-9);
+        let delivered = th.delivered();
+        assert!((delivered - Vector3::new(1e5, 5e4, 0.0)).norm() < 1e-6, "{delivered}");
+        th.alpha[1] = std::f64::consts::PI;
+        th.command(f, None);
+        assert!(
+            th.n[1] < 0.0 && (th.alpha[1] - (14.0362 - 180.0) * std::f64::consts::PI / 180.0).abs() < 1e-5,
+            "{:?}",
+            th.alpha
+        );
+        assert!((th.delivered() - delivered).norm() < 1e-6);
     }
 
     #[test]

@@ -203,8 +203,41 @@ pub struct VesselInfo {
     /// First-order Nomoto constants [K (1/s), T (s)] of r/δ for a model that is a Nomoto-type
     /// steering model itself (a hydrodynamic model's come from its linearisation instead).
     pub nomoto: Option<[f64; 2]>,
+    /// The thrusters the inputs command and the horizontal model a station-keeping design takes,
+    /// if the model has them (the `osv`).
+    pub thrusters: Option<Thrusters>,
     /// Every parameter with its declaration and current value.
     pub parameters: Vec<ParamEntry>,
+}
+
+/// A thruster commanded by the model's inputs (Fossen 2021 §11.2.1): thrust T = k |n| n (N)
+/// along (cos α, sin α) in {b}, acting at (l_x, l_y) from the body origin.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Thruster {
+    /// Input index of the propeller speed n (rpm).
+    pub speed: usize,
+    /// Input index of the azimuth angle α (rad), for an azimuth thruster; `None`: fixed.
+    pub azimuth: Option<usize>,
+    /// A fixed thruster's direction α (rad: 0 forward, π/2 to starboard, a tunnel thruster).
+    pub direction: f64,
+    /// (l_x, l_y) (m).
+    pub position: [f64; 2],
+    /// Thrust coefficient k (N/rpm²).
+    pub k: f64,
+    /// Rated speed n_max (rpm): the thrust k n_max² is the thruster's maximum.
+    pub n_max: f64,
+}
+
+/// A craft's thrusters with its horizontal (surge, sway, yaw) inertia M and linear damping D
+/// about the body origin at rest: what a DP controller designs its gains and observer on.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Thrusters {
+    /// The thrusters.
+    pub units: Vec<Thruster>,
+    /// M in surge, sway, yaw (kg, kg m, kg m²), rows.
+    pub mass: [[f64; 3]; 3],
+    /// D in surge, sway, yaw (N s/m, N s, N m s), rows.
+    pub damping: [[f64; 3]; 3],
 }
 
 impl VesselInfo {
@@ -228,6 +261,7 @@ impl VesselInfo {
             shaft: None,
             stern_plane: None,
             cushion: None,
+            thrusters: None,
             dynamics: None,
             length: None,
             nominal_speed: None,
@@ -263,6 +297,12 @@ impl VesselInfo {
     /// With the 6-DOF terms and actuators a model-based controller designs on.
     pub fn with_dynamics(mut self, dynamics: crate::dynamics::Dynamics6) -> Self {
         self.dynamics = Some(dynamics);
+        self
+    }
+
+    /// With thrusters and the horizontal model a DP design takes.
+    pub fn with_thrusters(mut self, thrusters: Thrusters) -> Self {
+        self.thrusters = Some(thrusters);
         self
     }
 

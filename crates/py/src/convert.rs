@@ -113,6 +113,33 @@ pub fn info_dict<'py>(py: Python<'py>, info: &VesselInfo) -> PyResult<Bound<'py,
         })
         .transpose()?;
     d.set_item("dynamics", dynamics)?;
+    let thrusters = info
+        .thrusters
+        .as_ref()
+        .map(|th| -> PyResult<Bound<'py, PyDict>> {
+            let td = PyDict::new(py);
+            let rows = |m: &[[f64; 3]; 3]| m.iter().map(|r| r.to_vec()).collect::<Vec<_>>();
+            td.set_item("mass", PyArray2::from_vec2(py, &rows(&th.mass))?)?;
+            td.set_item("damping", PyArray2::from_vec2(py, &rows(&th.damping))?)?;
+            let units = th
+                .units
+                .iter()
+                .map(|t| -> PyResult<Bound<'py, PyDict>> {
+                    let ud = PyDict::new(py);
+                    ud.set_item("speed", info.inputs[t.speed].name)?;
+                    ud.set_item("azimuth", t.azimuth.map(|a| info.inputs[a].name))?;
+                    ud.set_item("direction", t.direction)?;
+                    ud.set_item("position", t.position.to_vec())?;
+                    ud.set_item("k", t.k)?;
+                    ud.set_item("n_max", t.n_max)?;
+                    Ok(ud)
+                })
+                .collect::<PyResult<Vec<_>>>()?;
+            td.set_item("units", units)?;
+            Ok(td)
+        })
+        .transpose()?;
+    d.set_item("thrusters", thrusters)?;
     d.set_item("length", info.length)?;
     d.set_item("nominal_speed", info.nominal_speed)?;
     let params = PyDict::new(py);

@@ -94,11 +94,26 @@ pub(super) fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn C
         }
     }
     let names: Vec<&str> = info.inputs.iter().map(|s| s.name).collect();
-    if names != ["tau_x", "tau_y", "tau_n"] {
+    let thrusters = info.thrusters.as_ref();
+    if names != ["tau_x", "tau_y", "tau_n"] && thrusters.is_none() {
         return Err(ParamError::new(
             "type",
-            format!("dp needs a model whose inputs are tau_x, tau_y, tau_n; '{}' has {}", info.name, names.join(", ")),
+            format!(
+                "dp needs a model whose inputs are tau_x, tau_y, tau_n or that states its thrusters (osv); '{}' has {}",
+                info.name,
+                names.join(", ")
+            ),
         ));
+    }
+    if thrusters.is_some() {
+        for key in ["b", "n_max", "t_n"] {
+            if p.contains_key(key) {
+                return Err(ParamError::new(
+                    key,
+                    format!("'{}' has its own thrusters: dp commands them (no {key} here)", info.name),
+                ));
+            }
+        }
     }
     let vec3 = |key: &str, default: Option<[f64; 3]>| -> Result<Vector3<f64>, ParamError> {
         match list(p, key)? {
@@ -120,8 +135,15 @@ pub(super) fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn C
     };
     let supply = vesselsim_core::vessels::Supply::new();
     let is_supply = info.name == "supply";
-    let m_default = is_supply.then(|| supply.mass_matrix().diagonal().into());
-    let d_default = is_supply.then(|| supply.damping_matrix().diagonal().into());
+    let diag = |m: &[[f64; 3]; 3]| [m[0][0], m[1][1], m[2][2]];
+    let m_default = match thrusters {
+        Some(t) => Some(diag(&t.mass)),
+        None => is_supply.then(|| supply.mass_matrix().diagonal().into()),
+    };
+    let d_default = match thrusters {
+        Some(t) => Some(diag(&t.damping)),
+        None => is_supply.then(|| supply.damping_matrix().diagonal().into()),
+    };
     let omega = vec3("omega", Some([0.3, 0.3, 0.1]))?;
     let zeta = number_of(p, spec_named(DP_PARAMS, "zeta"))?;
     let gains = DpGains::pole_placement(
@@ -130,27 +152,41 @@ pub(super) fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn C
         omega,
         Vector3::repeat(zeta),
     );
-    let (b, n_max) = match (list(p, "b")?, list(p, "n_max")?) {
-        (None, None) => {
-            let t = [0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 30.0, 22.0, -38.1, 38.1];
-            let k = [2.4, 2.4, 17.6, 17.6];
-            (DMatrix::from_fn(3, 4, |i, j| t[4 * i + j] * k[j]), DVector::from_vec(vec![250.0, 250.0, 160.0, 160.0]))
-        }
-        (Some(b), Some(n)) => {
-            if b.len() != 3 * n.len() || n.is_empty() {
-                return Err(ParamError::new(
-                    "b",
-                    format!("{} numbers for {} thrusters: give 3 x r row-major", b.len(), n.len()),
-                ));
-            }
-            (DMatrix::from_row_slice(3, n.len(), &b), DVector::from_vec(n))
-        }
-        _ => return Err(ParamError::new("b", "give both b and n_max, or neither (the supply vessel's thrusters)")),
-    };
     let v = |n: &str| number_of(p, spec_named(DP_PARAMS, n));
     let eta_ref = Vector3::new(v("x")?, v("y")?, v("heading_deg")? * DEG);
-    let t_n = number_of(p, spec_named(DP_PARAMS, "t_n"))?;
-    let mut c = DpController::new(gains, b, n_max, t_n, omega.map(|w| 5.0 / w), eta_ref).map_err(from_control)?;
+    let t_f = omega.map(|w| 5.0 / w);
+    let mut c = match thrusters {
+        Some(t) => DpController::on_thrusters(gains, t.units.clone(), t_f, eta_ref).map_err(from_control)?,
+        None => {
+            let (b, n_max) = match (list(p, "b")?, list(p, "n_max")?) {
+                (None, None) => {
+                    let t = [0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 30.0, 22.0, -38.1, 38.1];
+                    let k = [2.4, 2.4, 17.6, 17.6];
+                    (
+                        DMatrix::from_fn(3, 4, |i, j| t[4 * i + j] * k[j]),
+                        DVector::from_vec(vec![250.0, 250.0, 160.0, 160.0]),
+                    )
+                }
+                (Some(b), Some(n)) => {
+                    if b.len() != 3 * n.len() || n.is_empty() {
+                        return Err(ParamError::new(
+                            "b",
+                            format!("{} numbers for {} thrusters: give 3 x r row-major", b.len(), n.len()),
+                        ));
+                    }
+                    (DMatrix::from_row_slice(3, n.len(), &b), DVector::from_vec(n))
+                }
+                _ => {
+                    return Err(ParamError::new(
+                        "b",
+                        "give both b and n_max, or neither (the supply vessel's thrusters)",
+                    ))
+                }
+            };
+            let t_n = number_of(p, spec_named(DP_PARAMS, "t_n"))?;
+            DpController::new(gains, b, n_max, t_n, t_f, eta_ref).map_err(from_control)?
+        }
+    };
     if let Some(w) = list(p, "weights")? {
         let r = c.n_max.len();
         if w.len() != r {
@@ -163,11 +199,26 @@ pub(super) fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn C
         c = c.with_weights(DVector::from_vec(w)).map_err(from_control)?;
     }
     use vesselsim_control::allocation::Saturation;
-    match choice(p, "saturation", &["none", "clip", "scale", "redistribute"])? {
-        "clip" => c = c.with_saturation(Saturation::Clip),
-        "scale" => c = c.with_saturation(Saturation::Scale),
-        "redistribute" => c = c.with_saturation(Saturation::Redistribute),
-        _ => {}
+    if thrusters.is_some() {
+        // the model's thrusters: within their ratings by default
+        match choice(p, "saturation", &["clip", "scale", "none", "redistribute"])? {
+            "scale" => c = c.with_saturation(Saturation::Scale),
+            "none" => c.clear_saturation(),
+            "redistribute" => {
+                return Err(ParamError::new(
+                    "saturation",
+                    "\"redistribute\": not for azimuth thrusters (their limit is on |f|, not per column); allowed \"clip\", \"scale\", \"none\"",
+                ))
+            }
+            _ => {}
+        }
+    } else {
+        match choice(p, "saturation", &["none", "clip", "scale", "redistribute"])? {
+            "clip" => c = c.with_saturation(Saturation::Clip),
+            "scale" => c = c.with_saturation(Saturation::Scale),
+            "redistribute" => c = c.with_saturation(Saturation::Redistribute),
+            _ => {}
+        }
     }
     let observer_keys = [
         "observer_omega0",
@@ -179,7 +230,10 @@ pub(super) fn build_dp(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn C
     ];
     if choice(p, "observer", &["none", "passive"])? == "passive" {
         // M and D: the supply vessel's own (3 x 3), else the diagonals the gains use
-        let (m, d) = if is_supply {
+        let (m, d) = if let Some(t) = thrusters {
+            let dm = |a: &[[f64; 3]; 3]| DMatrix::from_fn(3, 3, |i, j| a[i][j]);
+            (dm(&t.mass), dm(&t.damping))
+        } else if is_supply {
             let dm = |a: &vesselsim_core::nalgebra::Matrix3<f64>| DMatrix::from_fn(3, 3, |i, j| a[(i, j)]);
             (dm(supply.mass_matrix()), dm(supply.damping_matrix()))
         } else {

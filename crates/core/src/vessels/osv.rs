@@ -185,6 +185,28 @@ impl Osv {
         &self.m
     }
 
+    /// The four thrusters (tunnels 1, 2 to starboard; azimuths 3, 4 turned by α₁, α₂) with k =
+    /// K_max/n_max², and M and D in surge, sway, yaw at rest: D₁₁ = −X_u (the surge drag is
+    /// X_u u_r at u_r = 0).
+    pub fn thrusters(&self) -> crate::vessel::Thrusters {
+        let p = &self.p;
+        let units = (0..4)
+            .map(|i| crate::vessel::Thruster {
+                speed: i,
+                azimuth: (i >= 2).then_some(i + 2),
+                direction: if i < 2 { std::f64::consts::FRAC_PI_2 } else { 0.0 },
+                position: [p.l_x[i], p.l_y[i]],
+                k: p.K_max[i] / (p.n_max[i] * p.n_max[i]),
+                n_max: p.n_max[i],
+            })
+            .collect();
+        let dof = [0, 1, 5];
+        let mass = std::array::from_fn(|i| std::array::from_fn(|j| self.m[(dof[i], dof[j])]));
+        let mut damping: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| self.d[(dof[i], dof[j])]));
+        damping[0][0] = -self.xu;
+        crate::vessel::Thrusters { units, mass, damping }
+    }
+
     /// Body forces [X, Y, N] of the thrusters for speeds n (rpm) and azimuth angles (rad).
     pub fn thruster_forces(&self, u: &OsvInput) -> [f64; 3] {
         thruster_forces(&self.coef, &u.to_real())
@@ -350,6 +372,7 @@ impl Vessel for Osv {
             ],
         )
         .with_ship(Some(self.p.L), Some(0.0))
+        .with_thrusters(self.thrusters())
     }
 
     #[inline]
