@@ -126,60 +126,70 @@ fn feedback_linearisation_gives_the_designed_error_dynamics() {
 /// the hold of τ and of the update over a step (first order: halving h halves the gap), and the
 /// last pose is held to 1 mm. Measured: V 20.92 → 15.73, loss 5.159, gap 3.06e-2 at h = 0.05 and
 /// 1.64e-2 at 0.025.
+/// V = ½ s_νᵀ M s_ν + ½ θ̃ᵀΓ⁻¹θ̃ along two set-point changes (60 s each, reference model ω 0.3)
+/// at step h, for Slotine–Li (s = η̃̇ + Λη̃) or the passive adaptive law (`passive`: s = η̃̇ + 2Λη̃
+/// + Λ²ξ): (V₀, V_end, ∫s_νᵀ(D(ν) + JᵀK_D J)s_ν dt, the final pose).
+fn lyapunov_run(h: f64, passive: bool) -> (f64, f64, f64, [f64; 6]) {
+    let mut f = rov(h);
+    let dyn6 = f.info().dynamics.unwrap();
+    let (model, truth) = Parametrisation::of(&dyn6);
+    let (lambda, kd) = ([0.5; 6], std::array::from_fn(|i| dyn6.mass[i][i] * 0.5));
+    let gamma = Theta::from_fn(|k, _| 10.0 * (0.5 * truth[k]).abs().max(1.0));
+    let law = if passive { ModelLaw::PassiveAdaptive { lambda, kd } } else { ModelLaw::SlotineLi { lambda, kd } };
+    let mut c = ModelBased::new(law, model, truth * 0.5, gamma, 0.0, [0.0; 6], Some(0.3), actuation(&dyn6));
+    let m = dyn6.mass_matrix();
+    let lyapunov = |f: &dyn AnyFleet, c: &ModelBased| -> (f64, f64) {
+        let (eta, nu) = pose(f);
+        let (eta_d, eta_d_dot, _) = c.desired();
+        let j = eulerang(&eta).unwrap();
+        let nu = Vector6::from_column_slice(&nu);
+        let e = Vector6::from_fn(|i, _| {
+            let d = eta[i] - eta_d[i];
+            if i >= 3 {
+                vesselsim::core::angle::ssa(d)
+            } else {
+                d
+            }
+        });
+        let xi = c.integral();
+        let filter = |i: usize| {
+            if passive {
+                2.0 * lambda[i] * e[i] + lambda[i] * lambda[i] * xi[i]
+            } else {
+                lambda[i] * e[i]
+            }
+        };
+        let s = j * nu - Vector6::from_column_slice(&eta_d_dot) + Vector6::from_fn(|i, _| filter(i));
+        let s_nu = j.try_inverse().unwrap() * s;
+        let dt = c.theta - truth;
+        let v = 0.5 * (s_nu.transpose() * m * s_nu)[0] + (0..22).map(|k| 0.5 * dt[k] * dt[k] / gamma[k]).sum::<f64>();
+        let dmat = dyn6.damping_matrix()
+            + vesselsim::core::nalgebra::Matrix6::from_diagonal(&Vector6::from_fn(|i, _| {
+                dyn6.quadratic_damping[i] * nu[i].abs()
+            }));
+        let k = j.transpose() * vesselsim::core::nalgebra::Matrix6::from_diagonal(&Vector6::from_column_slice(&kd)) * j;
+        (v, (s_nu.transpose() * (dmat + k) * s_nu)[0])
+    };
+    fly(f.as_mut(), &mut c, 1, |_, _| {});
+    let (v0, mut p_prev) = lyapunov(f.as_ref(), &c);
+    let mut loss = 0.0;
+    for sp in [[2.0, 1.0, 0.5, 0.0, 0.0, 45.0 * D], [-1.0, 2.0, 1.0, 5.0 * D, -5.0 * D, -30.0 * D]] {
+        c.set_point(sp);
+        fly(f.as_mut(), &mut c, (60.0 / h).round() as usize, |f, c| {
+            let (_, p) = lyapunov(f, c);
+            loss += h * 0.5 * (p + p_prev);
+            p_prev = p;
+        });
+    }
+    let (v, _) = lyapunov(f.as_ref(), &c);
+    let (eta, _) = pose(f.as_ref());
+    (v0, v, loss, eta)
+}
+
 #[test]
 fn slotine_li_loses_what_its_lyapunov_function_says() {
-    let run = |h: f64| {
-        let mut f = rov(h);
-        let dyn6 = f.info().dynamics.unwrap();
-        let (model, truth) = Parametrisation::of(&dyn6);
-        let (lambda, kd) = ([0.5; 6], std::array::from_fn(|i| dyn6.mass[i][i] * 0.5));
-        let gamma = Theta::from_fn(|k, _| 10.0 * (0.5 * truth[k]).abs().max(1.0));
-        let law = ModelLaw::SlotineLi { lambda, kd };
-        let mut c = ModelBased::new(law, model, truth * 0.5, gamma, 0.0, [0.0; 6], Some(0.3), actuation(&dyn6));
-        let m = dyn6.mass_matrix();
-        let lyapunov = |f: &dyn AnyFleet, c: &ModelBased| -> (f64, f64) {
-            let (eta, nu) = pose(f);
-            let (eta_d, eta_d_dot, _) = c.desired();
-            let j = eulerang(&eta).unwrap();
-            let nu = Vector6::from_column_slice(&nu);
-            let e = Vector6::from_fn(|i, _| {
-                let d = eta[i] - eta_d[i];
-                if i >= 3 {
-                    vesselsim::core::angle::ssa(d)
-                } else {
-                    d
-                }
-            });
-            let s = j * nu - Vector6::from_column_slice(&eta_d_dot) + Vector6::from_fn(|i, _| lambda[i] * e[i]);
-            let s_nu = j.try_inverse().unwrap() * s;
-            let dt = c.theta - truth;
-            let v =
-                0.5 * (s_nu.transpose() * m * s_nu)[0] + (0..22).map(|k| 0.5 * dt[k] * dt[k] / gamma[k]).sum::<f64>();
-            let dmat = dyn6.damping_matrix()
-                + vesselsim::core::nalgebra::Matrix6::from_diagonal(&Vector6::from_fn(|i, _| {
-                    dyn6.quadratic_damping[i] * nu[i].abs()
-                }));
-            let k =
-                j.transpose() * vesselsim::core::nalgebra::Matrix6::from_diagonal(&Vector6::from_column_slice(&kd)) * j;
-            (v, (s_nu.transpose() * (dmat + k) * s_nu)[0])
-        };
-        fly(f.as_mut(), &mut c, 1, |_, _| {});
-        let (v0, mut p_prev) = lyapunov(f.as_ref(), &c);
-        let mut loss = 0.0;
-        for sp in [[2.0, 1.0, 0.5, 0.0, 0.0, 45.0 * D], [-1.0, 2.0, 1.0, 5.0 * D, -5.0 * D, -30.0 * D]] {
-            c.set_point(sp);
-            fly(f.as_mut(), &mut c, (60.0 / h).round() as usize, |f, c| {
-                let (_, p) = lyapunov(f, c);
-                loss += h * 0.5 * (p + p_prev);
-                p_prev = p;
-            });
-        }
-        let (v, _) = lyapunov(f.as_ref(), &c);
-        let (eta, _) = pose(f.as_ref());
-        (v0, v, loss, eta)
-    };
-    let (v0, v, loss, eta) = run(0.05);
-    let (_, v2, loss2, _) = run(0.025);
+    let (v0, v, loss, eta) = lyapunov_run(0.05, false);
+    let (_, v2, loss2, _) = lyapunov_run(0.025, false);
     let (gap, gap2) = (v0 - v - loss, v0 - v2 - loss2);
     eprintln!("V {v0:.6e} -> {v:.6e}, loss {loss:.6e}, gap {gap:.3e} (h/2: {gap2:.3e}), pose {eta:?}");
     assert!(v < v0 && loss > 0.0, "V {v0} -> {v}");
@@ -191,11 +201,28 @@ fn slotine_li_loses_what_its_lyapunov_function_says() {
     }
 }
 
+/// The passive adaptive law's V (its s with the integral ξ) loses what the passivity argument
+/// says, ∫s_νᵀ(D(ν) + JᵀK_D J)s_ν dt, up to a gap first order in h, and the ROV reaches its pose.
+#[test]
+fn passive_adaptive_loses_what_its_lyapunov_function_says() {
+    let (v0, v, loss, eta) = lyapunov_run(0.05, true);
+    let (_, v2, loss2, _) = lyapunov_run(0.025, true);
+    let (gap, gap2) = (v0 - v - loss, v0 - v2 - loss2);
+    eprintln!("passive: V {v0:.6e} -> {v:.6e}, loss {loss:.6e}, gap {gap:.3e} (h/2: {gap2:.3e}), pose {eta:?}");
+    assert!(v < v0 && loss > 0.0, "V {v0} -> {v}");
+    assert!(gap.abs() < 0.03 * loss, "gap {gap} of a loss {loss}");
+    assert!((gap / gap2 - 2.0).abs() < 0.25, "first order in h: {gap} / {gap2}");
+    let target = [-1.0, 2.0, 1.0, 5.0 * D, -5.0 * D, -30.0 * D];
+    for i in 0..6 {
+        assert!((eta[i] - target[i]).abs() < 1e-3, "DOF {i}: {} vs {}", eta[i], target[i]);
+    }
+}
+
 /// Every law by name holds a 6-DOF pose of the ROV from half its parameters (the adaptive ones)
 /// or its own (fl): within 1 mm and 0.01° after 240 s, estimates finite.
 #[test]
 fn every_law_holds_a_pose_from_the_registry() {
-    for kind in ["fl", "adaptive_fl", "slotine_li", "sadegh_horowitz"] {
+    for kind in ["fl", "adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive"] {
         let mut f = rov(0.05);
         let mut p: ParamMap = [("x", 1.5), ("y", -1.0), ("z", 2.0), ("heading_deg", 60.0)]
             .iter()
@@ -276,4 +303,35 @@ fn sigma_modification_bounds_the_estimates_in_a_current() {
     assert!(plain_600 > 1.5 * plain_300 && plain_600 > 5.0, "drift: {plain_300} -> {plain_600}");
     assert!(sigma_600 < 1.0 && sigma_600 < 1.01 * sigma_300, "bounded: {sigma_300} -> {sigma_600}");
     assert!(plain_miss < 0.1 && sigma_miss < 0.2, "offsets: {plain_miss}, {sigma_miss}");
+}
+
+/// What the integral sliding surface buys (4.5.7): in the same 0.2 m/s current, with the same
+/// σ = 0.05 leakage and the registry's gains, Slotine–Li is left 6.6 cm off its pose while the
+/// passive adaptive law, whose ξ takes up the constant s*, holds it (measured 5e-15 m after
+/// 600 s), its estimates finite.
+#[test]
+fn passive_adaptive_holds_the_pose_in_a_current() {
+    let run = |kind: &str| {
+        let mut f = rov(0.05);
+        let mut cp = ParamMap::new();
+        cp.insert("speed".into(), ParamValue::Number(0.2));
+        cp.insert("direction_deg".into(), ParamValue::Number(30.0));
+        f.add_disturbance(0, registry::disturbance("current", &cp).unwrap()).unwrap();
+        let p: ParamMap = [("x", 1.0), ("z", 1.0), ("sigma", 0.05), ("omega_n", 0.5)]
+            .iter()
+            .map(|(k, v)| (k.to_string(), ParamValue::Number(*v)))
+            .collect();
+        let c = registry::controller(kind, &p, &VesselContext::of(f.as_ref())).unwrap();
+        f.set_controller(0, Some(c)).unwrap();
+        f.step(12_000);
+        let (eta, _) = pose(f.as_ref());
+        let target = [1.0, 0.0, 1.0, 0.0, 0.0, 0.0];
+        let mut rec = Vec::new();
+        f.controller_of(0).unwrap().unwrap().recorded(&mut rec);
+        assert!(rec.iter().all(|(_, v)| v.is_finite()), "{kind}: {rec:?}");
+        (0..3).map(|i| (eta[i] - target[i]).abs()).fold(0.0, f64::max)
+    };
+    let (sl, pa) = (run("slotine_li"), run("passive_adaptive"));
+    eprintln!("pose offset in the current: slotine_li {sl:.3e} m, passive_adaptive {pa:.3e} m");
+    assert!(sl > 0.05 && pa < 1e-3, "{sl} vs {pa}");
 }

@@ -1,6 +1,6 @@
 //! Model-based tracking on a 6-DOF craft (Fossen 1994 §4.5.2–4.5.5, §4.5.8; control.md §6):
-//! feedback linearisation, adaptive feedback linearisation, Slotine–Li and Sadegh–Horowitz in
-//! their MIMO form, on the craft's M ν̇ + C(ν)ν + D(ν)ν + g(η) = τ ([`Dynamics6`]), with the
+//! feedback linearisation, adaptive feedback linearisation, Slotine–Li, Sadegh–Horowitz and the
+//! passive adaptive law with integral action (§4.5.7) in their MIMO form, on the craft's M ν̇ + C(ν)ν + D(ν)ν + g(η) = τ ([`Dynamics6`]), with the
 //! adaptive laws estimating M, D and g through a linear parametrisation and an optional
 //! σ-modification against parameter drift.
 
@@ -147,6 +147,23 @@ pub enum ModelLaw {
         /// k_a (N s/m³), on ‖η̃‖² s.
         ka: f64,
     },
+    /// Passive adaptive control with integral action (§4.5.7, after Berghuis 1993; derived here
+    /// from the passivity theorem, control.md has no figures): every law above whose error
+    /// system is M ṡ_ν + (C(ν) + D(ν) + JᵀK_D J) s_ν = Φθ̃ — a strictly passive map from Φθ̃ to
+    /// s_ν — in negative feedback with the passive update θ̂' = −ΓΦᵀs_ν is stable; the sliding
+    /// variable may be any s = H(p)η̃ whose inverse filter is stable. Here H(p) = (p + Λ)²/p,
+    /// s = η̃̇ + 2Λη̃ + Λ²ξ with ξ = ∫η̃: η̇_r = η̇_d − 2Λη̃ − Λ²ξ, ν_r = J⁻¹η̇_r,
+    /// ν̇_r = J⁻¹(η̈_d − 2Λη̃̇ − Λ²η̃ − J̇ν_r), τ = Φ(ν̇_r, ν_r, ν, η)θ̂ + κ − JᵀK_D s,
+    /// θ̂' = −ΓΦᵀJ⁻¹s − σ(θ̂ − θ̂₀). V = ½s_νᵀMs_ν + ½θ̃ᵀΓ⁻¹θ̃ has V̇ = −s_νᵀ(D(ν) + JᵀK_D J)s_ν
+    /// as for Slotine–Li; but a constant load w the model cannot express (a current's drag)
+    /// leaves s_ν at a constant s*, which Slotine–Li's H(p) = p + Λ turns into a pose offset
+    /// s*/Λ and this one into ξ → s*/Λ², η̃ → 0.
+    PassiveAdaptive {
+        /// Λ per DOF (1/s).
+        lambda: [f64; 6],
+        /// K_D per DOF (N s/m, N m s).
+        kd: [f64; 6],
+    },
 }
 
 impl ModelLaw {
@@ -157,6 +174,7 @@ impl ModelLaw {
             ModelLaw::AdaptiveFl { .. } => "adaptive_fl",
             ModelLaw::SlotineLi { .. } => "slotine_li",
             ModelLaw::SadeghHorowitz { .. } => "sadegh_horowitz",
+            ModelLaw::PassiveAdaptive { .. } => "passive_adaptive",
         }
     }
 }
@@ -259,6 +277,12 @@ impl ModelBased {
         )
     }
 
+    /// ∫η̃ dt of the laws with integral action (`Fl`'s K_i term, `PassiveAdaptive`'s ξ),
+    /// Euler over the steps so far.
+    pub fn integral(&self) -> [f64; 6] {
+        self.z
+    }
+
     /// The commanded τ of the last step (before the limits).
     pub fn tau(&self) -> Vector6<f64> {
         self.tau
@@ -334,6 +358,20 @@ impl Controller for ModelBased {
                 phi * self.theta + self.model.known(&nu_r_dot, &nu_r, &nu, eta)
                     - j.transpose() * Vector6::from_fn(|i, _| kd[i] * s[i])
             }
+            ModelLaw::PassiveAdaptive { lambda, kd } => {
+                let l = |i: usize| lambda[i];
+                let s = e_dot + Vector6::from_fn(|i, _| 2.0 * l(i) * e[i] + l(i) * l(i) * self.z[i]);
+                let eta_r_dot =
+                    v6(eta_d_dot) - mask(Vector6::from_fn(|i, _| 2.0 * l(i) * e[i] + l(i) * l(i) * self.z[i]));
+                let eta_r_ddot =
+                    v6(eta_d_ddot) - mask(Vector6::from_fn(|i, _| 2.0 * l(i) * e_dot[i] + l(i) * l(i) * e[i]));
+                let nu_r = ji * eta_r_dot;
+                let nu_r_dot = ji * (eta_r_ddot - j_dot_times(eta, &eta_dot, &nu_r));
+                let phi = self.model.regressor(&nu_r_dot, &nu_r, &nu, eta);
+                rate = Some(-(phi.transpose() * (ji * s)));
+                phi * self.theta + self.model.known(&nu_r_dot, &nu_r, &nu, eta)
+                    - j.transpose() * Vector6::from_fn(|i, _| kd[i] * s[i])
+            }
             ModelLaw::SadeghHorowitz { lambda, kp, kd, ka } => {
                 let s = e_dot + Vector6::from_fn(|i, _| lambda[i] * e[i]);
                 let (nu_d, nu_d_dot) = match eulerang(&eta_d).ok().and_then(|jd| Some((jd, jd.try_inverse()?))) {
@@ -354,7 +392,8 @@ impl Controller for ModelBased {
         self.tau = tau;
         self.error = std::array::from_fn(|i| e[i]);
         self.actuation.apply(&tau, u);
-        if let ModelLaw::Fl { .. } = self.law {
+        if let ModelLaw::Fl { .. } | ModelLaw::PassiveAdaptive { .. } = self.law {
+            // conditional integration: ξ holds while an actuator is at its limit
             if !self.actuation.saturated() {
                 for (z, e) in self.z.iter_mut().zip(e.iter()) {
                     *z += dt * e;

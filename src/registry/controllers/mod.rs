@@ -3,7 +3,7 @@
 //! shaft; the 6-DOF dynamics) come from [`VesselInfo`]. One file per family: [`heading`]
 //! (autopilots, guidance, zig-zag), [`craft`] (DP, foil and SES), [`six_dof`] (`pid6`,
 //! `joystick`), [`speed`], [`depth`], [`auv`] (`auv_autopilot`), [`turning`],
-//! [`adaptive_lq`], [`rrs`], [`model_based`] (`fl`, `adaptive_fl`, `slotine_li`, `sadegh_horowitz`).
+//! [`adaptive_lq`], [`rrs`], [`model_based`] (`fl`, `adaptive_fl`, `slotine_li`, `sadegh_horowitz`, `passive_adaptive`).
 
 mod adaptive_lq;
 mod auv;
@@ -27,7 +27,9 @@ use heading::{
     build_zigzag, HEADING_KF_PARAMS, HEADING_LQ_PARAMS, HEADING_MRAS_PARAMS, HEADING_PID_PARAMS, HEADING_SMC_PARAMS,
     LOS_PARAMS, ZIGZAG_PARAMS,
 };
-use model_based::{build_adaptive_fl, build_fl, build_sadegh_horowitz, build_slotine_li, MODEL_BASED_PARAMS};
+use model_based::{
+    build_adaptive_fl, build_fl, build_passive_adaptive, build_sadegh_horowitz, build_slotine_li, MODEL_BASED_PARAMS,
+};
 use rrs::{build_rrs, RRS_PARAMS};
 use six_dof::{build_joystick, build_pid6, JOYSTICK_PARAMS, PID6_PARAMS};
 use speed::{build_speed, SPEED_PARAMS};
@@ -330,6 +332,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         description: "6-DOF Sadegh-Horowitz desired-compensation adaptation (Fossen 1994 4.5.5): the regressor on the desired trajectory, tau = Phi_d theta^ - J^T(Kp eta~ + Kd s + ka |eta~|^2 s); sigma-modification",
         params: MODEL_BASED_PARAMS,
         build: build_sadegh_horowitz,
+    },
+    ControllerEntry {
+        name: "passive_adaptive",
+        description: "6-DOF passive adaptive control with integral action (Fossen 1994 4.5.7, Berghuis 1993): the passive error system of Slotine-Li on the sliding variable s = eta~' + 2 lambda eta~ + lambda^2 int eta~, so a constant unmodelled load leaves no pose offset; sigma-modification",
+        params: MODEL_BASED_PARAMS,
+        build: build_passive_adaptive,
     },
     ControllerEntry {
         name: "depth",

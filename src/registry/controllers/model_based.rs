@@ -1,5 +1,6 @@
 //! The model-based laws of the book's §4.5 on craft that state their dynamics ([`Dynamics6`]):
-//! `fl`, `adaptive_fl`, `slotine_li` and `sadegh_horowitz`, through the allocation of `pid6`.
+//! `fl`, `adaptive_fl`, `slotine_li`, `sadegh_horowitz` and `passive_adaptive`, through the
+//! allocation of `pid6`.
 
 use super::six_dof::{actuation, dynamics, six, DOFS, SATURATION, U_MAX, WEIGHTS};
 use super::{VesselContext, BIG};
@@ -37,7 +38,7 @@ pub(super) const MODEL_BASED_PARAMS: &[ParamSpec] = &[
         unit: "-",
         default: None,
         range: [0.0, BIG],
-        description: "1 or 6: fl, adaptive_fl K_d (1/s, default 2 zeta omega); slotine_li, sadegh_horowitz K_D (N s/m, default M_ii omega)",
+        description: "1 or 6: fl, adaptive_fl K_d (1/s, default 2 zeta omega); slotine_li, sadegh_horowitz, passive_adaptive K_D (N s/m, default M_ii omega)",
     },
     ParamSpec {
         name: "ki",
@@ -51,7 +52,7 @@ pub(super) const MODEL_BASED_PARAMS: &[ParamSpec] = &[
         unit: "1/s",
         default: None,
         range: [0.0, 100.0],
-        description: "1 or 6: slotine_li, sadegh_horowitz: s = d(eta~)/dt + lambda eta~ (default omega_n)",
+        description: "1 or 6: slotine_li, sadegh_horowitz: s = d(eta~)/dt + lambda eta~; passive_adaptive: s = d(eta~)/dt + 2 lambda eta~ + lambda^2 int eta~ (default omega_n)",
     },
     spec!("ka", "N s/m^3", 0.0, 0.0, BIG, "sadegh_horowitz: k_a on |eta~|^2 s"),
     ParamSpec {
@@ -77,7 +78,7 @@ pub(super) const MODEL_BASED_PARAMS: &[ParamSpec] = &[
     SATURATION,
 ];
 
-/// Builds the law `kind` ("fl", "adaptive_fl", "slotine_li", "sadegh_horowitz").
+/// Builds the law `kind` ("fl", "adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive").
 pub(super) fn build_model_based(
     p: &ParamMap,
     vessel: &VesselContext,
@@ -89,11 +90,11 @@ pub(super) fn build_model_based(
     let owned: &[(&str, &[&str])] = &[
         ("kp", &["fl", "adaptive_fl", "sadegh_horowitz"]),
         ("ki", &["fl"]),
-        ("lambda", &["slotine_li", "sadegh_horowitz"]),
+        ("lambda", &["slotine_li", "sadegh_horowitz", "passive_adaptive"]),
         ("ka", &["sadegh_horowitz"]),
-        ("gamma", &["adaptive_fl", "slotine_li", "sadegh_horowitz"]),
-        ("sigma", &["adaptive_fl", "slotine_li", "sadegh_horowitz"]),
-        ("initial_fraction", &["adaptive_fl", "slotine_li", "sadegh_horowitz"]),
+        ("gamma", &["adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive"]),
+        ("sigma", &["adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive"]),
+        ("initial_fraction", &["adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive"]),
         ("m_min_fraction", &["adaptive_fl"]),
     ];
     for (key, laws) in owned {
@@ -121,6 +122,10 @@ pub(super) fn build_model_based(
             }
         }
         "slotine_li" => ModelLaw::SlotineLi {
+            lambda: six(p, "lambda", t, w)?,
+            kd: six(p, "kd", t, std::array::from_fn(|i| m[i] * w[i]))?,
+        },
+        "passive_adaptive" => ModelLaw::PassiveAdaptive {
             lambda: six(p, "lambda", t, w)?,
             kd: six(p, "kd", t, std::array::from_fn(|i| m[i] * w[i]))?,
         },
@@ -179,4 +184,8 @@ pub(super) fn build_slotine_li(p: &ParamMap, vessel: &VesselContext) -> Result<B
 
 pub(super) fn build_sadegh_horowitz(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
     build_model_based(p, vessel, "sadegh_horowitz")
+}
+
+pub(super) fn build_passive_adaptive(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    build_model_based(p, vessel, "passive_adaptive")
 }
