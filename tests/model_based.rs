@@ -335,3 +335,147 @@ fn passive_adaptive_holds_the_pose_in_a_current() {
     eprintln!("pose offset in the current: slotine_li {sl:.3e} m, passive_adaptive {pa:.3e} m");
     assert!(sl > 0.05 && pa < 1e-3, "{sl} vs {pa}");
 }
+
+fn actuated_rov(dt: f64, lag: f64) -> Box<dyn AnyFleet> {
+    let mut p = ParamMap::new();
+    p.insert("r_g".into(), ParamValue::List(vec![0.0, 0.0, 0.05]));
+    p.insert("buoyancy".into(), ParamValue::Number(0.98 * 100.0 * 9.81));
+    let mut am = vec![0.0; 36];
+    for (i, a) in [50.0, 80.0, 90.0, 4.0, 6.0, 5.0].iter().enumerate() {
+        am[7 * i] = *a;
+    }
+    p.insert("added_mass".into(), ParamValue::List(am));
+    p.insert("damping_quadratic".into(), ParamValue::List(vec![40.0, 60.0, 60.0, 3.0, 4.0, 4.0]));
+    p.insert("actuator_time_constants".into(), ParamValue::List(vec![lag; 6]));
+    registry::fleet("rigid_body_actuated", &p, 1, StepConfig { dt, method: Method::Rk4 }, 0).unwrap().0
+}
+
+/// Cascaded adaptive control with actuator dynamics (4.5.6): on the ROV whose six actuators lag
+/// by 2 s (`rigid_body_actuated`), from half its parameters and twice its lags, the backstepping
+/// loop takes and holds the pose (within 1 mm), while Slotine–Li with the same outer gains,
+/// blind to the lag, diverges (measured; at 0.5 s and 1 s of lag both hold it).
+#[test]
+fn cascaded_adaptive_holds_a_pose_through_lagging_actuators() {
+    let run = |kind: &str| {
+        let mut f = actuated_rov(0.05, 2.0);
+        let mut p: ParamMap =
+            [("x", 1.5), ("y", -1.0), ("z", 2.0), ("heading_deg", 60.0), ("initial_fraction", 0.5), ("omega_n", 1.0)]
+                .iter()
+                .map(|(k, v)| (k.to_string(), ParamValue::Number(*v)))
+                .collect();
+        if kind == "cascaded_adaptive" {
+            p.insert("actuator_fraction".into(), ParamValue::Number(2.0));
+        }
+        let c = registry::controller(kind, &p, &VesselContext::of(f.as_ref())).unwrap();
+        f.set_controller(0, Some(c)).unwrap();
+        f.step(4800);
+        let (eta, _) = pose(f.as_ref());
+        let target = [1.5, -1.0, 2.0, 0.0, 0.0, 60.0 * D];
+        (f.n_diverged(), (0..6).map(|i| (eta[i] - target[i]).abs()).fold(0.0, f64::max))
+    };
+    let (lost, _) = run("slotine_li");
+    let (diverged, miss) = run("cascaded_adaptive");
+    assert_eq!(lost, 1, "Slotine-Li through 2 s lags");
+    assert!(diverged == 0 && miss < 1e-3, "cascaded: {diverged} diverged, {miss} off");
+    let rov = rov(0.05);
+    let e =
+        registry::controller("cascaded_adaptive", &ParamMap::new(), &VesselContext::of(rov.as_ref())).err().unwrap();
+    assert!(e.to_string().contains("actuator dynamics"), "{e}");
+}
+
+/// The cascade's Lyapunov function V = ½s_νᵀMs_ν + ½θ̃ᵀΓ⁻¹θ̃ + ½zᵀTz + ½t̃ᵀΓ_T⁻¹t̃ (z = u_a − u_d,
+/// t̃ = T̂ − T) loses ∫(s_νᵀ(D(ν) + JᵀK_D J)s_ν + zᵀK_z z) dt over each of two 60 s segments
+/// after a set-point change, up to a gap first order in h (u̇_d is a backward difference, the
+/// command held over a step): it vanishes with h.
+#[test]
+fn cascaded_adaptive_loses_what_its_lyapunov_function_says() {
+    use vesselsim::control::model_based::Cascade;
+    let lag = 1.0;
+    let run = |h: f64| {
+        let mut f = actuated_rov(h, lag);
+        let dyn6 = f.info().dynamics.unwrap();
+        let (model, truth) = Parametrisation::of(&dyn6);
+        let (lambda, kd, kz) = ([0.5; 6], std::array::from_fn(|i| dyn6.mass[i][i] * 0.5), [1.0; 6]);
+        let gamma = Theta::from_fn(|k, _| 10.0 * (0.5 * truth[k]).abs().max(1.0));
+        let gamma_t = 1e-4;
+        let law = ModelLaw::CascadedAdaptive { lambda, kd, kz, gamma_t: [gamma_t; 6], t_min: 0.01 };
+        let actuators: Vec<(usize, [f64; 6])> =
+            dyn6.inputs.iter().copied().zip(dyn6.actuators.iter().copied()).collect();
+        let cascade = Cascade::new(actuators, 12, vec![1.5 * lag; 6]);
+        let mut c = ModelBased::new(law, model, truth * 0.5, gamma, 0.0, [0.0; 6], Some(0.3), actuation(&dyn6))
+            .with_cascade(cascade);
+        let m = dyn6.mass_matrix();
+        let (mut snap, mut x, mut u) = (Snapshot::default(), vec![0.0; f.nx()], vec![0.0; f.n_inputs()]);
+        let mut step = |f: &mut Box<dyn AnyFleet>, c: &mut ModelBased| -> (f64, f64) {
+            f.snapshot(&mut snap);
+            f.states_into(&mut x).unwrap();
+            let (eta, nu) = (snap.eta[0], Vector6::from_column_slice(&snap.nu[0]));
+            let (eta_d, eta_d_dot, _) = c.desired();
+            let (theta, t_hat) = (c.theta, c.cascade().unwrap().t_hat.clone());
+            let obs = Observation { t: f.t(), eta: &eta, nu: &snap.nu[0], state: &x, wind: None };
+            c.control(f.t(), h, &obs, &mut u);
+            let u_d = c.cascade().unwrap().u_d().unwrap().to_vec();
+            let j = eulerang(&eta).unwrap();
+            let e = Vector6::from_fn(|i, _| {
+                let d = eta[i] - eta_d[i];
+                if i >= 3 {
+                    vesselsim::core::angle::ssa(d)
+                } else {
+                    d
+                }
+            });
+            let s = j * nu - Vector6::from_column_slice(&eta_d_dot) + Vector6::from_fn(|i, _| lambda[i] * e[i]);
+            let s_nu = j.try_inverse().unwrap() * s;
+            let dt = theta - truth;
+            let z: Vec<f64> = (0..6).map(|i| x[12 + i] - u_d[i]).collect();
+            let v = 0.5 * (s_nu.transpose() * m * s_nu)[0]
+                + (0..22).map(|k| 0.5 * dt[k] * dt[k] / gamma[k]).sum::<f64>()
+                + (0..6).map(|i| 0.5 * lag * z[i] * z[i] + 0.5 * (t_hat[i] - lag).powi(2) / gamma_t).sum::<f64>();
+            let dmat = dyn6.damping_matrix()
+                + vesselsim::core::nalgebra::Matrix6::from_diagonal(&Vector6::from_fn(|i, _| {
+                    dyn6.quadratic_damping[i] * nu[i].abs()
+                }));
+            let k =
+                j.transpose() * vesselsim::core::nalgebra::Matrix6::from_diagonal(&Vector6::from_column_slice(&kd)) * j;
+            let p = (s_nu.transpose() * (dmat + k) * s_nu)[0] + (0..6).map(|i| kz[i] * z[i] * z[i]).sum::<f64>();
+            f.set_inputs(&u).unwrap();
+            f.step(1);
+            (v, p)
+        };
+        // a set-point change steps η̈_d, so u_d jumps (the theory asks for a smooth u_d): V is
+        // followed over each segment from the second step after the change
+        let (mut drops, mut losses) = (Vec::new(), Vec::new());
+        for sp in [[2.0, 1.0, 0.5, 0.0, 0.0, 45.0 * D], [-1.0, 2.0, 1.0, 5.0 * D, -5.0 * D, -30.0 * D]] {
+            c.set_point(sp);
+            step(&mut f, &mut c);
+            let (v_start, mut p_prev) = step(&mut f, &mut c);
+            let (mut v_end, mut loss) = (v_start, 0.0);
+            for _ in 0..(60.0 / h).round() as usize {
+                let (v, p) = step(&mut f, &mut c);
+                loss += h * 0.5 * (p + p_prev);
+                p_prev = p;
+                v_end = v;
+            }
+            drops.push(v_start - v_end);
+            losses.push(loss);
+        }
+        (drops, losses, pose(f.as_ref()).0)
+    };
+    let (drops, losses, eta) = run(0.05);
+    let (drops2, losses2, _) = run(0.025);
+    for k in 0..2 {
+        let (gap, gap2) = (drops[k] - losses[k], drops2[k] - losses2[k]);
+        eprintln!(
+            "cascade segment {k}: V drops {:.6e}, loss {:.6e}, gap {gap:.3e} (h/2: {gap2:.3e})",
+            drops[k], losses[k]
+        );
+        assert!(drops[k] > 0.0 && losses[k] > 0.0, "V rose: {drops:?}");
+        // measured: 3.9 % and 10 % of the loss at h = 0.05, 2.1 % and 4.8 % at 0.025
+        assert!(gap.abs() < 0.15 * losses[k] && gap2.abs() < 0.06 * losses2[k], "gap {gap}, {gap2} of {losses:?}");
+        assert!((gap / gap2 - 2.0).abs() < 0.3, "first order in h: {gap} / {gap2}");
+    }
+    let target = [-1.0, 2.0, 1.0, 5.0 * D, -5.0 * D, -30.0 * D];
+    for i in 0..6 {
+        assert!((eta[i] - target[i]).abs() < 1e-3, "DOF {i}: {} vs {}", eta[i], target[i]);
+    }
+}

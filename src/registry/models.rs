@@ -8,9 +8,9 @@ use vesselsim_core::fleet::{AnyFleet, Fleet, StepConfig};
 use vesselsim_core::params::{param_table, ParamDecl, ParamEntry, ParamSet, ParamShape};
 use vesselsim_core::vessel::{Vessel, VesselInfo};
 use vesselsim_core::vessels::{
-    Abkowitz, Bech, Clarke83, Container, Dsrv, EssoOsaka, FoilCraft, Frigate, Lcontainer, LinearNomoto1, LinearNomoto2,
-    Mariner, NavalVessel, NavalVesselRudder, Norrbin, NpsAuv, Osv, Otter, Remus100, Remus100Quat, RigidBodyCraft,
-    Semisub, Ses, Supply, Tanker, Zeefakkel,
+    Abkowitz, ActuatedRigidBody, Bech, Clarke83, Container, Dsrv, EssoOsaka, FoilCraft, Frigate, Lcontainer,
+    LinearNomoto1, LinearNomoto2, Mariner, NavalVessel, NavalVesselRudder, Norrbin, NpsAuv, Osv, Otter, Remus100,
+    Remus100Quat, RigidBodyCraft, Semisub, Ses, Supply, Tanker, Zeefakkel,
 };
 
 /// One parameter given per vessel: a parameter or element name (`Nr`, `M_A[1,1]`) and its
@@ -193,6 +193,7 @@ pub static MODELS: &[ModelEntry] = &[
     entry::<Remus100>("remus100"),
     entry::<Remus100Quat>("remus100_quat"),
     entry::<RigidBodyCraft>("rigid_body"),
+    entry::<ActuatedRigidBody>("rigid_body_actuated"),
     entry::<Semisub>("semisub"),
     entry::<Ses>("ses"),
     entry::<Supply>("supply"),

@@ -164,6 +164,51 @@ pub enum ModelLaw {
         /// K_D per DOF (N s/m, N m s).
         kd: [f64; 6],
     },
+    /// Cascaded adaptive control with actuator dynamics (§4.5.6, by backstepping; derived here,
+    /// control.md has no figures): actuators T u̇_a + u_a = u (T diagonal, unknown), τ = B u_a.
+    /// The outer loop is Slotine–Li's τ_d with its update; u_d is τ_d allocated to the actuators
+    /// and z = u_a − u_d. The command u = u_a + T̂ u̇_d − K_z z − Bᵀs_ν gives
+    /// T ż = diag(u̇_d) t̃ − K_z z − Bᵀs_ν (t̃ = T̂ − T), and with T̂' = −Γ_T diag(u̇_d) z (T̂ kept
+    /// ≥ `t_min`) V = ½s_νᵀMs_ν + ½θ̃ᵀΓ⁻¹θ̃ + ½zᵀTz + ½t̃ᵀΓ_T⁻¹t̃ has
+    /// V̇ = −s_νᵀ(D(ν) + JᵀK_D J)s_ν − zᵀK_z z ≤ 0: the cross term s_νᵀBz of the outer loop is
+    /// cancelled. u̇_d is the backward difference of u_d over the step; u_a is measured.
+    CascadedAdaptive {
+        /// Λ per DOF (1/s).
+        lambda: [f64; 6],
+        /// K_D per DOF (N s/m, N m s).
+        kd: [f64; 6],
+        /// K_z per actuator (actuator units per actuator unit and second... 1/s · T).
+        kz: [f64; 6],
+        /// Γ_T per actuator.
+        gamma_t: [f64; 6],
+        /// The lower bound of each T̂_i (s).
+        t_min: f64,
+    },
+}
+
+/// The actuator loop of [`ModelLaw::CascadedAdaptive`]: each actuator's input index, its
+/// column of B, its T̂, and u_d of the last step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cascade {
+    /// (input index, B column) per actuator.
+    pub actuators: Vec<(usize, [f64; 6])>,
+    /// Index of u_a[0] in the state (u_a of input i at `states + i`).
+    pub states: usize,
+    /// T̂ (s) per actuator, in the order of `actuators`.
+    pub t_hat: Vec<f64>,
+    last_u_d: Option<Vec<f64>>,
+}
+
+impl Cascade {
+    /// The loop for `actuators` with outputs from state `states` and initial T̂.
+    pub fn new(actuators: Vec<(usize, [f64; 6])>, states: usize, t_hat: Vec<f64>) -> Self {
+        Cascade { actuators, states, t_hat, last_u_d: None }
+    }
+
+    /// u_d of the last step, per actuator (None before the first).
+    pub fn u_d(&self) -> Option<&[f64]> {
+        self.last_u_d.as_deref()
+    }
 }
 
 impl ModelLaw {
@@ -175,6 +220,7 @@ impl ModelLaw {
             ModelLaw::SlotineLi { .. } => "slotine_li",
             ModelLaw::SadeghHorowitz { .. } => "sadegh_horowitz",
             ModelLaw::PassiveAdaptive { .. } => "passive_adaptive",
+            ModelLaw::CascadedAdaptive { .. } => "cascaded_adaptive",
         }
     }
 }
@@ -223,6 +269,7 @@ pub struct ModelBased {
     last_nu: Option<Vector6<f64>>,
     tau: Vector6<f64>,
     error: [f64; 6],
+    cascade: Option<Cascade>,
 }
 
 impl ModelBased {
@@ -256,7 +303,19 @@ impl ModelBased {
             last_nu: None,
             tau: Vector6::zeros(),
             error: [0.0; 6],
+            cascade: None,
         }
+    }
+
+    /// With the actuator loop of [`ModelLaw::CascadedAdaptive`].
+    pub fn with_cascade(mut self, cascade: Cascade) -> Self {
+        self.cascade = Some(cascade);
+        self
+    }
+
+    /// The actuator loop, if any.
+    pub fn cascade(&self) -> Option<&Cascade> {
+        self.cascade.as_ref()
     }
 
     /// Moves the set-point (the reference model carries on from where it is).
@@ -327,6 +386,7 @@ impl Controller for ModelBased {
         let nu_meas_dot = self.last_nu.map(|l| (nu - l) / dt);
         self.last_nu = Some(nu);
         let mut rate = None;
+        let mut s_nu = None;
         let tau = match self.law.clone() {
             ModelLaw::Fl { kp, kd, ki } => {
                 let a_eta =
@@ -347,8 +407,9 @@ impl Controller for ModelBased {
                 }
                 self.model.regressor(&a_nu, &nu, &nu, eta) * self.theta + self.model.known(&a_nu, &nu, &nu, eta)
             }
-            ModelLaw::SlotineLi { lambda, kd } => {
+            ModelLaw::SlotineLi { lambda, kd } | ModelLaw::CascadedAdaptive { lambda, kd, .. } => {
                 let s = e_dot + Vector6::from_fn(|i, _| lambda[i] * e[i]);
+                s_nu = Some(ji * s);
                 let eta_r_dot = v6(eta_d_dot) - mask(Vector6::from_fn(|i, _| lambda[i] * e[i]));
                 let eta_r_ddot = v6(eta_d_ddot) - mask(Vector6::from_fn(|i, _| lambda[i] * e_dot[i]));
                 let nu_r = ji * eta_r_dot;
@@ -392,6 +453,21 @@ impl Controller for ModelBased {
         self.tau = tau;
         self.error = std::array::from_fn(|i| e[i]);
         self.actuation.apply(&tau, u);
+        if let (ModelLaw::CascadedAdaptive { kz, gamma_t, t_min, .. }, Some(c), Some(s_nu)) =
+            (&self.law, &mut self.cascade, s_nu)
+        {
+            // u holds u_d: the actuator loop turns it into the command
+            let u_d: Vec<f64> = c.actuators.iter().map(|(i, _)| u[*i]).collect();
+            let last = c.last_u_d.replace(u_d.clone());
+            for (k, (input, column)) in c.actuators.iter().enumerate() {
+                let u_a = obs.state[c.states + input];
+                let u_d_dot = last.as_ref().map_or(0.0, |l| (u_d[k] - l[k]) / dt);
+                let z = u_a - u_d[k];
+                let cross: f64 = (0..6).map(|i| column[i] * s_nu[i]).sum();
+                u[*input] = u_a + c.t_hat[k] * u_d_dot - kz[k] * z - cross;
+                c.t_hat[k] = (c.t_hat[k] - dt * gamma_t[k] * u_d_dot * z).max(*t_min);
+            }
+        }
         if let ModelLaw::Fl { .. } | ModelLaw::PassiveAdaptive { .. } = self.law {
             // conditional integration: ξ holds while an actuator is at its limit
             if !self.actuation.saturated() {
@@ -422,6 +498,11 @@ impl Controller for ModelBased {
         if !matches!(self.law, ModelLaw::Fl { .. }) {
             for (n, th) in THETA_NAMES.iter().zip(self.theta.iter()) {
                 out.push((format!("{name}.{n}"), *th));
+            }
+        }
+        if let Some(c) = &self.cascade {
+            for ((input, _), t) in c.actuators.iter().zip(&c.t_hat) {
+                out.push((format!("{name}.t_hat_{}", input + 1), *t));
             }
         }
     }

@@ -260,6 +260,7 @@ mod tests {
             restoring: Restoring6 { weight: 0.0, buoyancy: 0.0, r_g: [0.0; 3], r_b: [0.0; 3], g_matrix: [[0.0; 6]; 6] },
             actuators,
             inputs: (0..6).collect(),
+            actuator_lag: None,
         }
     }
 

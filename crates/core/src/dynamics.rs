@@ -50,6 +50,18 @@ pub struct Dynamics6 {
     pub actuators: Vec<[f64; 6]>,
     /// The input index of each column of `actuators`.
     pub inputs: Vec<usize>,
+    /// The actuators' first-order lag, if they have one (`rigid_body_actuated`).
+    pub actuator_lag: Option<ActuatorLag>,
+}
+
+/// First-order actuators T u̇_a + u_a = u: the time constants (s) and where the outputs u_a are
+/// in the state (six consecutive elements from `states`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ActuatorLag {
+    /// T (s), one per input.
+    pub time_constants: [f64; 6],
+    /// Index of u_a[0] in the state.
+    pub states: usize,
 }
 
 impl Dynamics6 {

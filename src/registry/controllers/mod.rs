@@ -3,7 +3,7 @@
 //! shaft; the 6-DOF dynamics) come from [`VesselInfo`]. One file per family: [`heading`]
 //! (autopilots, guidance, zig-zag), [`craft`] (DP, foil and SES), [`six_dof`] (`pid6`,
 //! `joystick`), [`speed`], [`depth`], [`auv`] (`auv_autopilot`), [`turning`],
-//! [`adaptive_lq`], [`rrs`], [`model_based`] (`fl`, `adaptive_fl`, `slotine_li`, `sadegh_horowitz`, `passive_adaptive`).
+//! [`adaptive_lq`], [`rrs`], [`model_based`] (`fl`, `adaptive_fl`, `slotine_li`, `sadegh_horowitz`, `passive_adaptive`, `cascaded_adaptive`).
 
 mod adaptive_lq;
 mod auv;
@@ -28,7 +28,8 @@ use heading::{
     LOS_PARAMS, ZIGZAG_PARAMS,
 };
 use model_based::{
-    build_adaptive_fl, build_fl, build_passive_adaptive, build_sadegh_horowitz, build_slotine_li, MODEL_BASED_PARAMS,
+    build_adaptive_fl, build_cascaded_adaptive, build_fl, build_passive_adaptive, build_sadegh_horowitz,
+    build_slotine_li, MODEL_BASED_PARAMS,
 };
 use rrs::{build_rrs, RRS_PARAMS};
 use six_dof::{build_joystick, build_pid6, JOYSTICK_PARAMS, PID6_PARAMS};
@@ -338,6 +339,12 @@ pub static CONTROLLERS: &[ControllerEntry] = &[
         description: "6-DOF passive adaptive control with integral action (Fossen 1994 4.5.7, Berghuis 1993): the passive error system of Slotine-Li on the sliding variable s = eta~' + 2 lambda eta~ + lambda^2 int eta~, so a constant unmodelled load leaves no pose offset; sigma-modification",
         params: MODEL_BASED_PARAMS,
         build: build_passive_adaptive,
+    },
+    ControllerEntry {
+        name: "cascaded_adaptive",
+        description: "6-DOF cascaded adaptive control with actuator dynamics (Fossen 1994 4.5.6): Slotine-Li's tau_d, then a backstepping actuator loop u = u_a + T^ u_d' - Kz z - B^T s_nu with adaptive lags T^, for a model with first-order actuators (rigid_body_actuated)",
+        params: MODEL_BASED_PARAMS,
+        build: build_cascaded_adaptive,
     },
     ControllerEntry {
         name: "depth",

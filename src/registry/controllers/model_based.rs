@@ -1,12 +1,12 @@
 //! The model-based laws of the book's §4.5 on craft that state their dynamics ([`Dynamics6`]):
-//! `fl`, `adaptive_fl`, `slotine_li`, `sadegh_horowitz` and `passive_adaptive`, through the
+//! `fl`, `adaptive_fl`, `slotine_li`, `sadegh_horowitz`, `passive_adaptive` and `cascaded_adaptive`, through the
 //! allocation of `pid6`.
 
 use super::six_dof::{actuation, dynamics, six, DOFS, SATURATION, U_MAX, WEIGHTS};
 use super::{VesselContext, BIG};
 use crate::params::{check_keys_of, list, number_of, ParamError, ParamMap, ParamSpec, DEG};
 use crate::registry::{spec, spec_named};
-use vesselsim_control::model_based::{ModelBased, ModelLaw, Parametrisation, Theta, N_THETA};
+use vesselsim_control::model_based::{Cascade, ModelBased, ModelLaw, Parametrisation, Theta, N_THETA};
 use vesselsim_core::controller::Controller;
 
 pub(super) const MODEL_BASED_PARAMS: &[ParamSpec] = &[
@@ -72,13 +72,24 @@ pub(super) const MODEL_BASED_PARAMS: &[ParamSpec] = &[
         "adaptive laws: theta0 = this times the craft's own parameters (M, D, D_q diagonals, W - B, W r_g - B r_b)"
     ),
     spec!("m_min_fraction", "-", 0.1, 1e-6, 1.0, "adaptive_fl: the estimated M_ii is kept >= this times the craft's"),
+    ParamSpec {
+        name: "kz",
+        unit: "-",
+        default: None,
+        range: [0.0, BIG],
+        description: "1 or 6: cascaded_adaptive: K_z of the actuator error, T z' = -K_z z + ... (default 1: each error decays with its own lag)",
+    },
+    spec!("gamma_t", "1/unit^2", 1e-4, 0.0, BIG, "cascaded_adaptive: Gamma_T of the lag estimates, T^' = -Gamma_T u_d' z (in the actuators' units squared: small for commands in N)"),
+    spec!("t_min", "s", 0.01, 1e-6, 1e3, "cascaded_adaptive: the lag estimates are kept >= this"),
+    spec!("actuator_fraction", "-", 1.0, 1e-3, 100.0, "cascaded_adaptive: T^0 = this times the craft's actuator lags"),
     DOFS,
     WEIGHTS,
     U_MAX,
     SATURATION,
 ];
 
-/// Builds the law `kind` ("fl", "adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive").
+/// Builds the law `kind` ("fl", "adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive",
+/// "cascaded_adaptive").
 pub(super) fn build_model_based(
     p: &ParamMap,
     vessel: &VesselContext,
@@ -90,11 +101,18 @@ pub(super) fn build_model_based(
     let owned: &[(&str, &[&str])] = &[
         ("kp", &["fl", "adaptive_fl", "sadegh_horowitz"]),
         ("ki", &["fl"]),
-        ("lambda", &["slotine_li", "sadegh_horowitz", "passive_adaptive"]),
+        ("lambda", &["slotine_li", "sadegh_horowitz", "passive_adaptive", "cascaded_adaptive"]),
+        ("kz", &["cascaded_adaptive"]),
+        ("gamma_t", &["cascaded_adaptive"]),
+        ("t_min", &["cascaded_adaptive"]),
+        ("actuator_fraction", &["cascaded_adaptive"]),
         ("ka", &["sadegh_horowitz"]),
-        ("gamma", &["adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive"]),
-        ("sigma", &["adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive"]),
-        ("initial_fraction", &["adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive"]),
+        ("gamma", &["adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive", "cascaded_adaptive"]),
+        ("sigma", &["adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive", "cascaded_adaptive"]),
+        (
+            "initial_fraction",
+            &["adaptive_fl", "slotine_li", "sadegh_horowitz", "passive_adaptive", "cascaded_adaptive"],
+        ),
         ("m_min_fraction", &["adaptive_fl"]),
     ];
     for (key, laws) in owned {
@@ -124,6 +142,13 @@ pub(super) fn build_model_based(
         "slotine_li" => ModelLaw::SlotineLi {
             lambda: six(p, "lambda", t, w)?,
             kd: six(p, "kd", t, std::array::from_fn(|i| m[i] * w[i]))?,
+        },
+        "cascaded_adaptive" => ModelLaw::CascadedAdaptive {
+            lambda: six(p, "lambda", t, w)?,
+            kd: six(p, "kd", t, std::array::from_fn(|i| m[i] * w[i]))?,
+            kz: six(p, "kz", t, [1.0; 6])?,
+            gamma_t: [v("gamma_t")?; 6],
+            t_min: v("t_min")?,
         },
         "passive_adaptive" => ModelLaw::PassiveAdaptive {
             lambda: six(p, "lambda", t, w)?,
@@ -158,16 +183,25 @@ pub(super) fn build_model_based(
     };
     let set_point = [v("x")?, v("y")?, v("z")?, v("roll_deg")? * DEG, v("pitch_deg")? * DEG, v("heading_deg")? * DEG];
     let reference = Some(v("reference_omega")?).filter(|w| *w > 0.0);
-    Ok(Box::new(ModelBased::new(
-        law,
-        model,
-        theta,
-        gamma,
-        v("sigma")?,
-        set_point,
-        reference,
-        actuation(p, vessel, &dyn6)?,
-    )))
+    let mut c =
+        ModelBased::new(law, model, theta, gamma, v("sigma")?, set_point, reference, actuation(p, vessel, &dyn6)?);
+    if kind == "cascaded_adaptive" {
+        let Some(lag) = &dyn6.actuator_lag else {
+            return Err(ParamError::new(
+                "type",
+                format!(
+                    "cascaded_adaptive needs a model with actuator dynamics (rigid_body_actuated); '{}' has none",
+                    vessel.info.name
+                ),
+            ));
+        };
+        let actuators: Vec<(usize, [f64; 6])> =
+            dyn6.inputs.iter().copied().zip(dyn6.actuators.iter().copied()).collect();
+        let fraction = v("actuator_fraction")?;
+        let t_hat = actuators.iter().map(|(i, _)| fraction * lag.time_constants[*i]).collect();
+        c = c.with_cascade(Cascade::new(actuators, lag.states, t_hat));
+    }
+    Ok(Box::new(c))
 }
 
 pub(super) fn build_fl(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
@@ -188,4 +222,8 @@ pub(super) fn build_sadegh_horowitz(p: &ParamMap, vessel: &VesselContext) -> Res
 
 pub(super) fn build_passive_adaptive(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
     build_model_based(p, vessel, "passive_adaptive")
+}
+
+pub(super) fn build_cascaded_adaptive(p: &ParamMap, vessel: &VesselContext) -> Result<Box<dyn Controller>, ParamError> {
+    build_model_based(p, vessel, "cascaded_adaptive")
 }

@@ -57,8 +57,10 @@ pub use npsauv::NpsAuv;
 pub mod nomoto_ship;
 
 pub use nomoto_ship::{Bech, LinearNomoto1, LinearNomoto2, Nomoto1, Nomoto2, Norrbin};
+pub mod actuated_rigid_body;
 pub mod rigid_body;
 
+pub use actuated_rigid_body::ActuatedRigidBody;
 pub use rigid_body::RigidBodyCraft;
 
 #[cfg(test)]

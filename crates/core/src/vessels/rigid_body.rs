@@ -169,6 +169,7 @@ impl RigidBodyCraft {
             },
             actuators: (0..6).map(|j| std::array::from_fn(|i| self.params.thrusters[(i, j)])).collect(),
             inputs: (0..6).collect(),
+            actuator_lag: None,
         }
     }
 
