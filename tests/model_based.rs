@@ -186,36 +186,35 @@ fn lyapunov_run(h: f64, passive: bool) -> (f64, f64, f64, [f64; 6]) {
     (v0, v, loss, eta)
 }
 
-#[test]
-fn slotine_li_loses_what_its_lyapunov_function_says() {
-    let (v0, v, loss, eta) = lyapunov_run(0.05, false);
-    let (_, v2, loss2, _) = lyapunov_run(0.025, false);
+/// [`lyapunov_run`] at h = 0.05 and 0.025: V falls, by the dissipation integral up to a gap
+/// below `tolerance` of it that halves with h, and the ROV ends on its last set-point.
+fn assert_lyapunov_loss(passive: bool, tolerance: f64, ratio_tolerance: f64) {
+    let (v0, v, loss, eta) = lyapunov_run(0.05, passive);
+    let (_, v2, loss2, _) = lyapunov_run(0.025, passive);
     let (gap, gap2) = (v0 - v - loss, v0 - v2 - loss2);
-    eprintln!("V {v0:.6e} -> {v:.6e}, loss {loss:.6e}, gap {gap:.3e} (h/2: {gap2:.3e}), pose {eta:?}");
+    eprintln!(
+        "passive {passive}: V {v0:.6e} -> {v:.6e}, loss {loss:.6e}, gap {gap:.3e} (h/2: {gap2:.3e}), pose {eta:?}"
+    );
     assert!(v < v0 && loss > 0.0, "V {v0} -> {v}");
-    assert!(gap.abs() < 0.02 * loss, "gap {gap} of a loss {loss}");
-    assert!((gap / gap2 - 2.0).abs() < 0.2, "first order in h: {gap} / {gap2}");
+    assert!(gap.abs() < tolerance * loss, "gap {gap} of a loss {loss}");
+    assert!((gap / gap2 - 2.0).abs() < ratio_tolerance, "first order in h: {gap} / {gap2}");
     let target = [-1.0, 2.0, 1.0, 5.0 * D, -5.0 * D, -30.0 * D];
     for i in 0..6 {
         assert!((eta[i] - target[i]).abs() < 1e-3, "DOF {i}: {} vs {}", eta[i], target[i]);
     }
 }
 
+/// Slotine–Li (measured: a gap of 0.59 % of the loss, ratio 1.87 as h halves).
+#[test]
+fn slotine_li_loses_what_its_lyapunov_function_says() {
+    assert_lyapunov_loss(false, 0.02, 0.2);
+}
+
 /// The passive adaptive law's V (its s with the integral ξ) loses what the passivity argument
-/// says, ∫s_νᵀ(D(ν) + JᵀK_D J)s_ν dt, up to a gap first order in h, and the ROV reaches its pose.
+/// says, ∫s_νᵀ(D(ν) + JᵀK_D J)s_ν dt (measured: a gap of 0.77 % of the loss, ratio 1.90).
 #[test]
 fn passive_adaptive_loses_what_its_lyapunov_function_says() {
-    let (v0, v, loss, eta) = lyapunov_run(0.05, true);
-    let (_, v2, loss2, _) = lyapunov_run(0.025, true);
-    let (gap, gap2) = (v0 - v - loss, v0 - v2 - loss2);
-    eprintln!("passive: V {v0:.6e} -> {v:.6e}, loss {loss:.6e}, gap {gap:.3e} (h/2: {gap2:.3e}), pose {eta:?}");
-    assert!(v < v0 && loss > 0.0, "V {v0} -> {v}");
-    assert!(gap.abs() < 0.03 * loss, "gap {gap} of a loss {loss}");
-    assert!((gap / gap2 - 2.0).abs() < 0.25, "first order in h: {gap} / {gap2}");
-    let target = [-1.0, 2.0, 1.0, 5.0 * D, -5.0 * D, -30.0 * D];
-    for i in 0..6 {
-        assert!((eta[i] - target[i]).abs() < 1e-3, "DOF {i}: {} vs {}", eta[i], target[i]);
-    }
+    assert_lyapunov_loss(true, 0.03, 0.25);
 }
 
 /// Every law by name holds a 6-DOF pose of the ROV from half its parameters (the adaptive ones)

@@ -65,3 +65,19 @@ def test_dp_on_the_osv_thrusters_and_the_supply_observer():
     assert abs(supply.eta[0, 0] - 5.0) < 0.01
     with pytest.raises(ValueError, match="only with observer"):
         supply.set_controller("dp", observer_t_b=10.0)
+
+
+def test_passive_and_cascaded_adaptive_on_lagging_actuators():
+    rov = vesselsim.Fleet("rigid_body_actuated", n=1, dt=0.05, params={"actuator_time_constants": [2.0] * 6})
+    assert rov.describe()["dynamics"]["actuator_lag"]["time_constants"] == [2.0] * 6
+    rov.set_controller("cascaded_adaptive", x=1.0, z=0.5, omega_n=1.0, actuator_fraction=2.0)
+    rov.step(steps=4800)
+    np.testing.assert_allclose(rov.eta[0], [1.0, 0.0, 0.5, 0.0, 0.0, 0.0], atol=1e-3)
+    assert not rov.diverged[0]
+    plain = vesselsim.Fleet("rigid_body", n=1, dt=0.05)
+    plain.add_disturbance("current", speed=0.2, direction_deg=30.0)
+    plain.set_controller("passive_adaptive", x=-1.0, sigma=0.05)
+    plain.step(steps=12000)
+    np.testing.assert_allclose(plain.eta[0, :3], [-1.0, 0.0, 0.0], atol=1e-3)
+    with pytest.raises(ValueError, match="actuator dynamics"):
+        vesselsim.Fleet("rigid_body", n=1).set_controller("cascaded_adaptive")

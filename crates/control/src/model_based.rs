@@ -177,7 +177,7 @@ pub enum ModelLaw {
         lambda: [f64; 6],
         /// K_D per DOF (N s/m, N m s).
         kd: [f64; 6],
-        /// K_z per actuator (actuator units per actuator unit and second... 1/s · T).
+        /// K_z per actuator (dimensionless: T ż = −K_z z + …, z decays over T/K_z).
         kz: [f64; 6],
         /// Γ_T per actuator.
         gamma_t: [f64; 6],
@@ -376,7 +376,7 @@ impl Controller for ModelBased {
         let v6 = |a: [f64; 6]| Vector6::from_column_slice(&a);
         let mask = |v: Vector6<f64>| Vector6::from_fn(|i, _| if steered[i] { v[i] } else { 0.0 });
         let e = mask(Vector6::from_fn(|i, _| if i >= 3 { ssa(eta[i] - eta_d[i]) } else { eta[i] - eta_d[i] }));
-        let (Some(j), Some(ji)) = (eulerang(eta).ok(), eulerang(eta).ok().and_then(|j| j.try_inverse())) else {
+        let Some((j, ji)) = eulerang(eta).ok().and_then(|j| Some((j, j.try_inverse()?))) else {
             self.tau = Vector6::zeros();
             self.actuation.apply(&self.tau, u);
             return;

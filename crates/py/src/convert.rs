@@ -101,6 +101,20 @@ pub fn info_dict<'py>(py: Python<'py>, info: &VesselInfo) -> PyResult<Bound<'py,
             dd.set_item("actuators", PyArray2::from_vec2(py, &b)?)?;
             let names: Vec<&str> = dy.inputs.iter().map(|&k| info.inputs[k].name).collect();
             dd.set_item("inputs", names)?;
+            let lag = dy
+                .actuator_lag
+                .as_ref()
+                .map(|l| -> PyResult<Bound<'py, PyDict>> {
+                    let ld = PyDict::new(py);
+                    ld.set_item("time_constants", l.time_constants.to_vec())?;
+                    ld.set_item(
+                        "states",
+                        info.states[l.states..l.states + 6].iter().map(|s| s.name).collect::<Vec<_>>(),
+                    )?;
+                    Ok(ld)
+                })
+                .transpose()?;
+            dd.set_item("actuator_lag", lag)?;
             let r = &dy.restoring;
             let rd = PyDict::new(py);
             rd.set_item("weight", r.weight)?;

@@ -76,7 +76,7 @@ impl ParamSet for ActuatedParams {
 pub struct ActuatedRigidBody {
     craft: RigidBodyCraft,
     params: ActuatedParams,
-    inverse_t: [f64; 6],
+    t: [f64; 6],
 }
 
 impl Default for ActuatedRigidBody {
@@ -106,7 +106,7 @@ impl Vessel for ActuatedRigidBody {
         crate::params::check_all(p)?;
         let craft = RigidBodyCraft::from_params(&p.body)?;
         let t = p.actuator_time_constants;
-        Ok(ActuatedRigidBody { craft, params: p.clone(), inverse_t: std::array::from_fn(|i| 1.0 / t[i]) })
+        Ok(ActuatedRigidBody { craft, params: p.clone(), t: std::array::from_fn(|i| t[i]) })
     }
 
     fn params(&self) -> &ActuatedParams {
@@ -147,7 +147,7 @@ impl Vessel for ActuatedRigidBody {
         let mut out = ActuatedState::zeros();
         out.as_mut_slice()[..12].copy_from_slice(d.as_slice());
         for i in 0..6 {
-            out[12 + i] = (u[i] - ua[i]) * self.inverse_t[i];
+            out[12 + i] = (u[i] - ua[i]) / self.t[i];
         }
         out
     }
