@@ -18,9 +18,9 @@ use vesselsim::registry::{self, VesselContext};
 
 const D: f64 = std::f64::consts::PI / 180.0;
 
-/// An ROV with added mass, quadratic damping and its CG 5 cm below the origin (so M has
-/// off-diagonal terms and g(η) a righting moment), 2 % heavy.
-fn rov(dt: f64) -> Box<dyn AnyFleet> {
+/// The ROV's parameters: added mass, quadratic damping and its CG 5 cm below the origin (so M
+/// has off-diagonal terms and g(η) a righting moment), 2 % heavy.
+fn rov_params() -> ParamMap {
     let mut p = ParamMap::new();
     p.insert("r_g".into(), ParamValue::List(vec![0.0, 0.0, 0.05]));
     p.insert("buoyancy".into(), ParamValue::Number(0.98 * 100.0 * 9.81));
@@ -30,7 +30,12 @@ fn rov(dt: f64) -> Box<dyn AnyFleet> {
     }
     p.insert("added_mass".into(), ParamValue::List(am));
     p.insert("damping_quadratic".into(), ParamValue::List(vec![40.0, 60.0, 60.0, 3.0, 4.0, 4.0]));
-    registry::fleet("rigid_body", &p, 1, StepConfig { dt, method: Method::Rk4 }, 0).unwrap().0
+    p
+}
+
+/// The ROV ([`rov_params`]) as a `rigid_body`.
+fn rov(dt: f64) -> Box<dyn AnyFleet> {
+    registry::fleet("rigid_body", &rov_params(), 1, StepConfig { dt, method: Method::Rk4 }, 0).unwrap().0
 }
 
 /// Φ(ν̇, ν, ν, η) θ + κ = τ at random states, with ν̇ the craft's own derivative under τ.
@@ -335,16 +340,9 @@ fn passive_adaptive_holds_the_pose_in_a_current() {
     assert!(sl > 0.05 && pa < 1e-3, "{sl} vs {pa}");
 }
 
+/// The same ROV with its six actuators lagging by `lag` (s): `rigid_body_actuated`.
 fn actuated_rov(dt: f64, lag: f64) -> Box<dyn AnyFleet> {
-    let mut p = ParamMap::new();
-    p.insert("r_g".into(), ParamValue::List(vec![0.0, 0.0, 0.05]));
-    p.insert("buoyancy".into(), ParamValue::Number(0.98 * 100.0 * 9.81));
-    let mut am = vec![0.0; 36];
-    for (i, a) in [50.0, 80.0, 90.0, 4.0, 6.0, 5.0].iter().enumerate() {
-        am[7 * i] = *a;
-    }
-    p.insert("added_mass".into(), ParamValue::List(am));
-    p.insert("damping_quadratic".into(), ParamValue::List(vec![40.0, 60.0, 60.0, 3.0, 4.0, 4.0]));
+    let mut p = rov_params();
     p.insert("actuator_time_constants".into(), ParamValue::List(vec![lag; 6]));
     registry::fleet("rigid_body_actuated", &p, 1, StepConfig { dt, method: Method::Rk4 }, 0).unwrap().0
 }
