@@ -36,7 +36,8 @@ pub struct RunOptions<'a> {
     pub no_record: bool,
     /// Called between chunks of steps (every 200 steps, or at each recording).
     pub progress: Option<&'a mut dyn FnMut(&Progress)>,
-    /// Set to stop the run; it then fails with `Interrupted` and writes no output file.
+    /// Set to stop the run; it then fails with `Interrupted`, after finalising the log of what
+    /// it ran (a `vesselsim.stopped` metadata record says where it stopped).
     pub cancel: Option<&'a AtomicBool>,
 }
 
@@ -173,14 +174,17 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
             extra.insert("duration".into(), scenario.duration.to_string());
             extra.insert("integrator".into(), scenario.method.to_string());
             extra.insert("every".into(), every.to_string());
-            extra.insert("origin".into(), scenario.origin.clone());
+            extra.insert("source".into(), scenario.origin.clone());
             let meta = RecordMeta {
                 scenario: scenario.source.clone(),
                 seed: scenario.seed,
                 version: crate::VERSION.into(),
                 extra,
             };
-            Some(McapRecorder::create(path, &groups, &meta, opts.overwrite)?)
+            let mut options = scenario.record.as_ref().map(|r| r.options.clone()).unwrap_or_default();
+            options.origin = scenario.geo_origin;
+            options.start_time_ns = scenario.start_time_ns;
+            Some(McapRecorder::create(path, &groups, &meta, &options, opts.overwrite)?)
         }
     };
     let total = scenario.steps();
@@ -193,17 +197,18 @@ pub fn run_scenario(scenario: &Scenario, mut opts: RunOptions) -> Result<RunSumm
             p(&Progress { steps, total, vessels, diverged, elapsed_s: start.elapsed().as_secs_f64() });
         }
     };
-    {
+    let stepped = {
         let mut refs: Vec<&mut dyn AnyFleet> = fleets.iter_mut().map(|f| -> &mut dyn AnyFleet { f.as_mut() }).collect();
-        run_lockstep(
-            &mut refs,
-            total,
-            every,
-            recorder.as_mut().map(|r| r as &mut dyn Recorder),
-            &mut progress,
-            cancel,
-        )?;
+        run_lockstep(&mut refs, total, every, recorder.as_mut().map(|r| r as &mut dyn Recorder), &mut progress, cancel)
+    };
+    if let Err(CoreError::Interrupted) = stepped {
+        // an interrupted run keeps a readable log of what it did, saying where it stopped
+        if let (Some(r), Some(f)) = (recorder, fleets.first()) {
+            r.finish_stopped(f.t(), (f.t() / scenario.dt).round() as u64, "interrupted")?;
+        }
+        return Err(CoreError::Interrupted.into());
     }
+    stepped?;
     let messages = match recorder {
         Some(r) => r.finish()?,
         None => 0,

@@ -1,9 +1,11 @@
-//! MCAP logs read back with the mcap crate: channels, schemas, counts, values, metadata; and the
-//! file-safety rules (temporary file renamed on success, nothing left on failure or interrupt,
-//! no silent overwrite).
+//! MCAP logs read back with the mcap crate and the log reader: channels, schemas (protobuf with
+//! Foxglove's well-known schemas, or JSON), counts, values, metadata, the map origin and start
+//! time; and the file-safety rules (temporary file linked into place on success, nothing left on
+//! failure, a readable log of an interrupted run, no silent overwrite, stale temporaries cleaned).
 
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, Ordering};
+use vesselsim::core::recorder::{read_columns, TEMP_SUFFIX};
 use vesselsim::run::{run_scenario, RunOptions};
 use vesselsim::Scenario;
 
@@ -37,7 +39,7 @@ fn leftovers(dir: &std::path::Path) -> Vec<String> {
         .unwrap()
         .filter_map(|e| e.ok())
         .map(|e| e.file_name().to_string_lossy().to_string())
-        .filter(|n| n.contains(".tmp"))
+        .filter(|n| n.ends_with(TEMP_SUFFIX))
         .collect()
 }
 
@@ -50,47 +52,64 @@ fn round_trip_with_the_mcap_crate() {
     assert_eq!(summary.vessels, 5);
     assert_eq!(summary.steps, 300);
     let rows = 300 / 50 + 1;
-    // per row: 5 poses + 5 states + one /tf per group
-    assert_eq!(summary.messages, (rows * (5 * 2 + 2)) as u64);
+    // per row: 5 states + 5 locations + one /tf per group; once per group: hulls and tracks
+    assert_eq!(summary.messages, (rows * (5 * 2 + 2) + 2 * 2) as u64);
     assert!(leftovers(dir.path()).is_empty());
 
     let bytes = std::fs::read(&out).unwrap();
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
-    let mut last_state: Option<serde_json::Value> = None;
     let mut schemas: BTreeMap<String, String> = BTreeMap::new();
+    let mut first_time = u64::MAX;
     for msg in mcap::MessageStream::new(&bytes).unwrap() {
         let msg = msg.unwrap();
         *counts.entry(msg.channel.topic.clone()).or_default() += 1;
-        assert_eq!(msg.channel.message_encoding, "json");
+        assert_eq!(msg.channel.message_encoding, "protobuf");
         let schema = msg.channel.schema.as_ref().unwrap();
-        assert_eq!(schema.encoding, "jsonschema");
+        assert_eq!(schema.encoding, "protobuf");
         schemas.insert(msg.channel.topic.clone(), schema.name.clone());
-        if msg.channel.topic == "/ships/vessel_2/state" {
-            last_state = Some(serde_json::from_slice(&msg.data).unwrap());
-        }
+        first_time = first_time.min(msg.log_time);
     }
-    assert_eq!(counts.len(), 5 * 2 + 1);
+    assert_eq!(counts.len(), 5 * 2 + 1 + 2 * 2);
     assert_eq!(counts["/tf"], 2 * rows);
-    assert_eq!(counts["/ships/vessel_3/pose"], rows);
+    assert_eq!(counts["/ships/vessel_3/location"], rows);
     assert_eq!(counts["/mariner/vessel_0/state"], rows);
-    assert_eq!(schemas["/ships/vessel_0/pose"], "foxglove.PoseInFrame");
+    assert_eq!((counts["/ships/hulls"], counts["/ships/tracks"]), (1, 1));
+    assert_eq!(schemas["/ships/vessel_0/location"], "foxglove.LocationFix");
     assert_eq!(schemas["/tf"], "foxglove.FrameTransforms");
+    assert_eq!(schemas["/ships/hulls"], "foxglove.SceneUpdate");
     assert_eq!(schemas["/ships/vessel_0/state"], "vesselsim.mariner.State");
+    // log times start at the default start time, 2025-01-01T00:00:00Z
+    assert_eq!(first_time, 1_735_689_600_000_000_000);
 
     // the last logged state equals the fleet's state at 30 s
+    let cols = read_columns(&out, Some(&["/ships/vessel_2/state".to_string()])).unwrap();
+    assert_eq!(cols.len(), 1);
+    let s = &cols["/ships/vessel_2/state"];
     let fleets = sc.build().unwrap();
     let mut f = fleets.into_iter().next().unwrap();
     f.step(300);
     let mut x = vec![0.0; 4 * 7];
     f.states_into(&mut x).unwrap();
-    let s = last_state.unwrap();
-    assert_eq!(s["t"].as_f64().unwrap(), 30.0);
+    assert_eq!(*s["t"].last().unwrap(), 30.0);
+    assert_eq!(s["t"].len(), rows);
     for (k, name) in ["u", "v", "r", "x", "y", "psi", "delta"].iter().enumerate() {
-        assert_eq!(s[name].as_f64().unwrap(), x[2 * 7 + k], "{name}");
+        assert_eq!(*s[*name].last().unwrap(), x[2 * 7 + k], "{name}");
     }
-    assert_eq!(s["diverged"], serde_json::Value::Bool(false));
-    assert_eq!(s["current.speed"].as_f64().unwrap(), 0.3);
-    assert!((s["heading_pid.psi_d"].as_f64().unwrap() - 20f64.to_radians()).abs() < 1e-15);
+    assert_eq!(*s["diverged"].last().unwrap(), 0.0);
+    assert_eq!(*s["current.speed"].last().unwrap(), 0.3);
+    assert!((s["heading_pid.psi_d"].last().unwrap() - 20f64.to_radians()).abs() < 1e-15);
+    assert!((s["log_time"].last().unwrap() - (1_735_689_600.0 + 30.0)).abs() < 1e-6);
+
+    // the map position is the flat-Earth image of (x, y) about the default origin, heading psi
+    let cols = read_columns(&out, Some(&["/ships/vessel_2/location".to_string()])).unwrap();
+    let loc = &cols["/ships/vessel_2/location"];
+    let lat = *loc["latitude"].last().unwrap();
+    let lon = *loc["longitude"].last().unwrap();
+    // WGS-84 meridian radius at 63.446827 deg: a (1 - e^2) / (1 - e^2 sin^2)^1.5 = 6 386 687.07 m
+    let dlat_m = (lat - 63.446827).to_radians() * 6_386_687.07;
+    assert!((dlat_m / x[2 * 7 + 3] - 1.0).abs() < 1e-8, "{dlat_m} vs {}", x[2 * 7 + 3]);
+    assert!(lon > 10.0 && lon < 11.0);
+    assert_eq!(*loc["heading"].last().unwrap(), x[2 * 7 + 5].rem_euclid(std::f64::consts::TAU));
 
     // metadata
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
@@ -103,6 +122,75 @@ fn round_trip_with_the_mcap_crate() {
     assert_eq!(md.metadata["version"], vesselsim::VERSION);
     assert_eq!(md.metadata["scenario"], SCENARIO);
     assert_eq!(md.metadata["groups"], "ships:marinerx4,mariner:marinerx1");
+    assert_eq!(md.metadata["origin"], "63.446827,10.421906");
+}
+
+#[test]
+fn json_logs_and_chosen_topics() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |record: &str, sim: &str| {
+        let src = SCENARIO.replace("[record]\nevery = 50\n", &format!("[record]\nevery = 50\n{record}"));
+        let src = src.replace("seed = 11\n", &format!("seed = 11\n{sim}"));
+        let sc = Scenario::from_toml_str(&src, "topics.toml").unwrap();
+        let out = dir.path().join(format!("{}.mcap", record.len() + sim.len()));
+        let s = run_scenario(&sc, RunOptions { out: Some(out.clone()), ..Default::default() }).unwrap();
+        (out, s.messages)
+    };
+    // JSON: poses, transforms and states as before, nested recorded values
+    let (out, n) = run("encoding = \"json\"\ntopics = [\"pose\", \"state\", \"tf\"]\n", "");
+    assert_eq!(n, 7 * (5 * 2 + 2));
+    let bytes = std::fs::read(&out).unwrap();
+    let mut last: Option<serde_json::Value> = None;
+    for msg in mcap::MessageStream::new(&bytes).unwrap() {
+        let msg = msg.unwrap();
+        assert_eq!(msg.channel.message_encoding, "json");
+        if msg.channel.topic == "/ships/vessel_1/state" {
+            last = Some(serde_json::from_slice(&msg.data).unwrap());
+        }
+    }
+    let last = last.unwrap();
+    assert_eq!(last["current"]["speed"].as_f64(), Some(0.3));
+    let cols = read_columns(&out, None).unwrap();
+    assert_eq!(*cols["/ships/vessel_1/state"]["current.speed"].last().unwrap(), 0.3);
+    assert_eq!(cols["/tf"]["n_transforms"][0], 5.0);
+    assert_eq!(cols["/ships/vessel_1/pose"]["pose.position.x"].len(), 7);
+
+    // one PosesInFrame per group, a start time and an origin of our own
+    let (out, n) = run(
+        "topics = [\"poses\", \"location\"]\n",
+        "origin = { lat = -33.86, lon = 151.21 }\nstart_time = 2026-06-01T12:00:00+02:00\n",
+    );
+    assert_eq!(n, 7 * (2 + 5));
+    let cols = read_columns(&out, None).unwrap();
+    assert_eq!(cols["/ships/poses"]["n_poses"][0], 4.0);
+    assert!((cols["/mariner/vessel_0/location"]["latitude"][0] + 33.86).abs() < 1e-9);
+    // 2026-06-01T10:00:00Z = 1 780 308 000 s
+    assert!((cols["/ships/poses"]["log_time"][0] - 1_780_308_000.0).abs() < 1e-6);
+
+    for (rec, msg) in [
+        ("encoding = \"xml\"\n", "record.encoding: 'xml': give \"protobuf\" or \"json\""),
+        ("topics = [\"hull\"]\n", "record.topics: unknown topic 'hull'; known: tf, pose, poses"),
+        ("topics = [\"scene\"]\n", "'scene' draws hulls in the vessels' frames: add 'tf'"),
+        ("topics = []\n", "record.topics: give at least one topic"),
+        ("encoding = \"json\"\n", "'scene' needs encoding = \"protobuf\""),
+    ] {
+        let src = SCENARIO.replace("[record]\nevery = 50\n", &format!("[record]\nevery = 50\n{rec}"));
+        let e = Scenario::from_toml_str(&src, "t.toml").unwrap_err().to_string();
+        assert!(e.contains(msg), "{e}");
+    }
+    for (sim, msg) in [
+        (
+            "origin = { lat = 95.0, lon = 0.0 }\n",
+            "simulation.origin.lat: value 95 must be a finite number in [-89, 89]",
+        ),
+        ("start_time = 2025-06-01\n", "simulation.start_time: '2025-06-01': give a full date, time and offset"),
+        ("start_time = \"noon\"\n", "simulation.start_time: 'noon' is not a date-time"),
+        ("start_time = 5\n", "expected a date-time such as 2025-06-01T12:00:00Z, found integer"),
+    ] {
+        let src = SCENARIO.replace("seed = 11\n", &format!("seed = 11\n{sim}"));
+        let e = Scenario::from_toml_str(&src, "t.toml").unwrap_err().to_string();
+        assert!(e.contains(msg), "{e}");
+    }
 }
 
 #[test]
@@ -120,7 +208,7 @@ fn existing_output_is_kept_unless_overwrite() {
 }
 
 #[test]
-fn an_interrupted_run_leaves_no_file() {
+fn an_interrupted_run_keeps_a_readable_log_saying_where_it_stopped() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run.mcap");
     let sc = Scenario::from_toml_str(SCENARIO, "roundtrip.toml").unwrap();
@@ -145,21 +233,47 @@ fn an_interrupted_run_leaves_no_file() {
     .unwrap_err();
     assert!(err.to_string().contains("interrupted"), "{err}");
     assert_eq!(seen, 100);
-    assert!(!out.exists());
     assert!(leftovers(dir.path()).is_empty(), "{:?}", leftovers(dir.path()));
+    let cols = read_columns(&out, Some(&["/ships/vessel_0/state".to_string()])).unwrap();
+    assert_eq!(cols["/ships/vessel_0/state"]["t"], [0.0, 5.0, 10.0]);
+    let bytes = std::fs::read(&out).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let stopped = summary.metadata_indexes.iter().find(|m| m.name == "vesselsim.stopped").unwrap();
+    let md = mcap::read::metadata(&bytes, stopped).unwrap();
+    assert_eq!((md.metadata["t"].as_str(), md.metadata["step"].as_str()), ("10", "100"));
+    assert_eq!(md.metadata["reason"], "interrupted");
 }
 
-/// Topic → (message count, last state message).
-fn topics(path: &std::path::Path) -> BTreeMap<String, (usize, serde_json::Value)> {
-    let bytes = std::fs::read(path).unwrap();
-    let mut out: BTreeMap<String, (usize, serde_json::Value)> = BTreeMap::new();
-    for msg in mcap::MessageStream::new(&bytes).unwrap() {
-        let msg = msg.unwrap();
-        let e = out.entry(msg.channel.topic.clone()).or_insert((0, serde_json::Value::Null));
-        e.0 += 1;
-        e.1 = serde_json::from_slice(&msg.data).unwrap();
-    }
-    out
+#[test]
+fn temporary_files_are_hidden_short_and_cleaned_after_a_kill() {
+    let dir = tempfile::tempdir().unwrap();
+    // a 255-byte file name (the longest most file systems allow) is written
+    let long = format!("{}.mcap", "x".repeat(250));
+    let out = dir.path().join(&long);
+    let sc = Scenario::from_toml_str(SCENARIO, "roundtrip.toml").unwrap();
+    run_scenario(&sc, RunOptions { out: Some(out.clone()), ..Default::default() }).unwrap();
+    assert!(out.exists());
+    // a killed run's temporary (pid 0 never runs a user process) is removed by the next run of
+    // the same target; another target's is left alone
+    let stale = dir.path().join(format!(".run.mcap.0{TEMP_SUFFIX}"));
+    let other = dir.path().join(format!(".other.mcap.0{TEMP_SUFFIX}"));
+    std::fs::write(&stale, b"half").unwrap();
+    std::fs::write(&other, b"half").unwrap();
+    run_scenario(&sc, RunOptions { out: Some(dir.path().join("run.mcap")), ..Default::default() }).unwrap();
+    assert!(!stale.exists() || !std::path::Path::new("/proc/self").exists());
+    assert!(other.exists());
+}
+
+/// Topic → (message count, last message's columns).
+fn topics(path: &std::path::Path) -> BTreeMap<String, (usize, BTreeMap<String, f64>)> {
+    read_columns(path, None)
+        .unwrap()
+        .into_iter()
+        .map(|(t, cols)| {
+            let n = cols["log_time"].len();
+            (t, (n, cols.into_iter().map(|(k, v)| (k, *v.last().unwrap())).collect()))
+        })
+        .collect()
 }
 
 const SUBSET: &str = r#"[simulation]
@@ -177,6 +291,7 @@ vessel = "tanker"
 count = 3
 [record]
 every = 10
+topics = ["pose", "state"]
 "#;
 
 #[test]
@@ -200,7 +315,6 @@ fn a_chosen_subset_of_vessels_is_recorded_under_its_own_indices() {
             "/mariner/vessel_4/state",
             "/tankers/vessel_1/pose",
             "/tankers/vessel_1/state",
-            "/tf"
         ]
     );
     assert_eq!(t["/mariner/vessel_4/state"].0, 3);
@@ -210,7 +324,7 @@ fn a_chosen_subset_of_vessels_is_recorded_under_its_own_indices() {
     fleets[0].step(20);
     let mut x = vec![0.0; 6 * 7];
     fleets[0].states_into(&mut x).unwrap();
-    assert_eq!(t["/mariner/vessel_4/state"].1["psi"].as_f64().unwrap(), x[4 * 7 + 5]);
+    assert_eq!(t["/mariner/vessel_4/state"].1["psi"], x[4 * 7 + 5]);
 
     let t = run("first = 2\n", "first.mcap", None);
     assert_eq!(t.keys().filter(|k| k.ends_with("/pose")).count(), 2);
@@ -220,7 +334,7 @@ fn a_chosen_subset_of_vessels_is_recorded_under_its_own_indices() {
     let t = run("first = 1\n", "rerun.mcap", Some(vec![5, 8]));
     assert_eq!(t["/mariner/vessel_5/state"].0, 21);
     assert_eq!(t["/tankers/vessel_2/state"].0, 21);
-    assert_eq!(t["/mariner/vessel_5/state"].1["psi"].as_f64().unwrap(), {
+    assert_eq!(t["/mariner/vessel_5/state"].1["psi"], {
         let mut f = Scenario::from_toml_str(SUBSET, "s.toml").unwrap().build().unwrap().remove(0);
         f.step(20);
         let mut x = vec![0.0; 6 * 7];
@@ -240,7 +354,8 @@ fn a_large_campaign_must_choose_what_it_records() {
     assert!(leftovers(dir.path()).is_empty());
     let sc = Scenario::from_toml_str(&format!("{src}[record]\nfirst = 1001\n"), "big.toml").unwrap();
     let s = run_scenario(&sc, RunOptions { out: Some(out.clone()), ..Default::default() }).unwrap();
-    assert_eq!(s.messages, 3 * (2 * 1001 + 1));
+    // 3 rows of 1001 states, locations and a /tf; hulls and tracks once
+    assert_eq!(s.messages, 3 * (2 * 1001 + 1) + 2);
 
     for (rec, msg) in [
         ("vessels = [0, 1001]", "big.toml:8: record.vessels: vessel 1001 out of range 0..=1000"),

@@ -24,7 +24,7 @@ from vesselsim._results import RunSummary, read_results, summarise
 from vesselsim._scenario import demo_scenario, run_scenario
 from vesselsim._trial import identify_nomoto, trial
 from vesselsim.exceptions import ParameterError, ScenarioError, VesselsimError
-from vesselsim.mcap_io import read_mcap, read_mcap_metadata, to_dataframe
+from vesselsim.mcap_io import mcap_topics, read_mcap, read_mcap_metadata, to_dataframe
 
 __version__: str = _native.__version__
 
@@ -43,6 +43,7 @@ __all__ = [
     "env",
     "identify_nomoto",
     "plot",
+    "mcap_topics",
     "read_mcap",
     "read_mcap_metadata",
     "read_results",

@@ -28,6 +28,7 @@ __all__ = [
     "jonswap_spectrum",
     "modified_pm_spectrum",
     "pierson_moskowitz_spectrum",
+    "read_mcap",
     "clopper_pearson",
     "run_scenario_file",
     "run_scenario_text",
@@ -104,6 +105,7 @@ class Fleet:
 def vessels() -> list[str]: ...
 def describe(name: str, params: Optional[dict[str, Any]] = None) -> dict[str, Any]: ...
 def catalogue_json() -> str: ...
+def read_mcap(path: str, topics: Optional[list[str]] = None) -> dict[str, dict[str, npt.NDArray[np.float64]]]: ...
 def run_scenario_file(
     path: str,
     out: Optional[str] = None,

@@ -2,60 +2,50 @@
 
 from __future__ import annotations
 
-import json
 import os
-from collections import defaultdict
-from typing import Union
+from typing import Optional, Sequence, Union
 
 import numpy as np
+
+from vesselsim import _native
 
 PathLike = Union[str, "os.PathLike[str]"]
 
 
-def _flatten(prefix: str, value, out: dict) -> None:
-    if isinstance(value, dict):
-        for k, v in value.items():
-            _flatten(f"{prefix}.{k}" if prefix else k, v, out)
-    elif isinstance(value, (int, float, bool)):
-        out[prefix] = value
+def read_mcap(path: PathLike, topics: Optional[Sequence[str]] = None) -> dict[str, dict[str, np.ndarray]]:
+    """Read a log's messages into arrays per topic and field (decoded in Rust, GIL released).
 
-
-def read_mcap(path: PathLike) -> dict[str, dict[str, np.ndarray]]:
-    """Read every JSON message of a vesselsim log into arrays per topic and field.
-
-    Nested fields are flattened with dots (``pose.position.x``); each topic also gets
-    ``log_time`` (s). ``/tf`` holds arrays of transforms and is returned with its per-message
-    transform count only (``n_transforms``).
+    Protobuf messages (vesselsim's default, Foxglove's well-known schemas and
+    ``vesselsim.<model>.State``) are decoded with the schemas the file carries; JSON logs read
+    the same way. Nested fields are flattened with dots (``pose.position.x``,
+    ``heading_pid.psi_d``); a repeated field gives its length as ``n_<name>`` (``/tf``:
+    ``n_transforms``); strings are skipped; booleans read as 0/1. Each topic also gets
+    ``log_time`` (s since the Unix epoch: the scenario's ``start_time`` + t).
 
     Parameters
     ----------
     path : path
         The MCAP file.
+    topics : sequence of str, optional
+        Only these topics (the others are not decoded); a topic with no messages maps to ``{}``.
 
     Returns
     -------
     dict
         ``{topic: {field: np.ndarray}}``, e.g. ``data["/mariner/vessel_0/state"]["psi"]``.
     """
+    if isinstance(topics, str):
+        raise TypeError("topics: give a list of topic names, not one string")
+    return _native.read_mcap(os.fspath(path), None if topics is None else list(topics))
+
+
+def mcap_topics(path: PathLike) -> list[str]:
+    """The topics of a log, from its summary (no message is read)."""
     from mcap.reader import make_reader
 
-    columns: dict[str, dict[str, list]] = defaultdict(lambda: defaultdict(list))
     with open(os.fspath(path), "rb") as f:
-        reader = make_reader(f)
-        for _schema, channel, message in reader.iter_messages(log_time_order=True):
-            if channel.message_encoding != "json":
-                continue
-            obj = json.loads(message.data)
-            cols = columns[channel.topic]
-            cols["log_time"].append(message.log_time * 1e-9)
-            if channel.topic == "/tf":
-                cols["n_transforms"].append(len(obj.get("transforms", [])))
-                continue
-            flat: dict = {}
-            _flatten("", obj, flat)
-            for k, v in flat.items():
-                cols[k].append(v)
-    return {topic: {k: np.asarray(v) for k, v in cols.items()} for topic, cols in columns.items()}
+        summary = make_reader(f).get_summary()
+        return sorted({c.topic for c in summary.channels.values()}) if summary is not None else []
 
 
 def read_mcap_metadata(path: PathLike) -> dict[str, dict[str, str]]:
@@ -69,12 +59,13 @@ def read_mcap_metadata(path: PathLike) -> dict[str, dict[str, str]]:
 
 
 def to_dataframe(path: PathLike, topic: str):
-    """One topic of a log as a pandas DataFrame indexed by time ``t`` (s)."""
+    """One topic of a log as a pandas DataFrame indexed by time ``t`` (s); only that topic's
+    messages are decoded."""
     import pandas as pd  # type: ignore[import-untyped]
 
-    data = read_mcap(path)
-    if topic not in data:
-        raise ValueError(f"topic {topic!r} not in {os.fspath(path)}; topics: {sorted(data)}")
+    data = read_mcap(path, topics=[topic])
+    if not data.get(topic):
+        raise ValueError(f"topic {topic!r} not in {os.fspath(path)}; topics: {mcap_topics(path)}")
     df = pd.DataFrame(data[topic])
     if "t" in df:
         df = df.set_index("t")

@@ -7,6 +7,8 @@
 //! integrator = "rk4"    # euler | ab2 | heun | rk4
 //! seed = 1              # per-vessel RNG streams derive from (seed, group, vessel index)
 //! threads = 2           # optional; default: RAYON_NUM_THREADS or all cores
+//! origin = { lat = 63.446827, lon = 10.421906 }   # deg, where NED's origin is on the map (default)
+//! start_time = 2025-01-01T00:00:00Z               # the log time of t = 0 (default)
 //!
 //! [[fleet]]
 //! vessel = "mariner"
@@ -29,13 +31,19 @@
 //! every = 10          # record every 10th step
 //! first = 10          # or vessels = [0, 5, 4711]: the campaign rows recorded (default: all, up
 //!                     # to 1000 vessels; a larger campaign must choose)
+//! encoding = "protobuf"   # or "json" (tf, pose and state only)
+//! topics = ["tf", "scene", "location", "state", "track"]   # the default; also "pose", "poses"
 //! ```
 //!
 //! A Monte Carlo campaign adds `[campaign]`, `[[metrics]]`, `[[criteria]]` and `[results]`
 //! (see [`crate::campaign`]).
 
 mod campaign;
+mod record;
 mod sea;
+
+pub use record::RecordSpec;
+use record::RecordToml;
 
 use crate::campaign::{CampaignSpec, Dispersion, Target};
 use crate::error::{Error, Result};
@@ -43,11 +51,12 @@ use crate::params::{ParamError, ParamMap, ParamValue, DEG};
 use crate::registry;
 use serde::Deserialize;
 use std::ops::Range;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use toml::Spanned;
 use vesselsim_core::fleet::{AnyFleet, StepConfig};
 use vesselsim_core::integrator::Method;
 use vesselsim_core::metric::Reference;
+use vesselsim_core::recorder::{GeoOrigin, DEFAULT_ORIGIN};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -72,6 +81,8 @@ struct SimulationToml {
     integrator: Option<Spanned<String>>,
     seed: Option<Spanned<i64>>,
     threads: Option<Spanned<i64>>,
+    origin: Option<Spanned<record::OriginToml>>,
+    start_time: Option<Spanned<toml::Value>>,
 }
 
 #[derive(Deserialize)]
@@ -90,15 +101,6 @@ struct FleetToml {
     #[serde(default)]
     disturbances: Vec<Spanned<toml::Table>>,
     sea: Option<Spanned<sea::SeaToml>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RecordToml {
-    path: Option<Spanned<String>>,
-    every: Option<Spanned<i64>>,
-    vessels: Option<Spanned<Vec<i64>>>,
-    first: Option<Spanned<i64>>,
 }
 
 /// A `[[fleet]]` entry, validated.
@@ -139,18 +141,6 @@ impl FleetSpec {
     }
 }
 
-/// Where and how often to record.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RecordSpec {
-    /// Output path, if given in the file.
-    pub path: Option<PathBuf>,
-    /// Record every `every` steps (≥ 1).
-    pub every: u64,
-    /// The campaign rows recorded (`vessels = [...]`, or `first = N` as 0..N), ascending; None:
-    /// every vessel (allowed up to [`MAX_RECORDED_BY_DEFAULT`]).
-    pub vessels: Option<Vec<usize>>,
-}
-
 /// A log records at most this many vessels unless `[record] vessels` or `first` chooses them:
 /// never 10^6 vessels by accident.
 pub const MAX_RECORDED_BY_DEFAULT: usize = 1000;
@@ -176,6 +166,10 @@ pub struct Scenario {
     pub fleets: Vec<FleetSpec>,
     /// Recording, if requested.
     pub record: Option<RecordSpec>,
+    /// Geographic origin of the NED frame (`[simulation] origin = { lat, lon }`, deg).
+    pub geo_origin: GeoOrigin,
+    /// Log time of t = 0, ns since the Unix epoch (`[simulation] start_time`).
+    pub start_time_ns: u64,
     /// Sampling plan, metrics, criteria and results table.
     pub campaign: CampaignSpec,
 }
@@ -387,52 +381,13 @@ impl Scenario {
         let rows: usize = fleets.iter().map(|f| f.count).sum();
         let record = match &file.record {
             None => None,
-            Some(r) => {
-                let r = r.get_ref();
-                let every = match &r.every {
-                    None => 1,
-                    Some(e) if *e.get_ref() >= 1 => *e.get_ref() as u64,
-                    Some(e) => {
-                        return Err(ctx.err(e.span(), "record.every", format!("value {} must be >= 1", e.get_ref())))
-                    }
-                };
-                let path = match &r.path {
-                    None => None,
-                    Some(p) if !p.get_ref().trim().is_empty() => Some(PathBuf::from(p.get_ref())),
-                    Some(p) => return Err(ctx.err(p.span(), "record.path", "must not be empty")),
-                };
-                let vessels = match (&r.vessels, &r.first) {
-                    (Some(_), Some(f)) => {
-                        return Err(ctx.err(f.span(), "record.first", "give `vessels` or `first`, not both"))
-                    }
-                    (Some(v), None) => {
-                        let mut out = Vec::with_capacity(v.get_ref().len());
-                        for &i in v.get_ref() {
-                            if i < 0 || i as u64 >= rows as u64 {
-                                return Err(ctx.err(
-                                    v.span(),
-                                    "record.vessels",
-                                    format!("vessel {i} out of range 0..={} (the campaign's rows)", rows - 1),
-                                ));
-                            }
-                            out.push(i as usize);
-                        }
-                        out.sort_unstable();
-                        out.dedup();
-                        Some(out)
-                    }
-                    (None, Some(f)) => {
-                        let k = *f.get_ref();
-                        if k < 1 {
-                            return Err(ctx.err(f.span(), "record.first", format!("value {k} must be >= 1")));
-                        }
-                        Some((0..(k as u64).min(rows as u64) as usize).collect())
-                    }
-                    (None, None) => None,
-                };
-                Some(RecordSpec { path, every, vessels })
-            }
+            Some(r) => Some(record::parse_record(&ctx, r, rows)?),
         };
+        let geo_origin = match &sim.origin {
+            None => DEFAULT_ORIGIN,
+            Some(o) => record::parse_origin(&ctx, o)?,
+        };
+        let start_time_ns = record::parse_start_time(&ctx, sim.start_time.as_ref())?;
         let campaign = campaign::parse_campaign(
             &ctx,
             file.campaign.as_ref(),
@@ -451,6 +406,8 @@ impl Scenario {
             threads,
             fleets,
             record,
+            geo_origin,
+            start_time_ns,
             campaign,
         })
     }

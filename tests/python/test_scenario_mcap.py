@@ -26,7 +26,7 @@ def scenario(duration=20.0, every=10, count=3):
                 "disturbances": [{"type": "current", "speed": 0.5, "direction_deg": 90.0}],
             }
         ],
-        "record": {"every": every},
+        "record": {"every": every, "topics": ["tf", "pose", "state", "scene", "location", "track"]},
     }
 
 
@@ -36,15 +36,26 @@ def test_run_scenario_dict_and_mcap_round_trip(tmp_path):
     assert s["vessels"] == 3 and s["steps"] == 200 and s["diverged_count"] == 0
     assert s["output"] == str(out) and out.exists()
     rows = 200 // 10 + 1
-    assert s["messages"] == rows * (3 * 2 + 1)
-    assert not [p for p in os.listdir(tmp_path) if ".tmp" in p]
+    # per row: a pose, state and location per vessel and one /tf; hulls and tracks once
+    assert s["messages"] == rows * (3 * 3 + 1) + 2
+    assert not [p for p in os.listdir(tmp_path) if "vesselsim-tmp" in p]
 
     data = vesselsim.read_mcap(out)
-    assert set(data) == {"/tf", *(f"/mariner/vessel_{i}/{k}" for i in range(3) for k in ("pose", "state"))}
+    per_vessel = {f"/mariner/vessel_{i}/{k}" for i in range(3) for k in ("pose", "state", "location")}
+    assert set(data) == {"/tf", "/mariner/hulls", "/mariner/tracks", *per_vessel}
+    assert vesselsim.mcap_topics(out) == sorted(data)
     st = data["/mariner/vessel_0/state"]
     assert len(st["t"]) == rows
     np.testing.assert_allclose(st["t"], np.arange(rows) * 1.0, atol=1e-12)
-    np.testing.assert_allclose(st["log_time"], st["t"], atol=1e-9)
+    # log times start at the default start time, 2025-01-01T00:00:00Z
+    np.testing.assert_allclose(st["log_time"] - 1_735_689_600.0, st["t"], atol=1e-6)
+    loc = data["/mariner/vessel_0/location"]
+    assert abs(loc["latitude"][0] - 63.446827) < 0.05 and abs(loc["longitude"][0] - 10.421906) < 0.1
+    np.testing.assert_allclose(loc["heading"], np.mod(st["psi"], 2 * np.pi), rtol=1e-15)
+    assert list(data["/mariner/hulls"]["n_entities"]) == [3]
+    only = vesselsim.read_mcap(out, topics=["/mariner/vessel_0/state"])
+    assert list(only) == ["/mariner/vessel_0/state"]
+    np.testing.assert_array_equal(only["/mariner/vessel_0/state"]["psi"], st["psi"])
     assert st["psi"][0] == pytest.approx(10.0 * DEG, rel=1e-15)
     assert st["u"][0] == 7.7175
     assert {"v", "r", "x", "y", "delta", "delta_c", "diverged", "heading_pid.psi_d", "current.speed"} <= set(st)
@@ -56,6 +67,10 @@ def test_run_scenario_dict_and_mcap_round_trip(tmp_path):
     np.testing.assert_allclose(pose["pose.orientation.w"], np.cos(st["psi"] / 2), atol=1e-15)
     np.testing.assert_allclose(pose["pose.orientation.z"], np.sin(st["psi"] / 2), atol=1e-15)
     assert list(data["/tf"]["n_transforms"]) == [4] * rows
+    with pytest.raises(ValueError, match=r"topic '/nope' not in .*topics: \['/mariner/hulls'"):
+        vesselsim.to_dataframe(out, "/nope")
+    with pytest.raises(FileNotFoundError):
+        vesselsim.read_mcap(tmp_path / "missing.mcap")
 
     # the same run through the Python Fleet gives the same final state
     f = vesselsim.Fleet("mariner", n=1, dt=0.1, seed=5)
@@ -169,7 +184,7 @@ def test_ctrl_c_interrupts_a_long_step(tmp_path):
     assert latency < 10.0
 
 
-def test_ctrl_c_interrupts_a_run_and_leaves_no_file(tmp_path):
+def test_ctrl_c_interrupts_a_run_and_keeps_a_readable_log(tmp_path):
     code = (
         "import vesselsim\n"
         "sc = {'simulation': {'dt': 0.1, 'duration': 1e6}, 'fleet': [{'vessel': 'mariner', 'count': 200}],\n"
@@ -179,7 +194,40 @@ def test_ctrl_c_interrupts_a_run_and_leaves_no_file(tmp_path):
     )
     rc, err, _ = _interrupt(code, tmp_path)
     assert rc != 0 and "KeyboardInterrupt" in err
-    assert os.listdir(tmp_path) == []
+    assert os.listdir(tmp_path) == ["long.mcap"]
+    stopped = vesselsim.read_mcap_metadata(tmp_path / "long.mcap")["vesselsim.stopped"]
+    assert stopped["reason"] == "interrupted" and float(stopped["t"]) > 0
+    st = vesselsim.read_mcap(tmp_path / "long.mcap", topics=["/mariner/vessel_199/state"])["/mariner/vessel_199/state"]
+    assert st["t"][-1] == float(stopped["t"])
+
+
+def test_sigterm_finalises_the_cli_log_and_sigkill_leaves_no_file(tmp_path):
+    import signal
+    import time
+
+    exe = os.path.join(os.path.dirname(sys.executable), "vesselsim")
+    sc = tmp_path / "long.toml"
+    sc.write_text('[simulation]\ndt = 0.1\nduration = 1e6\n[[fleet]]\nvessel = "mariner"\ncount = 50\n'
+                  '[record]\nevery = 100\n')
+    for sig, name in ((signal.SIGTERM, "term.mcap"), (signal.SIGKILL, "kill.mcap")):
+        p = subprocess.Popen([exe, "run", str(sc), "-o", name, "--quiet"], cwd=tmp_path,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(1.5)
+        p.send_signal(sig)
+        _, err = p.communicate(timeout=30)
+        if sig == signal.SIGTERM:
+            assert p.returncode == 130, err
+            assert "partial log" in err and "term.mcap" in err
+            assert vesselsim.read_mcap_metadata(tmp_path / name)["vesselsim.stopped"]["reason"] == "interrupted"
+        else:
+            assert not (tmp_path / name).exists()
+    left = [f for f in os.listdir(tmp_path) if f.endswith(".vesselsim-tmp")]
+    assert left == [f".kill.mcap.{p.pid}.vesselsim-tmp"]
+    # the next run of the same target removes the killed run's temporary
+    short = tmp_path / "short.toml"
+    short.write_text('[simulation]\ndt = 0.1\nduration = 1.0\n[[fleet]]\nvessel = "mariner"\n')
+    subprocess.run([exe, "run", str(short), "-o", "kill.mcap", "--quiet"], cwd=tmp_path, check=True)
+    assert not [f for f in os.listdir(tmp_path) if f.endswith(".vesselsim-tmp")]
 
 
 def test_gauss_markov_current_is_recorded_and_reproducible(tmp_path):

@@ -198,6 +198,8 @@ pub struct VesselInfo {
     pub dynamics: Option<crate::dynamics::Dynamics6>,
     /// Length between perpendiculars L (m), for the IMO criteria and non-dimensional figures.
     pub length: Option<f64>,
+    /// Beam B (m), where the model states it (the hull a log draws).
+    pub beam: Option<f64>,
     /// Nominal (service) speed (m/s).
     pub nominal_speed: Option<f64>,
     /// First-order Nomoto constants [K (1/s), T (s)] of r/δ for a model that is a Nomoto-type
@@ -264,6 +266,7 @@ impl VesselInfo {
             thrusters: None,
             dynamics: None,
             length: None,
+            beam: None,
             nominal_speed: None,
             nomoto: None,
             parameters: param_table(model.params()),
@@ -309,6 +312,12 @@ impl VesselInfo {
     /// With first-order Nomoto constants K (1/s), T (s).
     pub fn with_nomoto(mut self, k: f64, t: f64) -> Self {
         self.nomoto = Some([k, t]);
+        self
+    }
+
+    /// With beam B (m).
+    pub fn with_beam(mut self, beam: f64) -> Self {
+        self.beam = Some(beam);
         self
     }
 

@@ -5,6 +5,7 @@ mod convert;
 mod env;
 mod errors;
 mod fleet;
+mod mcap_io;
 mod trial;
 
 use crate::convert::{info_dict, params_from_dict};
@@ -260,6 +261,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_disturbance, m)?)?;
     m.add_function(wrap_pyfunction!(trial::run_trial, m)?)?;
     m.add_function(wrap_pyfunction!(trial::identify_nomoto, m)?)?;
+    m.add_function(wrap_pyfunction!(mcap_io::read_mcap, m)?)?;
     m.add_function(wrap_pyfunction!(run_scenario_file, m)?)?;
     m.add_function(wrap_pyfunction!(run_scenario_text, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_json_to_toml, m)?)?;

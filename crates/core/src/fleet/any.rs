@@ -340,7 +340,8 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
 /// Step several fleets (groups) in lockstep for `n_steps` steps. The recorder gets a snapshot of
 /// every group (group index = position in `fleets`) at the start, every `every` steps and at the
 /// end; `progress(steps done, vessels diverged)` is called between chunks; setting `cancel` stops the run with
-/// [`CoreError::Interrupted`] (a recorder dropped unfinished leaves no file).
+/// [`CoreError::Interrupted`], after a last snapshot of where it stopped (the caller finalises the
+/// recorder, e.g. with `McapRecorder::finish_stopped`, or drops it to leave no file).
 pub fn run_lockstep(
     fleets: &mut [&mut dyn AnyFleet],
     n_steps: u64,
@@ -365,8 +366,12 @@ pub fn run_lockstep(
     // reports and cancellation
     let chunk = if recorder.is_some() { every } else { 200 };
     let mut done = 0;
+    let mut recorded = 0;
     while done < n_steps {
         if cancel.load(Ordering::Relaxed) {
+            if done != recorded {
+                record(fleets, &mut recorder)?;
+            }
             return Err(CoreError::Interrupted);
         }
         let k = chunk.min(n_steps - done);
@@ -376,6 +381,7 @@ pub fn run_lockstep(
         done += k;
         if done % every == 0 || done == n_steps {
             record(fleets, &mut recorder)?;
+            recorded = done;
         }
         progress(done, fleets.iter().map(|f| f.n_diverged()).sum());
     }

@@ -1,8 +1,14 @@
-//! Recording: the `Recorder` trait, fleet snapshots, and the MCAP recorder.
+//! Recording: the `Recorder` trait, fleet snapshots, the MCAP recorder and its reader.
 
+mod mcap_reader;
 mod mcap_recorder;
+mod mcap_writer;
+mod options;
+mod state_schema;
 
-pub use mcap_recorder::{McapRecorder, RecordGroup, RecordMeta};
+pub use mcap_reader::{read_columns, Columns};
+pub use mcap_recorder::{McapRecorder, RecordGroup, RecordMeta, TEMP_SUFFIX};
+pub use options::{Encoding, GeoOrigin, RecordOptions, Topic, DEFAULT_ORIGIN, DEFAULT_START_TIME_NS, DEFAULT_TOPICS};
 
 use crate::error::CoreResult;
 
