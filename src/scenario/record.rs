@@ -16,6 +16,8 @@ pub(super) struct RecordToml {
     first: Option<Spanned<i64>>,
     encoding: Option<Spanned<String>>,
     topics: Option<Spanned<Vec<String>>>,
+    precision: Option<Spanned<String>>,
+    compression_level: Option<Spanned<i64>>,
 }
 
 #[derive(Deserialize)]
@@ -85,6 +87,22 @@ pub(super) fn parse_record(ctx: &Ctx, r: &Spanned<RecordToml>, rows: usize) -> R
         options.encoding = Encoding::parse(e.get_ref()).ok_or_else(|| {
             ctx.err(e.span(), "record.encoding", format!("'{}': give \"protobuf\" or \"json\"", e.get_ref()))
         })?;
+    }
+    if let Some(p) = &r.precision {
+        options.single = match p.get_ref().as_str() {
+            "double" => false,
+            "float" => true,
+            other => {
+                return Err(ctx.err(p.span(), "record.precision", format!("'{other}': give \"double\" or \"float\"")))
+            }
+        };
+    }
+    if let Some(c) = &r.compression_level {
+        let v = *c.get_ref();
+        if !(1..=19).contains(&v) {
+            return Err(ctx.err(c.span(), "record.compression_level", format!("value {v} out of range 1..=19")));
+        }
+        options.compression_level = v as u32;
     }
     if let Some(t) = &r.topics {
         let mut topics = Vec::new();

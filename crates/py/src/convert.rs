@@ -155,6 +155,7 @@ pub fn info_dict<'py>(py: Python<'py>, info: &VesselInfo) -> PyResult<Bound<'py,
         .transpose()?;
     d.set_item("thrusters", thrusters)?;
     d.set_item("length", info.length)?;
+    d.set_item("beam", info.beam)?;
     d.set_item("nominal_speed", info.nominal_speed)?;
     let params = PyDict::new(py);
     for p in &info.parameters {

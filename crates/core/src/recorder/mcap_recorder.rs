@@ -135,6 +135,7 @@ impl McapRecorder {
         let file = File::create(&tmp_path).map_err(|e| io_err(format!("creating {}", tmp_path.display()), e))?;
         let wopts = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
+            .compression_level(opts.compression_level)
             .profile("")
             .library(format!("vesselsim {}", meta.version));
         let setup = || -> CoreResult<LogWriter> {

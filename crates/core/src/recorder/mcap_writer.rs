@@ -252,7 +252,7 @@ impl LogWriter {
             return Ok(c);
         }
         let info = &self.groups[g].info;
-        let layout = StateLayout::new(info, extras)?;
+        let layout = StateLayout::new(info, extras, self.opts.single)?;
         let k = match self.layouts.iter().position(|l| *l == layout) {
             Some(k) => k,
             None => {

@@ -137,6 +137,11 @@ pub struct RecordOptions {
     pub origin: GeoOrigin,
     /// Log time of t = 0 (ns since the Unix epoch).
     pub start_time_ns: u64,
+    /// State values as 32-bit floats (`precision = "float"`: 7 significant digits, half the
+    /// size) instead of doubles (the default: the exact values).
+    pub single: bool,
+    /// zstd level of the chunks (1..=19; default 3).
+    pub compression_level: u32,
 }
 
 impl Default for RecordOptions {
@@ -146,6 +151,8 @@ impl Default for RecordOptions {
             topics: DEFAULT_TOPICS.to_vec(),
             origin: DEFAULT_ORIGIN,
             start_time_ns: DEFAULT_START_TIME_NS,
+            single: false,
+            compression_level: 3,
         }
     }
 }

@@ -41,6 +41,8 @@ enum Slot {
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct StateLayout {
     model: String,
+    /// Values as protobuf `float` (32-bit) instead of `double` (`t` stays a double).
+    single: bool,
     /// State then input names (fields 3, 4, …).
     signals: Vec<String>,
     /// Recorded values' full names, in the order the vessel records them.
@@ -54,7 +56,7 @@ pub(crate) struct StateLayout {
 
 impl StateLayout {
     /// The layout for a vessel of model `info` recording `extras` (names in their order).
-    pub(crate) fn new(info: &VesselInfo, extras: &[(String, f64)]) -> CoreResult<Self> {
+    pub(crate) fn new(info: &VesselInfo, extras: &[(String, f64)], single: bool) -> CoreResult<Self> {
         let signals: Vec<String> = info.states.iter().chain(info.inputs.iter()).map(|s| ident(s.name)).collect();
         let mut used: std::collections::BTreeSet<String> = ["t", "diverged"].iter().map(|s| s.to_string()).collect();
         for s in &signals {
@@ -117,6 +119,7 @@ impl StateLayout {
         }
         Ok(StateLayout {
             model: ident(info.name),
+            single,
             signals,
             extra_names: extras.iter().map(|(n, _)| n.clone()).collect(),
             extra_slots,
@@ -146,12 +149,13 @@ impl StateLayout {
             json_name: Some(name.to_string()),
             ..Default::default()
         };
+        let value = if self.single { Type::Float } else { Type::Double };
         let mut fields = vec![field("t", 1, Type::Double, None), field("diverged", 2, Type::Bool, None)];
         for (k, s) in self.signals.iter().enumerate() {
-            fields.push(field(s, 3 + k as u32, Type::Double, None));
+            fields.push(field(s, 3 + k as u32, value, None));
         }
         for (n, k) in &self.top {
-            fields.push(field(n, *k, Type::Double, None));
+            fields.push(field(n, *k, value, None));
         }
         let mut nested = Vec::new();
         for (g, k, leaves) in &self.groups {
@@ -159,7 +163,7 @@ impl StateLayout {
             fields.push(field(g, *k, Type::Message, Some(format!(".{}.{type_name}", self.schema_name()))));
             nested.push(DescriptorProto {
                 name: Some(type_name),
-                field: leaves.iter().map(|(n, k)| field(n, *k, Type::Double, None)).collect(),
+                field: leaves.iter().map(|(n, k)| field(n, *k, value, None)).collect(),
                 ..Default::default()
             });
         }
@@ -188,13 +192,22 @@ impl StateLayout {
         buf: &mut Vec<u8>,
         nested: &mut Vec<Vec<u8>>,
     ) {
-        fn double(tag: u32, v: f64, buf: &mut Vec<u8>) {
+        let single = self.single;
+        let double = |tag: u32, v: f64, buf: &mut Vec<u8>| {
             if v != 0.0 {
-                encode_key(tag, WireType::SixtyFourBit, buf);
-                buf.extend_from_slice(&v.to_le_bytes());
+                if single {
+                    encode_key(tag, WireType::ThirtyTwoBit, buf);
+                    buf.extend_from_slice(&(v as f32).to_le_bytes());
+                } else {
+                    encode_key(tag, WireType::SixtyFourBit, buf);
+                    buf.extend_from_slice(&v.to_le_bytes());
+                }
             }
+        };
+        if t != 0.0 {
+            encode_key(1, WireType::SixtyFourBit, buf);
+            buf.extend_from_slice(&t.to_le_bytes());
         }
-        double(1, t, buf);
         if diverged {
             encode_key(2, WireType::Varint, buf);
             encode_varint(1, buf);
@@ -289,7 +302,7 @@ mod tests {
     #[test]
     fn protobuf_round_trips_through_its_own_descriptor() {
         let info = FirstOrder::default().info();
-        let layout = StateLayout::new(&info, &extras()).unwrap();
+        let layout = StateLayout::new(&info, &extras(), false).unwrap();
         let pool = DescriptorPool::decode(layout.descriptor_set().as_slice()).unwrap();
         let desc = pool.get_message_by_name(&layout.schema_name()).unwrap();
         let signals: Vec<f64> = (0..info.states.len() + info.inputs.len()).map(|k| 1.5 + k as f64).collect();
@@ -314,7 +327,7 @@ mod tests {
     #[test]
     fn json_nests_the_same_names() {
         let info = FirstOrder::default().info();
-        let layout = StateLayout::new(&info, &extras()).unwrap();
+        let layout = StateLayout::new(&info, &extras(), false).unwrap();
         let n = info.states.len() + info.inputs.len();
         let v = layout.json(1.0, false, &vec![0.0; n], &extras());
         assert_eq!(v["heading_pid"]["error"], json!(-0.25));
@@ -326,10 +339,10 @@ mod tests {
     #[test]
     fn clashing_names_are_refused() {
         let info = FirstOrder::default().info();
-        let e = StateLayout::new(&info, &[("t".into(), 0.0)]).unwrap_err().to_string();
+        let e = StateLayout::new(&info, &[("t".into(), 0.0)], false).unwrap_err().to_string();
         assert!(e.contains("recorded value 't'"), "{e}");
-        let e = StateLayout::new(&info, &[("a.x".into(), 0.0), ("a.x".into(), 1.0)]).unwrap_err().to_string();
+        let e = StateLayout::new(&info, &[("a.x".into(), 0.0), ("a.x".into(), 1.0)], false).unwrap_err().to_string();
         assert!(e.contains("'a.x'"), "{e}");
-        assert!(!StateLayout::new(&info, &extras()).unwrap().fits(&extras()[1..]));
+        assert!(!StateLayout::new(&info, &extras(), false).unwrap().fits(&extras()[1..]));
     }
 }

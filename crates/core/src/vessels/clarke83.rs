@@ -285,6 +285,7 @@ impl Vessel for Clarke83 {
             vec![s("tau_x", "N", "surge force X"), s("tau_y", "N", "sway force Y"), s("tau_n", "N*m", "yaw moment N")],
         )
         .with_ship(Some(self.p.length), Some(self.p.speed))
+        .with_beam(self.p.beam)
     }
 
     #[inline(always)]

@@ -312,6 +312,7 @@ impl Vessel for EssoOsaka {
         .with_rudder(0, None)
         .with_shaft(1, None)
         .with_ship(Some(self.p.L), Some(self.p.u0))
+        .with_beam(self.p.B)
     }
 
     #[inline(always)]

@@ -372,6 +372,7 @@ impl Vessel for Osv {
             ],
         )
         .with_ship(Some(self.p.L), Some(0.0))
+        .with_beam(self.p.B)
         .with_thrusters(self.thrusters())
     }
 

@@ -404,6 +404,7 @@ impl Vessel for Otter {
             ],
         )
         .with_ship(Some(self.p.L), Some(0.0))
+        .with_beam(self.p.B)
     }
 
     #[inline]

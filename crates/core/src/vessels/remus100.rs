@@ -409,6 +409,7 @@ impl Vessel for Remus100 {
         .with_stern_plane(1, None)
         .with_shaft(2, None)
         .with_ship(Some(p.L_auv), Some(p.u_nominal))
+        .with_beam(p.D_auv)
     }
 
     #[inline]
@@ -579,6 +580,7 @@ impl Vessel for Remus100Quat {
         .with_stern_plane(1, None)
         .with_shaft(2, None)
         .with_ship(Some(p.L_auv), Some(p.u_nominal))
+        .with_beam(p.D_auv)
     }
 
     #[inline]
