@@ -3,7 +3,7 @@
 //! surface to 10 m on a consistent reference and holds them there; the spec's linear-model
 //! run is `vesselsim_control::depth`'s test.
 
-use vesselsim::core::fleet::StepConfig;
+use vesselsim::core::fleet::{StepConfig, VesselStatus};
 use vesselsim::core::integrator::Method;
 use vesselsim::core::recorder::Snapshot;
 use vesselsim::params::{ParamMap, ParamValue};
@@ -84,4 +84,36 @@ fn remus_holds_heading_depth_and_speed_at_once() {
     assert!((nu[0] - 1.8).abs() < 1e-4, "u {}", nu[0]);
     let e = registry::controller("auv_autopilot", &ParamMap::new(), &VesselContext::of(f.as_ref())).err().unwrap();
     assert!(e.to_string().starts_with("depth: required"), "{e}");
+}
+
+/// A submerged model has no free surface: REMUS 100 with its stern plane held at −3° rises and
+/// would fly on above the water (z = −7.8 m after 100 s); it is stopped as out of its domain
+/// when its hull has left the water, z < −D/2, in both attitude forms and on the lane path.
+#[test]
+fn an_auv_that_leaves_the_water_is_out_of_its_domain() {
+    for model in ["remus100", "remus100_quat"] {
+        for lanes in [true, false] {
+            let (mut f, _) =
+                registry::fleet(model, &ParamMap::new(), 4, StepConfig { dt: 0.05, method: Method::Rk4 }, 0).unwrap();
+            f.set_lanes(lanes);
+            let mut u = vec![0.0; 4 * 3];
+            for i in 0..4 {
+                u[i * 3 + 1] = if i == 2 { 0.0 } else { -3.0 * DEG };
+                u[i * 3 + 2] = 1525.0;
+            }
+            f.set_inputs(&u).unwrap();
+            f.step(2000);
+            let st = f.statuses();
+            for (i, s) in st.iter().enumerate() {
+                match s {
+                    VesselStatus::Diverged { t, reason, .. } if i != 2 => {
+                        assert!(reason.contains("the hull has left the water"), "{model} {i}: {reason}");
+                        assert!(*t > 1.0 && *t < 100.0, "{model}: t = {t}");
+                    }
+                    VesselStatus::Active if i == 2 => {}
+                    other => panic!("{model} lanes {lanes} vessel {i}: {other:?}"),
+                }
+            }
+        }
+    }
 }

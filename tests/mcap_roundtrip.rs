@@ -128,11 +128,13 @@ fn round_trip_with_the_mcap_crate() {
 #[test]
 fn json_logs_and_chosen_topics() {
     let dir = tempfile::tempdir().unwrap();
+    let runs = std::cell::Cell::new(0);
     let run = |record: &str, sim: &str| {
+        runs.set(runs.get() + 1);
         let src = SCENARIO.replace("[record]\nevery = 50\n", &format!("[record]\nevery = 50\n{record}"));
         let src = src.replace("seed = 11\n", &format!("seed = 11\n{sim}"));
         let sc = Scenario::from_toml_str(&src, "topics.toml").unwrap();
-        let out = dir.path().join(format!("{}.mcap", record.len() + sim.len()));
+        let out = dir.path().join(format!("{}.mcap", runs.get()));
         let s = run_scenario(&sc, RunOptions { out: Some(out.clone()), ..Default::default() }).unwrap();
         (out, s.messages)
     };
@@ -167,7 +169,22 @@ fn json_logs_and_chosen_topics() {
     // 2026-06-01T10:00:00Z = 1 780 308 000 s
     assert!((cols["/ships/poses"]["log_time"][0] - 1_780_308_000.0).abs() < 1e-6);
 
+    // 32-bit state values: each the double rounded to the nearest float; t stays exact
+    let (exact, _) = run("topics = [\"state\"]\n", "");
+    let (single, _) = run("topics = [\"state\"]\nprecision = \"float\"\n", "");
+    let a = &read_columns(&exact, None).unwrap()["/ships/vessel_1/state"];
+    let b = &read_columns(&single, None).unwrap()["/ships/vessel_1/state"];
+    assert_eq!(a["t"], b["t"]);
+    for name in ["x", "psi", "heading_pid.error"] {
+        let rounded: Vec<f64> = a[name].iter().map(|v| f64::from(*v as f32)).collect();
+        assert_eq!(b[name], rounded, "{name}");
+        assert_ne!(a[name], b[name], "{name}");
+    }
+    assert!(std::fs::metadata(&single).unwrap().len() < std::fs::metadata(&exact).unwrap().len());
+
     for (rec, msg) in [
+        ("precision = \"half\"\n", "record.precision: 'half': give \"double\" or \"float\""),
+        ("compression_level = 30\n", "record.compression_level: value 30 out of range 1..=19"),
         ("encoding = \"xml\"\n", "record.encoding: 'xml': give \"protobuf\" or \"json\""),
         ("topics = [\"hull\"]\n", "record.topics: unknown topic 'hull'; known: tf, pose, poses"),
         ("topics = [\"scene\"]\n", "'scene' draws hulls in the vessels' frames: add 'tf'"),

@@ -197,6 +197,9 @@ every = 10
 /// Most cases a grid may have.
 pub const MAX_GRID_CASES: usize = 100_000_000;
 
+/// Most steps a scenario may run (duration / dt).
+pub const MAX_STEPS: f64 = 1e9;
+
 /// Largest fleet a scenario may ask for.
 pub const MAX_VESSELS: i64 = 10_000_000;
 
@@ -333,6 +336,13 @@ impl Scenario {
             ));
         }
         let steps = duration / dt;
+        if steps > MAX_STEPS {
+            return Err(ctx.err(
+                sim.dt.span(),
+                "simulation.dt",
+                format!("value {dt:e} s makes {steps:.3e} steps of the {duration} s run: at most {MAX_STEPS:e}"),
+            ));
+        }
         if (steps - steps.round()).abs() > 1e-6 * steps.max(1.0) {
             return Err(ctx.err(
                 sim.duration.span(),

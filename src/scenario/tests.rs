@@ -232,3 +232,15 @@ fn a_fleet_sea_gives_the_ses_its_waves() {
     ));
     assert!(e.contains("fleet[0].sea") && e.contains("wave_phases") && e.contains("choose one"), "{e}");
 }
+
+#[test]
+fn a_run_of_too_many_steps_is_refused_before_it_starts() {
+    // dt = 1e-300 passed the (0, 10] range and would have run 1e300 steps (a hang)
+    let e = err_of("[simulation]\ndt = 1e-300\nduration = 1.0\n[[fleet]]\nvessel = \"mariner\"\n");
+    assert!(
+        e.contains("s.toml:2: simulation.dt: value 1e-300 s makes 1.000e300 steps") && e.contains("at most 1e9"),
+        "{e}"
+    );
+    let ok = "[simulation]\ndt = 0.1\nduration = 1e8\n[[fleet]]\nvessel = \"mariner\"\n";
+    assert_eq!(Scenario::from_toml_str(ok, "s.toml").unwrap().steps(), 1_000_000_000);
+}

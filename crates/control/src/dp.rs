@@ -431,11 +431,12 @@ impl Controller for DpController {
                 }
             }
         }
-        if let Some(d) = self.eta_d {
-            out.push(("dp.x_d".into(), d[0]));
-            out.push(("dp.y_d".into(), d[1]));
-            out.push(("dp.psi_d".into(), d[2]));
-        }
+        // the filtered set-point: NaN until the first control step sets it (a log's schema
+        // holds a fixed set of values)
+        let d = self.eta_d.unwrap_or(Vector3::new(f64::NAN, f64::NAN, f64::NAN));
+        out.push(("dp.x_d".into(), d[0]));
+        out.push(("dp.y_d".into(), d[1]));
+        out.push(("dp.psi_d".into(), d[2]));
         if let Some(o) = &self.observer {
             let s = &o.state;
             for (name, v) in ["x_hat", "y_hat", "psi_hat", "bias_x", "bias_y", "bias_n", "u_hat", "v_hat", "r_hat"]

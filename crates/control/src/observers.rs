@@ -716,12 +716,13 @@ impl vesselsim_core::controller::Controller for FilteredHeadingAutopilot {
     }
 
     fn recorded(&self, out: &mut Vec<(String, f64)>) {
-        if let Some(f) = &self.filter {
-            out.push(("heading_kf.psi_hat".into(), f.x[2]));
-            out.push(("heading_kf.r_hat".into(), f.x[3]));
-            out.push(("heading_kf.psi_wave".into(), f.x[1]));
-            out.push(("heading_kf.bias".into(), f.x[4]));
-        }
+        // the filter's estimates: NaN until its first step creates it (a log's schema holds a
+        // fixed set of values)
+        let x = self.filter.as_ref().map_or([f64::NAN; 5], |f| [f.x[0], f.x[1], f.x[2], f.x[3], f.x[4]]);
+        out.push(("heading_kf.psi_hat".into(), x[2]));
+        out.push(("heading_kf.r_hat".into(), x[3]));
+        out.push(("heading_kf.psi_wave".into(), x[1]));
+        out.push(("heading_kf.bias".into(), x[4]));
         if let Some(tr) = &self.tracking {
             out.push(("heading_kf.omega0".into(), self.design.2));
             out.push(("heading_kf.omega_e".into(), tr.tracker.frequency()));

@@ -506,10 +506,10 @@ impl vesselsim_core::controller::Controller for SmcHeadingAutopilot {
     }
 
     fn recorded(&self, out: &mut Vec<(String, f64)>) {
-        if let Some([p, r, _]) = self.reference {
-            out.push(("heading_smc.psi_d".into(), p));
-            out.push(("heading_smc.r_d".into(), r));
-        }
+        // the reference model's heading and rate: NaN until its first step
+        let [p, r, _] = self.reference.unwrap_or([f64::NAN; 3]);
+        out.push(("heading_smc.psi_d".into(), p));
+        out.push(("heading_smc.r_d".into(), r));
         out.push(("heading_smc.sigma".into(), self.last_sigma));
         out.push(("heading_smc.integral".into(), self.smc.z));
     }

@@ -154,8 +154,10 @@ impl Controller for SpeedController {
         out.push(("speed.u_d".into(), self.u_d.unwrap_or(self.model.speed)));
         out.push(("speed.n_c".into(), self.n));
         out.push(("speed.n_ff".into(), self.model.n_ff));
-        if let Some(f) = self.filtered {
-            out.push(("speed.u_mean".into(), f));
+        // the cruising mode's mean speed (NaN until its first step: a log's schema holds a
+        // fixed set of values)
+        if matches!(self.law, SpeedLaw::Cruise { .. }) {
+            out.push(("speed.u_mean".into(), self.filtered.unwrap_or(f64::NAN)));
         }
     }
 

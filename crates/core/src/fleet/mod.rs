@@ -107,6 +107,10 @@ const MIN_VESSELS_PER_TASK: usize = 16;
 /// Largest fleet (vessels) one `Fleet` holds.
 pub const MAX_FLEET: usize = 1 << 32;
 
+/// Largest step a fleet takes (s), as a scenario's `dt`: a fixed-step integrator of marine
+/// craft past 10 s has left every model's time scales behind.
+pub const MAX_DT: f64 = 10.0;
+
 impl<V: Vessel> Fleet<V> {
     /// `n` vessels sharing `model`, at its nominal state holding its nominal commands.
     pub fn new(model: V, n: usize, config: StepConfig, seed: u64) -> CoreResult<Self> {
@@ -146,8 +150,8 @@ impl<V: Vessel> Fleet<V> {
     where
         V: 'a,
     {
-        if !(config.dt > 0.0 && config.dt.is_finite()) {
-            return Err(CoreError::OutOfRange { name: "dt".into(), value: config.dt, allowed: "> 0 s".into() });
+        if !(config.dt > 0.0 && config.dt <= MAX_DT) {
+            return Err(CoreError::OutOfRange { name: "dt".into(), value: config.dt, allowed: "(0, 10] s".into() });
         }
         if n > MAX_FLEET {
             return Err(CoreError::OutOfRange {

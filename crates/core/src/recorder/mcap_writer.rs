@@ -240,15 +240,6 @@ impl LogWriter {
     /// The state channel of vessel `i` of group `g`, made (with its layout) at its first snapshot.
     fn state_channel(&mut self, g: usize, i: usize, extras: &[(String, f64)]) -> CoreResult<(u16, usize)> {
         if let Some(c) = self.ch[g].state[i] {
-            if !self.layouts[c.1].fits(extras) {
-                return Err(io_err(
-                    "MCAP recorder",
-                    format!(
-                        "vessel {} of group {} changed the values it records after its first snapshot",
-                        self.groups[g].labels[i], self.groups[g].name
-                    ),
-                ));
-            }
             return Ok(c);
         }
         let info = &self.groups[g].info;
@@ -377,6 +368,17 @@ impl LogWriter {
             for i in 0..n {
                 let extras = snap.extras.get(i).unwrap_or(&empty);
                 let (c, k) = self.state_channel(g, i, extras)?;
+                let realigned;
+                let extras = if self.layouts[k].fits(extras) {
+                    extras
+                } else {
+                    let label = self.groups[g].labels[i];
+                    let name = &self.groups[g].name;
+                    realigned = self.layouts[k]
+                        .realign(extras)
+                        .map_err(|e| io_err(format!("MCAP recorder: vessel {label} of group {name}"), e))?;
+                    &realigned
+                };
                 self.signals.clear();
                 self.signals.extend_from_slice(&snap.states[i * nx..(i + 1) * nx]);
                 self.signals.extend_from_slice(&snap.inputs[i * nu..(i + 1) * nu]);

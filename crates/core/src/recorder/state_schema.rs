@@ -138,6 +138,23 @@ impl StateLayout {
         extras.len() == self.extra_names.len() && extras.iter().zip(&self.extra_names).all(|((a, _), b)| a == b)
     }
 
+    /// `extras` in this layout's order when a vessel records them in another order or omits
+    /// some at an instant (those read NaN: not recorded then); an error naming a value the
+    /// layout does not hold (a schema cannot grow once written).
+    pub(crate) fn realign(&self, extras: &[(String, f64)]) -> Result<Vec<(String, f64)>, String> {
+        if let Some((name, _)) = extras.iter().find(|(n, _)| !self.extra_names.contains(n)) {
+            return Err(format!(
+                "recorded value '{name}' appeared after the vessel's first snapshot (its state schema holds {})",
+                self.extra_names.join(", ")
+            ));
+        }
+        Ok(self
+            .extra_names
+            .iter()
+            .map(|n| (n.clone(), extras.iter().find(|(m, _)| m == n).map_or(f64::NAN, |(_, v)| *v)))
+            .collect())
+    }
+
     /// The protobuf schema: a serialised `FileDescriptorSet` holding `vesselsim.<model>.State`.
     pub(crate) fn descriptor_set(&self) -> Vec<u8> {
         let field = |name: &str, number: u32, ty: Type, type_name: Option<String>| FieldDescriptorProto {
@@ -343,6 +360,12 @@ mod tests {
         assert!(e.contains("recorded value 't'"), "{e}");
         let e = StateLayout::new(&info, &[("a.x".into(), 0.0), ("a.x".into(), 1.0)], false).unwrap_err().to_string();
         assert!(e.contains("'a.x'"), "{e}");
-        assert!(!StateLayout::new(&info, &extras(), false).unwrap().fits(&extras()[1..]));
+        let layout = StateLayout::new(&info, &extras(), false).unwrap();
+        assert!(!layout.fits(&extras()[1..]));
+        // a value missing at an instant reads NaN; a new one is an error
+        let later = layout.realign(&extras()[1..]).unwrap();
+        assert!(layout.fits(&later) && later[0].1.is_nan() && later[1].1 == 2.0);
+        let e = layout.realign(&[("new.value".into(), 1.0)]).unwrap_err();
+        assert!(e.contains("'new.value' appeared after"), "{e}");
     }
 }

@@ -167,6 +167,24 @@ impl Remus100Dynamics {
     }
 }
 
+/// Per lane: the hull is not wholly out of the water, z ≥ −D/2 (the model is of a submerged
+/// craft: it has no free surface, and above it would fly on).
+#[inline(always)]
+fn submerged<R: Real>(c: &Remus100Coef<R>, z: R) -> R::Mask {
+    !z.lt(c.D_auv * (-0.5))
+}
+
+/// The scalar form of [`submerged`], with the reason.
+fn check_submerged(z: f64, d: f64) -> Result<(), String> {
+    if z < -0.5 * d {
+        return Err(format!(
+            "z = {z} m < -D/2 = {} m: the hull has left the water (the model has no free surface)",
+            -0.5 * d
+        ));
+    }
+    Ok(())
+}
+
 /// Per lane: the surge fade is real (the corrected fade always is; the source's √(u + v²) needs
 /// u ≥ −v²).
 #[inline(always)]
@@ -373,10 +391,10 @@ impl LaneForm<Remus100> for Remus100 {
         RealVec([nd[0], nd[1], nd[2], nd[3], nd[4], nd[5], p[0], p[1], p[2], er[0], er[1], er[2]])
     }
 
-    /// |cos θ| > [`crate::vessel::PITCH_SINGULARITY_COS`] and a real surge fade.
+    /// |cos θ| > [`crate::vessel::PITCH_SINGULARITY_COS`], a real surge fade, and in the water.
     #[inline(always)]
     fn in_domain<R: Real>(c: &Remus100Coef<R>, x: &RealVec<R, 12>, _current_ned: &[R; 3]) -> R::Mask {
-        crate::lane_form::pitch_in_domain(x[10]) & fade_in_domain(c, x[0], x[1])
+        crate::lane_form::pitch_in_domain(x[10]) & fade_in_domain(c, x[0], x[1]) & submerged(c, x[8])
     }
 }
 
@@ -443,6 +461,7 @@ impl Vessel for Remus100 {
 
     fn check_domain(&self, x: &Remus100State, _current_ned: &[f64; 3]) -> Result<(), String> {
         crate::vessel::check_pitch(x[10]).map_err(|e| e + " (use remus100_quat)")?;
+        check_submerged(x[8], self.dynamics.p.D_auv)?;
         self.dynamics.check(x[0], x[1])
     }
 }
@@ -527,11 +546,11 @@ impl LaneForm<Remus100Quat> for Remus100Quat {
         ])
     }
 
-    /// ‖q‖ within 10⁻⁶ of 1 and a real surge fade.
+    /// ‖q‖ within 10⁻⁶ of 1, a real surge fade, and in the water.
     #[inline(always)]
     fn in_domain<R: Real>(c: &Remus100Coef<R>, x: &RealVec<R, 13>, _current_ned: &[R; 3]) -> R::Mask {
         let n = quat_norm(x);
-        !n.lit(1e-6).lt((n - 1.0).abs()) & fade_in_domain(c, x[0], x[1])
+        !n.lit(1e-6).lt((n - 1.0).abs()) & fade_in_domain(c, x[0], x[1]) & submerged(c, x[8])
     }
 
     /// q / ‖q‖ (a zero quaternion is left as it is, and fails the domain check).
@@ -634,6 +653,7 @@ impl Vessel for Remus100Quat {
         if (n - 1.0).abs() > 1e-6 {
             return Err(format!("quaternion norm {n} is not 1"));
         }
+        check_submerged(x[8], self.dynamics.p.D_auv)?;
         self.dynamics.check(x[0], x[1])
     }
 }
