@@ -40,8 +40,8 @@ def _axes(ax: Any, rows: int = 1) -> Any:
 def _track_marks(ax: Any, north: np.ndarray, east: np.ndarray, psi: Optional[np.ndarray], color: Any,
                  arrows: int = 6) -> None:
     """Start (circle) and end (square) markers and heading arrows along a track."""
-    ax.plot(east[0], north[0], "o", ms=4, color=color)
-    ax.plot(east[-1], north[-1], "s", ms=4, color=color)
+    ax.scatter([east[0]], [north[0]], marker="o", s=16, color=color, zorder=3)
+    ax.scatter([east[-1]], [north[-1]], marker="s", s=16, color=color, zorder=3)
     if psi is not None and len(north) > 2 and arrows > 0:
         span = max(float(np.ptp(north)), float(np.ptp(east)), 1e-9)
         k = np.linspace(0, len(north) - 1, arrows + 2).astype(int)[1:-1]

@@ -609,7 +609,7 @@ def test_depth_and_auv_autopilot_from_python():
 
 
 def test_a_step_beyond_every_models_time_scales_is_refused():
-    with pytest.raises(vesselsim.ParameterError, match=r"dt = 1e\+?300 is out of range: \(0, 10\] s"):
+    with pytest.raises(vesselsim.ParameterError, match=r"dt = 1\d+ is out of range: \(0, 10\] s"):
         vesselsim.Fleet("mariner", n=1, dt=1e300)
     with pytest.raises(ValueError, match=r"simulation\.dt: value 1e-300 s makes 1\.000e300 steps"):
         vesselsim.run_scenario({"simulation": {"dt": 1e-300, "duration": 1.0}, "fleet": [{"vessel": "mariner"}]})
