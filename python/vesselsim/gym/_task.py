@@ -82,6 +82,7 @@ class FleetTask(VectorEnv):
         h = np.array(high, dtype=np.float32)
         action = gym.spaces.Box(-1.0, 1.0, shape=(actions,), dtype=np.float32)
         observation = gym.spaces.Box(-h, h, dtype=np.float32)
+        self._action_box = action
         self.single_action_space = action
         self.single_observation_space = observation
         self.action_space = gym.vector.utils.batch_space(action, self.num_envs)
@@ -139,7 +140,8 @@ class FleetTask(VectorEnv):
         self._steps[rows] = 0
 
     def _actions(self, actions: Any) -> np.ndarray:
-        shape = self.single_action_space.shape
+        box = self._action_box
+        shape: tuple[int, ...] = box.shape
         a = np.asarray(actions, dtype=np.float64)
         if a.size != self.num_envs * int(np.prod(shape)):
             raise ValueError(f"actions: expected shape ({self.num_envs}, {', '.join(map(str, shape))}), "
@@ -150,7 +152,7 @@ class FleetTask(VectorEnv):
             i = tuple(int(k) for k in bad[0])
             raise ValueError(f"actions[{', '.join(map(str, i))}] = {a[i]}: must be finite "
                              f"({len(bad)} non-finite in all)")
-        return np.clip(a, self.single_action_space.low, self.single_action_space.high)
+        return np.clip(a, box.low, box.high)
 
     def _advance(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """One control interval for every sub-environment, without autoreset."""
