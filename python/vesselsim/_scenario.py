@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 from typing import Optional, Union
 
@@ -106,9 +107,42 @@ def run_scenario(
     return _summary(summary)
 
 
+def _check_values(obj: object, path: str) -> None:
+    """Reject what TOML cannot hold, naming the key path in the user's dict: None, NaN/inf,
+    integers beyond 64 bits, non-string keys."""
+    from vesselsim.exceptions import ScenarioError
+
+    where = path or "<dict>"
+    if obj is None:
+        raise ScenarioError(f"<dict>: {where}: None is not a scenario value (leave the key out for its default)")
+    if isinstance(obj, bool) or isinstance(obj, (str, env.Disturbance)):
+        return
+    if isinstance(obj, float):
+        if not math.isfinite(obj):
+            raise ScenarioError(f"<dict>: {where}: {obj} is not a finite number")
+        return
+    if isinstance(obj, int):
+        if not -(2**63) <= obj < 2**63:
+            raise ScenarioError(f"<dict>: {where}: {obj} is beyond the 64-bit integer range")
+        return
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            if not isinstance(k, str):
+                raise ScenarioError(f"<dict>: {where}: key {k!r} is not a string")
+            _check_values(v, f"{path}.{k}" if path else k)
+        return
+    if isinstance(obj, (list, tuple)):
+        for i, v in enumerate(obj):
+            _check_values(v, f"{path}[{i}]")
+        return
+    raise ScenarioError(f"<dict>: {where}: a {type(obj).__name__} is not a scenario value "
+                        "(numbers, strings, booleans, lists and dicts)")
+
+
 def scenario_source(scenario: Union[str, "os.PathLike[str]", dict]) -> tuple[str, str]:
     """The TOML text of a scenario (a file path or a dict) and the name its errors give."""
     if isinstance(scenario, dict):
+        _check_values(scenario, "")
         return _native.scenario_json_to_toml(json.dumps(scenario, default=_encode)), "<dict>"
     path = os.fspath(scenario)
     try:

@@ -39,6 +39,7 @@
 //! (see [`crate::campaign`]).
 
 mod campaign;
+mod key_path;
 mod record;
 mod sea;
 
@@ -216,7 +217,8 @@ impl Ctx<'_> {
     fn err(&self, span: Range<usize>, key: impl Into<String>, message: impl Into<String>) -> Error {
         Error::Scenario {
             file: self.file.into(),
-            line: Some(self.line_of(span.start)),
+            // a dict's errors name keys only: its TOML rendering's lines mean nothing to its author
+            line: (self.file != "<dict>").then(|| self.line_of(span.start)),
             key: key.into(),
             message: message.into(),
         }
@@ -249,7 +251,7 @@ impl Ctx<'_> {
     fn param_err(&self, span: &Range<usize>, prefix: &str, e: ParamError) -> Error {
         Error::Scenario {
             file: self.file.into(),
-            line: Some(self.key_line(span, &e.key)),
+            line: Some(self.key_line(span, &e.key)).filter(|_| self.file != "<dict>"),
             key: format!("{prefix}.{}", e.key),
             message: e.message,
         }
@@ -319,8 +321,18 @@ impl Scenario {
     pub fn from_toml_str(src: &str, origin: &str) -> Result<Scenario> {
         let ctx = Ctx { file: origin, src };
         let file: FileToml = toml::from_str(src).map_err(|e| {
-            let line = e.span().map(|s| ctx.line_of(s.start));
-            Error::Scenario { file: origin.into(), line, key: "-".into(), message: e.message().to_string() }
+            let line = e.span().filter(|_| origin != "<dict>").map(|s| ctx.line_of(s.start));
+            // the parser reports a position: name the key there (`fleet[0].controller.omega_n`)
+            let key = e.span().and_then(|s| key_path::key_at(src, s.start)).unwrap_or_else(|| "-".into());
+            let mut message = e.message().trim().to_string();
+            if message.is_empty() {
+                message = if e.span().is_some_and(|s| s.start >= src.trim_end().len()) {
+                    "the text ends where a value or table was expected (is the file cut off?)".into()
+                } else {
+                    "invalid TOML here".into()
+                };
+            }
+            Error::Scenario { file: origin.into(), line, key, message }
         })?;
         let sim = file.simulation.get_ref();
         let dt = *sim.dt.get_ref();
@@ -445,7 +457,7 @@ impl Scenario {
                         let target = pe.key.split_once(".disperse.").map(|x| x.1).unwrap_or("");
                         Error::Scenario {
                             file: self.origin.clone(),
-                            line: Some(ctx.key_line(&(0..self.source.len()), target)),
+                            line: Some(ctx.key_line(&(0..self.source.len()), target)).filter(|_| ctx.file != "<dict>"),
                             key: pe.key,
                             message: pe.message,
                         }
@@ -870,7 +882,8 @@ fn parse_fleet(
                     spec.dispersions.iter().find(|d| matches!(d.dist, crate::campaign::Distribution::Grid { .. }));
                 return Err(Error::Scenario {
                     file: ctx.file.into(),
-                    line: Some(ctx.key_line(&span, first.map(|d| d.key.as_str()).unwrap_or("disperse"))),
+                    line: Some(ctx.key_line(&span, first.map(|d| d.key.as_str()).unwrap_or("disperse")))
+                        .filter(|_| ctx.file != "<dict>"),
                     key: format!("{prefix}.disperse"),
                     message: format!("a grid of {cells} cases; at most {MAX_GRID_CASES}"),
                 });

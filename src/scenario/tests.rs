@@ -244,3 +244,14 @@ fn a_run_of_too_many_steps_is_refused_before_it_starts() {
     let ok = "[simulation]\ndt = 0.1\nduration = 1e8\n[[fleet]]\nvessel = \"mariner\"\n";
     assert_eq!(Scenario::from_toml_str(ok, "s.toml").unwrap().steps(), 1_000_000_000);
 }
+
+#[test]
+fn toml_type_errors_name_their_key() {
+    let e = err_of("[simulation]\ndt = \"x\"\nduration = 1.0\n[[fleet]]\nvessel = \"mariner\"\n");
+    assert!(e.starts_with("s.toml:2: simulation.dt: invalid type: string \"x\", expected f64"), "{e}");
+    let e = err_of(&format!("{HEAD}[[fleet]]\nvessel = \"mariner\"\ncount = \"3\"\n"));
+    assert!(e.starts_with("s.toml:6: fleet[0].count: invalid type: string"), "{e}");
+    let e = err_of("[simulation]\ndt = 0.1\nduration = \n");
+    assert!(e.starts_with("s.toml:3: simulation.duration: "), "{e}");
+    assert!(!e.trim_end().ends_with(':'), "{e}");
+}

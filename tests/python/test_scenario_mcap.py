@@ -322,3 +322,29 @@ def test_dp_scenario_holds_the_supply_vessel(tmp_path):
         g.set_controller("dp", omega=[0.1, 0.2])
     with pytest.raises(ValueError, match="both b and n_max"):
         g.set_controller("dp", n_max=[100.0, 100.0])
+
+
+def test_dict_scenarios_name_the_key_in_the_users_terms():
+    def err(sim=None, fleet=None):
+        sc = {"simulation": {"dt": 0.1, "duration": 1.0, **(sim or {})},
+              "fleet": [{"vessel": "mariner", **(fleet or {})}]}
+        with pytest.raises(vesselsim.ScenarioError) as e:
+            vesselsim.run_scenario(sc)
+        return str(e.value)
+
+    assert err({"dt": float("nan")}) == "<dict>: simulation.dt: nan is not a finite number"
+    assert err({"dt": None}).startswith("<dict>: simulation.dt: None is not a scenario value")
+    assert err({"seed": 2**64}) == f"<dict>: simulation.seed: {2**64} is beyond the 64-bit integer range"
+    assert "fleet[0].controller.omega_n" in err(fleet={"controller": {"type": "heading_pid", "omega_n": [float("inf")]}})
+    assert err(fleet={"count": object()}).startswith("<dict>: fleet[0].count: a object is not a scenario value")
+    # a type the TOML schema refuses is named by its key, not by the rendered text's line
+    e = err({"dt": "x"})
+    assert "simulation.dt: invalid type: string \"x\", expected f64" in e and ": -:" not in e
+
+
+def test_a_cut_off_file_says_so(tmp_path):
+    p = tmp_path / "trunc.toml"
+    p.write_text("[simulation]\ndt = 0.1\nduration = \n")
+    with pytest.raises(vesselsim.ScenarioError) as e:
+        vesselsim.run_scenario(p)
+    assert "trunc.toml:3: simulation.duration:" in str(e.value) and str(e.value).rstrip()[-1] != ":"
