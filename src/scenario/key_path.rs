@@ -116,10 +116,8 @@ pub(super) fn key_at(src: &str, offset: usize) -> Option<String> {
             }
             '{' => stack.push(Frame::Table(None)),
             '[' => stack.push(Frame::Array(0)),
-            '}' | ']' => {
-                if stack.len() > 1 {
-                    stack.pop();
-                }
+            '}' | ']' if stack.len() > 1 => {
+                stack.pop();
             }
             ',' => match stack.last_mut() {
                 Some(Frame::Array(i)) => *i += 1,

@@ -89,10 +89,12 @@ fn remove_stale_temporaries(path: &Path) -> Vec<PathBuf> {
         let Some((_, pid)) = stem.rsplit_once('.') else { continue };
         let Ok(pid) = pid.parse::<u32>() else { continue };
         let ours = temporary_of(path, pid).ok().and_then(|p| p.file_name().map(|n| n.to_string_lossy() == f));
-        if ours == Some(true) && pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
-            if std::fs::remove_file(e.path()).is_ok() {
-                removed.push(e.path());
-            }
+        if ours == Some(true)
+            && pid != std::process::id()
+            && !Path::new(&format!("/proc/{pid}")).exists()
+            && std::fs::remove_file(e.path()).is_ok()
+        {
+            removed.push(e.path());
         }
     }
     removed

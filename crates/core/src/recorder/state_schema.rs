@@ -37,6 +37,9 @@ enum Slot {
     Nested { group: usize, field: u32 },
 }
 
+/// A nested message of recorded values: (field name, number, leaves (name, number)).
+type Group = (String, u32, Vec<(String, u32)>);
+
 /// The layout of one vessel's `State` message: fixed when its first snapshot is recorded.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct StateLayout {
@@ -50,8 +53,8 @@ pub(crate) struct StateLayout {
     extra_slots: Vec<Slot>,
     /// Un-prefixed recorded values (field name, number).
     top: Vec<(String, u32)>,
-    /// Nested messages: (field name, number, leaves (name, number)).
-    groups: Vec<(String, u32, Vec<(String, u32)>)>,
+    /// Nested messages.
+    groups: Vec<Group>,
 }
 
 impl StateLayout {
@@ -69,7 +72,7 @@ impl StateLayout {
         }
         let mut next = 3 + signals.len() as u32;
         let mut top = Vec::new();
-        let mut groups: Vec<(String, u32, Vec<(String, u32)>)> = Vec::new();
+        let mut groups: Vec<Group> = Vec::new();
         let mut extra_slots = Vec::with_capacity(extras.len());
         let dup = |name: &str| CoreError::Parameter {
             key: format!("{}: recorded value '{name}'", info.name),
