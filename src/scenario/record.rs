@@ -117,10 +117,6 @@ pub(super) fn parse_record(ctx: &Ctx, r: &Spanned<RecordToml>, rows: usize) -> R
         }
         options.topics = topics;
     }
-    if options.has(Topic::Scene) && !options.has(Topic::Tf) {
-        let span = r.topics.as_ref().map(|t| t.span()).unwrap_or(0..0);
-        return Err(ctx.err(span, "record.topics", "'scene' draws hulls in the vessels' frames: add 'tf'"));
-    }
     let span = r.topics.as_ref().map(|t| t.span()).or_else(|| r.encoding.as_ref().map(|e| e.span())).unwrap_or(0..0);
     let options = options.validated().map_err(|e| {
         let msg = e.to_string();

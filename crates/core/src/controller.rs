@@ -27,7 +27,9 @@ pub trait Controller: Send + Sync {
     fn name(&self) -> &'static str;
     /// Compute commands u from the observation; `dt` is the step (s).
     fn control(&mut self, t: f64, dt: f64, obs: &Observation, u: &mut [f64]);
-    /// Named internal values to record (e.g. setpoint, error).
+    /// Named internal values to record (e.g. setpoint, error): the same names in the same
+    /// order at every call (a log's schema is fixed at the first snapshot; a value not known
+    /// yet is NaN).
     fn recorded(&self, _out: &mut Vec<(String, f64)>) {}
     /// The references the controller steers to now (for derived metrics: heading error,
     /// cross-track error, position error). Default: none.

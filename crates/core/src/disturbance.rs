@@ -61,7 +61,8 @@ pub trait Disturbance: Send + Sync {
         false
     }
 
-    /// Named scalar values to record next to the vessel's state (e.g. current speed).
+    /// Named scalar values to record next to the vessel's state (e.g. current speed): the same
+    /// names in the same order at every call (a log's schema is fixed at the first snapshot).
     fn recorded(&self, _t: f64, _eta: &[f64; 6], _out: &mut Vec<(String, f64)>) {}
     /// A boxed copy (fleets clone per-vessel disturbances from a template).
     fn boxed_clone(&self) -> Box<dyn Disturbance>;

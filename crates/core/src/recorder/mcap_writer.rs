@@ -78,6 +78,8 @@ impl Track {
 
 /// Channels of one group.
 struct GroupChannels {
+    /// `<group>/vessel_<label>` of each recorded vessel, formatted once.
+    frames: Vec<String>,
     pose: Vec<u16>,
     poses: Option<u16>,
     location: Vec<u16>,
@@ -111,10 +113,6 @@ fn encoding_names(e: Encoding) -> (&'static str, &'static str) {
         Encoding::Protobuf => ("protobuf", "protobuf"),
         Encoding::Json => ("jsonschema", "json"),
     }
-}
-
-fn vessel_frame(g: &RecordGroup, i: usize) -> String {
-    format!("{}/vessel_{}", g.name, g.labels[i])
 }
 
 impl LogWriter {
@@ -166,6 +164,7 @@ impl LogWriter {
         for g in &groups {
             let n = g.rows.len();
             let mut gc = GroupChannels {
+                frames: g.labels.iter().map(|l| format!("{}/vessel_{l}", g.name)).collect(),
                 pose: Vec::new(),
                 poses: None,
                 location: Vec::new(),
@@ -294,7 +293,7 @@ impl LogWriter {
             })
             .collect();
         if self.opts.has(Topic::Scene) && !self.ch[g].scene_written {
-            self.scene(g, ts)?;
+            self.scene(g, ts, ns)?;
         }
         if let Some(tf) = self.tf {
             let h = std::f64::consts::FRAC_1_SQRT_2;
@@ -310,7 +309,7 @@ impl LogWriter {
                 transforms.push(FrameTransform {
                     timestamp: Some(ts),
                     parent_frame_id: "ned".into(),
-                    child_frame_id: vessel_frame(&self.groups[g], i),
+                    child_frame_id: self.ch[g].frames[i].clone(),
                     translation: p.position,
                     rotation: p.orientation,
                 });
@@ -351,7 +350,7 @@ impl LogWriter {
                 let (latitude, longitude) = self.opts.origin.lat_lon(e[0], e[1]);
                 let fix = LocationFix {
                     timestamp: Some(ts),
-                    frame_id: vessel_frame(&self.groups[g], i),
+                    frame_id: self.ch[g].frames[i].clone(),
                     latitude,
                     longitude,
                     altitude: -e[2],
@@ -406,13 +405,13 @@ impl LogWriter {
     }
 
     /// The hull boxes of group `g`: length × beam × beam/2, locked to each vessel's frame.
-    fn scene(&mut self, g: usize, ts: Timestamp) -> CoreResult<()> {
+    fn scene(&mut self, g: usize, ts: Timestamp, ns: u64) -> CoreResult<()> {
         let group = &self.groups[g];
         let length = group.info.length.unwrap_or(1.0);
         let beam = group.info.beam.unwrap_or(length / 6.0);
         let entities = (0..group.rows.len())
             .map(|i| {
-                let frame = vessel_frame(group, i);
+                let frame = self.ch[g].frames[i].clone();
                 SceneEntity {
                     timestamp: Some(ts),
                     id: frame.clone(),
@@ -431,7 +430,6 @@ impl LogWriter {
             })
             .collect();
         let c = self.ch[g].hulls.ok_or_else(|| io_err("MCAP recorder", "no hull channel"))?;
-        let ns = u64::from(ts.sec()) * 1_000_000_000 + u64::from(ts.nsec());
         self.write_msg(c, ns, &SceneUpdate { deletions: Vec::new(), entities })?;
         self.ch[g].scene_written = true;
         Ok(())
@@ -456,7 +454,7 @@ impl LogWriter {
                 .enumerate()
                 .map(|(i, t)| SceneEntity {
                     timestamp: Some(ts),
-                    id: format!("{}/track", vessel_frame(&self.groups[g], i)),
+                    id: format!("{}/track", self.ch[g].frames[i]),
                     frame_id: "ned".into(),
                     lines: vec![LinePrimitive {
                         r#type: 0, // LINE_STRIP

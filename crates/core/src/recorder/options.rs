@@ -163,8 +163,8 @@ impl RecordOptions {
         self.topics.contains(&t)
     }
 
-    /// Check that the choices fit together: the JSON encoding has poses, transforms and states
-    /// only; at least one topic is written.
+    /// Check that the choices fit together: at least one topic; the JSON encoding has poses,
+    /// transforms and states only; hulls (`scene`) need the vessels' frames (`tf`).
     pub fn validated(self) -> CoreResult<Self> {
         if self.topics.is_empty() {
             return Err(CoreError::Parameter {
@@ -182,6 +182,12 @@ impl RecordOptions {
                     ),
                 });
             }
+        }
+        if self.has(Topic::Scene) && !self.has(Topic::Tf) {
+            return Err(CoreError::Parameter {
+                key: "record.topics".into(),
+                message: "'scene' draws hulls in the vessels' frames: add 'tf'".into(),
+            });
         }
         self.origin.validated()?;
         Ok(self)
