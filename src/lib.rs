@@ -32,6 +32,7 @@ pub mod error;
 pub mod params;
 pub mod registry;
 pub mod run;
+pub mod saved;
 pub mod scenario;
 pub mod seas;
 pub mod trial;

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 
 /// One parameter value.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum ParamValue {
     /// A number (integers are accepted as numbers).
     Number(f64),

@@ -55,9 +55,10 @@ pub fn report_json(vessel: &str, req: &TrialRequest, report: &TrialReport) -> se
     v
 }
 
-/// The samples as CSV text: t, x, y, psi_deg, u, v, r_deg_s, rudder_command_deg, rudder_deg.
+/// The samples as CSV text, every column named `<quantity>_<unit>` (`m_s` is m/s, `deg_s` deg/s):
+/// t_s, x_m, y_m, psi_deg, u_m_s, v_m_s, r_deg_s, rudder_command_deg, rudder_deg.
 pub fn samples_csv(samples: &[TrialSample]) -> String {
-    let mut s = String::from("t,x,y,psi_deg,u,v,r_deg_s,rudder_command_deg,rudder_deg\n");
+    let mut s = String::from("t_s,x_m,y_m,psi_deg,u_m_s,v_m_s,r_deg_s,rudder_command_deg,rudder_deg\n");
     for p in samples {
         s.push_str(&format!(
             "{},{},{},{},{},{},{},{},{}\n",

@@ -43,10 +43,10 @@ fn figures(c: &vesselsim::control::manoeuvres::TurningCircle) -> [f64; 9] {
         c.tactical_diameter.unwrap(),
         c.t90.unwrap(),
         c.t180.unwrap(),
-        c.steady_diameter,
-        c.speed_ratio,
-        c.r_ss_deg_s,
-        c.drift_angle_deg,
+        c.steady_diameter.unwrap(),
+        c.speed_ratio.unwrap(),
+        c.r_ss_deg_s.unwrap(),
+        c.drift_angle_deg.unwrap(),
     ]
 }
 
@@ -225,6 +225,19 @@ fn trial_errors_name_the_problem() {
     let e =
         trial::run_manoeuvre(&mariner().maker(), &TrialSpec::new(Manoeuvre::Turn { rudder: 0.1 }, 1e15)).unwrap_err();
     assert!(e.to_string().contains("duration: value 1000000000000000 s is 1e16 steps"), "{e}");
+    // a rudder beyond the model's limit (the Mariner's ±40 deg) is rejected, not saturated
+    // silently; the limit itself is allowed
+    let e = trial::run_manoeuvre(&mariner().maker(), &TrialSpec::new(Manoeuvre::Turn { rudder: 50.0 * DEG }, 1.0))
+        .unwrap_err();
+    assert!(
+        e.to_string().contains("rudder_deg: 50.0000 deg is beyond the rudder limits [-40.0000, 40.0000] deg"),
+        "{e}"
+    );
+    let zz = Manoeuvre::ZigZag { rudder: -41.0 * DEG, switch: 10.0 * DEG };
+    assert!(trial::run_manoeuvre(&mariner().maker(), &TrialSpec::new(zz, 1.0)).is_err());
+    assert!(
+        trial::run_manoeuvre(&mariner().maker(), &TrialSpec::new(Manoeuvre::Turn { rudder: 40.0 * DEG }, 1.0)).is_ok()
+    );
     // the IMO criteria need the ship's length: a Nomoto model has none, the naval vessel's is its
     // typed Lpp = 51.5 m
     let short = TrialSpec::new(Manoeuvre::Turn { rudder: 0.0 }, 1.0);
@@ -262,7 +275,7 @@ fn the_cli_runs_trials_and_writes_the_trajectory_once() {
     assert_eq!(run(&["turn", "--duration", "300", "--csv", path]), 0);
     let text = std::fs::read_to_string(&csv).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines[0], "t,x,y,psi_deg,u,v,r_deg_s,rudder_command_deg,rudder_deg");
+    assert_eq!(lines[0], "t_s,x_m,y_m,psi_deg,u_m_s,v_m_s,r_deg_s,rudder_command_deg,rudder_deg");
     assert_eq!(lines.len(), 1 + 3001, "one row per step from t = 0");
     assert!(lines[1].starts_with("0,0,0,0,7.7175,0,0,35,0"), "{}", lines[1]);
     // an existing file is kept unless --force; no temporary file is left behind
@@ -284,6 +297,13 @@ fn the_cli_runs_trials_and_writes_the_trajectory_once() {
     assert_eq!(run(&["pullout", "--release-time", "900", "--duration", "600"]), 1);
     assert!(!bad.exists());
     assert_eq!(run(&["zigzag", "--vessel", "tanker", "--input", "n_c_rpm=70", "--duration", "200", "--json"]), 0);
+    // imo --check: exit 1 when a criterion fails or cannot be judged (the Mariner's tactical
+    // diameter fails, its stop does not apply), 0 without --check; --check on another trial is an
+    // error of its own
+    assert_eq!(run(&["imo", "--duration", "400", "--check"]), 1);
+    assert_eq!(run(&["imo", "--duration", "400"]), 0);
+    assert_eq!(run(&["turn", "--check"]), 1);
+    assert_eq!(run(&["turn", "--rudder-deg", "45"]), 1, "beyond the Mariner's 40 deg");
 }
 
 #[test]
@@ -773,8 +793,13 @@ fn esso_osaka_turning_circles_match_the_spec() {
             &spec(Manoeuvre::Turn { rudder: rudder * DEG }, 3000.0, Method::Rk4),
         )
         .unwrap();
-        let general =
-            [a.advance.unwrap(), a.tactical_diameter.unwrap(), a.t90.unwrap(), a.steady_diameter, a.r_ss_deg_s];
+        let general = [
+            a.advance.unwrap(),
+            a.tactical_diameter.unwrap(),
+            a.t90.unwrap(),
+            a.steady_diameter.unwrap(),
+            a.r_ss_deg_s.unwrap(),
+        ];
         for (k, (g, e)) in general.iter().zip([got[0], got[2], got[3], got[5], got[7]]).enumerate() {
             check(&format!("{rudder} deg, abkowitz figure {k}"), *g, e);
         }

@@ -72,11 +72,14 @@ def trial(
     -------
     dict
         The metrics (turn: ``advance``, ``transfer``, ``tactical_diameter``, ``t90``, ``t180``,
-        ``steady_diameter``, ``speed_ratio``, ``r_ss_deg_s``, ``drift_angle_deg``; zig-zag:
+        ``steady_diameter``, ``speed_ratio``, ``r_ss_deg_s``, ``drift_angle_deg`` (``None``
+        unless r and U settled to 1 % over the run's last tenth, and then ``unsteady`` says
+        why); zig-zag:
         ``executes``, ``first_overshoot_deg``, ``second_overshoot_deg``,
         ``initial_turning_time``, ``distance_to_switch``, ``time_to_check_yaw``, ``period``,
         ``nomoto`` {k, t, delta0}, ``norrbin_p``; stop: ``time_to_stop``, ``track_reach``,
-        ``head_reach``, ``lateral_deviation``; pullout: ``starboard`` and ``port`` {rudder_deg,
+        ``head_reach``, ``lateral_deviation`` (``None`` if the ship did not slow to ``u_stop``:
+        ``u_end`` is its speed at the end); pullout: ``starboard`` and ``port`` {rudder_deg,
         r_release_deg_s, r_end_deg_s}, ``residual_difference_deg_s``; spiral: ``points``
         [{rudder_deg, r_deg_s, r_dot_deg_s2}]; imo: ``criteria`` [{name, unit, value, limit,
         pass}], ``not_assessed`` [{criterion, reason}] (a trial the craft cannot perform, or a

@@ -446,10 +446,15 @@ fn print_trial(vessel: &str, req: &crate::trial::TrialRequest, report: &crate::t
             show("tactical diameter", m.tactical_diameter, "m");
             show("t90", m.t90, "s");
             show("t180", m.t180, "s");
-            show("steady diameter", Some(m.steady_diameter), "m");
-            show("speed ratio U_ss/U0", Some(m.speed_ratio), "");
-            show("steady yaw rate", Some(m.r_ss_deg_s), "deg/s");
-            show("drift angle", Some(m.drift_angle_deg), "deg");
+            match &m.unsteady {
+                None => {
+                    show("steady diameter", m.steady_diameter, "m");
+                    show("speed ratio U_ss/U0", m.speed_ratio, "");
+                    show("steady yaw rate", m.r_ss_deg_s, "deg/s");
+                    show("drift angle", m.drift_angle_deg, "deg");
+                }
+                Some(why) => out!("  {:<26} not reached: {why}", "steady turn"),
+            }
         }
         R::ZigZag(z) => {
             let m = &z.metrics;

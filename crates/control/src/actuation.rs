@@ -11,7 +11,7 @@ use vesselsim_core::nalgebra::{DMatrix, DVector, Vector6};
 /// τ (6-DOF, body) → u for the inputs of a [`Dynamics6`]: u = B_W† τ_s over the steered rows s
 /// of B, then |u_j| ≤ u_max,j by the chosen strategy. The pseudo-inverse is computed once, so a
 /// step allocates nothing unless `Redistribute` has to re-solve.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Actuation {
     allocator: Allocator,
     pinv: DMatrix<f64>,

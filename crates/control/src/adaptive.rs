@@ -21,7 +21,7 @@ pub fn feedback_linearisation(
 
 /// Slotine & Li adaptive tracking (§6.3) for m ẍ + d|ẋ|ẋ = τ with θ = [m, d]:
 /// s = x̃̇ + λx̃, ẋ_r = ẋ_d − λx̃, Φ = [ẍ_r, |ẋ|ẋ_r], τ = Φθ̂ − K_D s, θ̂̇ = −ΓΦᵀs (Euler per step).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SlotineLi {
     /// λ (1/s).
     pub lambda: f64,
@@ -54,7 +54,7 @@ impl SlotineLi {
 /// m ẍ + d|ẋ|ẋ = τ: τ = m̂a + d̂|ẋ|ẋ with a = ẍ_d − K_d x̃̇ − K_p x̃ (K_p = ω², K_d = 2ζω), and
 /// θ̂̇ = −Γ Φ(ẍ, ẋ)ᵀ m̂⁻¹ B_eᵀP e, Φ = [ẍ, |ẋ|ẋ], e = [x̃, x̃̇], A_eᵀP + PA_e = −I; m̂ ≥ m_min.
 /// Needs the measured acceleration ẍ.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AdaptiveFl {
     /// ω (rad/s).
     pub omega: f64,
@@ -94,7 +94,7 @@ impl AdaptiveFl {
 /// Sadegh & Horowitz desired-compensation adaptation (§6.4) for m ẍ + d|ẋ|ẋ = τ: the regressor
 /// on the desired trajectory Φ_d = [ẍ_d, |ẋ_d|ẋ_d], s = x̃̇ + λx̃,
 /// τ = Φ_dθ̂ − K_P x̃ − K_D s − k_a x̃² s, θ̂̇ = −ΓΦ_dᵀs (Euler per step).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SadeghHorowitz {
     /// λ (1/s).
     pub lambda: f64,
@@ -130,7 +130,7 @@ impl SadeghHorowitz {
 /// with a reference model ψ̈_m + 2ζω_nψ̇_m + ω_n²ψ_m = ω_n²ψ_r and the Lyapunov adaptation
 /// K̇_p = γ_p w (ψ_r − ψ), K̇_d = −γ_d w r, w = P₁₂e + P₂₂ė, e = ψ_m − ψ, A_mᵀP + PA_m = −I.
 /// Euler for the model and the gains.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MrasHeading {
     /// ω_n (rad/s).
     pub omega_n: f64,
@@ -356,7 +356,7 @@ mod tests {
 /// [`MrasHeading`] as a controller: the set-point approached by the shortest turn, the rudder
 /// limited (the adaptation sees the limited rudder only through the response), the reference
 /// model started at the present heading.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MrasAutopilot {
     /// The adaptive law.
     pub mras: MrasHeading,
@@ -383,6 +383,8 @@ impl MrasAutopilot {
 }
 
 impl vesselsim_core::controller::Controller for MrasAutopilot {
+    vesselsim_core::saved_as!(MrasAutopilot);
+
     fn name(&self) -> &'static str {
         "heading_mras"
     }

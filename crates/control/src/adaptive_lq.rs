@@ -11,7 +11,7 @@ use vesselsim_core::controller::{Controller, Observation};
 /// r_{k+1} = a r_k + b δ_k + c, regressor φ = [r_k, δ_k, 1] (control.md §12.9):
 /// g = Pφ/(λ_f + φᵀPφ), θ ← θ + g (y − φᵀθ), P ← (P − g φᵀP)/λ_f. Forgetting is suspended while
 /// tr P exceeds its initial value, so P cannot wind up while nothing excites the ship.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NomotoRls {
     /// θ = [a, b (rad/s per rad of rudder), c (rad/s)].
     pub theta: [f64; 3],
@@ -80,7 +80,7 @@ impl NomotoRls {
 /// 0.007°. Estimates outside the trust region
 /// (K/T ≤ 0, or K or T beyond a factor `trust` of the initial design) leave the last accepted
 /// ones in force.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AdaptiveLq {
     /// Heading set-point ψ_d (rad).
     pub psi_d: f64,
@@ -159,6 +159,8 @@ impl AdaptiveLq {
 }
 
 impl Controller for AdaptiveLq {
+    vesselsim_core::saved_as!(AdaptiveLq);
+
     fn name(&self) -> &'static str {
         "adaptive_lq"
     }

@@ -57,7 +57,7 @@ pub fn dc_motor(ra: f64, la: f64, km: f64, jm: f64) -> Option<(f64, f64, f64, f6
 }
 
 /// A thruster's place and kind (§3.2), body axes (m).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Thruster {
     /// Main propeller at (l_x, l_y): force along x, column [1, 0, −l_y].
     Main {
@@ -103,7 +103,7 @@ pub fn configuration(thrusters: &[Thruster]) -> DMatrix<f64> {
 
 /// Weighted generalised inverse allocation u = W⁻¹Bᵀ(BW⁻¹Bᵀ)⁻¹τ (§3.3), minimising ½uᵀWu subject
 /// to Bu = τ; solved by Cholesky, never an explicit inverse.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Allocator {
     /// B (n × r), r ≥ n, full row rank.
     pub b: DMatrix<f64>,
@@ -220,7 +220,7 @@ impl Allocator {
 }
 
 /// How [`Allocator::allocate_limited`] meets the input limits (§3.4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Saturation {
     /// Clip each input at its limit (the achieved force changes direction).
     Clip,

@@ -10,7 +10,7 @@ use vesselsim_core::controller::{Controller, Observation};
 
 /// The guidance's tuning (control.md §8.3; MSS defaults Δ_h = Δ_v = 20 m, γ_h = 0.001,
 /// M_θ = 20°, R_switch = 5 m).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Guidance3d {
     /// Horizontal lookahead Δ_h (m), > 0.
     pub lookahead_h: f64,
@@ -32,7 +32,7 @@ pub struct Guidance3d {
 /// plane). The next leg starts inside the sphere ‖p_{k+1} − p‖ < R_switch or once the craft has
 /// passed the leg's end (x_e ≥ ‖p_{k+1} − p_k‖, §8.1's along-track rule); after the last waypoint
 /// the last leg is followed on, at its end depth.
-#[derive(Clone)]
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
 pub struct AuvWaypoints {
     /// Waypoints [x, y, z] (m, NED).
     pub waypoints: Vec<[f64; 3]>,
@@ -40,6 +40,7 @@ pub struct AuvWaypoints {
     pub guidance: Guidance3d,
     heading: HeadingPid,
     depth: DepthController,
+    #[serde(with = "crate::saved::boxed")]
     speed: Box<dyn Controller>,
     leg: usize,
     beta: f64,
@@ -99,6 +100,8 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 impl Controller for AuvWaypoints {
+    vesselsim_core::saved_as!(AuvWaypoints);
+
     fn name(&self) -> &'static str {
         "auv_autopilot"
     }

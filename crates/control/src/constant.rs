@@ -3,13 +3,15 @@
 use vesselsim_core::controller::{Controller, Observation};
 
 /// Holds fixed commands `u` (model input order and units) for the whole run.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ConstantCommand {
     /// The commands.
     pub u: Vec<f64>,
 }
 
 impl Controller for ConstantCommand {
+    vesselsim_core::saved_as!(ConstantCommand);
+
     fn name(&self) -> &'static str {
         "constant"
     }

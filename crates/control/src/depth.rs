@@ -9,7 +9,7 @@ use vesselsim_core::controller::{Controller, Observation};
 use vesselsim_core::nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 
 /// The law of a [`DepthController`] on x = [q, θ, z] and the consistent reference x_d.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub enum DepthLaw {
     /// SIMS (Healey & Lienard 1993; control.md §5.2): on ẋ = Ax + bδ_s (ż ≈ −U₀θ), k places
     /// eig(A − bkᵀ) at {0, p₂, p₃}, h spans the left null space, and
@@ -46,7 +46,7 @@ pub enum DepthLaw {
 /// (q = ν₅, θ = η₅, z = η₃), so the law is the same on the linear model and the nonlinear
 /// craft; the command is limited to ±δ_max on input `channel`. Euler in the MSS order: the
 /// command from the values at k, then the integral and the reference advance.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct DepthController {
     law: DepthLaw,
     u0: f64,
@@ -179,6 +179,8 @@ impl DepthController {
 }
 
 impl Controller for DepthController {
+    vesselsim_core::saved_as!(DepthController);
+
     fn name(&self) -> &'static str {
         "depth"
     }

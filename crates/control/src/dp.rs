@@ -13,7 +13,7 @@ use vesselsim_core::nalgebra::{DMatrix, DVector, Vector3};
 use vesselsim_core::vessel::Thruster;
 
 /// PID gains (diagonals, surge/sway/yaw).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DpGains {
     /// K_p.
     pub kp: Vector3<f64>,
@@ -46,7 +46,7 @@ impl DpGains {
 /// observer takes one RK4 step per step with the measured [x, y, ψ] and the delivered τ. With wind
 /// feed-forward ([`DpController::with_wind_feedforward`]) τ̂_w = [X, Y, N] of
 /// [`Observation::wind`]; without it τ̂_w = 0 and the integral takes up the mean wind.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DpController {
     /// Gains.
     pub gains: DpGains,
@@ -74,7 +74,7 @@ pub struct DpController {
 
 /// The craft's own thrusters as the output ([`DpController::on_thrusters`]): the extended thrust
 /// vector (§3.3) — one force per fixed thruster, (f_x, f_y) per azimuth — in N, W = I.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 struct OnThrusters {
     units: Vec<Thruster>,
     /// Per thruster its first column in the extended vector (an azimuth has two).
@@ -336,6 +336,8 @@ impl DpController {
 }
 
 impl Controller for DpController {
+    vesselsim_core::saved_as!(DpController);
+
     fn name(&self) -> &'static str {
         "dp"
     }

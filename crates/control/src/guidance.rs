@@ -53,7 +53,7 @@ pub fn enclosure_los(from: [f64; 2], to: [f64; 2], x: f64, y: f64, radius: f64) 
 
 /// Integral LOS (Børhaug et al.; §8.2): ψ_d = π_p − atan((y_e + κ y_int)/Δ) with
 /// y_int⁺ = y_int + h Δ y_e/(Δ² + (y_e + κ y_int)²) (Euler).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct IntegralLos {
     /// Integral gain κ > 0.
     pub kappa: f64,
@@ -72,7 +72,7 @@ impl IntegralLos {
 }
 
 /// Adaptive LOS (§8.2): ψ_d = π_p − β̂_c − atan(y_e/Δ), β̂⁺ = β̂ + h γ Δ y_e/√(Δ² + y_e²).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AdaptiveLos {
     /// Adaptation gain γ > 0 (typ. 0.001).
     pub gamma: f64,
@@ -112,7 +112,7 @@ pub fn path_errors_3d(from: [f64; 3], to: [f64; 3], p: [f64; 3]) -> (f64, f64, [
 }
 
 /// Which LOS law the autopilot uses.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum LosLaw {
     /// Lookahead LOS.
     Lookahead,
@@ -127,7 +127,7 @@ pub enum LosLaw {
 /// acceptance switching (after the last waypoint the last leg's bearing is kept), and a PID
 /// course autopilot inside: the heading PID steers the course χ = ψ + atan2(v, u) to χ_d by
 /// commanding ψ_d = χ_d − β.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LosAutopilot {
     /// Waypoints (x, y) (m), at least two.
     pub waypoints: Vec<[f64; 2]>,
@@ -200,6 +200,8 @@ impl LosAutopilot {
 }
 
 impl Controller for LosAutopilot {
+    vesselsim_core::saved_as!(LosAutopilot);
+
     fn name(&self) -> &'static str {
         "los"
     }

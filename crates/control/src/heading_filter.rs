@@ -9,7 +9,7 @@ use vesselsim_core::nalgebra::{Matrix3, Matrix4, Vector3};
 /// (control.md §9.2), in state space — the notch's A = [−2ω₀ −ω₀²; 1 0], B = e₁,
 /// C = [2ω₀(ζ − 1) 0], D = 1 feeding the low-pass — discretised exactly (ZOH, the input held
 /// over the step). It starts at rest on its first input (a constant passes unchanged).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NotchLowPassFilter {
     phi: Matrix3<f64>,
     gamma: Vector3<f64>,
@@ -50,7 +50,7 @@ impl NotchLowPassFilter {
 }
 
 /// What a heading controller sees of the measured heading and yaw rate.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[allow(clippy::large_enum_variant)] // one per controller, built once
 pub enum HeadingFilter {
     /// The measurement as it is.

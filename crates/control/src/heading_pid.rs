@@ -5,7 +5,7 @@ use vesselsim_core::controller::{Controller, Observation};
 use vesselsim_core::error::{CoreError, CoreResult};
 
 /// Gains of the heading PID: δ = −(K_p ψ̃ + K_d r + K_i z), ψ̃ = ssa(ψ − ψ_d), ż = ψ̃.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HeadingPidGains {
     /// Proportional gain K_p (rad rudder per rad heading error).
     pub kp: f64,
@@ -64,7 +64,7 @@ impl HeadingPidGains {
 /// Speed-scheduled gains (Fossen 1994 §6.3.2; control.md §7.3): the Nomoto constants scale as
 /// K = K₀ U/U₀, T = T₀ U₀/U, and the pole-placement gains are recomputed from K(U), T(U) at the
 /// measured speed U = √(u² + v²), guarded by U ≥ U_min (K_d is kept ≥ 0 where 2ζω_nT < 1).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GainSchedule {
     /// K₀ (1/s) and T₀ (s) at the design speed.
     pub nomoto: [f64; 2],
@@ -94,7 +94,7 @@ impl GainSchedule {
 /// back-calculation anti-windup at the rudder limit (control.md §2.3 option 1):
 /// z ← z + h ψ̃, and if the command saturated, z ← z − (h/K_i)(δ − δ_unsat).
 /// Euler (MSS form): the output uses z_k, then z is propagated. Positive δ turns to starboard.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HeadingPid {
     /// Gains.
     pub gains: HeadingPidGains,
@@ -149,6 +149,8 @@ impl HeadingPid {
 }
 
 impl Controller for HeadingPid {
+    vesselsim_core::saved_as!(HeadingPid);
+
     fn name(&self) -> &'static str {
         "heading_pid"
     }

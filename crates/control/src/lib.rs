@@ -26,6 +26,7 @@ pub mod reference;
 pub mod ride_control;
 pub mod rrs;
 pub mod rudder_schedule;
+pub mod saved;
 pub mod sliding_mode;
 pub mod speed;
 pub mod stack;

@@ -7,7 +7,7 @@ use crate::error::{ControlError, ControlResult};
 use vesselsim_core::nalgebra::DMatrix;
 
 /// The stabilising solution P of AᵀP + PA − PBR⁻¹BᵀP + Q_x = 0 and the gain K = R⁻¹BᵀP.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Lqr {
     /// P = Pᵀ ≥ 0.
     pub p: DMatrix<f64>,

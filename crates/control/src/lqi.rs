@@ -17,7 +17,7 @@ use vesselsim_core::nalgebra::DMatrix;
 
 /// Bryson's-rule weights of an LQI design: Q = 1/tolerance² on each regulated output, Q/T_i² on
 /// its integral, R = 1/input_tolerance² on every input.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LqiWeights {
     /// Acceptable deviation of each regulated output (its unit).
     pub output_tolerance: Vec<f64>,
@@ -28,9 +28,9 @@ pub struct LqiWeights {
 }
 
 /// The LQI regulator (module docs).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Lqi {
-    name: &'static str,
+    name: vesselsim_core::saved::StaticName,
     x0: Vec<f64>,
     u0: Vec<f64>,
     outputs: Vec<usize>,
@@ -83,7 +83,7 @@ impl Lqi {
         let r = DMatrix::identity(m, m) / (w.input_tolerance * w.input_tolerance);
         let lqr = care(&aa, &ba, &q, &r)?;
         Ok(Lqi {
-            name,
+            name: vesselsim_core::saved::StaticName(name),
             x0: x0.to_vec(),
             u0: u0.to_vec(),
             outputs: outputs.to_vec(),
@@ -124,8 +124,10 @@ impl Lqi {
 }
 
 impl Controller for Lqi {
+    vesselsim_core::saved_as!(Lqi);
+
     fn name(&self) -> &'static str {
-        self.name
+        self.name.0
     }
 
     /// ξ += (y − y_ref) dt (forward Euler over the held step), then u = u₀ − K_x(x − x_ref) − K_i ξ.

@@ -80,7 +80,7 @@ pub fn path_length(samples: &[TrialSample]) -> Vec<f64> {
 
 /// Turning-circle metrics (§12.1). Lengths in m, times in s; `None` where the run did not get
 /// that far (e.g. the heading never changed by 180°).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct TurningCircle {
     /// +1 for a starboard turn, −1 for port (the sign of the heading change).
     pub direction: f64,
@@ -94,14 +94,60 @@ pub struct TurningCircle {
     pub transfer: Option<f64>,
     /// Tactical diameter: |lateral displacement| at 180°.
     pub tactical_diameter: Option<f64>,
-    /// Steady turning diameter 2 U_ss/|r_ss| at the last sample.
-    pub steady_diameter: f64,
-    /// Speed ratio U_ss/U₀.
-    pub speed_ratio: f64,
-    /// Steady yaw rate r_ss (deg/s) at the last sample.
-    pub r_ss_deg_s: f64,
-    /// Drift angle β = atan2(v, u) in the steady turn (deg).
-    pub drift_angle_deg: f64,
+    /// Steady turning diameter 2 U_ss/|r_ss| at the last sample; `None` where the turn is not
+    /// steady (see [`TurningCircle::unsteady`]).
+    pub steady_diameter: Option<f64>,
+    /// Speed ratio U_ss/U₀ (`None` where not steady).
+    pub speed_ratio: Option<f64>,
+    /// Steady yaw rate r_ss (deg/s) at the last sample (`None` where not steady).
+    pub r_ss_deg_s: Option<f64>,
+    /// Drift angle β = atan2(v, u) in the steady turn (deg; `None` where not steady).
+    pub drift_angle_deg: Option<f64>,
+    /// Why the steady values are missing: the run ended before the yaw rate and the speed
+    /// settled ([`STEADY_TOLERANCE`] over the last [`STEADY_WINDOW`] of the run), or the vessel
+    /// is not turning. `None` when the turn is steady.
+    pub unsteady: Option<String>,
+}
+
+/// The part of a turning circle's run over which the steady values are judged: its last tenth.
+pub const STEADY_WINDOW: f64 = 0.1;
+
+/// Largest relative change of r and of U over the [`STEADY_WINDOW`] for a steady turn (1 %).
+pub const STEADY_TOLERANCE: f64 = 0.01;
+
+/// Why the turn of `samples` is not steady at the end, or `None` if it is: r and U each change
+/// by at most [`STEADY_TOLERANCE`] (relative) over the last [`STEADY_WINDOW`] of the run and
+/// the vessel is turning and under way.
+pub fn unsteady_turn(samples: &[TrialSample]) -> Option<String> {
+    let (first, last) = (samples.first()?, samples.last()?);
+    let span = last.t - first.t;
+    let from = last.t - STEADY_WINDOW * span;
+    let k = samples.partition_point(|p| p.t < from).min(samples.len() - 1);
+    let start = &samples[k];
+    let window = last.t - start.t;
+    if !(last.r.is_finite() && last.speed().is_finite()) || last.r.abs() < 1e-12 || last.speed() < 1e-9 {
+        return Some(format!(
+            "the vessel is not turning under way at the end (r = {:.3e} deg/s, U = {:.3e} m/s)",
+            last.r.to_degrees(),
+            last.speed()
+        ));
+    }
+    if k + 1 >= samples.len() || window <= 0.0 {
+        return Some("too few samples to judge steadiness".to_string());
+    }
+    let change = |a: f64, b: f64| (b - a).abs() / b.abs();
+    let (dr, du) = (change(start.r, last.r), change(start.speed(), last.speed()));
+    let tol = STEADY_TOLERANCE;
+    if dr > tol || du > tol {
+        let (what, by) = if dr >= du { ("yaw rate", dr) } else { ("speed", du) };
+        return Some(format!(
+            "the {what} still changed by {:.2} % over the last {window:.0} s (steady: at most {:.0} %): a longer \
+             duration",
+            100.0 * by,
+            100.0 * tol
+        ));
+    }
+    None
 }
 
 /// Analyse a turning circle from `samples` (execute at the first sample).
@@ -121,9 +167,8 @@ pub fn turning_circle(samples: &[TrialSample]) -> ControlResult<TurningCircle> {
         })
     };
     let (p90, p180) = (at(90.0), at(180.0));
-    if last.r == 0.0 {
-        return Err(ControlError::param("samples", "the yaw rate at the end of the run is zero: no steady turn"));
-    }
+    let unsteady = unsteady_turn(samples);
+    let steady = |v: f64| unsteady.is_none().then_some(v);
     Ok(TurningCircle {
         direction,
         t90: p90.map(|p| p.0),
@@ -131,10 +176,11 @@ pub fn turning_circle(samples: &[TrialSample]) -> ControlResult<TurningCircle> {
         advance: p90.map(|p| p.1),
         transfer: p90.map(|p| p.2),
         tactical_diameter: p180.map(|p| p.2),
-        steady_diameter: 2.0 * last.speed() / last.r.abs(),
-        speed_ratio: last.speed() / first.speed(),
-        r_ss_deg_s: last.r.to_degrees(),
-        drift_angle_deg: last.v.atan2(last.u).to_degrees(),
+        steady_diameter: steady(2.0 * last.speed() / last.r.abs()),
+        speed_ratio: steady(last.speed() / first.speed()),
+        r_ss_deg_s: steady(last.r.to_degrees()),
+        drift_angle_deg: steady(last.v.atan2(last.u).to_degrees()),
+        unsteady,
     })
 }
 
@@ -518,14 +564,44 @@ mod tests {
                 "{c:?}"
             );
             assert!((c.tactical_diameter.unwrap() - 1000.0).abs() < 6.25e-5);
-            assert!((c.steady_diameter - 1000.0).abs() < 1e-9 && (c.speed_ratio - 1.0).abs() < 1e-15);
+            assert!((c.steady_diameter.unwrap() - 1000.0).abs() < 1e-9 && (c.speed_ratio.unwrap() - 1.0).abs() < 1e-15);
             assert!((c.t90.unwrap() - std::f64::consts::FRAC_PI_2 * 100.0).abs() < 1e-3);
             assert!((c.t180.unwrap() - std::f64::consts::PI * 100.0).abs() < 1e-3);
-            assert_eq!(c.drift_angle_deg, 0.0);
+            assert_eq!(c.drift_angle_deg, Some(0.0));
+            assert_eq!(c.unsteady, None);
         }
         // too short a run: no 180 deg, so no tactical diameter
         let c = turning_circle(&circle(500.0, 5.0, 1.0, 0.1, 2000)).unwrap();
         assert!(c.t90.is_some() && c.t180.is_none() && c.tactical_diameter.is_none());
+    }
+
+    #[test]
+    fn a_turn_still_settling_has_no_steady_values_and_says_why() {
+        // the yaw rate decays as r0 e^(-t/τ) with τ = 300 s: over the last 100 s of a 1000 s run
+        // it changes by e^(1/3) − 1 = 39.6 % of its final value
+        let tau = 300.0;
+        let s: Vec<TrialSample> = (0..=10_000)
+            .map(|k| {
+                let t = k as f64 * 0.1;
+                TrialSample {
+                    t,
+                    u: 5.0,
+                    r: 0.01 * (-t / tau).exp(),
+                    psi: 0.01 * tau * (1.0 - (-t / tau).exp()),
+                    ..Default::default()
+                }
+            })
+            .collect();
+        let c = turning_circle(&s).unwrap();
+        assert_eq!((c.steady_diameter, c.speed_ratio, c.r_ss_deg_s, c.drift_angle_deg), (None, None, None, None));
+        let why = c.unsteady.unwrap();
+        assert!(why.contains("yaw rate still changed by 39.56 %") && why.contains("100 s"), "{why}");
+        // a slower decay (τ = 1e5 s: 0.1 % over the window) counts as steady
+        let slow: Vec<TrialSample> = s.iter().map(|p| TrialSample { r: 0.01 * (-p.t / 1e5).exp(), ..*p }).collect();
+        assert!(turning_circle(&slow).unwrap().steady_diameter.is_some());
+        // no yaw rate at all: not a turn
+        let straight: Vec<TrialSample> = s.iter().map(|p| TrialSample { r: 0.0, ..*p }).collect();
+        assert!(turning_circle(&straight).unwrap().unsteady.unwrap().contains("not turning"));
     }
 
     #[test]

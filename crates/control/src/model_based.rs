@@ -24,7 +24,7 @@ pub type Regressor = SMatrix<f64, 6, N_THETA>;
 /// W − B and the moment vector W r_g − B r_b of g(η) = gRvect + Gη (gnc_blocks.md §11.2); the
 /// known part κ the off-diagonal M (in M a and in its C(ν) = m2c(M, ν), which is linear in M),
 /// the off-diagonal D and G η.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Parametrisation {
     m_off: Matrix6<f64>,
     d_off: Matrix6<f64>,
@@ -96,7 +96,7 @@ impl Parametrisation {
 }
 
 /// The law, with the earth-frame errors η̃ = η − η_d (angles by ssa), η̃̇ = J(η)ν − η̇_d.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum ModelLaw {
     /// Feedback linearisation (4.5.2, control.md §6.1) with the craft's own parameters:
     /// a_η = η̈_d − K_d η̃̇ − K_p η̃ − K_i ∫η̃, a_ν = J⁻¹(a_η − J̇ν), τ = M a_ν + C(ν)ν + D(ν)ν + g(η);
@@ -188,7 +188,7 @@ pub enum ModelLaw {
 
 /// The actuator loop of [`ModelLaw::CascadedAdaptive`]: each actuator's input index, its
 /// column of B, its T̂, and u_d of the last step.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Cascade {
     /// (input index, B column) per actuator.
     pub actuators: Vec<(usize, [f64; 6])>,
@@ -248,7 +248,7 @@ fn j_dot_times(eta: &[f64; 6], eta_dot: &Vector6<f64>, v: &Vector6<f64>) -> Vect
 /// actuators. Estimates (adaptive laws) advance by Euler after the command, with the control
 /// held over the step. DOFs not steered get no force and no error. Near θ = ±90° (J singular)
 /// the command is zero.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct ModelBased {
     /// The law.
     pub law: ModelLaw,
@@ -360,6 +360,8 @@ impl ModelBased {
 }
 
 impl Controller for ModelBased {
+    vesselsim_core::saved_as!(ModelBased);
+
     fn name(&self) -> &'static str {
         self.law.name()
     }

@@ -8,7 +8,7 @@ use vesselsim_core::nalgebra::{DMatrix, SMatrix, SVector};
 
 /// The notch + first-order low-pass cascade h_f = h_lp h_n (§9.2):
 /// h_n = (s² + 2ζω₀s + ω₀²)/(s + ω₀)², h_lp = ω_f/(s + ω_f).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NotchLowPass {
     /// Notch frequency ω₀ (rad/s).
     pub omega0: f64,
@@ -44,7 +44,7 @@ type V5 = SVector<f64, 5>;
 /// The Kalman-filter wave filter (§9.3): x = [ξ_w, ψ_w, ψ, r, b] (wave states, heading, yaw rate,
 /// rudder bias) with the Nomoto model, measurement y = ψ + ψ_w + v, exact ZOH discretisation
 /// (Φ, Γ) and Van Loan's Q_d; Joseph-form corrector on the smallest signed innovation.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct KalmanWaveFilter {
     /// Φ = e^{Ah}.
     pub phi: M5,
@@ -179,7 +179,7 @@ impl KalmanWaveFilter {
 
 /// The wave-frequency tracker (§9.4, Belleter, Galeazzi & Fossen 2015): ẋ₁ = x₂,
 /// ẋ₂ = ω_f²(y − x₁) − 2ω_f x₂, θ̇ = K_f x₁(ẋ₂ − θx₁), ω̂_e = max(ω_min, √|θ|); RK4.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WaveFrequencyTracker {
     /// Filter frequency ω_f (rad/s), above the wave frequency.
     pub omega_f: f64,
@@ -370,7 +370,7 @@ mod tests {
 /// y = [x, y, ψ] (wave-frequency motion included) and the applied τ:
 /// ξ̇ = A_w ξ + K₁ỹ, η̂̇ = R(y₃)ν̂ + K₂ỹ, b̂̇ = −T_b⁻¹b̂ + K₃ỹ, Mν̂̇ = −Dν̂ + Rᵀ(y₃)b̂ + τ + Rᵀ(y₃)K₄ỹ,
 /// ỹ = y − η̂ − C_wξ (yaw by ssa). RK4 with y and τ held over the step.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PassiveDpObserver {
     m_inv: DMatrix<f64>,
     d: DMatrix<f64>,
@@ -604,7 +604,7 @@ mod passive_observer_tests {
 /// degree of yaw — and when its ω̂_e
 /// has moved more than `retune` (relative) from the filter's ω₀, the filter is rediscretised at
 /// ω₀ = ω̂_e with its estimate and covariance kept.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FilteredHeadingAutopilot {
     /// The inner autopilot.
     pub pid: crate::heading_pid::HeadingPid,
@@ -616,7 +616,7 @@ pub struct FilteredHeadingAutopilot {
 }
 
 /// The tracker that re-tunes a [`FilteredHeadingAutopilot`], with its high-pass filter's state.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WaveTracking {
     /// The tracker.
     pub tracker: WaveFrequencyTracker,
@@ -669,6 +669,8 @@ impl FilteredHeadingAutopilot {
 }
 
 impl vesselsim_core::controller::Controller for FilteredHeadingAutopilot {
+    vesselsim_core::saved_as!(FilteredHeadingAutopilot);
+
     fn name(&self) -> &'static str {
         "heading_kf"
     }

@@ -8,7 +8,7 @@ use crate::error::{ControlError, ControlResult};
 /// 0 < α < 1, β > 1: DC gain K_p β (finite integral action), high-frequency gain K_p/α (limited
 /// derivative action), phase inside (−90°, 90°), so Re h(jω) > 0 for every ω — strictly passive,
 /// which with a collocated passive plant gives closed-loop L₂ stability (book §4.3.3).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PassivePid {
     /// K_p.
     pub kp: f64,
@@ -72,7 +72,7 @@ impl PassivePid {
 }
 
 /// A second-order filter in direct form II transposed.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Biquad {
     /// Numerator b₀, b₁, b₂.
     pub b: [f64; 3],

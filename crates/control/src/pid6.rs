@@ -10,7 +10,7 @@ use vesselsim_core::kinematics::eulerang;
 use vesselsim_core::nalgebra::Vector6;
 
 /// Diagonal PID gains per DOF [x y z φ θ ψ] (N/m, N s/m, N/(m s); N m/rad, …).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Pid6Gains {
     /// K_p.
     pub kp: [f64; 6],
@@ -45,7 +45,7 @@ impl Pid6Gains {
 /// Anti-windup by conditional integration (§2.3 option 2): z is held while a limit is met.
 /// Euler in the MSS order: the output from (η_k, ν_k, z_k, η_d,k), then z and η_d advance.
 /// DOFs not steered get no force; their error is not integrated.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Pid6 {
     /// Gains.
     pub gains: Pid6Gains,
@@ -102,6 +102,8 @@ impl Pid6 {
 }
 
 impl Controller for Pid6 {
+    vesselsim_core::saved_as!(Pid6);
+
     fn name(&self) -> &'static str {
         "pid6"
     }
@@ -183,7 +185,7 @@ impl Controller for Pid6 {
 /// Joystick mode (Fossen 1994 §4.3.1): an operator's body force τ(t) (N, N m; X Y Z K M N),
 /// held from each time of a schedule to the next (zero before the first), optionally with
 /// g(η) added (the craft's weight and buoyancy compensated), allocated by [`Actuation`].
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Joystick {
     times: Vec<f64>,
     forces: Vec<[f64; 6]>,
@@ -218,6 +220,8 @@ impl Joystick {
 }
 
 impl Controller for Joystick {
+    vesselsim_core::saved_as!(Joystick);
+
     fn name(&self) -> &'static str {
         "joystick"
     }

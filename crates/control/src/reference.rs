@@ -6,7 +6,7 @@ use vesselsim_core::nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 /// η̈_d + 2ζω η̇_d + ω² η_d = ω² η_c, with optional nonlinear damping −δ|η̇_d|η̇_d and velocity
 /// limit |η̇_d| ≤ v_max (§1.1–1.2). State [η_d, η̇_d].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SecondOrderReference {
     /// ω_n (rad/s).
     pub omega: f64,
@@ -54,7 +54,7 @@ impl SecondOrderReference {
 }
 
 /// η_d/η_c = ω³/((s + ω)(s² + 2ζωs + ω²)) (§1.3). State [η_d, η̇_d, η̈_d].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ThirdOrderReference {
     /// ω_n (rad/s).
     pub omega: f64,

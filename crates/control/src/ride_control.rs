@@ -19,7 +19,7 @@ use vesselsim_core::controller::{Controller, Observation};
 use vesselsim_core::nalgebra::DMatrix;
 
 /// The ride controller (module docs): dA_v = clamp(−K x, limits) on input `vent`.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct RideControl {
     gain: Vec<f64>,
     vent: usize,
@@ -109,6 +109,8 @@ impl RideControl {
 }
 
 impl Controller for RideControl {
+    vesselsim_core::saved_as!(RideControl);
+
     fn name(&self) -> &'static str {
         "ses_ride"
     }

@@ -89,7 +89,7 @@ pub fn spectral_abscissa(m: &DMatrix<f64>) -> f64 {
 }
 
 /// First-order low-pass y' = ω (x − y), stepped exactly with x held: y ← x + (y − x) e^{−ωh}.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 struct LowPass {
     y: f64,
 }
@@ -107,7 +107,7 @@ impl LowPass {
 /// its signal as it is). With `roll_damping` off the roll
 /// gains are zero (course changing without roll damping); on, the course is kept with roll
 /// damping (§11's two modes). The filters start at the first measurement, so nothing steps in.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rrs {
     /// G₁ = [G_v, G_p, G_r, G_φ, G_ψ] (rad per m/s, rad/s, rad/s, rad, rad).
     pub gains: [f64; 5],
@@ -154,6 +154,8 @@ impl Rrs {
 }
 
 impl Controller for Rrs {
+    vesselsim_core::saved_as!(Rrs);
+
     fn name(&self) -> &'static str {
         "rrs"
     }

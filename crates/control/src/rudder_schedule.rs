@@ -6,7 +6,7 @@ use vesselsim_core::controller::{Controller, Observation};
 
 /// Rudder command δ_i (rad, positive to starboard) from t_i on, for entries (t_i, δ_i) sorted by
 /// time; before the first entry the command is held. Other inputs are left as they are.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RudderSchedule {
     /// (start time s, rudder rad), sorted by start time.
     pub entries: Vec<(f64, f64)>,
@@ -41,6 +41,8 @@ impl RudderSchedule {
 }
 
 impl Controller for RudderSchedule {
+    vesselsim_core::saved_as!(RudderSchedule);
+
     fn name(&self) -> &'static str {
         "rudder_schedule"
     }

@@ -6,7 +6,7 @@ use crate::error::{ControlError, ControlResult};
 use vesselsim_core::nalgebra::{Matrix3, Vector3};
 
 /// How the discontinuous term K sgn(s) is smoothed (§5.1).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Switching {
     /// K sgn(s).
     Sign,
@@ -36,7 +36,7 @@ impl Switching {
 /// SISO sliding control of m ẍ + d|ẋ|ẋ = τ (Fossen 1994 eqs. 4.159–4.171):
 /// s = ẋ − ẋ_r, ẋ_r = ẋ_d − λx̃, τ = m̂ẍ_r + d̂|ẋ|ẋ_r − K_d s − K·switch(s) with
 /// K = |m̃ẍ_r + d̃|ẋ|ẋ_r| + η (m̃, d̃ the bounds on the parameter errors).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SisoSlidingMode {
     /// Estimates m̂, d̂.
     pub m_hat: f64,
@@ -330,7 +330,7 @@ mod tests {
 /// σ = r̃ + 2λψ̃ + λ²z, r_r = r_d − 2λψ̃ − λ²z, ṙ_r = ṙ_d − 2λr̃ − λ²ψ̃,
 /// δ = (T̂ṙ_r + (n̂₃r² + n̂₁)r_r − K_dσ − K_σ sat(σ/φ_b))/K̂, then z ← z + hψ̃ (Euler).
 /// K_σ = 0 is a PID; K_σ > 0 adds the sliding term.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct IntegralSmcHeading {
     /// Model estimates K̂ (1/s), T̂ (s), n̂₃, n̂₁.
     pub k_hat: f64,
@@ -441,7 +441,7 @@ mod integral_smc_tests {
 /// [`IntegralSmcHeading`] as a controller: a third-order reference model (s + ω)³ from the
 /// present heading to the set-point `psi_ref`, the law, and the rudder limit; the reference and
 /// the integral advance by Euler once per step (the MSS order).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SmcHeadingAutopilot {
     /// The law and its integral state.
     pub smc: IntegralSmcHeading,
@@ -486,6 +486,8 @@ impl SmcHeadingAutopilot {
 }
 
 impl vesselsim_core::controller::Controller for SmcHeadingAutopilot {
+    vesselsim_core::saved_as!(SmcHeadingAutopilot);
+
     fn name(&self) -> &'static str {
         "heading_smc"
     }

@@ -14,7 +14,7 @@ use vesselsim_core::fleet::AnyFleet;
 /// per unit effective mass m = m − X_u̇ (which the laws need only as these ratios), with the
 /// propeller's advance-ratio terms folded into X_|n|n at U_d; its steady shaft command
 /// n_ff(U_d) and the local slopes a = ∂u̇/∂u, b = ∂u̇/∂n at (U_d, n_ff).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SurgeModel {
     /// Desired speed U_d (m/s) the model was identified at.
     pub speed: f64,
@@ -40,7 +40,7 @@ impl SurgeModel {
 }
 
 /// Which speed law.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum SpeedLaw {
     /// n = n_ff(u_d) + K_p (u_d − u) + K_i ∫(u_d − u) (control.md §7.2), with K_p =
     /// (2ζω + a)/b and K_i = ω²/b placing the linearised loop's poles at s² + 2ζωs + ω²;
@@ -76,7 +76,7 @@ pub enum SpeedLaw {
 /// Speed control on the shaft command: the desired speed u_d follows U_d through a first-order
 /// reference u̇_d = ω_r (U_d − u_d) from the first measured speed (exact step), and the law
 /// sets the shaft command, limited to [lo, hi]. Other inputs are left as they are.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct SpeedController {
     model: SurgeModel,
     law: SpeedLaw,
@@ -103,6 +103,8 @@ impl SpeedController {
 }
 
 impl Controller for SpeedController {
+    vesselsim_core::saved_as!(SpeedController);
+
     fn name(&self) -> &'static str {
         "speed"
     }

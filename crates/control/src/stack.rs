@@ -6,22 +6,25 @@ use vesselsim_core::metric::Reference;
 
 /// A controller made of parts that steer disjoint channels; the commands of the channels no part
 /// owns stay as they are.
-#[derive(Clone)]
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
 pub struct ControllerStack {
-    name: &'static str,
+    name: vesselsim_core::saved::StaticName,
+    #[serde(with = "crate::saved::boxed_vec")]
     parts: Vec<Box<dyn Controller>>,
 }
 
 impl ControllerStack {
     /// The stack called `name` (its registry name) of `parts`.
     pub fn new(name: &'static str, parts: Vec<Box<dyn Controller>>) -> Self {
-        ControllerStack { name, parts }
+        ControllerStack { name: vesselsim_core::saved::StaticName(name), parts }
     }
 }
 
 impl Controller for ControllerStack {
+    vesselsim_core::saved_as!(ControllerStack);
+
     fn name(&self) -> &'static str {
-        self.name
+        self.name.0
     }
 
     fn control(&mut self, t: f64, dt: f64, obs: &Observation, u: &mut [f64]) {

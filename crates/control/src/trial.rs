@@ -145,6 +145,35 @@ pub fn run_manoeuvre(maker: FleetMaker, spec: &TrialSpec) -> ControlResult<Trial
         u[j] = *v;
     }
     fleet.set_inputs(&u)?;
+    let limits = info.inputs[channel].limits;
+    let within = |key: &str, rudder: f64| -> ControlResult<()> {
+        match limits {
+            Some([lo, hi]) if !(rudder >= lo - 1e-12 && rudder <= hi + 1e-12) => Err(param(
+                key,
+                format!(
+                    "{:.4} deg is beyond the rudder limits [{:.4}, {:.4}] deg of '{}'",
+                    rudder.to_degrees(),
+                    lo.to_degrees(),
+                    hi.to_degrees(),
+                    info.name
+                ),
+            )),
+            _ if !rudder.is_finite() => Err(param(key, format!("value {rudder}: must be finite"))),
+            _ => Ok(()),
+        }
+    };
+    match &spec.manoeuvre {
+        Manoeuvre::Turn { rudder } | Manoeuvre::ZigZag { rudder, .. } => {
+            within("rudder_deg", *rudder)?;
+            within("rudder_deg", -*rudder)?;
+        }
+        Manoeuvre::Schedule(entries) => {
+            for (_, r) in entries {
+                within("rudder_deg", *r)?;
+            }
+        }
+        Manoeuvre::Stop { .. } => {}
+    }
     let controller: Box<dyn Controller> = match spec.manoeuvre.clone() {
         Manoeuvre::Schedule(entries) => {
             if entries.first().map(|e| e.0) != Some(0.0) {
@@ -442,7 +471,12 @@ pub fn imo(
     };
     let deg = std::f64::consts::PI / 180.0;
     let with = |m: Manoeuvre, d: f64| TrialSpec { manoeuvre: m, duration: d, ..base.clone() };
-    let (run, turn) = turning_circle(maker, &with(Manoeuvre::Turn { rudder: 35.0 * deg }, turn_duration))?;
+    // 35 deg, or the model's largest rudder where that is less
+    let max_rudder = rudder_channel(&info)
+        .ok()
+        .and_then(|k| info.inputs[k].limits)
+        .map_or(35.0 * deg, |[lo, hi]| (35.0 * deg).min(hi).min(-lo));
+    let (run, turn) = turning_circle(maker, &with(Manoeuvre::Turn { rudder: max_rudder }, turn_duration))?;
     let zz = |a: f64| with(Manoeuvre::ZigZag { rudder: a * deg, switch: a * deg }, zigzag_duration);
     let (_, zz10) = zigzag(maker, &zz(10.0))?;
     let (_, zz20) = zigzag(maker, &zz(20.0))?;

@@ -13,7 +13,7 @@ use vesselsim_core::controller::{Controller, Observation};
 /// * Rate mode (`target = None`): r_c is the turn rate — the spec's r_d = r_c (1 − e^{−t/τ}).
 /// * Heading mode: r_c = sat(ssa(ψ_f − ψ_d)/(4τ), r_max), a turn at most r_max that closes on
 ///   ψ_f; linearised, τ ψ̈_d + ψ̇_d = (ψ_f − ψ_d)/(4τ) is critically damped.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TurnReference {
     /// Turn rate (rate mode) or rate limit r_max (heading mode) (rad/s); in heading mode > 0.
     pub rate: f64,
@@ -51,7 +51,7 @@ impl TurnReference {
 }
 
 /// The steering model a law is designed on: T ṙ + n₃r³ + n₁r + n₀ = K δ.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SteeringModel {
     /// K (1/s), with the sign of T.
     pub k: f64,
@@ -79,7 +79,7 @@ impl SteeringModel {
 
 /// The law that turns the reference into a rudder angle (ψ̃ = ssa(ψ − ψ_d), r̃ = r − r_d,
 /// z = ∫ψ̃ dt).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum TurnLaw {
     /// δ = δ_FF − K_p ψ̃ − K_d r̃ − K_i z with δ_FF = (T ṙ_d + H_N(r_d))/K: PID turning (6.4.1), or
     /// the combined optimal + feed-forward controller (6.4.2) with the LQ gains of §4.4.
@@ -122,7 +122,7 @@ pub enum TurnLaw {
 /// A turning autopilot on the rudder: the reference of [`TurnReference`] and one [`TurnLaw`],
 /// the command limited to ±δ_max with back-calculation anti-windup on z (§2.3). Adaptive
 /// estimates are updated by Euler with the control held, after the command is formed.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Turning {
     /// The reference.
     pub reference: TurnReference,
@@ -168,6 +168,8 @@ impl Turning {
 }
 
 impl Controller for Turning {
+    vesselsim_core::saved_as!(Turning);
+
     fn name(&self) -> &'static str {
         "turning"
     }

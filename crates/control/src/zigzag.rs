@@ -6,7 +6,7 @@ use vesselsim_core::controller::{Controller, Observation};
 /// start; if side = +1 and ψ − ψ₀ ≥ +ψ_sw then side = −1, else if side = −1 and ψ − ψ₀ ≤ −ψ_sw
 /// then side = +1; command = side · δ_zz on input `channel` (positive to starboard).
 /// ψ₀ is the heading at the first call. This is the switching rule of the reference data.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ZigZag {
     /// Rudder amplitude δ_zz (rad).
     pub delta: f64,
@@ -26,6 +26,8 @@ impl ZigZag {
 }
 
 impl Controller for ZigZag {
+    vesselsim_core::saved_as!(ZigZag);
+
     fn name(&self) -> &'static str {
         "zigzag"
     }

@@ -43,6 +43,11 @@ pub trait Controller: Send + Sync {
     }
     /// A boxed copy.
     fn boxed_clone(&self) -> Box<dyn Controller>;
+    /// The controller's fields (gains and evolving state) for pickling a fleet, under a type tag
+    /// a [`crate::saved::Restorer`] knows; `None` (the default) if it cannot be saved.
+    fn save(&self) -> Option<crate::saved::Saved> {
+        None
+    }
 }
 
 impl Clone for Box<dyn Controller> {

@@ -66,6 +66,12 @@ pub trait Disturbance: Send + Sync {
     fn recorded(&self, _t: f64, _eta: &[f64; 6], _out: &mut Vec<(String, f64)>) {}
     /// A boxed copy (fleets clone per-vessel disturbances from a template).
     fn boxed_clone(&self) -> Box<dyn Disturbance>;
+    /// The disturbance's fields (settings, realisation and evolving state) for pickling a
+    /// fleet, under a type tag a [`crate::saved::Restorer`] knows; `None` (the default) if it
+    /// cannot be saved.
+    fn save(&self) -> Option<crate::saved::Saved> {
+        None
+    }
 }
 
 impl Clone for Box<dyn Disturbance> {

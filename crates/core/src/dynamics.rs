@@ -8,7 +8,7 @@ use nalgebra::{Matrix6, Vector3, Vector6};
 
 /// The restoring forces g(η) = gRvect(W, B, R(Θ), r_g, r_b) + G η (gnc_blocks.md §11.2): a
 /// submerged body has its weight and buoyancy and G = 0, a floating one W = B = 0 and its G.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Restoring6 {
     /// Weight W = m g (N).
     pub weight: f64,

@@ -31,6 +31,7 @@ pub mod recorder;
 pub mod restoring;
 pub mod rigid_body;
 pub mod rng;
+pub mod saved;
 pub mod test_models;
 pub mod test_support;
 pub mod threads;

@@ -214,7 +214,7 @@ pub struct VesselInfo {
 
 /// A thruster commanded by the model's inputs (Fossen 2021 §11.2.1): thrust T = k |n| n (N)
 /// along (cos α, sin α) in {b}, acting at (l_x, l_y) from the body origin.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Thruster {
     /// Input index of the propeller speed n (rpm).
     pub speed: usize,
@@ -232,7 +232,7 @@ pub struct Thruster {
 
 /// A craft's thrusters with its horizontal (surge, sway, yaw) inertia M and linear damping D
 /// about the body origin at rest: what a DP controller designs its gains and observer on.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Thrusters {
     /// The thrusters.
     pub units: Vec<Thruster>,

@@ -6,7 +6,7 @@ use vesselsim_core::lanes::{dispatch, sin_cos, Isa, LaneKernel, Lanes};
 const BLOCK: usize = 8;
 
 /// Eight terms, structure of arrays.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Block {
     amplitude: [f64; BLOCK],
     omega: [f64; BLOCK],
@@ -14,7 +14,7 @@ struct Block {
 }
 
 /// Σ aᵢ cos(ωᵢ t + φᵢ), padded with zero-amplitude terms to a multiple of eight.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CosineSum {
     blocks: Vec<Block>,
 }
@@ -69,7 +69,7 @@ impl LaneKernel for ValueKernel<'_> {
 pub const RESYNC: u32 = 64;
 
 /// Eight terms' phasors z = re + i·im, structure of arrays.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Phasors {
     re: [f64; BLOCK],
     im: [f64; BLOCK],
@@ -82,7 +82,7 @@ struct Phasors {
 /// of a sine and cosine. Every [`RESYNC`]-th evaluation, and any time the spacing changes, the
 /// phasors are recomputed directly (the value then has the bits of [`CosineSum::value`]), which
 /// bounds the rotations' accumulated rounding to about 4ε·RESYNC·Σ|aᵢ|.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CosineSumTracker {
     phasors: Vec<Phasors>,
     /// e^{iωᵢ h} of the step `step`.

@@ -11,7 +11,7 @@ use vesselsim_core::vessel::Loads;
 /// $$v^n_c = [V_c\cos\beta_c,\ V_c\sin\beta_c,\ w_c]$$ (environment.md §7.1, F94 eqs. 3.122–3.126).
 /// It reaches the vessel through `Loads::current_ned`; models use the relative velocity
 /// ν_r = ν − [Rᵀvⁿ_c; 0] for their hydrodynamics (Fossen 1994 eq. 3.11).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ConstantCurrent {
     speed: f64,
     direction: f64,
@@ -52,6 +52,8 @@ impl ConstantCurrent {
 }
 
 impl Disturbance for ConstantCurrent {
+    vesselsim_core::saved_as!(ConstantCurrent);
+
     fn name(&self) -> &'static str {
         "current"
     }
@@ -134,7 +136,7 @@ pub fn standard_normal_pair(rng: &mut dyn vesselsim_core::rand_core::RngCore) ->
 }
 
 /// What happens when a Gauss–Markov value would leave its limits (environment.md §7.4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Limiter {
     /// Undo the increment, V⁺ = V − (V* − V), then clamp (the seed's limiter; default).
     #[default]
@@ -146,7 +148,7 @@ pub enum Limiter {
 /// First-order Gauss–Markov process ẋ + μx = w (environment.md §7.4; Fossen 1994 eqs.
 /// 3.127–3.128), exactly discretised: x⁺ = a x + b n, a = e^{−μh}, b = σ√(1 − e^{−2μh}) for μ > 0
 /// (stationary variance σ²), and the random walk x⁺ = x + √(q h) n for μ = 0 (σ² read as q).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GaussMarkov {
     /// μ ≥ 0 (1/s).
     pub mu: f64,
@@ -181,7 +183,7 @@ pub fn limit(limiter: Limiter, v: f64, v_star: f64, lo: f64, hi: f64) -> f64 {
 /// process (§7.4) advanced once per step with the vessel's RNG stream; the speed is kept in
 /// [V_min, V_max] by the limiter, the direction wrapped to (−π, π]. Acts like
 /// [`ConstantCurrent`] over each step (held), so it reaches the models through `Loads`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GaussMarkovCurrent {
     mean_speed: f64,
     mean_direction: f64,
@@ -241,6 +243,8 @@ impl GaussMarkovCurrent {
 }
 
 impl Disturbance for GaussMarkovCurrent {
+    vesselsim_core::saved_as!(GaussMarkovCurrent);
+
     fn name(&self) -> &'static str {
         "gauss_markov_current"
     }

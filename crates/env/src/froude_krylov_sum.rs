@@ -13,7 +13,7 @@ use vesselsim_core::lanes::{dispatch, sin_cos, sin_cos_n, Isa, LaneKernel, Lanes
 const BLOCK: usize = 8;
 
 /// Eight components' pose-independent data, structure of arrays.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Block {
     /// Amplitude A (m).
     amplitude: [f64; BLOCK],
@@ -34,7 +34,7 @@ struct Block {
 /// Σ_i A_i (c_s,i sin θ_i + c_c,i cos θ_i) (§5.1), θ_i = ω_i t − k_i (x cos μ_i + y sin μ_i) + φ_i,
 /// χ_i = μ_i − ψ, in N and N·m about the waterplane centre. Padding components repeat the last
 /// component with zero amplitude and contribute exactly nothing.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FroudeKrylovTable {
     blocks: Vec<Block>,
     /// L, B, L/2, B/2, (L/2)², (B/2)² (m, m²).
@@ -57,7 +57,7 @@ pub struct FroudeKrylovTable {
 /// sin(u_a + Δu) = sin u_a + (sin u_a (cos Δu − 1) + cos u_a sin Δu), and likewise the cosine,
 /// with Taylor polynomials of sin Δu and cos Δu − 1 for |Δu| ≤ [`ROTATION_LIMIT`] — a block of
 /// components with a larger Δu is evaluated afresh.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HullPhasors {
     /// ψ_a (rad).
     psi: f64,
@@ -72,7 +72,7 @@ impl HullPhasors {
 }
 
 /// Eight components' hull arguments (rad) and their sines and cosines at the anchor.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 struct PhasorBlock {
     ux: [f64; BLOCK],
     sx: [f64; BLOCK],

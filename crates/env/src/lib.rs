@@ -9,6 +9,7 @@ pub mod current;
 pub mod error;
 pub mod froude_krylov_sum;
 pub mod quadrature;
+pub mod saved;
 pub mod spectra;
 pub mod wave_filter;
 pub mod wave_loads;

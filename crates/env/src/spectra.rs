@@ -28,7 +28,7 @@ pub fn pierson_moskowitz(v: f64) -> (f64, f64) {
 }
 
 /// The period a modified-PM / ITTC spectrum is given by (§2.4).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum SpectrumPeriod {
     /// Peak (modal) period Tp (s).
     Peak(f64),
@@ -66,7 +66,7 @@ pub fn modified_pm(hs: f64, period: SpectrumPeriod, ittc_rounded: bool) -> (f64,
 }
 
 /// JONSWAP normalisation A_γ (§2.5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum JonswapNormalisation {
     /// A_γ = 1/I(γ), so that m0 = H_s²/16 exactly (default).
     #[default]
@@ -126,7 +126,7 @@ pub const JONSWAP_HS_MAX: f64 = 100.0;
 pub const JONSWAP_TP_RANGE: [f64; 2] = [0.1, 1000.0];
 
 /// A JONSWAP spectrum (§2.5) with its normalisation evaluated once.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Jonswap {
     /// Significant wave height H_s (m).
     pub hs: f64,
@@ -185,7 +185,7 @@ impl Jonswap {
 /// ω_p = 2π·3.5 (g/U10) x̃^−0.33, α = 0.076 x̃^−0.22 and γ = 3.3:
 /// S(ω) = α g² ω⁻⁵ exp(−1.25 (ω_p/ω)⁴) γ^{r(ω)} — not normalised; H_s is an output
 /// ([`FetchLimitedJonswap::significant_height`], m0 = α g² I(γ)/(5 ω_p⁴) exactly).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FetchLimitedJonswap {
     /// Wind speed U10 (m/s).
     pub u10: f64,
@@ -442,7 +442,7 @@ mod tests {
 }
 
 /// One system (wind sea or swell) of the Torsethaugen (1996) spectrum (§2.6.1).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TorsethaugenSystem {
     /// Significant height H_j (m).
     pub h: f64,
@@ -536,7 +536,7 @@ impl TorsethaugenSystem {
 
 /// The Torsethaugen (1996) two-peak spectrum (§2.6.1, MSS-compatible), optionally with the
 /// exact per-system normalisation (m0 = H_s²/16).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Torsethaugen {
     /// Wind sea.
     pub wind: TorsethaugenSystem,
@@ -652,7 +652,7 @@ mod torsethaugen_tests {
 /// The simplified Torsethaugen & Haver (2004) two-peak spectrum (§2.6.2): wind sea and swell with
 /// the exact ω⁻⁴ normaliser 3.26/16 (≈ 4/Γ(3/4)/16) and A_γ = (1 + 1.1 (ln γ₁)^1.19)/γ₁ on the
 /// primary system.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TorsethaugenHaver {
     /// Primary (H1 m, T1 s, γ1).
     pub primary: (f64, f64, f64),

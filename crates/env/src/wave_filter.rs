@@ -8,7 +8,7 @@ use vesselsim_core::nalgebra;
 use vesselsim_core::rand_core::RngCore;
 
 /// How the driving-noise intensity q_w is chosen (§4.2).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum WaveFilterScaling {
     /// q_w = 1: the textbook model (variance ≈ m0/π).
     Fossen,
@@ -20,7 +20,7 @@ pub enum WaveFilterScaling {
 
 /// The second-order wave model ẋ = A x + E w, y = x₂ with A = [0 1; −ω₀² −2λω₀], E = [0 K_w],
 /// K_w = 2λω₀σ (σ² = max S), white noise of intensity q_w.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WaveFilter {
     /// ω₀ (rad/s), the (encounter) peak frequency.
     pub omega0: f64,
@@ -228,7 +228,7 @@ type ExactSteps = (f64, [Matrix2<f64>; 3], [Matrix2<f64>; 3]);
 /// y = y_L + y_H with y_H = x₂ of one §4 oscillator per measured DOF (north, east, yaw), each
 /// discretised exactly, gain from the target RMS σ_H,i: K_w,i = σ_H,i √(4λω₀/q_w) (q_w = 1).
 /// Acts only on what controllers see (and is recorded); the vessel's motion is unchanged.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WaveFrequencyMotion {
     filters: [WaveFilter; 3],
     step: Option<ExactSteps>,
@@ -261,6 +261,8 @@ impl WaveFrequencyMotion {
 }
 
 impl vesselsim_core::disturbance::Disturbance for WaveFrequencyMotion {
+    vesselsim_core::saved_as!(WaveFrequencyMotion);
+
     fn name(&self) -> &'static str {
         "wave_frequency_motion"
     }

@@ -2,7 +2,7 @@
 
 /// A block-shaped hull in a fluid (environment.md §5.1): length, beam, draft (m), the water depth
 /// (m; `None` = deep), density ρ (kg/m³) and gravity g (m/s²).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BoxHull {
     /// Length L (m).
     pub length: f64,
@@ -21,7 +21,7 @@ pub struct BoxHull {
 /// The heading-independent factors of one wave number k on a [`BoxHull`]: the depth integrals
 /// Z₀ = ∫ Λ dz, Z₁ = ∫ z Λ dz over the draft and Λ(T), with Λ(z) = e^{−kz} (deep) or
 /// cosh k(h − z)/cosh kh (§5.1).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DepthFactors {
     z0: f64,
     z1: f64,

@@ -40,7 +40,7 @@ pub fn encounter_frequency(w: f64, k: f64, u: f64, v: f64, beta_e: f64) -> f64 {
 }
 
 /// One wave component.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WaveComponent {
     /// Amplitude A (m).
     pub amplitude: f64,
@@ -68,7 +68,7 @@ pub fn energy_exact_amplitudes(s: &dyn Fn(f64) -> f64, w_lo: f64, w_hi: f64, n: 
 }
 
 /// A sea state realised as a sum of components (§3.2–3.3).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WaveField {
     /// The components.
     pub components: Vec<WaveComponent>,
@@ -136,7 +136,7 @@ impl WaveField {
 /// The spectrum of a realised sea (environment.md §2): JONSWAP (γ = 1 is the modified
 /// Pierson–Moskowitz; the fetch-limited form converts exactly, [`crate::spectra::FetchLimitedJonswap::as_jonswap`])
 /// or the Torsethaugen two-peak spectrum.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum SeaSpectrum {
     /// JONSWAP(H_s, Tp, γ).
     Jonswap(crate::spectra::Jonswap),
@@ -197,7 +197,7 @@ impl From<crate::spectra::Jonswap> for SeaSpectrum {
 /// step (recorded from then on), unless one was drawn for a whole group
 /// ([`Disturbance::realise_shared`]): clones share the realisation, its load table and the drift
 /// table (reference-counted, never copied).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct WaveElevation {
     spectrum: SeaSpectrum,
     band: [f64; 2],
@@ -335,6 +335,8 @@ impl WaveElevation {
 }
 
 impl Disturbance for WaveElevation {
+    vesselsim_core::saved_as!(WaveElevation);
+
     fn name(&self) -> &'static str {
         "waves"
     }

@@ -103,7 +103,7 @@ fn interp_row<const N: usize>(table: &[[f64; N]; 19], deg: f64) -> [f64; N] {
 }
 
 /// Ship data for Isherwood's regression (§6.6).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct IsherwoodShip {
     /// Length overall L (m).
     pub loa: f64,
@@ -126,7 +126,7 @@ pub struct IsherwoodShip {
 /// Isherwood's coefficients of one ship tabulated at the regression's 10° nodes: the
 /// regression is linear in the table rows, so interpolating (C_X, |C_Y|, |C_N|) between nodes
 /// equals [`isherwood`] (to round-off) at a fraction of its cost.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct IsherwoodTable {
     ship: IsherwoodShip,
     nodes: [[f64; 3]; 19],
@@ -200,7 +200,7 @@ pub const BLENDERMANN_TYPES: [(&str, [f64; 5]); 17] = [
 ];
 
 /// Ship data for Blendermann's coefficients.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BlendermannShip {
     /// Ship type row of [`BLENDERMANN_TYPES`] (0-based).
     pub ship_type: usize,
@@ -233,7 +233,7 @@ pub fn blendermann(ship: &BlendermannShip, gamma_rw: f64) -> (f64, f64, f64, f64
 }
 
 /// Which wind-load coefficients a [`Wind`] disturbance uses.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum WindCoefficients {
     /// Isherwood (1972), merchant ships (C_N about midships, taken at the body origin).
     Isherwood(IsherwoodShip),
@@ -242,7 +242,7 @@ pub enum WindCoefficients {
 }
 
 /// Which gust spectrum a gusting wind uses (§6.3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum GustSpectrum {
     /// Harris, κ = 0.0026.
     Harris,
@@ -254,7 +254,7 @@ pub enum GustSpectrum {
 
 /// Longitudinal gust ũ(t) = Σ a_i cos(2π f_i t + φ_i) on geometric bins between f_lo = 1/3600 Hz
 /// and f_hi = 0.5 Hz, f_i uniform within its bin, energy-exact a_i = √(2 ∫_bin S_f df) (§6.4).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Gust {
     /// (amplitude m/s, frequency Hz, phase rad) per component.
     pub components: Vec<(f64, f64, f64)>,
@@ -305,7 +305,7 @@ impl Gust {
 /// relative wind at each integrator stage.
 /// With `gust`, V_w(t) = V̄_w + ũ(t) along β_w (longitudinal gust only), the gust realised per
 /// vessel from its RNG stream on the first step.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Wind {
     /// Mean speed (m/s).
     pub speed: f64,
@@ -387,6 +387,8 @@ impl Wind {
 }
 
 impl Disturbance for Wind {
+    vesselsim_core::saved_as!(Wind);
+
     fn name(&self) -> &'static str {
         "wind"
     }

@@ -4,11 +4,12 @@ use crate::convert::{info_dict, params_from_dict, shape_tuple};
 use crate::errors::{param_error, PyVsError};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 use vesselsim::core::fleet::{AnyFleet, StepConfig, VesselStatus};
 use vesselsim::core::integrator::Method;
 use vesselsim::core::vessel::VesselInfo;
 use vesselsim::registry;
+use vesselsim::saved::SavedFleet;
 
 /// Vessel-steps per GIL-released chunk: bounds the latency of Ctrl-C.
 const CHUNK_VESSEL_STEPS: u64 = 400_000;
@@ -23,6 +24,9 @@ pub struct PyFleet {
     /// shared stream of the next one.
     seed: u64,
     shared_drawn: u64,
+    /// What the fleet was built with, for pickling.
+    params: vesselsim::params::ParamMap,
+    threads: Option<usize>,
 }
 
 fn indices(index: Option<usize>, n: usize) -> PyResult<Vec<usize>> {
@@ -70,7 +74,7 @@ impl PyFleet {
         let (mut inner, info) =
             registry::fleet(vessel, &params, n, StepConfig { dt, method }, seed).map_err(PyVsError::from)?;
         inner.set_threads(threads).map_err(PyVsError::from)?;
-        Ok(PyFleet { info, inner, vessel: vessel.to_string(), seed, shared_drawn: 0 })
+        Ok(PyFleet { info, inner, vessel: vessel.to_string(), seed, shared_drawn: 0, params, threads })
     }
 
     /// Registry name of the model.
@@ -290,6 +294,37 @@ impl PyFleet {
         Ok(())
     }
 
+    /// The fleet as bytes (model, parameters, settings, states, held commands, controllers,
+    /// disturbances, random streams): what pickle stores.
+    fn to_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        let saved = SavedFleet::new(
+            &self.vessel,
+            &self.params,
+            self.inner.as_ref(),
+            self.seed,
+            self.threads,
+            vec![self.shared_drawn],
+        )
+        .map_err(PyVsError::from)?;
+        let bytes = saved.to_bytes().map_err(PyVsError::from)?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+
+    /// Pickle support: rebuilt by `_fleet_from_bytes(self.to_bytes())`.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let f = py.import("vesselsim._native")?.getattr("_fleet_from_bytes")?;
+        Ok((f, (self.to_bytes(py)?,)))
+    }
+
+    /// An independent copy (as deep as `__deepcopy__`: a fleet shares nothing with its copy).
+    fn __copy__(&self, py: Python<'_>) -> PyResult<PyFleet> {
+        fleet_from_saved(&self.to_bytes(py)?.as_bytes())
+    }
+
+    fn __deepcopy__(&self, py: Python<'_>, _memo: &Bound<'_, PyAny>) -> PyResult<PyFleet> {
+        self.__copy__(py)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Fleet(vessel={:?}, n={}, dt={}, integrator={:?}, t={})",
@@ -300,4 +335,24 @@ impl PyFleet {
             self.inner.t()
         )
     }
+}
+
+fn fleet_from_saved(bytes: &[u8]) -> PyResult<PyFleet> {
+    let saved = SavedFleet::from_bytes(bytes).map_err(PyVsError::from)?;
+    let (inner, info) = saved.rebuild().map_err(PyVsError::from)?;
+    Ok(PyFleet {
+        inner,
+        info,
+        vessel: saved.vessel.clone(),
+        seed: saved.seed,
+        shared_drawn: saved.extra.first().copied().unwrap_or(0),
+        params: saved.params,
+        threads: saved.threads,
+    })
+}
+
+/// A fleet from `Fleet.to_bytes()` (what unpickling calls); continues bit-identically.
+#[pyfunction]
+pub fn _fleet_from_bytes(data: &[u8]) -> PyResult<PyFleet> {
+    fleet_from_saved(data)
 }

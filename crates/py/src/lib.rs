@@ -255,6 +255,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", scenario)?;
     m.add("ParameterError", parameter)?;
     m.add_class::<fleet::PyFleet>()?;
+    m.add_function(wrap_pyfunction!(fleet::_fleet_from_bytes, m)?)?;
     m.add_function(wrap_pyfunction!(vessels, m)?)?;
     m.add_function(wrap_pyfunction!(describe, m)?)?;
     m.add_function(wrap_pyfunction!(catalogue_json, m)?)?;

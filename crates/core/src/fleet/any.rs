@@ -87,6 +87,10 @@ pub trait AnyFleet: Send + Sync {
     fn snapshot_rows(&self, rows: Option<&[usize]>, snap: &mut Snapshot);
     /// Summary of `steps` steps in `wall_s` seconds.
     fn report(&self, steps: u64, wall_s: f64) -> RunReport;
+    /// [`Fleet::save`].
+    fn save(&self) -> CoreResult<crate::saved::FleetData>;
+    /// [`Fleet::restore`].
+    fn restore(&mut self, data: &crate::saved::FleetData, restorer: &dyn crate::saved::Restorer) -> CoreResult<()>;
 }
 
 fn check_len(what: &str, expected: usize, found: usize) -> CoreResult<()> {
@@ -331,6 +335,12 @@ impl<V: Vessel> AnyFleet for Fleet<V> {
     }
     fn snapshot_rows(&self, rows: Option<&[usize]>, snap: &mut Snapshot) {
         Fleet::snapshot_rows(self, rows, snap)
+    }
+    fn save(&self) -> CoreResult<crate::saved::FleetData> {
+        Fleet::save(self)
+    }
+    fn restore(&mut self, data: &crate::saved::FleetData, restorer: &dyn crate::saved::Restorer) -> CoreResult<()> {
+        Fleet::restore(self, data, restorer)
     }
     fn report(&self, steps: u64, wall_s: f64) -> RunReport {
         Fleet::report(self, steps, wall_s)

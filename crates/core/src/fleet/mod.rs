@@ -81,6 +81,8 @@ struct VesselSlot<V: Vessel> {
 }
 
 use crate::rng::vessel_rng;
+use crate::saved::{FleetData, Restorer, RngData, StatusData, VesselData};
+use rand_core::SeedableRng;
 
 /// N vessels of one model. States have shape (n_vessels × nx), inputs (n_vessels × nu).
 ///
@@ -415,6 +417,119 @@ impl<V: Vessel> Fleet<V> {
     pub fn clear_disturbances(&mut self, i: usize) -> CoreResult<()> {
         self.check_index(i)?;
         self.slots[i].disturbances.clear();
+        Ok(())
+    }
+
+    /// The fleet between steps, for pickling ([`crate::saved`]): every vessel's state, commands,
+    /// integrator history, status, stream position, controller and disturbances. An error
+    /// names a controller or disturbance that cannot be saved, or metrics (a scenario run's,
+    /// which are not saved).
+    pub fn save(&self) -> CoreResult<FleetData> {
+        if !self.metrics.is_empty() {
+            return Err(CoreError::Parameter {
+                key: "save".into(),
+                message: "a fleet computing metrics cannot be saved".into(),
+            });
+        }
+        let cannot = |i: usize, what: &str, name: &str| CoreError::Parameter {
+            key: "save".into(),
+            message: format!("vessel {i}: the {what} '{name}' cannot be saved"),
+        };
+        let mut vessels = Vec::with_capacity(self.slots.len());
+        for (i, slot) in self.slots.iter().enumerate() {
+            let controller = match &slot.controller {
+                Some(c) => Some(c.save().ok_or_else(|| cannot(i, "controller", c.name()))?),
+                None => None,
+            };
+            let disturbances = slot
+                .disturbances
+                .iter()
+                .map(|d| d.save().ok_or_else(|| cannot(i, "disturbance", d.name())))
+                .collect::<CoreResult<Vec<_>>>()?;
+            vessels.push(VesselData {
+                x: slot.x.as_slice().to_vec(),
+                u: slot.u.as_slice().to_vec(),
+                previous_derivative: slot.memory.previous().map(|d| d.as_slice().to_vec()),
+                controller,
+                disturbances,
+                rng: RngData {
+                    key: slot.rng.get_seed(),
+                    stream: slot.rng.get_stream(),
+                    word_pos: slot.rng.get_word_pos(),
+                },
+                status: match &slot.status {
+                    VesselStatus::Active => StatusData::Active,
+                    VesselStatus::Diverged { t, reason, rejected } => {
+                        StatusData::Diverged { t: *t, reason: reason.clone(), rejected: rejected.clone() }
+                    }
+                },
+            });
+        }
+        Ok(FleetData {
+            n: self.slots.len(),
+            steps_done: self.steps_done,
+            seed: self.seed,
+            group: self.group,
+            first_index: self.first_index,
+            lanes: self.lanes,
+            vessels,
+        })
+    }
+
+    /// Put back what [`Fleet::save`] saved, on a fleet rebuilt with the same models and
+    /// settings; `restorer` turns the saved controllers and disturbances back into objects. An
+    /// error (a different vessel count or state size, damaged data) leaves the fleet unchanged.
+    pub fn restore(&mut self, data: &FleetData, restorer: &dyn Restorer) -> CoreResult<()> {
+        let damaged = |message: String| CoreError::Parameter { key: "saved".into(), message };
+        if data.n != self.slots.len() || data.vessels.len() != data.n {
+            return Err(damaged(format!(
+                "saved for {} vessels ({} saved), restored into a fleet of {}",
+                data.n,
+                data.vessels.len(),
+                self.slots.len()
+            )));
+        }
+        let (nx, nu) = (V::State::DIM, V::Input::DIM);
+        let mut slots = Vec::with_capacity(data.n);
+        for (i, v) in data.vessels.iter().enumerate() {
+            let status_fits = match &v.status {
+                StatusData::Active => true,
+                StatusData::Diverged { rejected, .. } => rejected.is_empty() || rejected.len() == nx,
+            };
+            let sizes_fit = v.x.len() == nx
+                && v.u.len() == nu
+                && v.previous_derivative.as_ref().is_none_or(|d| d.len() == nx)
+                && status_fits;
+            if !sizes_fit {
+                return Err(damaged(format!("vessel {i}: its saved state does not fit the model")));
+            }
+            let mut rng = ChaCha8Rng::from_seed(v.rng.key);
+            rng.set_stream(v.rng.stream);
+            rng.set_word_pos(v.rng.word_pos);
+            slots.push(VesselSlot {
+                x: V::State::from_slice(&v.x),
+                u: V::Input::from_slice(&v.u),
+                memory: IntegratorState::with_previous(v.previous_derivative.as_deref().map(V::State::from_slice)),
+                controller: v.controller.as_ref().map(|c| restorer.controller(c)).transpose()?,
+                disturbances: v.disturbances.iter().map(|d| restorer.disturbance(d)).collect::<CoreResult<_>>()?,
+                held: HeldLoads::NONE,
+                rng,
+                status: match &v.status {
+                    StatusData::Active => VesselStatus::Active,
+                    StatusData::Diverged { t, reason, rejected } => {
+                        VesselStatus::Diverged { t: *t, reason: reason.clone(), rejected: rejected.clone() }
+                    }
+                },
+                metrics: Vec::new(),
+            });
+        }
+        self.slots = slots;
+        self.steps_done = data.steps_done;
+        self.seed = data.seed;
+        self.group = data.group;
+        self.first_index = data.first_index;
+        self.lanes = data.lanes;
+        self.metrics = Arc::new([]);
         Ok(())
     }
 
