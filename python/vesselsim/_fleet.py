@@ -319,5 +319,32 @@ class Fleet:
         """Remove the disturbances of vessel ``index`` (None: all)."""
         self._inner.clear_disturbances(_index(index))
 
+    # -- saving: pickle, deepcopy, bytes ----------------------------------------------------------
+    def to_bytes(self) -> bytes:
+        """The fleet as bytes: model and parameters, step settings, states, held commands,
+        integrator history, statuses, controllers, disturbances (their realisations and own
+        state) and random-stream positions. :meth:`from_bytes` rebuilds it, and the copy goes
+        on bit-identically; ``pickle`` and ``copy.deepcopy`` use it, so a fleet moves between
+        processes and Dask workers. Only the same vesselsim version reads the bytes back.
+
+        >>> import pickle, numpy as np, vesselsim
+        >>> f = vesselsim.Fleet("mariner", n=4, seed=1)
+        >>> f.set_controller("heading_pid", heading_deg=30.0)
+        >>> f.add_disturbance("gauss_markov_current", speed=0.5, sigma=0.1)
+        >>> f.step(steps=100)
+        >>> g = pickle.loads(pickle.dumps(f))
+        >>> f.step(steps=200); g.step(steps=200)
+        >>> bool(np.array_equal(f.state, g.state))
+        True
+        """
+        return bytes(self._inner.to_bytes())
+
+    @classmethod
+    def from_bytes(cls, data: bytes) -> "Fleet":
+        """The fleet :meth:`to_bytes` saved (raises ``ParameterError`` for other bytes)."""
+        f = cls.__new__(cls)
+        f._inner = _native._fleet_from_bytes(bytes(data))
+        return f
+
     def __repr__(self) -> str:
         return repr(self._inner)
