@@ -65,6 +65,7 @@ pub(crate) mod boxed {
     use super::*;
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+    #[allow(clippy::borrowed_box)] // serde's `with` hands over a reference to the field
     pub fn serialize<S: Serializer>(c: &Box<dyn Controller>, ser: S) -> Result<S::Ok, S::Error> {
         c.save()
             .ok_or_else(|| serde::ser::Error::custom(format!("the controller '{}' cannot be saved", c.name())))?

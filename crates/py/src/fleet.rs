@@ -318,7 +318,7 @@ impl PyFleet {
 
     /// An independent copy (as deep as `__deepcopy__`: a fleet shares nothing with its copy).
     fn __copy__(&self, py: Python<'_>) -> PyResult<PyFleet> {
-        fleet_from_saved(&self.to_bytes(py)?.as_bytes())
+        fleet_from_saved(self.to_bytes(py)?.as_bytes())
     }
 
     fn __deepcopy__(&self, py: Python<'_>, _memo: &Bound<'_, PyAny>) -> PyResult<PyFleet> {
