@@ -23,19 +23,13 @@ use crate::turning::Turning;
 use crate::zigzag::ZigZag;
 use vesselsim_core::controller::Controller;
 use vesselsim_core::error::CoreResult;
-use vesselsim_core::saved::{unknown_kind, Saved};
+use vesselsim_core::saved::Saved;
 
 /// The controller saved as `s` (its tag is the type's name).
 pub fn restore_controller(s: &Saved) -> CoreResult<Box<dyn Controller>> {
-    macro_rules! table {
-        ($($t:ident),* $(,)?) => {
-            match s.kind.as_str() {
-                $(stringify!($t) => Ok(Box::new(s.decode::<$t>()?)),)*
-                k => Err(unknown_kind("controller", k)),
-            }
-        };
-    }
-    table!(
+    vesselsim_core::restore_table!(
+        "controller",
+        s,
         MrasAutopilot,
         AdaptiveLq,
         AuvWaypoints,

@@ -160,3 +160,16 @@ macro_rules! saved_as {
         }
     };
 }
+
+/// The body of a crate's restore function: `Box::new(s.decode::<T>()?)` for the type `T` whose
+/// name is the tag of `$saved`, among the types listed; else an [`unknown_kind`] error naming
+/// `$what` ("controller", "disturbance").
+#[macro_export]
+macro_rules! restore_table {
+    ($what:literal, $saved:expr, $($t:ident),* $(,)?) => {
+        match $saved.kind.as_str() {
+            $(stringify!($t) => Ok(Box::new($saved.decode::<$t>()?)),)*
+            k => Err($crate::saved::unknown_kind($what, k)),
+        }
+    };
+}

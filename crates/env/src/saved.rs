@@ -7,17 +7,17 @@ use crate::waves::WaveElevation;
 use crate::wind::Wind;
 use vesselsim_core::disturbance::Disturbance;
 use vesselsim_core::error::CoreResult;
-use vesselsim_core::saved::{unknown_kind, Saved};
+use vesselsim_core::saved::Saved;
 
 /// The disturbance saved as `s` (its tag is the type's name).
 pub fn restore_disturbance(s: &Saved) -> CoreResult<Box<dyn Disturbance>> {
-    macro_rules! table {
-        ($($t:ident),* $(,)?) => {
-            match s.kind.as_str() {
-                $(stringify!($t) => Ok(Box::new(s.decode::<$t>()?)),)*
-                k => Err(unknown_kind("disturbance", k)),
-            }
-        };
-    }
-    table!(ConstantCurrent, GaussMarkovCurrent, WaveElevation, Wind, WaveFrequencyMotion)
+    vesselsim_core::restore_table!(
+        "disturbance",
+        s,
+        ConstantCurrent,
+        GaussMarkovCurrent,
+        WaveElevation,
+        Wind,
+        WaveFrequencyMotion
+    )
 }
