@@ -52,13 +52,15 @@ fn round_trip_with_the_mcap_crate() {
     assert_eq!(summary.vessels, 5);
     assert_eq!(summary.steps, 300);
     let rows = 300 / 50 + 1;
-    // per row: 5 states + 5 locations + one /tf per group; once per group: hulls and tracks
-    assert_eq!(summary.messages, (rows * (5 * 2 + 2) + 2 * 2) as u64);
+    // per row and group: one /tf, one states and one locations message; once per group: hulls
+    // and tracks
+    assert_eq!(summary.messages, (rows * 2 * 3 + 2 * 2) as u64);
     assert!(leftovers(dir.path()).is_empty());
 
     let bytes = std::fs::read(&out).unwrap();
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
     let mut schemas: BTreeMap<String, String> = BTreeMap::new();
+    let mut vessels: BTreeMap<String, String> = BTreeMap::new();
     let mut first_time = u64::MAX;
     for msg in mcap::MessageStream::new(&bytes).unwrap() {
         let msg = msg.unwrap();
@@ -67,21 +69,25 @@ fn round_trip_with_the_mcap_crate() {
         let schema = msg.channel.schema.as_ref().unwrap();
         assert_eq!(schema.encoding, "protobuf");
         schemas.insert(msg.channel.topic.clone(), schema.name.clone());
+        if let Some(v) = msg.channel.metadata.get("vessels") {
+            vessels.insert(msg.channel.topic.clone(), v.clone());
+        }
         first_time = first_time.min(msg.log_time);
     }
-    assert_eq!(counts.len(), 5 * 2 + 1 + 2 * 2);
+    assert_eq!(counts.len(), 2 * 4 + 1);
     assert_eq!(counts["/tf"], 2 * rows);
-    assert_eq!(counts["/ships/vessel_3/location"], rows);
-    assert_eq!(counts["/mariner/vessel_0/state"], rows);
+    assert_eq!((counts["/ships/states"], counts["/ships/locations"], counts["/mariner/states"]), (rows, rows, rows));
     assert_eq!((counts["/ships/hulls"], counts["/ships/tracks"]), (1, 1));
-    assert_eq!(schemas["/ships/vessel_0/location"], "foxglove.LocationFix");
+    assert_eq!(schemas["/ships/locations"], "foxglove.LocationFixes");
     assert_eq!(schemas["/tf"], "foxglove.FrameTransforms");
     assert_eq!(schemas["/ships/hulls"], "foxglove.SceneUpdate");
-    assert_eq!(schemas["/ships/vessel_0/state"], "vesselsim.mariner.State");
+    assert_eq!(schemas["/ships/states"], "vesselsim.mariner.States");
+    assert_eq!((vessels["/ships/states"].as_str(), vessels["/mariner/states"].as_str()), ("0 1 2 3", "0"));
     // log times start at the default start time, 2025-01-01T00:00:00Z
     assert_eq!(first_time, 1_735_689_600_000_000_000);
 
-    // the last logged state equals the fleet's state at 30 s
+    // the group's states read as one topic per vessel; the last equals the fleet's state at
+    // 30 s at float precision (the default), each value the double rounded to a float
     let cols = read_columns(&out, Some(&["/ships/vessel_2/state".to_string()])).unwrap();
     assert_eq!(cols.len(), 1);
     let s = &cols["/ships/vessel_2/state"];
@@ -93,23 +99,54 @@ fn round_trip_with_the_mcap_crate() {
     assert_eq!(*s["t"].last().unwrap(), 30.0);
     assert_eq!(s["t"].len(), rows);
     for (k, name) in ["u", "v", "r", "x", "y", "psi", "delta"].iter().enumerate() {
-        assert_eq!(*s[*name].last().unwrap(), x[2 * 7 + k], "{name}");
+        assert_eq!(*s[*name].last().unwrap(), f64::from(x[2 * 7 + k] as f32), "{name}");
     }
     assert_eq!(*s["diverged"].last().unwrap(), 0.0);
-    assert_eq!(*s["current.speed"].last().unwrap(), 0.3);
-    assert!((s["heading_pid.psi_d"].last().unwrap() - 20f64.to_radians()).abs() < 1e-15);
+    assert_eq!(*s["current.speed"].last().unwrap(), f64::from(0.3f32));
+    assert_eq!(*s["heading_pid.psi_d"].last().unwrap(), f64::from(20f64.to_radians() as f32));
     assert!((s["log_time"].last().unwrap() - (1_735_689_600.0 + 30.0)).abs() < 1e-6);
+    let every = read_columns(&out, None).unwrap();
+    let names: Vec<&String> = every.keys().collect();
+    assert_eq!(
+        names,
+        [
+            "/mariner/hulls",
+            "/mariner/locations",
+            "/mariner/tracks",
+            "/mariner/vessel_0/state",
+            "/ships/hulls",
+            "/ships/locations",
+            "/ships/tracks",
+            "/ships/vessel_0/state",
+            "/ships/vessel_1/state",
+            "/ships/vessel_2/state",
+            "/ships/vessel_3/state",
+            "/tf"
+        ]
+    );
+    assert_eq!(every["/ships/vessel_2/state"], *s);
+    assert_eq!(every["/ships/locations"]["n_fixes"], vec![4.0; rows]);
 
-    // the map position is the flat-Earth image of (x, y) about the default origin, heading psi
-    let cols = read_columns(&out, Some(&["/ships/vessel_2/location".to_string()])).unwrap();
-    let loc = &cols["/ships/vessel_2/location"];
-    let lat = *loc["latitude"].last().unwrap();
-    let lon = *loc["longitude"].last().unwrap();
+    // the map position is the flat-Earth image of (x, y) about the default origin, on the
+    // 2^-24 deg grid of float precision (half a step: 3.3 mm north-south), heading psi
+    let fixes = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .filter(|m| m.channel.topic == "/ships/locations")
+        .last()
+        .unwrap();
+    use prost::Message as _;
+    let fixes = foxglove::messages::LocationFixes::decode(fixes.data.as_ref()).unwrap();
+    let loc = &fixes.fixes[2];
+    assert_eq!(loc.frame_id, "ships/vessel_2");
+    let (lat, lon) = (loc.latitude, loc.longitude);
+    assert_eq!(lat * (1u64 << 24) as f64, (lat * (1u64 << 24) as f64).round(), "on the grid");
     // WGS-84 meridian radius at 63.446827 deg: a (1 - e^2) / (1 - e^2 sin^2)^1.5 = 6 386 687.07 m
     let dlat_m = (lat - 63.446827).to_radians() * 6_386_687.07;
-    assert!((dlat_m / x[2 * 7 + 3] - 1.0).abs() < 1e-8, "{dlat_m} vs {}", x[2 * 7 + 3]);
+    let half_step = 0.5f64.powi(25).to_radians() * 6_386_687.07;
+    assert!((dlat_m - x[2 * 7 + 3]).abs() < half_step + 1e-8 * x[2 * 7 + 3].abs(), "{dlat_m} vs {}", x[2 * 7 + 3]);
     assert!(lon > 10.0 && lon < 11.0);
-    assert_eq!(*loc["heading"].last().unwrap(), x[2 * 7 + 5].rem_euclid(std::f64::consts::TAU));
+    assert_eq!(loc.heading, Some(f64::from(x[2 * 7 + 5].rem_euclid(std::f64::consts::TAU) as f32)));
 
     // metadata
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
@@ -159,7 +196,7 @@ fn json_logs_and_chosen_topics() {
 
     // one PosesInFrame per group, a start time and an origin of our own
     let (out, n) = run(
-        "topics = [\"poses\", \"location\"]\n",
+        "topics = [\"poses\", \"location\"]\nprecision = \"double\"\n",
         "origin = { lat = -33.86, lon = 151.21 }\nstart_time = 2026-06-01T12:00:00+02:00\n",
     );
     assert_eq!(n, 7 * (2 + 5));
@@ -170,7 +207,7 @@ fn json_logs_and_chosen_topics() {
     assert!((cols["/ships/poses"]["log_time"][0] - 1_780_308_000.0).abs() < 1e-6);
 
     // 32-bit state values: each the double rounded to the nearest float; t stays exact
-    let (exact, _) = run("topics = [\"state\"]\n", "");
+    let (exact, _) = run("topics = [\"state\"]\nprecision = \"double\"\n", "");
     let (single, _) = run("topics = [\"state\"]\nprecision = \"float\"\n", "");
     let a = &read_columns(&exact, None).unwrap()["/ships/vessel_1/state"];
     let b = &read_columns(&single, None).unwrap()["/ships/vessel_1/state"];
@@ -309,6 +346,7 @@ count = 3
 [record]
 every = 10
 topics = ["pose", "state"]
+precision = "double"
 "#;
 
 #[test]
@@ -371,8 +409,9 @@ fn a_large_campaign_must_choose_what_it_records() {
     assert!(leftovers(dir.path()).is_empty());
     let sc = Scenario::from_toml_str(&format!("{src}[record]\nfirst = 1001\n"), "big.toml").unwrap();
     let s = run_scenario(&sc, RunOptions { out: Some(out.clone()), ..Default::default() }).unwrap();
-    // 3 rows of 1001 states, locations and a /tf; hulls and tracks once
-    assert_eq!(s.messages, 3 * (2 * 1001 + 1) + 2);
+    // 3 rows of a states, a locations and a /tf message for the 1001 vessels; hulls and tracks
+    // once
+    assert_eq!(s.messages, 3 * 3 + 2);
 
     for (rec, msg) in [
         ("vessels = [0, 1001]", "big.toml:8: record.vessels: vessel 1001 out of range 0..=1000"),

@@ -45,7 +45,20 @@ def mcap_topics(path: PathLike) -> list[str]:
 
     with open(os.fspath(path), "rb") as f:
         summary = make_reader(f).get_summary()
-        return sorted({c.topic for c in summary.channels.values()}) if summary is not None else []
+    if summary is None:
+        return []
+    topics = set()
+    for c in summary.channels.values():
+        topics.add(c.topic)
+        # a group's `states` channel reads as one `state` topic per vessel (the Rust reader's
+        # `grouped_topics` rule)
+        schema = summary.schemas.get(c.schema_id)
+        name = schema.name if schema is not None else ""
+        if (c.topic.endswith("/states") and name.startswith("vesselsim.") and name.endswith(".States")
+                and "vessels" in c.metadata):
+            prefix = c.topic[: -len("/states")]
+            topics.update(f"{prefix}/vessel_{label}/state" for label in c.metadata["vessels"].split())
+    return sorted(topics)
 
 
 def read_mcap_metadata(path: PathLike) -> dict[str, dict[str, str]]:

@@ -32,7 +32,9 @@
 //! first = 10          # or vessels = [0, 5, 4711]: the campaign rows recorded (default: all, up
 //!                     # to 1000 vessels; a larger campaign must choose)
 //! encoding = "protobuf"   # or "json" (tf, pose and state only)
-//! topics = ["tf", "scene", "location", "state", "track"]   # the default; also "pose", "poses"
+//! topics = ["tf", "scene", "locations", "states", "track"]   # the default; also "pose",
+//!                     # "poses", and per vessel "location", "state" (one topic each)
+//! precision = "float"     # the default; or "double" (exact values, about twice the size)
 //! ```
 //!
 //! A Monte Carlo campaign adds `[campaign]`, `[[metrics]]`, `[[criteria]]` and `[results]`

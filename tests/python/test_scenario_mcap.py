@@ -26,7 +26,8 @@ def scenario(duration=20.0, every=10, count=3):
                 "disturbances": [{"type": "current", "speed": 0.5, "direction_deg": 90.0}],
             }
         ],
-        "record": {"every": every, "topics": ["tf", "pose", "state", "scene", "location", "track"]},
+        "record": {"every": every, "topics": ["tf", "pose", "state", "scene", "location", "track"],
+                   "precision": "double"},
     }
 
 
@@ -122,7 +123,11 @@ def test_scenario_file_run(tmp_path):
     s = vesselsim.run_scenario(p)
     assert s["steps"] == 100 and s["output"] == str(out)
     st = vesselsim.read_mcap(out)["/mariner/vessel_1/state"]
-    np.testing.assert_allclose(st["delta_c"][1:], 10 * DEG, rtol=1e-15)
+    # the default log: one states message per group, read as per-vessel topics, at float precision
+    assert vesselsim.mcap_topics(out) == ["/mariner/hulls", "/mariner/locations", "/mariner/states",
+                                          "/mariner/tracks", "/mariner/vessel_0/state",
+                                          "/mariner/vessel_1/state", "/tf"]
+    np.testing.assert_array_equal(st["delta_c"][1:], np.float32(10 * DEG))
     df = vesselsim.to_dataframe(out, "/mariner/vessel_1/state")
     assert list(df.index) == pytest.approx([0, 1, 2, 3, 4, 5])
 

@@ -5,6 +5,10 @@
 //! (`pose.position.x`, `heading_pid.psi_d`), a repeated field gives its length as `n_<name>`,
 //! strings are skipped, booleans read as 0/1. Each topic also gets `log_time` (s since the Unix
 //! epoch). Messages of other topics are never decoded.
+//!
+//! A group's `states` channel (`vesselsim.<model>.States`, one message of every vessel's `State`)
+//! reads as one topic per vessel, `/<group>/vessel_<i>/state`, as a log of per-vessel `state`
+//! topics would: [`grouped_topics`] names them.
 
 use super::mcap_writer::io_err;
 use crate::error::CoreResult;
@@ -70,8 +74,21 @@ fn flatten_json(prefix: &str, value: &serde_json::Value, cols: &mut BTreeMap<Str
 /// How one channel's messages are decoded.
 enum Decoder {
     Proto(MessageDescriptor),
+    /// A `vesselsim.<model>.States` channel: element k of `vessels` goes to topic `.1[k]`.
+    Grouped(MessageDescriptor, Vec<String>),
     Json,
     Skip,
+}
+
+/// The per-vessel topics a grouped `states` channel reads as (`/<group>/vessel_<i>/state` for
+/// each label of its `vessels` metadata), or `None` for any other channel.
+pub fn grouped_topics(topic: &str, schema_name: &str, metadata: &BTreeMap<String, String>) -> Option<Vec<String>> {
+    let prefix = topic.strip_suffix("/states")?;
+    if !(schema_name.starts_with("vesselsim.") && schema_name.ends_with(".States")) {
+        return None;
+    }
+    let labels = metadata.get("vessels")?;
+    Some(labels.split_whitespace().map(|l| format!("{prefix}/vessel_{l}/state")).collect())
 }
 
 /// Read the topics `topics` (None: every topic) of the log at `path` into columns.
@@ -88,23 +105,45 @@ pub fn read_columns(path: &Path, topics: Option<&[String]>) -> CoreResult<Column
     for msg in mcap::MessageStream::new(&bytes).map_err(what)? {
         let msg = msg.map_err(what)?;
         let ch = &msg.channel;
+        let grouped = ch.schema.as_ref().and_then(|s| grouped_topics(&ch.topic, &s.name, &ch.metadata));
         if let Some(t) = topics {
-            if !t.iter().any(|x| *x == ch.topic) {
+            let wanted = |x: &String| *x == ch.topic || grouped.as_ref().is_some_and(|g| g.contains(x));
+            if !t.iter().any(wanted) {
                 continue;
             }
         }
         let decoder = decoders.entry(ch.id).or_insert_with(|| match (ch.message_encoding.as_str(), &ch.schema) {
             ("json", _) => Decoder::Json,
-            ("protobuf", Some(s)) if s.encoding == "protobuf" => DescriptorPool::decode(s.data.as_ref())
-                .ok()
-                .and_then(|pool| pool.get_message_by_name(&s.name))
-                .map(Decoder::Proto)
-                .unwrap_or(Decoder::Skip),
+            ("protobuf", Some(s)) if s.encoding == "protobuf" => {
+                match DescriptorPool::decode(s.data.as_ref()).ok().and_then(|pool| pool.get_message_by_name(&s.name)) {
+                    Some(d) => match grouped.clone() {
+                        Some(g) => Decoder::Grouped(d, g),
+                        None => Decoder::Proto(d),
+                    },
+                    None => Decoder::Skip,
+                }
+            }
             _ => Decoder::Skip,
         });
+        if let Decoder::Grouped(desc, names) = decoder {
+            let m = DynamicMessage::decode(desc.clone(), msg.data.as_ref())
+                .map_err(|e| io_err(format!("{}: a message on {}", path.display(), ch.topic), e))?;
+            let vessels = m.get_field_by_name("vessels");
+            let list = vessels.as_deref().and_then(|v| v.as_list()).unwrap_or(&[]);
+            for (k, v) in list.iter().enumerate() {
+                let (Some(name), Value::Message(state)) = (names.get(k), v) else { continue };
+                if topics.is_some_and(|t| !t.contains(name)) {
+                    continue;
+                }
+                let cols = out.entry(name.clone()).or_default();
+                flatten_proto("", state, cols);
+                push(cols, "log_time".into(), msg.log_time as f64 * 1e-9);
+            }
+            continue;
+        }
         let cols = out.entry(ch.topic.clone()).or_default();
         match decoder {
-            Decoder::Skip => continue,
+            Decoder::Skip | Decoder::Grouped(..) => continue,
             Decoder::Json => {
                 let v: serde_json::Value = serde_json::from_slice(&msg.data)
                     .map_err(|e| io_err(format!("{}: a message on {}", path.display(), ch.topic), e))?;

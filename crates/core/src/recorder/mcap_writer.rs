@@ -6,7 +6,8 @@
 //! `/G/vessel_i/state` (`vesselsim.<model>.State`), `/G/hulls` (`foxglove.SceneUpdate`, once at the
 //! group's first snapshot: a box of the hull's length and beam per vessel, locked to its frame,
 //! in the group's colour), `/G/vessel_i/location` (`foxglove.LocationFix`, heading ψ) and
-//! `/G/tracks` (`foxglove.SceneUpdate`, at the end: each track as a line strip in `ned`).
+//! `/G/tracks` (`foxglove.SceneUpdate`, at the end: each track as a line strip in `ned`),
+//! `/G/locations` (`foxglove.LocationFixes`: the group's `LocationFix`es in one message).
 
 use super::options::{Encoding, RecordOptions, Topic};
 use super::state_schema::StateLayout;
@@ -14,8 +15,8 @@ use super::{RecordGroup, Snapshot};
 use crate::error::{CoreError, CoreResult};
 use crate::kinematics::euler2q;
 use foxglove::messages::{
-    Color, CubePrimitive, FrameTransform, FrameTransforms, LinePrimitive, LocationFix, Point3, Pose, PoseInFrame,
-    PosesInFrame, Quaternion, SceneEntity, SceneUpdate, Timestamp, Vector3,
+    Color, CubePrimitive, FrameTransform, FrameTransforms, LinePrimitive, LocationFix, LocationFixes, Point3, Pose,
+    PoseInFrame, PosesInFrame, Quaternion, SceneEntity, SceneUpdate, Timestamp, Vector3,
 };
 use foxglove::Encode;
 use serde_json::{json, Value};
@@ -51,6 +52,9 @@ fn color(group: usize, alpha: f64) -> Color {
     Color { r, g, b, a: alpha }
 }
 
+/// Float precision's latitude and longitude grid: 2²⁴ steps per degree.
+const LAT_LON_GRID: f64 = (1u64 << 24) as f64;
+
 /// Most points a track keeps; past it, every other point is dropped and the stride doubles.
 const MAX_TRACK_POINTS: usize = 4096;
 
@@ -83,10 +87,14 @@ struct GroupChannels {
     pose: Vec<u16>,
     poses: Option<u16>,
     location: Vec<u16>,
+    locations: Option<u16>,
     hulls: Option<u16>,
     tracks: Option<u16>,
     /// Per vessel: its state channel and layout, made at its first snapshot.
     state: Vec<Option<(u16, usize)>>,
+    /// The group's `states` channel and its layout (the union of its vessels' recorded
+    /// values), made at the group's first snapshot.
+    states: Option<(u16, StateLayout)>,
     scene_written: bool,
     tracks_data: Vec<Track>,
     last_ns: u64,
@@ -155,6 +163,11 @@ impl LogWriter {
         } else {
             None
         };
+        let locs_schema = if opts.has(Topic::Locations) {
+            Some(pb(&mut w, "foxglove.LocationFixes", LocationFixes::get_schema())?)
+        } else {
+            None
+        };
         let scene_schema = if opts.has(Topic::Scene) || opts.has(Topic::Track) {
             Some(pb(&mut w, "foxglove.SceneUpdate", SceneUpdate::get_schema())?)
         } else {
@@ -168,15 +181,20 @@ impl LogWriter {
                 pose: Vec::new(),
                 poses: None,
                 location: Vec::new(),
+                locations: None,
                 hulls: None,
                 tracks: None,
                 state: vec![None; n],
+                states: None,
                 scene_written: false,
                 tracks_data: Vec::new(),
                 last_ns: 0,
             };
             if let Some(s) = poses_schema {
                 gc.poses = Some(channel(&mut w, s, &format!("/{}/poses", g.name))?);
+            }
+            if let Some(s) = locs_schema {
+                gc.locations = Some(channel(&mut w, s, &format!("/{}/locations", g.name))?);
             }
             if let (Some(s), true) = (scene_schema, opts.has(Topic::Scene)) {
                 gc.hulls = Some(channel(&mut w, s, &format!("/{}/hulls", g.name))?);
@@ -281,14 +299,18 @@ impl LogWriter {
         let ns = self.opts.start_time_ns.saturating_add((snap.t * 1e9).round().max(0.0) as u64);
         let ts = Timestamp::new((ns / 1_000_000_000).min(u32::MAX as u64) as u32, (ns % 1_000_000_000) as u32);
         let json = self.opts.encoding == Encoding::Json;
+        // float precision: positions and quaternions rounded to 32-bit floats (their schemas
+        // hold doubles), so they compress like the state's floats
+        let single = self.opts.single;
+        let r = move |x: f64| if single { x as f32 as f64 } else { x };
         let poses: Vec<Pose> = snap
             .eta
             .iter()
             .map(|e| {
                 let q = euler2q(e[3], e[4], e[5]);
                 Pose {
-                    position: Some(Vector3 { x: e[0], y: e[1], z: e[2] }),
-                    orientation: Some(Quaternion { x: q[1], y: q[2], z: q[3], w: q[0] }),
+                    position: Some(Vector3 { x: r(e[0]), y: r(e[1]), z: r(e[2]) }),
+                    orientation: Some(Quaternion { x: r(q[1]), y: r(q[2]), z: r(q[3]), w: r(q[0]) }),
                 }
             })
             .collect();
@@ -343,23 +365,33 @@ impl LogWriter {
         if let Some(c) = self.ch[g].poses {
             self.write_msg(c, ns, &PosesInFrame { timestamp: Some(ts), frame_id: "ned".into(), poses: poses.clone() })?;
         }
-        if self.opts.has(Topic::Location) {
+        if self.opts.has(Topic::Location) || self.opts.has(Topic::Locations) {
             let col = color(g, 1.0);
-            for i in 0..n {
+            let fix = |i: usize| {
                 let e = &snap.eta[i];
                 let (latitude, longitude) = self.opts.origin.lat_lon(e[0], e[1]);
-                let fix = LocationFix {
+                // float precision: latitude and longitude on a 2⁻²⁴ deg grid (6.6 mm north-south)
+                let grid = |d: f64| if single { (d * LAT_LON_GRID).round() / LAT_LON_GRID } else { d };
+                LocationFix {
                     timestamp: Some(ts),
                     frame_id: self.ch[g].frames[i].clone(),
-                    latitude,
-                    longitude,
-                    altitude: -e[2],
-                    heading: Some(e[5].rem_euclid(std::f64::consts::TAU)),
+                    latitude: grid(latitude),
+                    longitude: grid(longitude),
+                    altitude: r(-e[2]),
+                    heading: Some(r(e[5].rem_euclid(std::f64::consts::TAU))),
                     color: Some(col),
                     ..Default::default()
-                };
-                let c = self.ch[g].location[i];
-                self.write_msg(c, ns, &fix)?;
+                }
+            };
+            let fixes: Vec<LocationFix> = (0..n).map(fix).collect();
+            if self.opts.has(Topic::Location) {
+                for (i, f) in fixes.iter().enumerate() {
+                    let c = self.ch[g].location[i];
+                    self.write_msg(c, ns, f)?;
+                }
+            }
+            if let Some(c) = self.ch[g].locations {
+                self.write_msg(c, ns, &LocationFixes { fixes })?;
             }
         }
         if self.opts.has(Topic::State) {
@@ -394,6 +426,9 @@ impl LogWriter {
                 }
             }
         }
+        if self.opts.has(Topic::States) {
+            self.states(g, ns, snap)?;
+        }
         let gc = &mut self.ch[g];
         gc.last_ns = ns;
         for (track, p) in gc.tracks_data.iter_mut().zip(&poses) {
@@ -402,6 +437,77 @@ impl LogWriter {
         }
         self.seq = self.seq.wrapping_add(1);
         Ok(())
+    }
+
+    /// The group's `states` message: every vessel's `State` as element k of `vessels`. The
+    /// layout holds every value any of the group's vessels records at its first snapshot (a
+    /// vessel without one of them writes NaN for it).
+    fn states(&mut self, g: usize, ns: u64, snap: &Snapshot) -> CoreResult<()> {
+        let group = &self.groups[g];
+        let (nx, nu) = (group.info.states.len(), group.info.inputs.len());
+        if self.ch[g].states.is_none() {
+            let mut union: Vec<(String, f64)> = Vec::new();
+            for extras in &snap.extras {
+                for (name, _) in extras {
+                    if !union.iter().any(|(n, _)| n == name) {
+                        union.push((name.clone(), 0.0));
+                    }
+                }
+            }
+            let layout = StateLayout::new(&group.info, &union, self.opts.single)?;
+            let schema = self
+                .w
+                .add_schema(&layout.group_schema_name(), "protobuf", &layout.group_descriptor_set())
+                .map_err(|e| io_err("adding schema", e))?;
+            let labels: Vec<String> = group.labels.iter().map(|l| l.to_string()).collect();
+            let metadata = BTreeMap::from([("vessels".to_string(), labels.join(" "))]);
+            let id = self
+                .w
+                .add_channel(schema, &format!("/{}/states", group.name), "protobuf", &metadata)
+                .map_err(|e| io_err("adding channel", e))?;
+            self.ch[g].states = Some((id, layout));
+        }
+        let Some((id, layout)) = self.ch[g].states.take() else { return Ok(()) };
+        let mut buf = std::mem::take(&mut self.buf);
+        buf.clear();
+        let mut one = Vec::with_capacity(256);
+        let empty = Vec::new();
+        let mut result = Ok(());
+        for i in 0..group.rows.len() {
+            let extras = snap.extras.get(i).unwrap_or(&empty);
+            let realigned;
+            let extras = if layout.fits(extras) {
+                extras
+            } else {
+                match layout.realign(extras) {
+                    Ok(r) => {
+                        realigned = r;
+                        &realigned
+                    }
+                    Err(e) => {
+                        result = Err(io_err(
+                            format!("MCAP recorder: vessel {} of group {}", group.labels[i], group.name),
+                            e,
+                        ));
+                        break;
+                    }
+                }
+            };
+            self.signals.clear();
+            self.signals.extend_from_slice(&snap.states[i * nx..(i + 1) * nx]);
+            self.signals.extend_from_slice(&snap.inputs[i * nu..(i + 1) * nu]);
+            one.clear();
+            layout.encode(snap.t, snap.diverged[i], &self.signals, extras, &mut one, &mut self.nested);
+            prost::encoding::encode_key(1, prost::encoding::WireType::LengthDelimited, &mut buf);
+            prost::encoding::encode_varint(one.len() as u64, &mut buf);
+            buf.extend_from_slice(&one);
+        }
+        if result.is_ok() {
+            result = self.write(id, ns, &buf);
+        }
+        self.buf = buf;
+        self.ch[g].states = Some((id, layout));
+        result
     }
 
     /// The hull boxes of group `g`: length × beam × beam/2, locked to each vessel's frame.

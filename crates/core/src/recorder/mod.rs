@@ -6,7 +6,7 @@ mod mcap_writer;
 mod options;
 mod state_schema;
 
-pub use mcap_reader::{read_columns, Columns};
+pub use mcap_reader::{grouped_topics, read_columns, Columns};
 pub use mcap_recorder::{McapRecorder, RecordGroup, RecordMeta, TEMP_SUFFIX};
 pub use options::{Encoding, GeoOrigin, RecordOptions, Topic, DEFAULT_ORIGIN, DEFAULT_START_TIME_NS, DEFAULT_TOPICS};
 

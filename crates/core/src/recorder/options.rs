@@ -40,11 +40,17 @@ pub enum Topic {
     Location,
     /// `/<group>/tracks` (`foxglove.SceneUpdate`): each vessel's track as a line, at the end.
     Track,
+    /// `/<group>/locations` (`foxglove.LocationFixes`): the group's map positions in one
+    /// message per snapshot (one topic for the fleet instead of one per vessel).
+    Locations,
+    /// `/<group>/states` (`vesselsim.<model>.States`): every recorded vessel's `State` in one
+    /// message per snapshot (`vessels[k]`, k in the order of the channel's `vessels` metadata).
+    States,
 }
 
 impl Topic {
     /// Every kind, with its name in `[record] topics`.
-    pub const ALL: [(Topic, &'static str); 7] = [
+    pub const ALL: [(Topic, &'static str); 9] = [
         (Topic::Tf, "tf"),
         (Topic::Pose, "pose"),
         (Topic::Poses, "poses"),
@@ -52,6 +58,8 @@ impl Topic {
         (Topic::Scene, "scene"),
         (Topic::Location, "location"),
         (Topic::Track, "track"),
+        (Topic::Locations, "locations"),
+        (Topic::States, "states"),
     ];
 
     /// The kind named `s`.
@@ -65,8 +73,9 @@ impl Topic {
     }
 }
 
-/// The topics written by default: transforms, hulls, map positions, states and tracks.
-pub const DEFAULT_TOPICS: [Topic; 5] = [Topic::Tf, Topic::Scene, Topic::Location, Topic::State, Topic::Track];
+/// The topics written by default: transforms, hulls, the group's map positions and states (one
+/// message per group and snapshot) and tracks.
+pub const DEFAULT_TOPICS: [Topic; 5] = [Topic::Tf, Topic::Scene, Topic::Locations, Topic::States, Topic::Track];
 
 /// The default geographic origin of the NED frame: (63.446827° N, 10.421906° E), in the
 /// Trondheimsfjord (the latitude of Trondheim the REMUS 100 spec takes for g(μ)).
@@ -137,8 +146,10 @@ pub struct RecordOptions {
     pub origin: GeoOrigin,
     /// Log time of t = 0 (ns since the Unix epoch).
     pub start_time_ns: u64,
-    /// State values as 32-bit floats (`precision = "float"`: 7 significant digits, half the
-    /// size) instead of doubles (the default: the exact values).
+    /// `precision = "float"` (the default): state values as 32-bit floats (7 significant digits),
+    /// poses (tf, pose, poses, tracks), altitude and heading rounded to 32-bit floats, latitude
+    /// and longitude to a 2⁻²⁴ deg grid (6.6 mm north–south): the log is about half the size of
+    /// `precision = "double"`, which writes the exact values.
     pub single: bool,
     /// zstd level of the chunks (1..=19; default 3).
     pub compression_level: u32,
@@ -151,7 +162,7 @@ impl Default for RecordOptions {
             topics: DEFAULT_TOPICS.to_vec(),
             origin: DEFAULT_ORIGIN,
             start_time_ns: DEFAULT_START_TIME_NS,
-            single: false,
+            single: true,
             compression_level: 3,
         }
     }

@@ -158,6 +158,34 @@ impl StateLayout {
             .collect())
     }
 
+    /// The grouped message's full name, `vesselsim.<model>.States`: `repeated State vessels = 1`,
+    /// one element per recorded vessel of the group (in the order of the channel's `vessels`
+    /// metadata).
+    pub(crate) fn group_schema_name(&self) -> String {
+        format!("vesselsim.{}.States", self.model)
+    }
+
+    /// The protobuf schema of the grouped message: `vesselsim.<model>.States` beside `State`.
+    pub(crate) fn group_descriptor_set(&self) -> Vec<u8> {
+        let mut set = FileDescriptorSet::decode(self.descriptor_set().as_slice()).unwrap_or_default();
+        if let Some(file) = set.file.first_mut() {
+            file.message_type.push(DescriptorProto {
+                name: Some("States".into()),
+                field: vec![FieldDescriptorProto {
+                    name: Some("vessels".into()),
+                    number: Some(1),
+                    label: Some(Label::Repeated as i32),
+                    r#type: Some(Type::Message as i32),
+                    type_name: Some(format!(".{}", self.schema_name())),
+                    json_name: Some("vessels".into()),
+                    ..Default::default()
+                }],
+                ..Default::default()
+            });
+        }
+        set.encode_to_vec()
+    }
+
     /// The protobuf schema: a serialised `FileDescriptorSet` holding `vesselsim.<model>.State`.
     pub(crate) fn descriptor_set(&self) -> Vec<u8> {
         let field = |name: &str, number: u32, ty: Type, type_name: Option<String>| FieldDescriptorProto {
