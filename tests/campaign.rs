@@ -475,7 +475,7 @@ count = 4
 "params.depth" = { uniform = [25.0, 100.0] }
 "params.Yuv" = { uniform_relative = 0.05 }
 [campaign]
-trial = { kind = "turn", rudder_deg = 20.0 }
+trial = { kind = "turn", rudder_deg = 10.0 }
 [[criteria]]
 name = "imo_tactical_diameter"
 expr = "tactical_diameter_L < 5.0"
@@ -498,7 +498,7 @@ expr = "tactical_diameter_L < 5.0"
         let mut req = TrialRequest::new(TrialKind::Turn);
         req.base.config =
             vesselsim::core::fleet::StepConfig { dt: 0.2, method: vesselsim::core::integrator::Method::Rk4 };
-        req.rudder_deg = Some(20.0);
+        req.rudder_deg = Some(10.0); // the tanker steers at most 10 deg
         req.duration = Some(700.0);
         let out = TrialModel::new("tanker", &p).unwrap().run(&req).unwrap();
         let v = serde_json::to_value(&out.report).unwrap();
@@ -515,8 +515,8 @@ expr = "tactical_diameter_L < 5.0"
     assert_eq!(f64s(again.table.as_ref().unwrap(), "tactical_diameter"), [td[2]]);
 
     for (change, msg) in [
-        ("kind = \"turn\", rudder_deg = 20.0", "kind = \"spiral\""),
-        ("rudder_deg = 20.0", "rudder_deg = 20.0, switch_deg = 5.0"),
+        ("kind = \"turn\", rudder_deg = 10.0", "kind = \"spiral\""),
+        ("rudder_deg = 10.0", "rudder_deg = 10.0, switch_deg = 5.0"),
         ("vessel = \"tanker\"", "vessel = \"tanker\"\ncontroller = { type = \"constant\" }"),
         ("expr = \"tactical_diameter_L < 5.0\"", "expr = \"diameter < 5.0\""),
     ]

@@ -184,10 +184,12 @@ fn imo_for_a_ship_without_astern_reports_the_crash_stop_not_applicable() {
     )
     .unwrap();
     assert!(r.stopping.is_none());
-    assert_eq!(r.criteria.len(), 6, "{:?}", r.criteria);
+    // its rudder reaches 10 deg: no 20/20 zig-zag either
+    assert_eq!(r.criteria.len(), 5, "{:?}", r.criteria);
     let na = &r.not_assessed;
-    assert_eq!(na.len(), 1, "{na:?}");
-    assert!(na[0].reason.contains("no astern propulsion (n_c_rpm: its lower limit is 0)"), "{na:?}");
+    assert_eq!(na.len(), 2, "{na:?}");
+    assert_eq!(na[0].reason, "'container' steers at most 10.0000 deg: no 20/20 zig-zag");
+    assert!(na[1].reason.contains("no astern propulsion (n_c_rpm: its lower limit is 0)"), "{na:?}");
 }
 
 #[test]
@@ -339,9 +341,14 @@ fn imo_for_a_ship_with_a_shaft_includes_the_stopping_test() {
     let stop = r.criteria.iter().find(|c| c.name.contains("track reach")).unwrap();
     assert_eq!(stop.limit, 15.0 * 304.8);
     assert!(stop.pass && r.stopping.unwrap().track_reach == Some(stop.value));
-    assert_eq!(r.criteria.len(), 7);
-    assert!(r.not_assessed.is_empty(), "{:?}", r.not_assessed);
-    assert_eq!(r.passes(), r.criteria.iter().all(|c| c.pass));
+    // the tanker steers at most 10 deg: its turn is at 10 deg and its 20/20 zig-zag cannot be run
+    assert_eq!(r.turn_rudder_deg, 10.0);
+    assert_eq!(r.criteria.len(), 6);
+    assert!(r.zigzag_10_10.is_some() && r.zigzag_20_20.is_none());
+    assert_eq!(r.not_assessed.len(), 1, "{:?}", r.not_assessed);
+    assert_eq!(r.not_assessed[0].criterion, "yaw checking: 20/20 first overshoot");
+    assert_eq!(r.not_assessed[0].reason, "'tanker' steers at most 10.0000 deg: no 20/20 zig-zag");
+    assert!(!r.passes());
 }
 
 /// The tanker's trials as the spec runs them (in [`tanker_200m`]): from the design speed 8.23 m/s.
@@ -363,14 +370,15 @@ fn pullout_tests_match_the_spec() {
     quoted(p.port.r_release_deg_s, "-0.569831");
     quoted(p.starboard.r_end_deg_s, "0.169468");
     quoted(p.port.r_end_deg_s, "0.169325");
-    // tanker ±20 deg command (saturating at 10), h = 0.5, rudder 0 at 600 s: r(2400) = -0.203722
+    // tanker ±20 deg command (saturating at 10: the same run as ±10 deg, the most the model
+    // accepts), h = 0.5, rudder 0 at 600 s: r(2400) = -0.203722
     // and +0.0412825 (the second still drifting); pulled out to the loop centre (-0.51 deg in the
     // source's port-positive sense, +0.51 deg here): r(3000) = -0.163648 and +0.155158, two
     // residual rates: unstable
-    let p = trial::pullout(&tanker_200m().maker(), &tanker(0.5), 20.0 * DEG, 600.0, 0.0, 2400.0).unwrap();
+    let p = trial::pullout(&tanker_200m().maker(), &tanker(0.5), 10.0 * DEG, 600.0, 0.0, 2400.0).unwrap();
     quoted(p.port.r_end_deg_s, "-0.203722");
     quoted(p.starboard.r_end_deg_s, "0.0412825");
-    let p = trial::pullout(&tanker_200m().maker(), &tanker(0.5), 20.0 * DEG, 600.0, 0.51 * DEG, 3000.0).unwrap();
+    let p = trial::pullout(&tanker_200m().maker(), &tanker(0.5), 10.0 * DEG, 600.0, 0.51 * DEG, 3000.0).unwrap();
     quoted(p.port.r_end_deg_s, "-0.163648");
     quoted(p.starboard.r_end_deg_s, "0.155158");
     assert!(p.residual_difference_deg_s > 0.3);

@@ -50,12 +50,15 @@ def trial(
         rate in ``angles_deg``, read as deg/s, default −0.25…0.25 by 0.001; ``points``,
         ``folds``, ``loop_width_deg``, ``loop_centre_deg``), the linear sway–yaw model about straight running (``stability``:
         ``a``, ``b``, ``eigenvalues``, ``stable``, Nomoto ``k``, ``t1``, ``t2``, ``t3``; at the
-        surge equilibrium of the nominal shaft speed, or ``initial={"u": ...}``), or the IMO set (35 deg turn, 10/10 and 20/20 zig-zags, and a full-astern
+        surge equilibrium of the nominal shaft speed, or ``initial={"u": ...}``), or the IMO set (35 deg turn or the largest rudder, 10/10 and 20/20 zig-zags
+        where the rudder reaches them, and a full-astern
         stop for a model with a shaft command) judged against MSC.137(76).
     vessel : str
         A ship of the library with a rudder command (``vesselsim list``).
     rudder_deg, switch_deg : float, optional
-        Rudder angle and zig-zag switching heading (deg).
+        Rudder angle and zig-zag switching heading (deg). The defaults above, or the model's
+        largest rudder where that is smaller (the tanker's 10 deg); a rudder beyond the model's
+        limit raises ``ParameterError``.
     duration : float, optional
         Simulated time (s).
     dt, integrator

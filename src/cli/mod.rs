@@ -49,7 +49,8 @@ struct TrialArgs {
     /// Model name (a ship with a rudder command delta_c or delta_r).
     #[arg(long, default_value = "mariner")]
     vessel: String,
-    /// Rudder angle (deg, positive to starboard); default 35 (turn) or 10 (zig-zag).
+    /// Rudder angle (deg, positive to starboard); default 35 (turn) or 10 (zig-zag), or the model's
+    /// largest rudder if smaller; beyond the model's limit it is an error.
     #[arg(long, allow_hyphen_values = true)]
     rudder_deg: Option<f64>,
     /// Zig-zag switching heading (deg); default the rudder angle.

@@ -49,8 +49,11 @@ def test_imo_verdict_and_errors():
         vesselsim.trial("crash")
     with pytest.raises(ValueError, match="inputs.n_rpm"):
         vesselsim.trial("turn", "tanker", inputs={"n_rpm": 70.0})
-    # the tanker holds 80 rpm unless told otherwise; its rudder saturates at 10 deg
-    t = vesselsim.trial("turn", "tanker", rudder_deg=20.0, duration=600.0)
+    # the tanker steers at most 10 deg: more is refused, and its default turn is at 10 deg
+    with pytest.raises(vesselsim.ParameterError, match="20.0000 deg is beyond the rudder limits"):
+        vesselsim.trial("turn", "tanker", rudder_deg=20.0, duration=600.0)
+    t = vesselsim.trial("turn", "tanker", duration=600.0)
+    assert t["rudder_deg"] == 10.0
     assert np.max(np.abs(t["trajectory"]["rudder"])) == pytest.approx(np.radians(10.0), rel=1e-12)
 
 

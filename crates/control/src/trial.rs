@@ -262,6 +262,12 @@ pub fn run_manoeuvre(maker: FleetMaker, spec: &TrialSpec) -> ControlResult<Trial
     Ok(TrialRun { info, samples, diverged })
 }
 
+/// The largest rudder angle (rad) the model steers to either side, min(δ_max, −δ_min) of its
+/// rudder command's limits; `None` without a rudder or limits.
+pub fn rudder_limit(info: &VesselInfo) -> Option<f64> {
+    rudder_channel(info).ok().and_then(|k| info.inputs[k].limits).map(|[lo, hi]| hi.min(-lo))
+}
+
 /// The shaft-command input of a model, with its lower limit (full astern) if known.
 pub fn shaft_channel(info: &VesselInfo) -> ControlResult<(usize, Option<f64>)> {
     info.shaft.map(|s| (s.command, info.inputs[s.command].limits.map(|l| l[0]))).ok_or_else(|| {
@@ -419,12 +425,14 @@ pub struct ImoReport {
     pub length: f64,
     /// Test speed V (m/s): the initial speed.
     pub speed: f64,
-    /// 35° starboard turning circle (or the model's maximum rudder).
+    /// 35° starboard turning circle (or the model's maximum rudder, if smaller).
     pub turning_circle: TurningCircle,
+    /// The turn's rudder (deg).
+    pub turn_rudder_deg: f64,
     /// 10°/10° zig-zag.
-    pub zigzag_10_10: ZigZagMetrics,
+    pub zigzag_10_10: Option<ZigZagMetrics>,
     /// 20°/20° zig-zag.
-    pub zigzag_20_20: ZigZagMetrics,
+    pub zigzag_20_20: Option<ZigZagMetrics>,
     /// Full-astern stopping test, for a model with astern propulsion (a shaft command whose
     /// lower limit is negative).
     pub stopping: Option<manoeuvres::Stopping>,
@@ -472,14 +480,18 @@ pub fn imo(
     let deg = std::f64::consts::PI / 180.0;
     let with = |m: Manoeuvre, d: f64| TrialSpec { manoeuvre: m, duration: d, ..base.clone() };
     // 35 deg, or the model's largest rudder where that is less
-    let max_rudder = rudder_channel(&info)
-        .ok()
-        .and_then(|k| info.inputs[k].limits)
-        .map_or(35.0 * deg, |[lo, hi]| (35.0 * deg).min(hi).min(-lo));
+    let max_rudder = rudder_limit(&info).map_or(35.0 * deg, |m| m.min(35.0 * deg));
     let (run, turn) = turning_circle(maker, &with(Manoeuvre::Turn { rudder: max_rudder }, turn_duration))?;
     let zz = |a: f64| with(Manoeuvre::ZigZag { rudder: a * deg, switch: a * deg }, zigzag_duration);
-    let (_, zz10) = zigzag(maker, &zz(10.0))?;
-    let (_, zz20) = zigzag(maker, &zz(20.0))?;
+    // a zig-zag the rudder cannot perform is not run (its criteria are not assessed)
+    let run_zz = |a: f64| -> ControlResult<Option<ZigZagMetrics>> {
+        if a * deg <= max_rudder + 1e-12 {
+            Ok(Some(zigzag(maker, &zz(a))?.1))
+        } else {
+            Ok(None)
+        }
+    };
+    let (zz10, zz20) = (run_zz(10.0)?, run_zz(20.0)?);
     let speed = run.samples[0].speed();
     // the full-astern stop, where the model has astern propulsion
     let (stop, no_stop) = match shaft_channel(&info) {
@@ -498,12 +510,17 @@ pub fn imo(
         }
         Err(_) => (None, Some(format!("'{}' has no shaft command: no stopping test", info.name))),
     };
+    let cannot_steer =
+        |a: f64| format!("'{}' steers at most {:.4} deg: no {a}/{a} zig-zag", info.name, max_rudder.to_degrees());
     let trials = ImoTrials {
         advance: turn.advance,
         tactical_diameter: turn.tactical_diameter,
-        initial_turning_distance: zz10.distance_to_switch,
-        zz10_overshoots_deg: (zz10.first_overshoot_deg, zz10.second_overshoot_deg),
-        zz20_first_overshoot_deg: zz20.first_overshoot_deg,
+        initial_turning_distance: zz10.as_ref().and_then(|z| z.distance_to_switch),
+        zz10_overshoots_deg: (
+            zz10.as_ref().and_then(|z| z.first_overshoot_deg),
+            zz10.as_ref().and_then(|z| z.second_overshoot_deg),
+        ),
+        zz20_first_overshoot_deg: zz20.as_ref().and_then(|z| z.first_overshoot_deg),
         track_reach: stop.and_then(|m| m.track_reach),
     };
     let criteria = manoeuvres::imo_criteria(length, speed, &trials);
@@ -515,7 +532,11 @@ pub fn imo(
                     Some(why) => why.clone(),
                     None => "the ship did not slow to 0.05 m/s within 3600 s".to_string(),
                 },
-                c if c.starts_with("turning") => format!("the 35 deg turn did not reach it within {turn_duration} s"),
+                c if c.starts_with("turning") => {
+                    format!("the {:.4} deg turn did not reach it within {turn_duration} s", max_rudder.to_degrees())
+                }
+                c if (c.starts_with("initial") || c.contains("10/10")) && zz10.is_none() => cannot_steer(10.0),
+                c if c.contains("20/20") && zz20.is_none() => cannot_steer(20.0),
                 c if c.starts_with("initial") => {
                     format!("the 10/10 zig-zag did not reach it within {zigzag_duration} s")
                 }
@@ -528,6 +549,7 @@ pub fn imo(
         length,
         speed,
         turning_circle: turn,
+        turn_rudder_deg: max_rudder.to_degrees(),
         zigzag_10_10: zz10,
         zigzag_20_20: zz20,
         stopping: stop,

@@ -85,7 +85,9 @@ pub struct TrialRequest {
     /// Step, integrator, initial state and inputs (its manoeuvre and duration are set from the
     /// fields below).
     pub base: TrialSpec,
-    /// Rudder angle (deg): turn 35, zig-zag 10, pull-out 20, spiral amplitude 20 by default.
+    /// Rudder angle (deg): turn 35, zig-zag 10, pull-out 20, spiral amplitude 20 by default, or
+    /// the model's largest rudder where that is smaller; a value beyond the model's limit is an
+    /// error.
     pub rudder_deg: Option<f64>,
     /// Zig-zag switching heading (deg); default the rudder angle.
     pub switch_deg: Option<f64>,
@@ -250,18 +252,30 @@ pub fn run_request(maker: FleetMaker, req: &TrialRequest) -> ControlResult<Trial
             }
         }
     }
+    // a default rudder is the trial's usual angle, or the model's largest if that is smaller; a
+    // rudder given beyond the model's limit is an error of the trial
+    let largest_deg = || -> ControlResult<f64> {
+        let info = maker(req.base.config)?.info();
+        Ok(trial::rudder_limit(&info).map_or(f64::INFINITY, f64::to_degrees))
+    };
+    let rudder_or = |usual: f64| -> ControlResult<f64> {
+        match req.rudder_deg {
+            Some(r) => Ok(r),
+            None => Ok(usual.min(largest_deg()?)),
+        }
+    };
     let length = || -> ControlResult<Option<f64>> { Ok(req.length.or(maker(req.base.config)?.info().length)) };
     let spec = |manoeuvre: Manoeuvre, duration: f64| TrialSpec { manoeuvre, duration, ..req.base.clone() };
     let (report, run) = match req.kind {
         TrialKind::Turn => {
-            let rudder = req.rudder_deg.unwrap_or(35.0);
+            let rudder = rudder_or(35.0)?;
             let duration = req.duration.unwrap_or(1200.0);
             let (run, metrics) =
                 trial::turning_circle(maker, &spec(Manoeuvre::Turn { rudder: rudder * deg }, duration))?;
             (TrialReport::Turn(TurnReport { rudder_deg: rudder, duration, metrics }), Some(run))
         }
         TrialKind::ZigZag => {
-            let rudder = req.rudder_deg.unwrap_or(10.0);
+            let rudder = rudder_or(10.0)?;
             let switch = req.switch_deg.unwrap_or(rudder.abs());
             let duration = req.duration.unwrap_or(1000.0);
             let m = Manoeuvre::ZigZag { rudder: rudder * deg, switch: switch * deg };
@@ -289,7 +303,7 @@ pub fn run_request(maker: FleetMaker, req: &TrialRequest) -> ControlResult<Trial
             let p = trial::pullout(
                 maker,
                 &req.base,
-                req.rudder_deg.unwrap_or(20.0) * deg,
+                rudder_or(20.0)? * deg,
                 req.release_time.unwrap_or(600.0),
                 req.release_rudder_deg.unwrap_or(0.0) * deg,
                 req.duration.unwrap_or(1200.0),
@@ -300,7 +314,7 @@ pub fn run_request(maker: FleetMaker, req: &TrialRequest) -> ControlResult<Trial
             let angles = match &req.angles_deg {
                 Some(a) => a.clone(),
                 None => {
-                    let a = req.rudder_deg.unwrap_or(20.0);
+                    let a = rudder_or(20.0)?;
                     let f = [1.0, 0.8, 0.6, 0.4, 0.3, 0.2, 0.1, 0.05];
                     let mut down: Vec<f64> = f.iter().map(|x| a * x).collect();
                     down.push(0.0);
