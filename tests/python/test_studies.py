@@ -108,7 +108,7 @@ def test_dispersed_tanker_turning_circles(tmp_path):
     assert crit["imo_advance"]["failures"] == int((~df["imo_advance"]).sum())
     # a deep-water row is the single trial of that ship
     deep = int(df["params.depth"].idxmax())
-    one = vesselsim.trial("turn", vessel="tanker", rudder_deg=35.0, duration=1200.0,
+    one = vesselsim.trial("turn", vessel="tanker", rudder_deg=10.0, duration=1200.0,
                           params={k[len("params."):]: float(df[k][deep]) for k in df.columns if k.startswith("params.")})
     assert one["tactical_diameter"] == df["tactical_diameter"][deep]
 
