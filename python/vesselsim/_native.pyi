@@ -11,6 +11,7 @@ __all__ = [
     "ScenarioError",
     "VesselsimError",
     "__version__",
+    "_fleet_from_bytes",
     "bench",
     "blendermann_coefficients",
     "catalogue_json",
