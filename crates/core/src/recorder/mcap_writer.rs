@@ -7,7 +7,9 @@
 //! group's first snapshot: a box of the hull's length and beam per vessel, locked to its frame,
 //! in the group's colour), `/G/vessel_i/location` (`foxglove.LocationFix`, heading ψ) and
 //! `/G/tracks` (`foxglove.SceneUpdate`, at the end: each track as a line strip in `ned`),
-//! `/G/locations` (`foxglove.LocationFixes`: the group's `LocationFix`es in one message).
+//! `/G/locations` (`foxglove.LocationFixes`: the group's `LocationFix`es in one message) and
+//! `/G/states` (`vesselsim.<model>.States`: the group's `State`s in one message, the channel's
+//! `vessels` metadata naming the vessel of each element).
 
 use super::options::{Encoding, RecordOptions, Topic};
 use super::state_schema::StateLayout;

@@ -1,5 +1,6 @@
 //! The `vesselsim.<model>.State` message of a vessel's `state` topic: its schema (a protobuf
-//! `FileDescriptorSet` or a JSON Schema) and its encoding.
+//! `FileDescriptorSet` or a JSON Schema) and its encoding; and the group's
+//! `vesselsim.<model>.States` (`repeated State vessels = 1`) of its `states` topic.
 //!
 //! Fields: `t` (s), `diverged`, every state and input of the model by name, then the recorded
 //! values of the controller and disturbances, nested by the prefix of their dotted names, so a
